@@ -1,0 +1,263 @@
+//! Which dirt cells can ever be cleaned, and from where.
+//!
+//! `SIMULATION.md`: a cell is *cleanable* when its centre lies outside every obstacle and within
+//! `swath_width / 2 - 0.05` of some robot position reachable from the start. For each cleanable cell
+//! we also keep the nearest such position, its **approach point**: driving the robot's centre there
+//! cleans the cell, and detect-dirt gives it to move-to-goal as the goal (a cell centre itself may lie
+//! inside an obstacle's inflated radius, where no robot can go).
+//!
+//! The nearest point of the robot's free space `C` (the wall box shrunk by the robot radius, minus the
+//! obstacles grown by it) to a cell centre is exact: it is the centre itself, its projection onto one
+//! boundary arc or wall line, or a corner where two boundary pieces meet; we try all of them.
+//! Reachability from the start is a flood fill of `C` on a fine grid ([`Reach`]).
+
+use crate::geometry::{circle_axis_line, circle_circle, Vec2};
+use crate::world::World;
+
+/// Tolerance of the cleanable test (`SIMULATION.md`): `swath_width / 2 - CLEANABLE_TOLERANCE`.
+pub const CLEANABLE_TOLERANCE: f64 = 0.05;
+const SLACK: f64 = 1e-9;
+
+/// The positions reachable by the robot's centre from the starts, sampled on a grid of spacing `h`.
+///
+/// Free samples come from rasterising the grown obstacles (cost: their area, not samples x obstacles);
+/// the fill links 4-neighbouring free samples. At `h = 0.125` a chord between neighbours strays at most
+/// 0.002 units into a grown circle of radius 1, far below the generator's gaps.
+#[derive(Clone, Debug)]
+pub struct Reach {
+    h: f64,
+    nx: usize,
+    ny: usize,
+    free: Vec<bool>,
+    mask: Vec<bool>,
+}
+
+fn segment_free(local: &[(Vec2, f64)], a: Vec2, b: Vec2) -> bool {
+    local.iter().all(|&(c, big_r)| {
+        let reach = big_r - SLACK;
+        crate::geometry::segment_dist2(a, b, c) >= reach * reach
+    })
+}
+
+impl Reach {
+    /// Flood fill of the free space from every start, on a grid of spacing `h`.
+    pub fn from_starts(world: &World, starts: &[Vec2], h: f64) -> Reach {
+        let nx = (world.width / h).ceil() as usize;
+        let ny = (world.height / h).ceil() as usize;
+        let (lo, hi) = world.centre_box();
+        let at = |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+        let mut free = vec![false; nx * ny];
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = at(i, j);
+                free[j * nx + i] = p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
+            }
+        }
+        let rr = world.robot_radius;
+        for o in &world.obstacles {
+            let big_r = o.r + rr;
+            let i0 = (((o.x - big_r) / h).floor().max(0.0)) as usize;
+            let j0 = (((o.y - big_r) / h).floor().max(0.0)) as usize;
+            let i1 = ((((o.x + big_r) / h).ceil()) as usize).min(nx);
+            let j1 = ((((o.y + big_r) / h).ceil()) as usize).min(ny);
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    if (at(i, j) - o.centre()).norm2() < big_r * big_r {
+                        free[j * nx + i] = false;
+                    }
+                }
+            }
+        }
+        let mut reach = Reach { h, nx, ny, free, mask: vec![false; nx * ny] };
+        let mut stack = Vec::new();
+        for &s in starts {
+            let local = local_obstacles(world, s, 1.0);
+            let seeds: Vec<(usize, usize)> = reach.near(s).collect();
+            for (i, j) in seeds {
+                let k = j * nx + i;
+                if reach.free[k] && !reach.mask[k] && segment_free(&local, s, at(i, j)) {
+                    reach.mask[k] = true;
+                    stack.push((i, j));
+                }
+            }
+        }
+        while let Some((i, j)) = stack.pop() {
+            let mut visit = |a: usize, b: usize| {
+                let k = b * nx + a;
+                if reach.free[k] && !reach.mask[k] {
+                    reach.mask[k] = true;
+                    stack.push((a, b));
+                }
+            };
+            if i > 0 {
+                visit(i - 1, j);
+            }
+            if i + 1 < nx {
+                visit(i + 1, j);
+            }
+            if j > 0 {
+                visit(i, j - 1);
+            }
+            if j + 1 < ny {
+                visit(i, j + 1);
+            }
+        }
+        reach
+    }
+
+    /// Grid samples within two spacings of `p`.
+    fn near(&self, p: Vec2) -> impl Iterator<Item = (usize, usize)> + '_ {
+        let ci = (p.x / self.h - 0.5).round() as i64;
+        let cj = (p.y / self.h - 0.5).round() as i64;
+        (-2..=2i64).flat_map(move |dj| (-2..=2i64).map(move |di| (ci + di, cj + dj))).filter_map(move |(i, j)| {
+            (i >= 0 && j >= 0 && (i as usize) < self.nx && (j as usize) < self.ny).then_some((i as usize, j as usize))
+        })
+    }
+
+    /// Whether a position `p` is free and connected to a start (through a reachable sample it can see).
+    /// `local` holds the grown obstacles near `p` (see [`local_obstacles`]).
+    pub fn reaches(&self, world: &World, local: &[(Vec2, f64)], p: Vec2) -> bool {
+        if !world.robot_fits(p, SLACK) {
+            return false;
+        }
+        self.near(p).any(|(i, j)| {
+            let s = Vec2::new((i as f64 + 0.5) * self.h, (j as f64 + 0.5) * self.h);
+            self.mask[j * self.nx + i] && segment_free(local, p, s)
+        })
+    }
+
+    /// Number of reachable samples and of free samples (equal when the free space is connected).
+    pub fn counts(&self) -> (usize, usize) {
+        (self.mask.iter().filter(|m| **m).count(), self.free.iter().filter(|m| **m).count())
+    }
+}
+
+/// The obstacles grown by the robot radius, as `(centre, grown radius)`, whose surface is within `within` of `p`.
+pub fn local_obstacles(world: &World, p: Vec2, within: f64) -> Vec<(Vec2, f64)> {
+    let rr = world.robot_radius;
+    world
+        .obstacles
+        .iter()
+        .filter(|o| (p - o.centre()).norm() < o.r + rr + within)
+        .map(|o| (o.centre(), o.r + rr))
+        .collect()
+}
+
+/// The cleanable cells of a world for a robot starting at `starts`, with each cell's approach point.
+#[derive(Clone, Debug)]
+pub struct Cleanable {
+    pub nx: usize,
+    pub ny: usize,
+    /// `approach[j * nx + i]`: where the robot's centre should go to clean cell `(i, j)`; `None` if not cleanable.
+    pub approach: Vec<Option<Vec2>>,
+}
+
+impl Cleanable {
+    pub fn compute(world: &World, starts: &[Vec2]) -> Cleanable {
+        let reach = Reach::from_starts(world, starts, 0.125);
+        let (nx, ny) = world.cells();
+        let limit = world.swath_width / 2.0 - CLEANABLE_TOLERANCE;
+        let (lo, hi) = world.centre_box();
+        let mut approach = vec![None; nx * ny];
+        let mut cands: Vec<Vec2> = Vec::new();
+        for j in 0..ny {
+            for i in 0..nx {
+                let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                if world.obstacles.iter().any(|o| (c - o.centre()).norm2() <= o.r * o.r) {
+                    continue;
+                }
+                cands.clear();
+                cands.push(c);
+                cands.push(Vec2::new(c.x.clamp(lo.x, hi.x), c.y.clamp(lo.y, hi.y)));
+                for corner in [lo, hi, Vec2::new(lo.x, hi.y), Vec2::new(hi.x, lo.y)] {
+                    cands.push(corner);
+                }
+                let near = local_obstacles(world, c, limit + 0.5);
+                for (k, &(oc, big_r)) in near.iter().enumerate() {
+                    let d = c - oc;
+                    if d.norm2() > 0.0 {
+                        cands.push(oc + d.unit() * big_r);
+                    }
+                    for (v, vertical) in [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)] {
+                        cands.extend(circle_axis_line(oc, big_r, v, vertical));
+                    }
+                    for &(oc2, r2) in &near[k + 1..] {
+                        cands.extend(circle_circle(oc, big_r, oc2, r2));
+                    }
+                }
+                // nearest first; ties keep the earlier candidate, so the choice is deterministic
+                let mut order: Vec<(f64, usize)> =
+                    cands.iter().enumerate().map(|(k, p)| ((*p - c).norm(), k)).filter(|(d, _)| *d <= limit).collect();
+                order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                approach[j * nx + i] = order.iter().map(|&(_, k)| cands[k]).find(|&p| reach.reaches(world, &near, p));
+            }
+        }
+        Cleanable { nx, ny, approach }
+    }
+
+    #[inline]
+    pub fn is_cleanable(&self, i: usize, j: usize) -> bool {
+        self.approach[j * self.nx + i].is_some()
+    }
+
+    pub fn count(&self) -> usize {
+        self.approach.iter().filter(|a| a.is_some()).count()
+    }
+
+    /// Rows of `'1'`/`'0'` as in `world.json`: row `j` is the cells with `y` in `[j, j+1)`.
+    pub fn rows(&self) -> Vec<String> {
+        (0..self.ny)
+            .map(|j| (0..self.nx).map(|i| if self.is_cleanable(i, j) { '1' } else { '0' }).collect())
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::generate::paper_room;
+    use crate::world::Circle;
+
+    #[test]
+    fn empty_room_is_all_cleanable() {
+        let w = World::empty(8.0, 6.0).unwrap();
+        let c = Cleanable::compute(&w, &[Vec2::new(4.0, 3.0)]);
+        assert_eq!(c.count(), 48);
+        // a corner cell is cleaned from the corner of the centre box
+        assert_eq!(c.approach[0], Some(Vec2::new(0.5, 0.5)));
+    }
+
+    #[test]
+    fn cells_inside_and_hugging_obstacles() {
+        let w = World::new(10.0, 10.0, vec![Circle { x: 5.0, y: 5.0, r: 1.2 }]).unwrap();
+        let c = Cleanable::compute(&w, &[Vec2::new(1.0, 1.0)]);
+        // centre (5.5, 5.5) is inside the obstacle
+        assert!(!c.is_cleanable(5, 5));
+        // centre (6.5, 5.5): 1.58 from the obstacle's centre, the robot can get to 1.7: 0.12 away
+        assert!(c.is_cleanable(6, 5));
+        let p = c.approach[5 * 10 + 6].unwrap();
+        assert!(((p - Vec2::new(5.0, 5.0)).norm() - 1.7).abs() < 1e-9);
+    }
+
+    #[test]
+    fn walled_off_pocket_is_not_cleanable() {
+        // two big circles seal the left column of a thin room
+        let w = World::new(12.0, 3.0, vec![Circle { x: 3.0, y: 0.0, r: 1.6 }, Circle { x: 3.0, y: 3.0, r: 1.6 }]).unwrap();
+        let c = Cleanable::compute(&w, &[Vec2::new(9.0, 1.5)]);
+        assert!(!c.is_cleanable(0, 1));
+        assert!(c.is_cleanable(8, 1));
+        let c2 = Cleanable::compute(&w, &[Vec2::new(0.8, 1.5)]);
+        assert!(c2.is_cleanable(0, 1));
+        assert!(!c2.is_cleanable(8, 1));
+    }
+
+    #[test]
+    fn paper_rooms_are_connected() {
+        for seed in 0..10 {
+            let w = paper_room(seed);
+            let r = Reach::from_starts(&w, &[Vec2::new(0.5 + 1e-6, 0.5 + 1e-6)], 0.125);
+            let (reached, free) = r.counts();
+            assert_eq!(reached, free, "seed {seed}");
+        }
+    }
+}

@@ -1,0 +1,155 @@
+//! Moving a disc robot with contact.
+//!
+//! The robot's centre moves along the commanded displacement until it first touches a surface (an
+//! obstacle grown by the robot radius, a wall of the centre box, or another robot grown to twice the
+//! radius). There the move is cut short, and what is left of it slides along the surface: its component
+//! into the surface is removed. A move is resolved in at most [`MAX_CONTACTS`] contacts; a robot wedged
+//! between surfaces simply stops. Resting positions keep [`CONTACT_GAP`] away from every surface, so the
+//! robot never overlaps anything (the pitfall list of `SCHEMAS.md`: stopping without sliding froze robots).
+
+use crate::geometry::{ray_circle_entry, Vec2};
+use crate::world::World;
+
+/// How far from a surface a robot comes to rest after a contact.
+pub const CONTACT_GAP: f64 = 1e-9;
+/// Most contacts resolved within one move.
+pub const MAX_CONTACTS: usize = 4;
+
+/// Where a move ended and whether it was cut short at a contact (one collision).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Moved {
+    pub end: Vec2,
+    pub cut: bool,
+}
+
+enum Hit {
+    Circle(Vec2, f64),
+    Wall(Vec2),
+}
+
+/// Move a robot centred at `p` by `disp`, with contact. `others` are the other robots' centres.
+pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
+    let rr = world.robot_radius;
+    let (lo, hi) = world.centre_box();
+    let mut p = p;
+    let mut rem = disp;
+    let mut cut = false;
+    for _ in 0..MAX_CONTACTS {
+        if rem.norm2() < 1e-24 {
+            break;
+        }
+        let mut first: Option<(f64, Hit)> = None;
+        let mut consider = |s: f64, h: Hit| {
+            if first.as_ref().is_none_or(|(fs, _)| s < *fs) {
+                first = Some((s, h));
+            }
+        };
+        for o in &world.obstacles {
+            let c = o.centre();
+            let big_r = o.r + rr;
+            if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
+                consider(s, Hit::Circle(c, big_r));
+            }
+        }
+        for &q in others {
+            if let Some(s) = ray_circle_entry(p, rem, q, 2.0 * rr) {
+                consider(s, Hit::Circle(q, 2.0 * rr));
+            }
+        }
+        // walls: the centre box
+        if rem.x > 0.0 && p.x + rem.x > hi.x {
+            consider(((hi.x - p.x) / rem.x).max(0.0), Hit::Wall(Vec2::new(-1.0, 0.0)));
+        }
+        if rem.x < 0.0 && p.x + rem.x < lo.x {
+            consider(((lo.x - p.x) / rem.x).max(0.0), Hit::Wall(Vec2::new(1.0, 0.0)));
+        }
+        if rem.y > 0.0 && p.y + rem.y > hi.y {
+            consider(((hi.y - p.y) / rem.y).max(0.0), Hit::Wall(Vec2::new(0.0, -1.0)));
+        }
+        if rem.y < 0.0 && p.y + rem.y < lo.y {
+            consider(((lo.y - p.y) / rem.y).max(0.0), Hit::Wall(Vec2::new(0.0, 1.0)));
+        }
+        let Some((s, hit)) = first else {
+            p += rem;
+            break;
+        };
+        cut = true;
+        let touch = p + rem * s;
+        let normal = match hit {
+            Hit::Circle(c, big_r) => {
+                let n = (touch - c).unit();
+                // rest just outside the surface
+                p = c + n * (big_r + CONTACT_GAP);
+                n
+            }
+            Hit::Wall(n) => {
+                p = Vec2::new(touch.x.clamp(lo.x + CONTACT_GAP, hi.x - CONTACT_GAP), touch.y.clamp(lo.y + CONTACT_GAP, hi.y - CONTACT_GAP));
+                n
+            }
+        };
+        let left = rem * (1.0 - s);
+        let into = left.dot(normal);
+        rem = if into < 0.0 { left - normal * into } else { left };
+    }
+    // A robot that ended a resolved move against a wall it started on may sit a hair outside the box
+    // after sliding along a circle: clamp (a no-op in all other cases).
+    p = Vec2::new(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y));
+    Moved { end: p, cut }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::world::Circle;
+    use proptest::prelude::*;
+
+    fn room() -> World {
+        World::new(10.0, 10.0, vec![Circle { x: 5.0, y: 5.0, r: 1.0 }]).unwrap()
+    }
+
+    #[test]
+    fn free_move_is_exact() {
+        let m = advance(&room(), &[], Vec2::new(1.0, 1.0), Vec2::new(0.6, 0.8));
+        assert_eq!(m, Moved { end: Vec2::new(1.6, 1.8), cut: false });
+    }
+
+    #[test]
+    fn head_on_contact_stops_at_the_surface() {
+        let m = advance(&room(), &[], Vec2::new(2.8, 5.0), Vec2::new(1.0, 0.0));
+        assert!(m.cut);
+        assert!((m.end.x - 3.5).abs() < 1e-6 && (m.end.y - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn oblique_contact_slides() {
+        // hits the wall at x = 9.5 and slides up
+        let m = advance(&room(), &[], Vec2::new(9.0, 2.0), Vec2::new(0.8, 0.6));
+        assert!(m.cut);
+        assert!((m.end.x - 9.5).abs() < 1e-6);
+        assert!((m.end.y - (2.0 + 0.6)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn other_robots_block() {
+        let m = advance(&room(), &[Vec2::new(3.0, 1.0)], Vec2::new(1.5, 1.0), Vec2::new(1.0, 0.0));
+        assert!(m.cut);
+        assert!((m.end.x - 2.0).abs() < 1e-6);
+    }
+
+    proptest! {
+        #[test]
+        fn never_overlaps(x in 0.5f64..9.5, y in 0.5f64..9.5, a in 0.0f64..6.3, steps in 1usize..200) {
+            let w = room();
+            prop_assume!(w.robot_fits(Vec2::new(x, y), 0.0));
+            let mut p = Vec2::new(x, y);
+            let d = Vec2::from_angle(a);
+            for k in 0..steps {
+                let dir = Vec2::from_angle(a + k as f64 * 0.37) * 0.5 + d * 0.5;
+                let m = advance(&w, &[], p, dir);
+                prop_assert!(w.robot_fits(m.end, 1e-12), "overlap at {:?}", m.end);
+                prop_assert!((m.end - p).norm() <= dir.norm() + 1e-9);
+                p = m.end;
+            }
+        }
+    }
+}

@@ -1,0 +1,160 @@
+//! The room: a walled rectangle `[0, width] x [0, height]` with circular obstacles, and the robot
+//! body constants of `SIMULATION.md` (radius 0.5, swath 1.0, maximum speed 1.0 unit per time unit).
+
+use crate::geometry::Vec2;
+use serde::{Deserialize, Serialize};
+
+/// A circular obstacle.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Circle {
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+}
+
+impl Circle {
+    #[inline]
+    pub fn centre(&self) -> Vec2 {
+        Vec2::new(self.x, self.y)
+    }
+}
+
+/// What can be wrong with a world.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum WorldError {
+    #[error("world: {field} must be {what}, got {value}")]
+    BadDimension { field: &'static str, what: &'static str, value: f64 },
+    #[error("world: obstacle {index} at ({x}, {y}) with radius {r} {why}")]
+    BadObstacle { index: usize, x: f64, y: f64, r: f64, why: &'static str },
+    #[error("world: {0}")]
+    Other(String),
+}
+
+/// A room with obstacles. Immutable during a run; the dirt lives in [`crate::DirtGrid`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct World {
+    pub width: f64,
+    pub height: f64,
+    pub cell_size: f64,
+    pub robot_radius: f64,
+    pub swath_width: f64,
+    pub max_speed: f64,
+    pub obstacles: Vec<Circle>,
+}
+
+/// The robot body constants of the contract.
+pub const ROBOT_RADIUS: f64 = 0.5;
+pub const SWATH_WIDTH: f64 = 1.0;
+pub const MAX_SPEED: f64 = 1.0;
+
+impl World {
+    /// An empty walled room of whole-unit size.
+    pub fn empty(width: f64, height: f64) -> Result<World, WorldError> {
+        World::new(width, height, Vec::new())
+    }
+
+    /// A room with the given obstacles, checked.
+    pub fn new(width: f64, height: f64, obstacles: Vec<Circle>) -> Result<World, WorldError> {
+        let w = World {
+            width,
+            height,
+            cell_size: 1.0,
+            robot_radius: ROBOT_RADIUS,
+            swath_width: SWATH_WIDTH,
+            max_speed: MAX_SPEED,
+            obstacles,
+        };
+        w.validate()?;
+        Ok(w)
+    }
+
+    pub fn validate(&self) -> Result<(), WorldError> {
+        for (field, v) in [("width", self.width), ("height", self.height)] {
+            if !(v.is_finite() && v >= 2.0 && v <= 4096.0 && v.fract() == 0.0) {
+                return Err(WorldError::BadDimension { field, what: "a whole number of units in 2..=4096", value: v });
+            }
+        }
+        for (index, o) in self.obstacles.iter().enumerate() {
+            let bad = |why| WorldError::BadObstacle { index, x: o.x, y: o.y, r: o.r, why };
+            if !(o.x.is_finite() && o.y.is_finite() && o.r.is_finite()) {
+                return Err(bad("is not finite"));
+            }
+            if o.r <= 0.0 {
+                return Err(bad("has a radius that is not positive"));
+            }
+            if o.x < 0.0 || o.y < 0.0 || o.x > self.width || o.y > self.height {
+                return Err(bad("has its centre outside the room"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Number of dirt cells along x and y.
+    #[inline]
+    pub fn cells(&self) -> (usize, usize) {
+        (self.width as usize, self.height as usize)
+    }
+
+    /// The box that the robot's centre may occupy.
+    #[inline]
+    pub fn centre_box(&self) -> (Vec2, Vec2) {
+        let r = self.robot_radius;
+        (Vec2::new(r, r), Vec2::new(self.width - r, self.height - r))
+    }
+
+    /// Whether a robot centred at `p` overlaps no wall and no obstacle (with `slack` of tolerance).
+    pub fn robot_fits(&self, p: Vec2, slack: f64) -> bool {
+        let (lo, hi) = self.centre_box();
+        if p.x < lo.x - slack || p.y < lo.y - slack || p.x > hi.x + slack || p.y > hi.y + slack {
+            return false;
+        }
+        let rr = self.robot_radius;
+        self.obstacles.iter().all(|o| {
+            let reach = o.r + rr - slack;
+            (p - o.centre()).norm2() >= reach * reach
+        })
+    }
+
+    /// Fraction of the room's area covered by the union of the obstacles, measured on a
+    /// `samples_per_unit`-fine raster (exact in the limit; 16 per unit is within 0.05 points here).
+    pub fn obstacle_coverage(&self, samples_per_unit: usize) -> f64 {
+        let n = samples_per_unit.max(1);
+        let nx = self.width as usize * n;
+        let ny = self.height as usize * n;
+        let h = 1.0 / n as f64;
+        let mut covered = 0usize;
+        for j in 0..ny {
+            let y = (j as f64 + 0.5) * h;
+            for i in 0..nx {
+                let x = (i as f64 + 0.5) * h;
+                if self.obstacles.iter().any(|o| (o.x - x).powi(2) + (o.y - y).powi(2) < o.r * o.r) {
+                    covered += 1;
+                }
+            }
+        }
+        covered as f64 / (nx * ny) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rejects_bad_rooms() {
+        assert!(World::empty(0.0, 10.0).is_err());
+        assert!(World::empty(10.5, 10.0).is_err());
+        assert!(World::new(10.0, 10.0, vec![Circle { x: 20.0, y: 1.0, r: 1.0 }]).is_err());
+        assert!(World::new(10.0, 10.0, vec![Circle { x: 2.0, y: 1.0, r: -1.0 }]).is_err());
+        assert!(World::new(10.0, 10.0, vec![Circle { x: 2.0, y: 2.0, r: 1.0 }]).is_ok());
+    }
+
+    #[test]
+    fn robot_fits_respects_walls_and_obstacles() {
+        let w = World::new(10.0, 10.0, vec![Circle { x: 5.0, y: 5.0, r: 1.0 }]).unwrap();
+        assert!(w.robot_fits(Vec2::new(0.5, 0.5), 0.0));
+        assert!(!w.robot_fits(Vec2::new(0.4, 5.0), 0.0));
+        assert!(!w.robot_fits(Vec2::new(6.4, 5.0), 0.0));
+        assert!(w.robot_fits(Vec2::new(6.5, 5.0), 1e-12));
+    }
+}
