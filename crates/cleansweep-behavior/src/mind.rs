@@ -1,0 +1,192 @@
+//! One agent's mind: the running state of an assemblage graph, and its evaluation once per cycle.
+//!
+//! Per cycle: the root is evaluated top-down. Percepts are computed lazily, at most once per cycle per
+//! perceptual node, from the [`Sensors`] snapshot taken before anyone moves. An FSA first follows its
+//! transitions (chaining within the cycle, never revisiting a state; SCHEMAS.md pitfall 5), then runs
+//! the member of the state it ends in. Only the members actually run advance their memories (noise's
+//! held direction, detect-dirt's target).
+
+pub use crate::motor::Action;
+
+use crate::assemblage::{Assemblage, Condition, Node, NodeId, Operator};
+use crate::coordination;
+use crate::motor;
+use crate::percept::{PerceptValue, Sensors};
+use crate::perceptual;
+use crate::registry::SchemaKind;
+use rand_chacha::ChaCha8Rng;
+
+#[derive(Clone, Debug)]
+enum NodeState {
+    None,
+    Noise(motor::noise::State),
+    DetectDirt(perceptual::detect_dirt::State),
+    Fsa { current: usize },
+}
+
+/// The running state of one agent's assemblage.
+#[derive(Clone, Debug)]
+pub struct Mind {
+    states: Vec<NodeState>,
+    percepts: Vec<PerceptValue>,
+    stamp: Vec<u64>,
+    tick: u64,
+    rng: ChaCha8Rng,
+    visited: Vec<bool>,
+}
+
+impl Mind {
+    /// A fresh mind for `graph`; every random draw comes from `rng`.
+    pub fn new(graph: &Assemblage, rng: ChaCha8Rng) -> Mind {
+        let states = graph
+            .nodes
+            .iter()
+            .map(|n| match n {
+                Node::Schema { spec, .. } => match spec.kind {
+                    SchemaKind::Noise => NodeState::Noise(Default::default()),
+                    SchemaKind::DetectDirt => NodeState::DetectDirt(Default::default()),
+                    _ => NodeState::None,
+                },
+                Node::Coordinator { op: Operator::Fsa(f), .. } => NodeState::Fsa { current: f.start },
+                Node::Coordinator { .. } => NodeState::None,
+            })
+            .collect();
+        let n = graph.nodes.len();
+        Mind { states, percepts: vec![PerceptValue::default(); n], stamp: vec![0; n], tick: 0, rng, visited: Vec::new() }
+    }
+
+    /// Run one control cycle and return the assemblage's action (not yet clipped to the maximum speed).
+    pub fn step(&mut self, g: &Assemblage, s: &Sensors) -> Action {
+        self.tick += 1;
+        self.action(g, g.root, s)
+    }
+
+    /// The top-level coordinator's state index (into [`Assemblage::top_states`]); 0 if it is no FSA.
+    pub fn top_state(&self, g: &Assemblage) -> usize {
+        match self.states[g.root] {
+            NodeState::Fsa { current } => current,
+            _ => 0,
+        }
+    }
+
+    /// The percept a perceptual node produced this cycle, if it ran.
+    pub fn percept(&self, id: NodeId) -> Option<&PerceptValue> {
+        (self.stamp[id] == self.tick && self.tick > 0).then(|| &self.percepts[id])
+    }
+
+    fn sense(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) {
+        if self.stamp[id] == self.tick {
+            return;
+        }
+        self.stamp[id] = self.tick;
+        let Node::Schema { spec, params, .. } = &g.nodes[id] else { unreachable!("the builder lets only perceptual nodes be sensed") };
+        let out = &mut self.percepts[id];
+        match spec.kind {
+            SchemaKind::FindObstacle => perceptual::find_obstacle::sense(params, s, out),
+            SchemaKind::OverDirt => perceptual::over_dirt::sense(params, s, out),
+            SchemaKind::DetectCurrentHeading => perceptual::detect_current_heading::sense(s, out),
+            SchemaKind::DetectDirt => {
+                let NodeState::DetectDirt(st) = &mut self.states[id] else { unreachable!() };
+                perceptual::detect_dirt::sense(params, s, st, out)
+            }
+            _ => unreachable!("motor schemas are not sensed"),
+        }
+    }
+
+    fn condition(&mut self, g: &Assemblage, c: &Condition, s: &Sensors) -> bool {
+        match c {
+            Condition::Percept(id) => {
+                let src = g.source(*id);
+                self.sense(g, src, s);
+                let t = g.percept_type(src).expect("a source is a perceptual node");
+                self.percepts[src].truth(t)
+            }
+            Condition::Compare(id, op, v) => {
+                let src = g.source(*id);
+                self.sense(g, src, s);
+                let t = g.percept_type(src).expect("a source is a perceptual node");
+                op.holds(self.percepts[src].number(t), *v)
+            }
+            Condition::Not(a) => !self.condition(g, a, s),
+            Condition::And(a, b) => self.condition(g, a, s) && self.condition(g, b, s),
+            Condition::Or(a, b) => self.condition(g, a, s) || self.condition(g, b, s),
+        }
+    }
+
+    fn action(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) -> Action {
+        match &g.nodes[id] {
+            Node::Schema { spec, params, inputs } => {
+                for &i in inputs {
+                    self.sense(g, i, s);
+                }
+                let p = |k: usize| &self.percepts[inputs[k]];
+                match spec.kind {
+                    SchemaKind::AvoidStaticObstacle => motor::avoid_static_obstacle::act(params, p(0)),
+                    SchemaKind::MoveToGoal => motor::move_to_goal::act(params, p(0)),
+                    SchemaKind::Probe => motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i])),
+                    SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
+                    SchemaKind::NullMotor => motor::null_motor::act(),
+                    SchemaKind::Noise => {
+                        let NodeState::Noise(st) = &mut self.states[id] else { unreachable!() };
+                        motor::noise::act(params, st, &mut self.rng)
+                    }
+                    _ => unreachable!("the builder lets only motor schemas act"),
+                }
+            }
+            Node::Coordinator { op, members } => match op {
+                Operator::Trivial => self.action(g, members[0].node, s),
+                // every member runs (in order), so each keeps its memory current
+                Operator::Sum => {
+                    let mut acc = Action::NONE;
+                    for m in members {
+                        let a = self.action(g, m.node, s);
+                        acc = coordination::sum([(1.0, acc), (m.gain, a)].into_iter());
+                    }
+                    acc
+                }
+                Operator::Max => {
+                    let mut best = Action::NONE;
+                    for m in members {
+                        let a = self.action(g, m.node, s);
+                        best = coordination::max([(1.0, best), (m.gain, a)].into_iter());
+                    }
+                    best
+                }
+                Operator::Priority => {
+                    // lazily: members after the winner do not run
+                    for m in members {
+                        let a = self.action(g, m.node, s);
+                        if a.present {
+                            return coordination::priority(std::iter::once((m.gain, a)));
+                        }
+                    }
+                    Action::NONE
+                }
+                Operator::Fsa(f) => {
+                    let NodeState::Fsa { current } = self.states[id] else { unreachable!() };
+                    let mut cur = current;
+                    self.visited.clear();
+                    self.visited.resize(f.states.len(), false);
+                    self.visited[cur] = true;
+                    'chain: loop {
+                        for t in f.transitions.iter().filter(|t| t.from == cur) {
+                            if self.condition(g, &t.when, s) {
+                                if self.visited[t.to] {
+                                    break 'chain;
+                                }
+                                cur = t.to;
+                                self.visited[cur] = true;
+                                continue 'chain;
+                            }
+                        }
+                        break;
+                    }
+                    self.states[id] = NodeState::Fsa { current: cur };
+                    let m = &members[f.states[cur].member];
+                    let a = self.action(g, m.node, s);
+                    Action { v: a.v * m.gain, ..a }
+                }
+            },
+        }
+    }
+}

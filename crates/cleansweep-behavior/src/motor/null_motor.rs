@@ -1,0 +1,20 @@
+//! null-motor(p): runs a perceptual schema for its output alone, with no motor action.
+
+use super::Action;
+use crate::registry::{InputSpec, SchemaClass, SchemaKind, SchemaSpec};
+
+pub const SPEC: SchemaSpec = SchemaSpec {
+    name: "null_motor",
+    paper_name: "null-motor",
+    kind: SchemaKind::NullMotor,
+    class: SchemaClass::Motor,
+    doc: "No vector and no action: lets its embedded perceptual schema run so that a coordinator can use its output (the paper's A_dd and A_od).",
+    source: "paper section IV (b6, b7)",
+    params: &[],
+    inputs: &[InputSpec { name: "percept", percept: None, required: true }],
+    output: None,
+};
+
+pub fn act() -> Action {
+    Action::NONE
+}

@@ -1,0 +1,98 @@
+//! Percepts, and the read-only view of the world that perceptual schemas sense through.
+
+use cleansweep_world::{DirtGrid, Vec2, World};
+
+/// What a perceptual schema reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PerceptType {
+    /// Obstacles within range (find-obstacle).
+    Obstacles,
+    /// A place to go, or none (detect-dirt).
+    Goal,
+    /// A yes/no trigger (over-dirt).
+    Flag,
+    /// An angle in radians (detect-current-heading).
+    Heading,
+}
+
+impl PerceptType {
+    pub fn name(self) -> &'static str {
+        match self {
+            PerceptType::Obstacles => "obstacles",
+            PerceptType::Goal => "goal",
+            PerceptType::Flag => "flag",
+            PerceptType::Heading => "heading",
+        }
+    }
+}
+
+/// One sensed obstacle, relative to the robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Obstacle {
+    /// Unit vector from the robot's centre towards the obstacle (its centre, or the wall's nearest point).
+    pub dir: Vec2,
+    /// Distance from the robot's centre to the obstacle's centre (to the wall line for a wall).
+    pub dist: f64,
+    /// The obstacle's radius grown by the robot's (`SCHEMAS.md`: `R` includes the robot's own radius);
+    /// the robot radius alone for a wall.
+    pub grown_radius: f64,
+    pub wall: bool,
+}
+
+impl Obstacle {
+    /// Surface-to-surface gap, `d - R`.
+    #[inline]
+    pub fn gap(&self) -> f64 {
+        self.dist - self.grown_radius
+    }
+}
+
+/// A percept value. Which fields mean something depends on the producing schema's [`PerceptType`];
+/// one struct (not an enum) so that a cache slot keeps its obstacle buffer between ticks.
+#[derive(Clone, Debug, Default)]
+pub struct PerceptValue {
+    pub obstacles: Vec<Obstacle>,
+    /// Relative vector from the robot to the goal (detect-dirt: the approach point of the target cell).
+    pub goal: Option<Vec2>,
+    /// The goal's dirt cell, for records and claims.
+    pub goal_cell: Option<usize>,
+    pub flag: bool,
+    pub heading: f64,
+}
+
+impl PerceptValue {
+    /// The percept as a trigger: dirt found, over dirt, any obstacle.
+    pub fn truth(&self, t: PerceptType) -> bool {
+        match t {
+            PerceptType::Obstacles => !self.obstacles.is_empty(),
+            PerceptType::Goal => self.goal.is_some(),
+            PerceptType::Flag => self.flag,
+            PerceptType::Heading => true,
+        }
+    }
+    /// The percept as a number: the obstacle count, the distance to the goal (infinite when none),
+    /// 0/1 for a flag, radians for a heading.
+    pub fn number(&self, t: PerceptType) -> f64 {
+        match t {
+            PerceptType::Obstacles => self.obstacles.len() as f64,
+            PerceptType::Goal => self.goal.map_or(f64::INFINITY, |g| g.norm()),
+            PerceptType::Flag => f64::from(u8::from(self.flag)),
+            PerceptType::Heading => self.heading,
+        }
+    }
+}
+
+/// What one agent can sense at one instant: a read-only view. Only the simulator changes the world.
+#[derive(Clone, Copy)]
+pub struct Sensors<'a> {
+    pub world: &'a World,
+    pub dirt: &'a DirtGrid,
+    /// The agent's own position and heading (radians).
+    pub position: Vec2,
+    pub heading: f64,
+    /// The other agents' positions.
+    pub others: &'a [Vec2],
+    /// The current time unit.
+    pub t: u64,
+}

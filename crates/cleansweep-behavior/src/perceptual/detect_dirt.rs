@@ -1,0 +1,224 @@
+//! detect-dirt: the nearest dirty cell within a limited range, held as a goal once chosen.
+//!
+//! Three refinements over the literal reading, each from the prototype pitfalls of `SCHEMAS.md`:
+//! 1. **Visibility** (`visible_only`, default on): a cell counts only if the robot's centre can drive in
+//!    a straight line to the cell's approach point (the nearest position from which it is cleaned);
+//!    otherwise move-to-goal would pin the robot against the obstacle between them.
+//! 2. **Goal holding**: once chosen, the target is kept while it stays dirty, so the goal does not flip
+//!    between two equidistant cells for ever.
+//! 3. **Giving up**: after `give_up` cycles of pursuing one target it is dropped and ignored for
+//!    `ignore_for` cycles.
+//!
+//! The search visits the dirt grid's 8 x 8 blocks in order of their lower-bound distance and stops as
+//! soon as no unvisited block can hold a nearer candidate, so its cost follows the dirt left near the
+//! robot rather than the room's size (pitfall 8).
+
+use crate::percept::{PerceptType, PerceptValue, Sensors};
+use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use cleansweep_world::geometry::segment_dist2;
+use cleansweep_world::Vec2;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+pub const SPEC: SchemaSpec = SchemaSpec {
+    name: "detect_dirt",
+    paper_name: "detect-dirt",
+    kind: SchemaKind::DetectDirt,
+    class: SchemaClass::Perceptual,
+    doc: "Reports the nearest dirty cell within range (by centre distance) as a goal: the place the robot's centre must reach to clean it. Holds its target until it is clean or given up.",
+    source: "paper section II (\"can only find dirt within a limited range\"); SCHEMAS.md pitfalls 1, 2, 8",
+    params: &[
+        ParamSpec { name: "range", kind: ParamKind::Real, default: 8.0, min: 0.0, max: 10_000.0, unit: "units", doc: "sensor range, centre to cell centre" },
+        ParamSpec { name: "visible_only", kind: ParamKind::Bool, default: 1.0, min: 0.0, max: 1.0, unit: "", doc: "only dirt the robot can drive straight to" },
+        ParamSpec { name: "give_up", kind: ParamKind::Int, default: 200.0, min: 1.0, max: 1e9, unit: "cycles", doc: "cycles of pursuit before a target is dropped" },
+        ParamSpec { name: "ignore_for", kind: ParamKind::Int, default: 300.0, min: 0.0, max: 1e9, unit: "cycles", doc: "how long a dropped target is ignored" },
+    ],
+    inputs: &[] as &[InputSpec],
+    output: Some(PerceptType::Goal),
+};
+
+/// The schema's memory.
+#[derive(Clone, Debug, Default)]
+pub struct State {
+    target: Option<usize>,
+    pursued: u64,
+    ignored: Vec<(usize, u64)>,
+    blocks: Vec<(f64, usize)>,
+    heap: BinaryHeap<Reverse<(u64, usize)>>,
+}
+
+fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
+    let rr = s.world.robot_radius;
+    s.world.obstacles.iter().all(|o| {
+        let reach = o.r + rr - 1e-6;
+        segment_dist2(from, to, o.centre()) >= reach * reach
+    })
+}
+
+/// Distances are compared through their bit patterns (non-negative floats order like their bits),
+/// with the cell index breaking ties, so the choice is total and deterministic.
+#[inline]
+fn key(d: f64) -> u64 {
+    d.to_bits()
+}
+
+fn search(params: &[f64], s: &Sensors, st: &mut State) -> Option<usize> {
+    let range = params[0];
+    let visible_only = params[1] != 0.0;
+    let p = s.position;
+    let t = s.t;
+    st.ignored.retain(|&(_, until)| until > t);
+    s.dirt.dirty_blocks(p, &mut st.blocks);
+    st.heap.clear();
+    let mut bi = 0;
+    loop {
+        let next_lb = st.blocks.get(bi).map_or(f64::INFINITY, |b| b.0);
+        while let Some(&Reverse((kd, cell))) = st.heap.peek() {
+            if f64::from_bits(kd) > next_lb {
+                break;
+            }
+            st.heap.pop();
+            let approach = s.dirt.approach(cell).expect("dirty cells are cleanable");
+            if !visible_only || visible(s, p, approach) {
+                return Some(cell);
+            }
+        }
+        if bi >= st.blocks.len() || next_lb > range {
+            // every candidate within range was in the heap and none was visible
+            return None;
+        }
+        let b = st.blocks[bi].1;
+        bi += 1;
+        for cell in s.dirt.dirty_in_block(b) {
+            let d = (s.dirt.centre(cell) - p).norm();
+            if d <= range && !st.ignored.iter().any(|&(c, _)| c == cell) {
+                st.heap.push(Reverse((key(d), cell)));
+            }
+        }
+    }
+}
+
+pub fn sense(params: &[f64], s: &Sensors, st: &mut State, out: &mut PerceptValue) {
+    let give_up = params[2] as u64;
+    let ignore_for = params[3] as u64;
+    if let Some(cell) = st.target {
+        if !s.dirt.is_dirty(cell) {
+            st.target = None;
+        } else if st.pursued >= give_up {
+            st.target = None;
+            if ignore_for > 0 {
+                st.ignored.push((cell, s.t + ignore_for));
+            }
+        }
+    }
+    if st.target.is_none() {
+        st.target = search(params, s, st);
+        st.pursued = 0;
+    }
+    st.pursued += 1;
+    out.goal_cell = st.target;
+    out.goal = st.target.map(|c| s.dirt.approach(c).expect("dirty cells are cleanable") - s.position);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::cleanable::Cleanable;
+    use cleansweep_world::{Circle, DirtGrid, World};
+
+    fn setup(obstacles: Vec<Circle>) -> (World, DirtGrid) {
+        let w = World::new(32.0, 32.0, obstacles).unwrap();
+        let d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(1.0, 1.0)]));
+        (w, d)
+    }
+
+    fn clean_all_but(d: &mut DirtGrid, keep: &[(usize, usize)]) {
+        for j in 0..32 {
+            for i in 0..32 {
+                if !keep.contains(&(i, j)) {
+                    let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                    // clean exactly this cell (a zero-length segment at its centre reaches only it)
+                    d.clean_segment(c, c, 0.5);
+                }
+            }
+        }
+    }
+
+    /// Brute force reference: the nearest dirty visible cell, ties to the lowest index.
+    fn brute(w: &World, d: &DirtGrid, p: Vec2, range: f64) -> Option<usize> {
+        let s = Sensors { world: w, dirt: d, position: p, heading: 0.0, others: &[], t: 0 };
+        (0..32 * 32)
+            .filter(|&c| d.is_dirty(c))
+            .map(|c| ((d.centre(c) - p).norm(), c))
+            .filter(|(dist, c)| *dist <= range && visible(&s, p, d.approach(*c).unwrap()))
+            .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
+            .map(|(_, c)| c)
+    }
+
+    #[test]
+    fn finds_the_nearest_within_range_only() {
+        let (w, mut d) = setup(vec![]);
+        clean_all_but(&mut d, &[(20, 20), (10, 3)]);
+        let mut st = State::default();
+        let mut out = PerceptValue::default();
+        let params = [5.0, 1.0, 200.0, 300.0];
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(8.0, 3.5), heading: 0.0, others: &[], t: 0 };
+        sense(&params, &s, &mut st, &mut out);
+        assert_eq!(out.goal_cell, Some(3 * 32 + 10));
+        assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
+        let mut st = State::default();
+        sense(&[2.0, 1.0, 200.0, 300.0], &s, &mut st, &mut out);
+        assert_eq!(out.goal, None, "2.5 away is out of a range of 2");
+    }
+
+    #[test]
+    fn dirt_behind_an_obstacle_is_not_visible() {
+        let (w, mut d) = setup(vec![Circle { x: 10.0, y: 10.0, r: 2.0 }]);
+        clean_all_but(&mut d, &[(13, 10), (2, 20)]);
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(6.0, 10.5), heading: 0.0, others: &[], t: 0 };
+        let mut out = PerceptValue::default();
+        sense(&[30.0, 1.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+        assert_eq!(out.goal_cell, Some(20 * 32 + 2), "the nearer cell at (13, 10) is hidden");
+        sense(&[30.0, 0.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+        assert_eq!(out.goal_cell, Some(10 * 32 + 13), "without visibility it is taken");
+    }
+
+    #[test]
+    fn holds_its_target_then_gives_up() {
+        let (w, mut d) = setup(vec![]);
+        clean_all_but(&mut d, &[(5, 5), (9, 5)]);
+        let params = [30.0, 1.0, 3.0, 10.0];
+        let mut st = State::default();
+        let mut out = PerceptValue::default();
+        let mut s = Sensors { world: &w, dirt: &d, position: Vec2::new(4.5, 5.5), heading: 0.0, others: &[], t: 0 };
+        sense(&params, &s, &mut st, &mut out);
+        assert_eq!(out.goal_cell, Some(5 * 32 + 5));
+        // the robot moves nearer to the other cell: the target is held
+        s.position = Vec2::new(9.0, 5.5);
+        s.t = 1;
+        sense(&params, &s, &mut st, &mut out);
+        assert_eq!(out.goal_cell, Some(5 * 32 + 5));
+        s.t = 2;
+        sense(&params, &s, &mut st, &mut out);
+        s.t = 3;
+        sense(&params, &s, &mut st, &mut out);
+        assert_eq!(out.goal_cell, Some(5 * 32 + 9), "given up after 3 cycles");
+    }
+
+    #[test]
+    fn indexed_search_matches_brute_force() {
+        let (w, mut d) = setup(vec![Circle { x: 10.0, y: 10.0, r: 2.0 }, Circle { x: 20.0, y: 22.0, r: 3.0 }]);
+        // a scattered dirt pattern
+        let keep: Vec<(usize, usize)> = (0..32 * 32).filter(|k| (k * 7919) % 13 == 0).map(|k| (k % 32, k / 32)).collect();
+        clean_all_but(&mut d, &keep);
+        for (k, p) in [(1.0, 1.0), (12.8, 10.0), (20.0, 18.0), (30.0, 30.0), (16.0, 2.0)].iter().enumerate() {
+            let p = Vec2::new(p.0, p.1);
+            for range in [3.0, 7.5, 100.0] {
+                let s = Sensors { world: &w, dirt: &d, position: p, heading: 0.0, others: &[], t: 0 };
+                let mut out = PerceptValue::default();
+                sense(&[range, 1.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+                assert_eq!(out.goal_cell, brute(&w, &d, p, range), "case {k}, range {range}");
+            }
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! find-obstacle: the obstacles, walls and other robots whose surface is within range.
+
+use crate::percept::{Obstacle, PerceptType, PerceptValue, Sensors};
+use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use cleansweep_world::Vec2;
+
+pub const SPEC: SchemaSpec = SchemaSpec {
+    name: "find_obstacle",
+    paper_name: "find-obstacle",
+    kind: SchemaKind::FindObstacle,
+    class: SchemaClass::Perceptual,
+    doc: "Reports the obstacles (circles, walls and other robots) whose surface is within range of the robot's surface.",
+    source: "paper section II; SCHEMAS.md",
+    params: &[ParamSpec {
+        name: "range",
+        kind: ParamKind::Real,
+        default: 4.0,
+        min: 0.0,
+        max: 10_000.0,
+        unit: "units",
+        doc: "sensor range, surface to surface",
+    }],
+    inputs: &[] as &[InputSpec],
+    output: Some(PerceptType::Obstacles),
+};
+
+pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
+    let range = params[0];
+    let w = s.world;
+    let rr = w.robot_radius;
+    let p = s.position;
+    out.obstacles.clear();
+    let walls = [
+        (p.x, Vec2::new(-1.0, 0.0)),
+        (w.width - p.x, Vec2::new(1.0, 0.0)),
+        (p.y, Vec2::new(0.0, -1.0)),
+        (w.height - p.y, Vec2::new(0.0, 1.0)),
+    ];
+    for (dist, dir) in walls {
+        if dist - rr <= range {
+            out.obstacles.push(Obstacle { dir, dist, grown_radius: rr, wall: true });
+        }
+    }
+    let mut push_circle = |c: Vec2, grown: f64| {
+        let d = c - p;
+        let dist = d.norm();
+        if dist - grown <= range {
+            out.obstacles.push(Obstacle { dir: d.unit(), dist, grown_radius: grown, wall: false });
+        }
+    };
+    for o in &w.obstacles {
+        push_circle(o.centre(), o.r + rr);
+    }
+    for &q in s.others {
+        push_circle(q, 2.0 * rr);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::cleanable::Cleanable;
+    use cleansweep_world::{Circle, DirtGrid, World};
+
+    #[test]
+    fn sees_what_is_in_range_and_nothing_else() {
+        let w = World::new(20.0, 20.0, vec![Circle { x: 10.0, y: 5.0, r: 1.0 }, Circle { x: 18.0, y: 18.0, r: 1.0 }]).unwrap();
+        let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
+        let others = [Vec2::new(5.0, 8.0)];
+        let s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(5.0, 5.0), heading: 0.0, others: &others, t: 0 };
+        let mut out = PerceptValue::default();
+        sense(&[4.0], &s, &mut out);
+        // left wall (gap 4.5) and bottom wall (gap 4.5) are out; the circle at x=10 (gap 3.5) and the robot (gap 2) in
+        assert_eq!(out.obstacles.len(), 2);
+        let c = out.obstacles[0];
+        assert!(!c.wall && (c.gap() - 3.5).abs() < 1e-12 && c.dir == Vec2::new(1.0, 0.0));
+        let r = out.obstacles[1];
+        assert!((r.gap() - 2.0).abs() < 1e-12 && r.grown_radius == 1.0);
+        sense(&[4.5], &s, &mut out);
+        assert_eq!(out.obstacles.len(), 4);
+        assert!(out.obstacles[0].wall && out.obstacles[0].gap() == 4.5);
+    }
+}

@@ -1,0 +1,90 @@
+//! over-dirt: whether the area under the robot, or a short way ahead along its heading, is dirty.
+
+use crate::percept::{PerceptType, PerceptValue, Sensors};
+use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use cleansweep_world::geometry::ray_circle_entry;
+use cleansweep_world::Vec2;
+
+pub const SPEC: SchemaSpec = SchemaSpec {
+    name: "over_dirt",
+    paper_name: "over-dirt",
+    kind: SchemaKind::OverDirt,
+    class: SchemaClass::Perceptual,
+    doc: "True when a dirty cell's centre lies within half a swath of the robot's centre, or of the stretch `ahead` units along its heading (cut short at the first obstacle or wall).",
+    source: "paper section II; SCHEMAS.md pitfall 5 (test the swath under the robot or a short way ahead)",
+    params: &[ParamSpec {
+        name: "ahead",
+        kind: ParamKind::Real,
+        default: 1.0,
+        min: 0.0,
+        max: 100.0,
+        unit: "units",
+        doc: "how far ahead along the heading the sensor looks",
+    }],
+    inputs: &[] as &[InputSpec],
+    output: Some(PerceptType::Flag),
+};
+
+/// How far the robot can go from `p` along the unit vector `u` before touching a surface (at most `len`).
+pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
+    let w = s.world;
+    let d = u * len;
+    let mut frac: f64 = 1.0;
+    for o in &w.obstacles {
+        if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + w.robot_radius) {
+            frac = frac.min(f);
+        }
+    }
+    let (lo, hi) = w.centre_box();
+    for (pv, dv, l, h) in [(p.x, d.x, lo.x, hi.x), (p.y, d.y, lo.y, hi.y)] {
+        if pv + dv > h && dv > 0.0 {
+            frac = frac.min(((h - pv) / dv).max(0.0));
+        }
+        if pv + dv < l && dv < 0.0 {
+            frac = frac.min(((l - pv) / dv).max(0.0));
+        }
+    }
+    frac * len
+}
+
+pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
+    let ahead = params[0];
+    let p = s.position;
+    let half = s.world.swath_width / 2.0;
+    let end = if ahead > 0.0 {
+        let u = cleansweep_world::Vec2::from_angle(s.heading);
+        p + u * clear_distance(s, p, u, ahead)
+    } else {
+        p
+    };
+    out.flag = s.dirt.any_dirty_near_segment(p, end, half);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::cleanable::Cleanable;
+    use cleansweep_world::{Circle, DirtGrid, World};
+
+    #[test]
+    fn looks_under_and_ahead_but_not_through_obstacles() {
+        let w = World::new(20.0, 10.0, vec![Circle { x: 10.0, y: 5.5, r: 1.0 }]).unwrap();
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.5, 5.5)]));
+        // clean the row y in [5, 6) up to x = 8
+        dirt.clean_segment(Vec2::new(0.5, 5.5), Vec2::new(7.5, 5.5), 0.5);
+        // leave only cells well beyond the obstacle dirty in that row
+        let mut s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(4.5, 5.5), heading: 0.0, others: &[], t: 0 };
+        let mut out = PerceptValue::default();
+        sense(&[0.0], &s, &mut out);
+        assert!(!out.flag, "clean under the robot");
+        sense(&[3.0], &s, &mut out);
+        assert!(!out.flag, "cell 8's centre is 1.0 beyond the end of a 3-unit look");
+        sense(&[3.6], &s, &mut out);
+        assert!(out.flag, "cell 8's centre is 0.4 beyond the end of a 3.6-unit look");
+        s.heading = std::f64::consts::PI;
+        sense(&[3.6], &s, &mut out);
+        assert!(!out.flag, "behind is clean");
+        // ahead of the obstacle: the clear stretch ends at x = 8.5
+        assert!((clear_distance(&s, Vec2::new(4.5, 5.5), Vec2::new(1.0, 0.0), 10.0) - 4.0).abs() < 1e-9);
+    }
+}
