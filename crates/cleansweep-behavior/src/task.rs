@@ -8,7 +8,14 @@
 //! A_od = [b7] = [null-motor(over-dirt)]
 //! A_vt = [@fsa A_f, A_a, A_v, A_dd, A_od]
 //!        forage -> acquire when A_dd; acquire -> vacuum when A_od; vacuum -> forage when not A_od
+//!        (+ acquire -> forage when not A_dd, unless `fsa.lost_goal = 0`)
 //! ```
+//!
+//! Two choices the paper leaves open: b3 and b6 share one detect-dirt module (the goal pursued is the
+//! dirt the FSA saw), and acquire falls back to forage when that module loses its goal (the target was
+//! cleaned, or given up). Without the latter, a robot whose goal vanished stays in acquire with no
+//! pull, drifting on the acquire state's weak noise: in the paper room that cost up to 18,000 time
+//! units on a seed. `fsa.lost_goal = 0` restores the literal three-transition FSA.
 //!
 //! The paper gives no gains. [`TaskParams::paper`] is the preset chosen to reproduce its single-agent
 //! figures (see `docs/paper-preset.md` for the search and the sensitivity table).
@@ -30,9 +37,12 @@ pub struct TaskParams {
     pub probe_gain: f64,
     pub probe_sphere: f64,
     pub dirt_range: f64,
+    pub dirt_visible_only: f64,
     pub dirt_give_up: f64,
     pub dirt_ignore_for: f64,
     pub over_dirt_ahead: f64,
+    /// 1: add `acquire -> forage when not A_dd` (the goal was lost); 0: the paper's three transitions only.
+    pub lost_goal_transition: f64,
 }
 
 /// One named parameter of the task: `(name, doc, min, max, accessor)`.
@@ -65,9 +75,11 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     p!("probe.gain", probe_gain, 0.0, 1000.0, false, "weight of b4 probe in vacuum"),
     p!("probe.sphere", probe_sphere, 0.0, 1000.0, false, "b4 probe clear distance (units)"),
     p!("dirt.range", dirt_range, 0.0, 10_000.0, false, "detect-dirt range (units)"),
+    p!("dirt.visible_only", dirt_visible_only, 0.0, 1.0, true, "1: detect-dirt reports only dirt the robot can drive straight to"),
     p!("dirt.give_up", dirt_give_up, 1.0, 1e9, true, "detect-dirt cycles before dropping a target"),
     p!("dirt.ignore_for", dirt_ignore_for, 0.0, 1e9, true, "detect-dirt cycles a dropped target is ignored"),
     p!("over_dirt.ahead", over_dirt_ahead, 0.0, 100.0, false, "over-dirt look-ahead along the heading (units)"),
+    p!("fsa.lost_goal", lost_goal_transition, 0.0, 1.0, true, "1: acquire -> forage when detect-dirt has no goal (0: the paper's three transitions)"),
 ];
 
 impl TaskParams {
@@ -75,10 +87,10 @@ impl TaskParams {
     pub fn paper() -> TaskParams {
         TaskParams {
             obstacle_range: 2.0,
-            avoid_gain: 0.4,
+            avoid_gain: 0.65,
             avoid_sphere: 0.4,
             avoid_safety: 0.0,
-            noise_persistence: 10.0,
+            noise_persistence: 75.0,
             noise_forage: 1.0,
             noise_acquire: 0.2,
             noise_vacuum: 0.1,
@@ -86,9 +98,11 @@ impl TaskParams {
             probe_gain: 1.5,
             probe_sphere: 1.0,
             dirt_range: 91.0,
+            dirt_visible_only: 0.0,
             dirt_give_up: 200.0,
-            dirt_ignore_for: 300.0,
+            dirt_ignore_for: 275.0,
             over_dirt_ahead: 6.0,
+            lost_goal_transition: 1.0,
         }
     }
 
@@ -141,14 +155,14 @@ impl TaskParams {
         let fo = b.schema("find_obstacle", &[], &[("range", self.obstacle_range)])?;
         let b1 = b.schema("avoid_static_obstacle", &[fo], &[("gain", self.avoid_gain), ("sphere", self.avoid_sphere), ("safety", self.avoid_safety)])?;
         let b2 = b.schema("noise", &[], &[("persistence", self.noise_persistence)])?;
-        let dirt = [("range", self.dirt_range), ("give_up", self.dirt_give_up), ("ignore_for", self.dirt_ignore_for)];
-        let dd3 = b.schema("detect_dirt", &[], &dirt)?;
-        let b3 = b.schema("move_to_goal", &[dd3], &[])?;
+        // One detect-dirt module serves both move-to-goal (b3) and the FSA's trigger (b6), so the goal the
+        // robot pursues is the dirt the FSA saw.
+        let dd = b.schema("detect_dirt", &[], &[("range", self.dirt_range), ("visible_only", self.dirt_visible_only), ("give_up", self.dirt_give_up), ("ignore_for", self.dirt_ignore_for)])?;
+        let b3 = b.schema("move_to_goal", &[dd], &[])?;
         let heading = b.schema("detect_current_heading", &[], &[])?;
         let b4 = b.schema("probe", &[heading, fo], &[("sphere", self.probe_sphere)])?;
         let b5 = b.schema("vacuum_dirt", &[], &[])?;
-        let dd6 = b.schema("detect_dirt", &[], &dirt)?;
-        let b6 = b.schema("null_motor", &[dd6], &[])?;
+        let b6 = b.schema("null_motor", &[dd], &[])?;
         let od = b.schema("over_dirt", &[], &[("ahead", self.over_dirt_ahead)])?;
         let b7 = b.schema("null_motor", &[od], &[])?;
         for (id, n) in [(b1, "b1"), (b2, "b2"), (b3, "b3"), (b4, "b4"), (b5, "b5"), (b6, "b6"), (b7, "b7")] {
@@ -159,16 +173,15 @@ impl TaskParams {
         let a_v = b.coordinate("sum", &[(b1, 1.0), (b2, self.noise_vacuum), (b4, self.probe_gain), (b5, 1.0)])?;
         let a_dd = b.trivial(b6)?;
         let a_od = b.trivial(b7)?;
-        let a_vt = b.fsa(
-            &[a_f, a_a, a_v, a_dd, a_od],
-            &[("forage", a_f), ("acquire", a_a), ("vacuum", a_v)],
-            "forage",
-            vec![
-                ("forage", "acquire", Condition::on(a_dd)),
-                ("acquire", "vacuum", Condition::on(a_od)),
-                ("vacuum", "forage", Condition::not(Condition::on(a_od))),
-            ],
-        )?;
+        let mut transitions = vec![
+            ("forage", "acquire", Condition::on(a_dd)),
+            ("acquire", "vacuum", Condition::on(a_od)),
+            ("vacuum", "forage", Condition::not(Condition::on(a_od))),
+        ];
+        if self.lost_goal_transition != 0.0 {
+            transitions.push(("acquire", "forage", Condition::not(Condition::on(a_dd))));
+        }
+        let a_vt = b.fsa(&[a_f, a_a, a_v, a_dd, a_od], &[("forage", a_f), ("acquire", a_a), ("vacuum", a_v)], "forage", transitions)?;
         for (id, n) in [(a_f, "A_f"), (a_a, "A_a"), (a_v, "A_v"), (a_dd, "A_dd"), (a_od, "A_od"), (a_vt, "A_vt")] {
             b.name(id, n)?;
         }

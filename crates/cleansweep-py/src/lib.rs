@@ -1,1 +1,292 @@
+//! PyO3 bindings: the only crate that touches Python.
+//!
+//! The boundary is coarse on purpose (guide principle 1): Python asks for a whole run or a batch of
+//! runs; the loop runs in Rust with the GIL released. Engine errors map onto one exception tree:
+//! `CleansweepError` > `BehaviorError`, `ConfigError`, `WorldError`.
 
+use cleansweep_behavior::assemblage::{Cmp, Condition};
+use cleansweep_behavior::registry::{OPERATORS, SCHEMAS};
+use cleansweep_behavior::task::TASK_PARAMS;
+use cleansweep_behavior::{Assemblage, Builder, NodeId, TaskParams};
+use cleansweep_sim::batch::run_many;
+use cleansweep_sim::{record, BehaviorSpec, ConfigError as SimConfigError, RunConfig};
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyTuple};
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+create_exception!(_core, CleansweepError, PyException, "Base of every cleansweep error.");
+create_exception!(_core, BehaviorError, CleansweepError, "A behavior (assemblage) is malformed.");
+create_exception!(_core, ConfigError, CleansweepError, "A run's configuration is invalid.");
+create_exception!(_core, WorldError, CleansweepError, "A world is invalid.");
+
+fn config_err(e: SimConfigError) -> PyErr {
+    match e {
+        SimConfigError::Behavior(b) => BehaviorError::new_err(b.to_string()),
+        SimConfigError::World(w) => WorldError::new_err(w.to_string()),
+        other => ConfigError::new_err(other.to_string()),
+    }
+}
+
+/// A checked behavior: an assemblage graph ready to run.
+#[pyclass(name = "Behavior", module = "cleansweep._core", frozen)]
+#[derive(Clone)]
+struct PyBehavior {
+    graph: Assemblage,
+}
+
+#[pymethods]
+impl PyBehavior {
+    /// The assemblage as an indented tree.
+    fn tree(&self) -> String {
+        self.graph.tree()
+    }
+    /// The top-level coordinator's state names.
+    fn states(&self) -> Vec<String> {
+        self.graph.top_states()
+    }
+    fn __repr__(&self) -> String {
+        format!("<Behavior {}>", self.graph.names[self.graph.root].clone().unwrap_or_else(|| "main".into()))
+    }
+}
+
+/// The assemblage builder (see `cleansweep.Builder` for the Python-friendly face).
+#[pyclass(name = "RawBuilder", module = "cleansweep._core")]
+struct PyBuilder {
+    inner: Option<Builder>,
+}
+
+impl PyBuilder {
+    fn b(&mut self) -> PyResult<&mut Builder> {
+        self.inner.as_mut().ok_or_else(|| BehaviorError::new_err("this builder has already finished"))
+    }
+}
+
+fn condition(c: &Bound<'_, PyAny>) -> PyResult<Condition> {
+    let t = c.cast::<PyTuple>().map_err(|_| BehaviorError::new_err("a condition must be a tuple"))?;
+    let tag: String = t.get_item(0)?.extract()?;
+    Ok(match tag.as_str() {
+        "percept" => Condition::Percept(t.get_item(1)?.extract()?),
+        "not" => Condition::not(condition(&t.get_item(1)?)?),
+        "and" => Condition::and(condition(&t.get_item(1)?)?, condition(&t.get_item(2)?)?),
+        "or" => Condition::or(condition(&t.get_item(1)?)?, condition(&t.get_item(2)?)?),
+        "cmp" => {
+            let op: String = t.get_item(2)?.extract()?;
+            let cmp = match op.as_str() {
+                "<" => Cmp::Lt,
+                "<=" => Cmp::Le,
+                ">" => Cmp::Gt,
+                ">=" => Cmp::Ge,
+                "==" => Cmp::Eq,
+                "!=" => Cmp::Ne,
+                other => return Err(BehaviorError::new_err(format!("unknown comparison `{other}`"))),
+            };
+            Condition::Compare(t.get_item(1)?.extract()?, cmp, t.get_item(3)?.extract()?)
+        }
+        other => return Err(BehaviorError::new_err(format!("unknown condition `{other}`"))),
+    })
+}
+
+fn build_err(e: cleansweep_behavior::BuildError) -> PyErr {
+    BehaviorError::new_err(e.to_string())
+}
+
+#[pymethods]
+impl PyBuilder {
+    #[new]
+    fn new() -> Self {
+        PyBuilder { inner: Some(Builder::new()) }
+    }
+
+    #[pyo3(signature = (name, inputs, params))]
+    fn schema(&mut self, name: &str, inputs: Vec<NodeId>, params: Vec<(String, f64)>) -> PyResult<NodeId> {
+        let ps: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
+        self.b()?.schema(name, &inputs, &ps).map_err(build_err)
+    }
+
+    fn coordinate(&mut self, op: &str, members: Vec<(NodeId, f64)>) -> PyResult<NodeId> {
+        self.b()?.coordinate(op, &members).map_err(build_err)
+    }
+
+    fn trivial(&mut self, member: NodeId) -> PyResult<NodeId> {
+        self.b()?.trivial(member).map_err(build_err)
+    }
+
+    fn fsa(
+        &mut self,
+        members: Vec<NodeId>,
+        states: Vec<(String, NodeId)>,
+        start: &str,
+        transitions: Vec<(String, String, Bound<'_, PyAny>)>,
+    ) -> PyResult<NodeId> {
+        let st: Vec<(&str, NodeId)> = states.iter().map(|(n, i)| (n.as_str(), *i)).collect();
+        let mut ts = Vec::new();
+        for (a, b, c) in &transitions {
+            ts.push((a.as_str(), b.as_str(), condition(c)?));
+        }
+        self.b()?.fsa(&members, &st, start, ts).map_err(build_err)
+    }
+
+    fn name(&mut self, id: NodeId, name: &str) -> PyResult<()> {
+        self.b()?.name(id, name).map_err(build_err)
+    }
+
+    fn finish(&mut self, root: NodeId) -> PyResult<PyBehavior> {
+        let b = self.inner.take().ok_or_else(|| BehaviorError::new_err("this builder has already finished"))?;
+        Ok(PyBehavior { graph: b.finish(root).map_err(build_err)? })
+    }
+}
+
+/// The paper's vacuuming task with a preset and overrides, as a behavior.
+#[pyfunction]
+#[pyo3(signature = (preset = "paper", params = None))]
+fn vacuum_task(preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<PyBehavior> {
+    let t = task_params(preset, params)?;
+    Ok(PyBehavior { graph: t.build().map_err(build_err)? })
+}
+
+fn task_params(preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<TaskParams> {
+    let mut t = TaskParams::preset(preset).ok_or_else(|| {
+        ConfigError::new_err(format!("unknown preset `{preset}` (presets: {})", TaskParams::preset_names().join(", ")))
+    })?;
+    let mut keys: Vec<(String, f64)> = params.unwrap_or_default().into_iter().collect();
+    keys.sort_by(|a, b| a.0.cmp(&b.0));
+    for (k, v) in keys {
+        t.set(&k, v).map_err(ConfigError::new_err)?;
+    }
+    Ok(t)
+}
+
+/// One finished run.
+#[pyclass(name = "RawRun", module = "cleansweep._core", frozen)]
+struct PyRun {
+    run: cleansweep_sim::Run,
+}
+
+#[pymethods]
+impl PyRun {
+    fn summary_json(&self) -> String {
+        self.run.summary.to_json()
+    }
+    fn world_json(&self) -> String {
+        record::world_json(&self.run)
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.run.state_names.clone()
+    }
+    /// The trace as numpy arrays: t, agent, x, y, heading, state (index), vacuum.
+    fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let tr = &self.run.trace;
+        let d = PyDict::new(py);
+        d.set_item("t", tr.iter().map(|r| r.t).collect::<Vec<u32>>().into_pyarray(py))?;
+        d.set_item("agent", tr.iter().map(|r| r.agent).collect::<Vec<u32>>().into_pyarray(py))?;
+        d.set_item("x", tr.iter().map(|r| r.x).collect::<Vec<f64>>().into_pyarray(py))?;
+        d.set_item("y", tr.iter().map(|r| r.y).collect::<Vec<f64>>().into_pyarray(py))?;
+        d.set_item("heading", tr.iter().map(|r| r.heading).collect::<Vec<f64>>().into_pyarray(py))?;
+        d.set_item("state", tr.iter().map(|r| r.state).collect::<Vec<u16>>().into_pyarray(py))?;
+        d.set_item("vacuum", tr.iter().map(|r| r.vacuum).collect::<Vec<bool>>().into_pyarray(py))?;
+        Ok(d)
+    }
+    /// Clean cleanable cells at each time unit.
+    fn clean_counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
+        self.run.clean_counts.clone().into_pyarray(py)
+    }
+    /// Write world.json, trace.csv and summary.json into the existing folder `dir`.
+    fn write_records(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        py.detach(|| record::write_dir(&self.run, &dir)).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+    }
+}
+
+fn make_config(seed: u64, agents: usize, max_steps: u64, behavior: Option<&PyBehavior>, preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<RunConfig> {
+    let mut cfg = RunConfig::paper(seed);
+    cfg.agents = agents;
+    cfg.max_steps = max_steps;
+    cfg.behavior = match behavior {
+        Some(b) => {
+            if params.as_ref().is_some_and(|p| !p.is_empty()) {
+                return Err(ConfigError::new_err("task parameters apply to the built-in task only, not to a given behavior"));
+            }
+            BehaviorSpec::Graph(b.graph.clone())
+        }
+        None => BehaviorSpec::Task(task_params(preset, params)?),
+    };
+    cfg.check().map_err(config_err)?;
+    Ok(cfg)
+}
+
+/// Run the paper's room once, with the GIL released.
+#[pyfunction]
+#[pyo3(signature = (seed, agents, max_steps, behavior = None, preset = "paper", params = None, record_trace = true))]
+fn run(
+    py: Python<'_>,
+    seed: u64,
+    agents: usize,
+    max_steps: u64,
+    behavior: Option<PyRef<'_, PyBehavior>>,
+    preset: &str,
+    params: Option<HashMap<String, f64>>,
+    record_trace: bool,
+) -> PyResult<PyRun> {
+    let mut cfg = make_config(seed, agents, max_steps, behavior.as_deref(), preset, params)?;
+    cfg.record_trace = record_trace;
+    let r = py.detach(|| cleansweep_sim::run(&cfg)).map_err(config_err)?;
+    Ok(PyRun { run: r })
+}
+
+/// Run one config per seed on `threads` threads (0: every core); returns summary JSON strings in seed order.
+#[pyfunction]
+#[pyo3(signature = (seeds, agents, max_steps, behavior = None, preset = "paper", params = None, threads = 0))]
+#[allow(clippy::too_many_arguments)]
+fn run_batch(
+    py: Python<'_>,
+    seeds: Vec<u64>,
+    agents: usize,
+    max_steps: u64,
+    behavior: Option<PyRef<'_, PyBehavior>>,
+    preset: &str,
+    params: Option<HashMap<String, f64>>,
+    threads: usize,
+) -> PyResult<Vec<String>> {
+    let base = make_config(0, agents, max_steps, behavior.as_deref(), preset, params)?;
+    let configs: Vec<RunConfig> = seeds.iter().map(|&s| RunConfig { seed: s, ..base.clone() }).collect();
+    let results = py.detach(|| run_many(&configs, threads));
+    results.into_iter().map(|r| r.map(|s| s.to_json()).map_err(config_err)).collect()
+}
+
+/// The registry of schemas and operators, as JSON.
+#[pyfunction]
+fn registry_json() -> String {
+    serde_json::json!({ "schemas": SCHEMAS, "operators": OPERATORS }).to_string()
+}
+
+/// The vacuuming task's parameters: (name, doc, min, max, whole, paper value).
+#[pyfunction]
+fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64)> {
+    let paper = TaskParams::paper();
+    TASK_PARAMS
+        .iter()
+        .map(|p| (p.name.to_string(), p.doc.to_string(), p.min, p.max, p.whole, paper.get(p.name).expect("every parameter has a value")))
+        .collect()
+}
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("CleansweepError", py.get_type::<CleansweepError>())?;
+    m.add("BehaviorError", py.get_type::<BehaviorError>())?;
+    m.add("ConfigError", py.get_type::<ConfigError>())?;
+    m.add("WorldError", py.get_type::<WorldError>())?;
+    m.add_class::<PyBehavior>()?;
+    m.add_class::<PyBuilder>()?;
+    m.add_class::<PyRun>()?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(run_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(vacuum_task, m)?)?;
+    m.add_function(wrap_pyfunction!(registry_json, m)?)?;
+    m.add_function(wrap_pyfunction!(task_parameters, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -30,6 +30,8 @@ pub struct Reach {
     ny: usize,
     free: Vec<bool>,
     mask: Vec<bool>,
+    /// Every free position is reachable (a world connected by construction: no fill needed).
+    everywhere: bool,
 }
 
 fn segment_free(local: &[(Vec2, f64)], a: Vec2, b: Vec2) -> bool {
@@ -68,7 +70,7 @@ impl Reach {
                 }
             }
         }
-        let mut reach = Reach { h, nx, ny, free, mask: vec![false; nx * ny] };
+        let mut reach = Reach { h, nx, ny, free, mask: vec![false; nx * ny], everywhere: false };
         let mut stack = Vec::new();
         for &s in starts {
             let local = local_obstacles(world, s, 1.0);
@@ -105,6 +107,12 @@ impl Reach {
         reach
     }
 
+    /// For a world whose free space is connected by construction (the paper-room generator's rooms):
+    /// every free position counts as reachable.
+    pub fn everywhere() -> Reach {
+        Reach { h: 1.0, nx: 0, ny: 0, free: Vec::new(), mask: Vec::new(), everywhere: true }
+    }
+
     /// Grid samples within two spacings of `p`.
     fn near(&self, p: Vec2) -> impl Iterator<Item = (usize, usize)> + '_ {
         let ci = (p.x / self.h - 0.5).round() as i64;
@@ -119,6 +127,9 @@ impl Reach {
     pub fn reaches(&self, world: &World, local: &[(Vec2, f64)], p: Vec2) -> bool {
         if !world.robot_fits(p, SLACK) {
             return false;
+        }
+        if self.everywhere {
+            return true;
         }
         self.near(p).any(|(i, j)| {
             let s = Vec2::new((i as f64 + 0.5) * self.h, (j as f64 + 0.5) * self.h);
@@ -136,7 +147,7 @@ impl Reach {
 pub fn local_obstacles(world: &World, p: Vec2, within: f64) -> Vec<(Vec2, f64)> {
     let rr = world.robot_radius;
     world
-        .obstacles
+        .near_x(p.x - rr - within, p.x + rr + within)
         .iter()
         .filter(|o| (p - o.centre()).norm() < o.r + rr + within)
         .map(|o| (o.centre(), o.r + rr))
@@ -153,8 +164,13 @@ pub struct Cleanable {
 }
 
 impl Cleanable {
+    /// Cleanable cells for robots starting at `starts` (reachability by flood fill).
     pub fn compute(world: &World, starts: &[Vec2]) -> Cleanable {
-        let reach = Reach::from_starts(world, starts, 0.125);
+        Cleanable::compute_with(world, &Reach::from_starts(world, starts, 0.125))
+    }
+
+    /// Cleanable cells given a reachability.
+    pub fn compute_with(world: &World, reach: &Reach) -> Cleanable {
         let (nx, ny) = world.cells();
         let limit = world.swath_width / 2.0 - CLEANABLE_TOLERANCE;
         let (lo, hi) = world.centre_box();
@@ -163,7 +179,7 @@ impl Cleanable {
         for j in 0..ny {
             for i in 0..nx {
                 let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                if world.obstacles.iter().any(|o| (c - o.centre()).norm2() <= o.r * o.r) {
+                if world.near_x(c.x, c.x).iter().any(|o| (c - o.centre()).norm2() <= o.r * o.r) {
                     continue;
                 }
                 cands.clear();
@@ -249,6 +265,16 @@ mod tests {
         let c2 = Cleanable::compute(&w, &[Vec2::new(0.8, 1.5)]);
         assert!(c2.is_cleanable(0, 1));
         assert!(!c2.is_cleanable(8, 1));
+    }
+
+    #[test]
+    fn connected_shortcut_agrees_with_the_fill_on_paper_rooms() {
+        for seed in 0..5 {
+            let w = paper_room(seed);
+            let filled = Cleanable::compute(&w, &[Vec2::new(0.5 + 1e-6, 0.5 + 1e-6)]);
+            let assumed = Cleanable::compute_with(&w, &Reach::everywhere());
+            assert_eq!(filled.approach, assumed.approach, "seed {seed}");
+        }
     }
 
     #[test]

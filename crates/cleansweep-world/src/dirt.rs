@@ -19,7 +19,8 @@ pub struct DirtGrid {
     cleaned: usize,
     bx: usize,
     by: usize,
-    block_dirty: Vec<u32>,
+    /// One bit per cell of each 8 x 8 block (bit `(j % 8) * 8 + i % 8`), set while the cell is dirty.
+    block_bits: Vec<u64>,
 }
 
 impl DirtGrid {
@@ -37,16 +38,21 @@ impl DirtGrid {
             cleaned: 0,
             bx,
             by,
-            block_dirty: vec![0; bx * by],
+            block_bits: vec![0; bx * by],
         };
         for j in 0..ny {
             for i in 0..nx {
                 if g.dirty[j * nx + i] {
-                    g.block_dirty[(j / BLOCK) * bx + i / BLOCK] += 1;
+                    g.block_bits[(j / BLOCK) * bx + i / BLOCK] |= Self::bit(i, j);
                 }
             }
         }
         g
+    }
+
+    #[inline]
+    fn bit(i: usize, j: usize) -> u64 {
+        1u64 << ((j % BLOCK) * BLOCK + i % BLOCK)
     }
 
     #[inline]
@@ -96,7 +102,7 @@ impl DirtGrid {
                 let k = j * self.nx + i;
                 if self.dirty[k] && segment_dist2(a, b, self.centre(k)) <= h2 {
                     self.dirty[k] = false;
-                    self.block_dirty[(j / BLOCK) * self.bx + i / BLOCK] -= 1;
+                    self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
                     n += 1;
                 }
             }
@@ -123,7 +129,7 @@ impl DirtGrid {
         for by in 0..self.by {
             for bx in 0..self.bx {
                 let b = by * self.bx + bx;
-                if self.block_dirty[b] == 0 {
+                if self.block_bits[b] == 0 {
                     continue;
                 }
                 // centres lie in [x0 + 0.5, x1 - 0.5]
@@ -139,12 +145,18 @@ impl DirtGrid {
         out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     }
 
-    /// The dirty cells of index block `b`, in index order.
+    /// The dirty cells of index block `b`, in index order (visits only the set bits).
     pub fn dirty_in_block(&self, b: usize) -> impl Iterator<Item = usize> + '_ {
-        let (bx, by) = (b % self.bx, b / self.bx);
-        let (i0, j0) = (bx * BLOCK, by * BLOCK);
-        let (i1, j1) = (((bx + 1) * BLOCK).min(self.nx), ((by + 1) * BLOCK).min(self.ny));
-        (j0..j1).flat_map(move |j| (i0..i1).map(move |i| j * self.nx + i)).filter(move |&k| self.dirty[k])
+        let (i0, j0) = ((b % self.bx) * BLOCK, (b / self.bx) * BLOCK);
+        let mut bits = self.block_bits[b];
+        std::iter::from_fn(move || {
+            if bits == 0 {
+                return None;
+            }
+            let k = bits.trailing_zeros() as usize;
+            bits &= bits - 1;
+            Some((j0 + k / BLOCK) * self.nx + i0 + k % BLOCK)
+        })
     }
 
     /// The dirty map as rows of `'1'` (dirty) and `'0'`.

@@ -44,7 +44,8 @@ pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
                 first = Some((s, h));
             }
         };
-        for o in &world.obstacles {
+        let reach = rr + rem.norm();
+        for o in world.near_x(p.x - reach, p.x + reach) {
             let c = o.centre();
             let big_r = o.r + rr;
             if let Some(s) = ray_circle_entry(p, rem, c, big_r) {

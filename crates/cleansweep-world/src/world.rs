@@ -40,6 +40,11 @@ pub struct World {
     pub swath_width: f64,
     pub max_speed: f64,
     pub obstacles: Vec<Circle>,
+    /// The obstacles sorted by centre `x`, for range queries ([`World::near_x`]); built by [`World::new`].
+    #[serde(skip)]
+    by_x: Vec<Circle>,
+    #[serde(skip)]
+    r_max: f64,
 }
 
 /// The robot body constants of the contract.
@@ -55,16 +60,21 @@ impl World {
 
     /// A room with the given obstacles, checked.
     pub fn new(width: f64, height: f64, obstacles: Vec<Circle>) -> Result<World, WorldError> {
-        let w = World {
+        let mut w = World {
             width,
             height,
             cell_size: 1.0,
             robot_radius: ROBOT_RADIUS,
             swath_width: SWATH_WIDTH,
             max_speed: MAX_SPEED,
+            by_x: Vec::new(),
+            r_max: 0.0,
             obstacles,
         };
         w.validate()?;
+        w.by_x = w.obstacles.clone();
+        w.by_x.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        w.r_max = w.obstacles.iter().map(|o| o.r).fold(0.0, f64::max);
         Ok(w)
     }
 
@@ -89,6 +99,16 @@ impl World {
         Ok(())
     }
 
+    /// The obstacles that may reach into the strip `lo <= x <= hi` (their centre lies within the largest
+    /// radius of it), in `x` order. Every geometric query of the engine goes through this: a query
+    /// about a short stretch looks at a few obstacles, not all of them.
+    #[inline]
+    pub fn near_x(&self, lo: f64, hi: f64) -> &[Circle] {
+        let a = self.by_x.partition_point(|o| o.x < lo - self.r_max);
+        let b = self.by_x.partition_point(|o| o.x <= hi + self.r_max);
+        &self.by_x[a..b.max(a)]
+    }
+
     /// Number of dirt cells along x and y.
     #[inline]
     pub fn cells(&self) -> (usize, usize) {
@@ -109,7 +129,7 @@ impl World {
             return false;
         }
         let rr = self.robot_radius;
-        self.obstacles.iter().all(|o| {
+        self.near_x(p.x - rr, p.x + rr).iter().all(|o| {
             let reach = o.r + rr - slack;
             (p - o.centre()).norm2() >= reach * reach
         })
@@ -147,6 +167,21 @@ mod tests {
         assert!(World::new(10.0, 10.0, vec![Circle { x: 20.0, y: 1.0, r: 1.0 }]).is_err());
         assert!(World::new(10.0, 10.0, vec![Circle { x: 2.0, y: 1.0, r: -1.0 }]).is_err());
         assert!(World::new(10.0, 10.0, vec![Circle { x: 2.0, y: 2.0, r: 1.0 }]).is_ok());
+    }
+
+    #[test]
+    fn near_x_finds_every_obstacle_reaching_the_strip() {
+        let obs: Vec<Circle> = (0..30).map(|k| Circle { x: (k * 7 % 29) as f64 + 1.0, y: (k % 5) as f64 * 3.0 + 2.0, r: 0.5 + (k % 3) as f64 }).collect();
+        let w = World::new(32.0, 20.0, obs.clone()).unwrap();
+        for lo in 0..30 {
+            let (lo, hi) = (lo as f64, lo as f64 + 1.5);
+            let got = w.near_x(lo, hi);
+            for o in &obs {
+                if o.x + o.r >= lo && o.x - o.r <= hi {
+                    assert!(got.contains(o), "{o:?} missing for [{lo}, {hi}]");
+                }
+            }
+        }
     }
 
     #[test]

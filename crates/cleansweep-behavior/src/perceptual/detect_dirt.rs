@@ -49,7 +49,7 @@ pub struct State {
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     let rr = s.world.robot_radius;
-    s.world.obstacles.iter().all(|o| {
+    s.world.near_x(from.x.min(to.x) - rr, from.x.max(to.x) + rr).iter().all(|o| {
         let reach = o.r + rr - 1e-6;
         segment_dist2(from, to, o.centre()) >= reach * reach
     })

@@ -48,7 +48,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
             out.obstacles.push(Obstacle { dir: d.unit(), dist, grown_radius: grown, wall: false });
         }
     };
-    for o in &w.obstacles {
+    for o in w.near_x(p.x - range - 2.0 * rr, p.x + range + 2.0 * rr) {
         push_circle(o.centre(), o.r + rr);
     }
     for &q in s.others {

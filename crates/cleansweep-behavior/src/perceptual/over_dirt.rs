@@ -30,7 +30,8 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let w = s.world;
     let d = u * len;
     let mut frac: f64 = 1.0;
-    for o in &w.obstacles {
+    let end = p + d;
+    for o in w.near_x(p.x.min(end.x) - w.robot_radius, p.x.max(end.x) + w.robot_radius) {
         if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + w.robot_radius) {
             frac = frac.min(f);
         }

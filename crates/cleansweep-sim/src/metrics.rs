@@ -1,0 +1,150 @@
+//! The per-run figures of `SIMULATION.md`.
+//!
+//! Every figure here can be recomputed from `world.json` and `trace.csv` alone; the Python test suite
+//! does exactly that. Milestones compare whole numbers (`clean * 100 >= pct * cleanable`) so that
+//! both sides agree without floating-point doubt.
+
+use cleansweep_world::World;
+use serde::Serialize;
+
+/// The coverage milestones, in percent.
+pub const MILESTONES_PERCENT: [usize; 4] = [90, 95, 99, 100];
+
+/// Running totals for one agent.
+#[derive(Clone, Debug)]
+pub struct AgentTally {
+    pub path_length: f64,
+    pub collisions: u64,
+    pub time_by_state: Vec<u64>,
+    pub vacuum_on: u64,
+    pub cells_cleaned: u64,
+}
+
+impl AgentTally {
+    pub fn new(states: usize) -> AgentTally {
+        AgentTally { path_length: 0.0, collisions: 0, time_by_state: vec![0; states], vacuum_on: 0, cells_cleaned: 0 }
+    }
+    #[inline]
+    pub fn moved(&mut self, dist: f64, cut: bool, state: usize, vacuum: bool) {
+        self.path_length += dist;
+        self.collisions += u64::from(cut);
+        self.time_by_state[state] += 1;
+        self.vacuum_on += u64::from(vacuum);
+    }
+}
+
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Milestones {
+    #[serde(rename = "0.9")]
+    pub p90: Option<u64>,
+    #[serde(rename = "0.95")]
+    pub p95: Option<u64>,
+    #[serde(rename = "0.99")]
+    pub p99: Option<u64>,
+    #[serde(rename = "1.0")]
+    pub p100: Option<u64>,
+}
+
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct AgentSummary {
+    pub agent: usize,
+    pub path_length: f64,
+    pub collisions: u64,
+    pub time_by_state: serde_json::Map<String, serde_json::Value>,
+    pub vacuum_on: u64,
+    pub cells_cleaned: u64,
+}
+
+/// `summary.json`. The first fields are the contract's; the rest are extras.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Summary {
+    pub seed: u64,
+    pub agents: usize,
+    pub steps: u64,
+    pub completed: bool,
+    pub time_to_clean: Option<u64>,
+    pub coverage: f64,
+    pub milestones: Milestones,
+    pub time_by_state: serde_json::Map<String, serde_json::Value>,
+    pub vacuum_fraction: f64,
+    pub cleanable_cells: usize,
+    pub lower_bound: f64,
+    pub ratio_to_lower_bound: Option<f64>,
+    pub path_length: f64,
+    pub collisions: u64,
+    /// Extra: the share of agent time units with the vacuum on (equals `vacuum_fraction` for the paper's task).
+    pub vacuum_on_fraction: f64,
+    /// Extra: per-agent figures.
+    pub per_agent: Vec<AgentSummary>,
+}
+
+fn state_map(names: &[String], times: &[u64]) -> serde_json::Map<String, serde_json::Value> {
+    names.iter().zip(times).map(|(n, t)| (n.clone(), serde_json::Value::from(*t))).collect()
+}
+
+impl Summary {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        seed: u64,
+        world: &World,
+        state_names: &[String],
+        tally: &[AgentTally],
+        cleanable: usize,
+        clean: usize,
+        steps: u64,
+        time_to_clean: Option<u64>,
+        ms: [Option<u64>; 4],
+    ) -> Summary {
+        let agents = tally.len();
+        let mut by_state = vec![0u64; state_names.len()];
+        for a in tally {
+            for (k, v) in a.time_by_state.iter().enumerate() {
+                by_state[k] += v;
+            }
+        }
+        let total: u64 = by_state.iter().sum();
+        let vacuum_on: u64 = tally.iter().map(|a| a.vacuum_on).sum();
+        let frac = |x: u64| if total == 0 { 0.0 } else { x as f64 / total as f64 };
+        // The paper's figure is the vacuum state's share; a behavior without such a state reports the
+        // share of time with the vacuum on.
+        let vacuum_fraction = match state_names.iter().position(|s| s == "vacuum") {
+            Some(k) => frac(by_state[k]),
+            None => frac(vacuum_on),
+        };
+        let cell_area = world.cell_size * world.cell_size;
+        let lower_bound = cleanable as f64 * cell_area / (world.swath_width * world.max_speed * agents as f64);
+        Summary {
+            seed,
+            agents,
+            steps,
+            completed: time_to_clean.is_some(),
+            time_to_clean,
+            coverage: if cleanable == 0 { 1.0 } else { clean as f64 / cleanable as f64 },
+            milestones: Milestones { p90: ms[0], p95: ms[1], p99: ms[2], p100: ms[3] },
+            time_by_state: state_map(state_names, &by_state),
+            vacuum_fraction,
+            cleanable_cells: cleanable,
+            lower_bound,
+            ratio_to_lower_bound: time_to_clean.filter(|_| lower_bound > 0.0).map(|t| t as f64 / lower_bound),
+            path_length: tally.iter().map(|a| a.path_length).sum(),
+            collisions: tally.iter().map(|a| a.collisions).sum(),
+            vacuum_on_fraction: frac(vacuum_on),
+            per_agent: tally
+                .iter()
+                .enumerate()
+                .map(|(agent, a)| AgentSummary {
+                    agent,
+                    path_length: a.path_length,
+                    collisions: a.collisions,
+                    time_by_state: state_map(state_names, &a.time_by_state),
+                    vacuum_on: a.vacuum_on,
+                    cells_cleaned: a.cells_cleaned,
+                })
+                .collect(),
+        }
+    }
+
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a summary always serialises")
+    }
+}

@@ -1,0 +1,70 @@
+//! The run directory of `SIMULATION.md`: `world.json`, `trace.csv` and `summary.json`
+//! (`figure.png` is drawn by the Python side, which reads these files).
+
+use crate::engine::Run;
+use serde::Serialize;
+use std::fs;
+use std::io::{self, BufWriter, Write};
+use std::path::Path;
+
+#[derive(Serialize)]
+struct Obstacle {
+    x: f64,
+    y: f64,
+    r: f64,
+}
+
+#[derive(Serialize)]
+struct WorldJson<'a> {
+    width: f64,
+    height: f64,
+    cell_size: f64,
+    robot_radius: f64,
+    swath_width: f64,
+    max_speed: f64,
+    obstacles: Vec<Obstacle>,
+    start: Vec<[f64; 2]>,
+    cleanable: Vec<String>,
+    /// Extra: the top-level coordinator's states, in the order of their indices.
+    states: &'a [String],
+    /// Extra: the run's seed (the paper's room is generated from it).
+    seed: u64,
+}
+
+/// `world.json` as a string.
+pub fn world_json(run: &Run) -> String {
+    let w = &run.world;
+    let doc = WorldJson {
+        width: w.width,
+        height: w.height,
+        cell_size: w.cell_size,
+        robot_radius: w.robot_radius,
+        swath_width: w.swath_width,
+        max_speed: w.max_speed,
+        obstacles: w.obstacles.iter().map(|o| Obstacle { x: o.x, y: o.y, r: o.r }).collect(),
+        start: run.starts.iter().map(|p| [p.x, p.y]).collect(),
+        cleanable: run.cleanable.rows(),
+        states: &run.state_names,
+        seed: run.seed,
+    };
+    serde_json::to_string_pretty(&doc).expect("world.json always serialises")
+}
+
+/// Write `trace.csv` to `out`. Floats are written in the shortest form that reads back to the same
+/// bits, so a recomputation from the file sees exactly the positions the engine used.
+pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
+    let mut out = BufWriter::with_capacity(1 << 16, out);
+    writeln!(out, "t,agent,x,y,heading,state,vacuum")?;
+    for r in &run.trace {
+        writeln!(out, "{},{},{},{},{},{},{}", r.t, r.agent, r.x, r.y, r.heading, run.state_names[r.state as usize], u8::from(r.vacuum))?;
+    }
+    out.flush()
+}
+
+/// Write the three record files into the existing directory `dir`.
+pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
+    fs::write(dir.join("world.json"), world_json(run) + "\n")?;
+    write_trace(run, fs::File::create(dir.join("trace.csv"))?)?;
+    fs::write(dir.join("summary.json"), run.summary.to_json() + "\n")?;
+    Ok(())
+}

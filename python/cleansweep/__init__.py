@@ -1,0 +1,35 @@
+"""cleansweep: behavior-based vacuuming robots after MacKenzie & Balch (1993).
+
+The engine (schemas, assemblages, the simulation loop) is Rust, in ``cleansweep._core``; this package
+is the public face: :func:`run`, :class:`Builder`, :func:`vacuum_task`, the registry, the run
+directory, the figure and the command line.
+
+>>> import cleansweep
+>>> r = cleansweep.run(seed=0)
+>>> r.summary["completed"]
+True
+"""
+
+from cleansweep._core import BehaviorError, CleansweepError, ConfigError, WorldError
+from cleansweep.api import Run, run, run_batch
+from cleansweep.builder import Behavior, Builder, Node, vacuum_task
+from cleansweep.registry import operators, schemas, task_parameters
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Behavior",
+    "BehaviorError",
+    "Builder",
+    "CleansweepError",
+    "ConfigError",
+    "Node",
+    "Run",
+    "WorldError",
+    "operators",
+    "run",
+    "run_batch",
+    "schemas",
+    "task_parameters",
+    "vacuum_task",
+]

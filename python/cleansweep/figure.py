@@ -1,0 +1,77 @@
+"""The run drawn like the paper's Figure 4: obstacles as filled black circles, the path solid while
+vacuuming and dashed while searching for or moving to dirt, one colour per agent.
+
+matplotlib (Agg, no display needed) draws it; a LineCollection per agent and style keeps a 10,000-step
+run at a few tens of milliseconds.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.patches import Circle, Rectangle  # noqa: E402
+
+AGENT_COLOURS = ["#1f4e9c", "#c0392b", "#1e8449", "#8e44ad", "#d35400", "#117a8b", "#7d6608", "#5d6d7e"]
+
+
+def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """Maximal index ranges [a, b) where mask is True."""
+    if not mask.any():
+        return []
+    d = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
+
+
+def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: int | None = None, dpi: int = 120) -> Path:
+    """Draw the run (up to time ``until`` if given) into ``out`` (PNG)."""
+    w, h = world["width"], world["height"]
+    fig, ax = plt.subplots(figsize=(6.4, 6.9), dpi=dpi)
+    ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, color="black"))
+    for o in world["obstacles"]:
+        ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
+    agents = int(trace.agent.max()) + 1 if len(trace) else 0
+    for a in range(agents):
+        sel = trace.agent == a
+        if until is not None:
+            sel &= trace.t <= until
+        x, y, vac = trace.x[sel], trace.y[sel], trace.vacuum[sel]
+        colour = AGENT_COLOURS[a % len(AGENT_COLOURS)]
+        # segment k goes from point k to point k + 1; its style is the vacuum flag of point k + 1
+        seg_vac = vac[1:]
+        for on, style, lw in ((True, "solid", 0.9), (False, (0, (2.5, 2.0)), 0.7)):
+            lines = [np.column_stack([x[a0 : b0 + 1], y[a0 : b0 + 1]]) for a0, b0 in _runs(seg_vac == on)]
+            if lines:
+                ax.add_collection(LineCollection(lines, colors=colour, linestyles=style, linewidths=lw))
+        if len(x):
+            ax.plot(x[0], y[0], "o", ms=5, mfc="white", mec=colour, mew=1.5)
+            ax.plot(x[-1], y[-1], "o", ms=5, color=colour)
+    ax.set_xlim(-1, w + 1)
+    ax.set_ylim(-1, h + 1)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ttc = summary.get("time_to_clean")
+    when = f"t = {until}" if until is not None else (f"clean at t = {ttc}" if ttc is not None else f"stopped at t = {summary['steps']}")
+    ax.set_title(
+        f"seed {summary['seed']}, {summary['agents']} agent{'s' if summary['agents'] != 1 else ''}: {when}\n"
+        f"vacuum state {summary['vacuum_fraction']:.0%} of the time; solid: vacuuming, dashed: searching or moving to dirt",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return Path(out)
+
+
+def draw_run_dir(run_dir: Path, out: Path | None = None, until: int | None = None) -> Path:
+    """Redraw a run directory's figure from its files."""
+    from cleansweep.verify import load_run_dir
+
+    rd = load_run_dir(Path(run_dir))
+    return draw_run(rd.world, rd.trace, rd.state_names, rd.summary, out or Path(run_dir) / "figure.png", until=until)

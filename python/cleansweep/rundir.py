@@ -1,0 +1,55 @@
+"""The run directory of SIMULATION.md, written all at once or not at all.
+
+Files are first written into a hidden sibling folder, then moved into place with one rename, so an
+interrupted or failed write never leaves a half-written run directory, and an existing one is replaced
+only with ``force=True``.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+from cleansweep._core import CleansweepError
+
+RECORD_FILES = ("world.json", "trace.csv", "summary.json")
+
+
+class RunDirError(CleansweepError):
+    """A run directory cannot be written or read."""
+
+
+def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> Path:
+    out = Path(out)
+    if out.exists() and not force:
+        raise RunDirError(f"{out} already exists; pass --force (force=True) to replace it")
+    if out.exists() and not out.is_dir():
+        raise RunDirError(f"{out} exists and is not a directory")
+    parent = out.parent if str(out.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.partial-", dir=parent))
+    except OSError as e:
+        raise RunDirError(f"cannot write into {parent}: {e.strerror or e}") from None
+    try:
+        run._raw.write_records(str(tmp))
+        if figure:
+            from cleansweep.figure import draw_run
+
+            draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png")
+        if out.exists():
+            old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
+            os.rename(out, old / "run")
+            os.rename(tmp, out)
+            shutil.rmtree(old, ignore_errors=True)
+        else:
+            os.rename(tmp, out)
+    except OSError as e:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise RunDirError(f"cannot write {out}: {e.strerror or e}") from None
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return out
