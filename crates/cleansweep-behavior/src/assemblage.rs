@@ -98,7 +98,12 @@ pub struct Fsa {
     pub states: Vec<FsaState>,
     pub start: usize,
     pub transitions: Vec<Transition>,
+    /// For each state, the indices of its transitions, in declaration order.
+    pub outgoing: Vec<Vec<usize>>,
 }
+
+/// Most states one FSA may have (the per-cycle chain keeps its visited set in one machine word).
+pub const MAX_FSA_STATES: usize = 64;
 
 #[derive(Clone, Debug)]
 pub enum Operator {
@@ -495,6 +500,9 @@ impl Builder {
         if states.is_empty() {
             return Err(BuildError::Fsa("it has no states".into()));
         }
+        if states.len() > MAX_FSA_STATES {
+            return Err(BuildError::Fsa(format!("it has {} states; at most {MAX_FSA_STATES} are allowed", states.len())));
+        }
         let mut fsa_states: Vec<FsaState> = Vec::new();
         for &(name, node) in states {
             if fsa_states.iter().any(|s| s.name == name) {
@@ -541,7 +549,11 @@ impl Builder {
             return Err(BuildError::Fsa(format!("state `{}` is unreachable from the start state `{}`", fsa_states[k].name, fsa_states[start].name)));
         }
         let members = with_gains.into_iter().map(|(node, gain)| Member { node, gain }).collect();
-        Ok(self.push(Node::Coordinator { op: Operator::Fsa(Fsa { states: fsa_states, start, transitions: ts }), members }))
+        let mut outgoing = vec![Vec::new(); fsa_states.len()];
+        for (k, t) in ts.iter().enumerate() {
+            outgoing[t.from].push(k);
+        }
+        Ok(self.push(Node::Coordinator { op: Operator::Fsa(Fsa { states: fsa_states, start, transitions: ts, outgoing }), members }))
     }
 
     /// Finish with `root` as the robot's top-level assemblage.

@@ -9,13 +9,19 @@ use cleansweep_world::Vec2;
 pub fn sum(outputs: impl Iterator<Item = (f64, Action)>) -> Action {
     let mut acc = Action::NONE;
     for (gain, a) in outputs {
-        if a.present {
-            acc.v += a.v * gain;
-            acc.vacuum |= a.vacuum;
-            acc.present = true;
-        }
+        sum_into(&mut acc, gain, a);
     }
     acc
+}
+
+/// Add one weighted member output into a running cooperative sum.
+#[inline]
+pub fn sum_into(acc: &mut Action, gain: f64, a: Action) {
+    if a.present {
+        acc.v += a.v * gain;
+        acc.vacuum |= a.vacuum;
+        acc.present = true;
+    }
 }
 
 /// Competitive: the first member with output passes through (scaled by its gain).

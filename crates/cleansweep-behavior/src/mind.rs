@@ -32,7 +32,6 @@ pub struct Mind {
     stamp: Vec<u64>,
     tick: u64,
     rng: ChaCha8Rng,
-    visited: Vec<bool>,
 }
 
 impl Mind {
@@ -52,7 +51,7 @@ impl Mind {
             })
             .collect();
         let n = graph.nodes.len();
-        Mind { states, percepts: vec![PerceptValue::default(); n], stamp: vec![0; n], tick: 0, rng, visited: Vec::new() }
+        Mind { states, percepts: vec![PerceptValue::default(); n], stamp: vec![0; n], tick: 0, rng }
     }
 
     /// Run one control cycle and return the assemblage's action (not yet clipped to the maximum speed).
@@ -140,7 +139,7 @@ impl Mind {
                     let mut acc = Action::NONE;
                     for m in members {
                         let a = self.action(g, m.node, s);
-                        acc = coordination::sum([(1.0, acc), (m.gain, a)].into_iter());
+                        coordination::sum_into(&mut acc, m.gain, a);
                     }
                     acc
                 }
@@ -165,17 +164,16 @@ impl Mind {
                 Operator::Fsa(f) => {
                     let NodeState::Fsa { current } = self.states[id] else { unreachable!() };
                     let mut cur = current;
-                    self.visited.clear();
-                    self.visited.resize(f.states.len(), false);
-                    self.visited[cur] = true;
+                    let mut visited: u64 = 1 << cur;
                     'chain: loop {
-                        for t in f.transitions.iter().filter(|t| t.from == cur) {
+                        for &k in &f.outgoing[cur] {
+                            let t = &f.transitions[k];
                             if self.condition(g, &t.when, s) {
-                                if self.visited[t.to] {
+                                if visited & (1 << t.to) != 0 {
                                     break 'chain;
                                 }
                                 cur = t.to;
-                                self.visited[cur] = true;
+                                visited |= 1 << cur;
                                 continue 'chain;
                             }
                         }

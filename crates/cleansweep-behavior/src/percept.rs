@@ -59,6 +59,8 @@ pub struct PerceptValue {
     pub goal_cell: Option<usize>,
     pub flag: bool,
     pub heading: f64,
+    /// The unit vector along `heading`.
+    pub heading_dir: Vec2,
 }
 
 impl PerceptValue {
@@ -88,11 +90,21 @@ impl PerceptValue {
 pub struct Sensors<'a> {
     pub world: &'a World,
     pub dirt: &'a DirtGrid,
-    /// The agent's own position and heading (radians).
+    /// The agent's own position.
     pub position: Vec2,
-    pub heading: f64,
+    /// The unit vector of the agent's heading (the direction of its last non-zero motion); the angle is
+    /// [`Sensors::heading`], computed only when a schema asks for it.
+    pub heading_dir: Vec2,
     /// The other agents' positions.
     pub others: &'a [Vec2],
     /// The current time unit.
     pub t: u64,
+}
+
+impl Sensors<'_> {
+    /// The heading in radians, in `(-pi, pi]`.
+    #[inline]
+    pub fn heading(&self) -> f64 {
+        self.heading_dir.angle()
+    }
 }

@@ -86,7 +86,7 @@ impl TaskParams {
     /// The "paper" preset: reproduces the paper's single-agent run (docs/paper-preset.md).
     pub fn paper() -> TaskParams {
         TaskParams {
-            obstacle_range: 2.0,
+            obstacle_range: 1.0,
             avoid_gain: 0.65,
             avoid_sphere: 0.4,
             avoid_safety: 0.0,

@@ -81,7 +81,9 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     cfg.check()?;
     let world = cfg.build_world()?;
     let graph: Assemblage = cfg.build_behavior()?;
-    let (starts, mut heading) = place_agents(cfg, &world)?;
+    let (starts, headings) = place_agents(cfg, &world)?;
+    // the heading is kept as a unit vector; its angle is computed only where it is reported
+    let mut heading_dir: Vec<Vec2> = headings.iter().map(|h| Vec2::from_angle(*h)).collect();
     // The generator's rooms are connected by construction (see cleansweep_world::generate).
     let cleanable = match cfg.world {
         WorldSpec::Paper => Cleanable::compute_with(&world, &Reach::everywhere()),
@@ -106,22 +108,22 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     if cfg.record_trace {
         trace.reserve(n * 16_384);
     }
-    let record = |trace: &mut Vec<TraceRow>, t: u64, pos: &[Vec2], heading: &[f64], state: &[u16], vac: &dyn Fn(usize) -> bool| {
+    let record = |trace: &mut Vec<TraceRow>, t: u64, pos: &[Vec2], heading: &[Vec2], state: &[u16], vac: &dyn Fn(usize) -> bool| {
         for a in 0..pos.len() {
-            trace.push(TraceRow { t: t as u32, agent: a as u32, x: pos[a].x, y: pos[a].y, heading: heading[a], state: state[a], vacuum: vac(a) });
+            trace.push(TraceRow { t: t as u32, agent: a as u32, x: pos[a].x, y: pos[a].y, heading: heading[a].angle(), state: state[a], vacuum: vac(a) });
         }
     };
     if cfg.record_trace {
-        record(&mut trace, 0, &pos, &heading, &state, &|_| false);
+        record(&mut trace, 0, &pos, &heading_dir, &state, &|_| false);
     }
     let total = dirt.cleanable_cells();
     let mut clean_counts = vec![dirt.clean_cells() as u32];
     let mut milestones: [Option<u64>; 4] = [None; 4];
-    let mark = |t: u64, clean: usize, ms: &mut [Option<u64>; 4]| {
-        for (k, pct) in MILESTONES_PERCENT.iter().enumerate() {
-            if ms[k].is_none() && clean * 100 >= pct * total {
-                ms[k] = Some(t);
-            }
+    let mut next_milestone = 0;
+    let mut mark = |t: u64, clean: usize, ms: &mut [Option<u64>; 4]| {
+        while next_milestone < MILESTONES_PERCENT.len() && clean * 100 >= MILESTONES_PERCENT[next_milestone] * total {
+            ms[next_milestone] = Some(t);
+            next_milestone += 1;
         }
     };
     mark(0, dirt.clean_cells(), &mut milestones);
@@ -134,21 +136,25 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         t += 1;
         // sense and decide: everyone sees the same snapshot
         for a in 0..n {
-            others.clear();
-            others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
-            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading: heading[a], others: &others, t };
+            if n > 1 {
+                others.clear();
+                others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
+            }
+            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading_dir: heading_dir[a], others: &others, t };
             actions[a] = minds[a].step(&graph, &s);
             state[a] = minds[a].top_state(&graph) as u16;
         }
         // actuate and move, agent by agent, with contact against the others' current positions
         for a in 0..n {
             let v = actions[a].v.clip(world.max_speed);
-            others.clear();
-            others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
+            if n > 1 {
+                others.clear();
+                others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
+            }
             let moved = motion::advance(&world, &others, pos[a], v);
             let delta = moved.end - pos[a];
             if delta.norm2() > 1e-18 {
-                heading[a] = delta.angle();
+                heading_dir[a] = delta.unit();
             }
             prev[a] = pos[a];
             pos[a] = moved.end;
@@ -161,7 +167,7 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
             }
         }
         if cfg.record_trace {
-            record(&mut trace, t, &pos, &heading, &state, &|a| actions[a].vacuum);
+            record(&mut trace, t, &pos, &heading_dir, &state, &|a| actions[a].vacuum);
         }
         let clean = dirt.clean_cells();
         clean_counts.push(clean as u32);

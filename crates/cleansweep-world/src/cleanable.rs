@@ -182,6 +182,12 @@ impl Cleanable {
                 if world.near_x(c.x, c.x).iter().any(|o| (c - o.centre()).norm2() <= o.r * o.r) {
                     continue;
                 }
+                // most cells: the robot can stand on the centre itself
+                let local_c = if reach.everywhere { Vec::new() } else { local_obstacles(world, c, 0.5) };
+                if reach.reaches(world, &local_c, c) {
+                    approach[j * nx + i] = Some(c);
+                    continue;
+                }
                 cands.clear();
                 cands.push(c);
                 cands.push(Vec2::new(c.x.clamp(lo.x, hi.x), c.y.clamp(lo.y, hi.y)));

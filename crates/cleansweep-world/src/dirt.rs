@@ -85,18 +85,11 @@ impl DirtGrid {
         self.cleaned == self.cleanable
     }
 
-    /// Index range of cells whose centres may lie within `half` of the segment `a`-`b`.
-    fn cell_range(&self, a: Vec2, b: Vec2, half: f64) -> (usize, usize, usize, usize) {
-        let lo = |v: f64, n: usize| ((v - half - 0.5).floor().max(0.0) as usize).min(n);
-        let hi = |v: f64, n: usize| ((v + half - 0.5).ceil().max(-1.0) as i64 + 1).clamp(0, n as i64) as usize;
-        (lo(a.x.min(b.x), self.nx), hi(a.x.max(b.x), self.nx), lo(a.y.min(b.y), self.ny), hi(a.y.max(b.y), self.ny))
-    }
-
     /// Clean every dirty cell whose centre lies within `half` of the segment `a`-`b`; returns how many.
     pub fn clean_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
-        let (i0, i1, j0, j1) = self.cell_range(a, b, half);
         let h2 = half * half;
         let mut n = 0;
+        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
         for j in j0..j1 {
             for i in i0..i1 {
                 let k = j * self.nx + i;
@@ -113,8 +106,8 @@ impl DirtGrid {
 
     /// Whether any dirty cell's centre lies within `half` of the segment `a`-`b`.
     pub fn any_dirty_near_segment(&self, a: Vec2, b: Vec2, half: f64) -> bool {
-        let (i0, i1, j0, j1) = self.cell_range(a, b, half);
         let h2 = half * half;
+        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
         (j0..j1).any(|j| {
             (i0..i1).any(|i| {
                 let k = j * self.nx + i;
@@ -123,7 +116,19 @@ impl DirtGrid {
         })
     }
 
-    /// The index blocks that hold dirt, as `(block index, lower bound of the distance from p to any cell centre in it)`.
+    /// Number of index blocks along x and y.
+    pub fn blocks(&self) -> (usize, usize) {
+        (self.bx, self.by)
+    }
+
+    /// Whether index block `(bx, by)` holds dirt.
+    #[inline]
+    pub fn block_has_dirt(&self, bx: usize, by: usize) -> bool {
+        self.block_bits[by * self.bx + bx] != 0
+    }
+
+    /// The index blocks that hold dirt, as `(lower bound of the distance from p to any cell centre in it,
+    /// block index)`, in block order (unsorted: callers that visit them nearest first heapify).
     pub fn dirty_blocks(&self, p: Vec2, out: &mut Vec<(f64, usize)>) {
         out.clear();
         for by in 0..self.by {
@@ -142,7 +147,6 @@ impl DirtGrid {
                 out.push(((dx * dx + dy * dy).sqrt(), b));
             }
         }
-        out.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     }
 
     /// The dirty cells of index block `b`, in index order (visits only the set bits).
@@ -163,6 +167,23 @@ impl DirtGrid {
     pub fn rows(&self) -> Vec<String> {
         (0..self.ny).map(|j| (0..self.nx).map(|i| if self.dirty[j * self.nx + i] { '1' } else { '0' }).collect()).collect()
     }
+}
+
+/// Index range of cells whose centres may lie within `half` of the segment `a`-`b`.
+#[inline]
+fn cell_range(nx: usize, ny: usize, a: Vec2, b: Vec2, half: f64) -> (usize, usize, usize, usize) {
+    // floor via truncation, one below for negatives: cheaper than the libm call in this hot path
+    let floor = |v: f64| {
+        let t = v as i64;
+        if (t as f64) > v {
+            t - 1
+        } else {
+            t
+        }
+    };
+    let lo = |v: f64, n: usize| floor(v - half - 0.5).clamp(0, n as i64) as usize;
+    let hi = |v: f64, n: usize| (floor(v + half - 0.5) + 2).clamp(0, n as i64) as usize;
+    (lo(a.x.min(b.x), nx), hi(a.x.max(b.x), nx), lo(a.y.min(b.y), ny), hi(a.y.max(b.y), ny))
 }
 
 #[cfg(test)]
@@ -204,6 +225,7 @@ mod tests {
         g.dirty_blocks(Vec2::new(0.0, 0.0), &mut blocks);
         assert_eq!(blocks.len(), 4);
         assert_eq!(blocks[0], (0.5f64.hypot(0.5), 0));
+        assert_eq!(blocks[3], (8.5f64.hypot(8.5), 3));
         for j in 0..8 {
             g.clean_segment(Vec2::new(0.5, j as f64 + 0.5), Vec2::new(7.5, j as f64 + 0.5), 0.5);
         }

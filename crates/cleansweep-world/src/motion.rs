@@ -45,7 +45,10 @@ pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
             }
         };
         let reach = rr + rem.norm();
-        for o in world.near_x(p.x - reach, p.x + reach) {
+        for o in world.near(p, reach) {
+            if (o.y - p.y).abs() > o.r + reach {
+                continue;
+            }
             let c = o.centre();
             let big_r = o.r + rr;
             if let Some(s) = ray_circle_entry(p, rem, c, big_r) {

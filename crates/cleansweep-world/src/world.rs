@@ -45,7 +45,16 @@ pub struct World {
     by_x: Vec<Circle>,
     #[serde(skip)]
     r_max: f64,
+    /// Per unit square of the room, the obstacles whose disc grown by [`LOCAL_REACH`] touches it
+    /// (compressed rows: `local_start[k]..local_start[k + 1]` indexes `local`). See [`World::near`].
+    #[serde(skip)]
+    local_start: Vec<u32>,
+    #[serde(skip)]
+    local: Vec<Circle>,
 }
+
+/// The largest reach that [`World::near`] answers from its per-square lists.
+pub const LOCAL_REACH: f64 = 2.5;
 
 /// The robot body constants of the contract.
 pub const ROBOT_RADIUS: f64 = 0.5;
@@ -69,12 +78,15 @@ impl World {
             max_speed: MAX_SPEED,
             by_x: Vec::new(),
             r_max: 0.0,
+            local_start: Vec::new(),
+            local: Vec::new(),
             obstacles,
         };
         w.validate()?;
         w.by_x = w.obstacles.clone();
         w.by_x.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
         w.r_max = w.obstacles.iter().map(|o| o.r).fold(0.0, f64::max);
+        w.build_local();
         Ok(w)
     }
 
@@ -97,6 +109,48 @@ impl World {
             }
         }
         Ok(())
+    }
+
+    fn build_local(&mut self) {
+        let (nx, ny) = self.cells();
+        let mut lists: Vec<Vec<Circle>> = vec![Vec::new(); nx * ny];
+        for o in &self.by_x {
+            let grown = o.r + LOCAL_REACH;
+            let i0 = ((o.x - grown).floor().max(0.0) as usize).min(nx);
+            let i1 = ((o.x + grown).ceil().max(0.0) as usize).min(nx);
+            let j0 = ((o.y - grown).floor().max(0.0) as usize).min(ny);
+            let j1 = ((o.y + grown).ceil().max(0.0) as usize).min(ny);
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    // distance from the centre to the unit square [i, i+1] x [j, j+1]
+                    let dx = (i as f64 - o.x).max(0.0).max(o.x - (i + 1) as f64);
+                    let dy = (j as f64 - o.y).max(0.0).max(o.y - (j + 1) as f64);
+                    if dx * dx + dy * dy <= grown * grown {
+                        lists[j * nx + i].push(*o);
+                    }
+                }
+            }
+        }
+        self.local_start = Vec::with_capacity(nx * ny + 1);
+        self.local.clear();
+        for l in &lists {
+            self.local_start.push(self.local.len() as u32);
+            self.local.extend_from_slice(l);
+        }
+        self.local_start.push(self.local.len() as u32);
+    }
+
+    /// Every obstacle that could lie within `reach` of the point `p` (its surface nearer than `reach`),
+    /// in `x` order. For `reach <= LOCAL_REACH` this is the short list of `p`'s unit square; otherwise
+    /// the strip query [`World::near_x`].
+    #[inline]
+    pub fn near(&self, p: Vec2, reach: f64) -> &[Circle] {
+        if reach <= LOCAL_REACH && p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height && !self.local_start.is_empty() {
+            let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+            &self.local[self.local_start[k] as usize..self.local_start[k + 1] as usize]
+        } else {
+            self.near_x(p.x - reach, p.x + reach)
+        }
     }
 
     /// The obstacles that may reach into the strip `lo <= x <= hi` (their centre lies within the largest
@@ -129,7 +183,7 @@ impl World {
             return false;
         }
         let rr = self.robot_radius;
-        self.near_x(p.x - rr, p.x + rr).iter().all(|o| {
+        self.near(p, rr).iter().all(|o| {
             let reach = o.r + rr - slack;
             (p - o.centre()).norm2() >= reach * reach
         })
@@ -179,6 +233,23 @@ mod tests {
             for o in &obs {
                 if o.x + o.r >= lo && o.x - o.r <= hi {
                     assert!(got.contains(o), "{o:?} missing for [{lo}, {hi}]");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn near_finds_every_obstacle_within_reach() {
+        let obs: Vec<Circle> = (0..40).map(|k| Circle { x: (k * 7 % 31) as f64 + 0.5, y: (k * 5 % 19) as f64 + 0.7, r: 0.3 + (k % 4) as f64 * 0.6 }).collect();
+        let w = World::new(32.0, 20.0, obs.clone()).unwrap();
+        for k in 0..500 {
+            let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
+            for reach in [0.5, 1.5, 2.5, 4.0] {
+                let got = w.near(p, reach);
+                for o in &obs {
+                    if (p - o.centre()).norm() <= o.r + reach {
+                        assert!(got.contains(o), "{o:?} missing near {p:?} within {reach}");
+                    }
                 }
             }
         }

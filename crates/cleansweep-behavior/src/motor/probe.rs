@@ -60,11 +60,14 @@ pub fn blocked_sectors(heading: f64, obstacles: &PerceptValue, sphere: f64, safe
         } else {
             libm::asin(((o.grown_radius + safety) / o.dist).min(1.0))
         };
-        let towards = o.dir.angle();
-        for k in 0..12u16 {
-            let centre = heading + f64::from(k) * SECTOR;
-            if wrap(centre - towards).abs() < SECTOR / 2.0 + half {
-                mask |= 1 << k;
+        // sector k (centred on heading + k * 30deg) is blocked when |k * 30deg - rel| < 15deg + half
+        let rel = wrap(o.dir.angle() - heading);
+        let reach = SECTOR / 2.0 + half;
+        let lo = ((rel - reach) / SECTOR).floor() as i32;
+        let hi = ((rel + reach) / SECTOR).ceil() as i32;
+        for k in lo..=hi {
+            if (f64::from(k) * SECTOR - rel).abs() < reach {
+                mask |= 1 << (k.rem_euclid(12) as u16);
             }
         }
     }
@@ -83,7 +86,8 @@ pub fn act(params: &[f64], heading: &PerceptValue, obstacles: Option<&PerceptVal
             let k = (side * i).rem_euclid(12) as u16;
             if mask & (1 << k) == 0 {
                 let m = gain * (1.0 - f64::from(i) / 6.0);
-                return Action { v: Vec2::from_angle(h + f64::from(side * i) * SECTOR) * m, vacuum: false, present: m > 0.0 };
+                let dir = if i == 0 && heading.heading_dir != Vec2::ZERO { heading.heading_dir } else { Vec2::from_angle(h + f64::from(side * i) * SECTOR) };
+                return Action { v: dir * m, vacuum: false, present: m > 0.0 };
             }
         }
     }

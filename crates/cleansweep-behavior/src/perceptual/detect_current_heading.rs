@@ -16,5 +16,6 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn sense(s: &Sensors, out: &mut PerceptValue) {
-    out.heading = s.heading;
+    out.heading = s.heading();
+    out.heading_dir = s.heading_dir;
 }

@@ -9,16 +9,15 @@
 //! 3. **Giving up**: after `give_up` cycles of pursuing one target it is dropped and ignored for
 //!    `ignore_for` cycles.
 //!
-//! The search visits the dirt grid's 8 x 8 blocks in order of their lower-bound distance and stops as
-//! soon as no unvisited block can hold a nearer candidate, so its cost follows the dirt left near the
-//! robot rather than the room's size (pitfall 8).
+//! The search visits the dirt grid's 8 x 8 blocks in rings around the robot and stops as soon as no
+//! unvisited block can hold a nearer candidate, so its cost follows the dirt left near the robot rather
+//! than the room's size (pitfall 8).
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::geometry::segment_dist2;
 use cleansweep_world::Vec2;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use cleansweep_world::dirt::BLOCK;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "detect_dirt",
@@ -43,8 +42,7 @@ pub struct State {
     target: Option<usize>,
     pursued: u64,
     ignored: Vec<(usize, u64)>,
-    blocks: Vec<(f64, usize)>,
-    heap: BinaryHeap<Reverse<(u64, usize)>>,
+    cands: Vec<(f64, usize)>,
 }
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
@@ -55,47 +53,84 @@ fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     })
 }
 
-/// Distances are compared through their bit patterns (non-negative floats order like their bits),
-/// with the cell index breaking ties, so the choice is total and deterministic.
-#[inline]
-fn key(d: f64) -> u64 {
-    d.to_bits()
-}
-
+/// The nearest dirty, not ignored (and, if asked, visible) cell within range, by squared centre
+/// distance; ties go to the lower cell index, so the choice is deterministic.
+///
+/// The search visits the dirt grid's 8 x 8 blocks in rings around the robot's block. Every cell of ring
+/// `r + 1` lies at least `8 r + 0.5` away, so candidates nearer than that are final once ring `r` is in;
+/// blocks (and rings) that cannot beat the best candidate so far are skipped.
 fn search(params: &[f64], s: &Sensors, st: &mut State) -> Option<usize> {
-    let range = params[0];
+    let range2 = params[0] * params[0];
     let visible_only = params[1] != 0.0;
     let p = s.position;
     let t = s.t;
     st.ignored.retain(|&(_, until)| until > t);
-    s.dirt.dirty_blocks(p, &mut st.blocks);
-    st.heap.clear();
-    let mut bi = 0;
-    loop {
-        let next_lb = st.blocks.get(bi).map_or(f64::INFINITY, |b| b.0);
-        while let Some(&Reverse((kd, cell))) = st.heap.peek() {
-            if f64::from_bits(kd) > next_lb {
+    st.cands.clear();
+    let (nbx, nby) = s.dirt.blocks();
+    let bsz = BLOCK as f64;
+    let cx = ((p.x / bsz) as usize).min(nbx - 1);
+    let cy = ((p.y / bsz) as usize).min(nby - 1);
+    let max_ring = cx.max(nbx - 1 - cx).max(cy).max(nby - 1 - cy);
+    let better = |a: (f64, usize), b: Option<(f64, usize)>| b.is_none_or(|b| a.0 < b.0 || (a.0 == b.0 && a.1 < b.1));
+    let mut best: Option<(f64, usize)> = None;
+    for r in 0..=max_ring {
+        let inner = if r == 0 { 0.0 } else { (r - 1) as f64 * bsz + 0.5 };
+        if inner * inner > range2 || best.is_some_and(|b| inner * inner > b.0) {
+            break;
+        }
+        let (x0, x1) = (cx.saturating_sub(r), (cx + r).min(nbx - 1));
+        let (y0, y1) = (cy.saturating_sub(r), (cy + r).min(nby - 1));
+        for by in y0..=y1 {
+            for bx in x0..=x1 {
+                let on_ring = bx + r == cx || bx == cx + r || by + r == cy || by == cy + r;
+                if !on_ring || !s.dirt.block_has_dirt(bx, by) {
+                    continue;
+                }
+                // lower bound of the squared distance to the block's cell centres
+                let dx = ((bx as f64 * bsz + 0.5) - p.x).max(0.0).max(p.x - ((bx + 1) as f64 * bsz - 0.5));
+                let dy = ((by as f64 * bsz + 0.5) - p.y).max(0.0).max(p.y - ((by + 1) as f64 * bsz - 0.5));
+                let lb2 = dx * dx + dy * dy;
+                if lb2 > range2 || (!visible_only && best.is_some_and(|b| lb2 > b.0)) {
+                    continue;
+                }
+                for cell in s.dirt.dirty_in_block(by * nbx + bx) {
+                    let d2 = (s.dirt.centre(cell) - p).norm2();
+                    if d2 > range2 || st.ignored.iter().any(|&(c, _)| c == cell) {
+                        continue;
+                    }
+                    if visible_only {
+                        st.cands.push((d2, cell));
+                    } else if better((d2, cell), best) {
+                        best = Some((d2, cell));
+                    }
+                }
+            }
+        }
+        if !visible_only {
+            continue;
+        }
+        let bound = r as f64 * bsz + 0.5;
+        // settle every candidate nearer than anything in the rings not yet visited
+        loop {
+            let nearest = st.cands.iter().enumerate().fold(None, |acc: Option<(usize, (f64, usize))>, (k, &c)| {
+                if better(c, acc.map(|a| a.1)) {
+                    Some((k, c))
+                } else {
+                    acc
+                }
+            });
+            let Some((k, (d2, cell))) = nearest else { break };
+            if d2 > bound * bound && r < max_ring {
                 break;
             }
-            st.heap.pop();
             let approach = s.dirt.approach(cell).expect("dirty cells are cleanable");
-            if !visible_only || visible(s, p, approach) {
+            if visible(s, p, approach) {
                 return Some(cell);
             }
-        }
-        if bi >= st.blocks.len() || next_lb > range {
-            // every candidate within range was in the heap and none was visible
-            return None;
-        }
-        let b = st.blocks[bi].1;
-        bi += 1;
-        for cell in s.dirt.dirty_in_block(b) {
-            let d = (s.dirt.centre(cell) - p).norm();
-            if d <= range && !st.ignored.iter().any(|&(c, _)| c == cell) {
-                st.heap.push(Reverse((key(d), cell)));
-            }
+            st.cands.swap_remove(k);
         }
     }
+    best.map(|(_, cell)| cell)
 }
 
 pub fn sense(params: &[f64], s: &Sensors, st: &mut State, out: &mut PerceptValue) {
@@ -145,12 +180,12 @@ mod tests {
     }
 
     /// Brute force reference: the nearest dirty visible cell, ties to the lowest index.
-    fn brute(w: &World, d: &DirtGrid, p: Vec2, range: f64) -> Option<usize> {
-        let s = Sensors { world: w, dirt: d, position: p, heading: 0.0, others: &[], t: 0 };
+    fn brute(w: &World, d: &DirtGrid, p: Vec2, range: f64, visible_only: bool) -> Option<usize> {
+        let s = Sensors { world: w, dirt: d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
-            .map(|c| ((d.centre(c) - p).norm(), c))
-            .filter(|(dist, c)| *dist <= range && visible(&s, p, d.approach(*c).unwrap()))
+            .map(|c| ((d.centre(c) - p).norm2(), c))
+            .filter(|(dist2, c)| *dist2 <= range * range && (!visible_only || visible(&s, p, d.approach(*c).unwrap())))
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
             .map(|(_, c)| c)
     }
@@ -162,7 +197,7 @@ mod tests {
         let mut st = State::default();
         let mut out = PerceptValue::default();
         let params = [5.0, 1.0, 200.0, 300.0];
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(8.0, 3.5), heading: 0.0, others: &[], t: 0 };
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(8.0, 3.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
         sense(&params, &s, &mut st, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
         assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
@@ -175,7 +210,7 @@ mod tests {
     fn dirt_behind_an_obstacle_is_not_visible() {
         let (w, mut d) = setup(vec![Circle { x: 10.0, y: 10.0, r: 2.0 }]);
         clean_all_but(&mut d, &[(13, 10), (2, 20)]);
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(6.0, 10.5), heading: 0.0, others: &[], t: 0 };
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(6.0, 10.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
         let mut out = PerceptValue::default();
         sense(&[30.0, 1.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
         assert_eq!(out.goal_cell, Some(20 * 32 + 2), "the nearer cell at (13, 10) is hidden");
@@ -190,7 +225,7 @@ mod tests {
         let params = [30.0, 1.0, 3.0, 10.0];
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let mut s = Sensors { world: &w, dirt: &d, position: Vec2::new(4.5, 5.5), heading: 0.0, others: &[], t: 0 };
+        let mut s = Sensors { world: &w, dirt: &d, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
         sense(&params, &s, &mut st, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
         // the robot moves nearer to the other cell: the target is held
@@ -214,10 +249,12 @@ mod tests {
         for (k, p) in [(1.0, 1.0), (12.8, 10.0), (20.0, 18.0), (30.0, 30.0), (16.0, 2.0)].iter().enumerate() {
             let p = Vec2::new(p.0, p.1);
             for range in [3.0, 7.5, 100.0] {
-                let s = Sensors { world: &w, dirt: &d, position: p, heading: 0.0, others: &[], t: 0 };
+                let s = Sensors { world: &w, dirt: &d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
                 let mut out = PerceptValue::default();
                 sense(&[range, 1.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
-                assert_eq!(out.goal_cell, brute(&w, &d, p, range), "case {k}, range {range}");
+                assert_eq!(out.goal_cell, brute(&w, &d, p, range, true), "case {k}, range {range}");
+                sense(&[range, 0.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+                assert_eq!(out.goal_cell, brute(&w, &d, p, range, false), "case {k}, range {range}, all");
             }
         }
     }

@@ -48,8 +48,10 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
             out.obstacles.push(Obstacle { dir: d.unit(), dist, grown_radius: grown, wall: false });
         }
     };
-    for o in w.near_x(p.x - range - 2.0 * rr, p.x + range + 2.0 * rr) {
-        push_circle(o.centre(), o.r + rr);
+    for o in w.near(p, range + rr) {
+        if (o.y - p.y).abs() <= o.r + rr + range {
+            push_circle(o.centre(), o.r + rr);
+        }
     }
     for &q in s.others {
         push_circle(q, 2.0 * rr);
@@ -67,7 +69,7 @@ mod tests {
         let w = World::new(20.0, 20.0, vec![Circle { x: 10.0, y: 5.0, r: 1.0 }, Circle { x: 18.0, y: 18.0, r: 1.0 }]).unwrap();
         let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
         let others = [Vec2::new(5.0, 8.0)];
-        let s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(5.0, 5.0), heading: 0.0, others: &others, t: 0 };
+        let s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(5.0, 5.0), heading_dir: Vec2::from_angle(0.0), others: &others, t: 0 };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);
         // left wall (gap 4.5) and bottom wall (gap 4.5) are out; the circle at x=10 (gap 3.5) and the robot (gap 2) in

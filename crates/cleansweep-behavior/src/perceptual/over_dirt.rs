@@ -31,7 +31,11 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let d = u * len;
     let mut frac: f64 = 1.0;
     let end = p + d;
+    let (ylo, yhi) = (p.y.min(end.y) - w.robot_radius, p.y.max(end.y) + w.robot_radius);
     for o in w.near_x(p.x.min(end.x) - w.robot_radius, p.x.max(end.x) + w.robot_radius) {
+        if o.y + o.r < ylo || o.y - o.r > yhi {
+            continue;
+        }
         if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + w.robot_radius) {
             frac = frac.min(f);
         }
@@ -53,7 +57,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let p = s.position;
     let half = s.world.swath_width / 2.0;
     let end = if ahead > 0.0 {
-        let u = cleansweep_world::Vec2::from_angle(s.heading);
+        let u = s.heading_dir;
         p + u * clear_distance(s, p, u, ahead)
     } else {
         p
@@ -74,7 +78,7 @@ mod tests {
         // clean the row y in [5, 6) up to x = 8
         dirt.clean_segment(Vec2::new(0.5, 5.5), Vec2::new(7.5, 5.5), 0.5);
         // leave only cells well beyond the obstacle dirty in that row
-        let mut s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(4.5, 5.5), heading: 0.0, others: &[], t: 0 };
+        let mut s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);
         assert!(!out.flag, "clean under the robot");
@@ -82,7 +86,7 @@ mod tests {
         assert!(!out.flag, "cell 8's centre is 1.0 beyond the end of a 3-unit look");
         sense(&[3.6], &s, &mut out);
         assert!(out.flag, "cell 8's centre is 0.4 beyond the end of a 3.6-unit look");
-        s.heading = std::f64::consts::PI;
+        s.heading_dir = Vec2::from_angle(std::f64::consts::PI);
         sense(&[3.6], &s, &mut out);
         assert!(!out.flag, "behind is clean");
         // ahead of the obstacle: the clear stretch ends at x = 8.5
