@@ -44,7 +44,7 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
         colour = AGENT_COLOURS[a % len(AGENT_COLOURS)]
         # segment k goes from point k to point k + 1; its style is the vacuum flag of point k + 1
         seg_vac = vac[1:]
-        for on, style, lw in ((True, "solid", 0.9), (False, (0, (2.5, 2.0)), 0.7)):
+        for on, style, lw in ((True, "solid", 0.7), (False, (0, (2.5, 2.0)), 0.6)):
             lines = [np.column_stack([x[a0 : b0 + 1], y[a0 : b0 + 1]]) for a0, b0 in _runs(seg_vac == on)]
             if lines:
                 ax.add_collection(LineCollection(lines, colors=colour, linestyles=style, linewidths=lw))
@@ -54,8 +54,7 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     ax.set_xlim(-1, w + 1)
     ax.set_ylim(-1, h + 1)
     ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
+    ax.axis("off")
     ttc = summary.get("time_to_clean")
     when = f"t = {until}" if until is not None else (f"clean at t = {ttc}" if ttc is not None else f"stopped at t = {summary['steps']}")
     ax.set_title(

@@ -1,0 +1,5 @@
+import sys
+
+from cleansweep.cli import main
+
+sys.exit(main())

@@ -1,0 +1,269 @@
+"""The ``cleansweep`` command line.
+
+Every subcommand has ``--help``. Bad input gets one line on stderr saying what is wrong and exit
+status 2; nothing already on disk is replaced without ``--force``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from cleansweep._core import CleansweepError
+
+PROG = "cleansweep"
+
+
+class UsageError(Exception):
+    pass
+
+
+def _fail(msg: str, code: int = 2) -> int:
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
+    return code
+
+
+def _parse_set(items: list[str]) -> dict[str, float]:
+    out: dict[str, float] = {}
+    for item in items or []:
+        name, eq, value = item.partition("=")
+        if not eq or not name:
+            raise UsageError(f"--set expects NAME=VALUE, got `{item}`")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise UsageError(f"--set {name}: `{value}` is not a number") from None
+    return out
+
+
+def _summary_table(summary: dict, out_dir: Path | None):
+    from rich.console import Console
+    from rich.table import Table
+
+    lb = summary["lower_bound"]
+    t = Table(title=f"cleansweep run: seed {summary['seed']}, {summary['agents']} agent(s)", show_header=True)
+    t.add_column("figure")
+    t.add_column("value", justify="right")
+    t.add_column("paper (1 agent)", justify="right")
+
+    def tu(v):
+        return "not reached" if v is None else f"{v:,}"
+
+    t.add_row("time to clean", tu(summary["time_to_clean"]), "7,692")
+    t.add_row("time in vacuum state", f"{summary['vacuum_fraction']:.1%}", "71%")
+    ratio = summary["ratio_to_lower_bound"]
+    t.add_row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", f"{7692 / lb:.2f}x")
+    t.add_row("lower bound", f"{lb:,.0f}", "")
+    for key, label in (("0.9", "90%"), ("0.95", "95%"), ("0.99", "99%"), ("1.0", "100%")):
+        v = summary["milestones"][key]
+        t.add_row(f"coverage {label} at", tu(v) + ("" if v is None else f"  ({v / lb:.2f}x LB)"), "")
+    t.add_row("final coverage", f"{summary['coverage']:.2%}", "")
+    for state, v in summary["time_by_state"].items():
+        total = sum(summary["time_by_state"].values()) or 1
+        t.add_row(f"  {state}", f"{v:,} ({v / total:.0%})", "")
+    t.add_row("path length", f"{summary['path_length']:,.0f}", "")
+    t.add_row("collisions", f"{summary['collisions']:,}", "")
+    console = Console()
+    console.print(t)
+    if out_dir is not None:
+        console.print(f"run directory: {out_dir}")
+        if (out_dir / "figure.png").exists():
+            console.print(f"figure:        {out_dir / 'figure.png'}")
+
+
+def cmd_run(a) -> int:
+    from cleansweep.api import run
+
+    params = _parse_set(a.set)
+    out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
+    if out.exists() and not a.force and not a.no_save:
+        return _fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    r = run(world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, preset=a.preset, params=params)
+    if not a.no_save:
+        r.save(out, force=a.force, figure=not a.no_figure)
+    if a.json:
+        print(json.dumps(r.summary, indent=2))
+    elif not a.quiet:
+        _summary_table(r.summary, None if a.no_save else out)
+    return 0
+
+
+def cmd_schemas(a) -> int:
+    from cleansweep.registry import operators, schemas
+
+    if a.json:
+        print(json.dumps({"schemas": schemas(), "operators": operators()}, indent=2))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    console = Console()
+    for cls in ("perceptual", "motor"):
+        t = Table(title=f"{cls} schemas", show_lines=True)
+        t.add_column("name")
+        t.add_column("parameters (default, range)")
+        t.add_column("takes / gives")
+        t.add_column("what it does")
+        for s in schemas():
+            if s["class"] != cls:
+                continue
+            ps = []
+            for p in s["params"]:
+                kind = p["kind"]
+                if isinstance(kind, dict):
+                    choices = kind["choice"]
+                    ps.append(f"{p['name']} = {choices[int(p['default'])]} ({' | '.join(choices)})")
+                elif kind == "bool":
+                    ps.append(f"{p['name']} = {'true' if p['default'] else 'false'}")
+                else:
+                    unit = f" {p['unit']}" if p["unit"] else ""
+                    ps.append(f"{p['name']} = {p['default']:g}{unit} [{p['min']:g}, {p['max']:g}]")
+            if s["output"]:
+                io = f"gives {s['output']}"
+            else:
+                io = ", ".join(
+                    (i["percept"] or "any percept") + ("" if i["required"] else " (optional)") for i in s["inputs"]
+                ) or "-"
+            t.add_row(f"{s['name']}\n({s['paper_name']})", "\n".join(ps) or "-", io, f"{s['doc']}\n[dim]{s['source']}[/dim]")
+        console.print(t)
+    t = Table(title="coordination operators", show_lines=True)
+    t.add_column("operator")
+    t.add_column("class")
+    t.add_column("what it does")
+    for o in operators():
+        t.add_row(f"@{o['name']}", o["class"], f"{o['doc']}\n[dim]{o['source']}[/dim]")
+    console.print(t)
+    return 0
+
+
+def cmd_params(a) -> int:
+    from cleansweep.registry import task_parameters
+
+    ps = task_parameters()
+    if a.json:
+        print(json.dumps(ps, indent=2))
+        return 0
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title="vacuuming task parameters (cleansweep run --set NAME=VALUE)")
+    t.add_column("name")
+    t.add_column("paper preset", justify="right")
+    t.add_column("range")
+    t.add_column("meaning")
+    for p in ps:
+        t.add_row(p["name"], f"{p['paper']:g}", f"[{p['min']:g}, {p['max']:g}]" + (" whole" if p["whole"] else ""), p["doc"])
+    Console().print(t)
+    return 0
+
+
+def cmd_verify(a) -> int:
+    from cleansweep.verify import verify_run_dir
+
+    rec, bad = verify_run_dir(Path(a.run_dir))
+    if bad:
+        for b in bad:
+            print(f"{a.run_dir}: mismatch: {b}", file=sys.stderr)
+        return 1
+    print(
+        f"{a.run_dir}: ok: coverage {rec['coverage']:.4f}, time to clean {rec['time_to_clean']}, milestones, "
+        f"time by state, path length and {rec['agents'] * (rec['steps'] + 1)} positions without overlap "
+        "agree with summary.json"
+    )
+    return 0
+
+
+def cmd_figure(a) -> int:
+    from cleansweep.figure import draw_run_dir
+
+    out = Path(a.out) if a.out else None
+    target = out or Path(a.run_dir) / "figure.png"
+    if target.exists() and not a.force:
+        return _fail(f"{target} already exists; pass --force to replace it, or choose another --out")
+    print(draw_run_dir(Path(a.run_dir), out, until=a.until))
+    return 0
+
+
+def _nonneg_int(name):
+    def conv(v: str) -> int:
+        try:
+            n = int(v)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a whole number, got `{v}`") from None
+        if n < 0:
+            raise argparse.ArgumentTypeError(f"{name} must not be negative, got {n}")
+        return n
+
+    return conv
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog=PROG,
+        description="Behavior-based vacuuming robots after MacKenzie & Balch, 'Making a Clean Sweep' (1993).",
+    )
+    p.add_argument("--version", action="version", version=f"{PROG} 0.1.0")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    r = sub.add_parser("run", help="run the paper's vacuuming task and write a run directory", description=(
+        "Run the paper's vacuuming task A_vt in the paper's room (64 x 64, 15%% obstacles, generated from the seed) "
+        "and write world.json, trace.csv, summary.json and figure.png into the run directory."))
+    r.add_argument("--seed", type=_nonneg_int("--seed"), default=0, help="the run's seed: the room and every random draw (default 0)")
+    r.add_argument("--agents", type=_nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
+    r.add_argument("--max-steps", type=_nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
+    r.add_argument("--world", default="paper", help="the world (default: paper)")
+    r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
+    r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a task parameter (see `cleansweep params`); repeatable")
+    r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
+    r.add_argument("--force", action="store_true", help="replace the run directory if it exists")
+    r.add_argument("--no-figure", action="store_true", help="do not draw figure.png")
+    r.add_argument("--no-save", action="store_true", help="write nothing; only print the summary")
+    r.add_argument("--json", action="store_true", help="print summary.json instead of the table")
+    r.add_argument("--quiet", action="store_true", help="print nothing")
+    r.set_defaults(func=cmd_run)
+
+    s = sub.add_parser("schemas", help="list every schema and coordination operator", description="List the registry: every perceptual and motor schema with its parameters, and every coordination operator.")
+    s.add_argument("--json", action="store_true", help="as JSON")
+    s.set_defaults(func=cmd_schemas)
+
+    pa = sub.add_parser("params", help="list the vacuuming task's parameters and the paper preset", description="List the named parameters of the vacuuming task, their ranges and the paper preset's values.")
+    pa.add_argument("--json", action="store_true", help="as JSON")
+    pa.set_defaults(func=cmd_params)
+
+    v = sub.add_parser("verify", help="recompute a run directory's figures from world.json and trace.csv", description=(
+        "Recompute coverage, time to clean, milestones, time by state and path length from world.json and trace.csv, "
+        "check that no position overlaps anything and no step exceeds the maximum speed, and compare with summary.json. "
+        "Exit 0 when all agree, 1 otherwise."))
+    v.add_argument("run_dir", help="a run directory written by `cleansweep run`")
+    v.set_defaults(func=cmd_verify)
+
+    f = sub.add_parser("figure", help="redraw a run directory's figure", description="Draw a run directory like the paper's Figure 4 (or its state at time --until).")
+    f.add_argument("run_dir")
+    f.add_argument("--out", help="PNG file to write (default RUN_DIR/figure.png)")
+    f.add_argument("--until", type=_nonneg_int("--until"), help="draw the path up to this time unit")
+    f.add_argument("--force", action="store_true", help="replace the PNG if it exists")
+    f.set_defaults(func=cmd_figure)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    a = parser.parse_args(argv)
+    try:
+        return a.func(a)
+    except UsageError as e:
+        return _fail(str(e))
+    except CleansweepError as e:
+        return _fail(str(e))
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
