@@ -33,6 +33,29 @@ SPACE = {
 }
 
 
+# Where the search starts: the lab's values as SCHEMAS.md collects them (MissionLab/TeamBots gains, noise
+# ~1 while wandering and ~0.2 while pursuing) with the prototype's saturating goal and probe gains.
+START = {
+    "obstacle.range": 1.0,
+    "avoid.gain": 0.4,
+    "avoid.sphere": 0.4,
+    "avoid.safety": 0.0,
+    "noise.persistence": 10,
+    "noise.forage": 1.0,
+    "noise.acquire": 0.2,
+    "noise.vacuum": 0.1,
+    "goal.gain": 4.5,
+    "probe.gain": 1.5,
+    "probe.sphere": 1.0,
+    "dirt.range": 91.0,
+    "dirt.visible_only": 1,
+    "dirt.give_up": 200,
+    "dirt.ignore_for": 300,
+    "over_dirt.ahead": 6.0,
+    "fsa.lost_goal": 1,
+}
+
+
 def score(params, seeds):
     out = [json.loads(s) for s in core.run_batch(seeds, 1, 60000, params=params)]
     ttc = statistics.median([s["time_to_clean"] or 10**9 for s in out])
@@ -57,7 +80,7 @@ def main():
     a = ap.parse_args()
     rng = random.Random(a.seed)
     seeds = list(range(1000, 1030))
-    base = {name: value for name, _doc, _lo, _hi, _whole, value in core.task_parameters()}
+    base = dict(START)
     best = (score(base, seeds), base)
     rows = []
     print("start", best[0], flush=True)

@@ -90,51 +90,57 @@ def cmd_run(a) -> int:
     return 0
 
 
+def _param_line(p: dict) -> str:
+    kind = p["kind"]
+    if isinstance(kind, dict):
+        choices = kind["choice"]
+        value = f"{choices[int(p['default'])]}  (one of {', '.join(choices)})"
+    elif kind == "bool":
+        value = "true" if p["default"] else "false"
+    else:
+        unit = f" {p['unit']}" if p["unit"] else ""
+        value = f"{p['default']:g}{unit}  [{p['min']:g}, {p['max']:g}]" + ("  whole" if kind == "int" else "")
+    return f"      {p['name']:<15} = {value:<34} {p['doc']}"
+
+
+def schemas_text() -> str:
+    """The registry as plain text (what `cleansweep schemas` prints)."""
+    from cleansweep.registry import operators, schemas
+
+    out = []
+    for cls in ("perceptual", "motor"):
+        out.append(f"{cls.upper()} SCHEMAS")
+        for s in schemas():
+            if s["class"] != cls:
+                continue
+            if s["output"]:
+                io = f"percept: {s['output']}"
+            elif s["inputs"]:
+                io = "embeds: " + ", ".join(
+                    (i["percept"] or "any perceptual schema") + ("" if i["required"] else " (optional)") for i in s["inputs"]
+                )
+            else:
+                io = "embeds no perceptual schema"
+            out.append(f"  {s['name']}  (paper: {s['paper_name']}; {io})")
+            out.append(f"      {s['doc']}")
+            out.extend(_param_line(p) for p in s["params"])
+            out.append(f"      source: {s['source']}")
+            out.append("")
+    out.append("COORDINATION OPERATORS")
+    for o in operators():
+        out.append(f"  @{o['name']}  ({o['class']})")
+        out.append(f"      {o['doc']}")
+        out.append(f"      source: {o['source']}")
+    return "\n".join(out) + "\n"
+
+
 def cmd_schemas(a) -> int:
     from cleansweep.registry import operators, schemas
 
     if a.json:
         print(json.dumps({"schemas": schemas(), "operators": operators()}, indent=2))
-        return 0
-    from rich.console import Console
-    from rich.table import Table
-
-    console = Console()
-    for cls in ("perceptual", "motor"):
-        t = Table(title=f"{cls} schemas", show_lines=True)
-        t.add_column("name")
-        t.add_column("parameters (default, range)")
-        t.add_column("takes / gives")
-        t.add_column("what it does")
-        for s in schemas():
-            if s["class"] != cls:
-                continue
-            ps = []
-            for p in s["params"]:
-                kind = p["kind"]
-                if isinstance(kind, dict):
-                    choices = kind["choice"]
-                    ps.append(f"{p['name']} = {choices[int(p['default'])]} ({' | '.join(choices)})")
-                elif kind == "bool":
-                    ps.append(f"{p['name']} = {'true' if p['default'] else 'false'}")
-                else:
-                    unit = f" {p['unit']}" if p["unit"] else ""
-                    ps.append(f"{p['name']} = {p['default']:g}{unit} [{p['min']:g}, {p['max']:g}]")
-            if s["output"]:
-                io = f"gives {s['output']}"
-            else:
-                io = ", ".join(
-                    (i["percept"] or "any percept") + ("" if i["required"] else " (optional)") for i in s["inputs"]
-                ) or "-"
-            t.add_row(f"{s['name']}\n({s['paper_name']})", "\n".join(ps) or "-", io, f"{s['doc']}\n[dim]{s['source']}[/dim]")
-        console.print(t)
-    t = Table(title="coordination operators", show_lines=True)
-    t.add_column("operator")
-    t.add_column("class")
-    t.add_column("what it does")
-    for o in operators():
-        t.add_row(f"@{o['name']}", o["class"], f"{o['doc']}\n[dim]{o['source']}[/dim]")
-    console.print(t)
+    else:
+        sys.stdout.write(schemas_text())
     return 0
 
 

@@ -14,8 +14,9 @@
 //! Two choices the paper leaves open: b3 and b6 share one detect-dirt module (the goal pursued is the
 //! dirt the FSA saw), and acquire falls back to forage when that module loses its goal (the target was
 //! cleaned, or given up). Without the latter, a robot whose goal vanished stays in acquire with no
-//! pull, drifting on the acquire state's weak noise: in the paper room that cost up to 18,000 time
-//! units on a seed. `fsa.lost_goal = 0` restores the literal three-transition FSA.
+//! pull, drifting on the acquire state's weak noise (seen with line-of-sight sensing, where a search
+//! can come back empty). `fsa.lost_goal = 0` restores the literal three-transition FSA; with the paper
+//! preset both give the same runs (docs/paper-preset.md).
 //!
 //! The paper gives no gains. [`TaskParams::paper`] is the preset chosen to reproduce its single-agent
 //! figures (see `docs/paper-preset.md` for the search and the sensitivity table).

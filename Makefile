@@ -1,0 +1,64 @@
+# cleansweep: one target per task. CI runs `make test`, the same command a person runs.
+#
+#   make demo     build everything into .venv and run the paper's room (seed 0)
+#   make test     build, then every Rust and Python test
+#   make bench    the engine benchmark (agent-steps/s, time per run, peak memory) and criterion
+#   make lint     clippy and rustfmt --check
+#   make fmt      format the Rust code
+#   make preset-search / preset-doc   regenerate the paper preset's search and its docs page
+
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.cleansweep-deps
+BUILT  := $(VENV)/.cleansweep-built
+SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
+
+.PHONY: demo test test-rust test-python develop bench lint fmt preset-search preset-doc clean
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "pytest>=7"
+	touch $@
+
+# the Rust extension, built in release mode into the virtual environment
+$(BUILT): $(STAMP) $(SOURCES)
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet
+	touch $@
+
+develop: $(BUILT)
+
+demo: $(BUILT)
+	$(VENV)/bin/cleansweep run --seed 0 --out runs/demo --force
+	@echo
+	@echo "The paper's room, seed 0: the figure is runs/demo/figure.png"
+
+test: test-rust test-python
+
+test-rust:
+	cargo test --workspace --exclude cleansweep-py
+
+test-python: $(BUILT)
+	$(PY) -m pytest -q
+
+bench: $(BUILT)
+	cargo run --release -q -p cleansweep-bench -- --seeds 30
+	cargo run --release -q -p cleansweep-bench -- --seeds 30 --trace
+	cargo bench -p cleansweep-bench
+
+lint:
+	cargo clippy --workspace --all-targets -- -D warnings
+	cargo fmt --all -- --check
+
+fmt:
+	cargo fmt --all
+
+preset-search: $(BUILT)
+	$(PY) tools/search_paper_preset.py --trials 250 --out docs/data/paper-search.csv
+
+preset-doc: $(BUILT)
+	$(PY) tools/paper_preset_doc.py > docs/paper-preset.md
+
+clean:
+	rm -rf target $(VENV) runs

@@ -1,0 +1,100 @@
+import json
+
+import pytest
+
+from conftest import assert_clean_error
+
+
+def test_every_command_has_help(run_cli):
+    code, out, _ = run_cli("--help")
+    assert code == 0 and "run" in out and "schemas" in out
+    for cmd in ("run", "schemas", "params", "verify", "figure"):
+        code, out, err = run_cli(cmd, "--help")
+        assert code == 0, err
+        assert "usage: cleansweep " + cmd in out
+
+
+def test_run_end_to_end(run_cli, tmp_path):
+    out = tmp_path / "demo"
+    code, stdout, err = run_cli("run", "--seed", "0", "--out", out)
+    assert code == 0, err
+    assert "time to clean" in stdout and "7,692" in stdout and "coverage 99% at" in stdout
+    assert str(out / "figure.png") in stdout.replace("\n", "")
+    s = json.loads((out / "summary.json").read_text())
+    assert s["seed"] == 0 and s["completed"]
+    code, stdout, err = run_cli("verify", out)
+    assert code == 0 and "ok" in stdout, err
+    # the same run again does not overwrite
+    before = (out / "trace.csv").read_bytes()
+    code, o, e = run_cli("run", "--seed", "3", "--out", out)
+    assert_clean_error(code, o, e, "already exists", "--force")
+    assert (out / "trace.csv").read_bytes() == before
+    code, o, e = run_cli("run", "--seed", "3", "--out", out, "--force", "--max-steps", "100", "--quiet")
+    assert code == 0 and o == ""
+    assert json.loads((out / "summary.json").read_text())["seed"] == 3
+    # a figure at a snapshot time, not over an existing file
+    code, o, e = run_cli("figure", out, "--until", "50")
+    assert_clean_error(code, o, e, "already exists")
+    code, o, e = run_cli("figure", out, "--until", "50", "--out", tmp_path / "t50.png")
+    assert code == 0 and (tmp_path / "t50.png").exists()
+
+
+def test_json_output(run_cli):
+    code, out, err = run_cli("run", "--seed", "4", "--max-steps", "200", "--no-save", "--json")
+    assert code == 0, err
+    s = json.loads(out)
+    assert s["steps"] == 200 and s["seed"] == 4
+
+
+@pytest.mark.parametrize(
+    "args, needles",
+    [
+        (["run", "--seed", "-1"], ["--seed must not be negative"]),
+        (["run", "--seed", "abc"], ["--seed must be a whole number"]),
+        (["run", "--seed", str(2**64)], ["seed must be in"]),
+        (["run", "--max-steps", "0", "--no-save"], ["max_steps must be in"]),
+        (["run", "--agents", "0", "--no-save"], ["agents must be in"]),
+        (["run", "--set", "avoid.gian=2", "--no-save"], ["unknown task parameter `avoid.gian`", "avoid.gain"]),
+        (["run", "--set", "avoid.gain=lots", "--no-save"], ["not a number"]),
+        (["run", "--set", "avoid.gain", "--no-save"], ["NAME=VALUE"]),
+        (["run", "--set", "dirt.range=-5", "--no-save"], ["dirt.range", "must be in"]),
+        (["run", "--preset", "fast", "--no-save"], ["unknown preset `fast`"]),
+        (["run", "--world", "house", "--no-save"], ["unknown world `house`"]),
+        (["runn"], ["invalid choice"]),
+        (["verify", "/nonexistent/run"], ["not a directory"]),
+    ],
+)
+def test_bad_input_is_one_clear_line_and_exit_2(run_cli, args, needles):
+    code, out, err = run_cli(*args)
+    assert_clean_error(code, out, err, *needles)
+
+
+def test_unwritable_output_folder(run_cli, tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code, out, err = run_cli("run", "--max-steps", "10", "--out", blocker / "run")
+    assert_clean_error(code, out, err, "cannot write")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
+
+
+def test_verify_rejects_a_broken_run_directory(run_cli, tmp_path):
+    code, out, err = run_cli("run", "--max-steps", "300", "--out", tmp_path / "r", "--no-figure", "--quiet")
+    assert code == 0, err
+    s = json.loads((tmp_path / "r" / "summary.json").read_text())
+    s["path_length"] += 1.0
+    (tmp_path / "r" / "summary.json").write_text(json.dumps(s))
+    code, out, err = run_cli("verify", tmp_path / "r")
+    assert code == 1 and "path_length" in err and "Traceback" not in err
+
+
+def test_schemas_and_params_list_the_registry(run_cli):
+    code, out, err = run_cli("schemas", "--json")
+    assert code == 0, err
+    reg = json.loads(out)
+    assert len(reg["schemas"]) == 10 and len(reg["operators"]) == 4
+    code, out, err = run_cli("schemas")
+    assert code == 0
+    for name in ("avoid_static_obstacle", "detect_dirt", "null_motor", "@fsa", "persistence"):
+        assert name in out
+    code, out, err = run_cli("params")
+    assert code == 0 and "over_dirt.ahead" in out
