@@ -98,3 +98,11 @@ def test_schemas_and_params_list_the_registry(run_cli):
         assert name in out
     code, out, err = run_cli("params")
     assert code == 0 and "over_dirt.ahead" in out
+
+
+def test_reference_docs_match_the_registry(run_cli):
+    from conftest import ROOT
+
+    code, out, err = run_cli("schemas", "--markdown")
+    assert code == 0, err
+    assert (ROOT / "docs" / "schemas.md").read_text() == out, "regenerate: cleansweep schemas --markdown > docs/schemas.md"

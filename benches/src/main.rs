@@ -3,6 +3,8 @@
 //! Runs the paper's task on seeds 0..N (one thread), then prints the engine's throughput in
 //! agent-steps per second, the median wall time of one whole run (world generation included),
 //! the peak resident memory of the process, and the medians of the run figures.
+//! `--repeat R` runs the seeds R times and reports the best pass (the machine's other load only ever
+//! slows a pass down); `--trace` records the per-tick trace as `cleansweep run` does.
 
 use cleansweep_behavior::TaskParams;
 use cleansweep_sim::{run, BehaviorSpec, RunConfig};
@@ -28,6 +30,7 @@ fn main() {
     let mut seeds = 30u64;
     let mut agents = 1usize;
     let mut trace = false;
+    let mut repeat = 1usize;
     let mut params = TaskParams::paper();
     let mut i = 0;
     while i < args.len() {
@@ -41,6 +44,10 @@ fn main() {
                 i += 1;
             }
             "--trace" => trace = true,
+            "--repeat" => {
+                repeat = args[i + 1].parse().expect("--repeat R");
+                i += 1;
+            }
             "--set" => {
                 let (k, v) = args[i + 1].split_once('=').expect("--set name=value");
                 params.set(k, v.parse().expect("a number")).unwrap_or_else(|e| panic!("{e}"));
@@ -83,9 +90,22 @@ fn main() {
         p99.push(s.milestones.p99.map_or(f64::INFINITY, |t| t as f64) / s.lower_bound);
         ratio.push(s.ratio_to_lower_bound.unwrap_or(f64::INFINITY));
     }
-    let wall = start.elapsed().as_secs_f64();
+    let mut wall = start.elapsed().as_secs_f64();
+    // further passes over the same seeds: the best pass is the least disturbed by other load
+    for _ in 1..repeat {
+        let t0 = Instant::now();
+        for seed in 0..seeds {
+            let mut cfg = RunConfig::paper(seed);
+            cfg.agents = agents;
+            cfg.record_trace = trace;
+            cfg.behavior = BehaviorSpec::Task(params.clone());
+            std::hint::black_box(run(&cfg).expect("valid"));
+        }
+        wall = wall.min(t0.elapsed().as_secs_f64());
+    }
     println!("runs                 {seeds} (agents {agents}, trace {})", if trace { "on" } else { "off" });
-    println!("agent-steps/s        {:.0}", agent_steps as f64 / wall);
+    println!("agent-steps/s        {:.0}  (best of {repeat} passes, world generation included)", agent_steps as f64 / wall);
+    println!("mean run time        {:.2} ms  (best pass)", wall / seeds as f64 * 1e3);
     println!("median run time      {:.2} ms", median(&mut times) * 1e3);
     println!("peak memory (VmHWM)  {} KiB", peak_rss_kib().map_or("?".into(), |k| k.to_string()));
     println!("median time_to_clean {:.0}  (incomplete {incomplete})", median(&mut ttc));

@@ -134,11 +134,60 @@ def schemas_text() -> str:
     return "\n".join(out) + "\n"
 
 
+def schemas_markdown() -> str:
+    """The registry as the reference page docs/schemas.md (`cleansweep schemas --markdown`)."""
+    from cleansweep.registry import operators, schemas
+
+    out = [
+        "# Schema and operator reference",
+        "",
+        "Generated from the engine's registry by `cleansweep schemas --markdown > docs/schemas.md`; a test checks that",
+        "this page matches the registry. Parameter names are what the builder (and the behavior language) accept.",
+        "",
+    ]
+    for cls in ("perceptual", "motor"):
+        out += [f"## {cls.capitalize()} schemas", ""]
+        for s in schemas():
+            if s["class"] != cls:
+                continue
+            out += [f"### `{s['name']}` ({s['paper_name']})", "", s["doc"], ""]
+            if s["output"]:
+                out.append(f"Percept: **{s['output']}**.")
+            elif s["inputs"]:
+                out.append(
+                    "Embeds: "
+                    + ", ".join(f"**{i['percept'] or 'any perceptual schema'}**" + ("" if i["required"] else " (optional)") for i in s["inputs"])
+                    + "."
+                )
+            else:
+                out.append("Embeds no perceptual schema.")
+            out.append("")
+            if s["params"]:
+                out += ["| parameter | default | range | unit | meaning |", "|---|---|---|---|---|"]
+                for p in s["params"]:
+                    kind = p["kind"]
+                    if isinstance(kind, dict):
+                        default, rng = kind["choice"][int(p["default"])], " / ".join(kind["choice"])
+                    elif kind == "bool":
+                        default, rng = ("true" if p["default"] else "false"), "true / false"
+                    else:
+                        default, rng = f"{p['default']:g}", f"{p['min']:g} to {p['max']:g}" + (", whole" if kind == "int" else "")
+                    out.append(f"| `{p['name']}` | {default} | {rng} | {p['unit']} | {p['doc']} |")
+                out.append("")
+            out += [f"Source: {s['source']}.", ""]
+    out += ["## Coordination operators", "", "| operator | class | what it does | source |", "|---|---|---|---|"]
+    for o in operators():
+        out.append(f"| `@{o['name']}` | {o['class']} | {o['doc']} | {o['source']} |")
+    return "\n".join(out) + "\n"
+
+
 def cmd_schemas(a) -> int:
     from cleansweep.registry import operators, schemas
 
     if a.json:
         print(json.dumps({"schemas": schemas(), "operators": operators()}, indent=2))
+    elif a.markdown:
+        sys.stdout.write(schemas_markdown())
     else:
         sys.stdout.write(schemas_text())
     return 0
@@ -233,6 +282,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("schemas", help="list every schema and coordination operator", description="List the registry: every perceptual and motor schema with its parameters, and every coordination operator.")
     s.add_argument("--json", action="store_true", help="as JSON")
+    s.add_argument("--markdown", action="store_true", help="as the reference page docs/schemas.md")
     s.set_defaults(func=cmd_schemas)
 
     pa = sub.add_parser("params", help="list the vacuuming task's parameters and the paper preset", description="List the named parameters of the vacuuming task, their ranges and the paper preset's values.")

@@ -21,6 +21,20 @@ pub struct DirtGrid {
     by: usize,
     /// One bit per cell of each 8 x 8 block (bit `(j % 8) * 8 + i % 8`), set while the cell is dirty.
     block_bits: Vec<u64>,
+    /// The same bits by row: row `j` is `words` 64-bit words, bit `i % 64` of word `i / 64`. Range tests
+    /// over a row become a few word operations instead of a branch per cell.
+    row_bits: Vec<u64>,
+    words: usize,
+}
+
+/// The set bits of `word` within `[lo, hi)` (bit positions in 0..64).
+#[inline]
+fn bits_in(word: u64, lo: usize, hi: usize) -> u64 {
+    if lo >= hi {
+        return 0;
+    }
+    let upper = if hi >= 64 { u64::MAX } else { (1u64 << hi) - 1 };
+    word & upper & !((1u64 << lo) - 1)
 }
 
 impl DirtGrid {
@@ -39,11 +53,14 @@ impl DirtGrid {
             bx,
             by,
             block_bits: vec![0; bx * by],
+            row_bits: vec![0; ny * nx.div_ceil(64)],
+            words: nx.div_ceil(64),
         };
         for j in 0..ny {
             for i in 0..nx {
                 if g.dirty[j * nx + i] {
                     g.block_bits[(j / BLOCK) * bx + i / BLOCK] |= Self::bit(i, j);
+                    g.row_bits[j * g.words + i / 64] |= 1 << (i % 64);
                 }
             }
         }
@@ -85,35 +102,78 @@ impl DirtGrid {
         self.cleaned == self.cleanable
     }
 
+    /// The dirty cells of row `j` with `i0 <= i < i1`, in order.
+    #[inline]
+    fn dirty_in_row(&self, j: usize, i0: usize, i1: usize) -> impl Iterator<Item = usize> + '_ {
+        let base = j * self.words;
+        (i0 / 64..i1.div_ceil(64)).flat_map(move |w| {
+            let lo = i0.saturating_sub(w * 64).min(64);
+            let hi = (i1 - w * 64).min(64);
+            let mut bits = bits_in(self.row_bits[base + w], lo, hi);
+            std::iter::from_fn(move || {
+                if bits == 0 {
+                    return None;
+                }
+                let k = bits.trailing_zeros() as usize;
+                bits &= bits - 1;
+                Some(w * 64 + k)
+            })
+        })
+    }
+
     /// Clean every dirty cell whose centre lies within `half` of the segment `a`-`b`; returns how many.
     pub fn clean_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
+        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
         let h2 = half * half;
         let mut n = 0;
-        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
         for j in j0..j1 {
-            for i in i0..i1 {
+            // collect first: the row's bits change as cells are cleaned
+            let mut hit = [0usize; 8];
+            let mut m = 0;
+            for i in self.dirty_in_row(j, i0, i1) {
                 let k = j * self.nx + i;
-                if self.dirty[k] && segment_dist2(a, b, self.centre(k)) <= h2 {
-                    self.dirty[k] = false;
-                    self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
-                    n += 1;
+                if segment_dist2(a, b, self.centre(k)) <= h2 {
+                    if m == hit.len() {
+                        break;
+                    }
+                    hit[m] = i;
+                    m += 1;
                 }
+            }
+            for &i in &hit[..m] {
+                self.dirty[j * self.nx + i] = false;
+                self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
+                self.row_bits[j * self.words + i / 64] &= !(1 << (i % 64));
+            }
+            n += m;
+            if m == hit.len() {
+                // more than 8 cells of one row in one move: only a long segment does that
+                n += self.clean_row_rest(a, b, half, j, i0, i1);
             }
         }
         self.cleaned += n;
         n
     }
 
+    fn clean_row_rest(&mut self, a: Vec2, b: Vec2, half: f64, j: usize, i0: usize, i1: usize) -> usize {
+        let mut n = 0;
+        for i in i0..i1 {
+            let k = j * self.nx + i;
+            if self.dirty[k] && segment_dist2(a, b, self.centre(k)) <= half * half {
+                self.dirty[k] = false;
+                self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
+                self.row_bits[j * self.words + i / 64] &= !(1 << (i % 64));
+                n += 1;
+            }
+        }
+        n
+    }
+
     /// Whether any dirty cell's centre lies within `half` of the segment `a`-`b`.
     pub fn any_dirty_near_segment(&self, a: Vec2, b: Vec2, half: f64) -> bool {
-        let h2 = half * half;
         let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
-        (j0..j1).any(|j| {
-            (i0..i1).any(|i| {
-                let k = j * self.nx + i;
-                self.dirty[k] && segment_dist2(a, b, self.centre(k)) <= h2
-            })
-        })
+        let h2 = half * half;
+        (j0..j1).any(|j| self.dirty_in_row(j, i0, i1).any(|i| segment_dist2(a, b, self.centre(j * self.nx + i)) <= h2))
     }
 
     /// Number of index blocks along x and y.
@@ -216,6 +276,25 @@ mod tests {
         assert!((g.coverage() - 0.1).abs() < 1e-12);
         assert!(!g.any_dirty_near_segment(Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5), 0.5));
         assert!(g.any_dirty_near_segment(Vec2::new(0.5, 1.0), Vec2::new(0.5, 1.0), 0.5));
+    }
+
+    #[test]
+    fn long_segments_and_wide_rooms() {
+        // a room wider than one 64-bit word per row, swept along its whole length
+        let w = World::empty(100.0, 4.0).unwrap();
+        let mut g = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 2.0)]));
+        assert!(g.any_dirty_near_segment(Vec2::new(70.0, 1.5), Vec2::new(70.0, 1.5), 0.5));
+        assert_eq!(g.clean_segment(Vec2::new(0.5, 1.5), Vec2::new(99.5, 1.5), 0.5), 100);
+        assert!(!g.any_dirty_near_segment(Vec2::new(0.5, 1.5), Vec2::new(99.5, 1.5), 0.5));
+        // a long diagonal: the cleaned cells are exactly the dirty ones a brute-force scan finds
+        let (a, b) = (Vec2::new(60.0, 0.5), Vec2::new(70.0, 3.5));
+        let brute = (0..400).filter(|&k| g.is_dirty(k) && segment_dist2(a, b, g.centre(k)) <= 0.25).count();
+        assert!(brute > 5);
+        assert_eq!(g.clean_segment(a, b, 0.5), brute);
+        assert_eq!(g.clean_cells(), 100 + brute);
+        let dirty_now = g.rows().iter().map(|r| r.matches('1').count()).sum::<usize>();
+        assert_eq!(dirty_now, 400 - 100 - brute);
+        assert!((0..400).all(|k| !g.is_dirty(k) || segment_dist2(a, b, g.centre(k)) > 0.25));
     }
 
     #[test]
