@@ -102,78 +102,63 @@ impl DirtGrid {
         self.cleaned == self.cleanable
     }
 
-    /// The dirty cells of row `j` with `i0 <= i < i1`, in order.
+    /// The dirty bits of word `w` of row `j`, restricted to cells `i0 <= i < i1`.
     #[inline]
-    fn dirty_in_row(&self, j: usize, i0: usize, i1: usize) -> impl Iterator<Item = usize> + '_ {
-        let base = j * self.words;
-        (i0 / 64..i1.div_ceil(64)).flat_map(move |w| {
-            let lo = i0.saturating_sub(w * 64).min(64);
-            let hi = (i1 - w * 64).min(64);
-            let mut bits = bits_in(self.row_bits[base + w], lo, hi);
-            std::iter::from_fn(move || {
-                if bits == 0 {
-                    return None;
-                }
-                let k = bits.trailing_zeros() as usize;
-                bits &= bits - 1;
-                Some(w * 64 + k)
-            })
-        })
+    fn row_word(&self, j: usize, w: usize, i0: usize, i1: usize) -> u64 {
+        let lo = i0.saturating_sub(w * 64).min(64);
+        let hi = (i1 - w * 64).min(64);
+        bits_in(self.row_bits[j * self.words + w], lo, hi)
     }
 
     /// Clean every dirty cell whose centre lies within `half` of the segment `a`-`b`; returns how many.
     pub fn clean_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
         let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
+        if i0 >= i1 {
+            return 0;
+        }
         let h2 = half * half;
         let mut n = 0;
         for j in j0..j1 {
-            // collect first: the row's bits change as cells are cleaned
-            let mut hit = [0usize; 8];
-            let mut m = 0;
-            for i in self.dirty_in_row(j, i0, i1) {
-                let k = j * self.nx + i;
-                if segment_dist2(a, b, self.centre(k)) <= h2 {
-                    if m == hit.len() {
-                        break;
+            for w in i0 / 64..i1.div_ceil(64) {
+                // a copy of the word's bits: clearing cells below does not disturb the walk
+                let mut bits = self.row_word(j, w, i0, i1);
+                while bits != 0 {
+                    let i = w * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    let k = j * self.nx + i;
+                    if segment_dist2(a, b, self.centre(k)) <= h2 {
+                        self.dirty[k] = false;
+                        self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
+                        self.row_bits[j * self.words + w] &= !(1 << (i % 64));
+                        n += 1;
                     }
-                    hit[m] = i;
-                    m += 1;
                 }
-            }
-            for &i in &hit[..m] {
-                self.dirty[j * self.nx + i] = false;
-                self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
-                self.row_bits[j * self.words + i / 64] &= !(1 << (i % 64));
-            }
-            n += m;
-            if m == hit.len() {
-                // more than 8 cells of one row in one move: only a long segment does that
-                n += self.clean_row_rest(a, b, half, j, i0, i1);
             }
         }
         self.cleaned += n;
         n
     }
 
-    fn clean_row_rest(&mut self, a: Vec2, b: Vec2, half: f64, j: usize, i0: usize, i1: usize) -> usize {
-        let mut n = 0;
-        for i in i0..i1 {
-            let k = j * self.nx + i;
-            if self.dirty[k] && segment_dist2(a, b, self.centre(k)) <= half * half {
-                self.dirty[k] = false;
-                self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
-                self.row_bits[j * self.words + i / 64] &= !(1 << (i % 64));
-                n += 1;
-            }
-        }
-        n
-    }
-
     /// Whether any dirty cell's centre lies within `half` of the segment `a`-`b`.
     pub fn any_dirty_near_segment(&self, a: Vec2, b: Vec2, half: f64) -> bool {
         let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
+        if i0 >= i1 {
+            return false;
+        }
         let h2 = half * half;
-        (j0..j1).any(|j| self.dirty_in_row(j, i0, i1).any(|i| segment_dist2(a, b, self.centre(j * self.nx + i)) <= h2))
+        for j in j0..j1 {
+            for w in i0 / 64..i1.div_ceil(64) {
+                let mut bits = self.row_word(j, w, i0, i1);
+                while bits != 0 {
+                    let i = w * 64 + bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    if segment_dist2(a, b, self.centre(j * self.nx + i)) <= h2 {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
     }
 
     /// Number of index blocks along x and y.
@@ -230,7 +215,7 @@ impl DirtGrid {
 }
 
 /// Index range of cells whose centres may lie within `half` of the segment `a`-`b`.
-#[inline]
+#[inline(always)]
 fn cell_range(nx: usize, ny: usize, a: Vec2, b: Vec2, half: f64) -> (usize, usize, usize, usize) {
     // floor via truncation, one below for negatives: cheaper than the libm call in this hot path
     let floor = |v: f64| {
