@@ -18,3 +18,12 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 pub fn act() -> Action {
     Action::NONE
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn no_output_at_all() {
+        assert_eq!(super::act(), super::Action::NONE);
+        assert!(!super::act().present && !super::act().vacuum);
+    }
+}

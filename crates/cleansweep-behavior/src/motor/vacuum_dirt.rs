@@ -19,3 +19,12 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 pub fn act() -> Action {
     Action { v: Vec2::ZERO, vacuum: true, present: true }
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn vacuum_on_and_no_motion() {
+        let a = super::act();
+        assert!(a.vacuum && a.present && a.v == cleansweep_world::Vec2::ZERO);
+    }
+}

@@ -19,3 +19,22 @@ pub fn sense(s: &Sensors, out: &mut PerceptValue) {
     out.heading = s.heading();
     out.heading_dir = s.heading_dir;
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::cleanable::Cleanable;
+    use cleansweep_world::{DirtGrid, Vec2, World};
+
+    #[test]
+    fn reports_the_heading_angle_and_direction() {
+        let w = World::empty(4.0, 4.0).unwrap();
+        let d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.0, 2.0)]));
+        let dir = Vec2::new(-0.6, 0.8);
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(2.0, 2.0), heading_dir: dir, others: &[], t: 0 };
+        let mut out = PerceptValue::default();
+        sense(&s, &mut out);
+        assert!((out.heading - libm::atan2(0.8, -0.6)).abs() < 1e-15);
+        assert_eq!(out.heading_dir, dir);
+    }
+}
