@@ -43,18 +43,22 @@ def _summary_table(summary: dict, out_dir: Path | None):
     from rich.table import Table
 
     lb = summary["lower_bound"]
-    t = Table(title=f"cleansweep run: seed {summary['seed']}, {summary['agents']} agent(s)", show_header=True)
+    n = summary["agents"]
+    # the paper's own figures: 7692 time units and 71% vacuuming for one agent, 1554 for three
+    paper_time = {1: 7692, 3: 1554}.get(n)
+    paper_vac = "71%" if n == 1 else ""
+    t = Table(title=f"cleansweep run: seed {summary['seed']}, {n} agent{'s' if n != 1 else ''}", show_header=True)
     t.add_column("figure")
     t.add_column("value", justify="right")
-    t.add_column("paper (1 agent)", justify="right")
+    t.add_column(f"paper ({n} agent{'s' if n != 1 else ''})", justify="right")
 
     def tu(v):
         return "not reached" if v is None else f"{v:,}"
 
-    t.add_row("time to clean", tu(summary["time_to_clean"]), "7,692")
-    t.add_row("time in vacuum state", f"{summary['vacuum_fraction']:.1%}", "71%")
+    t.add_row("time to clean", tu(summary["time_to_clean"]), f"{paper_time:,}" if paper_time else "")
+    t.add_row("time in vacuum state", f"{summary['vacuum_fraction']:.1%}", paper_vac)
     ratio = summary["ratio_to_lower_bound"]
-    t.add_row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", f"{7692 / lb:.2f}x")
+    t.add_row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", f"{paper_time / lb:.2f}x" if paper_time else "")
     t.add_row("lower bound", f"{lb:,.0f}", "")
     for key, label in (("0.9", "90%"), ("0.95", "95%"), ("0.99", "99%"), ("1.0", "100%")):
         v = summary["milestones"][key]
