@@ -13,6 +13,7 @@ True
 from cleansweep._core import BehaviorError, CleansweepError, ConfigError, WorldError
 from cleansweep.api import Run, run, run_batch
 from cleansweep.builder import Behavior, Builder, Node, vacuum_task
+from cleansweep.language import BehaviorFileError, check_behavior, format_behavior, load_behavior, parse_behavior
 from cleansweep.registry import operators, schemas, task_parameters
 
 __version__ = "0.1.0"
@@ -20,13 +21,18 @@ __version__ = "0.1.0"
 __all__ = [
     "Behavior",
     "BehaviorError",
+    "BehaviorFileError",
     "Builder",
     "CleansweepError",
     "ConfigError",
     "Node",
     "Run",
     "WorldError",
+    "check_behavior",
+    "format_behavior",
+    "load_behavior",
     "operators",
+    "parse_behavior",
     "run",
     "run_batch",
     "schemas",

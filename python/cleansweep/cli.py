@@ -77,6 +77,20 @@ def _summary_table(summary: dict, out_dir: Path | None):
             console.print(f"figure:        {out_dir / 'figure.png'}")
 
 
+def _behavior_for_run(a):
+    """The behavior to run: --behavior FILE; else the built-in task when --preset/--set change it; else
+    behaviors/vacuum.sweep (the same graph as the built-in paper task)."""
+    from cleansweep.language import DEFAULT_BEHAVIOR, load_behavior
+
+    if a.behavior:
+        if a.set or a.preset != "paper":
+            raise UsageError("--set and --preset change the built-in task; with --behavior FILE, edit the file instead")
+        return load_behavior(a.behavior)
+    if a.set or a.preset != "paper":
+        return None
+    return load_behavior(DEFAULT_BEHAVIOR)
+
+
 def cmd_run(a) -> int:
     from cleansweep.api import run
 
@@ -84,7 +98,8 @@ def cmd_run(a) -> int:
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
     if out.exists() and not a.force and not a.no_save:
         return _fail(f"{out} already exists; pass --force to replace it, or choose another --out")
-    r = run(world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, preset=a.preset, params=params)
+    behavior = _behavior_for_run(a)
+    r = run(world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset, params=params)
     if not a.no_save:
         r.save(out, force=a.force, figure=not a.no_figure)
     if a.json:
@@ -218,6 +233,68 @@ def cmd_params(a) -> int:
     return 0
 
 
+def cmd_check(a) -> int:
+    from cleansweep.language import BehaviorFileError, read_text
+
+    bad = 0
+    for f in a.files:
+        text = read_text(f)
+        from cleansweep import _core
+
+        behavior, recs, rendered, root = _core.compile_behavior(text, f)
+        if a.json:
+            print(json.dumps({"path": f, "ok": behavior is not None, "root": root, "diagnostics": json.loads(recs)}))
+        elif behavior is None:
+            sys.stderr.write(rendered)
+        else:
+            print(f"{f}: ok (runs `{root}`; states: {', '.join(behavior.states())})")
+        if behavior is None:
+            bad += 1
+    _ = BehaviorFileError
+    return 1 if bad else 0
+
+
+def cmd_show(a) -> int:
+    from cleansweep.language import load_behavior
+
+    b = load_behavior(a.file)
+    sys.stdout.write(b.to_dot() if a.dot else b.tree())
+    return 0
+
+
+def cmd_fmt(a) -> int:
+    import os
+    import tempfile
+
+    from cleansweep.language import format_behavior, read_text
+
+    changed = 0
+    for f in a.files:
+        text = read_text(f)
+        new = format_behavior(text, f)
+        if a.stdout:
+            sys.stdout.write(new)
+            continue
+        if new == text:
+            continue
+        changed += 1
+        if a.check:
+            print(f"{f}: would be reformatted")
+            continue
+        p = Path(f)
+        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", dir=p.parent or Path("."))
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as fh:
+                fh.write(new)
+            os.chmod(tmp, p.stat().st_mode & 0o777)
+            os.replace(tmp, p)
+        except OSError as e:
+            Path(tmp).unlink(missing_ok=True)
+            raise UsageError(f"cannot write {f}: {e.strerror}") from None
+        print(f"{f}: reformatted")
+    return 1 if (a.check and changed) else 0
+
+
 def cmd_verify(a) -> int:
     from cleansweep.verify import verify_run_dir
 
@@ -274,6 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--agents", type=_nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
     r.add_argument("--max-steps", type=_nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
     r.add_argument("--world", default="paper", help="the world (default: paper)")
+    r.add_argument("--behavior", metavar="FILE", help="a behavior file to run (default: behaviors/vacuum.sweep, the paper's task)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
     r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a task parameter (see `cleansweep params`); repeatable")
     r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
@@ -292,6 +370,28 @@ def build_parser() -> argparse.ArgumentParser:
     pa = sub.add_parser("params", help="list the vacuuming task's parameters and the paper preset", description="List the named parameters of the vacuuming task, their ranges and the paper preset's values.")
     pa.add_argument("--json", action="store_true", help="as JSON")
     pa.set_defaults(func=cmd_params)
+
+    c = sub.add_parser("check", help="check behavior files and report every problem", description=(
+        "Parse and check behavior files. Exit 0 when every file is sound; otherwise print every problem, in the "
+        "compiler style (code, message, file:line:column, the source line, a hint), and exit 1."))
+    c.add_argument("files", nargs="+", metavar="FILE")
+    c.add_argument("--json", action="store_true", help="one JSON record per file, with structured diagnostics")
+    c.set_defaults(func=cmd_check)
+
+    sh = sub.add_parser("show", help="print a behavior's assemblage as a tree or as Graphviz dot", description=(
+        "Print the assemblage a behavior file compiles to, as an indented tree, or with --dot in Graphviz's dot "
+        "language (`cleansweep show behaviors/vacuum.sweep --dot | dot -Tpng > fig3.png` draws the paper's Figure 3)."))
+    sh.add_argument("file", metavar="FILE")
+    sh.add_argument("--dot", action="store_true", help="Graphviz dot instead of a tree")
+    sh.set_defaults(func=cmd_show)
+
+    fm = sub.add_parser("fmt", help="rewrite behavior files in the canonical layout", description=(
+        "Rewrite behavior files in the canonical layout (comments kept; formatting twice changes nothing). "
+        "Files with syntax errors are left untouched."))
+    fm.add_argument("files", nargs="+", metavar="FILE")
+    fm.add_argument("--check", action="store_true", help="change nothing; exit 1 if a file is not in the canonical layout")
+    fm.add_argument("--stdout", action="store_true", help="print the formatted text instead of rewriting")
+    fm.set_defaults(func=cmd_fmt)
 
     v = sub.add_parser("verify", help="recompute a run directory's figures from world.json and trace.csv", description=(
         "Recompute coverage, time to clean, milestones, time by state and path length from world.json and trace.csv, "
@@ -317,6 +417,13 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError as e:
         return _fail(str(e))
     except CleansweepError as e:
+        from cleansweep.language import BehaviorFileError
+
+        if isinstance(e, BehaviorFileError):
+            # the compiler-style report of every problem, then the one-line summary
+            sys.stderr.write(e.rendered)
+            n = len([d for d in e.diagnostics if d.severity == "error"])
+            return _fail(f"the behavior has {n} error{'s' if n != 1 else ''}")
         return _fail(str(e))
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)

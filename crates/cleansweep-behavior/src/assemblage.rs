@@ -261,6 +261,69 @@ impl Assemblage {
         }
     }
 
+    /// The graph in Graphviz's dot language, drawn like the paper's Figure 3: coordinators as boxes,
+    /// schemas as ellipses (perceptual ones dashed), member edges labelled with their gains, and for
+    /// an FSA its states and transitions in a cluster.
+    pub fn to_dot(&self) -> String {
+        let mut out = String::from("digraph assemblage {\n  rankdir=TB;\n  node [fontname=\"Helvetica\", fontsize=11];\n  edge [fontname=\"Helvetica\", fontsize=9];\n");
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack = vec![self.root];
+        let esc = |s: &str| s.replace('\\', "\\\\").replace('"', "\\\"");
+        while let Some(id) = stack.pop() {
+            if seen[id] {
+                continue;
+            }
+            seen[id] = true;
+            let name = self.names[id].clone();
+            match &self.nodes[id] {
+                Node::Schema { spec, params, inputs } => {
+                    let ps: Vec<String> = spec.params.iter().zip(params).filter(|(p, v)| **v != p.default).map(|(p, v)| format!("{}: {}", p.name, p.show(*v))).collect();
+                    let mut label = match &name {
+                        Some(n) => format!("{n}\\n{}", spec.name),
+                        None => spec.name.to_string(),
+                    };
+                    if !ps.is_empty() {
+                        label.push_str(&format!("\\n{}", ps.join(", ")));
+                    }
+                    let style = if spec.output.is_some() { ", style=dashed" } else { "" };
+                    out.push_str(&format!("  n{id} [label=\"{}\", shape=ellipse{style}];\n", esc(&label)));
+                    for &i in inputs {
+                        out.push_str(&format!("  n{id} -> n{i} [style=dashed, label=\"embeds\"];\n"));
+                        stack.push(i);
+                    }
+                }
+                Node::Coordinator { op, members } => {
+                    let label = match &name {
+                        Some(n) => format!("{n}\\n@{}", op.name()),
+                        None => format!("@{}", op.name()),
+                    };
+                    out.push_str(&format!("  n{id} [label=\"{}\", shape=box, style=rounded];\n", esc(&label)));
+                    for m in members {
+                        let gain = if m.gain != 1.0 { format!(" [label=\"{}\"]", m.gain) } else { String::new() };
+                        out.push_str(&format!("  n{id} -> n{}{gain};\n", m.node));
+                        stack.push(m.node);
+                    }
+                    if let Operator::Fsa(f) = op {
+                        out.push_str(&format!("  subgraph cluster_{id} {{\n    label=\"{} states\";\n    style=dotted;\n", esc(&name.clone().unwrap_or_else(|| "fsa".into()))));
+                        for (k, st) in f.states.iter().enumerate() {
+                            let shape = if k == f.start { "doublecircle" } else { "circle" };
+                            out.push_str(&format!("    s{id}_{k} [label=\"{}\", shape={shape}];\n", esc(&st.name)));
+                        }
+                        for t in &f.transitions {
+                            out.push_str(&format!("    s{id}_{} -> s{id}_{} [label=\"{}\"];\n", t.from, t.to, esc(&self.show_cond(&t.when))));
+                        }
+                        out.push_str("  }\n");
+                        for (k, st) in f.states.iter().enumerate() {
+                            out.push_str(&format!("  s{id}_{k} -> n{} [style=dotted, arrowhead=none];\n", members[st.member].node));
+                        }
+                    }
+                }
+            }
+        }
+        out.push_str("}\n");
+        out
+    }
+
     pub fn show_cond(&self, c: &Condition) -> String {
         let name = |id: NodeId| self.names[id].clone().unwrap_or_else(|| self.label(id));
         match c {
@@ -619,5 +682,8 @@ mod tests {
         let ok = b.fsa(&[a, aod], &[("x", a), ("y", a)], "x", vec![("x", "y", Condition::not(Condition::on(aod)))]).unwrap();
         let g = b.finish(ok).unwrap();
         assert_eq!(g.top_states(), vec!["x", "y"]);
+        let dot = g.to_dot();
+        assert!(dot.starts_with("digraph assemblage {") && dot.trim_end().ends_with('}'));
+        assert!(dot.contains("shape=doublecircle") && dot.contains("label=\"not "));
     }
 }

@@ -48,9 +48,41 @@ impl PyBehavior {
     fn states(&self) -> Vec<String> {
         self.graph.top_states()
     }
+    /// The assemblage in Graphviz's dot language.
+    fn to_dot(&self) -> String {
+        self.graph.to_dot()
+    }
     fn __repr__(&self) -> String {
         format!("<Behavior {}>", self.graph.names[self.graph.root].clone().unwrap_or_else(|| "main".into()))
     }
+}
+
+fn records(diags: &[cleansweep_lang::Diagnostic], path: &str, src: &str) -> String {
+    let rs: Vec<cleansweep_lang::Record> = diags.iter().map(|d| cleansweep_lang::diagnostics::record(d, path, src)).collect();
+    serde_json::to_string(&rs).expect("records serialise")
+}
+
+/// Compile behavior text: (behavior or None, diagnostics as JSON records, rendered diagnostics, root name).
+#[pyfunction]
+fn compile_behavior(src: &str, path: &str) -> (Option<PyBehavior>, String, String, Option<String>) {
+    let c = cleansweep_lang::compile(src);
+    let rendered = cleansweep_lang::render_all(&c.diagnostics, path, src);
+    (c.graph.map(|graph| PyBehavior { graph }), records(&c.diagnostics, path, src), rendered, c.root)
+}
+
+/// Format behavior text: (formatted text or None, diagnostics as JSON records, rendered diagnostics).
+#[pyfunction]
+fn format_behavior(src: &str, path: &str) -> (Option<String>, String, String) {
+    match cleansweep_lang::format(src) {
+        Ok(t) => (Some(t), "[]".into(), String::new()),
+        Err(d) => (None, records(&d, path, src), cleansweep_lang::render_all(&d, path, src)),
+    }
+}
+
+/// Every diagnostic code and its meaning.
+#[pyfunction]
+fn diagnostic_codes() -> Vec<(String, String)> {
+    cleansweep_lang::diagnostics::CODES.iter().map(|(c, m)| (c.to_string(), m.to_string())).collect()
 }
 
 /// The assemblage builder (see `cleansweep.Builder` for the Python-friendly face).
@@ -287,6 +319,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(vacuum_task, m)?)?;
     m.add_function(wrap_pyfunction!(registry_json, m)?)?;
     m.add_function(wrap_pyfunction!(task_parameters, m)?)?;
+    m.add_function(wrap_pyfunction!(compile_behavior, m)?)?;
+    m.add_function(wrap_pyfunction!(format_behavior, m)?)?;
+    m.add_function(wrap_pyfunction!(diagnostic_codes, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -1,0 +1,532 @@
+//! A recursive-descent parser with error recovery.
+//!
+//! Grammar (newlines end statements and FSA items, except inside `(...)` and `[...]`):
+//!
+//! ```text
+//! file      = { stmt }
+//! stmt      = IDENT "=" expr NEWLINE
+//! expr      = IDENT "(" [ arg { "," arg } ] ")" | "[" assem "]" [ body ] | IDENT
+//! arg       = IDENT ":" value | expr
+//! value     = NUMBER | "true" | "false" | IDENT
+//! assem     = [ "@" IDENT ] member { "," member }
+//! member    = [ NUMBER "*" ] expr
+//! body      = "{" { state | transition } "}"
+//! state     = "state" IDENT "=" IDENT [ "start" ]
+//! transition= IDENT "->" IDENT "when" cond
+//! cond      = and { "or" and } ;  and = unary { "and" unary } ;  unary = "not" unary | atom
+//! atom      = "(" cond ")" | IDENT [ ("<" | "<=" | ">" | ">=" | "==" | "!=") NUMBER ]
+//! ```
+//!
+//! On an error the parser records a diagnostic and skips to the end of the statement (the next newline
+//! outside brackets), so one file reports every statement's first error. Every loop consumes a token
+//! or stops, so the parser always terminates, in time linear in the input.
+
+use crate::ast::*;
+use crate::diagnostics::{Diagnostic, Span};
+use crate::lexer::{Tok, Token};
+
+struct Parser<'a> {
+    toks: &'a [Token],
+    pos: usize,
+    diags: Vec<Diagnostic>,
+    comments: Vec<(Span, String)>,
+    /// Bracket depth: inside `(...)` and `[...]` newlines are insignificant.
+    depth: usize,
+    /// Set when an unclosed bracket ran into the next statement: resume there, skip nothing.
+    resync: bool,
+    /// Names of statements that had a syntax error (the checker stays quiet about their uses).
+    broken: Vec<Ident>,
+}
+
+type PResult<T> = Result<T, ()>;
+
+/// Parse tokens (from [`crate::lexer::lex`]) into a file; returns the syntax errors too.
+pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
+    let mut p = Parser { toks, pos: 0, diags: Vec::new(), comments: Vec::new(), depth: 0, resync: false, broken: Vec::new() };
+    let mut stmts = Vec::new();
+    loop {
+        p.skip_newlines();
+        if p.at(&Tok::Eof) {
+            break;
+        }
+        let before = p.pos;
+        let name = match (&p.raw().tok, p.toks.get(p.next_significant(p.pos + 1)).map(|t| &t.tok)) {
+            (Tok::Ident(n), Some(Tok::Eq)) => Some(Ident { name: n.clone(), span: p.raw().span.clone() }),
+            _ => None,
+        };
+        match p.stmt() {
+            Ok(s) => {
+                stmts.push(s);
+                if !p.at_end_of_line() {
+                    let t = p.peek().clone();
+                    p.error(t.span.clone(), format!("expected the end of the line after this statement, found {}", t.tok.describe()), None);
+                    p.recover();
+                }
+            }
+            Err(()) => {
+                p.broken.extend(name);
+                if p.resync {
+                    p.resync = false;
+                    p.depth = 0;
+                } else {
+                    p.recover();
+                }
+            }
+        }
+        if p.pos == before {
+            p.bump();
+        }
+    }
+    // comments seen while skipping are collected by `bump`; sort them for the formatter
+    p.comments.sort_by_key(|c| c.0.start);
+    p.comments.dedup();
+    (File { stmts, comments: p.comments, broken: p.broken }, p.diags)
+}
+
+impl<'a> Parser<'a> {
+    fn raw(&self) -> &Token {
+        &self.toks[self.pos.min(self.toks.len() - 1)]
+    }
+
+    /// Step over comments (recording them), and over newlines when inside brackets.
+    fn skip_trivia(&mut self) {
+        loop {
+            let t = self.raw().clone();
+            match &t.tok {
+                Tok::Comment(c) => {
+                    self.comments.push((t.span.clone(), c.clone()));
+                    self.pos += 1;
+                }
+                Tok::Newline if self.depth > 0 => self.pos += 1,
+                _ => break,
+            }
+        }
+    }
+
+    fn peek(&mut self) -> &Token {
+        self.skip_trivia();
+        self.raw()
+    }
+
+    fn peek_tok(&mut self) -> Tok {
+        self.peek().tok.clone()
+    }
+
+    fn at(&mut self, t: &Tok) -> bool {
+        &self.peek().tok == t
+    }
+
+    fn bump(&mut self) -> Token {
+        self.skip_trivia();
+        let t = self.raw().clone();
+        if t.tok != Tok::Eof {
+            self.pos += 1;
+        }
+        t
+    }
+
+    fn skip_newlines(&mut self) {
+        while matches!(self.peek_tok(), Tok::Newline | Tok::Semi) {
+            self.bump();
+        }
+    }
+
+    fn at_end_of_line(&mut self) -> bool {
+        matches!(self.peek_tok(), Tok::Newline | Tok::Semi | Tok::Eof)
+    }
+
+    fn error(&mut self, span: Span, msg: String, hint: Option<String>) {
+        self.diags.push(Diagnostic::error("E002", msg, span).with_label("unexpected here").with_hint_opt(hint));
+    }
+
+    /// Inside brackets, a new line that starts `NAME =` is the next statement: the bracket opened at
+    /// `open` was never closed. Report that, and let the statement loop resume right there.
+    fn unclosed(&mut self, open: &Span, closer: &str) -> bool {
+        let at = self.peek().span.start;
+        let line_start = at == 0 || self.src_newline_before(at);
+        let starts_stmt = matches!(self.raw().tok, Tok::Ident(_)) && self.toks.get(self.next_significant(self.pos + 1)).is_some_and(|t| t.tok == Tok::Eq);
+        if line_start && starts_stmt {
+            self.diags.push(
+                Diagnostic::error("E002", format!("this bracket is never closed: expected `{closer}`"), open.clone())
+                    .with_label("opened here")
+                    .with_hint(format!("close it with `{closer}` before the end of the statement")),
+            );
+            self.resync = true;
+            return true;
+        }
+        false
+    }
+
+    /// Whether the token before offset `at` (skipping comments) is a newline.
+    fn src_newline_before(&self, at: usize) -> bool {
+        let mut k = self.pos;
+        while k > 0 {
+            k -= 1;
+            match &self.toks[k].tok {
+                Tok::Comment(_) => continue,
+                Tok::Newline => return self.toks[k].span.end <= at,
+                _ => return false,
+            }
+        }
+        true
+    }
+
+    fn expected(&mut self, what: &str, hint: Option<&str>) -> PResult<Token> {
+        let t = self.peek().clone();
+        self.error(t.span.clone(), format!("expected {what}, found {}", t.tok.describe()), hint.map(str::to_string));
+        Err(())
+    }
+
+    /// Skip to the end of the current statement: the next newline outside brackets.
+    fn recover(&mut self) {
+        self.depth = 0;
+        let mut depth = 0i64;
+        loop {
+            let t = self.raw().tok.clone();
+            match t {
+                Tok::Eof => return,
+                Tok::Newline if depth <= 0 => return,
+                Tok::LParen | Tok::LBracket | Tok::LBrace => depth += 1,
+                Tok::RParen | Tok::RBracket => depth -= 1,
+                Tok::RBrace => {
+                    depth -= 1;
+                    if depth < 0 {
+                        self.pos += 1;
+                        return;
+                    }
+                }
+                Tok::Comment(c) => self.comments.push((self.raw().span.clone(), c)),
+                _ => {}
+            }
+            self.pos += 1;
+        }
+    }
+
+    fn ident(&mut self, what: &str) -> PResult<Ident> {
+        match self.peek_tok() {
+            Tok::Ident(name) => {
+                let t = self.bump();
+                Ok(Ident { name, span: t.span })
+            }
+            _ => self.expected(what, None).map(|_| unreachable!()),
+        }
+    }
+
+    fn expect(&mut self, tok: Tok, what: &str, hint: Option<&str>) -> PResult<Token> {
+        if self.at(&tok) {
+            Ok(self.bump())
+        } else {
+            self.expected(what, hint)
+        }
+    }
+
+    fn stmt(&mut self) -> PResult<Stmt> {
+        let name = match self.peek_tok() {
+            Tok::Ident(_) => self.ident("a name")?,
+            _ => {
+                self.expected("a statement such as `b1 = noise()`", None)?;
+                unreachable!()
+            }
+        };
+        self.expect(Tok::Eq, "`=` after the name", Some("a statement binds a name: `name = schema(...)` or `name = [@op ...]`"))?;
+        let value = self.expr()?;
+        let span = name.span.start..value.span().end;
+        Ok(Stmt { name, value, span })
+    }
+
+    fn expr(&mut self) -> PResult<Expr> {
+        match self.peek_tok() {
+            Tok::Ident(_) => {
+                let name = self.ident("a name")?;
+                if self.at(&Tok::LParen) {
+                    self.call(name).map(Expr::Call)
+                } else {
+                    Ok(Expr::Name(name))
+                }
+            }
+            Tok::LBracket => self.assemblage().map(Expr::Assemblage),
+            _ => self.expected("a schema call, an assemblage `[...]` or a name", None).map(|_| unreachable!()),
+        }
+    }
+
+    fn call(&mut self, schema: Ident) -> PResult<Call> {
+        let open = self.bump().span; // (
+        self.depth += 1;
+        let mut inputs = Vec::new();
+        let mut params = Vec::new();
+        let result = (|| -> PResult<()> {
+            while !self.at(&Tok::RParen) {
+                if self.at(&Tok::Eof) {
+                    return self.expected("`)` to close the call", None).map(|_| ());
+                }
+                if self.unclosed(&open, ")") {
+                    return Err(());
+                }
+                let is_named = matches!(self.peek_tok(), Tok::Ident(_)) && self.toks.get(self.next_significant(self.pos + 1)).is_some_and(|t| t.tok == Tok::Colon);
+                if is_named {
+                    let key = self.ident("a parameter name")?;
+                    self.bump(); // :
+                    let value = self.value()?;
+                    params.push(Param { key, value });
+                } else {
+                    if !params.is_empty() {
+                        let t = self.peek().clone();
+                        self.error(t.span, "an embedded perceptual schema must come before the parameters".into(), Some("write inputs first: `probe(detect_current_heading(), gain: 1)`".into()));
+                        return Err(());
+                    }
+                    inputs.push(self.expr()?);
+                }
+                if self.at(&Tok::Comma) {
+                    self.bump();
+                } else if !self.at(&Tok::RParen) {
+                    if self.unclosed(&open, ")") {
+                        return Err(());
+                    }
+                    return self.expected("`,` or `)`", None).map(|_| ());
+                }
+            }
+            Ok(())
+        })();
+        self.depth -= 1;
+        result?;
+        let close = self.bump();
+        Ok(Call { span: schema.span.start..close.span.end, schema, inputs, params })
+    }
+
+    /// Index of the next token after `from` that is not a comment or newline.
+    fn next_significant(&self, mut from: usize) -> usize {
+        while from < self.toks.len() && matches!(self.toks[from].tok, Tok::Comment(_) | Tok::Newline) {
+            from += 1;
+        }
+        from
+    }
+
+    fn value(&mut self) -> PResult<Value> {
+        let t = self.peek().clone();
+        match t.tok {
+            Tok::Number(v, text) => {
+                self.bump();
+                Ok(Value::Number(v, text, t.span))
+            }
+            Tok::Ident(w) if w == "true" || w == "false" => {
+                self.bump();
+                Ok(Value::Bool(w == "true", t.span))
+            }
+            Tok::Ident(w) => {
+                self.bump();
+                Ok(Value::Word(Ident { name: w, span: t.span }))
+            }
+            _ => self.expected("a value (a number, `true`, `false` or a word)", None).map(|_| unreachable!()),
+        }
+    }
+
+    fn assemblage(&mut self) -> PResult<Assemblage> {
+        let open = self.bump(); // [
+        self.depth += 1;
+        let result = (|| -> PResult<(Option<Ident>, Vec<Member>)> {
+            let mut op = None;
+            if self.at(&Tok::At) {
+                self.bump();
+                op = Some(self.ident("an operator name after `@`, such as `@sum`")?);
+            }
+            let mut members = Vec::new();
+            while !self.at(&Tok::RBracket) {
+                if self.at(&Tok::Eof) {
+                    self.expected("`]` to close the assemblage", None)?;
+                }
+                if self.unclosed(&open.span, "]") {
+                    return Err(());
+                }
+                members.push(self.member()?);
+                if self.at(&Tok::Comma) {
+                    self.bump();
+                } else if !self.at(&Tok::RBracket) {
+                    if self.unclosed(&open.span, "]") {
+                        return Err(());
+                    }
+                    self.expected("`,` or `]`", Some("members are separated by commas: `[@sum b1, 0.5*b2]`"))?;
+                }
+            }
+            Ok((op, members))
+        })();
+        self.depth -= 1;
+        let (op, members) = result?;
+        let close = self.bump(); // ]
+        let mut span = open.span.start..close.span.end;
+        let body = if self.at(&Tok::LBrace) {
+            let b = self.body()?;
+            span.end = b.span.end;
+            Some(b)
+        } else {
+            None
+        };
+        Ok(Assemblage { op, members, body, span })
+    }
+
+    fn member(&mut self) -> PResult<Member> {
+        let start = self.peek().span.start;
+        let mut gain = None;
+        if let Tok::Number(v, text) = self.peek_tok() {
+            let t = self.bump();
+            self.expect(Tok::Star, "`*` after the gain", Some("a member's gain is written `0.5*b2`"))?;
+            gain = Some((v, text, t.span));
+        }
+        let expr = self.expr()?;
+        let span = start..expr.span().end;
+        Ok(Member { gain, expr, span })
+    }
+
+    fn body(&mut self) -> PResult<FsaBody> {
+        let open = self.bump(); // {
+        let saved = self.depth;
+        self.depth = 0; // newlines separate the body's items
+        let mut items = Vec::new();
+        loop {
+            self.skip_newlines();
+            match self.peek_tok() {
+                Tok::RBrace => break,
+                Tok::Eof => {
+                    self.depth = saved;
+                    let t = self.peek().clone();
+                    self.error(t.span, "expected `}` to close the FSA body, found the end of the file".into(), None);
+                    return Err(());
+                }
+                _ => {}
+            }
+            match self.fsa_item() {
+                Ok(item) => {
+                    items.push(item);
+                    if !self.at_end_of_line() && !self.at(&Tok::RBrace) {
+                        let t = self.peek().clone();
+                        self.error(t.span.clone(), format!("expected the end of the line, found {}", t.tok.describe()), None);
+                        self.skip_line_in_body();
+                    }
+                }
+                Err(()) => self.skip_line_in_body(),
+            }
+        }
+        let close = self.bump();
+        self.depth = saved;
+        Ok(FsaBody { items, span: open.span.start..close.span.end })
+    }
+
+    /// Inside an FSA body: skip to the next newline or the closing brace (not past it).
+    fn skip_line_in_body(&mut self) {
+        loop {
+            match self.raw().tok.clone() {
+                Tok::Newline | Tok::RBrace | Tok::Eof => return,
+                Tok::Comment(c) => self.comments.push((self.raw().span.clone(), c)),
+                _ => {}
+            }
+            self.pos += 1;
+        }
+    }
+
+    fn fsa_item(&mut self) -> PResult<FsaItem> {
+        let first = self.ident("`state NAME = MEMBER` or `FROM -> TO when CONDITION`")?;
+        if first.name == "state" && matches!(self.peek_tok(), Tok::Ident(_)) {
+            let name = self.ident("a state name")?;
+            self.expect(Tok::Eq, "`=` after the state's name", Some("a state is declared `state forage = A_f`"))?;
+            let member = self.ident("the member the state runs")?;
+            let mut start = None;
+            let mut end = member.span.end;
+            if let Tok::Ident(w) = self.peek_tok() {
+                if w == "start" {
+                    let t = self.bump();
+                    end = t.span.end;
+                    start = Some(t.span);
+                }
+            }
+            return Ok(FsaItem::State { span: first.span.start..end, name, member, start });
+        }
+        self.expect(Tok::Arrow, "`->` after the state name", Some("a transition is written `forage -> acquire when A_dd`"))?;
+        let to = self.ident("the state to go to")?;
+        match self.peek_tok() {
+            Tok::Ident(w) if w == "when" => {
+                self.bump();
+            }
+            _ => {
+                self.expected("`when` and a condition", Some("a transition is written `forage -> acquire when A_dd`"))?;
+            }
+        }
+        let when = self.cond()?;
+        let span = first.span.start..cond_span(&when).end;
+        Ok(FsaItem::Transition { from: first, to, when, span })
+    }
+
+    fn cond(&mut self) -> PResult<Cond> {
+        let mut left = self.cond_and()?;
+        while matches!(self.peek_tok(), Tok::Ident(ref w) if w == "or") {
+            self.bump();
+            let right = self.cond_and()?;
+            left = Cond::Or(Box::new(left), Box::new(right));
+        }
+        Ok(left)
+    }
+
+    fn cond_and(&mut self) -> PResult<Cond> {
+        let mut left = self.cond_unary()?;
+        while matches!(self.peek_tok(), Tok::Ident(ref w) if w == "and") {
+            self.bump();
+            let right = self.cond_unary()?;
+            left = Cond::And(Box::new(left), Box::new(right));
+        }
+        Ok(left)
+    }
+
+    fn cond_unary(&mut self) -> PResult<Cond> {
+        if matches!(self.peek_tok(), Tok::Ident(ref w) if w == "not") {
+            let t = self.bump();
+            let inner = self.cond_unary()?;
+            let span = t.span.start..cond_span(&inner).end;
+            return Ok(Cond::Not(Box::new(inner), span));
+        }
+        if self.at(&Tok::LParen) {
+            let open = self.bump();
+            self.depth += 1;
+            let inner = self.cond();
+            self.depth -= 1;
+            let inner = inner?;
+            let close = self.expect(Tok::RParen, "`)`", None)?;
+            return Ok(Cond::Paren(Box::new(inner), open.span.start..close.span.end));
+        }
+        let name = match self.peek_tok() {
+            Tok::Ident(w) if !matches!(w.as_str(), "and" | "or" | "not" | "when") => self.ident("a name")?,
+            _ => {
+                self.expected("a condition: a name, `not`, or `(`", None)?;
+                unreachable!()
+            }
+        };
+        let op = match self.peek_tok() {
+            Tok::Lt => Some(CmpOp::Lt),
+            Tok::Le => Some(CmpOp::Le),
+            Tok::Gt => Some(CmpOp::Gt),
+            Tok::Ge => Some(CmpOp::Ge),
+            Tok::EqEq => Some(CmpOp::Eq),
+            Tok::Ne => Some(CmpOp::Ne),
+            Tok::Eq => {
+                let t = self.peek().clone();
+                self.error(t.span, "expected a comparison, found `=`".into(), Some("compare with `==`".into()));
+                return Err(());
+            }
+            _ => None,
+        };
+        let Some(op) = op else { return Ok(Cond::Name(name)) };
+        self.bump();
+        match self.peek_tok() {
+            Tok::Number(v, text) => {
+                let t = self.bump();
+                Ok(Cond::Compare { span: name.span.start..t.span.end, name, op, value: v, text })
+            }
+            _ => self.expected("a number to compare with", None).map(|_| unreachable!()),
+        }
+    }
+}
+
+pub fn cond_span(c: &Cond) -> Span {
+    match c {
+        Cond::Name(n) => n.span.clone(),
+        Cond::Compare { span, .. } | Cond::Not(_, span) | Cond::Paren(_, span) => span.clone(),
+        Cond::And(a, b) | Cond::Or(a, b) => cond_span(a).start..cond_span(b).end,
+    }
+}

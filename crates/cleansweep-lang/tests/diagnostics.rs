@@ -1,0 +1,85 @@
+//! Every diagnostic's rendered text, snapshot-tested: one fixture per code under tests/diagnostics/,
+//! named after the code it must produce. A new message, or a changed one, shows up as a snapshot diff
+//! (`INSTA_UPDATE=always cargo test -p cleansweep-lang` rewrites them; review the diff before committing).
+
+use cleansweep_lang::diagnostics::CODES;
+use cleansweep_lang::{compile, render_all};
+use std::path::Path;
+
+fn fixtures() -> Vec<(String, String)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/diagnostics");
+    let mut v: Vec<(String, String)> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "sweep"))
+        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&p).unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn every_fixture_produces_its_code_and_a_stable_report() {
+    let mut settings = insta::Settings::clone_current();
+    settings.set_snapshot_path("snapshots");
+    settings.set_prepend_module_to_snapshot(false);
+    settings.bind(|| {
+        for (name, src) in fixtures() {
+            let code = &name[..4];
+            let c = compile(&src);
+            assert!(c.graph.is_none(), "{name}: compiled despite errors");
+            assert!(c.diagnostics.iter().any(|d| d.code == code), "{name}: no {code} among {:?}", c.diagnostics.iter().map(|d| d.code).collect::<Vec<_>>());
+            let path = format!("tests/diagnostics/{name}.sweep");
+            insta::assert_snapshot!(name.clone(), render_all(&c.diagnostics, &path, &src));
+        }
+    });
+}
+
+#[test]
+fn every_code_has_a_fixture() {
+    let names: Vec<String> = fixtures().into_iter().map(|(n, _)| n).collect();
+    for (code, _) in CODES {
+        assert!(names.iter().any(|n| n.starts_with(code)), "no fixture for {code}");
+    }
+}
+
+#[test]
+fn all_errors_of_a_file_are_reported_at_once() {
+    let src = "fo = find_obstacle(rnge: 4)\nb2 = noise(persistence: 2.5\nb3 = move_to_goal(detect_drt())\nA = [@summ b3]\nB = [@sum fo]\n";
+    let c = compile(src);
+    let codes: Vec<&str> = c.diagnostics.iter().map(|d| d.code).collect();
+    assert_eq!(codes, vec!["E202", "E002", "E201", "E206"]);
+}
+
+#[test]
+fn the_issue_example_parses_and_checks() {
+    let src = r#"# The vacuuming task, equations (2)-(7).
+b1 = avoid_static_obstacle(find_obstacle(range: 4), sphere: 1.5, safety: 0.2)
+b2 = noise(persistence: 10)
+b3 = move_to_goal(detect_dirt(range: 8))
+b4 = probe(detect_current_heading())
+b5 = vacuum_dirt()
+b6 = null_motor(detect_dirt(range: 8))
+b7 = null_motor(over_dirt())
+
+A_f  = [@sum 1.0*b1, 0.8*b2]
+A_a  = [@sum 1.0*b1, 0.2*b2, 1.0*b3]
+A_v  = [@sum 1.0*b1, 0.1*b2, 0.8*b4, b5]
+A_dd = [b6]
+A_od = [b7]
+
+A_vt = [@fsa A_f, A_a, A_v, A_dd, A_od] {
+  state forage = A_f start
+  state acquire = A_a
+  state vacuum = A_v
+  forage -> acquire when A_dd
+  acquire -> vacuum when A_od
+  vacuum -> forage when not A_od
+}
+"#;
+    let c = compile(src);
+    assert!(c.diagnostics.is_empty(), "{:?}", c.diagnostics);
+    assert_eq!(c.root.as_deref(), Some("A_vt"));
+    let g = c.graph.unwrap();
+    assert_eq!(g.top_states(), vec!["forage", "acquire", "vacuum"]);
+}
