@@ -20,6 +20,7 @@ pub fn sum_into(acc: &mut Action, gain: f64, a: Action) {
     if a.present {
         acc.v += a.v * gain;
         acc.vacuum |= a.vacuum;
+        acc.mop |= a.mop;
         acc.present = true;
     }
 }
@@ -59,8 +60,8 @@ mod tests {
 
     #[test]
     fn sum_weights_and_skips_absent() {
-        let out = sum([(2.0, a(1.0, 0.0)), (0.5, a(0.0, 2.0)), (9.0, Action::NONE), (1.0, Action { vacuum: true, present: true, v: Vec2::ZERO })].into_iter());
-        assert_eq!(out, Action { v: Vec2::new(2.0, 1.0), vacuum: true, present: true });
+        let out = sum([(2.0, a(1.0, 0.0)), (0.5, a(0.0, 2.0)), (9.0, Action::NONE), (1.0, Action { vacuum: true, mop: false, present: true, v: Vec2::ZERO })].into_iter());
+        assert_eq!(out, Action { v: Vec2::new(2.0, 1.0), vacuum: true, mop: false, present: true });
         assert_eq!(sum([(1.0, Action::NONE)].into_iter()), Action::NONE);
     }
 

@@ -84,6 +84,7 @@ impl Mind {
             SchemaKind::FindObstacle => perceptual::find_obstacle::sense(params, s, out),
             SchemaKind::OverDirt => perceptual::over_dirt::sense(params, s, out),
             SchemaKind::DetectCurrentHeading => perceptual::detect_current_heading::sense(s, out),
+            SchemaKind::OverUnmopped => perceptual::over_unmopped::sense(params, s, out),
             SchemaKind::DetectDirt => {
                 let NodeState::DetectDirt(st) = &mut self.states[id] else { unreachable!() };
                 perceptual::detect_dirt::sense(params, s, st, out)
@@ -125,6 +126,7 @@ impl Mind {
                     SchemaKind::Probe => motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i])),
                     SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
                     SchemaKind::NullMotor => motor::null_motor::act(),
+                    SchemaKind::MopFloor => motor::mop_floor::act(),
                     SchemaKind::Noise => {
                         let NodeState::Noise(st) = &mut self.states[id] else { unreachable!() };
                         motor::noise::act(params, st, &mut self.rng)

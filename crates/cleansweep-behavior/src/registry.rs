@@ -17,12 +17,14 @@ pub enum SchemaKind {
     DetectDirt,
     OverDirt,
     DetectCurrentHeading,
+    OverUnmopped,
     AvoidStaticObstacle,
     Noise,
     MoveToGoal,
     Probe,
     VacuumDirt,
     NullMotor,
+    MopFloor,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -147,12 +149,14 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::detect_dirt::SPEC,
     perceptual::over_dirt::SPEC,
     perceptual::detect_current_heading::SPEC,
+    perceptual::over_unmopped::SPEC,
     motor::avoid_static_obstacle::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,
     motor::probe::SPEC,
     motor::vacuum_dirt::SPEC,
     motor::null_motor::SPEC,
+    motor::mop_floor::SPEC,
 ];
 
 /// Every coordination operator.

@@ -8,6 +8,7 @@
 //!   same [`cleansweep_behavior::Builder`] the Rust and Python APIs use.
 //! - [`diagnostics`]: errors as data (code, message, span, label, hint), rendered in the compiler style.
 //! - [`fmt`]: the canonical layout.
+//! - [`fuzz`]: a seeded generator and mutator of inputs, to show that no input panics or hangs.
 //!
 //! ```
 //! let src = "b2 = noise(persistence: 10)\nmain = [@sum 0.5*b2, vacuum_dirt()]\n";
@@ -20,6 +21,7 @@ pub mod ast;
 pub mod check;
 pub mod diagnostics;
 pub mod fmt;
+pub mod fuzz;
 pub mod lexer;
 pub mod parser;
 

@@ -160,10 +160,16 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
             pos[a] = moved.end;
             tally[a].moved(delta.norm(), moved.cut, state[a] as usize, actions[a].vacuum);
         }
-        // clean the swept swaths
+        // clean the swept swaths, then mop (mopping counts only floor that is already clean)
         for a in 0..n {
             if actions[a].vacuum {
                 tally[a].cells_cleaned += dirt.clean_segment(prev[a], pos[a], half) as u64;
+            }
+        }
+        for a in 0..n {
+            if actions[a].mop {
+                tally[a].cells_mopped += dirt.mop_segment(prev[a], pos[a], half) as u64;
+                tally[a].mop_on += 1;
             }
         }
         if cfg.record_trace {
@@ -177,6 +183,9 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         }
         steps = t;
     }
-    let summary = Summary::new(cfg.seed, &world, &state_names, &tally, total, dirt.clean_cells(), steps, time_to_clean, milestones);
+    let mut summary = Summary::new(cfg.seed, &world, &state_names, &tally, total, dirt.clean_cells(), steps, time_to_clean, milestones);
+    if tally.iter().any(|t| t.mop_on > 0) {
+        summary.mopped_coverage = Some(if total == 0 { 1.0 } else { dirt.mopped_cells() as f64 / total as f64 });
+    }
     Ok(Run { seed: cfg.seed, world, starts, cleanable, state_names, trace, clean_counts, summary })
 }

@@ -18,11 +18,13 @@ pub struct AgentTally {
     pub time_by_state: Vec<u64>,
     pub vacuum_on: u64,
     pub cells_cleaned: u64,
+    pub mop_on: u64,
+    pub cells_mopped: u64,
 }
 
 impl AgentTally {
     pub fn new(states: usize) -> AgentTally {
-        AgentTally { path_length: 0.0, collisions: 0, time_by_state: vec![0; states], vacuum_on: 0, cells_cleaned: 0 }
+        AgentTally { path_length: 0.0, collisions: 0, time_by_state: vec![0; states], vacuum_on: 0, cells_cleaned: 0, mop_on: 0, cells_mopped: 0 }
     }
     #[inline]
     pub fn moved(&mut self, dist: f64, cut: bool, state: usize, vacuum: bool) {
@@ -76,6 +78,9 @@ pub struct Summary {
     pub vacuum_on_fraction: f64,
     /// Extra: per-agent figures.
     pub per_agent: Vec<AgentSummary>,
+    /// Extra, only for behaviors that mop: mopped cells over cleanable cells when the run ended.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mopped_coverage: Option<f64>,
 }
 
 fn state_map(names: &[String], times: &[u64]) -> serde_json::Map<String, serde_json::Value> {
@@ -141,6 +146,7 @@ impl Summary {
                     cells_cleaned: a.cells_cleaned,
                 })
                 .collect(),
+            mopped_coverage: None,
         }
     }
 

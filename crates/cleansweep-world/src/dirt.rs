@@ -25,6 +25,9 @@ pub struct DirtGrid {
     /// over a row become a few word operations instead of a branch per cell.
     row_bits: Vec<u64>,
     words: usize,
+    /// Cells mopped after they were vacuumed (the mop-floor state, beyond the paper).
+    mopped: Vec<bool>,
+    mopped_count: usize,
 }
 
 /// The set bits of `word` within `[lo, hi)` (bit positions in 0..64).
@@ -55,6 +58,8 @@ impl DirtGrid {
             block_bits: vec![0; bx * by],
             row_bits: vec![0; ny * nx.div_ceil(64)],
             words: nx.div_ceil(64),
+            mopped: vec![false; nx * ny],
+            mopped_count: 0,
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -159,6 +164,39 @@ impl DirtGrid {
             }
         }
         false
+    }
+
+    /// Mop every clean, cleanable, not yet mopped cell whose centre lies within `half` of `a`-`b`.
+    pub fn mop_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
+        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
+        let mut n = 0;
+        for j in j0..j1 {
+            for i in i0..i1 {
+                let k = j * self.nx + i;
+                if self.approach[k].is_some() && !self.dirty[k] && !self.mopped[k] && segment_dist2(a, b, self.centre(k)) <= half * half {
+                    self.mopped[k] = true;
+                    n += 1;
+                }
+            }
+        }
+        self.mopped_count += n;
+        n
+    }
+
+    /// Whether a vacuumed but unmopped cell's centre lies within `half` of the segment `a`-`b`.
+    pub fn any_unmopped_near_segment(&self, a: Vec2, b: Vec2, half: f64) -> bool {
+        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
+        (j0..j1).any(|j| {
+            (i0..i1).any(|i| {
+                let k = j * self.nx + i;
+                self.approach[k].is_some() && !self.dirty[k] && !self.mopped[k] && segment_dist2(a, b, self.centre(k)) <= half * half
+            })
+        })
+    }
+
+    /// Cells mopped so far.
+    pub fn mopped_cells(&self) -> usize {
+        self.mopped_count
     }
 
     /// Number of index blocks along x and y.
@@ -280,6 +318,20 @@ mod tests {
         let dirty_now = g.rows().iter().map(|r| r.matches('1').count()).sum::<usize>();
         assert_eq!(dirty_now, 400 - 100 - brute);
         assert!((0..400).all(|k| !g.is_dirty(k) || segment_dist2(a, b, g.centre(k)) > 0.25));
+    }
+
+    #[test]
+    fn mopping_counts_only_vacuumed_floor() {
+        let mut g = grid();
+        let (a, b) = (Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5));
+        assert_eq!(g.mop_segment(a, b, 0.5), 0, "dirty floor is not mopped");
+        assert!(!g.any_unmopped_near_segment(a, b, 0.5));
+        g.clean_segment(Vec2::new(0.5, 0.5), Vec2::new(4.5, 0.5), 0.5);
+        assert!(g.any_unmopped_near_segment(a, b, 0.5));
+        assert_eq!(g.mop_segment(a, b, 0.5), 5);
+        assert_eq!(g.mop_segment(a, b, 0.5), 0);
+        assert_eq!(g.mopped_cells(), 5);
+        assert!(!g.any_unmopped_near_segment(a, b, 0.5));
     }
 
     #[test]

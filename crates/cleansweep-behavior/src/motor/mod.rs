@@ -2,6 +2,7 @@
 //! They never see the world itself (guide principle 5), so each is testable alone.
 
 pub mod avoid_static_obstacle;
+pub mod mop_floor;
 pub mod move_to_goal;
 pub mod noise;
 pub mod null_motor;
@@ -17,15 +18,17 @@ pub struct Action {
     pub v: Vec2,
     /// Whether the vacuum motor is on.
     pub vacuum: bool,
+    /// Whether the mop is on (beyond the paper: the `mop_floor` state).
+    pub mop: bool,
     /// Whether there is an output at all (for competitive coordination: a priority member without
     /// output lets the next one through).
     pub present: bool,
 }
 
 impl Action {
-    pub const NONE: Action = Action { v: Vec2::ZERO, vacuum: false, present: false };
+    pub const NONE: Action = Action { v: Vec2::ZERO, vacuum: false, mop: false, present: false };
 
     pub fn vector(v: Vec2) -> Action {
-        Action { v, vacuum: false, present: true }
+        Action { v, vacuum: false, mop: false, present: true }
     }
 }

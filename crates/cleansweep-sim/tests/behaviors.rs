@@ -1,0 +1,48 @@
+//! Every behavior file under behaviors/ compiles and runs; the paper's file is the built-in task.
+
+use cleansweep_sim::{record, run, BehaviorSpec, RunConfig};
+use std::path::Path;
+
+fn files() -> Vec<(String, String)> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors");
+    let mut v: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().extension().is_some_and(|x| x == "sweep"))
+        .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read_to_string(e.path()).unwrap()))
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn every_behavior_file_runs_and_cleans() {
+    let fs = files();
+    assert!(fs.len() >= 4, "{fs:?}");
+    for (name, src) in fs {
+        let c = cleansweep_lang::compile(&src);
+        assert!(c.diagnostics.is_empty(), "{name}: {}", cleansweep_lang::render_all(&c.diagnostics, &name, &src));
+        let mut cfg = RunConfig::paper(5);
+        cfg.behavior = BehaviorSpec::Graph(c.graph.unwrap());
+        cfg.max_steps = 3000;
+        let r = run(&cfg).unwrap();
+        assert!(r.summary.coverage > 0.3, "{name}: coverage {}", r.summary.coverage);
+    }
+}
+
+#[test]
+fn the_paper_file_is_the_builtin_task() {
+    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors/vacuum.sweep")).unwrap();
+    let graph = cleansweep_lang::compile(&src).graph.unwrap();
+    for seed in [0, 1, 2] {
+        let builtin = run(&RunConfig::paper(seed)).unwrap();
+        let mut cfg = RunConfig::paper(seed);
+        cfg.behavior = BehaviorSpec::Graph(graph.clone());
+        let file = run(&cfg).unwrap();
+        assert_eq!(builtin.summary, file.summary, "seed {seed}");
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        record::write_trace(&builtin, &mut a).unwrap();
+        record::write_trace(&file, &mut b).unwrap();
+        assert!(a == b, "seed {seed}: traces differ");
+    }
+}
