@@ -3,6 +3,7 @@
 #   make demo     build everything into .venv and run the paper's room (seed 0)
 #   make test     build, then every Rust and Python test
 #   make bench    the engine benchmark (agent-steps/s, time per run, peak memory) and criterion
+#   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
 #   make lint     clippy and rustfmt --check
 #   make fmt      format the Rust code
 #   make preset-search / preset-doc   regenerate the paper preset's search and its docs page
@@ -14,7 +15,7 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python develop bench lint fmt preset-search preset-doc clean
+.PHONY: demo test test-rust test-python develop bench fuzz lint fmt preset-search preset-doc clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -46,6 +47,9 @@ bench: $(BUILT)
 	cargo run --release -q -p cleansweep-bench -- --seeds 30
 	cargo run --release -q -p cleansweep-bench -- --seeds 30 --trace
 	cargo bench -p cleansweep-bench
+
+fuzz:
+	cargo run --release -q -p cleansweep-lang --bin sweep-fuzz -- --iterations 1000000
 
 lint:
 	cargo clippy --workspace --all-targets -- -D warnings

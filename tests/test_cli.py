@@ -22,6 +22,12 @@ def test_run_end_to_end(run_cli, tmp_path):
     assert str(out / "figure.png") in stdout.replace("\n", "")
     s = json.loads((out / "summary.json").read_text())
     assert s["seed"] == 0 and s["completed"]
+    # by default the CLI runs behaviors/vacuum.sweep: the same trace as the built-in task
+    import hashlib
+
+    from test_rundir import GOLDEN_SEED0
+
+    assert hashlib.sha256((out / "trace.csv").read_bytes()).hexdigest() == GOLDEN_SEED0
     code, stdout, err = run_cli("verify", out)
     assert code == 0 and "ok" in stdout, err
     # the same run again does not overwrite

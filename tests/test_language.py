@@ -105,3 +105,9 @@ def test_cli_fmt(run_cli, tmp_path):
     assert broken.read_text() == "b = noise(\n", "a file with syntax errors is left untouched"
     code, out, err = run_cli("fmt", "--check", *BEHAVIORS)
     assert code == 0, out + err
+
+
+def test_language_reference_lists_every_code():
+    text = (ROOT / "docs" / "language.md").read_text()
+    for code, meaning in diagnostic_codes():
+        assert f"| {code} | {meaning} |" in text, code
