@@ -83,7 +83,8 @@ def test_registry_lists_every_schema_and_operator():
     names = {s["name"] for s in cleansweep.schemas()}
     assert names == {
         "find_obstacle", "detect_dirt", "over_dirt", "detect_current_heading", "avoid_static_obstacle", "noise",
-        "move_to_goal", "probe", "vacuum_dirt", "null_motor", "over_unmopped", "mop_floor",
+        "move_to_goal", "probe", "vacuum_dirt", "null_motor", "over_unmopped", "mop_floor", "hear_team",
+        "broadcast_state", "broadcast_goal",
     }
     assert {o["name"] for o in cleansweep.operators()} == {"sum", "priority", "max", "fsa"}
     for s in cleansweep.schemas():

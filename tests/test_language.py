@@ -21,7 +21,8 @@ def test_the_default_behavior_file_is_the_builtin_task():
 @pytest.mark.parametrize("path", BEHAVIORS, ids=[p.name for p in BEHAVIORS])
 def test_every_behavior_file_checks_and_runs(path):
     b = cleansweep.load_behavior(path)
-    r = cleansweep.run(seed=2, behavior=b, max_steps=3000)
+    agents = 3 if path.name.startswith("team_") else 1
+    r = cleansweep.run(seed=2, behavior=b, max_steps=3000, agents=agents)
     assert r.summary["coverage"] > 0.3
 
 

@@ -69,6 +69,11 @@ class Run:
         return self._trace
 
     @property
+    def goals(self) -> dict:
+        """With ``record_goals=True``: arrays ``t``, ``agent``, ``cell`` of every dirt target chosen."""
+        return self._raw.goals()
+
+    @property
     def coverage(self) -> np.ndarray:
         """Coverage (clean cleanable cells / cleanable cells) at each time unit from 0."""
         counts = self._raw.clean_counts().astype(float)
@@ -85,22 +90,55 @@ class Run:
         return f"<Run seed={s['seed']} agents={s['agents']} time_to_clean={s['time_to_clean']} coverage={s['coverage']:.4f}>"
 
 
+def _team(behavior, agents: int) -> tuple[Behavior | None, list]:
+    """A single behavior for everyone, or a list of one per agent (a heterogeneous team)."""
+    if isinstance(behavior, (list, tuple)):
+        if len(behavior) == 1:
+            return behavior[0], []
+        if len(behavior) != agents:
+            raise ConfigError(f"{len(behavior)} behaviors for {agents} agents: give one behavior for all, or one per agent")
+        return None, list(behavior)
+    return behavior, []
+
+
+def _comm(comm: Mapping[str, float] | None) -> dict[str, float]:
+    out = {}
+    for k, v in (comm or {}).items():
+        try:
+            out[str(k)] = float(v)
+        except (TypeError, ValueError):
+            raise ConfigError(f"communication parameter `{k}` must be a number, got {v!r}") from None
+    return out
+
+
 def run(
     world: str = "paper",
     agents: int = 1,
     seed: int = 0,
     max_steps: int = 100_000,
-    behavior: Behavior | None = None,
+    behavior: Behavior | Sequence[Behavior] | None = None,
     preset: str = "paper",
     params: Mapping[str, float] | None = None,
     record_trace: bool = True,
+    starts: Sequence[tuple[float, float]] | None = None,
+    comm: Mapping[str, float] | None = None,
+    record_goals: bool = False,
 ) -> Run:
     """Run the vacuuming task (or ``behavior``) in ``world`` and return the finished :class:`Run`.
 
     ``params`` overrides the preset's task parameters by name (``cleansweep params`` lists them).
+    ``behavior`` may be a list with one behavior per agent (a heterogeneous team). ``starts`` gives the
+    agents' start positions (default: drawn from the seed). ``comm`` sets the message medium: ``range``
+    (units, default infinite), ``delay`` (time units, default 1) and ``loss`` (probability, default 0).
     """
     agents, seed, max_steps = _check(world, agents, seed, max_steps)
-    raw = _core.run(seed, agents, max_steps, behavior, preset, _dotted(params), record_trace)
+    one, team = _team(behavior, agents)
+    if starts is not None:
+        try:
+            starts = [(float(x), float(y)) for x, y in starts]
+        except (TypeError, ValueError):
+            raise ConfigError("starts must be a list of (x, y) pairs") from None
+    raw = _core.run(seed, agents, max_steps, one, preset, _dotted(params), record_trace, team, starts, _comm(comm), record_goals)
     return Run(raw)
 
 
@@ -109,10 +147,11 @@ def run_batch(
     world: str = "paper",
     agents: int = 1,
     max_steps: int = 100_000,
-    behavior: Behavior | None = None,
+    behavior: Behavior | Sequence[Behavior] | None = None,
     preset: str = "paper",
     params: Mapping[str, float] | None = None,
     threads: int = 0,
+    comm: Mapping[str, float] | None = None,
 ) -> list[dict]:
     """Run one seed each on every core (``threads=0``) and return the summaries, in seed order.
 
@@ -120,9 +159,10 @@ def run_batch(
     honoured between chunks.
     """
     seeds = [_check(world, agents, s, max_steps)[1] for s in seeds]
+    one, team = _team(behavior, agents)
     out: list[dict] = []
     chunk = 64
     for k in range(0, len(seeds), chunk):
-        part = _core.run_batch(seeds[k : k + chunk], agents, max_steps, behavior, preset, _dotted(params), threads)
+        part = _core.run_batch(seeds[k : k + chunk], agents, max_steps, one, preset, _dotted(params), threads, team, _comm(comm))
         out.extend(json.loads(s) for s in part)
     return out

@@ -21,6 +21,8 @@ pub fn sum_into(acc: &mut Action, gain: f64, a: Action) {
         acc.v += a.v * gain;
         acc.vacuum |= a.vacuum;
         acc.mop |= a.mop;
+        acc.broadcast |= a.broadcast;
+        acc.claim = acc.claim.or(a.claim);
         acc.present = true;
     }
 }
@@ -60,8 +62,8 @@ mod tests {
 
     #[test]
     fn sum_weights_and_skips_absent() {
-        let out = sum([(2.0, a(1.0, 0.0)), (0.5, a(0.0, 2.0)), (9.0, Action::NONE), (1.0, Action { vacuum: true, mop: false, present: true, v: Vec2::ZERO })].into_iter());
-        assert_eq!(out, Action { v: Vec2::new(2.0, 1.0), vacuum: true, mop: false, present: true });
+        let out = sum([(2.0, a(1.0, 0.0)), (0.5, a(0.0, 2.0)), (9.0, Action::NONE), (1.0, Action { vacuum: true, present: true, ..Action::NONE })].into_iter());
+        assert_eq!(out, Action { v: Vec2::new(2.0, 1.0), vacuum: true, present: true, ..Action::NONE });
         assert_eq!(sum([(1.0, Action::NONE)].into_iter()), Action::NONE);
     }
 

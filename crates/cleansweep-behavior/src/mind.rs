@@ -68,6 +68,14 @@ impl Mind {
         }
     }
 
+    /// The target of each detect-dirt module, in node order (for logging what agents chose).
+    pub fn detect_dirt_targets(&self) -> impl Iterator<Item = Option<usize>> + '_ {
+        self.states.iter().filter_map(|s| match s {
+            NodeState::DetectDirt(d) => Some(d.target()),
+            _ => None,
+        })
+    }
+
     /// The percept a perceptual node produced this cycle, if it ran.
     pub fn percept(&self, id: NodeId) -> Option<&PerceptValue> {
         (self.stamp[id] == self.tick && self.tick > 0).then(|| &self.percepts[id])
@@ -78,16 +86,25 @@ impl Mind {
             return;
         }
         self.stamp[id] = self.tick;
-        let Node::Schema { spec, params, .. } = &g.nodes[id] else { unreachable!("the builder lets only perceptual nodes be sensed") };
-        let out = &mut self.percepts[id];
+        let Node::Schema { spec, params, inputs } = &g.nodes[id] else { unreachable!("the builder lets only perceptual nodes be sensed") };
+        for &i in inputs {
+            self.sense(g, i, s);
+        }
         match spec.kind {
-            SchemaKind::FindObstacle => perceptual::find_obstacle::sense(params, s, out),
-            SchemaKind::OverDirt => perceptual::over_dirt::sense(params, s, out),
-            SchemaKind::DetectCurrentHeading => perceptual::detect_current_heading::sense(s, out),
-            SchemaKind::OverUnmopped => perceptual::over_unmopped::sense(params, s, out),
+            SchemaKind::FindObstacle => perceptual::find_obstacle::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::OverDirt => perceptual::over_dirt::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::DetectCurrentHeading => perceptual::detect_current_heading::sense(s, &mut self.percepts[id]),
+            SchemaKind::OverUnmopped => perceptual::over_unmopped::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::HearTeam => perceptual::hear_team::sense(params, s, &mut self.percepts[id]),
             SchemaKind::DetectDirt => {
+                // the team percept is borrowed out of its slot for the call (it is another node's)
+                let team = inputs.first().map(|&i| std::mem::take(&mut self.percepts[i]));
+                let out = &mut self.percepts[id];
                 let NodeState::DetectDirt(st) = &mut self.states[id] else { unreachable!() };
-                perceptual::detect_dirt::sense(params, s, st, out)
+                perceptual::detect_dirt::sense(params, s, st, team.as_ref(), out);
+                if let (Some(&i), Some(t)) = (inputs.first(), team) {
+                    self.percepts[i] = t;
+                }
             }
             _ => unreachable!("motor schemas are not sensed"),
         }
@@ -127,6 +144,8 @@ impl Mind {
                     SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
                     SchemaKind::NullMotor => motor::null_motor::act(),
                     SchemaKind::MopFloor => motor::mop_floor::act(),
+                    SchemaKind::BroadcastState => motor::broadcast::act_state(),
+                    SchemaKind::BroadcastGoal => motor::broadcast::act_goal(p(0)),
                     SchemaKind::Noise => {
                         let NodeState::Noise(st) = &mut self.states[id] else { unreachable!() };
                         motor::noise::act(params, st, &mut self.rng)

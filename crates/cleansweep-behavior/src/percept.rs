@@ -14,6 +14,8 @@ pub enum PerceptType {
     Flag,
     /// An angle in radians (detect-current-heading).
     Heading,
+    /// Messages heard from teammates (hear-team).
+    Team,
 }
 
 impl PerceptType {
@@ -23,6 +25,7 @@ impl PerceptType {
             PerceptType::Goal => "goal",
             PerceptType::Flag => "flag",
             PerceptType::Heading => "heading",
+            PerceptType::Team => "team",
         }
     }
 }
@@ -61,6 +64,24 @@ pub struct PerceptValue {
     pub heading: f64,
     /// The unit vector along `heading`.
     pub heading_dir: Vec2,
+    /// Messages heard from teammates (hear-team).
+    pub team: Vec<Heard>,
+}
+
+/// A teammate's message as heard by this agent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Heard {
+    pub sender: u32,
+    /// The sender's position when it sent the message.
+    pub position: Vec2,
+    /// The sender's top-level state (an index into the run's state names).
+    pub state: u16,
+    /// Whether the sender's vacuum was on.
+    pub vacuuming: bool,
+    /// The dirt cell the sender claims (goal communication), if any.
+    pub claim: Option<u32>,
+    /// The time unit at which this agent heard it.
+    pub heard_at: u64,
 }
 
 impl PerceptValue {
@@ -71,6 +92,7 @@ impl PerceptValue {
             PerceptType::Goal => self.goal.is_some(),
             PerceptType::Flag => self.flag,
             PerceptType::Heading => true,
+            PerceptType::Team => !self.team.is_empty(),
         }
     }
     /// The percept as a number: the obstacle count, the distance to the goal (infinite when none),
@@ -81,6 +103,7 @@ impl PerceptValue {
             PerceptType::Goal => self.goal.map_or(f64::INFINITY, |g| g.norm()),
             PerceptType::Flag => f64::from(u8::from(self.flag)),
             PerceptType::Heading => self.heading,
+            PerceptType::Team => self.team.len() as f64,
         }
     }
 }
@@ -97,6 +120,9 @@ pub struct Sensors<'a> {
     pub heading_dir: Vec2,
     /// The other agents' positions.
     pub others: &'a [Vec2],
+    /// This agent's id (its index in the team) and the latest message heard from each teammate.
+    pub me: u32,
+    pub inbox: &'a [Heard],
     /// The current time unit.
     pub t: u64,
 }

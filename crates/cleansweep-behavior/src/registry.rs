@@ -18,6 +18,7 @@ pub enum SchemaKind {
     OverDirt,
     DetectCurrentHeading,
     OverUnmopped,
+    HearTeam,
     AvoidStaticObstacle,
     Noise,
     MoveToGoal,
@@ -25,6 +26,8 @@ pub enum SchemaKind {
     VacuumDirt,
     NullMotor,
     MopFloor,
+    BroadcastState,
+    BroadcastGoal,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -150,6 +153,7 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::over_dirt::SPEC,
     perceptual::detect_current_heading::SPEC,
     perceptual::over_unmopped::SPEC,
+    perceptual::hear_team::SPEC,
     motor::avoid_static_obstacle::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,
@@ -157,6 +161,8 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     motor::vacuum_dirt::SPEC,
     motor::null_motor::SPEC,
     motor::mop_floor::SPEC,
+    motor::broadcast::STATE_SPEC,
+    motor::broadcast::GOAL_SPEC,
 ];
 
 /// Every coordination operator.

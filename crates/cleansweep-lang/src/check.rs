@@ -670,6 +670,7 @@ fn example_call(spec: &SchemaSpec) -> String {
             Some(PerceptType::Goal) => "detect_dirt()",
             Some(PerceptType::Flag) => "over_dirt()",
             Some(PerceptType::Heading) => "detect_current_heading()",
+            Some(PerceptType::Team) => "hear_team()",
             None => "detect_dirt()",
         })
         .collect();

@@ -222,6 +222,15 @@ impl PyRun {
         d.set_item("vacuum", tr.iter().map(|r| r.vacuum).collect::<Vec<bool>>().into_pyarray(py))?;
         Ok(d)
     }
+    /// `(t, agent, cell)` rows for every dirt target an agent chose (with `record_goals`).
+    fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
+        let g = &self.run.goals;
+        let d = PyDict::new(py);
+        let _ = d.set_item("t", g.iter().map(|r| r.0).collect::<Vec<u32>>().into_pyarray(py));
+        let _ = d.set_item("agent", g.iter().map(|r| r.1).collect::<Vec<u32>>().into_pyarray(py));
+        let _ = d.set_item("cell", g.iter().map(|r| r.2).collect::<Vec<u32>>().into_pyarray(py));
+        d
+    }
     /// Clean cleanable cells at each time unit.
     fn clean_counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
         self.run.clean_counts.clone().into_pyarray(py)
@@ -232,10 +241,34 @@ impl PyRun {
     }
 }
 
-fn make_config(seed: u64, agents: usize, max_steps: u64, behavior: Option<&PyBehavior>, preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<RunConfig> {
+/// What a run is, besides its seed, as Python passes it.
+struct Extra {
+    team: Vec<cleansweep_behavior::Assemblage>,
+    starts: Option<Vec<(f64, f64)>>,
+    comm: HashMap<String, f64>,
+    record_goals: bool,
+}
+
+fn make_config(
+    seed: u64,
+    agents: usize,
+    max_steps: u64,
+    behavior: Option<&PyBehavior>,
+    preset: &str,
+    params: Option<HashMap<String, f64>>,
+    extra: &Extra,
+) -> PyResult<RunConfig> {
     let mut cfg = RunConfig::paper(seed);
     cfg.agents = agents;
     cfg.max_steps = max_steps;
+    cfg.team = extra.team.iter().cloned().map(BehaviorSpec::Graph).collect();
+    cfg.starts = extra.starts.as_ref().map(|v| v.iter().map(|&(x, y)| cleansweep_world::Vec2::new(x, y)).collect());
+    let mut keys: Vec<(&String, &f64)> = extra.comm.iter().collect();
+    keys.sort_by(|a, b| a.0.cmp(b.0));
+    for (k, v) in keys {
+        cfg.comm.set(k, *v).map_err(config_err)?;
+    }
+    cfg.record_goals = extra.record_goals;
     cfg.behavior = match behavior {
         Some(b) => {
             if params.as_ref().is_some_and(|p| !p.is_empty()) {
@@ -251,7 +284,8 @@ fn make_config(seed: u64, agents: usize, max_steps: u64, behavior: Option<&PyBeh
 
 /// Run the paper's room once, with the GIL released.
 #[pyfunction]
-#[pyo3(signature = (seed, agents, max_steps, behavior = None, preset = "paper", params = None, record_trace = true))]
+#[pyo3(signature = (seed, agents, max_steps, behavior = None, preset = "paper", params = None, record_trace = true, team = Vec::new(), starts = None, comm = HashMap::new(), record_goals = false))]
+#[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
     seed: u64,
@@ -261,8 +295,13 @@ fn run(
     preset: &str,
     params: Option<HashMap<String, f64>>,
     record_trace: bool,
+    team: Vec<PyRef<'_, PyBehavior>>,
+    starts: Option<Vec<(f64, f64)>>,
+    comm: HashMap<String, f64>,
+    record_goals: bool,
 ) -> PyResult<PyRun> {
-    let mut cfg = make_config(seed, agents, max_steps, behavior.as_deref(), preset, params)?;
+    let extra = Extra { team: team.iter().map(|b| b.graph.clone()).collect(), starts, comm, record_goals };
+    let mut cfg = make_config(seed, agents, max_steps, behavior.as_deref(), preset, params, &extra)?;
     cfg.record_trace = record_trace;
     let r = py.detach(|| cleansweep_sim::run(&cfg)).map_err(config_err)?;
     Ok(PyRun { run: r })
@@ -270,7 +309,7 @@ fn run(
 
 /// Run one config per seed on `threads` threads (0: every core); returns summary JSON strings in seed order.
 #[pyfunction]
-#[pyo3(signature = (seeds, agents, max_steps, behavior = None, preset = "paper", params = None, threads = 0))]
+#[pyo3(signature = (seeds, agents, max_steps, behavior = None, preset = "paper", params = None, threads = 0, team = Vec::new(), comm = HashMap::new()))]
 #[allow(clippy::too_many_arguments)]
 fn run_batch(
     py: Python<'_>,
@@ -281,8 +320,11 @@ fn run_batch(
     preset: &str,
     params: Option<HashMap<String, f64>>,
     threads: usize,
+    team: Vec<PyRef<'_, PyBehavior>>,
+    comm: HashMap<String, f64>,
 ) -> PyResult<Vec<String>> {
-    let base = make_config(0, agents, max_steps, behavior.as_deref(), preset, params)?;
+    let extra = Extra { team: team.iter().map(|b| b.graph.clone()).collect(), starts: None, comm, record_goals: false };
+    let base = make_config(0, agents, max_steps, behavior.as_deref(), preset, params, &extra)?;
     let configs: Vec<RunConfig> = seeds.iter().map(|&s| RunConfig { seed: s, ..base.clone() }).collect();
     let results = py.detach(|| run_many(&configs, threads));
     results.into_iter().map(|r| r.map(|s| s.to_json()).map_err(config_err)).collect()

@@ -8,8 +8,45 @@ use cleansweep_world::{generate, Vec2, World};
 pub enum WorldSpec {
     /// The paper's room, generated from the run's seed.
     Paper,
-    /// A given world, with optional given start positions (one per agent).
-    Given { world: World, starts: Option<Vec<Vec2>> },
+    /// A given world.
+    Given { world: World },
+}
+
+/// The medium that explicit messages travel on (`broadcast_state`, `broadcast_goal`, `hear_team`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CommSpec {
+    /// A message reaches teammates within this distance of the sender (units; infinite by default).
+    pub range: f64,
+    /// A message sent in time unit `t` is heard from time unit `t + delay` (at least 1).
+    pub delay: u64,
+    /// Each receiver independently misses a message with this probability.
+    pub loss: f64,
+}
+
+impl Default for CommSpec {
+    fn default() -> Self {
+        CommSpec { range: f64::INFINITY, delay: 1, loss: 0.0 }
+    }
+}
+
+impl CommSpec {
+    /// Set a medium parameter by name (`range`, `delay`, `loss`).
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ConfigError> {
+        let bad = |what: &str| ConfigError::Comm(format!("communication parameter `{name}` must be {what}, got {value}"));
+        match name {
+            "range" if value > 0.0 => self.range = value,
+            "range" => return Err(bad("a positive distance (units)")),
+            "delay" if value.fract() == 0.0 && (1.0..=10_000.0).contains(&value) => self.delay = value as u64,
+            "delay" => return Err(bad("a whole number of time units in 1..=10000")),
+            "loss" if (0.0..=1.0).contains(&value) => self.loss = value,
+            "loss" => return Err(bad("a probability in [0, 1]")),
+            other => {
+                let hint = cleansweep_behavior::registry::suggest(other, ["range", "delay", "loss"]).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+                return Err(ConfigError::Comm(format!("unknown communication parameter `{other}`{hint}; the medium has range, delay and loss")));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// The behavior every agent runs.
@@ -25,7 +62,16 @@ pub enum BehaviorSpec {
 #[derive(Clone, Debug)]
 pub struct RunConfig {
     pub world: WorldSpec,
+    /// The behavior every agent runs, unless `team` gives one per agent.
     pub behavior: BehaviorSpec,
+    /// A heterogeneous team: one behavior per agent (empty: everyone runs `behavior`).
+    pub team: Vec<BehaviorSpec>,
+    /// Start positions, one per agent (none: drawn from the seed).
+    pub starts: Option<Vec<Vec2>>,
+    /// The medium for explicit messages.
+    pub comm: CommSpec,
+    /// Log every dirt target an agent chooses, with the time (for tests and analysis).
+    pub record_goals: bool,
     pub agents: usize,
     pub seed: u64,
     pub max_steps: u64,
@@ -54,6 +100,10 @@ pub enum ConfigError {
     Behavior(#[from] cleansweep_behavior::BuildError),
     #[error("start positions: {0}")]
     Starts(String),
+    #[error("{0}")]
+    Comm(String),
+    #[error("team: {0}")]
+    Team(String),
 }
 
 impl RunConfig {
@@ -62,6 +112,10 @@ impl RunConfig {
         RunConfig {
             world: WorldSpec::Paper,
             behavior: BehaviorSpec::Task(TaskParams::paper()),
+            team: Vec::new(),
+            starts: None,
+            comm: CommSpec::default(),
+            record_goals: false,
             agents: 1,
             seed,
             max_steps: 100_000,
@@ -79,6 +133,13 @@ impl RunConfig {
         if self.max_steps == 0 || self.max_steps > MAX_STEPS_LIMIT {
             return Err(ConfigError::BadSteps(self.max_steps));
         }
+        if !self.team.is_empty() && self.team.len() != self.agents {
+            return Err(ConfigError::Team(format!("{} behaviors for {} agents: give one behavior for all, or one per agent", self.team.len(), self.agents)));
+        }
+        let c = &self.comm;
+        if !(c.range > 0.0) || c.delay == 0 || !(0.0..=1.0).contains(&c.loss) {
+            return Err(ConfigError::Comm(format!("invalid medium: range {}, delay {}, loss {}", c.range, c.delay, c.loss)));
+        }
         Ok(())
     }
 
@@ -86,7 +147,7 @@ impl RunConfig {
     pub fn build_world(&self) -> Result<World, ConfigError> {
         match &self.world {
             WorldSpec::Paper => Ok(generate::paper_room(self.seed)),
-            WorldSpec::Given { world, .. } => {
+            WorldSpec::Given { world } => {
                 world.validate()?;
                 Ok(world.clone())
             }
@@ -94,9 +155,32 @@ impl RunConfig {
     }
 
     pub fn build_behavior(&self) -> Result<Assemblage, ConfigError> {
-        Ok(match &self.behavior {
-            BehaviorSpec::Task(t) => t.build()?,
-            BehaviorSpec::Graph(g) => g.clone(),
-        })
+        build(&self.behavior)
     }
+
+    /// One graph per distinct behavior, and which one each agent runs.
+    pub fn build_team(&self) -> Result<(Vec<Assemblage>, Vec<usize>), ConfigError> {
+        if self.team.is_empty() {
+            return Ok((vec![self.build_behavior()?], vec![0; self.agents]));
+        }
+        let graphs = self.team.iter().map(build).collect::<Result<Vec<_>, _>>()?;
+        Ok((graphs, (0..self.agents).collect()))
+    }
+}
+
+fn build(b: &BehaviorSpec) -> Result<Assemblage, ConfigError> {
+    Ok(match b {
+        BehaviorSpec::Task(t) => t.build()?,
+        BehaviorSpec::Graph(g) => g.clone(),
+    })
+}
+
+/// Whether a graph talks on the medium (and so needs teammates).
+pub fn uses_messages(g: &Assemblage) -> Option<&'static str> {
+    use cleansweep_behavior::assemblage::Node;
+    use cleansweep_behavior::registry::SchemaKind;
+    g.nodes.iter().find_map(|n| match n {
+        Node::Schema { spec, .. } if matches!(spec.kind, SchemaKind::HearTeam | SchemaKind::BroadcastState | SchemaKind::BroadcastGoal) => Some(spec.name),
+        _ => None,
+    })
 }

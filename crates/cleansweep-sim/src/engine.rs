@@ -1,6 +1,7 @@
 //! The simulation loop.
 
-use crate::config::{ConfigError, RunConfig, WorldSpec};
+use crate::config::{uses_messages, ConfigError, RunConfig, WorldSpec};
+use cleansweep_behavior::percept::Heard;
 use crate::metrics::{AgentTally, Summary, MILESTONES_PERCENT};
 use cleansweep_behavior::{Action, Assemblage, Mind, Sensors};
 use cleansweep_world::cleanable::{Cleanable, Reach};
@@ -11,6 +12,8 @@ use rand_chacha::ChaCha8Rng;
 
 /// The RNG stream for start positions and headings.
 pub const PLACEMENT_STREAM: u64 = 1 << 32;
+/// The RNG stream of the message medium (losses).
+pub const MEDIUM_STREAM: u64 = 1 << 33;
 
 /// One agent at one time unit, as in `trace.csv`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,21 +43,19 @@ pub struct Run {
     /// Clean cleanable cells at each time unit from 0 to the last step.
     pub clean_counts: Vec<u32>,
     pub summary: Summary,
+    /// With `record_goals`: `(t, agent, cell)` each time an agent's detect-dirt chose a new target.
+    pub goals: Vec<(u32, u32, u32)>,
 }
 
 fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>), ConfigError> {
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     rng.set_stream(PLACEMENT_STREAM);
-    let given = match &cfg.world {
-        WorldSpec::Given { starts: Some(s), .. } => Some(s.clone()),
-        _ => None,
-    };
-    let starts = if let Some(s) = given {
+    let starts = if let Some(s) = cfg.starts.clone() {
         if s.len() != cfg.agents {
             return Err(ConfigError::Starts(format!("{} start positions for {} agents", s.len(), cfg.agents)));
         }
         for (i, p) in s.iter().enumerate() {
-            if !world.robot_fits(*p, 0.0) {
+            if !(p.x.is_finite() && p.y.is_finite()) || !world.robot_fits(*p, 0.0) {
                 return Err(ConfigError::Starts(format!("agent {i} at ({}, {}) overlaps a wall or an obstacle", p.x, p.y)));
             }
             if s[..i].iter().any(|q| (*q - *p).norm() < 2.0 * world.robot_radius) {
@@ -76,11 +77,34 @@ fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>),
     Ok((starts, headings))
 }
 
+/// A message in flight on the medium.
+#[derive(Clone, Copy, Debug)]
+struct InFlight {
+    deliver_at: u64,
+    heard: Heard,
+}
+
+/// The medium's counts, for the summary.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct MessageStats {
+    pub sent: u64,
+    pub delivered: u64,
+    pub lost: u64,
+    pub out_of_range: u64,
+}
+
 /// Run one simulation to completion (all cleanable cells clean) or to `max_steps`.
 pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     cfg.check()?;
     let world = cfg.build_world()?;
-    let graph: Assemblage = cfg.build_behavior()?;
+    let (graphs, which) = cfg.build_team()?;
+    if cfg.agents == 1 {
+        if let Some(name) = graphs.iter().find_map(uses_messages) {
+            return Err(ConfigError::Comm(format!(
+                "the behavior talks to teammates (`{name}`) but runs alone: give it teammates (--agents 2 or more), or drop the messaging schemas"
+            )));
+        }
+    }
     let (starts, headings) = place_agents(cfg, &world)?;
     // the heading is kept as a unit vector; its angle is computed only where it is reported
     let mut heading_dir: Vec<Vec2> = headings.iter().map(|h| Vec2::from_angle(*h)).collect();
@@ -91,18 +115,35 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     };
     let mut dirt = DirtGrid::new(&cleanable);
     let n = cfg.agents;
-    let state_names = graph.top_states();
+    // one list of state names for the whole team; each graph's states map into it
+    let mut state_names: Vec<String> = Vec::new();
+    let state_maps: Vec<Vec<u16>> = graphs
+        .iter()
+        .map(|g| {
+            g.top_states()
+                .into_iter()
+                .map(|s| match state_names.iter().position(|x| *x == s) {
+                    Some(k) => k as u16,
+                    None => {
+                        state_names.push(s);
+                        (state_names.len() - 1) as u16
+                    }
+                })
+                .collect()
+        })
+        .collect();
     let mut minds: Vec<Mind> = (0..n)
         .map(|i| {
             let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
             rng.set_stream(i as u64 + 1);
-            Mind::new(&graph, rng)
+            Mind::new(&graphs[which[i]], rng)
         })
         .collect();
+    let top = |minds: &[Mind], a: usize| state_maps[which[a]][minds[a].top_state(&graphs[which[a]])];
     let mut pos = starts.clone();
     let mut prev = starts.clone();
     let mut actions = vec![Action::NONE; n];
-    let mut state: Vec<u16> = minds.iter().map(|m| m.top_state(&graph) as u16).collect();
+    let mut state: Vec<u16> = (0..n).map(|a| top(&minds, a)).collect();
     let mut tally: Vec<AgentTally> = (0..n).map(|_| AgentTally::new(state_names.len())).collect();
     let mut trace = Vec::new();
     if cfg.record_trace {
@@ -129,20 +170,64 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     mark(0, dirt.clean_cells(), &mut milestones);
     let half = world.swath_width / 2.0;
     let mut others: Vec<Vec2> = Vec::with_capacity(n);
+    // the medium: messages in flight, each agent's inbox (latest message per teammate), its RNG
+    let talking = graphs.iter().any(|g| uses_messages(g).is_some());
+    let mut in_flight: std::collections::VecDeque<InFlight> = std::collections::VecDeque::new();
+    let mut inbox: Vec<Vec<Heard>> = vec![Vec::new(); n];
+    let mut medium_rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    medium_rng.set_stream(MEDIUM_STREAM);
+    let mut stats = MessageStats::default();
+    let mut goals: Vec<(u32, u32, u32)> = Vec::new();
+    let mut last_goal: Vec<Vec<Option<usize>>> = vec![Vec::new(); n];
     let mut steps = 0;
     let mut time_to_clean = if dirt.all_clean() { Some(0) } else { None };
     let mut t = 0;
     while time_to_clean.is_none() && t < cfg.max_steps {
         t += 1;
+        // deliver the messages due now, in the order they were sent
+        while in_flight.front().is_some_and(|m| m.deliver_at <= t) {
+            let m = in_flight.pop_front().expect("checked");
+            let mut heard = m.heard;
+            heard.heard_at = t;
+            for (r, slot) in inbox.iter_mut().enumerate() {
+                if r as u32 == heard.sender {
+                    continue;
+                }
+                if (pos[r] - heard.position).norm() > cfg.comm.range {
+                    stats.out_of_range += 1;
+                    continue;
+                }
+                if cfg.comm.loss > 0.0 && medium_rng.random::<f64>() < cfg.comm.loss {
+                    stats.lost += 1;
+                    continue;
+                }
+                stats.delivered += 1;
+                match slot.iter_mut().find(|h| h.sender == heard.sender) {
+                    Some(h) => *h = heard,
+                    None => slot.push(heard),
+                }
+            }
+        }
         // sense and decide: everyone sees the same snapshot
         for a in 0..n {
             if n > 1 {
                 others.clear();
                 others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
             }
-            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading_dir: heading_dir[a], others: &others, t };
-            actions[a] = minds[a].step(&graph, &s);
-            state[a] = minds[a].top_state(&graph) as u16;
+            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading_dir: heading_dir[a], others: &others, me: a as u32, inbox: &inbox[a], t };
+            actions[a] = minds[a].step(&graphs[which[a]], &s);
+            state[a] = top(&minds, a);
+            if cfg.record_goals {
+                let now: Vec<Option<usize>> = minds[a].detect_dirt_targets().collect();
+                for (k, g) in now.iter().enumerate() {
+                    if let Some(c) = g {
+                        if last_goal[a].get(k).copied().flatten() != Some(*c) {
+                            goals.push((t as u32, a as u32, *c as u32));
+                        }
+                    }
+                }
+                last_goal[a] = now;
+            }
         }
         // actuate and move, agent by agent, with contact against the others' current positions
         for a in 0..n {
@@ -172,6 +257,18 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
                 tally[a].mop_on += 1;
             }
         }
+        // send: what each agent broadcast this cycle, from where it is now
+        if talking {
+            for a in 0..n {
+                if actions[a].broadcast {
+                    stats.sent += 1;
+                    in_flight.push_back(InFlight {
+                        deliver_at: t + cfg.comm.delay,
+                        heard: Heard { sender: a as u32, position: pos[a], state: state[a], vacuuming: actions[a].vacuum, claim: actions[a].claim, heard_at: 0 },
+                    });
+                }
+            }
+        }
         if cfg.record_trace {
             record(&mut trace, t, &pos, &heading_dir, &state, &|a| actions[a].vacuum);
         }
@@ -187,5 +284,8 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     if tally.iter().any(|t| t.mop_on > 0) {
         summary.mopped_coverage = Some(if total == 0 { 1.0 } else { dirt.mopped_cells() as f64 / total as f64 });
     }
-    Ok(Run { seed: cfg.seed, world, starts, cleanable, state_names, trace, clean_counts, summary })
+    if talking {
+        summary.messages = Some(stats);
+    }
+    Ok(Run { seed: cfg.seed, world, starts, cleanable, state_names, trace, clean_counts, summary, goals })
 }

@@ -19,6 +19,6 @@ pub mod engine;
 pub mod metrics;
 pub mod record;
 
-pub use config::{BehaviorSpec, ConfigError, RunConfig, WorldSpec};
+pub use config::{BehaviorSpec, CommSpec, ConfigError, RunConfig, WorldSpec};
 pub use engine::{run, Run, TraceRow};
 pub use metrics::Summary;

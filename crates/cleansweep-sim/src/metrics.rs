@@ -81,6 +81,9 @@ pub struct Summary {
     /// Extra, only for behaviors that mop: mopped cells over cleanable cells when the run ended.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mopped_coverage: Option<f64>,
+    /// Extra, only for teams that talk: the medium's message counts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub messages: Option<crate::engine::MessageStats>,
 }
 
 fn state_map(names: &[String], times: &[u64]) -> serde_json::Map<String, serde_json::Value> {
@@ -147,6 +150,7 @@ impl Summary {
                 })
                 .collect(),
             mopped_coverage: None,
+            messages: None,
         }
     }
 

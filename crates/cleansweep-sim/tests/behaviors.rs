@@ -23,7 +23,12 @@ fn every_behavior_file_runs_and_cleans() {
         let c = cleansweep_lang::compile(&src);
         assert!(c.diagnostics.is_empty(), "{name}: {}", cleansweep_lang::render_all(&c.diagnostics, &name, &src));
         let mut cfg = RunConfig::paper(5);
-        cfg.behavior = BehaviorSpec::Graph(c.graph.unwrap());
+        let g = c.graph.unwrap();
+        // files that talk to teammates run as a team of three
+        if cleansweep_sim::config::uses_messages(&g).is_some() {
+            cfg.agents = 3;
+        }
+        cfg.behavior = BehaviorSpec::Graph(g);
         cfg.max_steps = 3000;
         let r = run(&cfg).unwrap();
         assert!(r.summary.coverage > 0.3, "{name}: coverage {}", r.summary.coverage);

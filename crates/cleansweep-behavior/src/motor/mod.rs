@@ -2,6 +2,7 @@
 //! They never see the world itself (guide principle 5), so each is testable alone.
 
 pub mod avoid_static_obstacle;
+pub mod broadcast;
 pub mod mop_floor;
 pub mod move_to_goal;
 pub mod noise;
@@ -20,15 +21,19 @@ pub struct Action {
     pub vacuum: bool,
     /// Whether the mop is on (beyond the paper: the `mop_floor` state).
     pub mop: bool,
+    /// Whether to broadcast this agent's state and position to its teammates (explicit communication).
+    pub broadcast: bool,
+    /// The dirt cell this agent claims in its broadcast (goal communication).
+    pub claim: Option<u32>,
     /// Whether there is an output at all (for competitive coordination: a priority member without
     /// output lets the next one through).
     pub present: bool,
 }
 
 impl Action {
-    pub const NONE: Action = Action { v: Vec2::ZERO, vacuum: false, mop: false, present: false };
+    pub const NONE: Action = Action { v: Vec2::ZERO, vacuum: false, mop: false, broadcast: false, claim: None, present: false };
 
     pub fn vector(v: Vec2) -> Action {
-        Action { v, vacuum: false, mop: false, present: true }
+        Action { v, present: true, ..Action::NONE }
     }
 }

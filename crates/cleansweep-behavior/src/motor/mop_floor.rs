@@ -19,7 +19,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn act() -> Action {
-    Action { v: Vec2::ZERO, vacuum: false, mop: true, present: true }
+    Action { v: Vec2::ZERO, mop: true, present: true, ..Action::NONE }
 }
 
 #[cfg(test)]

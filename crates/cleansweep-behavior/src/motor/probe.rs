@@ -87,7 +87,7 @@ pub fn act(params: &[f64], heading: &PerceptValue, obstacles: Option<&PerceptVal
             if mask & (1 << k) == 0 {
                 let m = gain * (1.0 - f64::from(i) / 6.0);
                 let dir = if i == 0 && heading.heading_dir != Vec2::ZERO { heading.heading_dir } else { Vec2::from_angle(h + f64::from(side * i) * SECTOR) };
-                return Action { v: dir * m, vacuum: false, mop: false, present: m > 0.0 };
+                return Action { v: dir * m, present: m > 0.0, ..Action::NONE };
             }
         }
     }

@@ -17,7 +17,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn act() -> Action {
-    Action { v: Vec2::ZERO, vacuum: true, mop: false, present: true }
+    Action { v: Vec2::ZERO, vacuum: true, present: true, ..Action::NONE }
 }
 
 #[cfg(test)]

@@ -31,8 +31,10 @@ pub const SPEC: SchemaSpec = SchemaSpec {
         ParamSpec { name: "visible_only", kind: ParamKind::Bool, default: 1.0, min: 0.0, max: 1.0, unit: "", doc: "only dirt the robot can drive straight to" },
         ParamSpec { name: "give_up", kind: ParamKind::Int, default: 200.0, min: 1.0, max: 1e9, unit: "cycles", doc: "cycles of pursuit before a target is dropped" },
         ParamSpec { name: "ignore_for", kind: ParamKind::Int, default: 300.0, min: 0.0, max: 1e9, unit: "cycles", doc: "how long a dropped target is ignored" },
+        ParamSpec { name: "claim_radius", kind: ParamKind::Real, default: 2.0, min: 0.0, max: 1000.0, unit: "units", doc: "with a team input: skip dirt this close to a teammate's claimed cell" },
+        ParamSpec { name: "teammate_radius", kind: ParamKind::Real, default: 0.0, min: 0.0, max: 1000.0, unit: "units", doc: "with a team input: skip dirt this close to a teammate that is vacuuming" },
     ],
-    inputs: &[] as &[InputSpec],
+    inputs: &[InputSpec { name: "team", percept: Some(PerceptType::Team), required: false }],
     output: Some(PerceptType::Goal),
 };
 
@@ -43,6 +45,13 @@ pub struct State {
     pursued: u64,
     ignored: Vec<(usize, u64)>,
     cands: Vec<(f64, usize)>,
+}
+
+impl State {
+    /// The cell being pursued, if any.
+    pub fn target(&self) -> Option<usize> {
+        self.target
+    }
 }
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
@@ -59,7 +68,19 @@ fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
 /// The search visits the dirt grid's 8 x 8 blocks in rings around the robot's block. Every cell of ring
 /// `r + 1` lies at least `8 r + 0.5` away, so candidates nearer than that are final once ring `r` is in;
 /// blocks (and rings) that cannot beat the best candidate so far are skipped.
-fn search(params: &[f64], s: &Sensors, st: &mut State) -> Option<usize> {
+/// Whether `cell` is left to a teammate: near a claim of one, or near one that is vacuuming.
+fn left_to_team(params: &[f64], s: &Sensors, team: Option<&PerceptValue>, cell: usize) -> bool {
+    let Some(team) = team else { return false };
+    let (claim_r, mate_r) = (params[4], params[5]);
+    let c = s.dirt.centre(cell);
+    team.team.iter().any(|h| {
+        let near_claim = h.claim.is_some_and(|k| (s.dirt.centre(k as usize) - c).norm2() <= claim_r * claim_r);
+        let near_mate = mate_r > 0.0 && h.vacuuming && (h.position - c).norm2() <= mate_r * mate_r;
+        near_claim || near_mate
+    })
+}
+
+fn search(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValue>) -> Option<usize> {
     let range2 = params[0] * params[0];
     let visible_only = params[1] != 0.0;
     let p = s.position;
@@ -95,7 +116,7 @@ fn search(params: &[f64], s: &Sensors, st: &mut State) -> Option<usize> {
                 }
                 for cell in s.dirt.dirty_in_block(by * nbx + bx) {
                     let d2 = (s.dirt.centre(cell) - p).norm2();
-                    if d2 > range2 || st.ignored.iter().any(|&(c, _)| c == cell) {
+                    if d2 > range2 || st.ignored.iter().any(|&(c, _)| c == cell) || left_to_team(params, s, team, cell) {
                         continue;
                     }
                     if visible_only {
@@ -133,11 +154,16 @@ fn search(params: &[f64], s: &Sensors, st: &mut State) -> Option<usize> {
     best.map(|(_, cell)| cell)
 }
 
-pub fn sense(params: &[f64], s: &Sensors, st: &mut State, out: &mut PerceptValue) {
+pub fn sense(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValue>, out: &mut PerceptValue) {
     let give_up = params[2] as u64;
     let ignore_for = params[3] as u64;
     if let Some(cell) = st.target {
-        if !s.dirt.is_dirty(cell) {
+        // a teammate with a lower id claiming the same area keeps it (two that chose at once settle)
+        let yield_to_team = team.is_some_and(|t| {
+            let c = s.dirt.centre(cell);
+            t.team.iter().any(|h| h.sender < s.me && h.claim.is_some_and(|k| (s.dirt.centre(k as usize) - c).norm2() <= params[4] * params[4]))
+        });
+        if !s.dirt.is_dirty(cell) || yield_to_team {
             st.target = None;
         } else if st.pursued >= give_up {
             st.target = None;
@@ -147,7 +173,7 @@ pub fn sense(params: &[f64], s: &Sensors, st: &mut State, out: &mut PerceptValue
         }
     }
     if st.target.is_none() {
-        st.target = search(params, s, st);
+        st.target = search(params, s, st, team);
         st.pursued = 0;
     }
     st.pursued += 1;
@@ -181,7 +207,7 @@ mod tests {
 
     /// Brute force reference: the nearest dirty visible cell, ties to the lowest index.
     fn brute(w: &World, d: &DirtGrid, p: Vec2, range: f64, visible_only: bool) -> Option<usize> {
-        let s = Sensors { world: w, dirt: d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
+        let s = Sensors { world: w, dirt: d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
             .map(|c| ((d.centre(c) - p).norm2(), c))
@@ -196,13 +222,13 @@ mod tests {
         clean_all_but(&mut d, &[(20, 20), (10, 3)]);
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let params = [5.0, 1.0, 200.0, 300.0];
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(8.0, 3.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
-        sense(&params, &s, &mut st, &mut out);
+        let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0];
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(8.0, 3.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
         assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
         let mut st = State::default();
-        sense(&[2.0, 1.0, 200.0, 300.0], &s, &mut st, &mut out);
+        sense(&[2.0, 1.0, 200.0, 300.0, 2.0, 0.0], &s, &mut st, None, &mut out);
         assert_eq!(out.goal, None, "2.5 away is out of a range of 2");
     }
 
@@ -210,11 +236,11 @@ mod tests {
     fn dirt_behind_an_obstacle_is_not_visible() {
         let (w, mut d) = setup(vec![Circle { x: 10.0, y: 10.0, r: 2.0 }]);
         clean_all_but(&mut d, &[(13, 10), (2, 20)]);
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(6.0, 10.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
+        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(6.0, 10.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
         let mut out = PerceptValue::default();
-        sense(&[30.0, 1.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+        sense(&[30.0, 1.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
         assert_eq!(out.goal_cell, Some(20 * 32 + 2), "the nearer cell at (13, 10) is hidden");
-        sense(&[30.0, 0.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+        sense(&[30.0, 0.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
         assert_eq!(out.goal_cell, Some(10 * 32 + 13), "without visibility it is taken");
     }
 
@@ -222,21 +248,21 @@ mod tests {
     fn holds_its_target_then_gives_up() {
         let (w, mut d) = setup(vec![]);
         clean_all_but(&mut d, &[(5, 5), (9, 5)]);
-        let params = [30.0, 1.0, 3.0, 10.0];
+        let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0];
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let mut s = Sensors { world: &w, dirt: &d, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
-        sense(&params, &s, &mut st, &mut out);
+        let mut s = Sensors { world: &w, dirt: &d, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
         // the robot moves nearer to the other cell: the target is held
         s.position = Vec2::new(9.0, 5.5);
         s.t = 1;
-        sense(&params, &s, &mut st, &mut out);
+        sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
         s.t = 2;
-        sense(&params, &s, &mut st, &mut out);
+        sense(&params, &s, &mut st, None, &mut out);
         s.t = 3;
-        sense(&params, &s, &mut st, &mut out);
+        sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 9), "given up after 3 cycles");
     }
 
@@ -249,11 +275,11 @@ mod tests {
         for (k, p) in [(1.0, 1.0), (12.8, 10.0), (20.0, 18.0), (30.0, 30.0), (16.0, 2.0)].iter().enumerate() {
             let p = Vec2::new(p.0, p.1);
             for range in [3.0, 7.5, 100.0] {
-                let s = Sensors { world: &w, dirt: &d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
+                let s = Sensors { world: &w, dirt: &d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
                 let mut out = PerceptValue::default();
-                sense(&[range, 1.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+                sense(&[range, 1.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
                 assert_eq!(out.goal_cell, brute(&w, &d, p, range, true), "case {k}, range {range}");
-                sense(&[range, 0.0, 200.0, 300.0], &s, &mut State::default(), &mut out);
+                sense(&[range, 0.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
                 assert_eq!(out.goal_cell, brute(&w, &d, p, range, false), "case {k}, range {range}, all");
             }
         }

@@ -69,7 +69,7 @@ mod tests {
         let w = World::new(20.0, 20.0, vec![Circle { x: 10.0, y: 5.0, r: 1.0 }, Circle { x: 18.0, y: 18.0, r: 1.0 }]).unwrap();
         let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
         let others = [Vec2::new(5.0, 8.0)];
-        let s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(5.0, 5.0), heading_dir: Vec2::from_angle(0.0), others: &others, t: 0 };
+        let s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(5.0, 5.0), heading_dir: Vec2::from_angle(0.0), others: &others, me: 0, inbox: &[], t: 0 };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);
         // left wall (gap 4.5) and bottom wall (gap 4.5) are out; the circle at x=10 (gap 3.5) and the robot (gap 2) in

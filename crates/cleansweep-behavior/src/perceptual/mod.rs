@@ -4,5 +4,6 @@
 pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;
+pub mod hear_team;
 pub mod over_dirt;
 pub mod over_unmopped;

@@ -78,7 +78,7 @@ mod tests {
         // clean the row y in [5, 6) up to x = 8
         dirt.clean_segment(Vec2::new(0.5, 5.5), Vec2::new(7.5, 5.5), 0.5);
         // leave only cells well beyond the obstacle dirty in that row
-        let mut s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], t: 0 };
+        let mut s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);
         assert!(!out.flag, "clean under the robot");
