@@ -6,6 +6,7 @@
 #   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
 #   make lint     clippy and rustfmt --check
 #   make fmt      format the Rust code
+#   make reproduce    re-run the paper's experiments over 30 seeds and rewrite docs/reproduction.md
 #   make preset-search / preset-doc   regenerate the paper preset's search and its docs page
 
 PYTHON ?= python3
@@ -15,12 +16,12 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python develop bench fuzz lint fmt preset-search preset-doc clean
+.PHONY: demo test test-rust test-python develop bench fuzz lint fmt reproduce preset-search preset-doc clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "pytest>=7"
+	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "scipy>=1.10" "pytest>=7"
 	touch $@
 
 # the Rust extension, built in release mode into the virtual environment
@@ -60,6 +61,9 @@ fmt:
 
 preset-search: $(BUILT)
 	$(PY) tools/search_paper_preset.py --trials 250 --out docs/data/paper-search.csv
+
+reproduce: $(BUILT)
+	$(VENV)/bin/cleansweep reproduce --seeds 30 --force
 
 preset-doc: $(BUILT)
 	$(PY) tools/paper_preset_doc.py > docs/paper-preset.md

@@ -25,16 +25,29 @@ def _fail(msg: str, code: int = 2) -> int:
     return code
 
 
-def _parse_set(items: list[str]) -> dict[str, float]:
+def _parse_set(items: list[str], flag: str = "--set") -> dict[str, float]:
     out: dict[str, float] = {}
     for item in items or []:
         name, eq, value = item.partition("=")
         if not eq or not name:
-            raise UsageError(f"--set expects NAME=VALUE, got `{item}`")
+            raise UsageError(f"{flag} expects NAME=VALUE, got `{item}`")
         try:
             out[name.strip()] = float(value)
         except ValueError:
-            raise UsageError(f"--set {name}: `{value}` is not a number") from None
+            raise UsageError(f"{flag} {name}: `{value}` is not a number") from None
+    return out
+
+
+def _parse_starts(items: list[str] | None):
+    if not items:
+        return None
+    out = []
+    for item in items:
+        try:
+            x, y = (float(v) for v in item.split(","))
+        except ValueError:
+            raise UsageError(f"--start expects X,Y (two numbers), got `{item}`") from None
+        out.append((x, y))
     return out
 
 
@@ -78,14 +91,17 @@ def _summary_table(summary: dict, out_dir: Path | None):
 
 
 def _behavior_for_run(a):
-    """The behavior to run: --behavior FILE; else the built-in task when --preset/--set change it; else
-    behaviors/vacuum.sweep (the same graph as the built-in paper task)."""
+    """The behavior to run: --behavior FILE (once for everyone, or once per agent); else the built-in
+    task when --preset/--set change it; else behaviors/vacuum.sweep (the built-in paper task's graph)."""
     from cleansweep.language import DEFAULT_BEHAVIOR, load_behavior
 
     if a.behavior:
         if a.set or a.preset != "paper":
             raise UsageError("--set and --preset change the built-in task; with --behavior FILE, edit the file instead")
-        return load_behavior(a.behavior)
+        if len(a.behavior) not in (1, a.agents):
+            raise UsageError(f"{len(a.behavior)} --behavior files for {a.agents} agents: give one for all, or one per agent")
+        loaded = [load_behavior(f) for f in a.behavior]
+        return loaded[0] if len(loaded) == 1 else loaded
     if a.set or a.preset != "paper":
         return None
     return load_behavior(DEFAULT_BEHAVIOR)
@@ -99,9 +115,17 @@ def cmd_run(a) -> int:
     if out.exists() and not a.force and not a.no_save:
         return _fail(f"{out} already exists; pass --force to replace it, or choose another --out")
     behavior = _behavior_for_run(a)
-    r = run(world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset, params=params)
+    comm = _parse_set(a.comm, flag="--comm")
+    starts = _parse_starts(a.start)
+    r = run(world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset, params=params, comm=comm, starts=starts)
+    if a.snapshot is not None and a.snapshot > r.summary["steps"]:
+        raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']})")
     if not a.no_save:
         r.save(out, force=a.force, figure=not a.no_figure)
+        if a.snapshot is not None:
+            from cleansweep.figure import draw_run
+
+            draw_run(r.world, r.trace, r.state_names, r.summary, out / f"figure-t{a.snapshot}.png", until=a.snapshot)
     if a.json:
         print(json.dumps(r.summary, indent=2))
     elif not a.quiet:
@@ -295,6 +319,15 @@ def cmd_fmt(a) -> int:
     return 1 if (a.check and changed) else 0
 
 
+def cmd_reproduce(a) -> int:
+    from cleansweep.reproduce import reproduce
+
+    t0 = __import__("time").time()
+    out = reproduce(a.seeds, Path(a.out), Path(a.img_dir) if a.img_dir else None, force=a.force, threads=a.threads, progress=(lambda m: None) if a.quiet else print)
+    print(f"wrote {out} in {__import__('time').time() - t0:.0f} s")
+    return 0
+
+
 def cmd_verify(a) -> int:
     from cleansweep.verify import verify_run_dir
 
@@ -351,7 +384,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--agents", type=_nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
     r.add_argument("--max-steps", type=_nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
     r.add_argument("--world", default="paper", help="the world (default: paper)")
-    r.add_argument("--behavior", metavar="FILE", help="a behavior file to run (default: behaviors/vacuum.sweep, the paper's task)")
+    r.add_argument("--behavior", metavar="FILE", action="append", help="a behavior file to run (default: behaviors/vacuum.sweep, the paper's task); give it once for all agents or once per agent")
+    r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
+    r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
+    r.add_argument("--snapshot", type=_nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
     r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a task parameter (see `cleansweep params`); repeatable")
     r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
@@ -392,6 +428,18 @@ def build_parser() -> argparse.ArgumentParser:
     fm.add_argument("--check", action="store_true", help="change nothing; exit 1 if a file is not in the canonical layout")
     fm.add_argument("--stdout", action="store_true", help="print the formatted text instead of rewriting")
     fm.set_defaults(func=cmd_fmt)
+
+    rp = sub.add_parser("reproduce", help="re-run the paper's experiments over many seeds and write the report", description=(
+        "Run one agent, three agents without communication and at each communication level (none, state, goal), and "
+        "teams of 1, 2, 3, 4, 6 and 8 at each level, over --seeds rooms; write a Markdown report with tables beside the "
+        "paper's figures, confidence intervals, significance tests and figures like the paper's 4, 5 and 6."))
+    rp.add_argument("--seeds", type=_nonneg_int("--seeds"), default=30, help="rooms per experiment (default 30)")
+    rp.add_argument("--out", default="docs/reproduction.md", help="the report (default docs/reproduction.md)")
+    rp.add_argument("--img-dir", help="where the figures go (default: img/ beside the report)")
+    rp.add_argument("--threads", type=_nonneg_int("--threads"), default=0, help="worker threads (default: every core)")
+    rp.add_argument("--force", action="store_true", help="replace an existing report")
+    rp.add_argument("--quiet", action="store_true", help="no progress lines")
+    rp.set_defaults(func=cmd_reproduce)
 
     v = sub.add_parser("verify", help="recompute a run directory's figures from world.json and trace.csv", description=(
         "Recompute coverage, time to clean, milestones, time by state and path length from world.json and trace.csv, "

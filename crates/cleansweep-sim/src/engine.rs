@@ -45,6 +45,8 @@ pub struct Run {
     pub summary: Summary,
     /// With `record_goals`: `(t, agent, cell)` each time an agent's detect-dirt chose a new target.
     pub goals: Vec<(u32, u32, u32)>,
+    /// With `record_goals`: the time unit each cell was cleaned (`u32::MAX`: never).
+    pub cleaned_at: Vec<u32>,
 }
 
 fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>), ConfigError> {
@@ -184,6 +186,7 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     let mut t = 0;
     while time_to_clean.is_none() && t < cfg.max_steps {
         t += 1;
+        dirt.now = t as u32;
         // deliver the messages due now, in the order they were sent
         while in_flight.front().is_some_and(|m| m.deliver_at <= t) {
             let m = in_flight.pop_front().expect("checked");
@@ -287,5 +290,6 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     if talking {
         summary.messages = Some(stats);
     }
-    Ok(Run { seed: cfg.seed, world, starts, cleanable, state_names, trace, clean_counts, summary, goals })
+    let cleaned_at = if cfg.record_goals { dirt.clean_times().to_vec() } else { Vec::new() };
+    Ok(Run { seed: cfg.seed, world, starts, cleanable, state_names, trace, clean_counts, summary, goals, cleaned_at })
 }

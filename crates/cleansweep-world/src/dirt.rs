@@ -28,6 +28,10 @@ pub struct DirtGrid {
     /// Cells mopped after they were vacuumed (the mop-floor state, beyond the paper).
     mopped: Vec<bool>,
     mopped_count: usize,
+    /// The time unit at which each cell was cleaned (`u32::MAX` while dirty or never cleanable).
+    clean_time: Vec<u32>,
+    /// The current time unit, stamped on the cells cleaned now (set by the simulation loop).
+    pub now: u32,
 }
 
 /// The set bits of `word` within `[lo, hi)` (bit positions in 0..64).
@@ -60,6 +64,8 @@ impl DirtGrid {
             words: nx.div_ceil(64),
             mopped: vec![false; nx * ny],
             mopped_count: 0,
+            clean_time: vec![u32::MAX; nx * ny],
+            now: 0,
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -133,6 +139,7 @@ impl DirtGrid {
                     let k = j * self.nx + i;
                     if segment_dist2(a, b, self.centre(k)) <= h2 {
                         self.dirty[k] = false;
+                        self.clean_time[k] = self.now;
                         self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
                         self.row_bits[j * self.words + w] &= !(1 << (i % 64));
                         n += 1;
@@ -192,6 +199,11 @@ impl DirtGrid {
                 self.approach[k].is_some() && !self.dirty[k] && !self.mopped[k] && segment_dist2(a, b, self.centre(k)) <= half * half
             })
         })
+    }
+
+    /// When each cell was cleaned (`u32::MAX`: not cleaned).
+    pub fn clean_times(&self) -> &[u32] {
+        &self.clean_time
     }
 
     /// Cells mopped so far.
