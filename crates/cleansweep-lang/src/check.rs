@@ -144,7 +144,8 @@ impl<'a> Checker<'a> {
         }
         let Some(&k) = self.defs.get(id.name.as_str()) else {
             let mut d = Diagnostic::error("E101", format!("`{}` is not defined", id.name), id.span.clone()).with_label("not defined in this file");
-            let names: Vec<&str> = self.defs.keys().copied().collect();
+            // in definition order, so that ties between suggestions always resolve the same way
+            let names: Vec<&str> = self.file.stmts.iter().map(|s| s.name.name.as_str()).collect();
             if let Some(h) = suggest(&id.name, names) {
                 d = d.with_hint(h);
             } else if registry::schema(&id.name.replace('-', "_")).is_some() {
@@ -523,7 +524,8 @@ impl<'a> Checker<'a> {
             }
         };
         let mut transitions: Vec<(String, String, Condition)> = Vec::new();
-        let names: Vec<String> = state_spans.keys().cloned().collect();
+        let mut names: Vec<String> = state_spans.keys().cloned().collect();
+        names.sort_by_key(|n| state_spans[n].start);
         for item in &body.items {
             let FsaItem::Transition { from, to, when, .. } = item else { continue };
             let mut good = true;
