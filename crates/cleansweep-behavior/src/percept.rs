@@ -118,7 +118,8 @@ pub struct Sensors<'a> {
     /// The unit vector of the agent's heading (the direction of its last non-zero motion); the angle is
     /// [`Sensors::heading`], computed only when a schema asks for it.
     pub heading_dir: Vec2,
-    /// The other agents' positions.
+    /// The team's positions: every agent's (this one's at index `me`, which schemas skip), or, outside a
+    /// simulation, just the others'.
     pub others: &'a [Vec2],
     /// This agent's id (its index in the team) and the latest message heard from each teammate.
     pub me: u32,

@@ -3,7 +3,7 @@
 use crate::config::{uses_messages, ConfigError, RunConfig, WorldSpec};
 use cleansweep_behavior::percept::Heard;
 use crate::metrics::{AgentTally, Summary, MILESTONES_PERCENT};
-use cleansweep_behavior::{Action, Assemblage, Mind, Sensors};
+use cleansweep_behavior::{Action, Mind, Sensors};
 use cleansweep_world::cleanable::{Cleanable, Reach};
 use cleansweep_world::generate::random_free_point;
 use cleansweep_world::{motion, DirtGrid, Vec2, World};
@@ -171,7 +171,6 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     };
     mark(0, dirt.clean_cells(), &mut milestones);
     let half = world.swath_width / 2.0;
-    let mut others: Vec<Vec2> = Vec::with_capacity(n);
     // the medium: messages in flight, each agent's inbox (latest message per teammate), its RNG
     let talking = graphs.iter().any(|g| uses_messages(g).is_some());
     let mut in_flight: std::collections::VecDeque<InFlight> = std::collections::VecDeque::new();
@@ -213,11 +212,8 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         }
         // sense and decide: everyone sees the same snapshot
         for a in 0..n {
-            if n > 1 {
-                others.clear();
-                others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
-            }
-            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading_dir: heading_dir[a], others: &others, me: a as u32, inbox: &inbox[a], t };
+            let team: &[Vec2] = if n > 1 { &pos } else { &[] };
+            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading_dir: heading_dir[a], others: team, me: a as u32, inbox: &inbox[a], t };
             actions[a] = minds[a].step(&graphs[which[a]], &s);
             state[a] = top(&minds, a);
             if cfg.record_goals {
@@ -235,11 +231,7 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         // actuate and move, agent by agent, with contact against the others' current positions
         for a in 0..n {
             let v = actions[a].v.clip(world.max_speed);
-            if n > 1 {
-                others.clear();
-                others.extend(pos.iter().enumerate().filter(|(b, _)| *b != a).map(|(_, p)| *p));
-            }
-            let moved = motion::advance(&world, &others, pos[a], v);
+            let moved = motion::advance_skipping(&world, &pos, a, pos[a], v);
             let delta = moved.end - pos[a];
             if delta.norm2() > 1e-18 {
                 heading_dir[a] = delta.unit();

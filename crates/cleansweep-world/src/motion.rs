@@ -29,6 +29,12 @@ enum Hit {
 
 /// Move a robot centred at `p` by `disp`, with contact. `others` are the other robots' centres.
 pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
+    advance_skipping(world, others, usize::MAX, p, disp)
+}
+
+/// [`advance`], where `robots` holds every robot's centre and `me` is this robot's index in it.
+pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp: Vec2) -> Moved {
+    let others = robots;
     let rr = world.robot_radius;
     let (lo, hi) = world.centre_box();
     let mut p = p;
@@ -55,7 +61,10 @@ pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
                 consider(s, Hit::Circle(c, big_r));
             }
         }
-        for &q in others {
+        for (k, &q) in others.iter().enumerate() {
+            if k == me || (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
+                continue;
+            }
             if let Some(s) = ray_circle_entry(p, rem, q, 2.0 * rr) {
                 consider(s, Hit::Circle(q, 2.0 * rr));
             }

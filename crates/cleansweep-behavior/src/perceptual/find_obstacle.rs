@@ -53,8 +53,14 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
             push_circle(o.centre(), o.r + rr);
         }
     }
-    for &q in s.others {
-        push_circle(q, 2.0 * rr);
+    let reach = range + 2.0 * rr;
+    for (k, &q) in s.others.iter().enumerate() {
+        if k as u32 == s.me && s.others.len() > 1 && s.others[k] == p {
+            continue; // `others` may hold every robot, this one included
+        }
+        if (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach {
+            push_circle(q, 2.0 * rr);
+        }
     }
 }
 
