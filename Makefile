@@ -47,6 +47,8 @@ test-python: $(BUILT)
 bench: $(BUILT)
 	cargo run --release -q -p cleansweep-bench -- --seeds 30
 	cargo run --release -q -p cleansweep-bench -- --seeds 30 --trace
+	cargo run --release -q -p cleansweep-bench -- --seeds 30 --agents 3
+	cargo run --release -q -p cleansweep-bench -- --seeds 30 --agents 8
 	cargo bench -p cleansweep-bench
 
 fuzz:

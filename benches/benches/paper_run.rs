@@ -7,9 +7,13 @@ use criterion::{criterion_group, criterion_main, Criterion};
 fn paper_run(c: &mut Criterion) {
     let mut cfg = RunConfig::paper(0);
     cfg.record_trace = false;
-    c.bench_function("paper_run_seed0", |b| b.iter(|| run(&cfg).unwrap().summary.steps));
+    c.bench_function("paper_run_seed0", |b| {
+        b.iter(|| run(&cfg).unwrap().summary.steps)
+    });
     cfg.record_trace = true;
-    c.bench_function("paper_run_seed0_with_trace", |b| b.iter(|| run(&cfg).unwrap().summary.steps));
+    c.bench_function("paper_run_seed0_with_trace", |b| {
+        b.iter(|| run(&cfg).unwrap().summary.steps)
+    });
 }
 
 criterion_group! {

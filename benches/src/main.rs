@@ -12,7 +12,12 @@ use std::time::Instant;
 
 fn peak_rss_kib() -> Option<u64> {
     let s = std::fs::read_to_string("/proc/self/status").ok()?;
-    s.lines().find(|l| l.starts_with("VmHWM:"))?.split_whitespace().nth(1)?.parse().ok()
+    s.lines()
+        .find(|l| l.starts_with("VmHWM:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()
 }
 
 fn median(v: &mut [f64]) -> f64 {
@@ -50,7 +55,9 @@ fn main() {
             }
             "--set" => {
                 let (k, v) = args[i + 1].split_once('=').expect("--set name=value");
-                params.set(k, v.parse().expect("a number")).unwrap_or_else(|e| panic!("{e}"));
+                params
+                    .set(k, v.parse().expect("a number"))
+                    .unwrap_or_else(|e| panic!("{e}"));
                 i += 1;
             }
             other => panic!("unknown argument {other}"),
@@ -67,7 +74,9 @@ fn main() {
     let start = Instant::now();
     for seed in 0..seeds {
         let mut cfg = RunConfig::paper(seed);
-        if let Ok(m) = std::env::var("MAXSTEPS") { cfg.max_steps = m.parse().unwrap(); }
+        if let Ok(m) = std::env::var("MAXSTEPS") {
+            cfg.max_steps = m.parse().unwrap();
+        }
         cfg.agents = agents;
         cfg.record_trace = trace;
         cfg.behavior = BehaviorSpec::Task(params.clone());
@@ -85,7 +94,15 @@ fn main() {
         }
         vac.push(s.vacuum_fraction);
         if std::env::var("VERBOSE").is_ok() {
-            println!("seed {seed}: steps {} ttc {:?} p99 {:?} states {:?} collisions {} cleanable {}", s.steps, s.time_to_clean, s.milestones.p99, s.time_by_state, s.collisions, s.cleanable_cells);
+            println!(
+                "seed {seed}: steps {} ttc {:?} p99 {:?} states {:?} collisions {} cleanable {}",
+                s.steps,
+                s.time_to_clean,
+                s.milestones.p99,
+                s.time_by_state,
+                s.collisions,
+                s.cleanable_cells
+            );
         }
         p99.push(s.milestones.p99.map_or(f64::INFINITY, |t| t as f64) / s.lower_bound);
         ratio.push(s.ratio_to_lower_bound.unwrap_or(f64::INFINITY));
@@ -103,12 +120,27 @@ fn main() {
         }
         wall = wall.min(t0.elapsed().as_secs_f64());
     }
-    println!("runs                 {seeds} (agents {agents}, trace {})", if trace { "on" } else { "off" });
-    println!("agent-steps/s        {:.0}  (best of {repeat} passes, world generation included)", agent_steps as f64 / wall);
-    println!("mean run time        {:.2} ms  (best pass)", wall / seeds as f64 * 1e3);
+    println!(
+        "runs                 {seeds} (agents {agents}, trace {})",
+        if trace { "on" } else { "off" }
+    );
+    println!(
+        "agent-steps/s        {:.0}  (best of {repeat} passes, world generation included)",
+        agent_steps as f64 / wall
+    );
+    println!(
+        "mean run time        {:.2} ms  (best pass)",
+        wall / seeds as f64 * 1e3
+    );
     println!("median run time      {:.2} ms", median(&mut times) * 1e3);
-    println!("peak memory (VmHWM)  {} KiB", peak_rss_kib().map_or("?".into(), |k| k.to_string()));
-    println!("median time_to_clean {:.0}  (incomplete {incomplete})", median(&mut ttc));
+    println!(
+        "peak memory (VmHWM)  {} KiB",
+        peak_rss_kib().map_or("?".into(), |k| k.to_string())
+    );
+    println!(
+        "median time_to_clean {:.0}  (incomplete {incomplete})",
+        median(&mut ttc)
+    );
     println!("median vacuum share  {:.3}", median(&mut vac));
     println!("median ratio to LB   {:.3}", median(&mut ratio));
     println!("median 99% / LB      {:.3}", median(&mut p99));

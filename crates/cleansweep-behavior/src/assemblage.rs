@@ -64,6 +64,7 @@ pub enum Condition {
     Or(Box<Condition>, Box<Condition>),
 }
 
+#[allow(clippy::should_implement_trait)] // `not`/`and`/`or` build conditions; they are not operators on values
 impl Condition {
     pub fn on(node: NodeId) -> Condition {
         Condition::Percept(node)
@@ -129,27 +130,56 @@ impl Operator {
 
 #[derive(Clone, Debug)]
 pub enum Node {
-    Schema { spec: &'static SchemaSpec, params: Vec<f64>, inputs: Vec<NodeId> },
-    Coordinator { op: Operator, members: Vec<Member> },
+    Schema {
+        spec: &'static SchemaSpec,
+        params: Vec<f64>,
+        inputs: Vec<NodeId>,
+    },
+    Coordinator {
+        op: Operator,
+        members: Vec<Member>,
+    },
 }
 
 /// What is wrong with a graph under construction. Messages name the schema, parameter or state.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BuildError {
     #[error("unknown schema `{name}`{}", hint(suggestion))]
-    UnknownSchema { name: String, suggestion: Option<String> },
+    UnknownSchema {
+        name: String,
+        suggestion: Option<String>,
+    },
     #[error("unknown operator `@{name}`{}", hint(suggestion))]
-    UnknownOperator { name: String, suggestion: Option<String> },
-    #[error("`{schema}` has no parameter `{param}`{} (its parameters: {known})", hint(suggestion))]
-    UnknownParam { schema: String, param: String, suggestion: Option<String>, known: String },
+    UnknownOperator {
+        name: String,
+        suggestion: Option<String>,
+    },
+    #[error(
+        "`{schema}` has no parameter `{param}`{} (its parameters: {known})",
+        hint(suggestion)
+    )]
+    UnknownParam {
+        schema: String,
+        param: String,
+        suggestion: Option<String>,
+        known: String,
+    },
     #[error("`{schema}` parameter `{param}` is given twice")]
     DuplicateParam { schema: String, param: String },
     #[error("`{schema}` parameter `{param}` {why}")]
-    BadParam { schema: String, param: String, why: String },
+    BadParam {
+        schema: String,
+        param: String,
+        why: String,
+    },
     #[error("`{schema}` needs {needed}")]
     MissingInput { schema: String, needed: String },
     #[error("`{schema}` takes {takes}, but was given {given}")]
-    WrongInput { schema: String, takes: String, given: String },
+    WrongInput {
+        schema: String,
+        takes: String,
+        given: String,
+    },
     #[error("a coordinator's member must produce motor output, but {what} is a perceptual schema (wrap it in null_motor(...) to use its percept)")]
     NotMotor { what: String },
     #[error("`@{op}` needs {needed}")]
@@ -165,7 +195,9 @@ pub enum BuildError {
 }
 
 fn hint(s: &Option<String>) -> String {
-    s.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default()
+    s.as_ref()
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default()
 }
 
 /// A finished, checked assemblage graph.
@@ -196,15 +228,25 @@ impl Assemblage {
     /// The states of the top-level coordinator: the root FSA's state names, else the root's name.
     pub fn top_states(&self) -> Vec<String> {
         match &self.nodes[self.root] {
-            Node::Coordinator { op: Operator::Fsa(f), .. } => f.states.iter().map(|s| s.name.clone()).collect(),
-            _ => vec![self.names[self.root].clone().unwrap_or_else(|| "main".to_string())],
+            Node::Coordinator {
+                op: Operator::Fsa(f),
+                ..
+            } => f.states.iter().map(|s| s.name.clone()).collect(),
+            _ => vec![self.names[self.root]
+                .clone()
+                .unwrap_or_else(|| "main".to_string())],
         }
     }
 
     fn label(&self, id: NodeId) -> String {
         let base = match &self.nodes[id] {
             Node::Schema { spec, params, .. } => {
-                let ps: Vec<String> = spec.params.iter().zip(params).map(|(p, v)| format!("{}: {}", p.name, p.show(*v))).collect();
+                let ps: Vec<String> = spec
+                    .params
+                    .iter()
+                    .zip(params)
+                    .map(|(p, v)| format!("{}: {}", p.name, p.show(*v)))
+                    .collect();
                 if ps.is_empty() {
                     spec.name.to_string()
                 } else {
@@ -241,9 +283,22 @@ impl Assemblage {
                 for (k, m) in members.iter().enumerate() {
                     let mut p = String::new();
                     if let Operator::Fsa(f) = op {
-                        let names: Vec<&str> = f.states.iter().filter(|s| s.member == k).map(|s| s.name.as_str()).collect();
+                        let names: Vec<&str> = f
+                            .states
+                            .iter()
+                            .filter(|s| s.member == k)
+                            .map(|s| s.name.as_str())
+                            .collect();
                         if !names.is_empty() {
-                            p = format!("[state {}{}] ", names.join(", "), if f.states[f.start].member == k { ", start" } else { "" });
+                            p = format!(
+                                "[state {}{}] ",
+                                names.join(", "),
+                                if f.states[f.start].member == k {
+                                    ", start"
+                                } else {
+                                    ""
+                                }
+                            );
                         }
                     }
                     if m.gain != 1.0 {
@@ -254,7 +309,12 @@ impl Assemblage {
                 if let Operator::Fsa(f) = op {
                     for t in &f.transitions {
                         out.push_str(&"  ".repeat(depth + 1));
-                        out.push_str(&format!("{} -> {} when {}\n", f.states[t.from].name, f.states[t.to].name, self.show_cond(&t.when)));
+                        out.push_str(&format!(
+                            "{} -> {} when {}\n",
+                            f.states[t.from].name,
+                            f.states[t.to].name,
+                            self.show_cond(&t.when)
+                        ));
                     }
                 }
             }
@@ -276,8 +336,18 @@ impl Assemblage {
             seen[id] = true;
             let name = self.names[id].clone();
             match &self.nodes[id] {
-                Node::Schema { spec, params, inputs } => {
-                    let ps: Vec<String> = spec.params.iter().zip(params).filter(|(p, v)| **v != p.default).map(|(p, v)| format!("{}: {}", p.name, p.show(*v))).collect();
+                Node::Schema {
+                    spec,
+                    params,
+                    inputs,
+                } => {
+                    let ps: Vec<String> = spec
+                        .params
+                        .iter()
+                        .zip(params)
+                        .filter(|(p, v)| **v != p.default)
+                        .map(|(p, v)| format!("{}: {}", p.name, p.show(*v)))
+                        .collect();
                     let mut label = match &name {
                         Some(n) => format!("{n}\\n{}", spec.name),
                         None => spec.name.to_string(),
@@ -285,10 +355,19 @@ impl Assemblage {
                     if !ps.is_empty() {
                         label.push_str(&format!("\\n{}", ps.join(", ")));
                     }
-                    let style = if spec.output.is_some() { ", style=dashed" } else { "" };
-                    out.push_str(&format!("  n{id} [label=\"{}\", shape=ellipse{style}];\n", esc(&label)));
+                    let style = if spec.output.is_some() {
+                        ", style=dashed"
+                    } else {
+                        ""
+                    };
+                    out.push_str(&format!(
+                        "  n{id} [label=\"{}\", shape=ellipse{style}];\n",
+                        esc(&label)
+                    ));
                     for &i in inputs {
-                        out.push_str(&format!("  n{id} -> n{i} [style=dashed, label=\"embeds\"];\n"));
+                        out.push_str(&format!(
+                            "  n{id} -> n{i} [style=dashed, label=\"embeds\"];\n"
+                        ));
                         stack.push(i);
                     }
                 }
@@ -297,24 +376,46 @@ impl Assemblage {
                         Some(n) => format!("{n}\\n@{}", op.name()),
                         None => format!("@{}", op.name()),
                     };
-                    out.push_str(&format!("  n{id} [label=\"{}\", shape=box, style=rounded];\n", esc(&label)));
+                    out.push_str(&format!(
+                        "  n{id} [label=\"{}\", shape=box, style=rounded];\n",
+                        esc(&label)
+                    ));
                     for m in members {
-                        let gain = if m.gain != 1.0 { format!(" [label=\"{}\"]", m.gain) } else { String::new() };
+                        let gain = if m.gain != 1.0 {
+                            format!(" [label=\"{}\"]", m.gain)
+                        } else {
+                            String::new()
+                        };
                         out.push_str(&format!("  n{id} -> n{}{gain};\n", m.node));
                         stack.push(m.node);
                     }
                     if let Operator::Fsa(f) = op {
                         out.push_str(&format!("  subgraph cluster_{id} {{\n    label=\"{} states\";\n    style=dotted;\n", esc(&name.clone().unwrap_or_else(|| "fsa".into()))));
                         for (k, st) in f.states.iter().enumerate() {
-                            let shape = if k == f.start { "doublecircle" } else { "circle" };
-                            out.push_str(&format!("    s{id}_{k} [label=\"{}\", shape={shape}];\n", esc(&st.name)));
+                            let shape = if k == f.start {
+                                "doublecircle"
+                            } else {
+                                "circle"
+                            };
+                            out.push_str(&format!(
+                                "    s{id}_{k} [label=\"{}\", shape={shape}];\n",
+                                esc(&st.name)
+                            ));
                         }
                         for t in &f.transitions {
-                            out.push_str(&format!("    s{id}_{} -> s{id}_{} [label=\"{}\"];\n", t.from, t.to, esc(&self.show_cond(&t.when))));
+                            out.push_str(&format!(
+                                "    s{id}_{} -> s{id}_{} [label=\"{}\"];\n",
+                                t.from,
+                                t.to,
+                                esc(&self.show_cond(&t.when))
+                            ));
                         }
                         out.push_str("  }\n");
                         for (k, st) in f.states.iter().enumerate() {
-                            out.push_str(&format!("  s{id}_{k} -> n{} [style=dotted, arrowhead=none];\n", members[st.member].node));
+                            out.push_str(&format!(
+                                "  s{id}_{k} -> n{} [style=dotted, arrowhead=none];\n",
+                                members[st.member].node
+                            ));
                         }
                     }
                 }
@@ -378,7 +479,10 @@ impl Builder {
     }
 
     /// Resolve the parameters of `spec` from `(name, value)` pairs, defaults for the rest.
-    pub fn resolve_params(spec: &SchemaSpec, given: &[(&str, f64)]) -> Result<Vec<f64>, BuildError> {
+    pub fn resolve_params(
+        spec: &SchemaSpec,
+        given: &[(&str, f64)],
+    ) -> Result<Vec<f64>, BuildError> {
         let mut values = spec.defaults();
         let mut seen = Vec::new();
         for &(name, v) in given {
@@ -388,25 +492,42 @@ impl Builder {
                     schema: spec.name.into(),
                     param: name.into(),
                     suggestion: registry::suggest(name, known.iter().copied()).map(str::to_string),
-                    known: if known.is_empty() { "none".into() } else { known.join(", ") },
+                    known: if known.is_empty() {
+                        "none".into()
+                    } else {
+                        known.join(", ")
+                    },
                 });
             };
             if seen.contains(&k) {
-                return Err(BuildError::DuplicateParam { schema: spec.name.into(), param: name.into() });
+                return Err(BuildError::DuplicateParam {
+                    schema: spec.name.into(),
+                    param: name.into(),
+                });
             }
             seen.push(k);
-            p.check(v).map_err(|why| BuildError::BadParam { schema: spec.name.into(), param: name.into(), why })?;
+            p.check(v).map_err(|why| BuildError::BadParam {
+                schema: spec.name.into(),
+                param: name.into(),
+                why,
+            })?;
             values[k] = v;
         }
         Ok(values)
     }
 
     /// A schema instance: `name(inputs..., params...)`. Inputs are embedded perceptual schemas.
-    pub fn schema(&mut self, name: &str, inputs: &[NodeId], params: &[(&str, f64)]) -> Result<NodeId, BuildError> {
+    pub fn schema(
+        &mut self,
+        name: &str,
+        inputs: &[NodeId],
+        params: &[(&str, f64)],
+    ) -> Result<NodeId, BuildError> {
         let Some(spec) = registry::schema(name) else {
             return Err(BuildError::UnknownSchema {
                 name: name.into(),
-                suggestion: registry::suggest(name, registry::SCHEMAS.iter().map(|s| s.name)).map(str::to_string),
+                suggestion: registry::suggest(name, registry::SCHEMAS.iter().map(|s| s.name))
+                    .map(str::to_string),
             });
         };
         let values = Self::resolve_params(spec, params)?;
@@ -420,7 +541,9 @@ impl Builder {
                 spec.inputs
                     .iter()
                     .map(|i| {
-                        let what = i.percept.map_or("any perceptual schema".to_string(), |p| format!("a {} percept", p.name()));
+                        let what = i.percept.map_or("any perceptual schema".to_string(), |p| {
+                            format!("a {} percept", p.name())
+                        });
                         if i.required {
                             what
                         } else {
@@ -432,31 +555,61 @@ impl Builder {
             }
         };
         if inputs.len() > spec.inputs.len() {
-            return Err(BuildError::WrongInput { schema: spec.name.into(), takes: takes(), given: format!("{} inputs", inputs.len()) });
+            return Err(BuildError::WrongInput {
+                schema: spec.name.into(),
+                takes: takes(),
+                given: format!("{} inputs", inputs.len()),
+            });
         }
         for (k, ispec) in spec.inputs.iter().enumerate() {
             match inputs.get(k) {
-                None if ispec.required => return Err(BuildError::MissingInput { schema: spec.name.into(), needed: takes() }),
+                None if ispec.required => {
+                    return Err(BuildError::MissingInput {
+                        schema: spec.name.into(),
+                        needed: takes(),
+                    })
+                }
                 None => {}
                 Some(&id) => {
                     let given = self.percept_of_node(id);
                     let ok = match (given, ispec.percept) {
-                        (Some(_), None) => matches!(&self.nodes[id], Node::Schema { spec, .. } if spec.class == SchemaClass::Perceptual),
-                        (Some(g), Some(want)) => g == want && matches!(&self.nodes[id], Node::Schema { spec, .. } if spec.class == SchemaClass::Perceptual),
+                        (Some(_), None) => {
+                            matches!(&self.nodes[id], Node::Schema { spec, .. } if spec.class == SchemaClass::Perceptual)
+                        }
+                        (Some(g), Some(want)) => {
+                            g == want
+                                && matches!(&self.nodes[id], Node::Schema { spec, .. } if spec.class == SchemaClass::Perceptual)
+                        }
                         (None, _) => false,
                     };
                     if !ok {
-                        return Err(BuildError::WrongInput { schema: spec.name.into(), takes: takes(), given: self.describe(id) });
+                        return Err(BuildError::WrongInput {
+                            schema: spec.name.into(),
+                            takes: takes(),
+                            given: self.describe(id),
+                        });
                     }
                 }
             }
         }
-        Ok(self.push(Node::Schema { spec, params: values, inputs: inputs.to_vec() }))
+        Ok(self.push(Node::Schema {
+            spec,
+            params: values,
+            inputs: inputs.to_vec(),
+        }))
     }
 
-    fn check_members(&self, op: &str, members: &[(NodeId, f64)], min: usize) -> Result<Vec<Member>, BuildError> {
+    fn check_members(
+        &self,
+        op: &str,
+        members: &[(NodeId, f64)],
+        min: usize,
+    ) -> Result<Vec<Member>, BuildError> {
         if members.len() < min {
-            return Err(BuildError::BadMembers { op: op.into(), needed: format!("at least {min} member{}", if min == 1 { "" } else { "s" }) });
+            return Err(BuildError::BadMembers {
+                op: op.into(),
+                needed: format!("at least {min} member{}", if min == 1 { "" } else { "s" }),
+            });
         }
         members
             .iter()
@@ -467,7 +620,9 @@ impl Builder {
                 }
                 if let Node::Schema { spec, .. } = &self.nodes[node] {
                     if spec.class == SchemaClass::Perceptual {
-                        return Err(BuildError::NotMotor { what: self.describe(node) });
+                        return Err(BuildError::NotMotor {
+                            what: self.describe(node),
+                        });
                     }
                 }
                 Ok(Member { node, gain })
@@ -476,30 +631,44 @@ impl Builder {
     }
 
     /// A coordinator `[@op m1, m2, ...]` with gains: `sum`, `priority` or `max` (use [`Builder::fsa`] for `fsa`).
-    pub fn coordinate(&mut self, op: &str, members: &[(NodeId, f64)]) -> Result<NodeId, BuildError> {
+    pub fn coordinate(
+        &mut self,
+        op: &str,
+        members: &[(NodeId, f64)],
+    ) -> Result<NodeId, BuildError> {
         let kind = registry::operator(op).map(|o| o.kind);
         let operator = match kind {
             Some(OperatorKind::Sum) => Operator::Sum,
             Some(OperatorKind::Priority) => Operator::Priority,
             Some(OperatorKind::Max) => Operator::Max,
             Some(OperatorKind::Fsa) => {
-                return Err(BuildError::BadMembers { op: "fsa".into(), needed: "states and transitions: build it with Builder::fsa".into() })
+                return Err(BuildError::BadMembers {
+                    op: "fsa".into(),
+                    needed: "states and transitions: build it with Builder::fsa".into(),
+                })
             }
             None => {
                 return Err(BuildError::UnknownOperator {
                     name: op.into(),
-                    suggestion: registry::suggest(op, registry::OPERATORS.iter().map(|o| o.name)).map(|s| format!("@{s}")),
+                    suggestion: registry::suggest(op, registry::OPERATORS.iter().map(|o| o.name))
+                        .map(|s| format!("@{s}")),
                 })
             }
         };
         let members = self.check_members(op, members, 1)?;
-        Ok(self.push(Node::Coordinator { op: operator, members }))
+        Ok(self.push(Node::Coordinator {
+            op: operator,
+            members,
+        }))
     }
 
     /// The trivial assemblage `[b]`.
     pub fn trivial(&mut self, member: NodeId) -> Result<NodeId, BuildError> {
         let members = self.check_members("trivial", &[(member, 1.0)], 1)?;
-        Ok(self.push(Node::Coordinator { op: Operator::Trivial, members }))
+        Ok(self.push(Node::Coordinator {
+            op: Operator::Trivial,
+            members,
+        }))
     }
 
     /// The percept a node yields: a perceptual schema's own; a motor schema's single embedded one
@@ -519,7 +688,10 @@ impl Builder {
                 SchemaClass::Motor if inputs.len() == 1 => self.percept_source(inputs[0]),
                 SchemaClass::Motor => None,
             },
-            Node::Coordinator { op: Operator::Trivial, members } => self.percept_source(members[0].node),
+            Node::Coordinator {
+                op: Operator::Trivial,
+                members,
+            } => self.percept_source(members[0].node),
             Node::Coordinator { .. } => None,
         }
     }
@@ -529,19 +701,29 @@ impl Builder {
     fn resolve_condition(&self, c: Condition) -> Result<Condition, BuildError> {
         let source = |id: NodeId| -> Result<NodeId, BuildError> {
             self.check_id(id)?;
-            self.percept_source(id).map(|_| id).ok_or_else(|| BuildError::NoPercept { what: self.describe(id) })
+            self.percept_source(id)
+                .map(|_| id)
+                .ok_or_else(|| BuildError::NoPercept {
+                    what: self.describe(id),
+                })
         };
         Ok(match c {
             Condition::Percept(id) => Condition::Percept(source(id)?),
             Condition::Compare(id, op, v) => {
                 if !v.is_finite() {
-                    return Err(BuildError::Fsa(format!("comparison with {v}: use a finite number")));
+                    return Err(BuildError::Fsa(format!(
+                        "comparison with {v}: use a finite number"
+                    )));
                 }
                 Condition::Compare(source(id)?, op, v)
             }
             Condition::Not(a) => Condition::not(self.resolve_condition(*a)?),
-            Condition::And(a, b) => Condition::and(self.resolve_condition(*a)?, self.resolve_condition(*b)?),
-            Condition::Or(a, b) => Condition::or(self.resolve_condition(*a)?, self.resolve_condition(*b)?),
+            Condition::And(a, b) => {
+                Condition::and(self.resolve_condition(*a)?, self.resolve_condition(*b)?)
+            }
+            Condition::Or(a, b) => {
+                Condition::or(self.resolve_condition(*a)?, self.resolve_condition(*b)?)
+            }
         })
     }
 
@@ -564,7 +746,10 @@ impl Builder {
             return Err(BuildError::Fsa("it has no states".into()));
         }
         if states.len() > MAX_FSA_STATES {
-            return Err(BuildError::Fsa(format!("it has {} states; at most {MAX_FSA_STATES} are allowed", states.len())));
+            return Err(BuildError::Fsa(format!(
+                "it has {} states; at most {MAX_FSA_STATES} are allowed",
+                states.len()
+            )));
         }
         let mut fsa_states: Vec<FsaState> = Vec::new();
         for &(name, node) in states {
@@ -572,14 +757,22 @@ impl Builder {
                 return Err(BuildError::Fsa(format!("state `{name}` is defined twice")));
             }
             let Some(member) = members.iter().position(|&m| m == node) else {
-                return Err(BuildError::Fsa(format!("state `{name}` runs {}, which is not a member", self.describe(node))));
+                return Err(BuildError::Fsa(format!(
+                    "state `{name}` runs {}, which is not a member",
+                    self.describe(node)
+                )));
             };
             if let Node::Schema { spec, .. } = &self.nodes[node] {
                 if spec.class == SchemaClass::Perceptual {
-                    return Err(BuildError::NotMotor { what: self.describe(node) });
+                    return Err(BuildError::NotMotor {
+                        what: self.describe(node),
+                    });
                 }
             }
-            fsa_states.push(FsaState { name: name.to_string(), member });
+            fsa_states.push(FsaState {
+                name: name.to_string(),
+                member,
+            });
         }
         let index = |n: &str| -> Result<usize, BuildError> {
             fsa_states.iter().position(|s| s.name == n).ok_or_else(|| {
@@ -594,7 +787,11 @@ impl Builder {
         let start = index(start)?;
         let mut ts = Vec::new();
         for (from, to, when) in transitions {
-            ts.push(Transition { from: index(from)?, to: index(to)?, when: self.resolve_condition(when)? });
+            ts.push(Transition {
+                from: index(from)?,
+                to: index(to)?,
+                when: self.resolve_condition(when)?,
+            });
         }
         // every state must be reachable from the start
         let mut seen = vec![false; fsa_states.len()];
@@ -609,14 +806,28 @@ impl Builder {
             }
         }
         if let Some(k) = seen.iter().position(|s| !s) {
-            return Err(BuildError::Fsa(format!("state `{}` is unreachable from the start state `{}`", fsa_states[k].name, fsa_states[start].name)));
+            return Err(BuildError::Fsa(format!(
+                "state `{}` is unreachable from the start state `{}`",
+                fsa_states[k].name, fsa_states[start].name
+            )));
         }
-        let members = with_gains.into_iter().map(|(node, gain)| Member { node, gain }).collect();
+        let members = with_gains
+            .into_iter()
+            .map(|(node, gain)| Member { node, gain })
+            .collect();
         let mut outgoing = vec![Vec::new(); fsa_states.len()];
         for (k, t) in ts.iter().enumerate() {
             outgoing[t.from].push(k);
         }
-        Ok(self.push(Node::Coordinator { op: Operator::Fsa(Fsa { states: fsa_states, start, transitions: ts, outgoing }), members }))
+        Ok(self.push(Node::Coordinator {
+            op: Operator::Fsa(Fsa {
+                states: fsa_states,
+                start,
+                transitions: ts,
+                outgoing,
+            }),
+            members,
+        }))
     }
 
     /// Finish with `root` as the robot's top-level assemblage.
@@ -624,11 +835,20 @@ impl Builder {
         self.check_id(root)?;
         if let Node::Schema { spec, .. } = &self.nodes[root] {
             if spec.class == SchemaClass::Perceptual {
-                return Err(BuildError::NotMotor { what: format!("the root `{}`", spec.name) });
+                return Err(BuildError::NotMotor {
+                    what: format!("the root `{}`", spec.name),
+                });
             }
         }
-        let sources = (0..self.nodes.len()).map(|i| self.percept_source(i)).collect();
-        Ok(Assemblage { nodes: self.nodes, names: self.names, root, sources })
+        let sources = (0..self.nodes.len())
+            .map(|i| self.percept_source(i))
+            .collect();
+        Ok(Assemblage {
+            nodes: self.nodes,
+            names: self.names,
+            root,
+            sources,
+        })
     }
 }
 
@@ -640,13 +860,24 @@ mod tests {
     fn unknown_names_get_suggestions() {
         let mut b = Builder::new();
         let e = b.schema("detect_drt", &[], &[]).unwrap_err();
-        assert_eq!(e.to_string(), "unknown schema `detect_drt` (did you mean `detect_dirt`?)");
+        assert_eq!(
+            e.to_string(),
+            "unknown schema `detect_drt` (did you mean `detect_dirt`?)"
+        );
         let e = b.schema("noise", &[], &[("persistance", 3.0)]).unwrap_err();
         assert_eq!(e.to_string(), "`noise` has no parameter `persistance` (did you mean `persistence`?) (its parameters: gain, persistence)");
-        let e = b.schema("noise", &[], &[("persistence", -3.0)]).unwrap_err();
-        assert_eq!(e.to_string(), "`noise` parameter `persistence` must be in [1, 1000000000] cycles, got -3");
+        let e = b
+            .schema("noise", &[], &[("persistence", -3.0)])
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "`noise` parameter `persistence` must be in [1, 1000000000] cycles, got -3"
+        );
         let e = b.coordinate("summ", &[]).unwrap_err();
-        assert_eq!(e.to_string(), "unknown operator `@summ` (did you mean `@sum`?)");
+        assert_eq!(
+            e.to_string(),
+            "unknown operator `@summ` (did you mean `@sum`?)"
+        );
     }
 
     #[test]
@@ -655,7 +886,10 @@ mod tests {
         let fo = b.schema("find_obstacle", &[], &[]).unwrap();
         let dd = b.schema("detect_dirt", &[], &[]).unwrap();
         let e = b.schema("move_to_goal", &[fo], &[]).unwrap_err();
-        assert_eq!(e.to_string(), "`move_to_goal` takes a goal percept, but was given `find_obstacle(...)`");
+        assert_eq!(
+            e.to_string(),
+            "`move_to_goal` takes a goal percept, but was given `find_obstacle(...)`"
+        );
         let e = b.schema("move_to_goal", &[], &[]).unwrap_err();
         assert!(e.to_string().contains("needs a goal percept"));
         let e = b.coordinate("sum", &[(dd, 1.0)]).unwrap_err();
@@ -673,13 +907,32 @@ mod tests {
         let od = b.schema("over_dirt", &[], &[]).unwrap();
         let nm = b.schema("null_motor", &[od], &[]).unwrap();
         let aod = b.trivial(nm).unwrap();
-        let e = b.fsa(&[a, aod], &[("x", a), ("y", a)], "x", vec![]).unwrap_err();
-        assert_eq!(e.to_string(), "FSA: state `y` is unreachable from the start state `x`");
+        let e = b
+            .fsa(&[a, aod], &[("x", a), ("y", a)], "x", vec![])
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "FSA: state `y` is unreachable from the start state `x`"
+        );
         let e = b.fsa(&[a, aod], &[("x", a)], "z", vec![]).unwrap_err();
         assert!(e.to_string().contains("no state `z`"));
-        let e = b.fsa(&[a, aod], &[("x", a), ("y", a)], "x", vec![("x", "y", Condition::on(a))]).unwrap_err();
+        let e = b
+            .fsa(
+                &[a, aod],
+                &[("x", a), ("y", a)],
+                "x",
+                vec![("x", "y", Condition::on(a))],
+            )
+            .unwrap_err();
         assert!(matches!(e, BuildError::NoPercept { .. }));
-        let ok = b.fsa(&[a, aod], &[("x", a), ("y", a)], "x", vec![("x", "y", Condition::not(Condition::on(aod)))]).unwrap();
+        let ok = b
+            .fsa(
+                &[a, aod],
+                &[("x", a), ("y", a)],
+                "x",
+                vec![("x", "y", Condition::not(Condition::on(aod)))],
+            )
+            .unwrap();
         let g = b.finish(ok).unwrap();
         assert_eq!(g.top_states(), vec!["x", "y"]);
         let dot = g.to_dot();

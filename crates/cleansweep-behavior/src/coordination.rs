@@ -62,14 +62,36 @@ mod tests {
 
     #[test]
     fn sum_weights_and_skips_absent() {
-        let out = sum([(2.0, a(1.0, 0.0)), (0.5, a(0.0, 2.0)), (9.0, Action::NONE), (1.0, Action { vacuum: true, present: true, ..Action::NONE })].into_iter());
-        assert_eq!(out, Action { v: Vec2::new(2.0, 1.0), vacuum: true, present: true, ..Action::NONE });
+        let out = sum([
+            (2.0, a(1.0, 0.0)),
+            (0.5, a(0.0, 2.0)),
+            (9.0, Action::NONE),
+            (
+                1.0,
+                Action {
+                    vacuum: true,
+                    present: true,
+                    ..Action::NONE
+                },
+            ),
+        ]
+        .into_iter());
+        assert_eq!(
+            out,
+            Action {
+                v: Vec2::new(2.0, 1.0),
+                vacuum: true,
+                present: true,
+                ..Action::NONE
+            }
+        );
         assert_eq!(sum([(1.0, Action::NONE)].into_iter()), Action::NONE);
     }
 
     #[test]
     fn priority_takes_the_first_with_output() {
-        let out = priority([(1.0, Action::NONE), (3.0, a(0.0, 1.0)), (1.0, a(5.0, 5.0))].into_iter());
+        let out =
+            priority([(1.0, Action::NONE), (3.0, a(0.0, 1.0)), (1.0, a(5.0, 5.0))].into_iter());
         assert_eq!(out, a(0.0, 3.0));
     }
 

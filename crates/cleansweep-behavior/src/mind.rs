@@ -46,12 +46,21 @@ impl Mind {
                     SchemaKind::DetectDirt => NodeState::DetectDirt(Default::default()),
                     _ => NodeState::None,
                 },
-                Node::Coordinator { op: Operator::Fsa(f), .. } => NodeState::Fsa { current: f.start },
+                Node::Coordinator {
+                    op: Operator::Fsa(f),
+                    ..
+                } => NodeState::Fsa { current: f.start },
                 Node::Coordinator { .. } => NodeState::None,
             })
             .collect();
         let n = graph.nodes.len();
-        Mind { states, percepts: vec![PerceptValue::default(); n], stamp: vec![0; n], tick: 0, rng }
+        Mind {
+            states,
+            percepts: vec![PerceptValue::default(); n],
+            stamp: vec![0; n],
+            tick: 0,
+            rng,
+        }
     }
 
     /// Run one control cycle and return the assemblage's action (not yet clipped to the maximum speed).
@@ -86,21 +95,38 @@ impl Mind {
             return;
         }
         self.stamp[id] = self.tick;
-        let Node::Schema { spec, params, inputs } = &g.nodes[id] else { unreachable!("the builder lets only perceptual nodes be sensed") };
+        let Node::Schema {
+            spec,
+            params,
+            inputs,
+        } = &g.nodes[id]
+        else {
+            unreachable!("the builder lets only perceptual nodes be sensed")
+        };
         for &i in inputs {
             self.sense(g, i, s);
         }
         match spec.kind {
-            SchemaKind::FindObstacle => perceptual::find_obstacle::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::FindObstacle => {
+                perceptual::find_obstacle::sense(params, s, &mut self.percepts[id])
+            }
             SchemaKind::OverDirt => perceptual::over_dirt::sense(params, s, &mut self.percepts[id]),
-            SchemaKind::DetectCurrentHeading => perceptual::detect_current_heading::sense(s, &mut self.percepts[id]),
-            SchemaKind::OverUnmopped => perceptual::over_unmopped::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::DetectCurrentHeading => {
+                perceptual::detect_current_heading::sense(s, &mut self.percepts[id])
+            }
+            SchemaKind::OverUnmopped => {
+                perceptual::over_unmopped::sense(params, s, &mut self.percepts[id])
+            }
             SchemaKind::HearTeam => perceptual::hear_team::sense(params, s, &mut self.percepts[id]),
             SchemaKind::DetectDirt => {
                 // the team percept is borrowed out of its slot for the call (it is another node's)
-                let team = inputs.first().map(|&i| std::mem::take(&mut self.percepts[i]));
+                let team = inputs
+                    .first()
+                    .map(|&i| std::mem::take(&mut self.percepts[i]));
                 let out = &mut self.percepts[id];
-                let NodeState::DetectDirt(st) = &mut self.states[id] else { unreachable!() };
+                let NodeState::DetectDirt(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
                 perceptual::detect_dirt::sense(params, s, st, team.as_ref(), out);
                 if let (Some(&i), Some(t)) = (inputs.first(), team) {
                     self.percepts[i] = t;
@@ -132,22 +158,32 @@ impl Mind {
 
     fn action(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) -> Action {
         match &g.nodes[id] {
-            Node::Schema { spec, params, inputs } => {
+            Node::Schema {
+                spec,
+                params,
+                inputs,
+            } => {
                 for &i in inputs {
                     self.sense(g, i, s);
                 }
                 let p = |k: usize| &self.percepts[inputs[k]];
                 match spec.kind {
-                    SchemaKind::AvoidStaticObstacle => motor::avoid_static_obstacle::act(params, p(0)),
+                    SchemaKind::AvoidStaticObstacle => {
+                        motor::avoid_static_obstacle::act(params, p(0))
+                    }
                     SchemaKind::MoveToGoal => motor::move_to_goal::act(params, p(0)),
-                    SchemaKind::Probe => motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i])),
+                    SchemaKind::Probe => {
+                        motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i]))
+                    }
                     SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
                     SchemaKind::NullMotor => motor::null_motor::act(),
                     SchemaKind::MopFloor => motor::mop_floor::act(),
                     SchemaKind::BroadcastState => motor::broadcast::act_state(),
                     SchemaKind::BroadcastGoal => motor::broadcast::act_goal(p(0)),
                     SchemaKind::Noise => {
-                        let NodeState::Noise(st) = &mut self.states[id] else { unreachable!() };
+                        let NodeState::Noise(st) = &mut self.states[id] else {
+                            unreachable!()
+                        };
                         motor::noise::act(params, st, &mut self.rng)
                     }
                     _ => unreachable!("the builder lets only motor schemas act"),
@@ -183,7 +219,9 @@ impl Mind {
                     Action::NONE
                 }
                 Operator::Fsa(f) => {
-                    let NodeState::Fsa { current } = self.states[id] else { unreachable!() };
+                    let NodeState::Fsa { current } = self.states[id] else {
+                        unreachable!()
+                    };
                     let mut cur = current;
                     let mut visited: u64 = 1 << cur;
                     'chain: loop {
@@ -203,7 +241,10 @@ impl Mind {
                     self.states[id] = NodeState::Fsa { current: cur };
                     let m = &members[f.states[cur].member];
                     let a = self.action(g, m.node, s);
-                    Action { v: a.v * m.gain, ..a }
+                    Action {
+                        v: a.v * m.gain,
+                        ..a
+                    }
                 }
             },
         }

@@ -65,15 +65,24 @@ impl ParamSpec {
             return Err(format!("must be a finite number, got {v}"));
         }
         match self.kind {
-            ParamKind::Int if v.fract() != 0.0 => return Err(format!("must be a whole number, got {v}")),
-            ParamKind::Bool if v != 0.0 && v != 1.0 => return Err(format!("must be true or false (1 or 0), got {v}")),
+            ParamKind::Int if v.fract() != 0.0 => {
+                return Err(format!("must be a whole number, got {v}"))
+            }
+            ParamKind::Bool if v != 0.0 && v != 1.0 => {
+                return Err(format!("must be true or false (1 or 0), got {v}"))
+            }
             ParamKind::Choice(c) if v.fract() != 0.0 || v < 0.0 || v >= c.len() as f64 => {
                 return Err(format!("must be one of {}, got {v}", c.join(", ")))
             }
             _ => {}
         }
         if v < self.min || v > self.max {
-            return Err(format!("must be in [{}, {}]{}, got {v}", self.min, self.max, unit_suffix(self.unit)));
+            return Err(format!(
+                "must be in [{}, {}]{}, got {v}",
+                self.min,
+                self.max,
+                unit_suffix(self.unit)
+            ));
         }
         Ok(())
     }
@@ -202,7 +211,10 @@ pub fn schema(name: &str) -> Option<&'static SchemaSpec> {
 }
 
 pub fn schema_of(kind: SchemaKind) -> &'static SchemaSpec {
-    SCHEMAS.iter().find(|s| s.kind == kind).expect("every kind is registered")
+    SCHEMAS
+        .iter()
+        .find(|s| s.kind == kind)
+        .expect("every kind is registered")
 }
 
 pub fn operator(name: &str) -> Option<&'static OperatorSpec> {
@@ -226,7 +238,9 @@ fn edit_distance(a: &str, b: &str) -> usize {
     for (i, ca) in a.chars().enumerate() {
         let mut cur = vec![i + 1; b.len() + 1];
         for (j, cb) in b.iter().enumerate() {
-            cur[j + 1] = (prev[j] + usize::from(ca != *cb)).min(prev[j + 1] + 1).min(cur[j] + 1);
+            cur[j + 1] = (prev[j] + usize::from(ca != *cb))
+                .min(prev[j + 1] + 1)
+                .min(cur[j] + 1);
         }
         prev = cur;
     }
@@ -245,15 +259,22 @@ mod tests {
             assert_eq!(schema_of(s.kind).name, s.name);
             assert_eq!(s.class == SchemaClass::Perceptual, s.output.is_some());
             for p in s.params {
-                p.check(p.default).unwrap_or_else(|e| panic!("{}.{}: {e}", s.name, p.name));
+                p.check(p.default)
+                    .unwrap_or_else(|e| panic!("{}.{}: {e}", s.name, p.name));
             }
         }
     }
 
     #[test]
     fn suggestions() {
-        assert_eq!(suggest("detect_drt", SCHEMAS.iter().map(|s| s.name)), Some("detect_dirt"));
-        assert_eq!(suggest("detect-dirt", SCHEMAS.iter().map(|s| s.name)), Some("detect_dirt"));
+        assert_eq!(
+            suggest("detect_drt", SCHEMAS.iter().map(|s| s.name)),
+            Some("detect_dirt")
+        );
+        assert_eq!(
+            suggest("detect-dirt", SCHEMAS.iter().map(|s| s.name)),
+            Some("detect_dirt")
+        );
         assert_eq!(suggest("zzzzzz", SCHEMAS.iter().map(|s| s.name)), None);
     }
 

@@ -58,29 +58,155 @@ pub struct TaskParam {
 
 macro_rules! p {
     ($name:literal, $field:ident, $min:expr, $max:expr, $whole:expr, $doc:literal) => {
-        TaskParam { name: $name, doc: $doc, min: $min, max: $max, whole: $whole, get: |t| &mut t.$field }
+        TaskParam {
+            name: $name,
+            doc: $doc,
+            min: $min,
+            max: $max,
+            whole: $whole,
+            get: |t| &mut t.$field,
+        }
     };
 }
 
 /// Every task parameter, in the order of the docs.
 pub static TASK_PARAMS: &[TaskParam] = &[
-    p!("obstacle.range", obstacle_range, 0.0, 1000.0, false, "find-obstacle range (units)"),
-    p!("avoid.gain", avoid_gain, 0.0, 1000.0, false, "b1 avoid-static-obstacle gain"),
-    p!("avoid.sphere", avoid_sphere, 0.0, 1000.0, false, "b1 sphere of influence (units)"),
-    p!("avoid.safety", avoid_safety, 0.0, 100.0, false, "b1 safety margin (units)"),
-    p!("noise.persistence", noise_persistence, 1.0, 1e9, true, "b2 noise persistence (cycles)"),
-    p!("noise.forage", noise_forage, 0.0, 1000.0, false, "weight of b2 in forage"),
-    p!("noise.acquire", noise_acquire, 0.0, 1000.0, false, "weight of b2 in acquire"),
-    p!("noise.vacuum", noise_vacuum, 0.0, 1000.0, false, "weight of b2 in vacuum"),
-    p!("goal.gain", goal_gain, 0.0, 1000.0, false, "weight of b3 move-to-goal in acquire"),
-    p!("probe.gain", probe_gain, 0.0, 1000.0, false, "weight of b4 probe in vacuum"),
-    p!("probe.sphere", probe_sphere, 0.0, 1000.0, false, "b4 probe clear distance (units)"),
-    p!("dirt.range", dirt_range, 0.0, 10_000.0, false, "detect-dirt range (units)"),
-    p!("dirt.visible_only", dirt_visible_only, 0.0, 1.0, true, "1: detect-dirt reports only dirt the robot can drive straight to"),
-    p!("dirt.give_up", dirt_give_up, 1.0, 1e9, true, "detect-dirt cycles before dropping a target"),
-    p!("dirt.ignore_for", dirt_ignore_for, 0.0, 1e9, true, "detect-dirt cycles a dropped target is ignored"),
-    p!("over_dirt.ahead", over_dirt_ahead, 0.0, 100.0, false, "over-dirt look-ahead along the heading (units)"),
-    p!("fsa.lost_goal", lost_goal_transition, 0.0, 1.0, true, "1: acquire -> forage when detect-dirt has no goal (0: the paper's three transitions)"),
+    p!(
+        "obstacle.range",
+        obstacle_range,
+        0.0,
+        1000.0,
+        false,
+        "find-obstacle range (units)"
+    ),
+    p!(
+        "avoid.gain",
+        avoid_gain,
+        0.0,
+        1000.0,
+        false,
+        "b1 avoid-static-obstacle gain"
+    ),
+    p!(
+        "avoid.sphere",
+        avoid_sphere,
+        0.0,
+        1000.0,
+        false,
+        "b1 sphere of influence (units)"
+    ),
+    p!(
+        "avoid.safety",
+        avoid_safety,
+        0.0,
+        100.0,
+        false,
+        "b1 safety margin (units)"
+    ),
+    p!(
+        "noise.persistence",
+        noise_persistence,
+        1.0,
+        1e9,
+        true,
+        "b2 noise persistence (cycles)"
+    ),
+    p!(
+        "noise.forage",
+        noise_forage,
+        0.0,
+        1000.0,
+        false,
+        "weight of b2 in forage"
+    ),
+    p!(
+        "noise.acquire",
+        noise_acquire,
+        0.0,
+        1000.0,
+        false,
+        "weight of b2 in acquire"
+    ),
+    p!(
+        "noise.vacuum",
+        noise_vacuum,
+        0.0,
+        1000.0,
+        false,
+        "weight of b2 in vacuum"
+    ),
+    p!(
+        "goal.gain",
+        goal_gain,
+        0.0,
+        1000.0,
+        false,
+        "weight of b3 move-to-goal in acquire"
+    ),
+    p!(
+        "probe.gain",
+        probe_gain,
+        0.0,
+        1000.0,
+        false,
+        "weight of b4 probe in vacuum"
+    ),
+    p!(
+        "probe.sphere",
+        probe_sphere,
+        0.0,
+        1000.0,
+        false,
+        "b4 probe clear distance (units)"
+    ),
+    p!(
+        "dirt.range",
+        dirt_range,
+        0.0,
+        10_000.0,
+        false,
+        "detect-dirt range (units)"
+    ),
+    p!(
+        "dirt.visible_only",
+        dirt_visible_only,
+        0.0,
+        1.0,
+        true,
+        "1: detect-dirt reports only dirt the robot can drive straight to"
+    ),
+    p!(
+        "dirt.give_up",
+        dirt_give_up,
+        1.0,
+        1e9,
+        true,
+        "detect-dirt cycles before dropping a target"
+    ),
+    p!(
+        "dirt.ignore_for",
+        dirt_ignore_for,
+        0.0,
+        1e9,
+        true,
+        "detect-dirt cycles a dropped target is ignored"
+    ),
+    p!(
+        "over_dirt.ahead",
+        over_dirt_ahead,
+        0.0,
+        100.0,
+        false,
+        "over-dirt look-ahead along the heading (units)"
+    ),
+    p!(
+        "fsa.lost_goal",
+        lost_goal_transition,
+        0.0,
+        1.0,
+        true,
+        "1: acquire -> forage when detect-dirt has no goal (0: the paper's three transitions)"
+    ),
 ];
 
 impl TaskParams {
@@ -125,9 +251,12 @@ impl TaskParams {
             let hint = crate::registry::suggest(name, TASK_PARAMS.iter().map(|p| p.name))
                 .map(|s| format!(" (did you mean `{s}`?)"))
                 .unwrap_or_default();
-            return Err(format!("unknown task parameter `{name}`{hint}; see `cleansweep params`"));
+            return Err(format!(
+                "unknown task parameter `{name}`{hint}; see `cleansweep params`"
+            ));
         };
-        if !value.is_finite() || value < p.min || value > p.max || (p.whole && value.fract() != 0.0) {
+        if !value.is_finite() || value < p.min || value > p.max || (p.whole && value.fract() != 0.0)
+        {
             return Err(format!(
                 "task parameter `{name}` must be {}in [{}, {}], got {value}",
                 if p.whole { "a whole number " } else { "" },
@@ -141,24 +270,47 @@ impl TaskParams {
 
     pub fn get(&self, name: &str) -> Option<f64> {
         let mut copy = self.clone();
-        TASK_PARAMS.iter().find(|p| p.name == name).map(|p| *(p.get)(&mut copy))
+        TASK_PARAMS
+            .iter()
+            .find(|p| p.name == name)
+            .map(|p| *(p.get)(&mut copy))
     }
 
     /// `(name, value)` for every parameter.
     pub fn values(&self) -> Vec<(&'static str, f64)> {
         let mut copy = self.clone();
-        TASK_PARAMS.iter().map(|p| (p.name, *(p.get)(&mut copy))).collect()
+        TASK_PARAMS
+            .iter()
+            .map(|p| (p.name, *(p.get)(&mut copy)))
+            .collect()
     }
 
     /// Build `A_vt` through the public builder.
     pub fn build(&self) -> Result<Assemblage, BuildError> {
         let mut b = Builder::new();
         let fo = b.schema("find_obstacle", &[], &[("range", self.obstacle_range)])?;
-        let b1 = b.schema("avoid_static_obstacle", &[fo], &[("gain", self.avoid_gain), ("sphere", self.avoid_sphere), ("safety", self.avoid_safety)])?;
+        let b1 = b.schema(
+            "avoid_static_obstacle",
+            &[fo],
+            &[
+                ("gain", self.avoid_gain),
+                ("sphere", self.avoid_sphere),
+                ("safety", self.avoid_safety),
+            ],
+        )?;
         let b2 = b.schema("noise", &[], &[("persistence", self.noise_persistence)])?;
         // One detect-dirt module serves both move-to-goal (b3) and the FSA's trigger (b6), so the goal the
         // robot pursues is the dirt the FSA saw.
-        let dd = b.schema("detect_dirt", &[], &[("range", self.dirt_range), ("visible_only", self.dirt_visible_only), ("give_up", self.dirt_give_up), ("ignore_for", self.dirt_ignore_for)])?;
+        let dd = b.schema(
+            "detect_dirt",
+            &[],
+            &[
+                ("range", self.dirt_range),
+                ("visible_only", self.dirt_visible_only),
+                ("give_up", self.dirt_give_up),
+                ("ignore_for", self.dirt_ignore_for),
+            ],
+        )?;
         let b3 = b.schema("move_to_goal", &[dd], &[])?;
         let heading = b.schema("detect_current_heading", &[], &[])?;
         let b4 = b.schema("probe", &[heading, fo], &[("sphere", self.probe_sphere)])?;
@@ -166,12 +318,31 @@ impl TaskParams {
         let b6 = b.schema("null_motor", &[dd], &[])?;
         let od = b.schema("over_dirt", &[], &[("ahead", self.over_dirt_ahead)])?;
         let b7 = b.schema("null_motor", &[od], &[])?;
-        for (id, n) in [(b1, "b1"), (b2, "b2"), (b3, "b3"), (b4, "b4"), (b5, "b5"), (b6, "b6"), (b7, "b7")] {
+        for (id, n) in [
+            (b1, "b1"),
+            (b2, "b2"),
+            (b3, "b3"),
+            (b4, "b4"),
+            (b5, "b5"),
+            (b6, "b6"),
+            (b7, "b7"),
+        ] {
             b.name(id, n)?;
         }
         let a_f = b.coordinate("sum", &[(b1, 1.0), (b2, self.noise_forage)])?;
-        let a_a = b.coordinate("sum", &[(b1, 1.0), (b2, self.noise_acquire), (b3, self.goal_gain)])?;
-        let a_v = b.coordinate("sum", &[(b1, 1.0), (b2, self.noise_vacuum), (b4, self.probe_gain), (b5, 1.0)])?;
+        let a_a = b.coordinate(
+            "sum",
+            &[(b1, 1.0), (b2, self.noise_acquire), (b3, self.goal_gain)],
+        )?;
+        let a_v = b.coordinate(
+            "sum",
+            &[
+                (b1, 1.0),
+                (b2, self.noise_vacuum),
+                (b4, self.probe_gain),
+                (b5, 1.0),
+            ],
+        )?;
         let a_dd = b.trivial(b6)?;
         let a_od = b.trivial(b7)?;
         let mut transitions = vec![
@@ -182,8 +353,20 @@ impl TaskParams {
         if self.lost_goal_transition != 0.0 {
             transitions.push(("acquire", "forage", Condition::not(Condition::on(a_dd))));
         }
-        let a_vt = b.fsa(&[a_f, a_a, a_v, a_dd, a_od], &[("forage", a_f), ("acquire", a_a), ("vacuum", a_v)], "forage", transitions)?;
-        for (id, n) in [(a_f, "A_f"), (a_a, "A_a"), (a_v, "A_v"), (a_dd, "A_dd"), (a_od, "A_od"), (a_vt, "A_vt")] {
+        let a_vt = b.fsa(
+            &[a_f, a_a, a_v, a_dd, a_od],
+            &[("forage", a_f), ("acquire", a_a), ("vacuum", a_v)],
+            "forage",
+            transitions,
+        )?;
+        for (id, n) in [
+            (a_f, "A_f"),
+            (a_a, "A_a"),
+            (a_v, "A_v"),
+            (a_dd, "A_dd"),
+            (a_od, "A_od"),
+            (a_vt, "A_vt"),
+        ] {
             b.name(id, n)?;
         }
         b.finish(a_vt)
@@ -209,8 +392,14 @@ mod tests {
         let mut t = TaskParams::paper();
         t.set("avoid.gain", 2.0).unwrap();
         assert_eq!(t.get("avoid.gain"), Some(2.0));
-        assert!(t.set("avoid.gian", 2.0).unwrap_err().contains("did you mean `avoid.gain`"));
-        assert!(t.set("noise.persistence", 2.5).unwrap_err().contains("whole number"));
+        assert!(t
+            .set("avoid.gian", 2.0)
+            .unwrap_err()
+            .contains("did you mean `avoid.gain`"));
+        assert!(t
+            .set("noise.persistence", 2.5)
+            .unwrap_err()
+            .contains("whole number"));
         assert!(t.set("dirt.range", -1.0).is_err());
     }
 }

@@ -102,9 +102,19 @@ pub struct FsaBody {
 #[derive(Clone, Debug, PartialEq)]
 pub enum FsaItem {
     /// `state NAME = MEMBER [start]`
-    State { name: Ident, member: Ident, start: Option<Span>, span: Span },
+    State {
+        name: Ident,
+        member: Ident,
+        start: Option<Span>,
+        span: Span,
+    },
     /// `FROM -> TO when CONDITION`
-    Transition { from: Ident, to: Ident, when: Cond, span: Span },
+    Transition {
+        from: Ident,
+        to: Ident,
+        when: Cond,
+        span: Span,
+    },
 }
 
 impl FsaItem {
@@ -141,7 +151,13 @@ impl CmpOp {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Cond {
     Name(Ident),
-    Compare { name: Ident, op: CmpOp, value: f64, text: String, span: Span },
+    Compare {
+        name: Ident,
+        op: CmpOp,
+        value: f64,
+        text: String,
+        span: Span,
+    },
     Not(Box<Cond>, Span),
     And(Box<Cond>, Box<Cond>),
     Or(Box<Cond>, Box<Cond>),

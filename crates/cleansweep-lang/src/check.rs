@@ -51,7 +51,14 @@ fn suggest<'b>(wrong: &str, names: impl IntoIterator<Item = &'b str>) -> Option<
 
 impl<'a> Checker<'a> {
     pub fn new(file: &'a File) -> Checker<'a> {
-        Checker { file, defs: HashMap::new(), visit: vec![Visit::No; file.stmts.len()], stack: Vec::new(), builder: Builder::new(), diags: Vec::new() }
+        Checker {
+            file,
+            defs: HashMap::new(),
+            visit: vec![Visit::No; file.stmts.len()],
+            stack: Vec::new(),
+            builder: Builder::new(),
+            diags: Vec::new(),
+        }
     }
 
     fn err(&mut self, d: Diagnostic) {
@@ -59,16 +66,26 @@ impl<'a> Checker<'a> {
     }
 
     /// Check every statement and build the graph rooted at `main` (or the last assemblage).
-    pub fn run(mut self) -> (Option<cleansweep_behavior::Assemblage>, Option<String>, Vec<Diagnostic>) {
+    pub fn run(
+        mut self,
+    ) -> (
+        Option<cleansweep_behavior::Assemblage>,
+        Option<String>,
+        Vec<Diagnostic>,
+    ) {
         let file = self.file;
         for (k, s) in file.stmts.iter().enumerate() {
             if let Some(&first) = self.defs.get(s.name.name.as_str()) {
                 let first_span = file.stmts[first].name.span.clone();
                 self.err(
-                    Diagnostic::error("E102", format!("`{}` is defined twice", s.name.name), s.name.span.clone())
-                        .with_label("defined again here")
-                        .with_note(first_span, "first defined here")
-                        .with_hint("give each statement its own name"),
+                    Diagnostic::error(
+                        "E102",
+                        format!("`{}` is defined twice", s.name.name),
+                        s.name.span.clone(),
+                    )
+                    .with_label("defined again here")
+                    .with_note(first_span, "first defined here")
+                    .with_hint("give each statement its own name"),
                 );
             } else {
                 self.defs.insert(s.name.name.as_str(), k);
@@ -79,7 +96,11 @@ impl<'a> Checker<'a> {
                 self.stmt(k);
             }
         }
-        let root = self.defs.get("main").copied().or_else(|| file.stmts.iter().rposition(|s| matches!(s.value, Expr::Assemblage(_))));
+        let root = self.defs.get("main").copied().or_else(|| {
+            file.stmts
+                .iter()
+                .rposition(|s| matches!(s.value, Expr::Assemblage(_)))
+        });
         let Some(root) = root else {
             let span = file.stmts.last().map_or(0..0, |s| s.span.clone());
             self.err(
@@ -108,7 +129,11 @@ impl<'a> Checker<'a> {
                     Ok(g) => graph = Some(g),
                     Err(e) => {
                         let span = file.stmts[root].span.clone();
-                        self.err(Diagnostic::error("E002", format!("internal check failed: {e}"), span));
+                        self.err(Diagnostic::error(
+                            "E002",
+                            format!("internal check failed: {e}"),
+                            span,
+                        ));
                     }
                 }
             }
@@ -139,30 +164,56 @@ impl<'a> Checker<'a> {
     }
 
     fn reference(&mut self, id: &Ident) -> Option<Lowered> {
-        if !self.defs.contains_key(id.name.as_str()) && self.file.broken.iter().any(|b| b.name == id.name) {
+        if !self.defs.contains_key(id.name.as_str())
+            && self.file.broken.iter().any(|b| b.name == id.name)
+        {
             return None; // its statement has a syntax error, reported already
         }
         let Some(&k) = self.defs.get(id.name.as_str()) else {
-            let mut d = Diagnostic::error("E101", format!("`{}` is not defined", id.name), id.span.clone()).with_label("not defined in this file");
+            let mut d = Diagnostic::error(
+                "E101",
+                format!("`{}` is not defined", id.name),
+                id.span.clone(),
+            )
+            .with_label("not defined in this file");
             // in definition order, so that ties between suggestions always resolve the same way
-            let names: Vec<&str> = self.file.stmts.iter().map(|s| s.name.name.as_str()).collect();
+            let names: Vec<&str> = self
+                .file
+                .stmts
+                .iter()
+                .map(|s| s.name.name.as_str())
+                .collect();
             if let Some(h) = suggest(&id.name, names) {
                 d = d.with_hint(h);
             } else if registry::schema(&id.name.replace('-', "_")).is_some() {
-                d = d.with_hint(format!("`{}` is a schema: call it, `{}()`", id.name, id.name.replace('-', "_")));
+                d = d.with_hint(format!(
+                    "`{}` is a schema: call it, `{}()`",
+                    id.name,
+                    id.name.replace('-', "_")
+                ));
             }
             self.err(d);
             return None;
         };
         if matches!(self.visit[k], Visit::InProgress) {
             let from = self.stack.iter().position(|&s| s == k).unwrap_or(0);
-            let mut names: Vec<String> = self.stack[from..].iter().map(|&s| format!("`{}`", self.file.stmts[s].name.name)).collect();
+            let mut names: Vec<String> = self.stack[from..]
+                .iter()
+                .map(|&s| format!("`{}`", self.file.stmts[s].name.name))
+                .collect();
             names.push(format!("`{}`", id.name));
             self.err(
-                Diagnostic::error("E103", format!("reference cycle: {}", names.join(" -> ")), id.span.clone())
-                    .with_label("refers back to a statement that is still being defined")
-                    .with_note(self.file.stmts[k].name.span.clone(), "the cycle starts here")
-                    .with_hint("an assemblage cannot contain itself; break the cycle"),
+                Diagnostic::error(
+                    "E103",
+                    format!("reference cycle: {}", names.join(" -> ")),
+                    id.span.clone(),
+                )
+                .with_label("refers back to a statement that is still being defined")
+                .with_note(
+                    self.file.stmts[k].name.span.clone(),
+                    "the cycle starts here",
+                )
+                .with_hint("an assemblage cannot contain itself; break the cycle"),
             );
             return None;
         }
@@ -180,7 +231,12 @@ impl<'a> Checker<'a> {
     fn call(&mut self, c: &Call) -> Option<Lowered> {
         let name = c.schema.name.as_str();
         let Some(spec) = registry::schema(name) else {
-            let mut d = Diagnostic::error("E201", format!("unknown schema `{name}`"), c.schema.span.clone()).with_label("no schema of this name");
+            let mut d = Diagnostic::error(
+                "E201",
+                format!("unknown schema `{name}`"),
+                c.schema.span.clone(),
+            )
+            .with_label("no schema of this name");
             let fixed = name.replace('-', "_");
             if registry::schema(&fixed).is_some() {
                 d = d.with_hint(format!("schema names use underscores: `{fixed}`"));
@@ -203,9 +259,20 @@ impl<'a> Checker<'a> {
         if inputs.len() > spec.inputs.len() {
             let extra = &c.inputs[spec.inputs.len()];
             self.err(
-                Diagnostic::error("E305", format!("`{}` takes {takes}, but was given {} input{}", spec.name, inputs.len(), if inputs.len() == 1 { "" } else { "s" }), extra.span())
-                    .with_label("one input too many")
-                    .with_hint_opt((!spec.inputs.is_empty()).then(|| format!("write `{}`", example_call(spec)))),
+                Diagnostic::error(
+                    "E305",
+                    format!(
+                        "`{}` takes {takes}, but was given {} input{}",
+                        spec.name,
+                        inputs.len(),
+                        if inputs.len() == 1 { "" } else { "s" }
+                    ),
+                    extra.span(),
+                )
+                .with_label("one input too many")
+                .with_hint_opt(
+                    (!spec.inputs.is_empty()).then(|| format!("write `{}`", example_call(spec))),
+                ),
             );
             ok = false;
         }
@@ -213,9 +280,18 @@ impl<'a> Checker<'a> {
             match (inputs.get(k), c.inputs.get(k)) {
                 (None, _) if ispec.required => {
                     self.err(
-                        Diagnostic::error("E304", format!("`{}` needs {takes}", spec.name), c.span.clone())
-                            .with_label(format!("missing {}", ispec.percept.map_or("its perceptual schema".to_string(), a_percept)))
-                            .with_hint(format!("write `{}`", example_call(spec))),
+                        Diagnostic::error(
+                            "E304",
+                            format!("`{}` needs {takes}", spec.name),
+                            c.span.clone(),
+                        )
+                        .with_label(format!(
+                            "missing {}",
+                            ispec
+                                .percept
+                                .map_or("its perceptual schema".to_string(), a_percept)
+                        ))
+                        .with_hint(format!("write `{}`", example_call(spec))),
                     );
                     ok = false;
                 }
@@ -230,9 +306,22 @@ impl<'a> Checker<'a> {
                     } else if let (Some(want), Some(got)) = (ispec.percept, l.percept) {
                         if want != got {
                             self.err(
-                                Diagnostic::error("E303", format!("`{}` takes {takes}, but {} reports {}", spec.name, l.what, a_percept(got)), ex.span())
-                                    .with_label(format!("{}; {} is needed", a_percept(got), a_percept(want)))
-                                    .with_hint(format!("write `{}`", example_call(spec))),
+                                Diagnostic::error(
+                                    "E303",
+                                    format!(
+                                        "`{}` takes {takes}, but {} reports {}",
+                                        spec.name,
+                                        l.what,
+                                        a_percept(got)
+                                    ),
+                                    ex.span(),
+                                )
+                                .with_label(format!(
+                                    "{}; {} is needed",
+                                    a_percept(got),
+                                    a_percept(want)
+                                ))
+                                .with_hint(format!("write `{}`", example_call(spec))),
                             );
                             ok = false;
                         }
@@ -245,51 +334,83 @@ impl<'a> Checker<'a> {
         if !ok {
             return None;
         }
-        let ids: Vec<NodeId> = inputs.iter().map(|l| l.as_ref().expect("checked").node).collect();
+        let ids: Vec<NodeId> = inputs
+            .iter()
+            .map(|l| l.as_ref().expect("checked").node)
+            .collect();
         let ps: Vec<(&str, f64)> = params.iter().map(|(k, v)| (*k, *v)).collect();
         match self.builder.schema(spec.name, &ids, &ps) {
             Ok(node) => {
                 let percept = match spec.class {
                     SchemaClass::Perceptual => spec.output,
-                    SchemaClass::Motor if ids.len() == 1 => inputs[0].as_ref().and_then(|l| l.percept),
+                    SchemaClass::Motor if ids.len() == 1 => {
+                        inputs[0].as_ref().and_then(|l| l.percept)
+                    }
                     SchemaClass::Motor => None,
                 };
                 Some(Lowered {
                     node,
-                    class: if spec.class == SchemaClass::Perceptual { Class::Perceptual } else { Class::Motor },
+                    class: if spec.class == SchemaClass::Perceptual {
+                        Class::Perceptual
+                    } else {
+                        Class::Motor
+                    },
                     percept,
                     what: format!("`{}(...)`", spec.name),
                 })
             }
             Err(e) => {
-                self.err(Diagnostic::error("E002", format!("internal check failed: {e}"), c.span.clone()));
+                self.err(Diagnostic::error(
+                    "E002",
+                    format!("internal check failed: {e}"),
+                    c.span.clone(),
+                ));
                 None
             }
         }
     }
 
-    fn params(&mut self, spec: &'static SchemaSpec, given: &[Param], ok: &mut bool) -> Vec<(&'static str, f64)> {
+    fn params(
+        &mut self,
+        spec: &'static SchemaSpec,
+        given: &[Param],
+        ok: &mut bool,
+    ) -> Vec<(&'static str, f64)> {
         let mut out: Vec<(&'static str, f64)> = Vec::new();
         let mut seen: HashMap<&str, Span> = HashMap::new();
         for p in given {
             let key = p.key.name.as_str();
             let Some((_, ps)) = spec.param(key) else {
                 let known: Vec<&str> = spec.params.iter().map(|p| p.name).collect();
-                let list = if known.is_empty() { "it takes none".to_string() } else { format!("its parameters: {}", known.join(", ")) };
-                let hint = suggest(key, known.iter().copied()).map(|h| format!("{h} ({list})")).unwrap_or(list);
+                let list = if known.is_empty() {
+                    "it takes none".to_string()
+                } else {
+                    format!("its parameters: {}", known.join(", "))
+                };
+                let hint = suggest(key, known.iter().copied())
+                    .map(|h| format!("{h} ({list})"))
+                    .unwrap_or(list);
                 self.err(
-                    Diagnostic::error("E202", format!("`{}` has no parameter `{key}`", spec.name), p.key.span.clone())
-                        .with_label("unknown parameter")
-                        .with_hint(hint),
+                    Diagnostic::error(
+                        "E202",
+                        format!("`{}` has no parameter `{key}`", spec.name),
+                        p.key.span.clone(),
+                    )
+                    .with_label("unknown parameter")
+                    .with_hint(hint),
                 );
                 *ok = false;
                 continue;
             };
             if let Some(first) = seen.get(key) {
                 self.err(
-                    Diagnostic::error("E203", format!("parameter `{key}` is given twice"), p.key.span.clone())
-                        .with_label("given again here")
-                        .with_note(first.clone(), "first given here"),
+                    Diagnostic::error(
+                        "E203",
+                        format!("parameter `{key}` is given twice"),
+                        p.key.span.clone(),
+                    )
+                    .with_label("given again here")
+                    .with_note(first.clone(), "first given here"),
                 );
                 *ok = false;
                 continue;
@@ -298,18 +419,29 @@ impl<'a> Checker<'a> {
             let value = match (&p.value, ps.kind) {
                 (Value::Number(v, _, _), ParamKind::Real | ParamKind::Int) => Some(*v),
                 (Value::Bool(b, _), ParamKind::Bool) => Some(f64::from(u8::from(*b))),
-                (Value::Word(w), ParamKind::Choice(choices)) => match choices.iter().position(|c| *c == w.name) {
-                    Some(i) => Some(i as f64),
-                    None => {
-                        self.err(
-                            Diagnostic::error("E204", format!("`{}` parameter `{key}` must be one of {}, got `{}`", spec.name, choices.join(", "), w.name), w.span.clone())
+                (Value::Word(w), ParamKind::Choice(choices)) => {
+                    match choices.iter().position(|c| *c == w.name) {
+                        Some(i) => Some(i as f64),
+                        None => {
+                            self.err(
+                                Diagnostic::error(
+                                    "E204",
+                                    format!(
+                                        "`{}` parameter `{key}` must be one of {}, got `{}`",
+                                        spec.name,
+                                        choices.join(", "),
+                                        w.name
+                                    ),
+                                    w.span.clone(),
+                                )
                                 .with_label("not one of the choices")
                                 .with_hint_opt(suggest(&w.name, choices.iter().copied())),
-                        );
-                        *ok = false;
-                        None
+                            );
+                            *ok = false;
+                            None
+                        }
                     }
-                },
+                }
                 (v, kind) => {
                     let want = match kind {
                         ParamKind::Real => "a number".to_string(),
@@ -323,9 +455,20 @@ impl<'a> Checker<'a> {
                         Value::Word(w) => format!("the word `{}`", w.name),
                     };
                     self.err(
-                        Diagnostic::error("E204", format!("`{}` parameter `{key}` must be {want}, got {got}", spec.name), v.span())
-                            .with_label(format!("expected {want}"))
-                            .with_hint(format!("{}: {}", key, ps.show(ps.default))),
+                        Diagnostic::error(
+                            "E204",
+                            format!(
+                                "`{}` parameter `{key}` must be {want}, got {got}",
+                                spec.name
+                            ),
+                            v.span(),
+                        )
+                        .with_label(format!("expected {want}"))
+                        .with_hint(format!(
+                            "{}: {}",
+                            key,
+                            ps.show(ps.default)
+                        )),
                     );
                     *ok = false;
                     None
@@ -334,9 +477,17 @@ impl<'a> Checker<'a> {
             if let Some(v) = value {
                 if let Err(why) = ps.check(v) {
                     self.err(
-                        Diagnostic::error("E205", format!("`{}` parameter `{key}` {why}", spec.name), p.value.span())
-                            .with_label("out of range")
-                            .with_hint(format!("{}: {}", ps.doc, ps.show(ps.default))),
+                        Diagnostic::error(
+                            "E205",
+                            format!("`{}` parameter `{key}` {why}", spec.name),
+                            p.value.span(),
+                        )
+                        .with_label("out of range")
+                        .with_hint(format!(
+                            "{}: {}",
+                            ps.doc,
+                            ps.show(ps.default)
+                        )),
                     );
                     *ok = false;
                 } else {
@@ -354,13 +505,17 @@ impl<'a> Checker<'a> {
                 Some(o) => Some(o.kind),
                 None => {
                     self.err(
-                        Diagnostic::error("E206", format!("unknown operator `@{}`", id.name), id.span.clone())
-                            .with_label("no operator of this name")
-                            .with_hint(
-                                registry::suggest(&id.name, registry::OPERATORS.iter().map(|o| o.name))
-                                    .map(|o| format!("did you mean `@{o}`?"))
-                                    .unwrap_or_else(|| "operators: @sum, @priority, @max, @fsa".into()),
-                            ),
+                        Diagnostic::error(
+                            "E206",
+                            format!("unknown operator `@{}`", id.name),
+                            id.span.clone(),
+                        )
+                        .with_label("no operator of this name")
+                        .with_hint(
+                            registry::suggest(&id.name, registry::OPERATORS.iter().map(|o| o.name))
+                                .map(|o| format!("did you mean `@{o}`?"))
+                                .unwrap_or_else(|| "operators: @sum, @priority, @max, @fsa".into()),
+                        ),
                     );
                     for m in &a.members {
                         self.expr(&m.expr);
@@ -371,15 +526,28 @@ impl<'a> Checker<'a> {
         };
         let members: Vec<Option<Lowered>> = a.members.iter().map(|m| self.expr(&m.expr)).collect();
         if a.members.is_empty() {
-            self.err(Diagnostic::error("E307", "an empty assemblage", a.span.clone()).with_label("no members").with_hint("an assemblage coordinates one or more members: `[b1]` or `[@sum b1, b2]`"));
+            self.err(
+                Diagnostic::error("E307", "an empty assemblage", a.span.clone())
+                    .with_label("no members")
+                    .with_hint(
+                        "an assemblage coordinates one or more members: `[b1]` or `[@sum b1, b2]`",
+                    ),
+            );
             return None;
         }
         if op != Some(OperatorKind::Fsa) {
             if let Some(body) = &a.body {
                 self.err(
-                    Diagnostic::error("E409", "only an `@fsa` assemblage has a body of states and transitions", body.span.clone())
-                        .with_label("a state and transition body")
-                        .with_hint_opt(a.op.as_ref().map(|o| format!("write `[@fsa ...]` instead of `[@{} ...]`", o.name))),
+                    Diagnostic::error(
+                        "E409",
+                        "only an `@fsa` assemblage has a body of states and transitions",
+                        body.span.clone(),
+                    )
+                    .with_label("a state and transition body")
+                    .with_hint_opt(
+                        a.op.as_ref()
+                            .map(|o| format!("write `[@fsa ...]` instead of `[@{} ...]`", o.name)),
+                    ),
                 );
                 return None;
             }
@@ -396,7 +564,14 @@ impl<'a> Checker<'a> {
                     return None;
                 }
                 if let Some(g) = &a.members[0].gain {
-                    self.err(Diagnostic::error("E002", "a trivial assemblage `[b]` takes no gain", g.2.clone()).with_hint("gains weigh the members of `@sum`, `@priority` and `@max`"));
+                    self.err(
+                        Diagnostic::error(
+                            "E002",
+                            "a trivial assemblage `[b]` takes no gain",
+                            g.2.clone(),
+                        )
+                        .with_hint("gains weigh the members of `@sum`, `@priority` and `@max`"),
+                    );
                     return None;
                 }
                 let m = members[0].clone()?;
@@ -404,20 +579,40 @@ impl<'a> Checker<'a> {
                     return None;
                 }
                 let node = self.builder.trivial(m.node).ok()?;
-                Some(Lowered { node, class: Class::Motor, percept: m.percept, what: "a trivial assemblage".into() })
+                Some(Lowered {
+                    node,
+                    class: Class::Motor,
+                    percept: m.percept,
+                    what: "a trivial assemblage".into(),
+                })
             }
             Some(OperatorKind::Fsa) => {
                 let Some(body) = &a.body else {
                     self.err(
-                        Diagnostic::error("E401", "an `@fsa` assemblage needs a body of states and transitions", a.span.clone())
-                            .with_label("no `{ ... }` after the members")
-                            .with_hint("add `{ state s = A start  ...  s -> t when A_dd }` after the `]`"),
+                        Diagnostic::error(
+                            "E401",
+                            "an `@fsa` assemblage needs a body of states and transitions",
+                            a.span.clone(),
+                        )
+                        .with_label("no `{ ... }` after the members")
+                        .with_hint(
+                            "add `{ state s = A start  ...  s -> t when A_dd }` after the `]`",
+                        ),
                     );
                     return None;
                 };
                 for m in &a.members {
                     if let Some(g) = &m.gain {
-                        self.err(Diagnostic::error("E002", "the members of an `@fsa` take no gain", g.2.clone()).with_hint("an FSA runs one member at a time; put gains inside that member"));
+                        self.err(
+                            Diagnostic::error(
+                                "E002",
+                                "the members of an `@fsa` take no gain",
+                                g.2.clone(),
+                            )
+                            .with_hint(
+                                "an FSA runs one member at a time; put gains inside that member",
+                            ),
+                        );
                         ok = false;
                     }
                 }
@@ -441,7 +636,12 @@ impl<'a> Checker<'a> {
                     _ => "max",
                 };
                 let node = self.builder.coordinate(name, &list).ok()?;
-                Some(Lowered { node, class: Class::Motor, percept: None, what: format!("an `@{name}` assemblage") })
+                Some(Lowered {
+                    node,
+                    class: Class::Motor,
+                    percept: None,
+                    what: format!("an `@{name}` assemblage"),
+                })
             }
         }
     }
@@ -458,31 +658,70 @@ impl<'a> Checker<'a> {
         true
     }
 
-    fn fsa(&mut self, a: &Assemblage, body: &FsaBody, members: &[Option<Lowered>], mut ok: bool) -> Option<Lowered> {
+    fn fsa(
+        &mut self,
+        a: &Assemblage,
+        body: &FsaBody,
+        members: &[Option<Lowered>],
+        mut ok: bool,
+    ) -> Option<Lowered> {
         // members by name (only named members can be states)
-        let member_names: Vec<Option<&str>> = a.members.iter().map(|m| if let Expr::Name(n) = &m.expr { Some(n.name.as_str()) } else { None }).collect();
+        let member_names: Vec<Option<&str>> = a
+            .members
+            .iter()
+            .map(|m| {
+                if let Expr::Name(n) = &m.expr {
+                    Some(n.name.as_str())
+                } else {
+                    None
+                }
+            })
+            .collect();
         let mut states: Vec<(String, NodeId, Span)> = Vec::new();
         let mut starts: Vec<(String, Span)> = Vec::new();
         let mut state_spans: HashMap<String, Span> = HashMap::new();
         for item in &body.items {
-            let FsaItem::State { name, member, start, span } = item else { continue };
+            let FsaItem::State {
+                name,
+                member,
+                start,
+                span,
+            } = item
+            else {
+                continue;
+            };
             if let Some(first) = state_spans.get(&name.name) {
                 self.err(
-                    Diagnostic::error("E408", format!("state `{}` is defined twice", name.name), name.span.clone())
-                        .with_label("defined again here")
-                        .with_note(first.clone(), "first defined here"),
+                    Diagnostic::error(
+                        "E408",
+                        format!("state `{}` is defined twice", name.name),
+                        name.span.clone(),
+                    )
+                    .with_label("defined again here")
+                    .with_note(first.clone(), "first defined here"),
                 );
                 ok = false;
                 continue;
             }
             state_spans.insert(name.name.clone(), span.clone());
-            let Some(k) = member_names.iter().position(|n| *n == Some(member.name.as_str())) else {
+            let Some(k) = member_names
+                .iter()
+                .position(|n| *n == Some(member.name.as_str()))
+            else {
                 let named: Vec<&str> = member_names.iter().flatten().copied().collect();
-                let hint = suggest(&member.name, named.iter().copied()).unwrap_or_else(|| format!("the FSA's members: {}", named.join(", ")));
+                let hint = suggest(&member.name, named.iter().copied())
+                    .unwrap_or_else(|| format!("the FSA's members: {}", named.join(", ")));
                 self.err(
-                    Diagnostic::error("E407", format!("state `{}` runs `{}`, which is not a member of this `@fsa`", name.name, member.name), member.span.clone())
-                        .with_label("not among the members in `[@fsa ...]`")
-                        .with_hint(hint),
+                    Diagnostic::error(
+                        "E407",
+                        format!(
+                            "state `{}` runs `{}`, which is not a member of this `@fsa`",
+                            name.name, member.name
+                        ),
+                        member.span.clone(),
+                    )
+                    .with_label("not among the members in `[@fsa ...]`")
+                    .with_hint(hint),
                 );
                 ok = false;
                 continue;
@@ -499,25 +738,44 @@ impl<'a> Checker<'a> {
             }
         }
         if state_spans.is_empty() {
-            self.err(Diagnostic::error("E401", "this `@fsa` declares no states", body.span.clone()).with_label("no `state NAME = MEMBER` lines").with_hint("declare each state: `state forage = A_f start`"));
+            self.err(
+                Diagnostic::error("E401", "this `@fsa` declares no states", body.span.clone())
+                    .with_label("no `state NAME = MEMBER` lines")
+                    .with_hint("declare each state: `state forage = A_f start`"),
+            );
             return None;
         }
         let start = match starts.len() {
             0 => {
-                let first_state = body.items.iter().find_map(|i| if let FsaItem::State { name, span, .. } = i { Some((name.name.clone(), span.clone())) } else { None });
+                let first_state = body.items.iter().find_map(|i| {
+                    if let FsaItem::State { name, span, .. } = i {
+                        Some((name.name.clone(), span.clone()))
+                    } else {
+                        None
+                    }
+                });
                 let (first, span) = first_state.unwrap_or_else(|| ("s".into(), body.span.clone()));
                 self.err(
                     Diagnostic::error("E402", "this `@fsa` has no start state", span)
                         .with_label("no state is marked `start`")
-                        .with_hint(format!("mark the state to begin in: `state {first} = ... start`")),
+                        .with_hint(format!(
+                            "mark the state to begin in: `state {first} = ... start`"
+                        )),
                 );
                 ok = false;
                 None
             }
             1 => Some(starts[0].0.clone()),
             _ => {
-                let mut d = Diagnostic::error("E403", "this `@fsa` has several start states", starts[1].1.clone()).with_label("a second `start`");
-                d = d.with_note(starts[0].1.clone(), "the first `start`").with_hint("an FSA starts in exactly one state");
+                let mut d = Diagnostic::error(
+                    "E403",
+                    "this `@fsa` has several start states",
+                    starts[1].1.clone(),
+                )
+                .with_label("a second `start`");
+                d = d
+                    .with_note(starts[0].1.clone(), "the first `start`")
+                    .with_hint("an FSA starts in exactly one state");
                 self.err(d);
                 ok = false;
                 None
@@ -527,16 +785,27 @@ impl<'a> Checker<'a> {
         let mut names: Vec<String> = state_spans.keys().cloned().collect();
         names.sort_by_key(|n| state_spans[n].start);
         for item in &body.items {
-            let FsaItem::Transition { from, to, when, .. } = item else { continue };
+            let FsaItem::Transition { from, to, when, .. } = item else {
+                continue;
+            };
             let mut good = true;
             for s in [from, to] {
                 if !state_spans.contains_key(&s.name) {
-                    let hint = suggest(&s.name, names.iter().map(String::as_str)).unwrap_or_else(|| {
-                        let mut n = names.clone();
-                        n.sort();
-                        format!("the states: {}", n.join(", "))
-                    });
-                    self.err(Diagnostic::error("E404", format!("no state `{}` in this `@fsa`", s.name), s.span.clone()).with_label("unknown state").with_hint(hint));
+                    let hint =
+                        suggest(&s.name, names.iter().map(String::as_str)).unwrap_or_else(|| {
+                            let mut n = names.clone();
+                            n.sort();
+                            format!("the states: {}", n.join(", "))
+                        });
+                    self.err(
+                        Diagnostic::error(
+                            "E404",
+                            format!("no state `{}` in this `@fsa`", s.name),
+                            s.span.clone(),
+                        )
+                        .with_label("unknown state")
+                        .with_hint(hint),
+                    );
                     good = false;
                 }
             }
@@ -546,7 +815,7 @@ impl<'a> Checker<'a> {
                 _ => ok = false,
             }
         }
-        let Some(start) = start else { return None };
+        let start = start?;
         if !ok {
             return None;
         }
@@ -561,14 +830,23 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        let mut unreachable: Vec<(&String, &Span)> = state_spans.iter().filter(|(n, _)| !seen.contains(n)).collect();
+        let mut unreachable: Vec<(&String, &Span)> = state_spans
+            .iter()
+            .filter(|(n, _)| !seen.contains(n))
+            .collect();
         unreachable.sort_by_key(|(_, s)| s.start);
         if !unreachable.is_empty() {
             for (n, s) in unreachable {
                 self.err(
-                    Diagnostic::error("E405", format!("state `{n}` is unreachable from the start state `{start}`"), s.clone())
-                        .with_label("no transition leads here")
-                        .with_hint(format!("add a transition such as `{start} -> {n} when ...`, or remove the state")),
+                    Diagnostic::error(
+                        "E405",
+                        format!("state `{n}` is unreachable from the start state `{start}`"),
+                        s.clone(),
+                    )
+                    .with_label("no transition leads here")
+                    .with_hint(format!(
+                        "add a transition such as `{start} -> {n} when ...`, or remove the state"
+                    )),
                 );
             }
             return None;
@@ -578,19 +856,43 @@ impl<'a> Checker<'a> {
             let mut spans: Vec<&Span> = state_spans.values().collect();
             spans.sort_by_key(|s| s.start);
             self.err(
-                Diagnostic::error("E410", format!("this `@fsa` has {} states; at most {max} are allowed", state_spans.len()), spans[max].clone())
-                    .with_label(format!("state number {}", max + 1))
-                    .with_hint("split the behavior into nested FSAs: a state may run an `@fsa` of its own"),
+                Diagnostic::error(
+                    "E410",
+                    format!(
+                        "this `@fsa` has {} states; at most {max} are allowed",
+                        state_spans.len()
+                    ),
+                    spans[max].clone(),
+                )
+                .with_label(format!("state number {}", max + 1))
+                .with_hint(
+                    "split the behavior into nested FSAs: a state may run an `@fsa` of its own",
+                ),
             );
             return None;
         }
-        let ids: Vec<NodeId> = members.iter().map(|m| m.as_ref().expect("checked").node).collect();
+        let ids: Vec<NodeId> = members
+            .iter()
+            .map(|m| m.as_ref().expect("checked").node)
+            .collect();
         let st: Vec<(&str, NodeId)> = states.iter().map(|(n, id, _)| (n.as_str(), *id)).collect();
-        let ts: Vec<(&str, &str, Condition)> = transitions.iter().map(|(f, t, c)| (f.as_str(), t.as_str(), c.clone())).collect();
+        let ts: Vec<(&str, &str, Condition)> = transitions
+            .iter()
+            .map(|(f, t, c)| (f.as_str(), t.as_str(), c.clone()))
+            .collect();
         match self.builder.fsa(&ids, &st, &start, ts) {
-            Ok(node) => Some(Lowered { node, class: Class::Motor, percept: None, what: "an `@fsa` assemblage".into() }),
+            Ok(node) => Some(Lowered {
+                node,
+                class: Class::Motor,
+                percept: None,
+                what: "an `@fsa` assemblage".into(),
+            }),
             Err(e) => {
-                self.err(Diagnostic::error("E002", format!("internal check failed: {e}"), a.span.clone()));
+                self.err(Diagnostic::error(
+                    "E002",
+                    format!("internal check failed: {e}"),
+                    a.span.clone(),
+                ));
                 None
             }
         }
@@ -599,7 +901,9 @@ impl<'a> Checker<'a> {
     fn condition(&mut self, c: &Cond) -> Option<Condition> {
         match c {
             Cond::Name(id) => self.percept_ref(id).map(Condition::Percept),
-            Cond::Compare { name, op, value, .. } => {
+            Cond::Compare {
+                name, op, value, ..
+            } => {
                 let node = self.percept_ref(name)?;
                 let cmp = match op {
                     CmpOp::Lt => Cmp::Lt,
@@ -640,7 +944,11 @@ impl<'a> Checker<'a> {
 
 fn a_percept(p: PerceptType) -> String {
     let n = p.name();
-    let article = if n.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+    let article = if n.starts_with(['a', 'e', 'i', 'o', 'u']) {
+        "an"
+    } else {
+        "a"
+    };
     format!("{article} {n} percept")
 }
 
@@ -651,7 +959,9 @@ fn describe_inputs(spec: &SchemaSpec) -> String {
     spec.inputs
         .iter()
         .map(|i| {
-            let what = i.percept.map_or("any perceptual schema".to_string(), a_percept);
+            let what = i
+                .percept
+                .map_or("any perceptual schema".to_string(), a_percept);
             if i.required {
                 what
             } else {

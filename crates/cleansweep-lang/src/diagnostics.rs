@@ -28,7 +28,15 @@ pub struct Diagnostic {
 
 impl Diagnostic {
     pub fn error(code: &'static str, message: impl Into<String>, span: Span) -> Diagnostic {
-        Diagnostic { code, severity: Severity::Error, message: message.into(), span, label: None, hint: None, notes: Vec::new() }
+        Diagnostic {
+            code,
+            severity: Severity::Error,
+            message: message.into(),
+            span,
+            label: None,
+            hint: None,
+            notes: Vec::new(),
+        }
     }
     pub fn with_label(mut self, l: impl Into<String>) -> Self {
         self.label = Some(l.into());
@@ -62,11 +70,17 @@ pub const CODES: &[(&str, &str)] = &[
     ("E205", "a parameter value out of its range"),
     ("E206", "an unknown coordination operator"),
     ("E301", "a perceptual schema where a motor output is needed"),
-    ("E302", "a motor output where an embedded perceptual schema is needed"),
+    (
+        "E302",
+        "a motor output where an embedded perceptual schema is needed",
+    ),
     ("E303", "an embedded perceptual schema of the wrong kind"),
     ("E304", "a missing embedded perceptual schema"),
     ("E305", "too many embedded perceptual schemas"),
-    ("E306", "an assemblage of several members without an operator"),
+    (
+        "E306",
+        "an assemblage of several members without an operator",
+    ),
     ("E307", "an empty assemblage"),
     ("E401", "an FSA without a body of states and transitions"),
     ("E402", "an FSA without a start state"),
@@ -74,9 +88,15 @@ pub const CODES: &[(&str, &str)] = &[
     ("E404", "a transition from or to an unknown state"),
     ("E405", "a state that no transition reaches from the start"),
     ("E406", "a condition on something that yields no percept"),
-    ("E407", "a state that runs something the FSA does not coordinate"),
+    (
+        "E407",
+        "a state that runs something the FSA does not coordinate",
+    ),
     ("E408", "a state defined twice"),
-    ("E409", "a state and transition body on an operator other than @fsa"),
+    (
+        "E409",
+        "a state and transition body on an operator other than @fsa",
+    ),
     ("E410", "an FSA with too many states"),
     ("E501", "a file with nothing to run"),
 ];
@@ -145,18 +165,28 @@ pub fn render(d: &Diagnostic, path: &str, src: &str) -> String {
         label = label.with_message(l);
     }
     let mut b = Report::build(kind, (path, span))
-        .with_config(Config::default().with_color(false).with_index_type(IndexType::Byte))
+        .with_config(
+            Config::default()
+                .with_color(false)
+                .with_index_type(IndexType::Byte),
+        )
         .with_code(d.code)
         .with_message(&d.message)
         .with_label(label);
     for (k, (s, n)) in d.notes.iter().enumerate() {
-        b = b.with_label(Label::new((path, clamp(s))).with_message(n).with_order(k as i32 + 1));
+        b = b.with_label(
+            Label::new((path, clamp(s)))
+                .with_message(n)
+                .with_order(k as i32 + 1),
+        );
     }
     if let Some(h) = &d.hint {
         b = b.with_help(h);
     }
     let mut buf = Vec::new();
-    b.finish().write((path, Source::from(src)), &mut buf).expect("writing to memory cannot fail");
+    b.finish()
+        .write((path, Source::from(src)), &mut buf)
+        .expect("writing to memory cannot fail");
     String::from_utf8_lossy(&buf).into_owned()
 }
 
@@ -168,7 +198,10 @@ pub fn render_all(ds: &[Diagnostic], path: &str, src: &str) -> String {
     }
     let errors = ds.iter().filter(|d| d.severity == Severity::Error).count();
     if errors > 0 {
-        out.push_str(&format!("{path}: {errors} error{}\n", if errors == 1 { "" } else { "s" }));
+        out.push_str(&format!(
+            "{path}: {errors} error{}\n",
+            if errors == 1 { "" } else { "s" }
+        ));
     }
     out
 }

@@ -15,7 +15,13 @@ pub fn format(src: &str) -> Result<String, Vec<Diagnostic>> {
     if !diags.is_empty() {
         return Err(diags);
     }
-    Ok(Printer { src, comments: &file.comments, used: vec![false; file.comments.len()], out: String::new() }.file(&file))
+    Ok(Printer {
+        src,
+        comments: &file.comments,
+        used: vec![false; file.comments.len()],
+        out: String::new(),
+    }
+    .file(&file))
 }
 
 struct Printer<'a> {
@@ -26,7 +32,9 @@ struct Printer<'a> {
 }
 
 fn line_end(src: &str, at: usize) -> usize {
-    src[at.min(src.len())..].find('\n').map_or(src.len(), |k| at + k)
+    src[at.min(src.len())..]
+        .find('\n')
+        .map_or(src.len(), |k| at + k)
 }
 
 impl Printer<'_> {
@@ -73,7 +81,9 @@ impl Printer<'_> {
         let mut prev_end: Option<usize> = None;
         for s in &f.stmts {
             let leading = self.take_before(s.span.start);
-            let first_pos = leading.first().map_or(s.span.start, |&k| self.comments[k].0.start);
+            let first_pos = leading
+                .first()
+                .map_or(s.span.start, |&k| self.comments[k].0.start);
             if let Some(pe) = prev_end {
                 if self.blank_between(pe, first_pos) {
                     self.out.push('\n');
@@ -82,7 +92,12 @@ impl Printer<'_> {
             self.comment_block(&leading, s.span.start, "");
             // comments inside the statement's expression move up, before it
             let inner: Vec<usize> = (0..self.comments.len())
-                .filter(|&k| !self.used[k] && self.comments[k].0.start > s.span.start && self.comments[k].0.start < s.span.end && !self.in_fsa_body(s, k))
+                .filter(|&k| {
+                    !self.used[k]
+                        && self.comments[k].0.start > s.span.start
+                        && self.comments[k].0.start < s.span.end
+                        && !self.in_fsa_body(s, k)
+                })
                 .collect();
             for k in inner {
                 self.used[k] = true;
@@ -121,7 +136,12 @@ impl Printer<'_> {
     /// between the last of them and what follows at `next`.
     fn comment_block(&mut self, ks: &[usize], next: usize, pad: &str) {
         for (n, &k) in ks.iter().enumerate() {
-            if n > 0 && self.blank_between(line_end(self.src, self.comments[ks[n - 1]].0.end), self.comments[k].0.start) {
+            if n > 0
+                && self.blank_between(
+                    line_end(self.src, self.comments[ks[n - 1]].0.end),
+                    self.comments[k].0.start,
+                )
+            {
                 self.out.push('\n');
             }
             let c = self.comments[k].1.clone();
@@ -140,7 +160,12 @@ impl Printer<'_> {
         let pos = self.comments[k].0.start;
         fn find(e: &Expr, pos: usize) -> bool {
             match e {
-                Expr::Assemblage(a) => a.body.as_ref().is_some_and(|b| b.span.start < pos && pos < b.span.end) || a.members.iter().any(|m| find(&m.expr, pos)),
+                Expr::Assemblage(a) => {
+                    a.body
+                        .as_ref()
+                        .is_some_and(|b| b.span.start < pos && pos < b.span.end)
+                        || a.members.iter().any(|m| find(&m.expr, pos))
+                }
                 Expr::Call(c) => c.inputs.iter().any(|i| find(i, pos)),
                 Expr::Name(_) => false,
             }
@@ -214,7 +239,9 @@ impl Printer<'_> {
         for item in &b.items {
             let span = item.span();
             let leading = self.take_before(span.start);
-            let first_pos = leading.first().map_or(span.start, |&k| self.comments[k].0.start);
+            let first_pos = leading
+                .first()
+                .map_or(span.start, |&k| self.comments[k].0.start);
             if let Some(pe) = prev_end {
                 if self.blank_between(pe, first_pos) {
                     self.out.push('\n');
@@ -223,14 +250,21 @@ impl Printer<'_> {
             self.comment_block(&leading, span.start, &pad);
             self.out.push_str(&pad);
             match item {
-                FsaItem::State { name, member, start, .. } => {
-                    self.out.push_str(&format!("state {} = {}", name.name, member.name));
+                FsaItem::State {
+                    name,
+                    member,
+                    start,
+                    ..
+                } => {
+                    self.out
+                        .push_str(&format!("state {} = {}", name.name, member.name));
                     if start.is_some() {
                         self.out.push_str(" start");
                     }
                 }
                 FsaItem::Transition { from, to, when, .. } => {
-                    self.out.push_str(&format!("{} -> {} when ", from.name, to.name));
+                    self.out
+                        .push_str(&format!("{} -> {} when ", from.name, to.name));
                     self.cond(when);
                 }
             }
@@ -256,7 +290,10 @@ impl Printer<'_> {
     fn cond(&mut self, c: &Cond) {
         match c {
             Cond::Name(n) => self.out.push_str(&n.name),
-            Cond::Compare { name, op, text, .. } => self.out.push_str(&format!("{} {} {}", name.name, op.symbol(), text)),
+            Cond::Compare { name, op, text, .. } => {
+                self.out
+                    .push_str(&format!("{} {} {}", name.name, op.symbol(), text))
+            }
             Cond::Not(inner, _) => {
                 self.out.push_str("not ");
                 self.cond(inner);

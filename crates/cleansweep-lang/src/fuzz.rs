@@ -27,9 +27,53 @@ pub struct Report {
 }
 
 const TOKENS: &[&str] = &[
-    "=", "(", ")", "[", "]", "{", "}", ",", ":", ";", "*", "@", "->", "<", "<=", ">", ">=", "==", "!=", "\n", " ", "#", "state", "start",
-    "when", "not", "and", "or", "true", "false", "@sum", "@priority", "@max", "@fsa", "0", "1.5", "-2", "1e9", "1e999", "0.5*", "é", "\u{0}",
-    "\t", "\r\n", "main", "A_f", "b1",
+    "=",
+    "(",
+    ")",
+    "[",
+    "]",
+    "{",
+    "}",
+    ",",
+    ":",
+    ";",
+    "*",
+    "@",
+    "->",
+    "<",
+    "<=",
+    ">",
+    ">=",
+    "==",
+    "!=",
+    "\n",
+    " ",
+    "#",
+    "state",
+    "start",
+    "when",
+    "not",
+    "and",
+    "or",
+    "true",
+    "false",
+    "@sum",
+    "@priority",
+    "@max",
+    "@fsa",
+    "0",
+    "1.5",
+    "-2",
+    "1e9",
+    "1e999",
+    "0.5*",
+    "é",
+    "\u{0}",
+    "\t",
+    "\r\n",
+    "main",
+    "A_f",
+    "b1",
 ];
 
 fn pick<'a, T>(rng: &mut ChaCha8Rng, v: &'a [T]) -> &'a T {
@@ -75,7 +119,14 @@ fn gen_call(rng: &mut ChaCha8Rng, names: &[String], depth: u32) -> String {
             } else if !names.is_empty() {
                 args.push(pick(rng, names).clone());
             } else {
-                args.push(format!("{}()", if i.percept.is_some() { "detect_dirt" } else { "find_obstacle" }));
+                args.push(format!(
+                    "{}()",
+                    if i.percept.is_some() {
+                        "detect_dirt"
+                    } else {
+                        "find_obstacle"
+                    }
+                ));
             }
         }
     }
@@ -93,13 +144,30 @@ fn gen_call(rng: &mut ChaCha8Rng, names: &[String], depth: u32) -> String {
 }
 
 fn gen_cond(rng: &mut ChaCha8Rng, names: &[String], depth: u32) -> String {
-    let n = if names.is_empty() { "x".to_string() } else { pick(rng, names).clone() };
-    match (depth < 3).then(|| rng.random_range(0..6)).unwrap_or(0) {
+    let n = if names.is_empty() {
+        "x".to_string()
+    } else {
+        pick(rng, names).clone()
+    };
+    let kind = if depth < 3 { rng.random_range(0..6) } else { 0 };
+    match kind {
         0 | 1 => n,
         2 => format!("not {}", gen_cond(rng, names, depth + 1)),
-        3 => format!("{} and {}", gen_cond(rng, names, depth + 1), gen_cond(rng, names, depth + 1)),
-        4 => format!("({} or {})", gen_cond(rng, names, depth + 1), gen_cond(rng, names, depth + 1)),
-        _ => format!("{n} {} {}", pick(rng, &["<", "<=", ">", ">=", "==", "!="]), number(rng)),
+        3 => format!(
+            "{} and {}",
+            gen_cond(rng, names, depth + 1),
+            gen_cond(rng, names, depth + 1)
+        ),
+        4 => format!(
+            "({} or {})",
+            gen_cond(rng, names, depth + 1),
+            gen_cond(rng, names, depth + 1)
+        ),
+        _ => format!(
+            "{n} {} {}",
+            pick(rng, &["<", "<=", ">", ">=", "==", "!="]),
+            number(rng)
+        ),
     }
 }
 
@@ -108,7 +176,11 @@ pub fn generate(rng: &mut ChaCha8Rng) -> String {
     let mut out = String::new();
     let mut names: Vec<String> = Vec::new();
     for k in 0..rng.random_range(1..12) {
-        let name = if rng.random_bool(0.05) && !names.is_empty() { pick(rng, &names).clone() } else { format!("n{k}") };
+        let name = if rng.random_bool(0.05) && !names.is_empty() {
+            pick(rng, &names).clone()
+        } else {
+            format!("n{k}")
+        };
         let value = match rng.random_range(0..4) {
             0 | 1 => gen_call(rng, &names, 0),
             2 if !names.is_empty() => pick(rng, &names).clone(),
@@ -121,7 +193,11 @@ pub fn generate(rng: &mut ChaCha8Rng) -> String {
                 };
                 let members: Vec<String> = (0..rng.random_range(0..4))
                     .map(|_| {
-                        let m = if !names.is_empty() && rng.random_bool(0.7) { pick(rng, &names).clone() } else { gen_call(rng, &names, 1) };
+                        let m = if !names.is_empty() && rng.random_bool(0.7) {
+                            pick(rng, &names).clone()
+                        } else {
+                            gen_call(rng, &names, 1)
+                        };
                         if rng.random_bool(0.3) {
                             format!("{}*{m}", number(rng))
                         } else {
@@ -129,19 +205,48 @@ pub fn generate(rng: &mut ChaCha8Rng) -> String {
                         }
                     })
                     .collect();
-                let head = if rng.random_bool(0.1) { String::new() } else { format!("@{op} ") };
+                let head = if rng.random_bool(0.1) {
+                    String::new()
+                } else {
+                    format!("@{op} ")
+                };
                 let mut s = format!("[{head}{}]", members.join(", "));
                 if op == "fsa" || rng.random_bool(0.05) {
-                    let states: Vec<String> = (0..rng.random_range(0..4)).map(|i| format!("s{i}")).collect();
+                    let states: Vec<String> = (0..rng.random_range(0..4))
+                        .map(|i| format!("s{i}"))
+                        .collect();
                     s.push_str(" {\n");
                     for (i, st) in states.iter().enumerate() {
-                        let m = if names.is_empty() { "zz".to_string() } else { pick(rng, &names).clone() };
-                        s.push_str(&format!("  state {st} = {m}{}\n", if i == 0 && rng.random_bool(0.9) { " start" } else { "" }));
+                        let m = if names.is_empty() {
+                            "zz".to_string()
+                        } else {
+                            pick(rng, &names).clone()
+                        };
+                        s.push_str(&format!(
+                            "  state {st} = {m}{}\n",
+                            if i == 0 && rng.random_bool(0.9) {
+                                " start"
+                            } else {
+                                ""
+                            }
+                        ));
                     }
                     for _ in 0..rng.random_range(0..5) {
-                        let a = if states.is_empty() { "q".to_string() } else { pick(rng, &states).clone() };
-                        let b = if states.is_empty() { "r".to_string() } else { pick(rng, &states).clone() };
-                        s.push_str(&format!("  {a} -> {} when {}\n", typo(rng, &b), gen_cond(rng, &names, 0)));
+                        let a = if states.is_empty() {
+                            "q".to_string()
+                        } else {
+                            pick(rng, &states).clone()
+                        };
+                        let b = if states.is_empty() {
+                            "r".to_string()
+                        } else {
+                            pick(rng, &states).clone()
+                        };
+                        s.push_str(&format!(
+                            "  {a} -> {} when {}\n",
+                            typo(rng, &b),
+                            gen_cond(rng, &names, 0)
+                        ));
                     }
                     s.push('}');
                 }
@@ -207,7 +312,12 @@ pub fn exercise(src: &str) -> Result<bool, String> {
     for d in &c.diagnostics {
         let _ = crate::diagnostics::record(d, "fuzz.sweep", src);
         if d.span.start > d.span.end || d.span.end > src.len() {
-            return Err(format!("diagnostic {} has span {:?} outside the {}-byte input", d.code, d.span, src.len()));
+            return Err(format!(
+                "diagnostic {} has span {:?} outside the {}-byte input",
+                d.code,
+                d.span,
+                src.len()
+            ));
         }
     }
     let formatted = format(src);
@@ -261,7 +371,11 @@ pub fn run(iterations: u64, seed: u64, corpus: &[String], mut progress: impl FnM
             }
             Ok(Err(why)) => report.crashes.push((why, input)),
             Err(p) => {
-                let msg = p.downcast_ref::<String>().cloned().or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string())).unwrap_or_else(|| "panic".into());
+                let msg = p
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+                    .unwrap_or_else(|| "panic".into());
                 report.crashes.push((format!("panic: {msg}"), input));
             }
         }

@@ -84,7 +84,8 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
     let mut diags = Vec::new();
     let bytes = src.as_bytes();
     let mut i = 0;
-    let push = |out: &mut Vec<Token>, tok: Tok, a: usize, b: usize| out.push(Token { tok, span: a..b });
+    let push =
+        |out: &mut Vec<Token>, tok: Tok, a: usize, b: usize| out.push(Token { tok, span: a..b });
     while i < src.len() {
         let c = src[i..].chars().next().expect("i is on a char boundary");
         let w = c.len_utf8();
@@ -96,7 +97,12 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
             }
             '#' => {
                 let end = src[i..].find('\n').map_or(src.len(), |k| i + k);
-                push(&mut out, Tok::Comment(src[i..end].trim_end().to_string()), i, end);
+                push(
+                    &mut out,
+                    Tok::Comment(src[i..end].trim_end().to_string()),
+                    i,
+                    end,
+                );
                 i = end;
             }
             '(' | ')' | '[' | ']' | '{' | '}' | ',' | ':' | ';' | '*' | '@' => {
@@ -148,7 +154,13 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
                 while j < src.len() {
                     let d = bytes[j];
                     let exp_sign = (d == b'-' || d == b'+') && matches!(bytes[j - 1], b'e' | b'E');
-                    if d.is_ascii_digit() || d == b'.' || d == b'e' || d == b'E' || d == b'_' || exp_sign {
+                    if d.is_ascii_digit()
+                        || d == b'.'
+                        || d == b'e'
+                        || d == b'E'
+                        || d == b'_'
+                        || exp_sign
+                    {
                         j += 1;
                     } else {
                         break;
@@ -156,10 +168,16 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
                 }
                 let text = &src[start..j];
                 match text.replace('_', "").parse::<f64>() {
-                    Ok(v) if v.is_finite() => push(&mut out, Tok::Number(v, text.to_string()), start, j),
+                    Ok(v) if v.is_finite() => {
+                        push(&mut out, Tok::Number(v, text.to_string()), start, j)
+                    }
                     Ok(_) => diags.push(
-                        Diagnostic::error("E001", format!("the number `{text}` is too large"), start..j)
-                            .with_label("not a finite number"),
+                        Diagnostic::error(
+                            "E001",
+                            format!("the number `{text}` is too large"),
+                            start..j,
+                        )
+                        .with_label("not a finite number"),
                     ),
                     Err(_) => diags.push(
                         Diagnostic::error("E001", format!("`{text}` is not a number"), start..j)
@@ -176,7 +194,8 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
                 }
                 // names may contain '-' between letters (the paper writes `detect-dirt`); keep them one token
                 // so the checker can suggest the underscore spelling
-                while j + 1 < src.len() && bytes[j] == b'-' && is_ident_start(bytes[j + 1] as char) {
+                while j + 1 < src.len() && bytes[j] == b'-' && is_ident_start(bytes[j + 1] as char)
+                {
                     j += 1;
                     while j < src.len() && is_ident_char(bytes[j] as char) {
                         j += 1;
@@ -187,14 +206,21 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
             }
             other => {
                 diags.push(
-                    Diagnostic::error("E001", format!("unexpected character `{}`", other.escape_default()), i..i + w)
-                        .with_label("not part of the language"),
+                    Diagnostic::error(
+                        "E001",
+                        format!("unexpected character `{}`", other.escape_default()),
+                        i..i + w,
+                    )
+                    .with_label("not part of the language"),
                 );
                 i += w;
             }
         }
     }
-    out.push(Token { tok: Tok::Eof, span: src.len()..src.len() });
+    out.push(Token {
+        tok: Tok::Eof,
+        span: src.len()..src.len(),
+    });
     (out, diags)
 }
 
@@ -225,10 +251,19 @@ mod tests {
                 Tok::Eof
             ]
         );
-        assert_eq!(toks("a -> b when x <= -2.5e-1"), vec![
-            Tok::Ident("a".into()), Tok::Arrow, Tok::Ident("b".into()), Tok::Ident("when".into()), Tok::Ident("x".into()),
-            Tok::Le, Tok::Number(-0.25, "-2.5e-1".into()), Tok::Eof
-        ]);
+        assert_eq!(
+            toks("a -> b when x <= -2.5e-1"),
+            vec![
+                Tok::Ident("a".into()),
+                Tok::Arrow,
+                Tok::Ident("b".into()),
+                Tok::Ident("when".into()),
+                Tok::Ident("x".into()),
+                Tok::Le,
+                Tok::Number(-0.25, "-2.5e-1".into()),
+                Tok::Eof
+            ]
+        );
         assert_eq!(toks("detect-dirt()")[0], Tok::Ident("detect-dirt".into()));
     }
 

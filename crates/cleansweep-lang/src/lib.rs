@@ -47,6 +47,14 @@ pub fn compile(src: &str) -> Compiled {
     let (graph, root, cd) = check::Checker::new(&file).run();
     diags.extend(cd);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
-    let graph = if diags.iter().any(|d| d.severity == Severity::Error) { None } else { graph };
-    Compiled { graph, root, diagnostics: diags }
+    let graph = if diags.iter().any(|d| d.severity == Severity::Error) {
+        None
+    } else {
+        graph
+    };
+    Compiled {
+        graph,
+        root,
+        diagnostics: diags,
+    }
 }

@@ -42,7 +42,15 @@ type PResult<T> = Result<T, ()>;
 
 /// Parse tokens (from [`crate::lexer::lex`]) into a file; returns the syntax errors too.
 pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
-    let mut p = Parser { toks, pos: 0, diags: Vec::new(), comments: Vec::new(), depth: 0, resync: false, broken: Vec::new() };
+    let mut p = Parser {
+        toks,
+        pos: 0,
+        diags: Vec::new(),
+        comments: Vec::new(),
+        depth: 0,
+        resync: false,
+        broken: Vec::new(),
+    };
     let mut stmts = Vec::new();
     loop {
         p.skip_newlines();
@@ -50,8 +58,14 @@ pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
             break;
         }
         let before = p.pos;
-        let name = match (&p.raw().tok, p.toks.get(p.next_significant(p.pos + 1)).map(|t| &t.tok)) {
-            (Tok::Ident(n), Some(Tok::Eq)) => Some(Ident { name: n.clone(), span: p.raw().span.clone() }),
+        let name = match (
+            &p.raw().tok,
+            p.toks.get(p.next_significant(p.pos + 1)).map(|t| &t.tok),
+        ) {
+            (Tok::Ident(n), Some(Tok::Eq)) => Some(Ident {
+                name: n.clone(),
+                span: p.raw().span.clone(),
+            }),
             _ => None,
         };
         match p.stmt() {
@@ -59,7 +73,14 @@ pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
                 stmts.push(s);
                 if !p.at_end_of_line() {
                     let t = p.peek().clone();
-                    p.error(t.span.clone(), format!("expected the end of the line after this statement, found {}", t.tok.describe()), None);
+                    p.error(
+                        t.span.clone(),
+                        format!(
+                            "expected the end of the line after this statement, found {}",
+                            t.tok.describe()
+                        ),
+                        None,
+                    );
                     p.recover();
                 }
             }
@@ -80,7 +101,14 @@ pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
     // comments seen while skipping are collected by `bump`; sort them for the formatter
     p.comments.sort_by_key(|c| c.0.start);
     p.comments.dedup();
-    (File { stmts, comments: p.comments, broken: p.broken }, p.diags)
+    (
+        File {
+            stmts,
+            comments: p.comments,
+            broken: p.broken,
+        },
+        p.diags,
+    )
 }
 
 impl<'a> Parser<'a> {
@@ -136,7 +164,11 @@ impl<'a> Parser<'a> {
     }
 
     fn error(&mut self, span: Span, msg: String, hint: Option<String>) {
-        self.diags.push(Diagnostic::error("E002", msg, span).with_label("unexpected here").with_hint_opt(hint));
+        self.diags.push(
+            Diagnostic::error("E002", msg, span)
+                .with_label("unexpected here")
+                .with_hint_opt(hint),
+        );
     }
 
     /// Inside brackets, a new line that starts `NAME =` is the next statement: the bracket opened at
@@ -144,12 +176,22 @@ impl<'a> Parser<'a> {
     fn unclosed(&mut self, open: &Span, closer: &str) -> bool {
         let at = self.peek().span.start;
         let line_start = at == 0 || self.src_newline_before(at);
-        let starts_stmt = matches!(self.raw().tok, Tok::Ident(_)) && self.toks.get(self.next_significant(self.pos + 1)).is_some_and(|t| t.tok == Tok::Eq);
+        let starts_stmt = matches!(self.raw().tok, Tok::Ident(_))
+            && self
+                .toks
+                .get(self.next_significant(self.pos + 1))
+                .is_some_and(|t| t.tok == Tok::Eq);
         if line_start && starts_stmt {
             self.diags.push(
-                Diagnostic::error("E002", format!("this bracket is never closed: expected `{closer}`"), open.clone())
-                    .with_label("opened here")
-                    .with_hint(format!("close it with `{closer}` before the end of the statement")),
+                Diagnostic::error(
+                    "E002",
+                    format!("this bracket is never closed: expected `{closer}`"),
+                    open.clone(),
+                )
+                .with_label("opened here")
+                .with_hint(format!(
+                    "close it with `{closer}` before the end of the statement"
+                )),
             );
             self.resync = true;
             return true;
@@ -173,7 +215,11 @@ impl<'a> Parser<'a> {
 
     fn expected(&mut self, what: &str, hint: Option<&str>) -> PResult<Token> {
         let t = self.peek().clone();
-        self.error(t.span.clone(), format!("expected {what}, found {}", t.tok.describe()), hint.map(str::to_string));
+        self.error(
+            t.span.clone(),
+            format!("expected {what}, found {}", t.tok.describe()),
+            hint.map(str::to_string),
+        );
         Err(())
     }
 
@@ -228,7 +274,11 @@ impl<'a> Parser<'a> {
                 unreachable!()
             }
         };
-        self.expect(Tok::Eq, "`=` after the name", Some("a statement binds a name: `name = schema(...)` or `name = [@op ...]`"))?;
+        self.expect(
+            Tok::Eq,
+            "`=` after the name",
+            Some("a statement binds a name: `name = schema(...)` or `name = [@op ...]`"),
+        )?;
         let value = self.expr()?;
         let span = name.span.start..value.span().end;
         Ok(Stmt { name, value, span })
@@ -245,7 +295,9 @@ impl<'a> Parser<'a> {
                 }
             }
             Tok::LBracket => self.assemblage().map(Expr::Assemblage),
-            _ => self.expected("a schema call, an assemblage `[...]` or a name", None).map(|_| unreachable!()),
+            _ => self
+                .expected("a schema call, an assemblage `[...]` or a name", None)
+                .map(|_| unreachable!()),
         }
     }
 
@@ -262,7 +314,11 @@ impl<'a> Parser<'a> {
                 if self.unclosed(&open, ")") {
                     return Err(());
                 }
-                let is_named = matches!(self.peek_tok(), Tok::Ident(_)) && self.toks.get(self.next_significant(self.pos + 1)).is_some_and(|t| t.tok == Tok::Colon);
+                let is_named = matches!(self.peek_tok(), Tok::Ident(_))
+                    && self
+                        .toks
+                        .get(self.next_significant(self.pos + 1))
+                        .is_some_and(|t| t.tok == Tok::Colon);
                 if is_named {
                     let key = self.ident("a parameter name")?;
                     self.bump(); // :
@@ -271,7 +327,14 @@ impl<'a> Parser<'a> {
                 } else {
                     if !params.is_empty() {
                         let t = self.peek().clone();
-                        self.error(t.span, "an embedded perceptual schema must come before the parameters".into(), Some("write inputs first: `probe(detect_current_heading(), gain: 1)`".into()));
+                        self.error(
+                            t.span,
+                            "an embedded perceptual schema must come before the parameters".into(),
+                            Some(
+                                "write inputs first: `probe(detect_current_heading(), gain: 1)`"
+                                    .into(),
+                            ),
+                        );
                         return Err(());
                     }
                     inputs.push(self.expr()?);
@@ -290,12 +353,19 @@ impl<'a> Parser<'a> {
         self.depth -= 1;
         result?;
         let close = self.bump();
-        Ok(Call { span: schema.span.start..close.span.end, schema, inputs, params })
+        Ok(Call {
+            span: schema.span.start..close.span.end,
+            schema,
+            inputs,
+            params,
+        })
     }
 
     /// Index of the next token after `from` that is not a comment or newline.
     fn next_significant(&self, mut from: usize) -> usize {
-        while from < self.toks.len() && matches!(self.toks[from].tok, Tok::Comment(_) | Tok::Newline) {
+        while from < self.toks.len()
+            && matches!(self.toks[from].tok, Tok::Comment(_) | Tok::Newline)
+        {
             from += 1;
         }
         from
@@ -314,9 +384,14 @@ impl<'a> Parser<'a> {
             }
             Tok::Ident(w) => {
                 self.bump();
-                Ok(Value::Word(Ident { name: w, span: t.span }))
+                Ok(Value::Word(Ident {
+                    name: w,
+                    span: t.span,
+                }))
             }
-            _ => self.expected("a value (a number, `true`, `false` or a word)", None).map(|_| unreachable!()),
+            _ => self
+                .expected("a value (a number, `true`, `false` or a word)", None)
+                .map(|_| unreachable!()),
         }
     }
 
@@ -344,7 +419,10 @@ impl<'a> Parser<'a> {
                     if self.unclosed(&open.span, "]") {
                         return Err(());
                     }
-                    self.expected("`,` or `]`", Some("members are separated by commas: `[@sum b1, 0.5*b2]`"))?;
+                    self.expected(
+                        "`,` or `]`",
+                        Some("members are separated by commas: `[@sum b1, 0.5*b2]`"),
+                    )?;
                 }
             }
             Ok((op, members))
@@ -360,7 +438,12 @@ impl<'a> Parser<'a> {
         } else {
             None
         };
-        Ok(Assemblage { op, members, body, span })
+        Ok(Assemblage {
+            op,
+            members,
+            body,
+            span,
+        })
     }
 
     fn member(&mut self) -> PResult<Member> {
@@ -368,7 +451,11 @@ impl<'a> Parser<'a> {
         let mut gain = None;
         if let Tok::Number(v, text) = self.peek_tok() {
             let t = self.bump();
-            self.expect(Tok::Star, "`*` after the gain", Some("a member's gain is written `0.5*b2`"))?;
+            self.expect(
+                Tok::Star,
+                "`*` after the gain",
+                Some("a member's gain is written `0.5*b2`"),
+            )?;
             gain = Some((v, text, t.span));
         }
         let expr = self.expr()?;
@@ -388,7 +475,11 @@ impl<'a> Parser<'a> {
                 Tok::Eof => {
                     self.depth = saved;
                     let t = self.peek().clone();
-                    self.error(t.span, "expected `}` to close the FSA body, found the end of the file".into(), None);
+                    self.error(
+                        t.span,
+                        "expected `}` to close the FSA body, found the end of the file".into(),
+                        None,
+                    );
                     return Err(());
                 }
                 _ => {}
@@ -398,7 +489,11 @@ impl<'a> Parser<'a> {
                     items.push(item);
                     if !self.at_end_of_line() && !self.at(&Tok::RBrace) {
                         let t = self.peek().clone();
-                        self.error(t.span.clone(), format!("expected the end of the line, found {}", t.tok.describe()), None);
+                        self.error(
+                            t.span.clone(),
+                            format!("expected the end of the line, found {}", t.tok.describe()),
+                            None,
+                        );
                         self.skip_line_in_body();
                     }
                 }
@@ -407,7 +502,10 @@ impl<'a> Parser<'a> {
         }
         let close = self.bump();
         self.depth = saved;
-        Ok(FsaBody { items, span: open.span.start..close.span.end })
+        Ok(FsaBody {
+            items,
+            span: open.span.start..close.span.end,
+        })
     }
 
     /// Inside an FSA body: skip to the next newline or the closing brace (not past it).
@@ -426,7 +524,11 @@ impl<'a> Parser<'a> {
         let first = self.ident("`state NAME = MEMBER` or `FROM -> TO when CONDITION`")?;
         if first.name == "state" && matches!(self.peek_tok(), Tok::Ident(_)) {
             let name = self.ident("a state name")?;
-            self.expect(Tok::Eq, "`=` after the state's name", Some("a state is declared `state forage = A_f`"))?;
+            self.expect(
+                Tok::Eq,
+                "`=` after the state's name",
+                Some("a state is declared `state forage = A_f`"),
+            )?;
             let member = self.ident("the member the state runs")?;
             let mut start = None;
             let mut end = member.span.end;
@@ -437,21 +539,38 @@ impl<'a> Parser<'a> {
                     start = Some(t.span);
                 }
             }
-            return Ok(FsaItem::State { span: first.span.start..end, name, member, start });
+            return Ok(FsaItem::State {
+                span: first.span.start..end,
+                name,
+                member,
+                start,
+            });
         }
-        self.expect(Tok::Arrow, "`->` after the state name", Some("a transition is written `forage -> acquire when A_dd`"))?;
+        self.expect(
+            Tok::Arrow,
+            "`->` after the state name",
+            Some("a transition is written `forage -> acquire when A_dd`"),
+        )?;
         let to = self.ident("the state to go to")?;
         match self.peek_tok() {
             Tok::Ident(w) if w == "when" => {
                 self.bump();
             }
             _ => {
-                self.expected("`when` and a condition", Some("a transition is written `forage -> acquire when A_dd`"))?;
+                self.expected(
+                    "`when` and a condition",
+                    Some("a transition is written `forage -> acquire when A_dd`"),
+                )?;
             }
         }
         let when = self.cond()?;
         let span = first.span.start..cond_span(&when).end;
-        Ok(FsaItem::Transition { from: first, to, when, span })
+        Ok(FsaItem::Transition {
+            from: first,
+            to,
+            when,
+            span,
+        })
     }
 
     fn cond(&mut self) -> PResult<Cond> {
@@ -488,10 +607,15 @@ impl<'a> Parser<'a> {
             self.depth -= 1;
             let inner = inner?;
             let close = self.expect(Tok::RParen, "`)`", None)?;
-            return Ok(Cond::Paren(Box::new(inner), open.span.start..close.span.end));
+            return Ok(Cond::Paren(
+                Box::new(inner),
+                open.span.start..close.span.end,
+            ));
         }
         let name = match self.peek_tok() {
-            Tok::Ident(w) if !matches!(w.as_str(), "and" | "or" | "not" | "when") => self.ident("a name")?,
+            Tok::Ident(w) if !matches!(w.as_str(), "and" | "or" | "not" | "when") => {
+                self.ident("a name")?
+            }
             _ => {
                 self.expected("a condition: a name, `not`, or `(`", None)?;
                 unreachable!()
@@ -506,19 +630,33 @@ impl<'a> Parser<'a> {
             Tok::Ne => Some(CmpOp::Ne),
             Tok::Eq => {
                 let t = self.peek().clone();
-                self.error(t.span, "expected a comparison, found `=`".into(), Some("compare with `==`".into()));
+                self.error(
+                    t.span,
+                    "expected a comparison, found `=`".into(),
+                    Some("compare with `==`".into()),
+                );
                 return Err(());
             }
             _ => None,
         };
-        let Some(op) = op else { return Ok(Cond::Name(name)) };
+        let Some(op) = op else {
+            return Ok(Cond::Name(name));
+        };
         self.bump();
         match self.peek_tok() {
             Tok::Number(v, text) => {
                 let t = self.bump();
-                Ok(Cond::Compare { span: name.span.start..t.span.end, name, op, value: v, text })
+                Ok(Cond::Compare {
+                    span: name.span.start..t.span.end,
+                    name,
+                    op,
+                    value: v,
+                    text,
+                })
             }
-            _ => self.expected("a number to compare with", None).map(|_| unreachable!()),
+            _ => self
+                .expected("a number to compare with", None)
+                .map(|_| unreachable!()),
         }
     }
 }

@@ -12,7 +12,12 @@ fn fixtures() -> Vec<(String, String)> {
         .unwrap()
         .map(|e| e.unwrap().path())
         .filter(|p| p.extension().is_some_and(|x| x == "sweep"))
-        .map(|p| (p.file_stem().unwrap().to_string_lossy().into_owned(), std::fs::read_to_string(&p).unwrap()))
+        .map(|p| {
+            (
+                p.file_stem().unwrap().to_string_lossy().into_owned(),
+                std::fs::read_to_string(&p).unwrap(),
+            )
+        })
         .collect();
     v.sort();
     v
@@ -28,7 +33,11 @@ fn every_fixture_produces_its_code_and_a_stable_report() {
             let code = &name[..4];
             let c = compile(&src);
             assert!(c.graph.is_none(), "{name}: compiled despite errors");
-            assert!(c.diagnostics.iter().any(|d| d.code == code), "{name}: no {code} among {:?}", c.diagnostics.iter().map(|d| d.code).collect::<Vec<_>>());
+            assert!(
+                c.diagnostics.iter().any(|d| d.code == code),
+                "{name}: no {code} among {:?}",
+                c.diagnostics.iter().map(|d| d.code).collect::<Vec<_>>()
+            );
             let path = format!("tests/diagnostics/{name}.sweep");
             insta::assert_snapshot!(name.clone(), render_all(&c.diagnostics, &path, &src));
         }
@@ -39,7 +48,10 @@ fn every_fixture_produces_its_code_and_a_stable_report() {
 fn every_code_has_a_fixture() {
     let names: Vec<String> = fixtures().into_iter().map(|(n, _)| n).collect();
     for (code, _) in CODES {
-        assert!(names.iter().any(|n| n.starts_with(code)), "no fixture for {code}");
+        assert!(
+            names.iter().any(|n| n.starts_with(code)),
+            "no fixture for {code}"
+        );
     }
 }
 

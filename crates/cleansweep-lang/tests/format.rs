@@ -27,11 +27,26 @@ fn idempotent_and_meaning_preserving() {
         let f1 = format(&src).unwrap();
         assert_eq!(format(&f1).unwrap(), f1, "{p:?} not idempotent");
         let (a, b) = (compile(&src), compile(&f1));
-        assert!(a.diagnostics.is_empty() && b.diagnostics.is_empty(), "{p:?}");
-        assert_eq!(a.graph.unwrap().tree(), b.graph.unwrap().tree(), "{p:?}: formatting changed the meaning");
+        assert!(
+            a.diagnostics.is_empty() && b.diagnostics.is_empty(),
+            "{p:?}"
+        );
+        assert_eq!(
+            a.graph.unwrap().tree(),
+            b.graph.unwrap().tree(),
+            "{p:?}: formatting changed the meaning"
+        );
         // every comment survives
-        let comments = |s: &str| s.lines().filter_map(|l| l.find('#').map(|k| l[k..].trim().to_string())).collect::<Vec<_>>();
-        assert_eq!(comments(&src), comments(&f1), "{p:?}: comments lost or reordered");
+        let comments = |s: &str| {
+            s.lines()
+                .filter_map(|l| l.find('#').map(|k| l[k..].trim().to_string()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            comments(&src),
+            comments(&f1),
+            "{p:?}: comments lost or reordered"
+        );
     }
 }
 

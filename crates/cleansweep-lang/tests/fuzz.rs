@@ -11,7 +11,16 @@ fn twenty_thousand_inputs_without_a_failure() {
     }
     let r = cleansweep_lang::fuzz::run(20_000, 7, &corpus, |_| {});
     assert_eq!(r.inputs, 20_000);
-    assert!(r.crashes.is_empty(), "{} failures, first: {:?}", r.crashes.len(), r.crashes.first());
+    assert!(
+        r.crashes.is_empty(),
+        "{} failures, first: {:?}",
+        r.crashes.len(),
+        r.crashes.first()
+    );
     assert!(r.hangs.is_empty());
-    assert!(r.compiled > 50, "the generator should make some sound programs, made {}", r.compiled);
+    assert!(
+        r.compiled > 50,
+        "the generator should make some sound programs, made {}",
+        r.compiled
+    );
 }

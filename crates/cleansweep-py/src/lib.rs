@@ -18,9 +18,24 @@ use pyo3::types::{PyDict, PyTuple};
 use std::collections::HashMap;
 use std::path::PathBuf;
 
-create_exception!(_core, CleansweepError, PyException, "Base of every cleansweep error.");
-create_exception!(_core, BehaviorError, CleansweepError, "A behavior (assemblage) is malformed.");
-create_exception!(_core, ConfigError, CleansweepError, "A run's configuration is invalid.");
+create_exception!(
+    _core,
+    CleansweepError,
+    PyException,
+    "Base of every cleansweep error."
+);
+create_exception!(
+    _core,
+    BehaviorError,
+    CleansweepError,
+    "A behavior (assemblage) is malformed."
+);
+create_exception!(
+    _core,
+    ConfigError,
+    CleansweepError,
+    "A run's configuration is invalid."
+);
 create_exception!(_core, WorldError, CleansweepError, "A world is invalid.");
 
 fn config_err(e: SimConfigError) -> PyErr {
@@ -53,12 +68,20 @@ impl PyBehavior {
         self.graph.to_dot()
     }
     fn __repr__(&self) -> String {
-        format!("<Behavior {}>", self.graph.names[self.graph.root].clone().unwrap_or_else(|| "main".into()))
+        format!(
+            "<Behavior {}>",
+            self.graph.names[self.graph.root]
+                .clone()
+                .unwrap_or_else(|| "main".into())
+        )
     }
 }
 
 fn records(diags: &[cleansweep_lang::Diagnostic], path: &str, src: &str) -> String {
-    let rs: Vec<cleansweep_lang::Record> = diags.iter().map(|d| cleansweep_lang::diagnostics::record(d, path, src)).collect();
+    let rs: Vec<cleansweep_lang::Record> = diags
+        .iter()
+        .map(|d| cleansweep_lang::diagnostics::record(d, path, src))
+        .collect();
     serde_json::to_string(&rs).expect("records serialise")
 }
 
@@ -67,7 +90,12 @@ fn records(diags: &[cleansweep_lang::Diagnostic], path: &str, src: &str) -> Stri
 fn compile_behavior(src: &str, path: &str) -> (Option<PyBehavior>, String, String, Option<String>) {
     let c = cleansweep_lang::compile(src);
     let rendered = cleansweep_lang::render_all(&c.diagnostics, path, src);
-    (c.graph.map(|graph| PyBehavior { graph }), records(&c.diagnostics, path, src), rendered, c.root)
+    (
+        c.graph.map(|graph| PyBehavior { graph }),
+        records(&c.diagnostics, path, src),
+        rendered,
+        c.root,
+    )
 }
 
 /// Format behavior text: (formatted text or None, diagnostics as JSON records, rendered diagnostics).
@@ -75,14 +103,21 @@ fn compile_behavior(src: &str, path: &str) -> (Option<PyBehavior>, String, Strin
 fn format_behavior(src: &str, path: &str) -> (Option<String>, String, String) {
     match cleansweep_lang::format(src) {
         Ok(t) => (Some(t), "[]".into(), String::new()),
-        Err(d) => (None, records(&d, path, src), cleansweep_lang::render_all(&d, path, src)),
+        Err(d) => (
+            None,
+            records(&d, path, src),
+            cleansweep_lang::render_all(&d, path, src),
+        ),
     }
 }
 
 /// Every diagnostic code and its meaning.
 #[pyfunction]
 fn diagnostic_codes() -> Vec<(String, String)> {
-    cleansweep_lang::diagnostics::CODES.iter().map(|(c, m)| (c.to_string(), m.to_string())).collect()
+    cleansweep_lang::diagnostics::CODES
+        .iter()
+        .map(|(c, m)| (c.to_string(), m.to_string()))
+        .collect()
 }
 
 /// The assemblage builder (see `cleansweep.Builder` for the Python-friendly face).
@@ -93,12 +128,16 @@ struct PyBuilder {
 
 impl PyBuilder {
     fn b(&mut self) -> PyResult<&mut Builder> {
-        self.inner.as_mut().ok_or_else(|| BehaviorError::new_err("this builder has already finished"))
+        self.inner
+            .as_mut()
+            .ok_or_else(|| BehaviorError::new_err("this builder has already finished"))
     }
 }
 
 fn condition(c: &Bound<'_, PyAny>) -> PyResult<Condition> {
-    let t = c.cast::<PyTuple>().map_err(|_| BehaviorError::new_err("a condition must be a tuple"))?;
+    let t = c
+        .cast::<PyTuple>()
+        .map_err(|_| BehaviorError::new_err("a condition must be a tuple"))?;
     let tag: String = t.get_item(0)?.extract()?;
     Ok(match tag.as_str() {
         "percept" => Condition::Percept(t.get_item(1)?.extract()?),
@@ -114,11 +153,19 @@ fn condition(c: &Bound<'_, PyAny>) -> PyResult<Condition> {
                 ">=" => Cmp::Ge,
                 "==" => Cmp::Eq,
                 "!=" => Cmp::Ne,
-                other => return Err(BehaviorError::new_err(format!("unknown comparison `{other}`"))),
+                other => {
+                    return Err(BehaviorError::new_err(format!(
+                        "unknown comparison `{other}`"
+                    )))
+                }
             };
             Condition::Compare(t.get_item(1)?.extract()?, cmp, t.get_item(3)?.extract()?)
         }
-        other => return Err(BehaviorError::new_err(format!("unknown condition `{other}`"))),
+        other => {
+            return Err(BehaviorError::new_err(format!(
+                "unknown condition `{other}`"
+            )))
+        }
     })
 }
 
@@ -130,11 +177,18 @@ fn build_err(e: cleansweep_behavior::BuildError) -> PyErr {
 impl PyBuilder {
     #[new]
     fn new() -> Self {
-        PyBuilder { inner: Some(Builder::new()) }
+        PyBuilder {
+            inner: Some(Builder::new()),
+        }
     }
 
     #[pyo3(signature = (name, inputs, params))]
-    fn schema(&mut self, name: &str, inputs: Vec<NodeId>, params: Vec<(String, f64)>) -> PyResult<NodeId> {
+    fn schema(
+        &mut self,
+        name: &str,
+        inputs: Vec<NodeId>,
+        params: Vec<(String, f64)>,
+    ) -> PyResult<NodeId> {
         let ps: Vec<(&str, f64)> = params.iter().map(|(k, v)| (k.as_str(), *v)).collect();
         self.b()?.schema(name, &inputs, &ps).map_err(build_err)
     }
@@ -167,8 +221,13 @@ impl PyBuilder {
     }
 
     fn finish(&mut self, root: NodeId) -> PyResult<PyBehavior> {
-        let b = self.inner.take().ok_or_else(|| BehaviorError::new_err("this builder has already finished"))?;
-        Ok(PyBehavior { graph: b.finish(root).map_err(build_err)? })
+        let b = self
+            .inner
+            .take()
+            .ok_or_else(|| BehaviorError::new_err("this builder has already finished"))?;
+        Ok(PyBehavior {
+            graph: b.finish(root).map_err(build_err)?,
+        })
     }
 }
 
@@ -177,12 +236,17 @@ impl PyBuilder {
 #[pyo3(signature = (preset = "paper", params = None))]
 fn vacuum_task(preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<PyBehavior> {
     let t = task_params(preset, params)?;
-    Ok(PyBehavior { graph: t.build().map_err(build_err)? })
+    Ok(PyBehavior {
+        graph: t.build().map_err(build_err)?,
+    })
 }
 
 fn task_params(preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<TaskParams> {
     let mut t = TaskParams::preset(preset).ok_or_else(|| {
-        ConfigError::new_err(format!("unknown preset `{preset}` (presets: {})", TaskParams::preset_names().join(", ")))
+        ConfigError::new_err(format!(
+            "unknown preset `{preset}` (presets: {})",
+            TaskParams::preset_names().join(", ")
+        ))
     })?;
     let mut keys: Vec<(String, f64)> = params.unwrap_or_default().into_iter().collect();
     keys.sort_by(|a, b| a.0.cmp(&b.0));
@@ -213,22 +277,73 @@ impl PyRun {
     fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let tr = &self.run.trace;
         let d = PyDict::new(py);
-        d.set_item("t", tr.iter().map(|r| r.t).collect::<Vec<u32>>().into_pyarray(py))?;
-        d.set_item("agent", tr.iter().map(|r| r.agent).collect::<Vec<u32>>().into_pyarray(py))?;
-        d.set_item("x", tr.iter().map(|r| r.x).collect::<Vec<f64>>().into_pyarray(py))?;
-        d.set_item("y", tr.iter().map(|r| r.y).collect::<Vec<f64>>().into_pyarray(py))?;
-        d.set_item("heading", tr.iter().map(|r| r.heading).collect::<Vec<f64>>().into_pyarray(py))?;
-        d.set_item("state", tr.iter().map(|r| r.state).collect::<Vec<u16>>().into_pyarray(py))?;
-        d.set_item("vacuum", tr.iter().map(|r| r.vacuum).collect::<Vec<bool>>().into_pyarray(py))?;
+        d.set_item(
+            "t",
+            tr.iter()
+                .map(|r| r.t)
+                .collect::<Vec<u32>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "agent",
+            tr.iter()
+                .map(|r| r.agent)
+                .collect::<Vec<u32>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "x",
+            tr.iter()
+                .map(|r| r.x)
+                .collect::<Vec<f64>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "y",
+            tr.iter()
+                .map(|r| r.y)
+                .collect::<Vec<f64>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "heading",
+            tr.iter()
+                .map(|r| r.heading)
+                .collect::<Vec<f64>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "state",
+            tr.iter()
+                .map(|r| r.state)
+                .collect::<Vec<u16>>()
+                .into_pyarray(py),
+        )?;
+        d.set_item(
+            "vacuum",
+            tr.iter()
+                .map(|r| r.vacuum)
+                .collect::<Vec<bool>>()
+                .into_pyarray(py),
+        )?;
         Ok(d)
     }
     /// `(t, agent, cell)` rows for every dirt target an agent chose (with `record_goals`).
     fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
         let g = &self.run.goals;
         let d = PyDict::new(py);
-        let _ = d.set_item("t", g.iter().map(|r| r.0).collect::<Vec<u32>>().into_pyarray(py));
-        let _ = d.set_item("agent", g.iter().map(|r| r.1).collect::<Vec<u32>>().into_pyarray(py));
-        let _ = d.set_item("cell", g.iter().map(|r| r.2).collect::<Vec<u32>>().into_pyarray(py));
+        let _ = d.set_item(
+            "t",
+            g.iter().map(|r| r.0).collect::<Vec<u32>>().into_pyarray(py),
+        );
+        let _ = d.set_item(
+            "agent",
+            g.iter().map(|r| r.1).collect::<Vec<u32>>().into_pyarray(py),
+        );
+        let _ = d.set_item(
+            "cell",
+            g.iter().map(|r| r.2).collect::<Vec<u32>>().into_pyarray(py),
+        );
         d
     }
     /// Clean cleanable cells at each time unit.
@@ -237,7 +352,8 @@ impl PyRun {
     }
     /// Write world.json, trace.csv and summary.json into the existing folder `dir`.
     fn write_records(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
-        py.detach(|| record::write_dir(&self.run, &dir)).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+        py.detach(|| record::write_dir(&self.run, &dir))
+            .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
     }
 }
 
@@ -261,8 +377,17 @@ fn make_config(
     let mut cfg = RunConfig::paper(seed);
     cfg.agents = agents;
     cfg.max_steps = max_steps;
-    cfg.team = extra.team.iter().cloned().map(BehaviorSpec::Graph).collect();
-    cfg.starts = extra.starts.as_ref().map(|v| v.iter().map(|&(x, y)| cleansweep_world::Vec2::new(x, y)).collect());
+    cfg.team = extra
+        .team
+        .iter()
+        .cloned()
+        .map(BehaviorSpec::Graph)
+        .collect();
+    cfg.starts = extra.starts.as_ref().map(|v| {
+        v.iter()
+            .map(|&(x, y)| cleansweep_world::Vec2::new(x, y))
+            .collect()
+    });
     let mut keys: Vec<(&String, &f64)> = extra.comm.iter().collect();
     keys.sort_by(|a, b| a.0.cmp(b.0));
     for (k, v) in keys {
@@ -272,7 +397,9 @@ fn make_config(
     cfg.behavior = match behavior {
         Some(b) => {
             if params.as_ref().is_some_and(|p| !p.is_empty()) {
-                return Err(ConfigError::new_err("task parameters apply to the built-in task only, not to a given behavior"));
+                return Err(ConfigError::new_err(
+                    "task parameters apply to the built-in task only, not to a given behavior",
+                ));
             }
             BehaviorSpec::Graph(b.graph.clone())
         }
@@ -300,10 +427,25 @@ fn run(
     comm: HashMap<String, f64>,
     record_goals: bool,
 ) -> PyResult<PyRun> {
-    let extra = Extra { team: team.iter().map(|b| b.graph.clone()).collect(), starts, comm, record_goals };
-    let mut cfg = make_config(seed, agents, max_steps, behavior.as_deref(), preset, params, &extra)?;
+    let extra = Extra {
+        team: team.iter().map(|b| b.graph.clone()).collect(),
+        starts,
+        comm,
+        record_goals,
+    };
+    let mut cfg = make_config(
+        seed,
+        agents,
+        max_steps,
+        behavior.as_deref(),
+        preset,
+        params,
+        &extra,
+    )?;
     cfg.record_trace = record_trace;
-    let r = py.detach(|| cleansweep_sim::run(&cfg)).map_err(config_err)?;
+    let r = py
+        .detach(|| cleansweep_sim::run(&cfg))
+        .map_err(config_err)?;
     Ok(PyRun { run: r })
 }
 
@@ -323,11 +465,33 @@ fn run_batch(
     team: Vec<PyRef<'_, PyBehavior>>,
     comm: HashMap<String, f64>,
 ) -> PyResult<Vec<String>> {
-    let extra = Extra { team: team.iter().map(|b| b.graph.clone()).collect(), starts: None, comm, record_goals: false };
-    let base = make_config(0, agents, max_steps, behavior.as_deref(), preset, params, &extra)?;
-    let configs: Vec<RunConfig> = seeds.iter().map(|&s| RunConfig { seed: s, ..base.clone() }).collect();
+    let extra = Extra {
+        team: team.iter().map(|b| b.graph.clone()).collect(),
+        starts: None,
+        comm,
+        record_goals: false,
+    };
+    let base = make_config(
+        0,
+        agents,
+        max_steps,
+        behavior.as_deref(),
+        preset,
+        params,
+        &extra,
+    )?;
+    let configs: Vec<RunConfig> = seeds
+        .iter()
+        .map(|&s| RunConfig {
+            seed: s,
+            ..base.clone()
+        })
+        .collect();
     let results = py.detach(|| run_many(&configs, threads));
-    results.into_iter().map(|r| r.map(|s| s.to_json()).map_err(config_err)).collect()
+    results
+        .into_iter()
+        .map(|r| r.map(|s| s.to_json()).map_err(config_err))
+        .collect()
 }
 
 /// The registry of schemas and operators, as JSON.
@@ -342,7 +506,16 @@ fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64)> {
     let paper = TaskParams::paper();
     TASK_PARAMS
         .iter()
-        .map(|p| (p.name.to_string(), p.doc.to_string(), p.min, p.max, p.whole, paper.get(p.name).expect("every parameter has a value")))
+        .map(|p| {
+            (
+                p.name.to_string(),
+                p.doc.to_string(),
+                p.min,
+                p.max,
+                p.whole,
+                paper.get(p.name).expect("every parameter has a value"),
+            )
+        })
         .collect()
 }
 

@@ -10,9 +10,14 @@ use std::sync::Mutex;
 
 /// Run every config (traces off) on `threads` threads (0: one per core); results in config order.
 pub fn run_many(configs: &[RunConfig], threads: usize) -> Vec<Result<Summary, ConfigError>> {
-    let threads = if threads == 0 { std::thread::available_parallelism().map_or(1, |n| n.get()) } else { threads };
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
     let next = AtomicUsize::new(0);
-    let results: Mutex<Vec<Option<Result<Summary, ConfigError>>>> = Mutex::new((0..configs.len()).map(|_| None).collect());
+    let results: Mutex<Vec<Option<Result<Summary, ConfigError>>>> =
+        Mutex::new((0..configs.len()).map(|_| None).collect());
     std::thread::scope(|s| {
         for _ in 0..threads.min(configs.len().max(1)) {
             s.spawn(|| loop {
@@ -23,9 +28,16 @@ pub fn run_many(configs: &[RunConfig], threads: usize) -> Vec<Result<Summary, Co
                 let mut cfg = configs[k].clone();
                 cfg.record_trace = false;
                 let r = run(&cfg).map(|r| r.summary);
-                results.lock().expect("no worker panics while holding the lock")[k] = Some(r);
+                results
+                    .lock()
+                    .expect("no worker panics while holding the lock")[k] = Some(r);
             });
         }
     });
-    results.into_inner().expect("workers are done").into_iter().map(|r| r.expect("every config ran")).collect()
+    results
+        .into_inner()
+        .expect("workers are done")
+        .into_iter()
+        .map(|r| r.expect("every config ran"))
+        .collect()
 }

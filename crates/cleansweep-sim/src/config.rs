@@ -25,23 +25,36 @@ pub struct CommSpec {
 
 impl Default for CommSpec {
     fn default() -> Self {
-        CommSpec { range: f64::INFINITY, delay: 1, loss: 0.0 }
+        CommSpec {
+            range: f64::INFINITY,
+            delay: 1,
+            loss: 0.0,
+        }
     }
 }
 
 impl CommSpec {
     /// Set a medium parameter by name (`range`, `delay`, `loss`).
     pub fn set(&mut self, name: &str, value: f64) -> Result<(), ConfigError> {
-        let bad = |what: &str| ConfigError::Comm(format!("communication parameter `{name}` must be {what}, got {value}"));
+        let bad = |what: &str| {
+            ConfigError::Comm(format!(
+                "communication parameter `{name}` must be {what}, got {value}"
+            ))
+        };
         match name {
             "range" if value > 0.0 => self.range = value,
             "range" => return Err(bad("a positive distance (units)")),
-            "delay" if value.fract() == 0.0 && (1.0..=10_000.0).contains(&value) => self.delay = value as u64,
+            "delay" if value.fract() == 0.0 && (1.0..=10_000.0).contains(&value) => {
+                self.delay = value as u64
+            }
             "delay" => return Err(bad("a whole number of time units in 1..=10000")),
             "loss" if (0.0..=1.0).contains(&value) => self.loss = value,
             "loss" => return Err(bad("a probability in [0, 1]")),
             other => {
-                let hint = cleansweep_behavior::registry::suggest(other, ["range", "delay", "loss"]).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+                let hint =
+                    cleansweep_behavior::registry::suggest(other, ["range", "delay", "loss"])
+                        .map(|s| format!(" (did you mean `{s}`?)"))
+                        .unwrap_or_default();
                 return Err(ConfigError::Comm(format!("unknown communication parameter `{other}`{hint}; the medium has range, delay and loss")));
             }
         }
@@ -134,11 +147,19 @@ impl RunConfig {
             return Err(ConfigError::BadSteps(self.max_steps));
         }
         if !self.team.is_empty() && self.team.len() != self.agents {
-            return Err(ConfigError::Team(format!("{} behaviors for {} agents: give one behavior for all, or one per agent", self.team.len(), self.agents)));
+            return Err(ConfigError::Team(format!(
+                "{} behaviors for {} agents: give one behavior for all, or one per agent",
+                self.team.len(),
+                self.agents
+            )));
         }
         let c = &self.comm;
-        if !(c.range > 0.0) || c.delay == 0 || !(0.0..=1.0).contains(&c.loss) {
-            return Err(ConfigError::Comm(format!("invalid medium: range {}, delay {}, loss {}", c.range, c.delay, c.loss)));
+        let range_ok = c.range > 0.0; // false for NaN too
+        if !range_ok || c.delay == 0 || !(0.0..=1.0).contains(&c.loss) {
+            return Err(ConfigError::Comm(format!(
+                "invalid medium: range {}, delay {}, loss {}",
+                c.range, c.delay, c.loss
+            )));
         }
         Ok(())
     }
@@ -180,7 +201,14 @@ pub fn uses_messages(g: &Assemblage) -> Option<&'static str> {
     use cleansweep_behavior::assemblage::Node;
     use cleansweep_behavior::registry::SchemaKind;
     g.nodes.iter().find_map(|n| match n {
-        Node::Schema { spec, .. } if matches!(spec.kind, SchemaKind::HearTeam | SchemaKind::BroadcastState | SchemaKind::BroadcastGoal) => Some(spec.name),
+        Node::Schema { spec, .. }
+            if matches!(
+                spec.kind,
+                SchemaKind::HearTeam | SchemaKind::BroadcastState | SchemaKind::BroadcastGoal
+            ) =>
+        {
+            Some(spec.name)
+        }
         _ => None,
     })
 }

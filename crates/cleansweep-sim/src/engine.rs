@@ -1,8 +1,8 @@
 //! The simulation loop.
 
 use crate::config::{uses_messages, ConfigError, RunConfig, WorldSpec};
-use cleansweep_behavior::percept::Heard;
 use crate::metrics::{AgentTally, Summary, MILESTONES_PERCENT};
+use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::{Action, Mind, Sensors};
 use cleansweep_world::cleanable::{Cleanable, Reach};
 use cleansweep_world::generate::random_free_point;
@@ -54,14 +54,28 @@ fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>),
     rng.set_stream(PLACEMENT_STREAM);
     let starts = if let Some(s) = cfg.starts.clone() {
         if s.len() != cfg.agents {
-            return Err(ConfigError::Starts(format!("{} start positions for {} agents", s.len(), cfg.agents)));
+            return Err(ConfigError::Starts(format!(
+                "{} start positions for {} agents",
+                s.len(),
+                cfg.agents
+            )));
         }
         for (i, p) in s.iter().enumerate() {
-            if !(p.x.is_finite() && p.y.is_finite()) || !world.robot_fits(*p, 0.0) {
-                return Err(ConfigError::Starts(format!("agent {i} at ({}, {}) overlaps a wall or an obstacle", p.x, p.y)));
+            let finite = p.x.is_finite() && p.y.is_finite();
+            if !finite || !world.robot_fits(*p, 0.0) {
+                return Err(ConfigError::Starts(format!(
+                    "agent {i} at ({}, {}) overlaps a wall or an obstacle",
+                    p.x, p.y
+                )));
             }
-            if s[..i].iter().any(|q| (*q - *p).norm() < 2.0 * world.robot_radius) {
-                return Err(ConfigError::Starts(format!("agent {i} at ({}, {}) overlaps another agent", p.x, p.y)));
+            if s[..i]
+                .iter()
+                .any(|q| (*q - *p).norm() < 2.0 * world.robot_radius)
+            {
+                return Err(ConfigError::Starts(format!(
+                    "agent {i} at ({}, {}) overlaps another agent",
+                    p.x, p.y
+                )));
             }
         }
         s
@@ -75,7 +89,10 @@ fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>),
         }
         s
     };
-    let headings = starts.iter().map(|_| rng.random::<f64>() * std::f64::consts::TAU - std::f64::consts::PI).collect();
+    let headings = starts
+        .iter()
+        .map(|_| rng.random::<f64>() * std::f64::consts::TAU - std::f64::consts::PI)
+        .collect();
     Ok((starts, headings))
 }
 
@@ -141,7 +158,8 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
             Mind::new(&graphs[which[i]], rng)
         })
         .collect();
-    let top = |minds: &[Mind], a: usize| state_maps[which[a]][minds[a].top_state(&graphs[which[a]])];
+    let top =
+        |minds: &[Mind], a: usize| state_maps[which[a]][minds[a].top_state(&graphs[which[a]])];
     let mut pos = starts.clone();
     let mut prev = starts.clone();
     let mut actions = vec![Action::NONE; n];
@@ -151,9 +169,22 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     if cfg.record_trace {
         trace.reserve(n * 16_384);
     }
-    let record = |trace: &mut Vec<TraceRow>, t: u64, pos: &[Vec2], heading: &[Vec2], state: &[u16], vac: &dyn Fn(usize) -> bool| {
+    let record = |trace: &mut Vec<TraceRow>,
+                  t: u64,
+                  pos: &[Vec2],
+                  heading: &[Vec2],
+                  state: &[u16],
+                  vac: &dyn Fn(usize) -> bool| {
         for a in 0..pos.len() {
-            trace.push(TraceRow { t: t as u32, agent: a as u32, x: pos[a].x, y: pos[a].y, heading: heading[a].angle(), state: state[a], vacuum: vac(a) });
+            trace.push(TraceRow {
+                t: t as u32,
+                agent: a as u32,
+                x: pos[a].x,
+                y: pos[a].y,
+                heading: heading[a].angle(),
+                state: state[a],
+                vacuum: vac(a),
+            });
         }
     };
     if cfg.record_trace {
@@ -164,7 +195,9 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
     let mut milestones: [Option<u64>; 4] = [None; 4];
     let mut next_milestone = 0;
     let mut mark = |t: u64, clean: usize, ms: &mut [Option<u64>; 4]| {
-        while next_milestone < MILESTONES_PERCENT.len() && clean * 100 >= MILESTONES_PERCENT[next_milestone] * total {
+        while next_milestone < MILESTONES_PERCENT.len()
+            && clean * 100 >= MILESTONES_PERCENT[next_milestone] * total
+        {
             ms[next_milestone] = Some(t);
             next_milestone += 1;
         }
@@ -213,7 +246,16 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         // sense and decide: everyone sees the same snapshot
         for a in 0..n {
             let team: &[Vec2] = if n > 1 { &pos } else { &[] };
-            let s = Sensors { world: &world, dirt: &dirt, position: pos[a], heading_dir: heading_dir[a], others: team, me: a as u32, inbox: &inbox[a], t };
+            let s = Sensors {
+                world: &world,
+                dirt: &dirt,
+                position: pos[a],
+                heading_dir: heading_dir[a],
+                others: team,
+                me: a as u32,
+                inbox: &inbox[a],
+                t,
+            };
             actions[a] = minds[a].step(&graphs[which[a]], &s);
             state[a] = top(&minds, a);
             if cfg.record_goals {
@@ -238,7 +280,12 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
             }
             prev[a] = pos[a];
             pos[a] = moved.end;
-            tally[a].moved(delta.norm(), moved.cut, state[a] as usize, actions[a].vacuum);
+            tally[a].moved(
+                delta.norm(),
+                moved.cut,
+                state[a] as usize,
+                actions[a].vacuum,
+            );
         }
         // clean the swept swaths, then mop (mopping counts only floor that is already clean)
         for a in 0..n {
@@ -259,13 +306,22 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
                     stats.sent += 1;
                     in_flight.push_back(InFlight {
                         deliver_at: t + cfg.comm.delay,
-                        heard: Heard { sender: a as u32, position: pos[a], state: state[a], vacuuming: actions[a].vacuum, claim: actions[a].claim, heard_at: 0 },
+                        heard: Heard {
+                            sender: a as u32,
+                            position: pos[a],
+                            state: state[a],
+                            vacuuming: actions[a].vacuum,
+                            claim: actions[a].claim,
+                            heard_at: 0,
+                        },
                     });
                 }
             }
         }
         if cfg.record_trace {
-            record(&mut trace, t, &pos, &heading_dir, &state, &|a| actions[a].vacuum);
+            record(&mut trace, t, &pos, &heading_dir, &state, &|a| {
+                actions[a].vacuum
+            });
         }
         let clean = dirt.clean_cells();
         clean_counts.push(clean as u32);
@@ -275,13 +331,42 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         }
         steps = t;
     }
-    let mut summary = Summary::new(cfg.seed, &world, &state_names, &tally, total, dirt.clean_cells(), steps, time_to_clean, milestones);
+    let mut summary = Summary::new(
+        cfg.seed,
+        &world,
+        &state_names,
+        &tally,
+        total,
+        dirt.clean_cells(),
+        steps,
+        time_to_clean,
+        milestones,
+    );
     if tally.iter().any(|t| t.mop_on > 0) {
-        summary.mopped_coverage = Some(if total == 0 { 1.0 } else { dirt.mopped_cells() as f64 / total as f64 });
+        summary.mopped_coverage = Some(if total == 0 {
+            1.0
+        } else {
+            dirt.mopped_cells() as f64 / total as f64
+        });
     }
     if talking {
         summary.messages = Some(stats);
     }
-    let cleaned_at = if cfg.record_goals { dirt.clean_times().to_vec() } else { Vec::new() };
-    Ok(Run { seed: cfg.seed, world, starts, cleanable, state_names, trace, clean_counts, summary, goals, cleaned_at })
+    let cleaned_at = if cfg.record_goals {
+        dirt.clean_times().to_vec()
+    } else {
+        Vec::new()
+    };
+    Ok(Run {
+        seed: cfg.seed,
+        world,
+        starts,
+        cleanable,
+        state_names,
+        trace,
+        clean_counts,
+        summary,
+        goals,
+        cleaned_at,
+    })
 }

@@ -24,7 +24,15 @@ pub struct AgentTally {
 
 impl AgentTally {
     pub fn new(states: usize) -> AgentTally {
-        AgentTally { path_length: 0.0, collisions: 0, time_by_state: vec![0; states], vacuum_on: 0, cells_cleaned: 0, mop_on: 0, cells_mopped: 0 }
+        AgentTally {
+            path_length: 0.0,
+            collisions: 0,
+            time_by_state: vec![0; states],
+            vacuum_on: 0,
+            cells_cleaned: 0,
+            mop_on: 0,
+            cells_mopped: 0,
+        }
     }
     #[inline]
     pub fn moved(&mut self, dist: f64, cut: bool, state: usize, vacuum: bool) {
@@ -87,7 +95,11 @@ pub struct Summary {
 }
 
 fn state_map(names: &[String], times: &[u64]) -> serde_json::Map<String, serde_json::Value> {
-    names.iter().zip(times).map(|(n, t)| (n.clone(), serde_json::Value::from(*t))).collect()
+    names
+        .iter()
+        .zip(times)
+        .map(|(n, t)| (n.clone(), serde_json::Value::from(*t)))
+        .collect()
 }
 
 impl Summary {
@@ -112,7 +124,13 @@ impl Summary {
         }
         let total: u64 = by_state.iter().sum();
         let vacuum_on: u64 = tally.iter().map(|a| a.vacuum_on).sum();
-        let frac = |x: u64| if total == 0 { 0.0 } else { x as f64 / total as f64 };
+        let frac = |x: u64| {
+            if total == 0 {
+                0.0
+            } else {
+                x as f64 / total as f64
+            }
+        };
         // The paper's figure is the vacuum state's share; a behavior without such a state reports the
         // share of time with the vacuum on.
         let vacuum_fraction = match state_names.iter().position(|s| s == "vacuum") {
@@ -120,20 +138,32 @@ impl Summary {
             None => frac(vacuum_on),
         };
         let cell_area = world.cell_size * world.cell_size;
-        let lower_bound = cleanable as f64 * cell_area / (world.swath_width * world.max_speed * agents as f64);
+        let lower_bound =
+            cleanable as f64 * cell_area / (world.swath_width * world.max_speed * agents as f64);
         Summary {
             seed,
             agents,
             steps,
             completed: time_to_clean.is_some(),
             time_to_clean,
-            coverage: if cleanable == 0 { 1.0 } else { clean as f64 / cleanable as f64 },
-            milestones: Milestones { p90: ms[0], p95: ms[1], p99: ms[2], p100: ms[3] },
+            coverage: if cleanable == 0 {
+                1.0
+            } else {
+                clean as f64 / cleanable as f64
+            },
+            milestones: Milestones {
+                p90: ms[0],
+                p95: ms[1],
+                p99: ms[2],
+                p100: ms[3],
+            },
             time_by_state: state_map(state_names, &by_state),
             vacuum_fraction,
             cleanable_cells: cleanable,
             lower_bound,
-            ratio_to_lower_bound: time_to_clean.filter(|_| lower_bound > 0.0).map(|t| t as f64 / lower_bound),
+            ratio_to_lower_bound: time_to_clean
+                .filter(|_| lower_bound > 0.0)
+                .map(|t| t as f64 / lower_bound),
             path_length: tally.iter().map(|a| a.path_length).sum(),
             collisions: tally.iter().map(|a| a.collisions).sum(),
             vacuum_on_fraction: frac(vacuum_on),

@@ -41,7 +41,15 @@ pub fn world_json(run: &Run) -> String {
         robot_radius: w.robot_radius,
         swath_width: w.swath_width,
         max_speed: w.max_speed,
-        obstacles: w.obstacles.iter().map(|o| Obstacle { x: o.x, y: o.y, r: o.r }).collect(),
+        obstacles: w
+            .obstacles
+            .iter()
+            .map(|o| Obstacle {
+                x: o.x,
+                y: o.y,
+                r: o.r,
+            })
+            .collect(),
         start: run.starts.iter().map(|p| [p.x, p.y]).collect(),
         cleanable: run.cleanable.rows(),
         states: &run.state_names,
@@ -56,7 +64,17 @@ pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
     let mut out = BufWriter::with_capacity(1 << 16, out);
     writeln!(out, "t,agent,x,y,heading,state,vacuum")?;
     for r in &run.trace {
-        writeln!(out, "{},{},{},{},{},{},{}", r.t, r.agent, r.x, r.y, r.heading, run.state_names[r.state as usize], u8::from(r.vacuum))?;
+        writeln!(
+            out,
+            "{},{},{},{},{},{},{}",
+            r.t,
+            r.agent,
+            r.x,
+            r.y,
+            r.heading,
+            run.state_names[r.state as usize],
+            u8::from(r.vacuum)
+        )?;
     }
     out.flush()
 }

@@ -9,7 +9,12 @@ fn files() -> Vec<(String, String)> {
         .unwrap()
         .flatten()
         .filter(|e| e.path().extension().is_some_and(|x| x == "sweep"))
-        .map(|e| (e.file_name().to_string_lossy().into_owned(), std::fs::read_to_string(e.path()).unwrap()))
+        .map(|e| {
+            (
+                e.file_name().to_string_lossy().into_owned(),
+                std::fs::read_to_string(e.path()).unwrap(),
+            )
+        })
         .collect();
     v.sort();
     v
@@ -21,7 +26,11 @@ fn every_behavior_file_runs_and_cleans() {
     assert!(fs.len() >= 4, "{fs:?}");
     for (name, src) in fs {
         let c = cleansweep_lang::compile(&src);
-        assert!(c.diagnostics.is_empty(), "{name}: {}", cleansweep_lang::render_all(&c.diagnostics, &name, &src));
+        assert!(
+            c.diagnostics.is_empty(),
+            "{name}: {}",
+            cleansweep_lang::render_all(&c.diagnostics, &name, &src)
+        );
         let mut cfg = RunConfig::paper(5);
         let g = c.graph.unwrap();
         // files that talk to teammates run as a team of three
@@ -31,13 +40,20 @@ fn every_behavior_file_runs_and_cleans() {
         cfg.behavior = BehaviorSpec::Graph(g);
         cfg.max_steps = 3000;
         let r = run(&cfg).unwrap();
-        assert!(r.summary.coverage > 0.3, "{name}: coverage {}", r.summary.coverage);
+        assert!(
+            r.summary.coverage > 0.3,
+            "{name}: coverage {}",
+            r.summary.coverage
+        );
     }
 }
 
 #[test]
 fn the_paper_file_is_the_builtin_task() {
-    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors/vacuum.sweep")).unwrap();
+    let src = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors/vacuum.sweep"),
+    )
+    .unwrap();
     let graph = cleansweep_lang::compile(&src).graph.unwrap();
     for seed in [0, 1, 2] {
         let builtin = run(&RunConfig::paper(seed)).unwrap();
@@ -50,4 +66,39 @@ fn the_paper_file_is_the_builtin_task() {
         record::write_trace(&file, &mut b).unwrap();
         assert!(a == b, "seed {seed}: traces differ");
     }
+}
+
+#[test]
+fn the_issue_example_with_placeholder_numbers_runs() {
+    let src = "b1 = avoid_static_obstacle(find_obstacle(range: 4), sphere: 1.5, safety: 0.2)
+b2 = noise(persistence: 10)
+b3 = move_to_goal(detect_dirt(range: 8))
+b4 = probe(detect_current_heading())
+b5 = vacuum_dirt()
+b6 = null_motor(detect_dirt(range: 8))
+b7 = null_motor(over_dirt())
+
+A_f  = [@sum 1.0*b1, 0.8*b2]
+A_a  = [@sum 1.0*b1, 0.2*b2, 1.0*b3]
+A_v  = [@sum 1.0*b1, 0.1*b2, 0.8*b4, b5]
+A_dd = [b6]
+A_od = [b7]
+
+A_vt = [@fsa A_f, A_a, A_v, A_dd, A_od] {
+  state forage = A_f start
+  state acquire = A_a
+  state vacuum = A_v
+  forage -> acquire when A_dd
+  acquire -> vacuum when A_od
+  vacuum -> forage when not A_od
+}
+";
+    let c = cleansweep_lang::compile(src);
+    assert!(c.diagnostics.is_empty());
+    let mut cfg = RunConfig::paper(1);
+    cfg.behavior = BehaviorSpec::Graph(c.graph.unwrap());
+    cfg.max_steps = 3000;
+    let r = run(&cfg).unwrap();
+    assert!(r.summary.coverage > 0.05, "coverage {}", r.summary.coverage);
+    assert!(r.summary.time_by_state["vacuum"].as_u64().unwrap() > 0);
 }

@@ -8,7 +8,10 @@ fn trace_digest(seed: u64) -> (String, u64) {
     let mut buf = Vec::new();
     record::write_trace(&r, &mut buf).unwrap();
     let d = Sha256::digest(&buf);
-    (d.iter().map(|b| format!("{b:02x}")).collect(), r.summary.steps)
+    (
+        d.iter().map(|b| format!("{b:02x}")).collect(),
+        r.summary.steps,
+    )
 }
 
 /// The digest of `trace.csv` for the paper's run, seed 0. If a change to the engine or the paper preset
@@ -27,7 +30,10 @@ fn same_seed_same_trace() {
 #[test]
 fn golden_digest_of_seed_0() {
     let (d, steps) = trace_digest(0);
-    assert_eq!(d, GOLDEN_SEED0, "trace.csv of seed 0 changed ({steps} steps)");
+    assert_eq!(
+        d, GOLDEN_SEED0,
+        "trace.csv of seed 0 changed ({steps} steps)"
+    );
 }
 
 #[test]

@@ -6,8 +6,17 @@ use cleansweep_world::Vec2;
 use std::path::Path;
 
 fn behavior(file: &str) -> BehaviorSpec {
-    let src = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../behaviors").join(file)).unwrap();
-    BehaviorSpec::Graph(cleansweep_lang::compile(&src).graph.expect("the shipped behaviors compile"))
+    let src = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../behaviors")
+            .join(file),
+    )
+    .unwrap();
+    BehaviorSpec::Graph(
+        cleansweep_lang::compile(&src)
+            .graph
+            .expect("the shipped behaviors compile"),
+    )
 }
 
 fn inline(src: &str) -> BehaviorSpec {
@@ -28,10 +37,18 @@ fn agents_never_overlap() {
             for frame in r.trace.chunks(n) {
                 for a in 0..n {
                     let p = Vec2::new(frame[a].x, frame[a].y);
-                    assert!(r.world.robot_fits(p, 1e-9), "seed {seed}: agent {a} overlaps the room at t {}", frame[a].t);
+                    assert!(
+                        r.world.robot_fits(p, 1e-9),
+                        "seed {seed}: agent {a} overlaps the room at t {}",
+                        frame[a].t
+                    );
                     for b in a + 1..n {
                         let d = (p - Vec2::new(frame[b].x, frame[b].y)).norm();
-                        assert!(d >= 2.0 * r.world.robot_radius - 1e-9, "seed {seed}, {n} agents: {a} and {b} overlap at t {} ({d})", frame[a].t);
+                        assert!(
+                            d >= 2.0 * r.world.robot_radius - 1e-9,
+                            "seed {seed}, {n} agents: {a} and {b} overlap at t {} ({d})",
+                            frame[a].t
+                        );
                     }
                 }
             }
@@ -50,11 +67,18 @@ fn the_map_is_shared() {
         let r = run(&cfg).unwrap();
         assert!(r.goals.len() > 100);
         for &(t, agent, cell) in &r.goals {
-            assert!(r.cleaned_at[cell as usize] >= t, "seed {seed}: agent {agent} chose cell {cell} at t {t}, cleaned at {}", r.cleaned_at[cell as usize]);
+            assert!(
+                r.cleaned_at[cell as usize] >= t,
+                "seed {seed}: agent {agent} chose cell {cell} at t {t}, cleaned at {}",
+                r.cleaned_at[cell as usize]
+            );
         }
         // and the work is really split: every agent cleans a good share
         for a in &r.summary.per_agent {
-            assert!(a.cells_cleaned as f64 > 0.15 * r.summary.cleanable_cells as f64, "seed {seed}: {a:?}");
+            assert!(
+                a.cells_cleaned as f64 > 0.15 * r.summary.cleanable_cells as f64,
+                "seed {seed}: {a:?}"
+            );
         }
     }
 }
@@ -70,7 +94,11 @@ main = [@fsa talk, ear] {
 }
 ";
 
-fn first_heard(comm: &[(&str, f64)], starts: [(f64, f64); 2], seed: u64) -> (Option<u32>, cleansweep_sim::engine::MessageStats) {
+fn first_heard(
+    comm: &[(&str, f64)],
+    starts: [(f64, f64); 2],
+    seed: u64,
+) -> (Option<u32>, cleansweep_sim::engine::MessageStats) {
     let mut cfg = RunConfig::paper(seed);
     cfg.agents = 2;
     cfg.max_steps = 40;
@@ -81,7 +109,11 @@ fn first_heard(comm: &[(&str, f64)], starts: [(f64, f64); 2], seed: u64) -> (Opt
     cfg.starts = Some(starts.iter().map(|&(x, y)| Vec2::new(x, y)).collect());
     let r = run(&cfg).unwrap();
     let heard = r.state_names.iter().position(|s| s == "heard").unwrap() as u16;
-    let t = r.trace.iter().find(|row| row.agent == 1 && row.state == heard).map(|row| row.t);
+    let t = r
+        .trace
+        .iter()
+        .find(|row| row.agent == 1 && row.state == heard)
+        .map(|row| row.t);
     (t, r.summary.messages.unwrap())
 }
 
@@ -91,7 +123,15 @@ fn free_pair(seed: u64) -> [(f64, f64); 2] {
     let mut spots = Vec::new();
     for (x0, y0) in [(1.0, 1.0), (62.0, 62.0)] {
         let sign = if x0 > 32.0 { -1.0 } else { 1.0 };
-        let p = (0..3600).map(|k| Vec2::new(x0 + (k % 60) as f64 * 0.1 * sign, y0 + (k / 60) as f64 * 0.1 * sign)).find(|p| w.robot_fits(*p, 0.0)).unwrap();
+        let p = (0..3600)
+            .map(|k| {
+                Vec2::new(
+                    x0 + (k % 60) as f64 * 0.1 * sign,
+                    y0 + (k / 60) as f64 * 0.1 * sign,
+                )
+            })
+            .find(|p| w.robot_fits(*p, 0.0))
+            .unwrap();
         spots.push((p.x, p.y));
     }
     [spots[0], spots[1]]
@@ -124,8 +164,16 @@ fn messages_obey_delay_range_and_loss() {
 #[test]
 fn bad_media_and_lonely_talkers_are_refused() {
     let mut c = cleansweep_sim::CommSpec::default();
-    assert!(c.set("rnage", 1.0).unwrap_err().to_string().contains("did you mean `range`"));
-    assert!(c.set("loss", 1.5).is_err() && c.set("delay", 0.0).is_err() && c.set("range", -1.0).is_err());
+    assert!(c
+        .set("rnage", 1.0)
+        .unwrap_err()
+        .to_string()
+        .contains("did you mean `range`"));
+    assert!(
+        c.set("loss", 1.5).is_err()
+            && c.set("delay", 0.0).is_err()
+            && c.set("range", -1.0).is_err()
+    );
     let mut cfg = RunConfig::paper(0);
     cfg.behavior = behavior("team_goal.sweep");
     assert!(run(&cfg).unwrap_err().to_string().contains("runs alone"));
@@ -134,7 +182,12 @@ fn bad_media_and_lonely_talkers_are_refused() {
 /// Time units in which two agents pursue targets within `radius` of each other.
 fn shared_pursuit(r: &cleansweep_sim::Run, agents: usize, radius: f64) -> usize {
     let nx = r.world.width as usize;
-    let centre = |c: u32| Vec2::new((c as usize % nx) as f64 + 0.5, (c as usize / nx) as f64 + 0.5);
+    let centre = |c: u32| {
+        Vec2::new(
+            (c as usize % nx) as f64 + 0.5,
+            (c as usize / nx) as f64 + 0.5,
+        )
+    };
     let mut current: Vec<Option<u32>> = vec![None; agents];
     let mut k = 0;
     let mut count = 0;
@@ -143,8 +196,15 @@ fn shared_pursuit(r: &cleansweep_sim::Run, agents: usize, radius: f64) -> usize 
             current[r.goals[k].1 as usize] = Some(r.goals[k].2);
             k += 1;
         }
-        let live: Vec<Vec2> = current.iter().flatten().filter(|&&c| r.cleaned_at[c as usize] >= t).map(|&c| centre(c)).collect();
-        if (0..live.len()).any(|i| (i + 1..live.len()).any(|j| (live[i] - live[j]).norm() <= radius)) {
+        let live: Vec<Vec2> = current
+            .iter()
+            .flatten()
+            .filter(|&&c| r.cleaned_at[c as usize] >= t)
+            .map(|&c| centre(c))
+            .collect();
+        if (0..live.len())
+            .any(|i| (i + 1..live.len()).any(|j| (live[i] - live[j]).norm() <= radius))
+        {
             count += 1;
         }
     }
@@ -169,14 +229,20 @@ fn each_level_changes_behavior_as_its_file_says() {
         assert!(none.summary.messages.is_none());
         let m = goal.summary.messages.unwrap();
         // every message reaches both teammates, but for the last cycle's, still in flight when the room was clean
-        assert!(m.sent > 1000 && m.delivered <= 2 * m.sent && m.delivered + 2 * 3 >= 2 * m.sent, "{m:?}");
+        assert!(
+            m.sent > 1000 && m.delivered <= 2 * m.sent && m.delivered + 2 * 3 >= 2 * m.sent,
+            "{m:?}"
+        );
         assert!(state.summary.messages.unwrap().sent > 1000);
         assert_ne!(none.summary, state.summary);
         none_total += shared_pursuit(&none, 3, 3.0);
         goal_total += shared_pursuit(&goal, 3, 3.0);
     }
     // goal claims keep teammates off each other's dirt
-    assert!(goal_total * 3 < none_total, "goal {goal_total} vs none {none_total}");
+    assert!(
+        goal_total * 3 < none_total,
+        "goal {goal_total} vs none {none_total}"
+    );
 }
 
 #[test]
@@ -205,5 +271,8 @@ fn heterogeneous_teams() {
     let wander = &r.summary.per_agent[1].time_by_state;
     assert_eq!(wander["main"].as_u64(), Some(r.summary.steps));
     cfg.team.pop();
-    assert!(run(&cfg).unwrap_err().to_string().contains("1 behaviors for 2 agents"));
+    assert!(run(&cfg)
+        .unwrap_err()
+        .to_string()
+        .contains("1 behaviors for 2 agents"));
 }

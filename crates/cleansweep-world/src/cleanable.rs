@@ -70,7 +70,14 @@ impl Reach {
                 }
             }
         }
-        let mut reach = Reach { h, nx, ny, free, mask: vec![false; nx * ny], everywhere: false };
+        let mut reach = Reach {
+            h,
+            nx,
+            ny,
+            free,
+            mask: vec![false; nx * ny],
+            everywhere: false,
+        };
         let mut stack = Vec::new();
         for &s in starts {
             let local = local_obstacles(world, s, 1.0);
@@ -110,16 +117,26 @@ impl Reach {
     /// For a world whose free space is connected by construction (the paper-room generator's rooms):
     /// every free position counts as reachable.
     pub fn everywhere() -> Reach {
-        Reach { h: 1.0, nx: 0, ny: 0, free: Vec::new(), mask: Vec::new(), everywhere: true }
+        Reach {
+            h: 1.0,
+            nx: 0,
+            ny: 0,
+            free: Vec::new(),
+            mask: Vec::new(),
+            everywhere: true,
+        }
     }
 
     /// Grid samples within two spacings of `p`.
     fn near(&self, p: Vec2) -> impl Iterator<Item = (usize, usize)> + '_ {
         let ci = (p.x / self.h - 0.5).round() as i64;
         let cj = (p.y / self.h - 0.5).round() as i64;
-        (-2..=2i64).flat_map(move |dj| (-2..=2i64).map(move |di| (ci + di, cj + dj))).filter_map(move |(i, j)| {
-            (i >= 0 && j >= 0 && (i as usize) < self.nx && (j as usize) < self.ny).then_some((i as usize, j as usize))
-        })
+        (-2..=2i64)
+            .flat_map(move |dj| (-2..=2i64).map(move |di| (ci + di, cj + dj)))
+            .filter_map(move |(i, j)| {
+                (i >= 0 && j >= 0 && (i as usize) < self.nx && (j as usize) < self.ny)
+                    .then_some((i as usize, j as usize))
+            })
     }
 
     /// Whether a position `p` is free and connected to a start (through a reachable sample it can see).
@@ -139,7 +156,10 @@ impl Reach {
 
     /// Number of reachable samples and of free samples (equal when the free space is connected).
     pub fn counts(&self) -> (usize, usize) {
-        (self.mask.iter().filter(|m| **m).count(), self.free.iter().filter(|m| **m).count())
+        (
+            self.mask.iter().filter(|m| **m).count(),
+            self.free.iter().filter(|m| **m).count(),
+        )
     }
 }
 
@@ -179,11 +199,19 @@ impl Cleanable {
         for j in 0..ny {
             for i in 0..nx {
                 let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                if world.near_x(c.x, c.x).iter().any(|o| (c - o.centre()).norm2() <= o.r * o.r) {
+                if world
+                    .near_x(c.x, c.x)
+                    .iter()
+                    .any(|o| (c - o.centre()).norm2() <= o.r * o.r)
+                {
                     continue;
                 }
                 // most cells: the robot can stand on the centre itself
-                let local_c = if reach.everywhere { Vec::new() } else { local_obstacles(world, c, 0.5) };
+                let local_c = if reach.everywhere {
+                    Vec::new()
+                } else {
+                    local_obstacles(world, c, 0.5)
+                };
                 if reach.reaches(world, &local_c, c) {
                     approach[j * nx + i] = Some(c);
                     continue;
@@ -200,7 +228,8 @@ impl Cleanable {
                     if d.norm2() > 0.0 {
                         cands.push(oc + d.unit() * big_r);
                     }
-                    for (v, vertical) in [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)] {
+                    for (v, vertical) in [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)]
+                    {
                         cands.extend(circle_axis_line(oc, big_r, v, vertical));
                     }
                     for &(oc2, r2) in &near[k + 1..] {
@@ -208,10 +237,17 @@ impl Cleanable {
                     }
                 }
                 // nearest first; ties keep the earlier candidate, so the choice is deterministic
-                let mut order: Vec<(f64, usize)> =
-                    cands.iter().enumerate().map(|(k, p)| ((*p - c).norm(), k)).filter(|(d, _)| *d <= limit).collect();
+                let mut order: Vec<(f64, usize)> = cands
+                    .iter()
+                    .enumerate()
+                    .map(|(k, p)| ((*p - c).norm(), k))
+                    .filter(|(d, _)| *d <= limit)
+                    .collect();
                 order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                approach[j * nx + i] = order.iter().map(|&(_, k)| cands[k]).find(|&p| reach.reaches(world, &near, p));
+                approach[j * nx + i] = order
+                    .iter()
+                    .map(|&(_, k)| cands[k])
+                    .find(|&p| reach.reaches(world, &near, p));
             }
         }
         Cleanable { nx, ny, approach }
@@ -229,7 +265,11 @@ impl Cleanable {
     /// Rows of `'1'`/`'0'` as in `world.json`: row `j` is the cells with `y` in `[j, j+1)`.
     pub fn rows(&self) -> Vec<String> {
         (0..self.ny)
-            .map(|j| (0..self.nx).map(|i| if self.is_cleanable(i, j) { '1' } else { '0' }).collect())
+            .map(|j| {
+                (0..self.nx)
+                    .map(|i| if self.is_cleanable(i, j) { '1' } else { '0' })
+                    .collect()
+            })
             .collect()
     }
 }
@@ -251,7 +291,16 @@ mod tests {
 
     #[test]
     fn cells_inside_and_hugging_obstacles() {
-        let w = World::new(10.0, 10.0, vec![Circle { x: 5.0, y: 5.0, r: 1.2 }]).unwrap();
+        let w = World::new(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 5.0,
+                y: 5.0,
+                r: 1.2,
+            }],
+        )
+        .unwrap();
         let c = Cleanable::compute(&w, &[Vec2::new(1.0, 1.0)]);
         // centre (5.5, 5.5) is inside the obstacle
         assert!(!c.is_cleanable(5, 5));
@@ -264,7 +313,23 @@ mod tests {
     #[test]
     fn walled_off_pocket_is_not_cleanable() {
         // two big circles seal the left column of a thin room
-        let w = World::new(12.0, 3.0, vec![Circle { x: 3.0, y: 0.0, r: 1.6 }, Circle { x: 3.0, y: 3.0, r: 1.6 }]).unwrap();
+        let w = World::new(
+            12.0,
+            3.0,
+            vec![
+                Circle {
+                    x: 3.0,
+                    y: 0.0,
+                    r: 1.6,
+                },
+                Circle {
+                    x: 3.0,
+                    y: 3.0,
+                    r: 1.6,
+                },
+            ],
+        )
+        .unwrap();
         let c = Cleanable::compute(&w, &[Vec2::new(9.0, 1.5)]);
         assert!(!c.is_cleanable(0, 1));
         assert!(c.is_cleanable(8, 1));

@@ -180,7 +180,11 @@ impl DirtGrid {
         for j in j0..j1 {
             for i in i0..i1 {
                 let k = j * self.nx + i;
-                if self.approach[k].is_some() && !self.dirty[k] && !self.mopped[k] && segment_dist2(a, b, self.centre(k)) <= half * half {
+                if self.approach[k].is_some()
+                    && !self.dirty[k]
+                    && !self.mopped[k]
+                    && segment_dist2(a, b, self.centre(k)) <= half * half
+                {
                     self.mopped[k] = true;
                     n += 1;
                 }
@@ -196,7 +200,10 @@ impl DirtGrid {
         (j0..j1).any(|j| {
             (i0..i1).any(|i| {
                 let k = j * self.nx + i;
-                self.approach[k].is_some() && !self.dirty[k] && !self.mopped[k] && segment_dist2(a, b, self.centre(k)) <= half * half
+                self.approach[k].is_some()
+                    && !self.dirty[k]
+                    && !self.mopped[k]
+                    && segment_dist2(a, b, self.centre(k)) <= half * half
             })
         })
     }
@@ -260,7 +267,19 @@ impl DirtGrid {
 
     /// The dirty map as rows of `'1'` (dirty) and `'0'`.
     pub fn rows(&self) -> Vec<String> {
-        (0..self.ny).map(|j| (0..self.nx).map(|i| if self.dirty[j * self.nx + i] { '1' } else { '0' }).collect()).collect()
+        (0..self.ny)
+            .map(|j| {
+                (0..self.nx)
+                    .map(|i| {
+                        if self.dirty[j * self.nx + i] {
+                            '1'
+                        } else {
+                            '0'
+                        }
+                    })
+                    .collect()
+            })
+            .collect()
     }
 }
 
@@ -278,7 +297,12 @@ fn cell_range(nx: usize, ny: usize, a: Vec2, b: Vec2, half: f64) -> (usize, usiz
     };
     let lo = |v: f64, n: usize| floor(v - half - 0.5).clamp(0, n as i64) as usize;
     let hi = |v: f64, n: usize| (floor(v + half - 0.5) + 2).clamp(0, n as i64) as usize;
-    (lo(a.x.min(b.x), nx), hi(a.x.max(b.x), nx), lo(a.y.min(b.y), ny), hi(a.y.max(b.y), ny))
+    (
+        lo(a.x.min(b.x), nx),
+        hi(a.x.max(b.x), nx),
+        lo(a.y.min(b.y), ny),
+        hi(a.y.max(b.y), ny),
+    )
 }
 
 #[cfg(test)]
@@ -295,18 +319,33 @@ mod tests {
     fn standing_still_cleans_around_the_point() {
         let mut g = grid();
         // at a cell centre: only that cell's centre is within 0.5
-        assert_eq!(g.clean_segment(Vec2::new(2.5, 2.5), Vec2::new(2.5, 2.5), 0.5), 1);
+        assert_eq!(
+            g.clean_segment(Vec2::new(2.5, 2.5), Vec2::new(2.5, 2.5), 0.5),
+            1
+        );
         // at a cell corner: the four centres are 0.707 away: none
-        assert_eq!(g.clean_segment(Vec2::new(4.0, 4.0), Vec2::new(4.0, 4.0), 0.5), 0);
+        assert_eq!(
+            g.clean_segment(Vec2::new(4.0, 4.0), Vec2::new(4.0, 4.0), 0.5),
+            0
+        );
         // on an edge between two centres: both at exactly 0.5 are cleaned
-        assert_eq!(g.clean_segment(Vec2::new(6.0, 6.5), Vec2::new(6.0, 6.5), 0.5), 2);
+        assert_eq!(
+            g.clean_segment(Vec2::new(6.0, 6.5), Vec2::new(6.0, 6.5), 0.5),
+            2
+        );
     }
 
     #[test]
     fn a_sweep_cleans_a_row_and_counts_once() {
         let mut g = grid();
-        assert_eq!(g.clean_segment(Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5), 0.5), 10);
-        assert_eq!(g.clean_segment(Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5), 0.5), 0);
+        assert_eq!(
+            g.clean_segment(Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5), 0.5),
+            10
+        );
+        assert_eq!(
+            g.clean_segment(Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5), 0.5),
+            0
+        );
         assert_eq!(g.clean_cells(), 10);
         assert!((g.coverage() - 0.1).abs() < 1e-12);
         assert!(!g.any_dirty_near_segment(Vec2::new(0.5, 0.5), Vec2::new(9.5, 0.5), 0.5));
@@ -319,15 +358,24 @@ mod tests {
         let w = World::empty(100.0, 4.0).unwrap();
         let mut g = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 2.0)]));
         assert!(g.any_dirty_near_segment(Vec2::new(70.0, 1.5), Vec2::new(70.0, 1.5), 0.5));
-        assert_eq!(g.clean_segment(Vec2::new(0.5, 1.5), Vec2::new(99.5, 1.5), 0.5), 100);
+        assert_eq!(
+            g.clean_segment(Vec2::new(0.5, 1.5), Vec2::new(99.5, 1.5), 0.5),
+            100
+        );
         assert!(!g.any_dirty_near_segment(Vec2::new(0.5, 1.5), Vec2::new(99.5, 1.5), 0.5));
         // a long diagonal: the cleaned cells are exactly the dirty ones a brute-force scan finds
         let (a, b) = (Vec2::new(60.0, 0.5), Vec2::new(70.0, 3.5));
-        let brute = (0..400).filter(|&k| g.is_dirty(k) && segment_dist2(a, b, g.centre(k)) <= 0.25).count();
+        let brute = (0..400)
+            .filter(|&k| g.is_dirty(k) && segment_dist2(a, b, g.centre(k)) <= 0.25)
+            .count();
         assert!(brute > 5);
         assert_eq!(g.clean_segment(a, b, 0.5), brute);
         assert_eq!(g.clean_cells(), 100 + brute);
-        let dirty_now = g.rows().iter().map(|r| r.matches('1').count()).sum::<usize>();
+        let dirty_now = g
+            .rows()
+            .iter()
+            .map(|r| r.matches('1').count())
+            .sum::<usize>();
         assert_eq!(dirty_now, 400 - 100 - brute);
         assert!((0..400).all(|k| !g.is_dirty(k) || segment_dist2(a, b, g.centre(k)) > 0.25));
     }
@@ -355,7 +403,11 @@ mod tests {
         assert_eq!(blocks[0], (0.5f64.hypot(0.5), 0));
         assert_eq!(blocks[3], (8.5f64.hypot(8.5), 3));
         for j in 0..8 {
-            g.clean_segment(Vec2::new(0.5, j as f64 + 0.5), Vec2::new(7.5, j as f64 + 0.5), 0.5);
+            g.clean_segment(
+                Vec2::new(0.5, j as f64 + 0.5),
+                Vec2::new(7.5, j as f64 + 0.5),
+                0.5,
+            );
         }
         g.dirty_blocks(Vec2::new(0.0, 0.0), &mut blocks);
         assert_eq!(blocks.len(), 3);

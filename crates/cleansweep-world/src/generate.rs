@@ -33,7 +33,14 @@ pub struct RoomSpec {
 impl RoomSpec {
     /// The paper's room: 64 x 64, 15% obstacles.
     pub fn paper() -> RoomSpec {
-        RoomSpec { width: 64.0, height: 64.0, coverage: 0.15, r_min: 1.0, r_max: 2.5, min_gap: 1.2 }
+        RoomSpec {
+            width: 64.0,
+            height: 64.0,
+            coverage: 0.15,
+            r_min: 1.0,
+            r_max: 2.5,
+            min_gap: 1.2,
+        }
     }
 }
 
@@ -48,13 +55,18 @@ pub fn paper_room(seed: u64) -> World {
 /// A room of circles for `seed`, following `spec`.
 pub fn generate(spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
     if !(0.0..0.5).contains(&spec.coverage) {
-        return Err(WorldError::Other(format!("coverage must be in [0, 0.5), got {}", spec.coverage)));
+        return Err(WorldError::Other(format!(
+            "coverage must be in [0, 0.5), got {}",
+            spec.coverage
+        )));
     }
     if !(spec.r_min > 0.0 && spec.r_max >= spec.r_min) {
         return Err(WorldError::Other("need 0 < r_min <= r_max".into()));
     }
     if spec.min_gap <= 2.0 * crate::world::ROBOT_RADIUS {
-        return Err(WorldError::Other("min_gap must exceed the robot's diameter".into()));
+        return Err(WorldError::Other(
+            "min_gap must exceed the robot's diameter".into(),
+        ));
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(WORLD_STREAM);
@@ -67,7 +79,8 @@ pub fn generate(spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
         while target - area > PI * 0.25 * 0.25 && failures < 20_000 {
             let remaining = target - area;
             let mut r = spec.r_min + (spec.r_max - spec.r_min) * rng.random::<f64>();
-            if PI * r * r > remaining || remaining - PI * r * r < PI * spec.r_min * spec.r_min * 0.5 {
+            if PI * r * r > remaining || remaining - PI * r * r < PI * spec.r_min * spec.r_min * 0.5
+            {
                 // last circle: exactly what is left
                 r = (remaining / PI).sqrt();
             }
@@ -93,16 +106,27 @@ pub fn generate(spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
             return World::new(spec.width, spec.height, circles);
         }
     }
-    Err(WorldError::Other(format!("could not place obstacles covering {} of the room", spec.coverage)))
+    Err(WorldError::Other(format!(
+        "could not place obstacles covering {} of the room",
+        spec.coverage
+    )))
 }
 
 /// A uniformly random robot position that fits in `world` with `margin` to spare and keeps
 /// `2 * robot_radius + margin` from every position in `taken`.
-pub fn random_free_point<R: Rng>(world: &World, taken: &[Vec2], margin: f64, rng: &mut R) -> Option<Vec2> {
+pub fn random_free_point<R: Rng>(
+    world: &World,
+    taken: &[Vec2],
+    margin: f64,
+    rng: &mut R,
+) -> Option<Vec2> {
     let (lo, hi) = world.centre_box();
     let rr = world.robot_radius;
     for _ in 0..100_000 {
-        let p = Vec2::new(lo.x + (hi.x - lo.x) * rng.random::<f64>(), lo.y + (hi.y - lo.y) * rng.random::<f64>());
+        let p = Vec2::new(
+            lo.x + (hi.x - lo.x) * rng.random::<f64>(),
+            lo.y + (hi.y - lo.y) * rng.random::<f64>(),
+        );
         let inner = world.robot_fits(p, -margin);
         let apart = taken.iter().all(|q| (p - *q).norm() >= 2.0 * rr + margin);
         if inner && apart {
@@ -120,10 +144,14 @@ mod tests {
     fn paper_room_has_fifteen_percent_obstacles() {
         for seed in 0..20 {
             let w = paper_room(seed);
-            let exact: f64 = w.obstacles.iter().map(|c| PI * c.r * c.r).sum::<f64>() / (64.0 * 64.0);
+            let exact: f64 =
+                w.obstacles.iter().map(|c| PI * c.r * c.r).sum::<f64>() / (64.0 * 64.0);
             assert!((exact - 0.15).abs() < 0.005, "seed {seed}: {exact}");
             let raster = w.obstacle_coverage(8);
-            assert!((raster - 0.15).abs() < 0.005, "seed {seed}: raster {raster}");
+            assert!(
+                (raster - 0.15).abs() < 0.005,
+                "seed {seed}: raster {raster}"
+            );
         }
     }
 

@@ -200,14 +200,40 @@ mod tests {
 
     #[test]
     fn ray_enters_circle_at_the_right_place() {
-        let s = ray_circle_entry(Vec2::new(0.0, 0.0), Vec2::new(4.0, 0.0), Vec2::new(3.0, 0.0), 1.0).unwrap();
+        let s = ray_circle_entry(
+            Vec2::new(0.0, 0.0),
+            Vec2::new(4.0, 0.0),
+            Vec2::new(3.0, 0.0),
+            1.0,
+        )
+        .unwrap();
         assert!((s - 0.5).abs() < 1e-12);
         // moving away: no entry
-        assert!(ray_circle_entry(Vec2::new(0.0, 0.0), Vec2::new(-4.0, 0.0), Vec2::new(3.0, 0.0), 1.0).is_none());
+        assert!(ray_circle_entry(
+            Vec2::new(0.0, 0.0),
+            Vec2::new(-4.0, 0.0),
+            Vec2::new(3.0, 0.0),
+            1.0
+        )
+        .is_none());
         // passing by
-        assert!(ray_circle_entry(Vec2::new(0.0, 2.0), Vec2::new(6.0, 0.0), Vec2::new(3.0, 0.0), 1.0).is_none());
+        assert!(ray_circle_entry(
+            Vec2::new(0.0, 2.0),
+            Vec2::new(6.0, 0.0),
+            Vec2::new(3.0, 0.0),
+            1.0
+        )
+        .is_none());
         // on the surface, moving in
-        assert_eq!(ray_circle_entry(Vec2::new(2.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(3.0, 0.0), 1.0), Some(0.0));
+        assert_eq!(
+            ray_circle_entry(
+                Vec2::new(2.0, 0.0),
+                Vec2::new(1.0, 0.0),
+                Vec2::new(3.0, 0.0),
+                1.0
+            ),
+            Some(0.0)
+        );
     }
 
     #[test]

@@ -71,16 +71,28 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
         }
         // walls: the centre box
         if rem.x > 0.0 && p.x + rem.x > hi.x {
-            consider(((hi.x - p.x) / rem.x).max(0.0), Hit::Wall(Vec2::new(-1.0, 0.0)));
+            consider(
+                ((hi.x - p.x) / rem.x).max(0.0),
+                Hit::Wall(Vec2::new(-1.0, 0.0)),
+            );
         }
         if rem.x < 0.0 && p.x + rem.x < lo.x {
-            consider(((lo.x - p.x) / rem.x).max(0.0), Hit::Wall(Vec2::new(1.0, 0.0)));
+            consider(
+                ((lo.x - p.x) / rem.x).max(0.0),
+                Hit::Wall(Vec2::new(1.0, 0.0)),
+            );
         }
         if rem.y > 0.0 && p.y + rem.y > hi.y {
-            consider(((hi.y - p.y) / rem.y).max(0.0), Hit::Wall(Vec2::new(0.0, -1.0)));
+            consider(
+                ((hi.y - p.y) / rem.y).max(0.0),
+                Hit::Wall(Vec2::new(0.0, -1.0)),
+            );
         }
         if rem.y < 0.0 && p.y + rem.y < lo.y {
-            consider(((lo.y - p.y) / rem.y).max(0.0), Hit::Wall(Vec2::new(0.0, 1.0)));
+            consider(
+                ((lo.y - p.y) / rem.y).max(0.0),
+                Hit::Wall(Vec2::new(0.0, 1.0)),
+            );
         }
         let Some((s, hit)) = first else {
             p += rem;
@@ -96,13 +108,20 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
                 n
             }
             Hit::Wall(n) => {
-                p = Vec2::new(touch.x.clamp(lo.x + CONTACT_GAP, hi.x - CONTACT_GAP), touch.y.clamp(lo.y + CONTACT_GAP, hi.y - CONTACT_GAP));
+                p = Vec2::new(
+                    touch.x.clamp(lo.x + CONTACT_GAP, hi.x - CONTACT_GAP),
+                    touch.y.clamp(lo.y + CONTACT_GAP, hi.y - CONTACT_GAP),
+                );
                 n
             }
         };
         let left = rem * (1.0 - s);
         let into = left.dot(normal);
-        rem = if into < 0.0 { left - normal * into } else { left };
+        rem = if into < 0.0 {
+            left - normal * into
+        } else {
+            left
+        };
     }
     // A robot that ended a resolved move against a wall it started on may sit a hair outside the box
     // after sliding along a circle: clamp (a no-op in all other cases).
@@ -117,13 +136,28 @@ mod tests {
     use proptest::prelude::*;
 
     fn room() -> World {
-        World::new(10.0, 10.0, vec![Circle { x: 5.0, y: 5.0, r: 1.0 }]).unwrap()
+        World::new(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 5.0,
+                y: 5.0,
+                r: 1.0,
+            }],
+        )
+        .unwrap()
     }
 
     #[test]
     fn free_move_is_exact() {
         let m = advance(&room(), &[], Vec2::new(1.0, 1.0), Vec2::new(0.6, 0.8));
-        assert_eq!(m, Moved { end: Vec2::new(1.6, 1.8), cut: false });
+        assert_eq!(
+            m,
+            Moved {
+                end: Vec2::new(1.6, 1.8),
+                cut: false
+            }
+        );
     }
 
     #[test]
@@ -144,7 +178,12 @@ mod tests {
 
     #[test]
     fn other_robots_block() {
-        let m = advance(&room(), &[Vec2::new(3.0, 1.0)], Vec2::new(1.5, 1.0), Vec2::new(1.0, 0.0));
+        let m = advance(
+            &room(),
+            &[Vec2::new(3.0, 1.0)],
+            Vec2::new(1.5, 1.0),
+            Vec2::new(1.0, 0.0),
+        );
         assert!(m.cut);
         assert!((m.end.x - 2.0).abs() < 1e-6);
     }

@@ -23,9 +23,19 @@ impl Circle {
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum WorldError {
     #[error("world: {field} must be {what}, got {value}")]
-    BadDimension { field: &'static str, what: &'static str, value: f64 },
+    BadDimension {
+        field: &'static str,
+        what: &'static str,
+        value: f64,
+    },
     #[error("world: obstacle {index} at ({x}, {y}) with radius {r} {why}")]
-    BadObstacle { index: usize, x: f64, y: f64, r: f64, why: &'static str },
+    BadObstacle {
+        index: usize,
+        x: f64,
+        y: f64,
+        r: f64,
+        why: &'static str,
+    },
     #[error("world: {0}")]
     Other(String),
 }
@@ -84,7 +94,8 @@ impl World {
         };
         w.validate()?;
         w.by_x = w.obstacles.clone();
-        w.by_x.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        w.by_x
+            .sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
         w.r_max = w.obstacles.iter().map(|o| o.r).fold(0.0, f64::max);
         w.build_local();
         Ok(w)
@@ -92,12 +103,22 @@ impl World {
 
     pub fn validate(&self) -> Result<(), WorldError> {
         for (field, v) in [("width", self.width), ("height", self.height)] {
-            if !(v.is_finite() && v >= 2.0 && v <= 4096.0 && v.fract() == 0.0) {
-                return Err(WorldError::BadDimension { field, what: "a whole number of units in 2..=4096", value: v });
+            if !(v.is_finite() && (2.0..=4096.0).contains(&v) && v.fract() == 0.0) {
+                return Err(WorldError::BadDimension {
+                    field,
+                    what: "a whole number of units in 2..=4096",
+                    value: v,
+                });
             }
         }
         for (index, o) in self.obstacles.iter().enumerate() {
-            let bad = |why| WorldError::BadObstacle { index, x: o.x, y: o.y, r: o.r, why };
+            let bad = |why| WorldError::BadObstacle {
+                index,
+                x: o.x,
+                y: o.y,
+                r: o.r,
+                why,
+            };
             if !(o.x.is_finite() && o.y.is_finite() && o.r.is_finite()) {
                 return Err(bad("is not finite"));
             }
@@ -145,7 +166,13 @@ impl World {
     /// the strip query [`World::near_x`].
     #[inline]
     pub fn near(&self, p: Vec2, reach: f64) -> &[Circle] {
-        if reach <= LOCAL_REACH && p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height && !self.local_start.is_empty() {
+        if reach <= LOCAL_REACH
+            && p.x >= 0.0
+            && p.y >= 0.0
+            && p.x < self.width
+            && p.y < self.height
+            && !self.local_start.is_empty()
+        {
             let k = (p.y as usize) * (self.width as usize) + p.x as usize;
             &self.local[self.local_start[k] as usize..self.local_start[k + 1] as usize]
         } else {
@@ -201,7 +228,11 @@ impl World {
             let y = (j as f64 + 0.5) * h;
             for i in 0..nx {
                 let x = (i as f64 + 0.5) * h;
-                if self.obstacles.iter().any(|o| (o.x - x).powi(2) + (o.y - y).powi(2) < o.r * o.r) {
+                if self
+                    .obstacles
+                    .iter()
+                    .any(|o| (o.x - x).powi(2) + (o.y - y).powi(2) < o.r * o.r)
+                {
                     covered += 1;
                 }
             }
@@ -218,14 +249,47 @@ mod tests {
     fn rejects_bad_rooms() {
         assert!(World::empty(0.0, 10.0).is_err());
         assert!(World::empty(10.5, 10.0).is_err());
-        assert!(World::new(10.0, 10.0, vec![Circle { x: 20.0, y: 1.0, r: 1.0 }]).is_err());
-        assert!(World::new(10.0, 10.0, vec![Circle { x: 2.0, y: 1.0, r: -1.0 }]).is_err());
-        assert!(World::new(10.0, 10.0, vec![Circle { x: 2.0, y: 2.0, r: 1.0 }]).is_ok());
+        assert!(World::new(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 20.0,
+                y: 1.0,
+                r: 1.0
+            }]
+        )
+        .is_err());
+        assert!(World::new(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 2.0,
+                y: 1.0,
+                r: -1.0
+            }]
+        )
+        .is_err());
+        assert!(World::new(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 2.0,
+                y: 2.0,
+                r: 1.0
+            }]
+        )
+        .is_ok());
     }
 
     #[test]
     fn near_x_finds_every_obstacle_reaching_the_strip() {
-        let obs: Vec<Circle> = (0..30).map(|k| Circle { x: (k * 7 % 29) as f64 + 1.0, y: (k % 5) as f64 * 3.0 + 2.0, r: 0.5 + (k % 3) as f64 }).collect();
+        let obs: Vec<Circle> = (0..30)
+            .map(|k| Circle {
+                x: (k * 7 % 29) as f64 + 1.0,
+                y: (k % 5) as f64 * 3.0 + 2.0,
+                r: 0.5 + (k % 3) as f64,
+            })
+            .collect();
         let w = World::new(32.0, 20.0, obs.clone()).unwrap();
         for lo in 0..30 {
             let (lo, hi) = (lo as f64, lo as f64 + 1.5);
@@ -240,7 +304,13 @@ mod tests {
 
     #[test]
     fn near_finds_every_obstacle_within_reach() {
-        let obs: Vec<Circle> = (0..40).map(|k| Circle { x: (k * 7 % 31) as f64 + 0.5, y: (k * 5 % 19) as f64 + 0.7, r: 0.3 + (k % 4) as f64 * 0.6 }).collect();
+        let obs: Vec<Circle> = (0..40)
+            .map(|k| Circle {
+                x: (k * 7 % 31) as f64 + 0.5,
+                y: (k * 5 % 19) as f64 + 0.7,
+                r: 0.3 + (k % 4) as f64 * 0.6,
+            })
+            .collect();
         let w = World::new(32.0, 20.0, obs.clone()).unwrap();
         for k in 0..500 {
             let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
@@ -257,7 +327,16 @@ mod tests {
 
     #[test]
     fn robot_fits_respects_walls_and_obstacles() {
-        let w = World::new(10.0, 10.0, vec![Circle { x: 5.0, y: 5.0, r: 1.0 }]).unwrap();
+        let w = World::new(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 5.0,
+                y: 5.0,
+                r: 1.0,
+            }],
+        )
+        .unwrap();
         assert!(w.robot_fits(Vec2::new(0.5, 0.5), 0.0));
         assert!(!w.robot_fits(Vec2::new(0.4, 5.0), 0.0));
         assert!(!w.robot_fits(Vec2::new(6.4, 5.0), 0.0));

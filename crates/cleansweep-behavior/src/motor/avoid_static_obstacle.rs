@@ -81,26 +81,56 @@ mod tests {
     }
 
     fn obstacle(dir: Vec2, gap: f64) -> Obstacle {
-        Obstacle { dir, dist: 1.5 + gap, grown_radius: 1.5, wall: false }
+        Obstacle {
+            dir,
+            dist: 1.5 + gap,
+            grown_radius: 1.5,
+            wall: false,
+        }
     }
 
     #[test]
     fn sums_and_caps() {
         let p = PerceptValue {
-            obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 0.75), obstacle(Vec2::new(0.0, 1.0), 0.75), obstacle(Vec2::new(0.0, -1.0), 5.0)],
+            obstacles: vec![
+                obstacle(Vec2::new(1.0, 0.0), 0.75),
+                obstacle(Vec2::new(0.0, 1.0), 0.75),
+                obstacle(Vec2::new(0.0, -1.0), 5.0),
+            ],
             ..Default::default()
         };
         let a = act(&[1.0, 1.5, 0.0, 0.0], &p);
         assert!(a.present);
         assert!((a.v.x + 0.5).abs() < 1e-12 && (a.v.y + 0.5).abs() < 1e-12);
-        let p2 = PerceptValue { obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 1e-9), obstacle(Vec2::new(0.0, 1.0), 1e-9)], ..Default::default() };
+        let p2 = PerceptValue {
+            obstacles: vec![
+                obstacle(Vec2::new(1.0, 0.0), 1e-9),
+                obstacle(Vec2::new(0.0, 1.0), 1e-9),
+            ],
+            ..Default::default()
+        };
         let summed = act(&[1.0, 1.5, 0.0, 0.0], &p2);
-        assert!((summed.v.norm() - 2f64.sqrt()).abs() < 1e-9, "two touching obstacles (in a corner) add up to 1.41");
+        assert!(
+            (summed.v.norm() - 2f64.sqrt()).abs() < 1e-9,
+            "two touching obstacles (in a corner) add up to 1.41"
+        );
         let capped = act(&[1.0, 1.5, 0.0, 1.0], &p2);
-        assert!((capped.v.norm() - 1.0).abs() < 1e-6, "largest: capped at the largest single magnitude");
-        let inside = PerceptValue { obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 0.0)], ..Default::default() };
-        assert_eq!(act(&[1.0, 1.5, 0.0, 0.0], &inside).v, Vec2::new(-CONTACT_MAGNITUDE, 0.0));
-        let far = PerceptValue { obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 9.0)], ..Default::default() };
+        assert!(
+            (capped.v.norm() - 1.0).abs() < 1e-6,
+            "largest: capped at the largest single magnitude"
+        );
+        let inside = PerceptValue {
+            obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 0.0)],
+            ..Default::default()
+        };
+        assert_eq!(
+            act(&[1.0, 1.5, 0.0, 0.0], &inside).v,
+            Vec2::new(-CONTACT_MAGNITUDE, 0.0)
+        );
+        let far = PerceptValue {
+            obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 9.0)],
+            ..Default::default()
+        };
         assert_eq!(act(&[1.0, 1.5, 0.0, 0.0], &far), Action::NONE);
     }
 }

@@ -31,9 +31,20 @@ pub struct Action {
 }
 
 impl Action {
-    pub const NONE: Action = Action { v: Vec2::ZERO, vacuum: false, mop: false, broadcast: false, claim: None, present: false };
+    pub const NONE: Action = Action {
+        v: Vec2::ZERO,
+        vacuum: false,
+        mop: false,
+        broadcast: false,
+        claim: None,
+        present: false,
+    };
 
     pub fn vector(v: Vec2) -> Action {
-        Action { v, present: true, ..Action::NONE }
+        Action {
+            v,
+            present: true,
+            ..Action::NONE
+        }
     }
 }

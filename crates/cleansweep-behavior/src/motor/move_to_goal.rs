@@ -37,7 +37,10 @@ mod tests {
 
     #[test]
     fn constant_pull() {
-        let p = PerceptValue { goal: Some(Vec2::new(3.0, 4.0)), ..Default::default() };
+        let p = PerceptValue {
+            goal: Some(Vec2::new(3.0, 4.0)),
+            ..Default::default()
+        };
         let a = act(&[2.0, 0.0], &p);
         assert!((a.v.x - 1.2).abs() < 1e-12 && (a.v.y - 1.6).abs() < 1e-12 && a.present);
         assert_eq!(act(&[2.0, 5.0], &p), Action::NONE);

@@ -34,7 +34,11 @@ pub fn act<R: Rng>(params: &[f64], st: &mut State, rng: &mut R) -> Action {
         st.left = persistence;
     }
     st.left -= 1;
-    Action { v: st.dir * gain, present: gain > 0.0, ..Action::NONE }
+    Action {
+        v: st.dir * gain,
+        present: gain > 0.0,
+        ..Action::NONE
+    }
 }
 
 #[cfg(test)]

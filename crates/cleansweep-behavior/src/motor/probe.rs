@@ -80,14 +80,23 @@ pub fn act(params: &[f64], heading: &PerceptValue, obstacles: Option<&PerceptVal
     let mask = obstacles.map_or(0, |o| blocked_sectors(h, o, sphere, safety));
     for i in 0..=6i32 {
         for side in [1i32, -1] {
-            if i == 0 && side == -1 || i == 6 && side == -1 {
+            // sector 0 and the one opposite the heading exist once, not on each side
+            if (i == 0 || i == 6) && side == -1 {
                 continue;
             }
             let k = (side * i).rem_euclid(12) as u16;
             if mask & (1 << k) == 0 {
                 let m = gain * (1.0 - f64::from(i) / 6.0);
-                let dir = if i == 0 && heading.heading_dir != Vec2::ZERO { heading.heading_dir } else { Vec2::from_angle(h + f64::from(side * i) * SECTOR) };
-                return Action { v: dir * m, present: m > 0.0, ..Action::NONE };
+                let dir = if i == 0 && heading.heading_dir != Vec2::ZERO {
+                    heading.heading_dir
+                } else {
+                    Vec2::from_angle(h + f64::from(side * i) * SECTOR)
+                };
+                return Action {
+                    v: dir * m,
+                    present: m > 0.0,
+                    ..Action::NONE
+                };
             }
         }
     }
@@ -100,7 +109,10 @@ mod tests {
     use crate::percept::Obstacle;
 
     fn heading(h: f64) -> PerceptValue {
-        PerceptValue { heading: h, ..Default::default() }
+        PerceptValue {
+            heading: h,
+            ..Default::default()
+        }
     }
 
     #[test]
@@ -113,7 +125,12 @@ mod tests {
     fn turns_past_a_blocking_obstacle() {
         // an obstacle dead ahead, 0.5 away, grown radius 1.5 at distance 2: half-width asin(0.75) = 48.6 deg
         let obs = PerceptValue {
-            obstacles: vec![Obstacle { dir: Vec2::new(1.0, 0.0), dist: 2.0, grown_radius: 1.5, wall: false }],
+            obstacles: vec![Obstacle {
+                dir: Vec2::new(1.0, 0.0),
+                dist: 2.0,
+                grown_radius: 1.5,
+                wall: false,
+            }],
             ..Default::default()
         };
         let mask = blocked_sectors(0.0, &obs, 1.0, 0.0);
@@ -129,13 +146,23 @@ mod tests {
     fn a_wall_ahead_blocks_by_its_angle() {
         // wall straight ahead with clearance 0.5 within a sphere of 1: half-width acos(0.5) = 60 deg
         let obs = PerceptValue {
-            obstacles: vec![Obstacle { dir: Vec2::new(0.0, 1.0), dist: 1.0, grown_radius: 0.5, wall: true }],
+            obstacles: vec![Obstacle {
+                dir: Vec2::new(0.0, 1.0),
+                dist: 1.0,
+                grown_radius: 0.5,
+                wall: true,
+            }],
             ..Default::default()
         };
         let mask = blocked_sectors(FRAC_PI_2, &obs, 1.0, 0.0);
         assert_eq!(mask, 0b1100_0000_0111);
         let far = PerceptValue {
-            obstacles: vec![Obstacle { dir: Vec2::new(0.0, 1.0), dist: 3.0, grown_radius: 0.5, wall: true }],
+            obstacles: vec![Obstacle {
+                dir: Vec2::new(0.0, 1.0),
+                dist: 3.0,
+                grown_radius: 0.5,
+                wall: true,
+            }],
             ..Default::default()
         };
         assert_eq!(blocked_sectors(FRAC_PI_2, &far, 1.0, 0.0), 0);
@@ -145,10 +172,18 @@ mod tests {
     fn boxed_in_gives_nothing() {
         let obs = PerceptValue {
             obstacles: (0..4)
-                .map(|k| Obstacle { dir: Vec2::from_angle(f64::from(k) * FRAC_PI_2), dist: 0.5, grown_radius: 0.5, wall: true })
+                .map(|k| Obstacle {
+                    dir: Vec2::from_angle(f64::from(k) * FRAC_PI_2),
+                    dist: 0.5,
+                    grown_radius: 0.5,
+                    wall: true,
+                })
                 .collect(),
             ..Default::default()
         };
-        assert_eq!(act(&[1.0, 1.0, 0.0], &heading(0.0), Some(&obs)), Action::NONE);
+        assert_eq!(
+            act(&[1.0, 1.0, 0.0], &heading(0.0), Some(&obs)),
+            Action::NONE
+        );
     }
 }

@@ -17,7 +17,12 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn act() -> Action {
-    Action { v: Vec2::ZERO, vacuum: true, present: true, ..Action::NONE }
+    Action {
+        v: Vec2::ZERO,
+        vacuum: true,
+        present: true,
+        ..Action::NONE
+    }
 }
 
 #[cfg(test)]

@@ -31,7 +31,16 @@ mod tests {
         let w = World::empty(4.0, 4.0).unwrap();
         let d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.0, 2.0)]));
         let dir = Vec2::new(-0.6, 0.8);
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(2.0, 2.0), heading_dir: dir, others: &[], me: 0, inbox: &[], t: 0 };
+        let s = Sensors {
+            world: &w,
+            dirt: &d,
+            position: Vec2::new(2.0, 2.0),
+            heading_dir: dir,
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         let mut out = PerceptValue::default();
         sense(&s, &mut out);
         assert!((out.heading - libm::atan2(0.8, -0.6)).abs() < 1e-15);

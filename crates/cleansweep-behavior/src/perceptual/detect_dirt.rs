@@ -15,9 +15,9 @@
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use cleansweep_world::dirt::BLOCK;
 use cleansweep_world::geometry::segment_dist2;
 use cleansweep_world::Vec2;
-use cleansweep_world::dirt::BLOCK;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "detect_dirt",
@@ -56,10 +56,13 @@ impl State {
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     let rr = s.world.robot_radius;
-    s.world.near_x(from.x.min(to.x) - rr, from.x.max(to.x) + rr).iter().all(|o| {
-        let reach = o.r + rr - 1e-6;
-        segment_dist2(from, to, o.centre()) >= reach * reach
-    })
+    s.world
+        .near_x(from.x.min(to.x) - rr, from.x.max(to.x) + rr)
+        .iter()
+        .all(|o| {
+            let reach = o.r + rr - 1e-6;
+            segment_dist2(from, to, o.centre()) >= reach * reach
+        })
 }
 
 /// The nearest dirty, not ignored (and, if asked, visible) cell within range, by squared centre
@@ -74,13 +77,20 @@ fn left_to_team(params: &[f64], s: &Sensors, team: Option<&PerceptValue>, cell: 
     let (claim_r, mate_r) = (params[4], params[5]);
     let c = s.dirt.centre(cell);
     team.team.iter().any(|h| {
-        let near_claim = h.claim.is_some_and(|k| (s.dirt.centre(k as usize) - c).norm2() <= claim_r * claim_r);
+        let near_claim = h
+            .claim
+            .is_some_and(|k| (s.dirt.centre(k as usize) - c).norm2() <= claim_r * claim_r);
         let near_mate = mate_r > 0.0 && h.vacuuming && (h.position - c).norm2() <= mate_r * mate_r;
         near_claim || near_mate
     })
 }
 
-fn search(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValue>) -> Option<usize> {
+fn search(
+    params: &[f64],
+    s: &Sensors,
+    st: &mut State,
+    team: Option<&PerceptValue>,
+) -> Option<usize> {
     let range2 = params[0] * params[0];
     let visible_only = params[1] != 0.0;
     let p = s.position;
@@ -92,10 +102,16 @@ fn search(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValu
     let cx = ((p.x / bsz) as usize).min(nbx - 1);
     let cy = ((p.y / bsz) as usize).min(nby - 1);
     let max_ring = cx.max(nbx - 1 - cx).max(cy).max(nby - 1 - cy);
-    let better = |a: (f64, usize), b: Option<(f64, usize)>| b.is_none_or(|b| a.0 < b.0 || (a.0 == b.0 && a.1 < b.1));
+    let better = |a: (f64, usize), b: Option<(f64, usize)>| {
+        b.is_none_or(|b| a.0 < b.0 || (a.0 == b.0 && a.1 < b.1))
+    };
     let mut best: Option<(f64, usize)> = None;
     for r in 0..=max_ring {
-        let inner = if r == 0 { 0.0 } else { (r - 1) as f64 * bsz + 0.5 };
+        let inner = if r == 0 {
+            0.0
+        } else {
+            (r - 1) as f64 * bsz + 0.5
+        };
         if inner * inner > range2 || best.is_some_and(|b| inner * inner > b.0) {
             break;
         }
@@ -108,15 +124,22 @@ fn search(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValu
                     continue;
                 }
                 // lower bound of the squared distance to the block's cell centres
-                let dx = ((bx as f64 * bsz + 0.5) - p.x).max(0.0).max(p.x - ((bx + 1) as f64 * bsz - 0.5));
-                let dy = ((by as f64 * bsz + 0.5) - p.y).max(0.0).max(p.y - ((by + 1) as f64 * bsz - 0.5));
+                let dx = ((bx as f64 * bsz + 0.5) - p.x)
+                    .max(0.0)
+                    .max(p.x - ((bx + 1) as f64 * bsz - 0.5));
+                let dy = ((by as f64 * bsz + 0.5) - p.y)
+                    .max(0.0)
+                    .max(p.y - ((by + 1) as f64 * bsz - 0.5));
                 let lb2 = dx * dx + dy * dy;
                 if lb2 > range2 || (!visible_only && best.is_some_and(|b| lb2 > b.0)) {
                     continue;
                 }
                 for cell in s.dirt.dirty_in_block(by * nbx + bx) {
                     let d2 = (s.dirt.centre(cell) - p).norm2();
-                    if d2 > range2 || st.ignored.iter().any(|&(c, _)| c == cell) || left_to_team(params, s, team, cell) {
+                    if d2 > range2
+                        || st.ignored.iter().any(|&(c, _)| c == cell)
+                        || left_to_team(params, s, team, cell)
+                    {
                         continue;
                     }
                     if visible_only {
@@ -133,14 +156,19 @@ fn search(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValu
         let bound = r as f64 * bsz + 0.5;
         // settle every candidate nearer than anything in the rings not yet visited
         loop {
-            let nearest = st.cands.iter().enumerate().fold(None, |acc: Option<(usize, (f64, usize))>, (k, &c)| {
-                if better(c, acc.map(|a| a.1)) {
-                    Some((k, c))
-                } else {
-                    acc
-                }
-            });
-            let Some((k, (d2, cell))) = nearest else { break };
+            let nearest = st.cands.iter().enumerate().fold(
+                None,
+                |acc: Option<(usize, (f64, usize))>, (k, &c)| {
+                    if better(c, acc.map(|a| a.1)) {
+                        Some((k, c))
+                    } else {
+                        acc
+                    }
+                },
+            );
+            let Some((k, (d2, cell))) = nearest else {
+                break;
+            };
             if d2 > bound * bound && r < max_ring {
                 break;
             }
@@ -154,14 +182,25 @@ fn search(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValu
     best.map(|(_, cell)| cell)
 }
 
-pub fn sense(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptValue>, out: &mut PerceptValue) {
+pub fn sense(
+    params: &[f64],
+    s: &Sensors,
+    st: &mut State,
+    team: Option<&PerceptValue>,
+    out: &mut PerceptValue,
+) {
     let give_up = params[2] as u64;
     let ignore_for = params[3] as u64;
     if let Some(cell) = st.target {
         // a teammate with a lower id claiming the same area keeps it (two that chose at once settle)
         let yield_to_team = team.is_some_and(|t| {
             let c = s.dirt.centre(cell);
-            t.team.iter().any(|h| h.sender < s.me && h.claim.is_some_and(|k| (s.dirt.centre(k as usize) - c).norm2() <= params[4] * params[4]))
+            t.team.iter().any(|h| {
+                h.sender < s.me
+                    && h.claim.is_some_and(|k| {
+                        (s.dirt.centre(k as usize) - c).norm2() <= params[4] * params[4]
+                    })
+            })
         });
         if !s.dirt.is_dirty(cell) || yield_to_team {
             st.target = None;
@@ -178,7 +217,9 @@ pub fn sense(params: &[f64], s: &Sensors, st: &mut State, team: Option<&PerceptV
     }
     st.pursued += 1;
     out.goal_cell = st.target;
-    out.goal = st.target.map(|c| s.dirt.approach(c).expect("dirty cells are cleanable") - s.position);
+    out.goal = st
+        .target
+        .map(|c| s.dirt.approach(c).expect("dirty cells are cleanable") - s.position);
 }
 
 #[cfg(test)]
@@ -207,11 +248,23 @@ mod tests {
 
     /// Brute force reference: the nearest dirty visible cell, ties to the lowest index.
     fn brute(w: &World, d: &DirtGrid, p: Vec2, range: f64, visible_only: bool) -> Option<usize> {
-        let s = Sensors { world: w, dirt: d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        let s = Sensors {
+            world: w,
+            dirt: d,
+            position: p,
+            heading_dir: Vec2::from_angle(0.0),
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
             .map(|c| ((d.centre(c) - p).norm2(), c))
-            .filter(|(dist2, c)| *dist2 <= range * range && (!visible_only || visible(&s, p, d.approach(*c).unwrap())))
+            .filter(|(dist2, c)| {
+                *dist2 <= range * range
+                    && (!visible_only || visible(&s, p, d.approach(*c).unwrap()))
+            })
             .min_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)))
             .map(|(_, c)| c)
     }
@@ -223,25 +276,73 @@ mod tests {
         let mut st = State::default();
         let mut out = PerceptValue::default();
         let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0];
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(8.0, 3.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        let s = Sensors {
+            world: &w,
+            dirt: &d,
+            position: Vec2::new(8.0, 3.5),
+            heading_dir: Vec2::from_angle(0.0),
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
         assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
         let mut st = State::default();
-        sense(&[2.0, 1.0, 200.0, 300.0, 2.0, 0.0], &s, &mut st, None, &mut out);
+        sense(
+            &[2.0, 1.0, 200.0, 300.0, 2.0, 0.0],
+            &s,
+            &mut st,
+            None,
+            &mut out,
+        );
         assert_eq!(out.goal, None, "2.5 away is out of a range of 2");
     }
 
     #[test]
     fn dirt_behind_an_obstacle_is_not_visible() {
-        let (w, mut d) = setup(vec![Circle { x: 10.0, y: 10.0, r: 2.0 }]);
+        let (w, mut d) = setup(vec![Circle {
+            x: 10.0,
+            y: 10.0,
+            r: 2.0,
+        }]);
         clean_all_but(&mut d, &[(13, 10), (2, 20)]);
-        let s = Sensors { world: &w, dirt: &d, position: Vec2::new(6.0, 10.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        let s = Sensors {
+            world: &w,
+            dirt: &d,
+            position: Vec2::new(6.0, 10.5),
+            heading_dir: Vec2::from_angle(0.0),
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         let mut out = PerceptValue::default();
-        sense(&[30.0, 1.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
-        assert_eq!(out.goal_cell, Some(20 * 32 + 2), "the nearer cell at (13, 10) is hidden");
-        sense(&[30.0, 0.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
-        assert_eq!(out.goal_cell, Some(10 * 32 + 13), "without visibility it is taken");
+        sense(
+            &[30.0, 1.0, 200.0, 300.0, 2.0, 0.0],
+            &s,
+            &mut State::default(),
+            None,
+            &mut out,
+        );
+        assert_eq!(
+            out.goal_cell,
+            Some(20 * 32 + 2),
+            "the nearer cell at (13, 10) is hidden"
+        );
+        sense(
+            &[30.0, 0.0, 200.0, 300.0, 2.0, 0.0],
+            &s,
+            &mut State::default(),
+            None,
+            &mut out,
+        );
+        assert_eq!(
+            out.goal_cell,
+            Some(10 * 32 + 13),
+            "without visibility it is taken"
+        );
     }
 
     #[test]
@@ -251,7 +352,16 @@ mod tests {
         let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0];
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let mut s = Sensors { world: &w, dirt: &d, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        let mut s = Sensors {
+            world: &w,
+            dirt: &d,
+            position: Vec2::new(4.5, 5.5),
+            heading_dir: Vec2::from_angle(0.0),
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
         // the robot moves nearer to the other cell: the target is held
@@ -268,19 +378,71 @@ mod tests {
 
     #[test]
     fn indexed_search_matches_brute_force() {
-        let (w, mut d) = setup(vec![Circle { x: 10.0, y: 10.0, r: 2.0 }, Circle { x: 20.0, y: 22.0, r: 3.0 }]);
+        let (w, mut d) = setup(vec![
+            Circle {
+                x: 10.0,
+                y: 10.0,
+                r: 2.0,
+            },
+            Circle {
+                x: 20.0,
+                y: 22.0,
+                r: 3.0,
+            },
+        ]);
         // a scattered dirt pattern
-        let keep: Vec<(usize, usize)> = (0..32 * 32).filter(|k| (k * 7919) % 13 == 0).map(|k| (k % 32, k / 32)).collect();
+        let keep: Vec<(usize, usize)> = (0..32 * 32)
+            .filter(|k| (k * 7919) % 13 == 0)
+            .map(|k| (k % 32, k / 32))
+            .collect();
         clean_all_but(&mut d, &keep);
-        for (k, p) in [(1.0, 1.0), (12.8, 10.0), (20.0, 18.0), (30.0, 30.0), (16.0, 2.0)].iter().enumerate() {
+        for (k, p) in [
+            (1.0, 1.0),
+            (12.8, 10.0),
+            (20.0, 18.0),
+            (30.0, 30.0),
+            (16.0, 2.0),
+        ]
+        .iter()
+        .enumerate()
+        {
             let p = Vec2::new(p.0, p.1);
             for range in [3.0, 7.5, 100.0] {
-                let s = Sensors { world: &w, dirt: &d, position: p, heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+                let s = Sensors {
+                    world: &w,
+                    dirt: &d,
+                    position: p,
+                    heading_dir: Vec2::from_angle(0.0),
+                    others: &[],
+                    me: 0,
+                    inbox: &[],
+                    t: 0,
+                };
                 let mut out = PerceptValue::default();
-                sense(&[range, 1.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
-                assert_eq!(out.goal_cell, brute(&w, &d, p, range, true), "case {k}, range {range}");
-                sense(&[range, 0.0, 200.0, 300.0, 2.0, 0.0], &s, &mut State::default(), None, &mut out);
-                assert_eq!(out.goal_cell, brute(&w, &d, p, range, false), "case {k}, range {range}, all");
+                sense(
+                    &[range, 1.0, 200.0, 300.0, 2.0, 0.0],
+                    &s,
+                    &mut State::default(),
+                    None,
+                    &mut out,
+                );
+                assert_eq!(
+                    out.goal_cell,
+                    brute(&w, &d, p, range, true),
+                    "case {k}, range {range}"
+                );
+                sense(
+                    &[range, 0.0, 200.0, 300.0, 2.0, 0.0],
+                    &s,
+                    &mut State::default(),
+                    None,
+                    &mut out,
+                );
+                assert_eq!(
+                    out.goal_cell,
+                    brute(&w, &d, p, range, false),
+                    "case {k}, range {range}, all"
+                );
             }
         }
     }

@@ -38,14 +38,24 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     ];
     for (dist, dir) in walls {
         if dist - rr <= range {
-            out.obstacles.push(Obstacle { dir, dist, grown_radius: rr, wall: true });
+            out.obstacles.push(Obstacle {
+                dir,
+                dist,
+                grown_radius: rr,
+                wall: true,
+            });
         }
     }
     let mut push_circle = |c: Vec2, grown: f64| {
         let d = c - p;
         let dist = d.norm();
         if dist - grown <= range {
-            out.obstacles.push(Obstacle { dir: d.unit(), dist, grown_radius: grown, wall: false });
+            out.obstacles.push(Obstacle {
+                dir: d.unit(),
+                dist,
+                grown_radius: grown,
+                wall: false,
+            });
         }
     };
     for o in w.near(p, range + rr) {
@@ -72,10 +82,35 @@ mod tests {
 
     #[test]
     fn sees_what_is_in_range_and_nothing_else() {
-        let w = World::new(20.0, 20.0, vec![Circle { x: 10.0, y: 5.0, r: 1.0 }, Circle { x: 18.0, y: 18.0, r: 1.0 }]).unwrap();
+        let w = World::new(
+            20.0,
+            20.0,
+            vec![
+                Circle {
+                    x: 10.0,
+                    y: 5.0,
+                    r: 1.0,
+                },
+                Circle {
+                    x: 18.0,
+                    y: 18.0,
+                    r: 1.0,
+                },
+            ],
+        )
+        .unwrap();
         let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
         let others = [Vec2::new(5.0, 8.0)];
-        let s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(5.0, 5.0), heading_dir: Vec2::from_angle(0.0), others: &others, me: 0, inbox: &[], t: 0 };
+        let s = Sensors {
+            world: &w,
+            dirt: &dirt,
+            position: Vec2::new(5.0, 5.0),
+            heading_dir: Vec2::from_angle(0.0),
+            others: &others,
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);
         // left wall (gap 4.5) and bottom wall (gap 4.5) are out; the circle at x=10 (gap 3.5) and the robot (gap 2) in

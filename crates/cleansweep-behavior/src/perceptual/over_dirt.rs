@@ -31,8 +31,14 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let d = u * len;
     let mut frac: f64 = 1.0;
     let end = p + d;
-    let (ylo, yhi) = (p.y.min(end.y) - w.robot_radius, p.y.max(end.y) + w.robot_radius);
-    for o in w.near_x(p.x.min(end.x) - w.robot_radius, p.x.max(end.x) + w.robot_radius) {
+    let (ylo, yhi) = (
+        p.y.min(end.y) - w.robot_radius,
+        p.y.max(end.y) + w.robot_radius,
+    );
+    for o in w.near_x(
+        p.x.min(end.x) - w.robot_radius,
+        p.x.max(end.x) + w.robot_radius,
+    ) {
         if o.y + o.r < ylo || o.y - o.r > yhi {
             continue;
         }
@@ -73,23 +79,49 @@ mod tests {
 
     #[test]
     fn looks_under_and_ahead_but_not_through_obstacles() {
-        let w = World::new(20.0, 10.0, vec![Circle { x: 10.0, y: 5.5, r: 1.0 }]).unwrap();
+        let w = World::new(
+            20.0,
+            10.0,
+            vec![Circle {
+                x: 10.0,
+                y: 5.5,
+                r: 1.0,
+            }],
+        )
+        .unwrap();
         let mut dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.5, 5.5)]));
         // clean the row y in [5, 6) up to x = 8
         dirt.clean_segment(Vec2::new(0.5, 5.5), Vec2::new(7.5, 5.5), 0.5);
         // leave only cells well beyond the obstacle dirty in that row
-        let mut s = Sensors { world: &w, dirt: &dirt, position: Vec2::new(4.5, 5.5), heading_dir: Vec2::from_angle(0.0), others: &[], me: 0, inbox: &[], t: 0 };
+        let mut s = Sensors {
+            world: &w,
+            dirt: &dirt,
+            position: Vec2::new(4.5, 5.5),
+            heading_dir: Vec2::from_angle(0.0),
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+        };
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);
         assert!(!out.flag, "clean under the robot");
         sense(&[3.0], &s, &mut out);
-        assert!(!out.flag, "cell 8's centre is 1.0 beyond the end of a 3-unit look");
+        assert!(
+            !out.flag,
+            "cell 8's centre is 1.0 beyond the end of a 3-unit look"
+        );
         sense(&[3.6], &s, &mut out);
-        assert!(out.flag, "cell 8's centre is 0.4 beyond the end of a 3.6-unit look");
+        assert!(
+            out.flag,
+            "cell 8's centre is 0.4 beyond the end of a 3.6-unit look"
+        );
         s.heading_dir = Vec2::from_angle(std::f64::consts::PI);
         sense(&[3.6], &s, &mut out);
         assert!(!out.flag, "behind is clean");
         // ahead of the obstacle: the clear stretch ends at x = 8.5
-        assert!((clear_distance(&s, Vec2::new(4.5, 5.5), Vec2::new(1.0, 0.0), 10.0) - 4.0).abs() < 1e-9);
+        assert!(
+            (clear_distance(&s, Vec2::new(4.5, 5.5), Vec2::new(1.0, 0.0), 10.0) - 4.0).abs() < 1e-9
+        );
     }
 }

@@ -20,6 +20,12 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let p = s.position;
     let u = s.heading_dir;
-    let end = if params[0] > 0.0 { p + u * clear_distance(s, p, u, params[0]) } else { p };
-    out.flag = s.dirt.any_unmopped_near_segment(p, end, s.world.swath_width / 2.0);
+    let end = if params[0] > 0.0 {
+        p + u * clear_distance(s, p, u, params[0])
+    } else {
+        p
+    };
+    out.flag = s
+        .dirt
+        .any_unmopped_near_segment(p, end, s.world.swath_width / 2.0);
 }

@@ -6,7 +6,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 fn usage(msg: &str) -> ! {
-    eprintln!("sweep-fuzz: error: {msg}\nusage: sweep-fuzz [--iterations N] [--seed S] [--corpus DIR]...");
+    eprintln!(
+        "sweep-fuzz: error: {msg}\nusage: sweep-fuzz [--iterations N] [--seed S] [--corpus DIR]..."
+    );
     std::process::exit(2);
 }
 
@@ -17,10 +19,21 @@ fn main() {
     let mut dirs = vec![root.join("../../behaviors"), root.join("tests/diagnostics")];
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
-        let mut val = |name: &str| args.next().unwrap_or_else(|| usage(&format!("{name} needs a value")));
+        let mut val = |name: &str| {
+            args.next()
+                .unwrap_or_else(|| usage(&format!("{name} needs a value")))
+        };
         match a.as_str() {
-            "--iterations" => iterations = val("--iterations").parse().unwrap_or_else(|_| usage("--iterations must be a whole number")),
-            "--seed" => seed = val("--seed").parse().unwrap_or_else(|_| usage("--seed must be a whole number")),
+            "--iterations" => {
+                iterations = val("--iterations")
+                    .parse()
+                    .unwrap_or_else(|_| usage("--iterations must be a whole number"))
+            }
+            "--seed" => {
+                seed = val("--seed")
+                    .parse()
+                    .unwrap_or_else(|_| usage("--seed must be a whole number"))
+            }
             "--corpus" => dirs.push(PathBuf::from(val("--corpus"))),
             "-h" | "--help" => {
                 println!("sweep-fuzz: fuzz the cleansweep behavior language (generated and mutated inputs)\n\n  --iterations N   inputs to try (default 1000000)\n  --seed S         the generator's seed (default 1)\n  --corpus DIR     another folder of .sweep files to mutate");
@@ -44,7 +57,10 @@ fn main() {
     let t0 = Instant::now();
     let r = cleansweep_lang::fuzz::run(iterations, seed, &corpus, |i| {
         if i % 100_000 == 0 && i > 0 {
-            eprintln!("  {i} inputs, {:.0}/s", i as f64 / t0.elapsed().as_secs_f64());
+            eprintln!(
+                "  {i} inputs, {:.0}/s",
+                i as f64 / t0.elapsed().as_secs_f64()
+            );
         }
     });
     let secs = t0.elapsed().as_secs_f64();
