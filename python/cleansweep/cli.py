@@ -328,6 +328,78 @@ def cmd_reproduce(a) -> int:
     return 0
 
 
+def cmd_sweep(a) -> int:
+    from cleansweep.sweep import load_experiment
+    from cleansweep.sweep.runner import sweep
+
+    exp = load_experiment(a.file)
+    if a.paths:
+        from cleansweep import _core
+
+        for c in {c.behavior: c for c in exp.combos}.values():
+            print(f"{c.behavior}:")
+            for p in _core.override_paths(c.behavior_text):
+                print(f"  {p}")
+        return 0
+    n = len(exp.jobs())
+    if not a.quiet:
+        print(f"{exp.name}: {len(exp.combos)} combinations x {len(exp.seeds)} seeds = {n} runs -> {a.out}")
+    r = sweep(exp, Path(a.out), executor=a.executor, workers=a.workers, address=a.address, new=a.new, quiet=a.quiet)
+    if not a.quiet:
+        over = r["wall_seconds"] * r["workers"] - r["run_seconds"]
+        share = over / max(r["wall_seconds"] * r["workers"], 1e-9)
+        print(
+            f"ran {r['ran']} runs ({r['skipped']} already done) in {r['wall_seconds']:.1f} s on {r['workers']} workers "
+            f"({r['ran'] / max(r['wall_seconds'], 1e-9):.0f} runs/s; executor and database overhead {share:.1%} of the workers' time)"
+        )
+    return 0
+
+
+def cmd_report(a) -> int:
+    import numpy as np
+
+    from cleansweep.sweep.report import compare, load_frame, markdown_table, plots, summarize
+
+    df = load_frame(Path(a.dir))
+    if df.empty:
+        return _fail(f"{a.dir}: no finished runs yet")
+    t = summarize(df)
+    out = Path(a.dir)
+    md = out / "report.md"
+    csv = out / "report.csv"
+    t.to_csv(csv, index=False)
+    files = plots(df, t, out / "plots")
+    lines = [f"# Sweep report: {a.dir}", "", f"{len(df)} runs in {len(t)} combinations.", "", markdown_table(t)]
+    if len(t) > 1:
+        base = int(t.combo.iloc[0])
+        lines += ["", f"## Against combination {base}", "", "| combination | median | baseline median | Cliff's delta | Mann-Whitney p |", "|---|---|---|---|---|"]
+        from cleansweep.sweep import StoreError as _SE
+
+        for c in t.combo.iloc[1:]:
+            try:
+                r = compare(df, int(c), base)
+            except _SE:
+                lines.append(f"| {int(c)} | - | - | - | - (no finished runs) |")
+                continue
+            lines.append(f"| {int(c)} | {r['median_a']:,.0f} | {r['median_b']:,.0f} | {r['cliffs_delta']:+.2f} | {r['mann_whitney_p']:.3g} |")
+    lines += ["", "## Plots", ""] + [f"![{f.stem}](plots/{f.name})" for f in files]
+    md.write_text("\n".join(lines) + "\n")
+    if a.compare:
+        r = compare(df, a.compare[0], a.compare[1])
+        print(f"combination {r['a']} vs {r['b']}: medians {r['median_a']:,.0f} vs {r['median_b']:,.0f}, Cliff's delta {r['cliffs_delta']:+.2f}, Mann-Whitney p = {r['mann_whitney_p']:.3g}")
+    from rich.console import Console
+    from rich.table import Table
+
+    tab = Table(title=f"{a.dir}: {len(df)} runs")
+    for col in t.columns:
+        tab.add_column(str(col), justify="right")
+    for _, r in t.iterrows():
+        tab.add_row(*[("-" if isinstance(v, float) and np.isnan(v) else f"{v:.1%}" if c == "vacuum_share" else f"{v:,.0f}" if isinstance(v, float) and abs(v) >= 100 else f"{v:.3g}" if isinstance(v, float) else str(v)) for c, v in r.items()])
+    Console(width=200).print(tab)
+    print(f"wrote {md}, {csv} and {len(files)} plots in {out / 'plots'}")
+    return 0
+
+
 def cmd_verify(a) -> int:
     from cleansweep.verify import verify_run_dir
 
@@ -428,6 +500,29 @@ def build_parser() -> argparse.ArgumentParser:
     fm.add_argument("--check", action="store_true", help="change nothing; exit 1 if a file is not in the canonical layout")
     fm.add_argument("--stdout", action="store_true", help="print the formatted text instead of rewriting")
     fm.set_defaults(func=cmd_fmt)
+
+    sw = sub.add_parser("sweep", help="run every combination and seed of an experiment file into a results database", description=(
+        "Run every combination and seed of an experiment (TOML; see experiments/) in parallel, writing each finished run "
+        "into DIR/results.sqlite at once. Run it again to resume: only what is missing runs. A changed experiment is "
+        "refused for that DIR unless --new."))
+    sw.add_argument("file", help="the experiment file (TOML)")
+    sw.add_argument("--out", required=True, metavar="DIR", help="the sweep's folder")
+    sw.add_argument("--executor", choices=("embedded", "ray"), default="embedded", help="embedded (threads here; default) or ray")
+    sw.add_argument("--address", help="an existing Ray cluster's address (with --executor ray; default: start a local one)")
+    sw.add_argument("--workers", type=_nonneg_int("--workers"), default=0, help="parallel runs (default: every core)")
+    sw.add_argument("--new", action="store_true", help="keep an older experiment's results aside and start anew")
+    sw.add_argument("--paths", action="store_true", help="list the override paths of the experiment's behaviors and exit")
+    sw.add_argument("--quiet", action="store_true", help="no progress bar")
+    sw.set_defaults(func=cmd_sweep)
+
+    rpt = sub.add_parser("report", help="tables and plots of a sweep's results", description=(
+        "Summarize a sweep: per combination the runs, completed runs, median and mean time to clean with 95% bootstrap "
+        "confidence intervals, vacuum share, coverage milestones and the ratio to the lower bound; in the terminal, as "
+        "DIR/report.md and DIR/report.csv, with plots in DIR/plots. Every combination is compared with the first "
+        "(Cliff's delta, Mann-Whitney U)."))
+    rpt.add_argument("dir", metavar="DIR")
+    rpt.add_argument("--compare", nargs=2, type=int, metavar=("A", "B"), help="compare two combinations by index")
+    rpt.set_defaults(func=cmd_report)
 
     rp = sub.add_parser("reproduce", help="re-run the paper's experiments over many seeds and write the report", description=(
         "Run one agent, three agents without communication and at each communication level (none, state, goal), and "

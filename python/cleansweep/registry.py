@@ -29,3 +29,11 @@ def task_parameters() -> list[dict]:
         {"name": n, "doc": d, "min": lo, "max": hi, "whole": w, "paper": v}
         for n, d, lo, hi, w, v in _core.task_parameters()
     ]
+
+
+def suggest_name(wrong: str, names) -> str:
+    """` (did you mean `x`?)` for the closest of `names`, or nothing."""
+    import difflib
+
+    m = difflib.get_close_matches(wrong, list(names), n=1, cutoff=0.6)
+    return f" (did you mean `{m[0]}`?)" if m else ""

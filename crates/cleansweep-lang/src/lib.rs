@@ -41,9 +41,18 @@ pub struct Compiled {
 
 /// Lex, parse, check and lower `src`.
 pub fn compile(src: &str) -> Compiled {
+    compile_with(src, &[]).0
+}
+
+/// [`compile`] with parameter overrides by path, and the paths that matched nothing:
+/// `STMT.param` sets a parameter of the schema statement `STMT` (`b1.sphere`, `dd.range`);
+/// `ASSEM.MEMBER.gain` sets the gain of member `MEMBER` in the assemblage statement `ASSEM`
+/// (`A_f.b2.gain`). Overridden values are checked like written ones.
+pub fn compile_with(src: &str, overrides: &[(String, f64)]) -> (Compiled, Vec<String>) {
     let (toks, mut diags) = lexer::lex(src);
-    let (file, pd) = parser::parse(&toks);
+    let (mut file, pd) = parser::parse(&toks);
     diags.extend(pd);
+    let unused = apply_overrides(&mut file, overrides);
     let (graph, root, cd) = check::Checker::new(&file).run();
     diags.extend(cd);
     diags.sort_by_key(|d| (d.span.start, d.span.end));
@@ -52,9 +61,89 @@ pub fn compile(src: &str) -> Compiled {
     } else {
         graph
     };
-    Compiled {
-        graph,
-        root,
-        diagnostics: diags,
+    (
+        Compiled {
+            graph,
+            root,
+            diagnostics: diags,
+        },
+        unused,
+    )
+}
+
+/// Every override path a file offers: `STMT.param` for each parameter of each schema statement, and
+/// `ASSEM.MEMBER.gain` for each named member of each assemblage statement.
+pub fn override_paths(src: &str) -> Vec<String> {
+    let (toks, _) = lexer::lex(src);
+    let (file, _) = parser::parse(&toks);
+    let mut out = Vec::new();
+    for s in &file.stmts {
+        match &s.value {
+            ast::Expr::Call(c) => {
+                if let Some(spec) = cleansweep_behavior::registry::schema(&c.schema.name) {
+                    out.extend(
+                        spec.params
+                            .iter()
+                            .map(|p| format!("{}.{}", s.name.name, p.name)),
+                    );
+                }
+            }
+            ast::Expr::Assemblage(a) => {
+                for m in &a.members {
+                    if let ast::Expr::Name(n) = &m.expr {
+                        out.push(format!("{}.{}.gain", s.name.name, n.name));
+                    }
+                }
+            }
+            ast::Expr::Name(_) => {}
+        }
     }
+    out
+}
+
+fn apply_overrides(file: &mut ast::File, overrides: &[(String, f64)]) -> Vec<String> {
+    let mut unused = Vec::new();
+    for (path, v) in overrides {
+        let parts: Vec<&str> = path.split('.').collect();
+        let text = format!("{v}");
+        let mut hit = false;
+        for s in file.stmts.iter_mut().filter(|s| s.name.name == parts[0]) {
+            match (&mut s.value, parts.len()) {
+                (ast::Expr::Call(c), 2) => {
+                    let span = c.schema.span.clone();
+                    let key = parts[1];
+                    let known = cleansweep_behavior::registry::schema(&c.schema.name)
+                        .is_some_and(|spec| spec.param(key).is_some());
+                    if !known {
+                        continue;
+                    }
+                    match c.params.iter_mut().find(|p| p.key.name == key) {
+                        Some(p) => p.value = ast::Value::Number(*v, text.clone(), p.value.span()),
+                        None => c.params.push(ast::Param {
+                            key: ast::Ident {
+                                name: key.to_string(),
+                                span: span.clone(),
+                            },
+                            value: ast::Value::Number(*v, text.clone(), span),
+                        }),
+                    }
+                    hit = true;
+                }
+                (ast::Expr::Assemblage(a), 3) if parts[2] == "gain" => {
+                    for m in a.members.iter_mut() {
+                        if matches!(&m.expr, ast::Expr::Name(n) if n.name == parts[1]) {
+                            let span = m.span.start..m.span.start;
+                            m.gain = Some((*v, text.clone(), span));
+                            hit = true;
+                        }
+                    }
+                }
+                _ => {}
+            }
+        }
+        if !hit {
+            unused.push(path.clone());
+        }
+    }
+    unused
 }

@@ -55,3 +55,31 @@ fn syntax_errors_are_refused() {
     let e = format("b = noise(\n").unwrap_err();
     assert!(e.iter().any(|d| d.code == "E002"));
 }
+
+#[test]
+fn overrides_by_path() {
+    let src = "b1 = noise(persistence: 10)\nb2 = vacuum_dirt()\nA_f = [@sum 0.5*b1, b2]\n";
+    let (c, unused) = cleansweep_lang::compile_with(
+        src,
+        &[
+            ("b1.gain".into(), 2.0),
+            ("A_f.b1.gain".into(), 0.25),
+            ("A_f.b2.gain".into(), 3.0),
+            ("b9.gain".into(), 1.0),
+            ("b1.speed".into(), 1.0),
+        ],
+    );
+    assert_eq!(unused, vec!["b9.gain".to_string(), "b1.speed".to_string()]);
+    let tree = c.graph.unwrap().tree();
+    assert!(
+        tree.contains("0.25* b1 = noise(gain: 2, persistence: 10)"),
+        "{tree}"
+    );
+    assert!(tree.contains("3* b2 = vacuum_dirt"), "{tree}");
+    let (c, _) = cleansweep_lang::compile_with(src, &[("b1.persistence".into(), 0.5)]);
+    assert!(c.diagnostics.iter().any(|d| d.code == "E205"));
+    let paths = cleansweep_lang::override_paths(src);
+    assert!(
+        paths.contains(&"b1.persistence".to_string()) && paths.contains(&"A_f.b2.gain".to_string())
+    );
+}

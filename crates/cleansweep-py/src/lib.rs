@@ -98,6 +98,20 @@ fn compile_behavior(src: &str, path: &str) -> (Option<PyBehavior>, String, Strin
     )
 }
 
+/// Compile with overrides by path: (behavior or None, records, rendered, root, override paths that matched nothing).
+#[pyfunction]
+fn compile_behavior_with(src: &str, path: &str, overrides: Vec<(String, f64)>) -> (Option<PyBehavior>, String, String, Option<String>, Vec<String>) {
+    let (c, unused) = cleansweep_lang::compile_with(src, &overrides);
+    let rendered = cleansweep_lang::render_all(&c.diagnostics, path, src);
+    (c.graph.map(|graph| PyBehavior { graph }), records(&c.diagnostics, path, src), rendered, c.root, unused)
+}
+
+/// Every override path a behavior text offers.
+#[pyfunction]
+fn override_paths(src: &str) -> Vec<String> {
+    cleansweep_lang::override_paths(src)
+}
+
 /// Format behavior text: (formatted text or None, diagnostics as JSON records, rendered diagnostics).
 #[pyfunction]
 fn format_behavior(src: &str, path: &str) -> (Option<String>, String, String) {
@@ -536,6 +550,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(task_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(compile_behavior, m)?)?;
     m.add_function(wrap_pyfunction!(format_behavior, m)?)?;
+    m.add_function(wrap_pyfunction!(compile_behavior_with, m)?)?;
+    m.add_function(wrap_pyfunction!(override_paths, m)?)?;
     m.add_function(wrap_pyfunction!(diagnostic_codes, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -1,0 +1,250 @@
+"""Experiment files: a TOML description of a grid (and optionally a random search) of runs.
+
+```toml
+[experiment]
+name = "paper gains"
+seeds = 30              # seeds 0..29 (seed_start shifts them)
+max_steps = 100000
+
+[grid]
+behavior = ["../behaviors/vacuum.sweep"]   # relative to this file
+world = ["paper"]
+agents = [1, 3]
+
+[grid.comm]             # the message medium, each a list (optional)
+loss = [0.0, 0.2]
+
+[grid.overrides]        # behavior parameters by path (see `cleansweep sweep --paths FILE`)
+"A_f.b2.gain" = [0.5, 1.0]
+
+[search]                # optional: a random search over ranges, on top of the grid
+trials = 40
+seed = 1
+[search.params]
+"b1.gain" = [0.2, 2.0]          # uniform in the range
+"b2.persistence" = [5, 150]     # whole numbers when both ends are
+```
+
+Every combination of the grid's lists (times every search trial) is a *combination*; with every seed it is
+the experiment. Errors name the file, the line and what is wrong, before anything runs (tomllib parses; key
+lines are found in the text, since TOML parsers do not keep positions).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import random
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from cleansweep._core import CleansweepError
+
+
+class ExperimentError(CleansweepError):
+    """An experiment file is malformed."""
+
+
+WORLDS = ("paper",)
+COMM_KEYS = ("range", "delay", "loss")
+
+
+@dataclass
+class Combination:
+    behavior: str  # path to the behavior file
+    behavior_text: str
+    world: str
+    agents: int
+    comm: dict = field(default_factory=dict)
+    overrides: dict = field(default_factory=dict)
+    max_steps: int = 100_000
+
+    def settings(self) -> dict:
+        """What defines the combination (its id is a hash of this)."""
+        return {
+            "behavior": self.behavior,
+            "behavior_sha": hashlib.sha256(self.behavior_text.encode()).hexdigest()[:16],
+            "world": self.world,
+            "agents": self.agents,
+            "comm": dict(sorted(self.comm.items())),
+            "overrides": dict(sorted(self.overrides.items())),
+            "max_steps": self.max_steps,
+        }
+
+    @property
+    def id(self) -> str:
+        return hashlib.sha256(json.dumps(self.settings(), sort_keys=True).encode()).hexdigest()[:16]
+
+
+@dataclass
+class Experiment:
+    path: Path
+    text: str
+    name: str
+    seeds: list[int]
+    combos: list[Combination]
+
+    @property
+    def sha(self) -> str:
+        payload = {"seeds": self.seeds, "combos": [c.settings() for c in self.combos]}
+        return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+
+    def jobs(self) -> list[tuple[Combination, int]]:
+        return [(c, s) for c in self.combos for s in self.seeds]
+
+
+def _line_of(text: str, key: str, table: str | None = None) -> int:
+    """The 1-based line where `key` is assigned (inside `[table]` if given); 1 if not found."""
+    lines = text.splitlines()
+    current = None
+    pat = re.compile(r'^\s*("?)' + re.escape(key) + r'\1\s*=')
+    for i, line in enumerate(lines, start=1):
+        m = re.match(r"^\s*\[([^\]]+)\]", line)
+        if m:
+            current = m.group(1).strip()
+            continue
+        if pat.match(line) and (table is None or current == table):
+            return i
+    return 1
+
+
+def load(path: str | Path) -> Experiment:
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ExperimentError(f"{path}: no such experiment file") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ExperimentError(f"{path}: cannot read: {e}") from None
+    return parse(text, path)
+
+
+def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
+    def fail(msg: str, key: str | None = None, table: str | None = None, line: int | None = None):
+        ln = line if line is not None else (_line_of(text, key, table) if key else 1)
+        raise ExperimentError(f"{path}:{ln}: {msg}")
+
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        m = re.search(r"line (\d+)", str(e))
+        fail(f"not valid TOML: {e}", line=int(m.group(1)) if m else 1)
+    known_top = {"experiment", "grid", "search"}
+    for k in doc:
+        if k not in known_top:
+            fail(f"unknown table or key `{k}` (an experiment has [experiment], [grid] and optionally [search])", key=k, line=_table_line(text, k))
+    exp = doc.get("experiment", {})
+    for k in exp:
+        if k not in ("name", "seeds", "seed_start", "max_steps"):
+            fail(f"unknown key `{k}` in [experiment] (known: name, seeds, seed_start, max_steps)", k, "experiment")
+    name = exp.get("name", path.stem)
+    seeds = exp.get("seeds", 30)
+    start = exp.get("seed_start", 0)
+    max_steps = exp.get("max_steps", 100_000)
+    for key, v, lo, hi in (("seeds", seeds, 1, 1_000_000), ("seed_start", start, 0, 2**63), ("max_steps", max_steps, 1, 100_000_000)):
+        if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
+            fail(f"`{key}` must be a whole number in {lo}..={hi}, got {v!r}", key, "experiment")
+    grid = doc.get("grid", {})
+    for k in grid:
+        if k not in ("behavior", "world", "agents", "comm", "overrides"):
+            fail(f"unknown key `{k}` in [grid] (known: behavior, world, agents, comm, overrides)", k, "grid")
+
+    def as_list(key, default, table="grid", src=grid):
+        v = src.get(key, default)
+        return v if isinstance(v, list) else [v]
+
+    behaviors = as_list("behavior", [str(Path(__file__).resolve().parent.parent / "behaviors" / "vacuum.sweep")])
+    texts = {}
+    for b in behaviors:
+        if not isinstance(b, str):
+            fail(f"`behavior` entries must be file paths, got {b!r}", "behavior", "grid")
+        p = (path.parent / b) if not Path(b).is_absolute() else Path(b)
+        try:
+            texts[b] = p.read_text(encoding="utf-8")
+        except OSError:
+            fail(f"behavior file `{b}` not found (looked for {p})", "behavior", "grid")
+    worlds = as_list("world", ["paper"])
+    for w in worlds:
+        if w not in WORLDS:
+            fail(f"unknown world `{w}` (worlds: {', '.join(WORLDS)})", "world", "grid")
+    agents = as_list("agents", [1])
+    for a in agents:
+        if not isinstance(a, int) or isinstance(a, bool) or not 1 <= a <= 10_000:
+            fail(f"`agents` must be whole numbers in 1..=10000, got {a!r}", "agents", "grid")
+    comm = grid.get("comm", {})
+    if not isinstance(comm, dict):
+        fail("[grid.comm] must be a table of medium parameters", "comm", "grid")
+    for k, v in comm.items():
+        if k not in COMM_KEYS:
+            fail(f"unknown communication parameter `{k}` (the medium has {', '.join(COMM_KEYS)})", k, "grid.comm")
+        for x in v if isinstance(v, list) else [v]:
+            if not isinstance(x, (int, float)) or isinstance(x, bool):
+                fail(f"`{k}` values must be numbers, got {x!r}", k, "grid.comm")
+    overrides = grid.get("overrides", {})
+    if not isinstance(overrides, dict):
+        fail("[grid.overrides] must be a table of parameter paths", "overrides", "grid")
+    search = doc.get("search")
+    search_params = {}
+    trials, sseed = 0, 1
+    if search is not None:
+        for k in search:
+            if k not in ("trials", "seed", "params", "kind"):
+                fail(f"unknown key `{k}` in [search] (known: kind, trials, seed, params)", k, "search")
+        if search.get("kind", "random") != "random":
+            fail(f"unknown search kind `{search.get('kind')}` (kinds: random)", "kind", "search")
+        trials, sseed = search.get("trials", 20), search.get("seed", 1)
+        if not isinstance(trials, int) or not 1 <= trials <= 100_000:
+            fail(f"`trials` must be a whole number in 1..=100000, got {trials!r}", "trials", "search")
+        search_params = search.get("params", {})
+        for k, r in search_params.items():
+            if not (isinstance(r, list) and len(r) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r) and r[0] <= r[1]):
+                fail(f"search range for `{k}` must be [low, high] numbers, got {r!r}", k, "search.params")
+    # every override path must exist in every behavior file
+    from cleansweep import _core
+
+    for table, keys in (("grid.overrides", overrides), ("search.params", search_params)):
+        for k, v in keys.items():
+            if table == "grid.overrides":
+                for x in v if isinstance(v, list) else [v]:
+                    if not isinstance(x, (int, float)) or isinstance(x, bool):
+                        fail(f"override `{k}` values must be numbers, got {x!r}", k, table)
+            for b, t in texts.items():
+                paths = _core.override_paths(t)
+                if k not in paths:
+                    from cleansweep.registry import suggest_name
+
+                    hint = suggest_name(k, paths)
+                    fail(f"override path `{k}` matches nothing in {b}{hint} (paths are STATEMENT.param or ASSEMBLAGE.MEMBER.gain)", k, table)
+    # the grid
+    ov_keys = list(overrides)
+    ov_lists = [v if isinstance(v, list) else [v] for v in overrides.values()]
+    cm_keys = list(comm)
+    cm_lists = [v if isinstance(v, list) else [v] for v in comm.values()]
+    rng = random.Random(sseed)
+    samples = [{}]
+    if search_params:
+        samples = []
+        for _ in range(trials):
+            d = {}
+            for k, (lo, hi) in search_params.items():
+                d[k] = rng.randint(lo, hi) if isinstance(lo, int) and isinstance(hi, int) else round(rng.uniform(lo, hi), 4)
+            samples.append(d)
+    combos = []
+    for b, w, a, cm, ov, sm in itertools.product(behaviors, worlds, agents, itertools.product(*cm_lists), itertools.product(*ov_lists), samples):
+        overrides_all = dict(zip(ov_keys, ov))
+        overrides_all.update(sm)
+        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps))
+    ids = [c.id for c in combos]
+    if len(set(ids)) != len(ids):
+        fail("two combinations are identical (a value is listed twice)", line=1)
+    return Experiment(path, text, name, list(range(start, start + seeds)), combos)
+
+
+def _table_line(text: str, name: str) -> int:
+    for i, line in enumerate(text.splitlines(), start=1):
+        if re.match(r"^\s*\[" + re.escape(name) + r"[\].]", line) or re.match(r"^\s*" + re.escape(name) + r"\s*=", line):
+            return i
+    return 1

@@ -1,0 +1,206 @@
+import json
+import os
+import random
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import cleansweep
+from cleansweep import sweep
+from cleansweep.sweep import ExperimentError, StoreError
+from conftest import ROOT, assert_clean_error
+
+VAC = ROOT / "behaviors" / "vacuum.sweep"
+
+
+def write_exp(tmp_path, body: str, name="exp.toml") -> Path:
+    p = tmp_path / name
+    p.write_text(body.replace("VAC", str(VAC)))
+    return p
+
+
+SMALL = """
+[experiment]
+name = "small"
+seeds = 3
+max_steps = 100000
+
+[grid]
+behavior = ["VAC"]
+agents = [1]
+
+[grid.overrides]
+"b1.gain" = [0.5, 1.0]
+"""
+
+
+def test_sweep_results_match_single_runs_and_report_is_hand_checked(tmp_path, run_cli):
+    exp = write_exp(tmp_path, SMALL)
+    r = sweep.run(exp, tmp_path / "out")
+    assert r["ran"] == 6 and r["skipped"] == 0
+    df = sweep.load(tmp_path / "out")
+    assert len(df) == 6 and set(df["b1.gain"]) == {0.5, 1.0}
+    for gain in (0.5, 1.0):
+        b = cleansweep.parse_behavior(VAC.read_text().replace("b1 = avoid_static_obstacle(fo, gain: 0.65", f"b1 = avoid_static_obstacle(fo, gain: {gain}"))
+        singles = [cleansweep.run(seed=s, behavior=b).summary for s in range(3)]
+        got = df[df["b1.gain"] == gain].sort_values("seed")
+        assert list(got["time_to_clean"]) == [s["time_to_clean"] for s in singles]
+    # the report's numbers, by hand
+    code, out, err = run_cli("report", tmp_path / "out", "--compare", "0", "1")
+    assert code == 0, err
+    from cleansweep.sweep.report import cliffs_delta as cd
+
+    t0 = df[df["b1.gain"] == 0.5]["time_to_clean"].to_numpy()
+    t1 = df[df["b1.gain"] == 1.0]["time_to_clean"].to_numpy()
+    by_hand = (sum(a > b for a in t0 for b in t1) - sum(a < b for a in t0 for b in t1)) / 9
+    assert f"Cliff's delta {by_hand:+.2f}" in out and cd(t0, t1) == pytest.approx(by_hand)
+    import csv
+
+    rows = list(csv.DictReader((tmp_path / "out" / "report.csv").open()))
+    assert [int(r["runs"]) for r in rows] == [3, 3]
+    for r, gain in zip(rows, (0.5, 1.0)):
+        g = df[df["b1.gain"] == gain]
+        assert float(r["median_time"]) == np.median(g["time_to_clean"])
+        assert float(r["mean_time"]) == pytest.approx(np.mean(g["time_to_clean"]))
+        assert float(r["vacuum_share"]) == pytest.approx(np.median(g["vacuum_fraction"]))
+        assert int(r["completed"]) == int(g["completed"].sum())
+    from cleansweep.sweep.report import cliffs_delta
+
+    assert cliffs_delta([1, 2, 3], [1, 2, 3]) == 0.0
+    assert cliffs_delta([5, 6], [1, 2]) == 1.0
+    assert cliffs_delta([1, 4], [2, 3]) == 0.0
+    assert (tmp_path / "out" / "report.md").read_text().count("|") > 20
+    assert (tmp_path / "out" / "plots" / "coverage.png").exists()
+    # nothing left to do: a second run skips everything
+    r2 = sweep.run(exp, tmp_path / "out")
+    assert r2["ran"] == 0 and r2["skipped"] == 6
+
+
+def test_parallel_and_sequential_agree(tmp_path):
+    exp = write_exp(tmp_path, SMALL.replace("seeds = 3", "seeds = 6"))
+    sweep.run(exp, tmp_path / "one", workers=1)
+    sweep.run(exp, tmp_path / "two", workers=2)
+    a = sweep.load(tmp_path / "one").drop(columns=["seconds"])
+    b = sweep.load(tmp_path / "two").drop(columns=["seconds"])
+    assert a.to_json() == b.to_json()
+
+
+def test_ray_executor_equals_embedded(tmp_path):
+    exp = write_exp(tmp_path, SMALL)
+    sweep.run(exp, tmp_path / "embedded")
+    sweep.run(exp, tmp_path / "ray", executor="ray", workers=2)
+    a = sweep.load(tmp_path / "embedded").drop(columns=["seconds"])
+    b = sweep.load(tmp_path / "ray").drop(columns=["seconds"])
+    assert a.to_json() == b.to_json()
+
+
+KILLABLE = """
+[experiment]
+name = "killable"
+seeds = 200
+max_steps = 100000
+
+[grid]
+behavior = ["VAC"]
+agents = [1]
+
+[grid.overrides]
+"b1.gain" = [0.5, 0.65, 0.8, 1.0, 1.2]
+"""
+
+
+def _rows(db: Path):
+    con = sqlite3.connect(db)
+    assert con.execute("PRAGMA integrity_check").fetchone()[0] == "ok"
+    rows = con.execute("SELECT combo, seed, summary FROM runs").fetchall()
+    con.close()
+    assert len(rows) == len({(c, s) for c, s, _ in rows}), "a run is duplicated"
+    return rows
+
+
+def test_resume_after_kill_at_random_points(tmp_path):
+    exp = write_exp(tmp_path, KILLABLE)
+    out = tmp_path / "killed"
+    rng = random.Random(5)
+    counts = []
+    for _ in range(3):
+        p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        time.sleep(rng.uniform(0.7, 1.2))
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        if (out / "results.sqlite").exists():
+            counts.append(len(_rows(out / "results.sqlite")))
+    assert counts and counts == sorted(counts), counts
+    assert counts[-1] < 1000, "the sweep finished before it could be killed; make it longer"
+    code = subprocess.run([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"]).returncode
+    assert code == 0
+    resumed = _rows(out / "results.sqlite")
+    assert len(resumed) == 1000
+    sweep.run(exp, tmp_path / "clean")
+    whole = _rows(tmp_path / "clean" / "results.sqlite")
+    assert sorted(resumed) == sorted(whole), "a resumed sweep differs from an uninterrupted one"
+
+
+@pytest.mark.parametrize(
+    "body, needles",
+    [
+        ("[experiment\nseeds = 3\n", ["exp.toml:1:", "not valid TOML"]),
+        ("[experiment]\nseeds = 3\nseedz = 4\n", ["exp.toml:3:", "unknown key `seedz`"]),
+        ("[experiment]\nseeds = -3\n", ["exp.toml:2:", "`seeds` must be"]),
+        ('[grid]\nbehavior = ["VAC"]\n[grid.overrides]\n"b1.gian" = [1]\n', ["exp.toml:4:", "override path `b1.gian` matches nothing", "did you mean `b1.gain`?"]),
+        ('[grid]\nbehavior = ["nope.sweep"]\n', ["exp.toml:2:", "behavior file `nope.sweep` not found"]),
+        ("[grid]\nagents = [0]\n", ["exp.toml:2:", "`agents` must be"]),
+        ("[grid.comm]\nlag = [1]\n", ["exp.toml:2:", "unknown communication parameter `lag`"]),
+        ('[search]\ntrials = 5\n[search.params]\n"b1.gain" = [2, 1]\n', ["exp.toml:4:", "search range for `b1.gain`"]),
+    ],
+)
+def test_bad_experiment_files_name_file_and_line(tmp_path, run_cli, body, needles):
+    exp = write_exp(tmp_path, body)
+    code, out, err = run_cli("sweep", exp, "--out", tmp_path / "o")
+    assert_clean_error(code, out, err, *needles)
+    assert not (tmp_path / "o").exists(), "nothing runs, nothing is written, before the file is sound"
+
+
+def test_foreign_corrupt_and_changed_databases_are_refused(tmp_path, run_cli):
+    exp = write_exp(tmp_path, SMALL)
+    d = tmp_path / "d"
+    d.mkdir()
+    (d / "results.sqlite").write_text("my thesis notes")
+    code, out, err = run_cli("sweep", exp, "--out", d)
+    assert_clean_error(code, out, err, "not a SQLite database")
+    assert (d / "results.sqlite").read_text() == "my thesis notes"
+    con = sqlite3.connect(d / "other.sqlite")
+    con.execute("CREATE TABLE t (x)")
+    con.commit()
+    con.close()
+    os.replace(d / "other.sqlite", d / "results.sqlite")
+    code, out, err = run_cli("sweep", exp, "--out", d)
+    assert_clean_error(code, out, err, "not a cleansweep sweep")
+    # a sweep's database, then damaged in the middle
+    good = tmp_path / "good"
+    sweep.run(exp, good)
+    raw = bytearray((good / "results.sqlite").read_bytes())
+    raw[100:4000] = b"\x00\xff" * 1950
+    (good / "results.sqlite").write_bytes(bytes(raw))
+    code, out, err = run_cli("sweep", exp, "--out", good)
+    assert code == 2 and "refusing" in err and "Traceback" not in err
+    # a changed experiment
+    ch = tmp_path / "changed"
+    sweep.run(exp, ch)
+    exp2 = write_exp(tmp_path, SMALL.replace("[0.5, 1.0]", "[0.5, 1.5]"), "exp2.toml")
+    code, out, err = run_cli("sweep", exp2, "--out", ch)
+    assert_clean_error(code, out, err, "different experiment", "--new")
+    code, out, err = run_cli("sweep", exp2, "--out", ch, "--new", "--quiet")
+    assert code == 0, err
+    assert len(list(ch.glob("results-*.sqlite"))) == 1, "the older results are kept aside"
+
+
+def test_report_on_a_folder_that_is_not_a_sweep(tmp_path, run_cli):
+    code, out, err = run_cli("report", tmp_path)
+    assert_clean_error(code, out, err, "no results.sqlite")
