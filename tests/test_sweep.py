@@ -204,3 +204,11 @@ def test_foreign_corrupt_and_changed_databases_are_refused(tmp_path, run_cli):
 def test_report_on_a_folder_that_is_not_a_sweep(tmp_path, run_cli):
     code, out, err = run_cli("report", tmp_path)
     assert_clean_error(code, out, err, "no results.sqlite")
+
+
+def test_the_tuned_preset_beats_the_targets_on_fresh_rooms():
+    b = cleansweep.load_behavior(ROOT / "behaviors" / "tuned.sweep")
+    out = cleansweep.run_batch(range(10), behavior=b)
+    assert all(o["completed"] for o in out)
+    assert np.median([o["ratio_to_lower_bound"] for o in out]) < 2.0
+    assert np.median([o["milestones"]["0.99"] / o["lower_bound"] for o in out]) < 1.55
