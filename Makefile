@@ -16,12 +16,12 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python develop bench fuzz lint fmt reproduce preset-search preset-doc clean
+.PHONY: demo test test-rust test-python chromium develop bench fuzz lint fmt reproduce preset-search preset-doc clean
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "scipy>=1.10" "pandas>=2" "ray==2.61.0" "pytest>=7"
+	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "scipy>=1.10" "pandas>=2" "ray==2.61.0" "playwright>=1.40" "pytest>=7"
 	touch $@
 
 # the Rust extension, built in release mode into the virtual environment
@@ -41,8 +41,12 @@ test: test-rust test-python
 test-rust:
 	cargo test --workspace --exclude cleansweep-py
 
-test-python: $(BUILT)
+test-python: $(BUILT) chromium
 	$(PY) -m pytest -q
+
+# the viewer's end-to-end tests drive Debian's chromium (never a browser download)
+chromium:
+	@command -v chromium >/dev/null 2>&1 || (apt-get update -qq && apt-get install -y -qq chromium)
 
 bench: $(BUILT)
 	cargo run --release -q -p cleansweep-bench -- --seeds 30

@@ -123,6 +123,7 @@ def run(
     starts: Sequence[tuple[float, float]] | None = None,
     comm: Mapping[str, float] | None = None,
     record_goals: bool = False,
+    record_vectors: bool = False,
 ) -> Run:
     """Run the vacuuming task (or ``behavior``) in ``world`` and return the finished :class:`Run`.
 
@@ -138,7 +139,7 @@ def run(
             starts = [(float(x), float(y)) for x, y in starts]
         except (TypeError, ValueError):
             raise ConfigError("starts must be a list of (x, y) pairs") from None
-    raw = _core.run(seed, agents, max_steps, one, preset, _dotted(params), record_trace, team, starts, _comm(comm), record_goals)
+    raw = _core.run(seed, agents, max_steps, one, preset, _dotted(params), record_trace, team, starts, _comm(comm), record_goals, record_vectors)
     return Run(raw)
 
 

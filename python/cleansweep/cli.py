@@ -117,7 +117,10 @@ def cmd_run(a) -> int:
     behavior = _behavior_for_run(a)
     comm = _parse_set(a.comm, flag="--comm")
     starts = _parse_starts(a.start)
-    r = run(world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset, params=params, comm=comm, starts=starts)
+    r = run(
+        world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset,
+        params=params, comm=comm, starts=starts, record_vectors=a.record_vectors,
+    )
     if a.snapshot is not None and a.snapshot > r.summary["steps"]:
         raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']})")
     if not a.no_save:
@@ -400,6 +403,17 @@ def cmd_report(a) -> int:
     return 0
 
 
+def cmd_view(a) -> int:
+    from cleansweep.viewer import export_html, serve
+
+    if a.export:
+        out = export_html(Path(a.run_dir), Path(a.export), force=a.force)
+        print(f"wrote {out} (one self-contained page; open it in any browser)")
+        return 0
+    serve(Path(a.run_dir), port=a.port, open_browser=not a.no_open)
+    return 0
+
+
 def cmd_verify(a) -> int:
     from cleansweep.verify import verify_run_dir
 
@@ -459,6 +473,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--behavior", metavar="FILE", action="append", help="a behavior file to run (default: behaviors/vacuum.sweep, the paper's task); give it once for all agents or once per agent")
     r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
     r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
+    r.add_argument("--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)")
     r.add_argument("--snapshot", type=_nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
     r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a task parameter (see `cleansweep params`); repeatable")
@@ -535,6 +550,17 @@ def build_parser() -> argparse.ArgumentParser:
     rp.add_argument("--force", action="store_true", help="replace an existing report")
     rp.add_argument("--quiet", action="store_true", help="no progress lines")
     rp.set_defaults(func=cmd_reproduce)
+
+    vw = sub.add_parser("view", help="watch a run in the browser", description=(
+        "Serve a run directory on 127.0.0.1 and open it in the browser: the room, the dirt left, each agent's path "
+        "(solid while vacuuming), its state, and with --record-vectors runs each motor schema's push; play, pause, "
+        "scrub, step. --export writes one self-contained HTML file instead."))
+    vw.add_argument("run_dir", metavar="RUN_DIR")
+    vw.add_argument("--export", metavar="FILE.html", help="write a self-contained page instead of serving")
+    vw.add_argument("--force", action="store_true", help="replace the --export file if it exists")
+    vw.add_argument("--port", type=_nonneg_int("--port"), default=0, help="the port (default: a free one)")
+    vw.add_argument("--no-open", action="store_true", help="do not open a browser")
+    vw.set_defaults(func=cmd_view)
 
     v = sub.add_parser("verify", help="recompute a run directory's figures from world.json and trace.csv", description=(
         "Recompute coverage, time to clean, milestones, time by state and path length from world.json and trace.csv, "

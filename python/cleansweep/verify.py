@@ -127,6 +127,8 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     S = trace.state.reshape(steps + 1, agents)
     clean = 0
     counts = [0]
+    # the time unit each cell was cleaned: -1 for cells that are not cleanable, steps + 1 for never
+    clean_time = [[-1 if not cleanable[j][i] else steps + 1 for i in range(W)] for j in range(H)]
     for t in range(1, steps + 1):
         for a in range(agents):
             if not V[t, a]:
@@ -142,6 +144,7 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
                     if row[i] and _dist2(ax, ay, bx, by, i + 0.5, j + 0.5) <= h2:
                         row[i] = False
                         clean += 1
+                        clean_time[j][i] = t
         counts.append(clean)
     counts_arr = np.array(counts)
     milestones = {}
@@ -177,6 +180,7 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
         "max_step": float(step_len.max()) if step_len.size else 0.0,
         "overlaps": overlaps,
         "clean_counts": counts_arr,
+        "clean_time": [c for row in clean_time for c in row],
     }
 
 

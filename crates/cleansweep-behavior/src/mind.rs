@@ -32,6 +32,8 @@ pub struct Mind {
     stamp: Vec<u64>,
     tick: u64,
     rng: ChaCha8Rng,
+    /// When on, the output vector of every motor schema that ran this cycle, by node (for the viewer).
+    recorder: Option<Vec<(NodeId, cleansweep_world::Vec2)>>,
 }
 
 impl Mind {
@@ -60,12 +62,26 @@ impl Mind {
             stamp: vec![0; n],
             tick: 0,
             rng,
+            recorder: None,
         }
+    }
+
+    /// Record every motor schema's output vector from now on (see [`Mind::recorded`]).
+    pub fn record_vectors(&mut self) {
+        self.recorder = Some(Vec::new());
+    }
+
+    /// The motor schemas' outputs of the last cycle, as `(node, vector)`, in evaluation order.
+    pub fn recorded(&self) -> &[(NodeId, cleansweep_world::Vec2)] {
+        self.recorder.as_deref().unwrap_or(&[])
     }
 
     /// Run one control cycle and return the assemblage's action (not yet clipped to the maximum speed).
     pub fn step(&mut self, g: &Assemblage, s: &Sensors) -> Action {
         self.tick += 1;
+        if let Some(r) = &mut self.recorder {
+            r.clear();
+        }
         self.action(g, g.root, s)
     }
 
@@ -167,7 +183,7 @@ impl Mind {
                     self.sense(g, i, s);
                 }
                 let p = |k: usize| &self.percepts[inputs[k]];
-                match spec.kind {
+                let out = match spec.kind {
                     SchemaKind::AvoidStaticObstacle => {
                         motor::avoid_static_obstacle::act(params, p(0))
                     }
@@ -187,7 +203,13 @@ impl Mind {
                         motor::noise::act(params, st, &mut self.rng)
                     }
                     _ => unreachable!("the builder lets only motor schemas act"),
+                };
+                if let Some(r) = &mut self.recorder {
+                    if out.present && out.v != cleansweep_world::Vec2::ZERO {
+                        r.push((id, out.v));
+                    }
                 }
+                out
             }
             Node::Coordinator { op, members } => match op {
                 Operator::Trivial => self.action(g, members[0].node, s),

@@ -100,10 +100,26 @@ fn compile_behavior(src: &str, path: &str) -> (Option<PyBehavior>, String, Strin
 
 /// Compile with overrides by path: (behavior or None, records, rendered, root, override paths that matched nothing).
 #[pyfunction]
-fn compile_behavior_with(src: &str, path: &str, overrides: Vec<(String, f64)>) -> (Option<PyBehavior>, String, String, Option<String>, Vec<String>) {
+fn compile_behavior_with(
+    src: &str,
+    path: &str,
+    overrides: Vec<(String, f64)>,
+) -> (
+    Option<PyBehavior>,
+    String,
+    String,
+    Option<String>,
+    Vec<String>,
+) {
     let (c, unused) = cleansweep_lang::compile_with(src, &overrides);
     let rendered = cleansweep_lang::render_all(&c.diagnostics, path, src);
-    (c.graph.map(|graph| PyBehavior { graph }), records(&c.diagnostics, path, src), rendered, c.root, unused)
+    (
+        c.graph.map(|graph| PyBehavior { graph }),
+        records(&c.diagnostics, path, src),
+        rendered,
+        c.root,
+        unused,
+    )
 }
 
 /// Every override path a behavior text offers.
@@ -377,6 +393,7 @@ struct Extra {
     starts: Option<Vec<(f64, f64)>>,
     comm: HashMap<String, f64>,
     record_goals: bool,
+    record_vectors: bool,
 }
 
 fn make_config(
@@ -408,6 +425,7 @@ fn make_config(
         cfg.comm.set(k, *v).map_err(config_err)?;
     }
     cfg.record_goals = extra.record_goals;
+    cfg.record_vectors = extra.record_vectors;
     cfg.behavior = match behavior {
         Some(b) => {
             if params.as_ref().is_some_and(|p| !p.is_empty()) {
@@ -425,7 +443,7 @@ fn make_config(
 
 /// Run the paper's room once, with the GIL released.
 #[pyfunction]
-#[pyo3(signature = (seed, agents, max_steps, behavior = None, preset = "paper", params = None, record_trace = true, team = Vec::new(), starts = None, comm = HashMap::new(), record_goals = false))]
+#[pyo3(signature = (seed, agents, max_steps, behavior = None, preset = "paper", params = None, record_trace = true, team = Vec::new(), starts = None, comm = HashMap::new(), record_goals = false, record_vectors = false))]
 #[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
@@ -440,12 +458,14 @@ fn run(
     starts: Option<Vec<(f64, f64)>>,
     comm: HashMap<String, f64>,
     record_goals: bool,
+    record_vectors: bool,
 ) -> PyResult<PyRun> {
     let extra = Extra {
         team: team.iter().map(|b| b.graph.clone()).collect(),
         starts,
         comm,
         record_goals,
+        record_vectors,
     };
     let mut cfg = make_config(
         seed,
@@ -484,6 +504,7 @@ fn run_batch(
         starts: None,
         comm,
         record_goals: false,
+    record_vectors: false,
     };
     let base = make_config(
         0,

@@ -85,6 +85,8 @@ pub struct RunConfig {
     pub comm: CommSpec,
     /// Log every dirt target an agent chooses, with the time (for tests and analysis).
     pub record_goals: bool,
+    /// Record every motor schema's output vector per agent per tick (for the viewer's arrows).
+    pub record_vectors: bool,
     pub agents: usize,
     pub seed: u64,
     pub max_steps: u64,
@@ -129,6 +131,7 @@ impl RunConfig {
             starts: None,
             comm: CommSpec::default(),
             record_goals: false,
+            record_vectors: false,
             agents: 1,
             seed,
             max_steps: 100_000,

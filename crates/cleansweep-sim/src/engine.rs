@@ -47,6 +47,10 @@ pub struct Run {
     pub goals: Vec<(u32, u32, u32)>,
     /// With `record_goals`: the time unit each cell was cleaned (`u32::MAX`: never).
     pub cleaned_at: Vec<u32>,
+    /// With `record_vectors`: `(t, agent, label, vx, vy)` for each motor schema that acted, and the
+    /// command (label `sum`, clipped to the maximum speed); labels index `vector_labels`.
+    pub vectors: Vec<(u32, u32, u16, f64, f64)>,
+    pub vector_labels: Vec<String>,
 }
 
 fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>), ConfigError> {
@@ -155,9 +159,41 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         .map(|i| {
             let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
             rng.set_stream(i as u64 + 1);
-            Mind::new(&graphs[which[i]], rng)
+            let mut m = Mind::new(&graphs[which[i]], rng);
+            if cfg.record_vectors {
+                m.record_vectors();
+            }
+            m
         })
         .collect();
+    // labels for recorded vectors: "sum", then each graph's motor nodes as "name schema"
+    let mut vector_labels: Vec<String> = vec!["sum".to_string()];
+    let label_maps: Vec<Vec<u16>> = graphs
+        .iter()
+        .map(|g| {
+            (0..g.nodes.len())
+                .map(|id| {
+                    let label = match &g.nodes[id] {
+                        cleansweep_behavior::assemblage::Node::Schema { spec, .. } => {
+                            match &g.names[id] {
+                                Some(nm) => format!("{nm} {}", spec.name),
+                                None => spec.name.to_string(),
+                            }
+                        }
+                        _ => String::new(),
+                    };
+                    match vector_labels.iter().position(|l| *l == label) {
+                        Some(k) => k as u16,
+                        None => {
+                            vector_labels.push(label);
+                            (vector_labels.len() - 1) as u16
+                        }
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let mut vectors: Vec<(u32, u32, u16, f64, f64)> = Vec::new();
     let top =
         |minds: &[Mind], a: usize| state_maps[which[a]][minds[a].top_state(&graphs[which[a]])];
     let mut pos = starts.clone();
@@ -270,6 +306,15 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
                 last_goal[a] = now;
             }
         }
+        if cfg.record_vectors {
+            for a in 0..n {
+                for &(node, v) in minds[a].recorded() {
+                    vectors.push((t as u32, a as u32, label_maps[which[a]][node], v.x, v.y));
+                }
+                let c = actions[a].v.clip(world.max_speed);
+                vectors.push((t as u32, a as u32, 0, c.x, c.y));
+            }
+        }
         // actuate and move, agent by agent, with contact against the others' current positions
         for a in 0..n {
             let v = actions[a].v.clip(world.max_speed);
@@ -368,5 +413,11 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         summary,
         goals,
         cleaned_at,
+        vectors,
+        vector_labels: if cfg.record_vectors {
+            vector_labels
+        } else {
+            Vec::new()
+        },
     })
 }

@@ -79,10 +79,18 @@ pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
     out.flush()
 }
 
-/// Write the three record files into the existing directory `dir`.
+/// Write the three record files (and `vectors.csv` when vectors were recorded) into `dir`.
 pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
     fs::write(dir.join("world.json"), world_json(run) + "\n")?;
     write_trace(run, fs::File::create(dir.join("trace.csv"))?)?;
     fs::write(dir.join("summary.json"), run.summary.to_json() + "\n")?;
+    if !run.vector_labels.is_empty() {
+        let mut out = BufWriter::new(fs::File::create(dir.join("vectors.csv"))?);
+        writeln!(out, "t,agent,schema,vx,vy")?;
+        for &(t, a, l, x, y) in &run.vectors {
+            writeln!(out, "{t},{a},{},{x},{y}", run.vector_labels[l as usize])?;
+        }
+        out.flush()?;
+    }
     Ok(())
 }

@@ -1,0 +1,142 @@
+"""The browser viewer: `cleansweep view RUN_DIR` serves a run on 127.0.0.1, `--export FILE.html` writes one
+self-contained page. The viewer only reads run directories (the simulation never imports it).
+
+The page is plain HTML, canvas 2D and JavaScript, with no libraries and no network access: the room and the
+obstacles are drawn once into an off-screen layer, the path incrementally into another, and each frame
+composes them with the dirt left (from each cell's clean time, recomputed from the trace), the agents, their
+states and, for runs recorded with `--record-vectors`, each motor schema's push.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import threading
+import webbrowser
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
+from pathlib import Path
+
+from cleansweep.rundir import RunDirError
+from cleansweep.verify import load_run_dir, recompute
+
+PAGE = Path(__file__).with_name("page.html")
+PART_ROWS = 100_000
+
+
+def _round(a, k=4):
+    return [round(float(v), k) for v in a]
+
+
+def load_vectors(d: Path):
+    p = d / "vectors.csv"
+    if not p.exists():
+        return None, None
+    labels: list[str] = []
+    cols = {"t": [], "agent": [], "schema": [], "vx": [], "vy": []}
+    with p.open(newline="") as f:
+        r = csv.reader(f)
+        head = next(r, None)
+        if head != ["t", "agent", "schema", "vx", "vy"]:
+            raise RunDirError(f"{p}:1: expected the header t,agent,schema,vx,vy")
+        for ln, row in enumerate(r, start=2):
+            try:
+                t, a, name, vx, vy = int(row[0]), int(row[1]), row[2], float(row[3]), float(row[4])
+            except (ValueError, IndexError):
+                raise RunDirError(f"{p}:{ln}: malformed row {','.join(row)!r}") from None
+            if name not in labels:
+                labels.append(name)
+            for k, v in zip(cols, (t, a, labels.index(name), round(vx, 4), round(vy, 4))):
+                cols[k].append(v)
+    return cols, labels
+
+
+def build_data(run_dir: Path) -> dict:
+    """Everything the page needs, from the run directory's files (errors name the file and line)."""
+    rd = load_run_dir(Path(run_dir))
+    rec = recompute(rd.world, rd.trace, rd.state_names)
+    total = max(rec["cleanable_cells"], 1)
+    vectors, labels = load_vectors(Path(run_dir))
+    tr = rd.trace
+    data = {
+        "world": {"width": rd.world["width"], "height": rd.world["height"], "obstacles": rd.world["obstacles"]},
+        "agents": rec["agents"],
+        "steps": rec["steps"],
+        "states": rd.state_names,
+        "summary": rd.summary,
+        "clean_time": rec["clean_time"],
+        "coverage": [round(c / total, 5) for c in rec["clean_counts"].tolist()],
+        "trace": {
+            "t": tr.t.tolist(), "agent": tr.agent.tolist(), "x": _round(tr.x), "y": _round(tr.y),
+            "heading": _round(tr.heading), "state": tr.state.tolist(), "vacuum": tr.vacuum.astype(int).tolist(),
+        },
+    }
+    if vectors is not None:
+        data["vectors"], data["vector_labels"] = vectors, labels
+    return data
+
+
+def export_html(run_dir: Path, out: Path, force: bool = False) -> Path:
+    out = Path(out)
+    if out.exists() and not force:
+        raise RunDirError(f"{out} already exists; pass --force to replace it")
+    data = build_data(run_dir)
+    page = PAGE.read_text().replace("/*CLEANSWEEP_DATA*/", json.dumps(data, separators=(",", ":")).replace("</", "<\\/"))
+    try:
+        out.write_text(page)
+    except OSError as e:
+        raise RunDirError(f"cannot write {out}: {e.strerror}") from None
+    return out
+
+
+def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
+    """A server for one run on 127.0.0.1 (port 0: a free one). The trace goes out in parts."""
+    data = build_data(run_dir)
+    trace, vectors = data.pop("trace"), data.pop("vectors", None)
+    n = len(trace["t"])
+    parts = [{k: v[i:i + PART_ROWS] for k, v in trace.items()} for i in range(0, max(n, 1), PART_ROWS)]
+    vparts = [] if vectors is None else [{k: v[i:i + PART_ROWS] for k, v in vectors.items()} for i in range(0, max(len(vectors["t"]), 1), PART_ROWS)]
+    data["trace_parts"], data["vector_parts"] = len(parts), len(vparts)
+    page = PAGE.read_text().encode()
+    meta = json.dumps(data).encode()
+
+    class Handler(BaseHTTPRequestHandler):
+        def log_message(self, *args):  # quiet
+            pass
+
+        def _send(self, body: bytes, kind: str, code: int = 200):
+            self.send_response(code)
+            self.send_header("Content-Type", kind)
+            self.send_header("Content-Length", str(len(body)))
+            self.end_headers()
+            self.wfile.write(body)
+
+        def do_GET(self):
+            path = self.path.split("?")[0]
+            try:
+                if path in ("/", "/index.html"):
+                    return self._send(page, "text/html; charset=utf-8")
+                if path == "/meta.json":
+                    return self._send(meta, "application/json")
+                for prefix, src in (("/trace/", parts), ("/vectors/", vparts)):
+                    if path.startswith(prefix) and path.endswith(".json"):
+                        k = int(path[len(prefix):-5])
+                        return self._send(json.dumps(src[k]).encode(), "application/json")
+            except (ValueError, IndexError):
+                pass
+            self._send(b"not found", "text/plain", 404)
+
+    return ThreadingHTTPServer(("127.0.0.1", port), Handler)
+
+
+def serve(run_dir: Path, port: int = 0, open_browser: bool = True) -> None:
+    srv = make_server(run_dir, port)
+    url = f"http://127.0.0.1:{srv.server_address[1]}/"
+    print(f"viewing {run_dir} at {url} (Ctrl-C to stop)", flush=True)
+    if open_browser:
+        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+    try:
+        srv.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        srv.server_close()

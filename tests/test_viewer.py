@@ -1,0 +1,154 @@
+"""The viewer, end to end in headless Chromium (Debian's package, driven by Playwright)."""
+
+import json
+import shutil
+import threading
+from pathlib import Path
+
+import pytest
+
+import cleansweep
+from cleansweep.viewer import export_html, make_server
+from conftest import ROOT, assert_clean_error
+
+ARTIFACTS = ROOT / "test-artifacts"
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=CHROMIUM, args=["--headless", "--no-sandbox", "--disable-background-networking", "--disable-gpu"])
+        yield b
+        b.close()
+
+
+@pytest.fixture(scope="module")
+def team_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("view") / "team"
+    cleansweep.run(seed=1, agents=3, record_vectors=True).save(d)
+    return d
+
+
+def open_page(browser, url):
+    page = browser.new_page(viewport={"width": 1100, "height": 820})
+    errors = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(url)
+    page.wait_for_function("document.body.dataset.ready === '1' || document.body.dataset.error", timeout=30_000)
+    assert not errors, errors
+    return page
+
+
+def pixel(page, x, y):
+    return page.evaluate(f"Array.from(document.getElementById('room').getContext('2d').getImageData({x}, {y}, 1, 1).data)")
+
+
+def to_canvas(page, x, y):
+    return page.evaluate(f"[Math.round(viewer.X({x})), Math.round(viewer.Y({y}))]")
+
+
+def test_exported_page_shows_the_run(browser, team_run, tmp_path):
+    html = export_html(team_run, tmp_path / "run.html")
+    page = open_page(browser, html.as_uri())
+    ARTIFACTS.mkdir(exist_ok=True)
+    world = json.loads((team_run / "world.json").read_text())
+    o = max(world["obstacles"], key=lambda o: o["r"])
+    assert pixel(page, *to_canvas(page, o["x"], o["y"]))[:3] == [0, 0, 0], "an obstacle's centre is black"
+    r = cleansweep.run(seed=1, agents=3, record_vectors=True)
+    tr = r.trace
+    t = 1200
+    page.evaluate(f"viewer.setTime({t})")
+    page.screenshot(path=str(ARTIFACTS / "viewer-t1200.png"))
+    for a in range(3):
+        row = (tr.t == t) & (tr.agent == a)
+        x, y = float(tr.x[row][0]), float(tr.y[row][0])
+        h = float(tr.heading[row][0])
+        # a point of the agent's disc behind its centre (the white heading line starts at the centre)
+        import math
+
+        px = pixel(page, *to_canvas(page, x - 0.3 * math.cos(h), y - 0.3 * math.sin(h)))
+        colour = page.evaluate(f"COLOURS[{a}]")
+        want = [int(colour[i:i + 2], 16) for i in (1, 3, 5)]
+        assert max(abs(p - w) for p, w in zip(px[:3], want)) < 40, (a, px, want)
+        state = r.state_names[int(tr.state[row][0])]
+        assert page.inner_text(f"[data-agent-state='{a}']") == state
+    # a point of agent 0's path well before t is drawn (not white)
+    row = (tr.t == 300) & (tr.agent == 0)
+    px = pixel(page, *to_canvas(page, float(tr.x[row][0]), float(tr.y[row][0])))
+    assert px[:3] != [255, 255, 255]
+    # step and scrub
+    page.keyboard.press("ArrowRight")
+    assert page.inner_text("#tlabel").startswith(f"t = {t + 1} ")
+    page.keyboard.press("Shift+ArrowLeft")
+    assert page.inner_text("#tlabel").startswith(f"t = {t - 99} ")
+    page.fill("#scrub", "2000")
+    page.dispatch_event("#scrub", "input")
+    assert page.inner_text("#tlabel").startswith("t = 2000 ")
+    # the vector arrows change the picture around the selected agent
+    before = page.evaluate("Array.from(document.getElementById('room').getContext('2d').getImageData(0, 0, 640, 640).data).reduce((s, v) => s + v, 0)")
+    page.keyboard.press("v")
+    after = page.evaluate("Array.from(document.getElementById('room').getContext('2d').getImageData(0, 0, 640, 640).data).reduce((s, v) => s + v, 0)")
+    assert before != after
+    assert "sum" in page.inner_text("#vtable")
+    page.screenshot(path=str(ARTIFACTS / "viewer-vectors.png"))
+    # play advances time
+    page.click("#play")
+    page.wait_for_function("viewer.t > 2050", timeout=10_000)
+    page.click("#play")
+    page.close()
+
+
+def test_served_run_streams_in_parts(browser, team_run):
+    srv = make_server(team_run)
+    th = threading.Thread(target=srv.serve_forever, daemon=True)
+    th.start()
+    try:
+        page = open_page(browser, f"http://127.0.0.1:{srv.server_address[1]}/")
+        assert page.evaluate("viewer.data.trace_parts") >= 1
+        assert page.evaluate("viewer.data.trace.t.length") == len(cleansweep.run(seed=1, agents=3, max_steps=10**6).trace)
+        page.evaluate("viewer.setTime(viewer.data.steps)")
+        assert page.inner_text("#tlabel").endswith(f"/ {page.evaluate('viewer.data.steps')}")
+        page.screenshot(path=str(ARTIFACTS / "viewer-served.png"))
+        page.close()
+    finally:
+        srv.shutdown()
+        srv.server_close()
+
+
+def test_a_page_without_data_says_so(browser, tmp_path):
+    page = browser.new_page()
+    page.goto((ROOT / "python" / "cleansweep" / "viewer" / "page.html").as_uri())
+    page.wait_for_function("document.body.dataset.error", timeout=10_000)
+    assert "cannot show this run" in page.inner_text("#error")
+    page.close()
+
+
+def test_a_long_team_run_renders_fast_enough_for_60_fps(browser, tmp_path):
+    wander = cleansweep.load_behavior(ROOT / "behaviors" / "random_wander.sweep")
+    d = tmp_path / "long"
+    r = cleansweep.run(seed=2, agents=3, behavior=wander, max_steps=10_000)
+    assert r.summary["steps"] == 10_000
+    r.save(d, figure=False)
+    page = open_page(browser, export_html(d, tmp_path / "long.html").as_uri())
+    ms = page.evaluate("viewer.benchmark(240)")
+    assert ms < 16.6, f"{ms:.1f} ms per frame"
+    page.close()
+
+
+def test_bad_run_directories(run_cli, tmp_path, team_run):
+    code, out, err = run_cli("view", tmp_path, "--export", tmp_path / "x.html")
+    assert_clean_error(code, out, err, "world.json: missing")
+    bad = tmp_path / "truncated"
+    shutil.copytree(team_run, bad)
+    lines = (bad / "trace.csv").read_text().splitlines()
+    (bad / "trace.csv").write_text("\n".join(lines[:500] + ["37,1,12.5"]) + "\n")
+    code, out, err = run_cli("view", bad, "--export", tmp_path / "y.html")
+    assert_clean_error(code, out, err, "trace.csv:501", "truncated")
+    assert not (tmp_path / "y.html").exists()
+    code, out, err = run_cli("view", team_run, "--export", tmp_path / "ok.html")
+    assert code == 0, err
+    code, out, err = run_cli("view", team_run, "--export", tmp_path / "ok.html")
+    assert_clean_error(code, out, err, "already exists")
