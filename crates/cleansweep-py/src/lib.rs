@@ -504,7 +504,7 @@ fn run_batch(
         starts: None,
         comm,
         record_goals: false,
-    record_vectors: false,
+        record_vectors: false,
     };
     let base = make_config(
         0,
