@@ -21,7 +21,7 @@ SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pypr
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "scipy>=1.10" "pandas>=2" "ray==2.61.0" "playwright>=1.40" "pytest>=7"
+	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "scipy>=1.10" "pandas>=2" "ray==2.61.0" "playwright>=1.40" "websockets>=12" "pytest>=7"
 	touch $@
 
 # the Rust extension, built in release mode into the virtual environment

@@ -152,3 +152,42 @@ def test_bad_run_directories(run_cli, tmp_path, team_run):
     assert code == 0, err
     code, out, err = run_cli("view", team_run, "--export", tmp_path / "ok.html")
     assert_clean_error(code, out, err, "already exists")
+
+
+def test_live_run_streams_to_the_page(browser, tmp_path):
+    import re
+    import signal
+    import subprocess
+    import sys
+
+    out = tmp_path / "live"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", "--agents", "3", "--seed", "1", "--out", str(out), "--quiet"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        line = p.stdout.readline()
+        m = re.search(r"http://127\.0\.0\.1:\d+/", line)
+        assert m, line + p.stderr.read()
+        page = browser.new_page(viewport={"width": 1100, "height": 820})
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(m.group(0))
+        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=30_000)
+        assert not errors and not page.evaluate("document.body.dataset.error")
+        steps = cleansweep.run(seed=1, agents=3).summary["steps"]
+        assert page.evaluate("viewer.limit") == steps
+        assert page.inner_text("#tlabel").endswith(f"/ {steps}")
+        assert "finished" in page.inner_text("#loading")
+        page.screenshot(path=str(ARTIFACTS / "viewer-live.png"))
+        page.close()
+        for _ in range(100):
+            if (out / "summary.json").exists():
+                break
+            import time
+
+            time.sleep(0.1)
+        assert json.loads((out / "summary.json").read_text())["steps"] == steps
+    finally:
+        p.send_signal(signal.SIGINT)
+        p.wait(timeout=20)

@@ -117,6 +117,8 @@ def cmd_run(a) -> int:
     behavior = _behavior_for_run(a)
     comm = _parse_set(a.comm, flag="--comm")
     starts = _parse_starts(a.start)
+    if a.live:
+        return _run_live(a, out, behavior, params, comm, starts)
     r = run(
         world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset,
         params=params, comm=comm, starts=starts, record_vectors=a.record_vectors,
@@ -225,6 +227,41 @@ def schemas_markdown() -> str:
     for o in operators():
         out.append(f"| `@{o['name']}` | {o['class']} | {o['doc']} | {o['source']} |")
     return "\n".join(out) + "\n"
+
+
+def _run_live(a, out, behavior, params, comm, starts) -> int:
+    """`run --live`: compute in a Rust thread, stream to the page, then save the run directory as usual."""
+    import json as _json
+    import threading
+    import webbrowser
+
+    from cleansweep import _core
+    from cleansweep.api import Run, _check, _comm, _team
+    from cleansweep.builder import _dotted
+    from cleansweep.viewer.live import serve_live
+    from cleansweep.world_info import paper_world
+
+    agents, seed, max_steps = _check(a.world, a.agents, a.seed, a.max_steps)
+    one, team = _team(behavior, agents)
+    live = _core.run_live(seed, agents, max_steps, one, a.preset, _dotted(params), team, starts, _comm(comm))
+    srv, url, state = serve_live(live, paper_world(seed), seed, max_steps, port=a.port)
+    print(f"live: {url} (Ctrl-C to stop)", flush=True)
+    if not a.no_open:
+        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+    try:
+        r = Run(live.result())
+        state["summary"] = r.summary
+        if not a.no_save:
+            r.save(out, force=a.force, figure=not a.no_figure)
+            print(f"run directory: {out}", flush=True)
+        print(f"finished at t = {r.summary['steps']}; still serving {url} (Ctrl-C to stop)", flush=True)
+        threading.Event().wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        srv.shutdown()
+    _ = _json
+    return 0
 
 
 def cmd_schemas(a) -> int:
@@ -473,6 +510,9 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--behavior", metavar="FILE", action="append", help="a behavior file to run (default: behaviors/vacuum.sweep, the paper's task); give it once for all agents or once per agent")
     r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
     r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
+    r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
+    r.add_argument("--port", type=_nonneg_int("--port"), default=0, help="with --live: the port (default: a free one)")
+    r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
     r.add_argument("--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)")
     r.add_argument("--snapshot", type=_nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")

@@ -116,8 +116,36 @@ pub struct MessageStats {
     pub out_of_range: u64,
 }
 
+/// What an observer of a running simulation sees after each time unit (see [`run_observed`]).
+pub struct Frame<'a> {
+    pub t: u64,
+    pub positions: &'a [Vec2],
+    pub headings: &'a [Vec2],
+    /// Indices into the run's state names (given to the observer's `start`).
+    pub states: &'a [u16],
+    pub vacuum: &'a [bool],
+    /// The cells cleaned in this time unit.
+    pub cleaned: &'a [u32],
+}
+
+/// Watches a run as it is computed (the live viewer). Calls must be cheap: the loop does not wait.
+pub trait Observer {
+    /// Before the first tick: the state names, the cleanable cells and the start.
+    fn start(&mut self, run_states: &[String], cleanable: &Cleanable, first: &Frame);
+    fn tick(&mut self, frame: &Frame);
+}
+
 /// Run one simulation to completion (all cleanable cells clean) or to `max_steps`.
 pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
+    run_inner(cfg, None)
+}
+
+/// [`run`], reporting every time unit to `observer` as it is computed.
+pub fn run_observed(cfg: &RunConfig, observer: &mut dyn Observer) -> Result<Run, ConfigError> {
+    run_inner(cfg, Some(observer))
+}
+
+fn run_inner(cfg: &RunConfig, mut observer: Option<&mut dyn Observer>) -> Result<Run, ConfigError> {
     cfg.check()?;
     let world = cfg.build_world()?;
     let (graphs, which) = cfg.build_team()?;
@@ -239,6 +267,23 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
         }
     };
     mark(0, dirt.clean_cells(), &mut milestones);
+    if let Some(obs) = observer.as_deref_mut() {
+        dirt.cleaned_log = Some(Vec::new());
+        let vac = vec![false; n];
+        obs.start(
+            &state_names,
+            &cleanable,
+            &Frame {
+                t: 0,
+                positions: &pos,
+                headings: &heading_dir,
+                states: &state,
+                vacuum: &vac,
+                cleaned: &[],
+            },
+        );
+    }
+    let mut vac_now = vec![false; n];
     let half = world.swath_width / 2.0;
     // the medium: messages in flight, each agent's inbox (latest message per teammate), its RNG
     let talking = graphs.iter().any(|g| uses_messages(g).is_some());
@@ -367,6 +412,23 @@ pub fn run(cfg: &RunConfig) -> Result<Run, ConfigError> {
             record(&mut trace, t, &pos, &heading_dir, &state, &|a| {
                 actions[a].vacuum
             });
+        }
+        if let Some(obs) = observer.as_deref_mut() {
+            for a in 0..n {
+                vac_now[a] = actions[a].vacuum;
+            }
+            let log = dirt.cleaned_log.take().unwrap_or_default();
+            obs.tick(&Frame {
+                t,
+                positions: &pos,
+                headings: &heading_dir,
+                states: &state,
+                vacuum: &vac_now,
+                cleaned: &log,
+            });
+            let mut log = log;
+            log.clear();
+            dirt.cleaned_log = Some(log);
         }
         let clean = dirt.clean_cells();
         clean_counts.push(clean as u32);

@@ -32,6 +32,8 @@ pub struct DirtGrid {
     clean_time: Vec<u32>,
     /// The current time unit, stamped on the cells cleaned now (set by the simulation loop).
     pub now: u32,
+    /// When set, every cell cleaned is appended here (for live viewing).
+    pub cleaned_log: Option<Vec<u32>>,
 }
 
 /// The set bits of `word` within `[lo, hi)` (bit positions in 0..64).
@@ -66,6 +68,7 @@ impl DirtGrid {
             mopped_count: 0,
             clean_time: vec![u32::MAX; nx * ny],
             now: 0,
+            cleaned_log: None,
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -140,6 +143,9 @@ impl DirtGrid {
                     if segment_dist2(a, b, self.centre(k)) <= h2 {
                         self.dirty[k] = false;
                         self.clean_time[k] = self.now;
+                        if let Some(log) = &mut self.cleaned_log {
+                            log.push(k as u32);
+                        }
                         self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
                         self.row_bits[j * self.words + w] &= !(1 << (i % 64));
                         n += 1;

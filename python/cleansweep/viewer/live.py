@@ -1,0 +1,58 @@
+"""Live viewing: `cleansweep run --live` computes the run in a Rust thread and streams it to the viewer's page
+over a WebSocket on 127.0.0.1 (the `websockets` library), in batches at up to 30 a second, as fast as the page
+takes them. The simulation never waits for the page: it writes frames into a buffer that the server reads, so a
+run that no one watches goes at full speed.
+"""
+
+from __future__ import annotations
+
+import json
+import threading
+import time
+from pathlib import Path
+
+PAGE = Path(__file__).with_name("page.html")
+
+
+def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
+    """Start the page and WebSocket server in a thread; returns (server, url)."""
+    from websockets.datastructures import Headers
+    from websockets.http11 import Response
+    from websockets.sync.server import serve
+
+    data = {"live": True, "seed": seed, "max_steps": max_steps, "world": {"width": world["width"], "height": world["height"], "obstacles": world["obstacles"]}}
+    page = PAGE.read_text().replace("/*CLEANSWEEP_DATA*/", json.dumps(data)).encode()
+    state = {"summary": None}
+
+    def process_request(connection, request):
+        if request.path == "/live":
+            return None  # upgrade to a WebSocket
+        if request.path in ("/", "/index.html"):
+            return Response(200, "OK", Headers([("Content-Type", "text/html; charset=utf-8"), ("Content-Length", str(len(page)))]), page)
+        return connection.respond(404, "not found\n")
+
+    def handler(ws):
+        while live.meta() is None:
+            time.sleep(0.01)
+        ws.send(json.dumps({"meta": json.loads(live.meta())}))
+        sent = 0
+        while True:
+            frames, done = live.frames(sent)
+            if frames:
+                sent += len(frames)
+                ws.send('{"frames":[' + ",".join(frames) + "]}")
+            if done and not frames:
+                while state["summary"] is None:
+                    time.sleep(0.01)
+                ws.send(json.dumps({"done": True, "summary": state["summary"]}))
+                break
+            time.sleep(1 / 30)
+        try:
+            ws.recv()  # keep the connection until the page goes
+        except Exception:
+            pass
+
+    srv = serve(handler, "127.0.0.1", port, process_request=process_request)
+    threading.Thread(target=srv.serve_forever, daemon=True).start()
+    url = f"http://127.0.0.1:{srv.socket.getsockname()[1]}/"
+    return srv, url, state

@@ -1,0 +1,14 @@
+"""The world of a run before it runs (for the live viewer, which must draw the room first)."""
+
+from __future__ import annotations
+
+import json
+
+
+def paper_world(seed: int) -> dict:
+    """The paper's room for `seed`, as world.json describes it (obstacles, size)."""
+    from cleansweep import _core
+
+    r = _core.run(seed, 1, 1, None, "paper", {}, False)
+    w = json.loads(r.world_json())
+    return {"width": w["width"], "height": w["height"], "obstacles": w["obstacles"]}
