@@ -238,7 +238,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     from cleansweep import _core
     from cleansweep.api import Run, _check, _comm, _team
     from cleansweep.builder import _dotted
-    from cleansweep.viewer.live import serve_live
+    from cleansweep.viewer.live import serve_live, stop
     from cleansweep.world_info import paper_world
 
     agents, seed, max_steps = _check(a.world, a.agents, a.seed, a.max_steps)
@@ -259,7 +259,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     except KeyboardInterrupt:
         pass
     finally:
-        srv.shutdown()
+        stop(srv, state)
     _ = _json
     return 0
 

@@ -534,26 +534,7 @@ impl Builder {
         for &i in inputs {
             self.check_id(i)?;
         }
-        let takes = || -> String {
-            if spec.inputs.is_empty() {
-                "no embedded perceptual schema".into()
-            } else {
-                spec.inputs
-                    .iter()
-                    .map(|i| {
-                        let what = i.percept.map_or("any perceptual schema".to_string(), |p| {
-                            format!("a {} percept", p.name())
-                        });
-                        if i.required {
-                            what
-                        } else {
-                            format!("optionally {what}")
-                        }
-                    })
-                    .collect::<Vec<_>>()
-                    .join(", then ")
-            }
-        };
+        let takes = || spec.describe_inputs();
         if inputs.len() > spec.inputs.len() {
             return Err(BuildError::WrongInput {
                 schema: spec.name.into(),

@@ -19,6 +19,17 @@ pub enum PerceptType {
 }
 
 impl PerceptType {
+    /// "a goal percept", "an obstacles percept".
+    pub fn with_article(self) -> String {
+        let n = self.name();
+        let article = if n.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
+        format!("{article} {n} percept")
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             PerceptType::Obstacles => "obstacles",

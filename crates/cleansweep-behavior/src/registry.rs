@@ -132,6 +132,27 @@ impl SchemaSpec {
     pub fn param(&self, name: &str) -> Option<(usize, &ParamSpec)> {
         self.params.iter().enumerate().find(|(_, p)| p.name == name)
     }
+    /// What the schema embeds, in words ("an obstacles percept, then optionally a heading percept").
+    pub fn describe_inputs(&self) -> String {
+        if self.inputs.is_empty() {
+            return "no embedded perceptual schema".into();
+        }
+        self.inputs
+            .iter()
+            .map(|i| {
+                let what = i
+                    .percept
+                    .map_or("any perceptual schema".to_string(), |p| p.with_article());
+                if i.required {
+                    what
+                } else {
+                    format!("optionally {what}")
+                }
+            })
+            .collect::<Vec<_>>()
+            .join(", then ")
+    }
+
     pub fn defaults(&self) -> Vec<f64> {
         self.params.iter().map(|p| p.default).collect()
     }

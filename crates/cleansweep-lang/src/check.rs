@@ -255,7 +255,7 @@ impl<'a> Checker<'a> {
         let mut ok = true;
         let inputs: Vec<Option<Lowered>> = c.inputs.iter().map(|i| self.expr(i)).collect();
         let params = self.params(spec, &c.params, &mut ok);
-        let takes = describe_inputs(spec);
+        let takes = spec.describe_inputs();
         if inputs.len() > spec.inputs.len() {
             let extra = &c.inputs[spec.inputs.len()];
             self.err(
@@ -943,33 +943,7 @@ impl<'a> Checker<'a> {
 }
 
 fn a_percept(p: PerceptType) -> String {
-    let n = p.name();
-    let article = if n.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
-    };
-    format!("{article} {n} percept")
-}
-
-fn describe_inputs(spec: &SchemaSpec) -> String {
-    if spec.inputs.is_empty() {
-        return "no embedded perceptual schema".into();
-    }
-    spec.inputs
-        .iter()
-        .map(|i| {
-            let what = i
-                .percept
-                .map_or("any perceptual schema".to_string(), a_percept);
-            if i.required {
-                what
-            } else {
-                format!("optionally {what}")
-            }
-        })
-        .collect::<Vec<_>>()
-        .join(", then ")
+    p.with_article()
 }
 
 fn example_call(spec: &SchemaSpec) -> String {

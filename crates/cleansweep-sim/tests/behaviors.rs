@@ -70,29 +70,7 @@ fn the_paper_file_is_the_builtin_task() {
 
 #[test]
 fn the_issue_example_with_placeholder_numbers_runs() {
-    let src = "b1 = avoid_static_obstacle(find_obstacle(range: 4), sphere: 1.5, safety: 0.2)
-b2 = noise(persistence: 10)
-b3 = move_to_goal(detect_dirt(range: 8))
-b4 = probe(detect_current_heading())
-b5 = vacuum_dirt()
-b6 = null_motor(detect_dirt(range: 8))
-b7 = null_motor(over_dirt())
-
-A_f  = [@sum 1.0*b1, 0.8*b2]
-A_a  = [@sum 1.0*b1, 0.2*b2, 1.0*b3]
-A_v  = [@sum 1.0*b1, 0.1*b2, 0.8*b4, b5]
-A_dd = [b6]
-A_od = [b7]
-
-A_vt = [@fsa A_f, A_a, A_v, A_dd, A_od] {
-  state forage = A_f start
-  state acquire = A_a
-  state vacuum = A_v
-  forage -> acquire when A_dd
-  acquire -> vacuum when A_od
-  vacuum -> forage when not A_od
-}
-";
+    let src = include_str!("../../cleansweep-lang/tests/examples/issue3_example.sweep");
     let c = cleansweep_lang::compile(src);
     assert!(c.diagnostics.is_empty());
     let mut cfg = RunConfig::paper(1);

@@ -22,7 +22,7 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
 
     data = {"live": True, "seed": seed, "max_steps": max_steps, "world": {"width": world["width"], "height": world["height"], "obstacles": world["obstacles"]}}
     page = PAGE.read_text().replace("/*CLEANSWEEP_DATA*/", json.dumps(data)).encode()
-    state = {"summary": None}
+    state = {"summary": None, "stopping": threading.Event(), "connections": set()}
 
     def process_request(connection, request):
         if request.path == "/live":
@@ -32,7 +32,15 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
         return connection.respond(404, "not found\n")
 
     def handler(ws):
-        while live.meta() is None:
+        state["connections"].add(ws)
+        try:
+            stream(ws)
+        finally:
+            state["connections"].discard(ws)
+
+    def stream(ws):
+        stopping = state["stopping"]
+        while live.meta() is None and not stopping.is_set():
             time.sleep(0.01)
         ws.send(json.dumps({"meta": json.loads(live.meta())}))
         sent = 0
@@ -42,17 +50,34 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
                 sent += len(frames)
                 ws.send('{"frames":[' + ",".join(frames) + "]}")
             if done and not frames:
-                while state["summary"] is None:
+                while state["summary"] is None and not stopping.is_set():
                     time.sleep(0.01)
                 ws.send(json.dumps({"done": True, "summary": state["summary"]}))
                 break
+            if stopping.is_set():
+                return
             time.sleep(1 / 30)
-        try:
-            ws.recv()  # keep the connection until the page goes
-        except Exception:
-            pass
+        # keep the connection until the page goes, or the server stops
+        while not stopping.is_set():
+            try:
+                ws.recv(timeout=0.25)
+            except TimeoutError:
+                continue
+            except Exception:
+                return
 
     srv = serve(handler, "127.0.0.1", port, process_request=process_request)
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{srv.socket.getsockname()[1]}/"
     return srv, url, state
+
+
+def stop(srv, state) -> None:
+    """Stop serving: end every connection's loop, close them, stop the server."""
+    state["stopping"].set()
+    for ws in list(state["connections"]):
+        try:
+            ws.close()
+        except Exception:
+            pass
+    srv.shutdown()
