@@ -190,4 +190,6 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
         assert json.loads((out / "summary.json").read_text())["steps"] == steps
     finally:
         p.send_signal(signal.SIGINT)
-        p.wait(timeout=20)
+        # communicate() drains the pipes, so a chatty child cannot block on a full one
+        _, err = p.communicate(timeout=30)
+        assert p.returncode == 0, err
