@@ -191,5 +191,10 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
     finally:
         p.send_signal(signal.SIGINT)
         # communicate() drains the pipes, so a chatty child cannot block on a full one
-        _, err = p.communicate(timeout=30)
+        try:
+            _, err = p.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out_, err = p.communicate()
+            raise AssertionError(f"the live run did not stop on Ctrl-C; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
         assert p.returncode == 0, err

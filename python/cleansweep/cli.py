@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -260,8 +261,11 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
         pass
     finally:
         stop(srv, state)
-    _ = _json
-    return 0
+    # The run directory is written and the server stopped; do not wait on connection threads that a
+    # browser may still hold open: leave now.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
 
 
 def cmd_schemas(a) -> int:

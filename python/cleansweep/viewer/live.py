@@ -66,7 +66,7 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
             except Exception:
                 return
 
-    srv = serve(handler, "127.0.0.1", port, process_request=process_request)
+    srv = serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1)
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{srv.socket.getsockname()[1]}/"
     return srv, url, state
@@ -76,8 +76,13 @@ def stop(srv, state) -> None:
     """Stop serving: end every connection's loop, close them, stop the server."""
     state["stopping"].set()
     for ws in list(state["connections"]):
-        try:
-            ws.close()
-        except Exception:
-            pass
+        # closing waits for the page's reply (at most close_timeout): do it beside, not in the way
+        threading.Thread(target=_close_quietly, args=(ws,), daemon=True).start()
     srv.shutdown()
+
+
+def _close_quietly(ws) -> None:
+    try:
+        ws.close()
+    except Exception:
+        pass
