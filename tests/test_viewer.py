@@ -189,12 +189,13 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
             time.sleep(0.1)
         assert json.loads((out / "summary.json").read_text())["steps"] == steps
     finally:
-        p.send_signal(signal.SIGINT)
+        # SIGTERM, not SIGINT: a shell that runs the tests in the background makes its children ignore SIGINT
+        p.send_signal(signal.SIGTERM)
         # communicate() drains the pipes, so a chatty child cannot block on a full one
         try:
             _, err = p.communicate(timeout=30)
         except subprocess.TimeoutExpired:
             p.kill()
             out_, err = p.communicate()
-            raise AssertionError(f"the live run did not stop on Ctrl-C; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
+            raise AssertionError(f"the live run did not stop when asked; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
         assert p.returncode == 0, err

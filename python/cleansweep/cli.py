@@ -242,6 +242,15 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     from cleansweep.viewer.live import serve_live, stop
     from cleansweep.world_info import paper_world
 
+    import signal
+
+    def _stop(signum, frame):
+        raise KeyboardInterrupt
+
+    # Ctrl-C and a polite kill both end the serving (a shell that starts us in the background ignores
+    # SIGINT for us; the live server must still stop when asked)
+    signal.signal(signal.SIGINT, _stop)
+    signal.signal(signal.SIGTERM, _stop)
     agents, seed, max_steps = _check(a.world, a.agents, a.seed, a.max_steps)
     one, team = _team(behavior, agents)
     live = _core.run_live(seed, agents, max_steps, one, a.preset, _dotted(params), team, starts, _comm(comm))

@@ -129,6 +129,12 @@ def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
 
 
 def serve(run_dir: Path, port: int = 0, open_browser: bool = True) -> None:
+    import signal
+
+    def _stop(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, _stop)
     srv = make_server(run_dir, port)
     url = f"http://127.0.0.1:{srv.server_address[1]}/"
     print(f"viewing {run_dir} at {url} (Ctrl-C to stop)", flush=True)
