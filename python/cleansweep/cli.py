@@ -232,7 +232,6 @@ def schemas_markdown() -> str:
 
 def _run_live(a, out, behavior, params, comm, starts) -> int:
     """`run --live`: compute in a Rust thread, stream to the page, then save the run directory as usual."""
-    import json as _json
     import threading
     import webbrowser
 
@@ -311,7 +310,7 @@ def cmd_params(a) -> int:
 
 
 def cmd_check(a) -> int:
-    from cleansweep.language import BehaviorFileError, read_text
+    from cleansweep.language import read_text
 
     bad = 0
     for f in a.files:
@@ -327,7 +326,6 @@ def cmd_check(a) -> int:
             print(f"{f}: ok (runs `{root}`; states: {', '.join(behavior.states())})")
         if behavior is None:
             bad += 1
-    _ = BehaviorFileError
     return 1 if bad else 0
 
 

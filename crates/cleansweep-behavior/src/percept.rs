@@ -129,8 +129,7 @@ pub struct Sensors<'a> {
     /// The unit vector of the agent's heading (the direction of its last non-zero motion); the angle is
     /// [`Sensors::heading`], computed only when a schema asks for it.
     pub heading_dir: Vec2,
-    /// The team's positions: every agent's (this one's at index `me`, which schemas skip), or, outside a
-    /// simulation, just the others'.
+    /// The team's positions, this agent's included at index `me` (schemas skip it); empty when alone.
     pub others: &'a [Vec2],
     /// This agent's id (its index in the team) and the latest message heard from each teammate.
     pub me: u32,

@@ -307,55 +307,22 @@ impl PyRun {
     fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let tr = &self.run.trace;
         let d = PyDict::new(py);
-        d.set_item(
-            "t",
-            tr.iter()
-                .map(|r| r.t)
-                .collect::<Vec<u32>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "agent",
-            tr.iter()
-                .map(|r| r.agent)
-                .collect::<Vec<u32>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "x",
-            tr.iter()
-                .map(|r| r.x)
-                .collect::<Vec<f64>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "y",
-            tr.iter()
-                .map(|r| r.y)
-                .collect::<Vec<f64>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "heading",
-            tr.iter()
-                .map(|r| r.heading)
-                .collect::<Vec<f64>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "state",
-            tr.iter()
-                .map(|r| r.state)
-                .collect::<Vec<u16>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "vacuum",
-            tr.iter()
-                .map(|r| r.vacuum)
-                .collect::<Vec<bool>>()
-                .into_pyarray(py),
-        )?;
+        // one numpy array per trace column
+        macro_rules! column {
+            ($name:literal, $ty:ty, $f:expr) => {
+                d.set_item(
+                    $name,
+                    tr.iter().map($f).collect::<Vec<$ty>>().into_pyarray(py),
+                )?
+            };
+        }
+        column!("t", u32, |r| r.t);
+        column!("agent", u32, |r| r.agent);
+        column!("x", f64, |r| r.x);
+        column!("y", f64, |r| r.y);
+        column!("heading", f64, |r| r.heading);
+        column!("state", u16, |r| r.state);
+        column!("vacuum", bool, |r| r.vacuum);
         Ok(d)
     }
     /// `(t, agent, cell)` rows for every dirt target an agent chose (with `record_goals`).

@@ -65,8 +65,8 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     }
     let reach = range + 2.0 * rr;
     for (k, &q) in s.others.iter().enumerate() {
-        if k as u32 == s.me && s.others.len() > 1 && s.others[k] == p {
-            continue; // `others` may hold every robot, this one included
+        if k as u32 == s.me {
+            continue; // the team's list holds this robot too
         }
         if (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach {
             push_circle(q, 2.0 * rr);
@@ -100,7 +100,8 @@ mod tests {
         )
         .unwrap();
         let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
-        let others = [Vec2::new(5.0, 8.0)];
+        // the team: this robot (index `me`) and one other
+        let others = [Vec2::new(5.0, 5.0), Vec2::new(5.0, 8.0)];
         let s = Sensors {
             world: &w,
             dirt: &dirt,
