@@ -4,7 +4,8 @@
 #   make test     build, then every Rust and Python test
 #   make bench    the engine benchmark (agent-steps/s, time per run, peak memory) and criterion
 #   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
-#   make lint     clippy and rustfmt --check
+#   make lint     clippy, rustfmt --check, ruff and mypy (CI runs it too)
+#   make wheel    build the wheel into dist/ (what `pip install .` builds)
 #   make fmt      format the Rust code
 #   make reproduce    re-run the paper's experiments over 30 seeds and rewrite docs/reproduction.md
 #   make preset-search / preset-doc   regenerate the paper preset's search and its docs page
@@ -16,20 +17,25 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python chromium develop bench fuzz lint fmt reproduce preset-search preset-doc clean
+.PHONY: demo test test-rust test-python chromium develop wheel bench fuzz lint fmt reproduce preset-search preset-doc clean
 
+# the dependencies come from pyproject.toml's extras (test, lint, ray); Ray is pinned to the tested release
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.24" "matplotlib>=3.7" "rich>=13" "scipy>=1.10" "pandas>=2" "ray==2.61.0" "playwright>=1.40" "websockets>=12" "pytest>=7"
+	$(PY) -m pip install --quiet "maturin>=1.7,<2" "ray==2.61.0"
 	touch $@
 
-# the Rust extension, built in release mode into the virtual environment
+# the Rust extension, built in release mode into the virtual environment, with the extras' dependencies
 $(BUILT): $(STAMP) $(SOURCES)
-	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet --extras test,lint,ray
 	touch $@
 
 develop: $(BUILT)
+
+wheel: $(STAMP)
+	$(VENV)/bin/maturin build --release --out dist
+	@ls dist/*.whl
 
 demo: $(BUILT)
 	$(VENV)/bin/cleansweep run --seed 0 --out runs/demo --force
@@ -58,9 +64,11 @@ bench: $(BUILT)
 fuzz:
 	cargo run --release -q -p cleansweep-lang --bin sweep-fuzz -- --iterations 1000000
 
-lint:
+lint: $(BUILT)
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo fmt --all -- --check
+	$(VENV)/bin/ruff check python tests tools
+	$(VENV)/bin/mypy
 
 fmt:
 	cargo fmt --all
@@ -69,7 +77,7 @@ preset-search: $(BUILT)
 	$(PY) tools/search_paper_preset.py --trials 250 --out docs/data/paper-search.csv
 
 reproduce: $(BUILT)
-	$(VENV)/bin/cleansweep reproduce --seeds 30 --force
+	$(VENV)/bin/cleansweep reproduce --seeds 30 --out docs/reproduction.md --force
 
 preset-doc: $(BUILT)
 	$(PY) tools/paper_preset_doc.py > docs/paper-preset.md

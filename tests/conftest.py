@@ -32,3 +32,21 @@ def assert_clean_error(code, out, err, *needles):
     assert len(lines) == 1, err
     for n in needles:
         assert n in lines[0], (n, err)
+
+
+def wait_until(condition, timeout: float, interval: float = 0.005) -> bool:
+    """Poll `condition` until it holds or `timeout` seconds pass; True when it held.
+
+    Tests wait for what they need (a row in a database, a file written), never for a fixed time.
+    """
+    import threading
+    import time
+
+    deadline = time.monotonic() + timeout
+    pause = threading.Event()
+    while True:
+        if condition():
+            return True
+        if time.monotonic() >= deadline:
+            return False
+        pause.wait(interval)

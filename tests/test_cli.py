@@ -5,13 +5,32 @@ import pytest
 from conftest import assert_clean_error
 
 
+def _subcommands(parser):
+    import argparse
+
+    (sub,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return sub.choices
+
+
 def test_every_command_has_help(run_cli):
+    from cleansweep.cli import COMMANDS, build_parser
+
+    names = _subcommands(build_parser())
+    # every module in COMMANDS is a command, and every command comes from one module
+    assert sorted(names) == sorted(m.NAME for m in COMMANDS)
     code, out, _ = run_cli("--help")
-    assert code == 0 and "run" in out and "schemas" in out
-    for cmd in ("run", "schemas", "params", "verify", "figure"):
-        code, out, err = run_cli(cmd, "--help")
-        assert code == 0, err
-        assert "usage: cleansweep " + cmd in out
+    assert code == 0
+    for cmd, p in names.items():
+        assert cmd in out, f"`cleansweep --help` does not list {cmd}"
+        text = p.format_help()
+        assert text.startswith("usage: cleansweep " + cmd), text
+        assert p.description and len(p.description) > 40, f"{cmd} has no description"
+        # every option says what it does
+        for action in p._actions:
+            if action.option_strings and action.dest != "help":
+                assert action.help, f"cleansweep {cmd} {action.option_strings[0]} has no help"
+    code, out, err = run_cli("report", "--help")
+    assert code == 0 and out.startswith("usage: cleansweep report"), err
 
 
 def test_run_end_to_end(run_cli, tmp_path):

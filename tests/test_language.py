@@ -1,19 +1,19 @@
 import json
-from pathlib import Path
 
 import pytest
 
 import cleansweep
 from cleansweep import BehaviorFileError
-from cleansweep.language import DEFAULT_BEHAVIOR, check_behavior, diagnostic_codes, format_behavior, parse_behavior
+from cleansweep.bundled import default_behavior
+from cleansweep.language import check_behavior, diagnostic_codes, format_behavior, parse_behavior
 from conftest import ROOT, assert_clean_error
 
 BEHAVIORS = sorted((ROOT / "behaviors").glob("*.sweep"))
 
 
 def test_the_default_behavior_file_is_the_builtin_task():
-    assert DEFAULT_BEHAVIOR.resolve() == (ROOT / "behaviors" / "vacuum.sweep").resolve()
-    b = cleansweep.load_behavior(DEFAULT_BEHAVIOR)
+    assert default_behavior().text == (ROOT / "behaviors" / "vacuum.sweep").read_text(encoding="utf-8")
+    b = cleansweep.load_behavior("vacuum")
     assert b.states() == ["forage", "acquire", "vacuum"]
     assert cleansweep.run(seed=4, behavior=b).summary == cleansweep.run(seed=4).summary
 

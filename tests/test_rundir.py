@@ -1,7 +1,6 @@
 import csv
 import hashlib
 import json
-from pathlib import Path
 
 import pytest
 

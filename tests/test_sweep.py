@@ -1,11 +1,9 @@
-import json
 import os
 import random
 import signal
 import sqlite3
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import numpy as np
@@ -13,8 +11,7 @@ import pytest
 
 import cleansweep
 from cleansweep import sweep
-from cleansweep.sweep import ExperimentError, StoreError
-from conftest import ROOT, assert_clean_error
+from conftest import ROOT, assert_clean_error, wait_until
 
 VAC = ROOT / "behaviors" / "vacuum.sweep"
 
@@ -124,20 +121,40 @@ def _rows(db: Path):
     return rows
 
 
+def _count(db: Path) -> int:
+    """Finished runs in a sweep's database while the sweep writes it (0 before it exists)."""
+    if not db.exists():
+        return 0
+    try:
+        con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
+        try:
+            return con.execute("SELECT count(*) FROM runs").fetchone()[0]
+        finally:
+            con.close()
+    except sqlite3.OperationalError:  # the schema is not written yet
+        return 0
+
+
 def test_resume_after_kill_at_random_points(tmp_path):
     exp = write_exp(tmp_path, KILLABLE)
     out = tmp_path / "killed"
+    db = out / "results.sqlite"
     rng = random.Random(5)
     counts = []
     for _ in range(3):
+        # kill once the database holds a random number of new runs: the kill lands wherever the sweep is
+        # then (mid-run, mid-transaction), on an idle machine and on a loaded one alike
+        target = _count(db) + rng.randint(20, 150)
         p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        time.sleep(rng.uniform(0.7, 1.2))
-        p.send_signal(signal.SIGKILL)
-        p.wait()
-        if (out / "results.sqlite").exists():
-            counts.append(len(_rows(out / "results.sqlite")))
-    assert counts and counts == sorted(counts), counts
-    assert counts[-1] < 1000, "the sweep finished before it could be killed; make it longer"
+        try:
+            reached = wait_until(lambda t=target, p=p: _count(db) >= t or p.poll() is not None, timeout=240)
+            assert reached and p.poll() is None, f"the sweep ended (or stalled) before it held {target} runs"
+        finally:
+            p.send_signal(signal.SIGKILL)
+            p.wait()
+        counts.append(len(_rows(db)))
+    assert counts == sorted(counts) and counts[0] >= 20, counts
+    assert counts[-1] < 1000, counts
     code = subprocess.run([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"]).returncode
     assert code == 0
     resumed = _rows(out / "results.sqlite")

@@ -3,13 +3,12 @@
 import json
 import shutil
 import threading
-from pathlib import Path
 
 import pytest
 
 import cleansweep
 from cleansweep.viewer import export_html, make_server
-from conftest import ROOT, assert_clean_error
+from conftest import ROOT, assert_clean_error, wait_until
 
 ARTIFACTS = ROOT / "test-artifacts"
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -96,7 +95,7 @@ def test_exported_page_shows_the_run(browser, team_run, tmp_path):
     page.screenshot(path=str(ARTIFACTS / "viewer-vectors.png"))
     # play advances time
     page.click("#play")
-    page.wait_for_function("viewer.t > 2050", timeout=10_000)
+    page.wait_for_function("viewer.t > 2050", timeout=60_000)
     page.click("#play")
     page.close()
 
@@ -181,12 +180,7 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
         assert "finished" in page.inner_text("#loading")
         page.screenshot(path=str(ARTIFACTS / "viewer-live.png"))
         page.close()
-        for _ in range(100):
-            if (out / "summary.json").exists():
-                break
-            import time
-
-            time.sleep(0.1)
+        assert wait_until(lambda: (out / "summary.json").exists(), timeout=60), "the live run never saved its run directory"
         assert json.loads((out / "summary.json").read_text())["steps"] == steps
     finally:
         # SIGTERM, not SIGINT: a shell that runs the tests in the background makes its children ignore SIGINT

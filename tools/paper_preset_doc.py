@@ -5,7 +5,6 @@ when each parameter moves. Every number in the page is measured by this script w
 """
 
 import csv
-import json
 import statistics
 import sys
 import time

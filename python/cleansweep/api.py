@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Sequence
 
 import numpy as np
 
@@ -90,15 +90,29 @@ class Run:
         return f"<Run seed={s['seed']} agents={s['agents']} time_to_clean={s['time_to_clean']} coverage={s['coverage']:.4f}>"
 
 
-def _team(behavior, agents: int) -> tuple[Behavior | None, list]:
+BehaviorLike = Behavior | str | Path
+"""A compiled behavior, a bundled behavior's name (``"mop_floor"``) or a behavior file's path."""
+
+
+def _compiled(b: BehaviorLike) -> Behavior:
+    if isinstance(b, (str, Path)):
+        from cleansweep.language import load_behavior
+
+        return load_behavior(b)
+    return b
+
+
+def _team(behavior: BehaviorLike | Sequence[BehaviorLike] | None, agents: int) -> tuple[Behavior | None, list[Behavior]]:
     """A single behavior for everyone, or a list of one per agent (a heterogeneous team)."""
-    if isinstance(behavior, (list, tuple)):
-        if len(behavior) == 1:
-            return behavior[0], []
-        if len(behavior) != agents:
-            raise ConfigError(f"{len(behavior)} behaviors for {agents} agents: give one behavior for all, or one per agent")
-        return None, list(behavior)
-    return behavior, []
+    if behavior is None:
+        return None, []
+    if isinstance(behavior, (Behavior, str, Path)):
+        return _compiled(behavior), []
+    if len(behavior) == 1:
+        return _compiled(behavior[0]), []
+    if len(behavior) != agents:
+        raise ConfigError(f"{len(behavior)} behaviors for {agents} agents: give one behavior for all, or one per agent")
+    return None, [_compiled(b) for b in behavior]
 
 
 def _comm(comm: Mapping[str, float] | None) -> dict[str, float]:
@@ -116,7 +130,7 @@ def run(
     agents: int = 1,
     seed: int = 0,
     max_steps: int = 100_000,
-    behavior: Behavior | Sequence[Behavior] | None = None,
+    behavior: BehaviorLike | Sequence[BehaviorLike] | None = None,
     preset: str = "paper",
     params: Mapping[str, float] | None = None,
     record_trace: bool = True,
@@ -128,7 +142,8 @@ def run(
     """Run the vacuuming task (or ``behavior``) in ``world`` and return the finished :class:`Run`.
 
     ``params`` overrides the preset's task parameters by name (``cleansweep params`` lists them).
-    ``behavior`` may be a list with one behavior per agent (a heterogeneous team). ``starts`` gives the
+    ``behavior`` is a compiled behavior, a bundled behavior's name (``"mop_floor"``) or a file's path,
+    or a list with one of these per agent (a heterogeneous team). ``starts`` gives the
     agents' start positions (default: drawn from the seed). ``comm`` sets the message medium: ``range``
     (units, default infinite), ``delay`` (time units, default 1) and ``loss`` (probability, default 0).
     """
@@ -148,7 +163,7 @@ def run_batch(
     world: str = "paper",
     agents: int = 1,
     max_steps: int = 100_000,
-    behavior: Behavior | Sequence[Behavior] | None = None,
+    behavior: BehaviorLike | Sequence[BehaviorLike] | None = None,
     preset: str = "paper",
     params: Mapping[str, float] | None = None,
     threads: int = 0,

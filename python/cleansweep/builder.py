@@ -16,8 +16,8 @@ and combined with ``~`` (not), ``&`` (and), ``|`` (or), or compared with a numbe
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from typing import Iterable, Mapping, Union
 
 from cleansweep import _core
 from cleansweep._core import BehaviorError
@@ -30,9 +30,9 @@ class Node:
     """A node of an assemblage under construction."""
 
     id: int
-    builder: "Builder"
+    builder: Builder
 
-    def __rmul__(self, gain: float) -> "Member":
+    def __rmul__(self, gain: float) -> Member:
         return Member(self, float(gain))
 
     __mul__ = __rmul__
@@ -50,16 +50,16 @@ class Cond:
     def __init__(self, tree: tuple):
         self.tree = tree
 
-    def __invert__(self) -> "Cond":
+    def __invert__(self) -> Cond:
         return Cond(("not", self.tree))
 
-    def __and__(self, other: "Cond") -> "Cond":
+    def __and__(self, other: Cond) -> Cond:
         return Cond(("and", self.tree, other.tree))
 
-    def __or__(self, other: "Cond") -> "Cond":
+    def __or__(self, other: Cond) -> Cond:
         return Cond(("or", self.tree, other.tree))
 
-    def _cmp(self, op: str, value: float) -> "Cond":
+    def _cmp(self, op: str, value: float) -> Cond:
         if self.tree[0] != "percept":
             raise BehaviorError("only a percept can be compared with a number")
         return Cond(("cmp", self.tree[1], op, float(value)))
@@ -76,16 +76,16 @@ class Cond:
     def __ge__(self, v):
         return self._cmp(">=", v)
 
-    def __eq__(self, v):  # type: ignore[override]
+    def __eq__(self, v):
         return self._cmp("==", v)
 
-    def __ne__(self, v):  # type: ignore[override]
+    def __ne__(self, v):
         return self._cmp("!=", v)
 
     __hash__ = None  # type: ignore[assignment]
 
 
-MemberLike = Union[Node, Member]
+MemberLike = Node | Member
 
 
 class Builder:

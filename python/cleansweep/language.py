@@ -16,10 +16,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from cleansweep import _core
-from cleansweep._core import BehaviorError
-
-BEHAVIORS_DIR = Path(__file__).resolve().parent / "behaviors"
-DEFAULT_BEHAVIOR = BEHAVIORS_DIR / "vacuum.sweep"
+from cleansweep._core import Behavior, BehaviorError
+from cleansweep.bundled import read_text_file, resolve_behavior
 
 
 @dataclass(frozen=True)
@@ -58,7 +56,7 @@ def check_behavior(text: str, path: str = "<string>") -> list[Diagnostic]:
     return _records(recs)
 
 
-def parse_behavior(text: str, path: str = "<string>"):
+def parse_behavior(text: str, path: str = "<string>") -> Behavior:
     """Compile behavior text into a runnable :class:`cleansweep.Behavior` (raises BehaviorFileError)."""
     behavior, recs, rendered, _root = _core.compile_behavior(text, path)
     if behavior is None:
@@ -67,22 +65,21 @@ def parse_behavior(text: str, path: str = "<string>"):
 
 
 def read_text(path: str | Path) -> str:
+    """A user's behavior file, read as UTF-8 (a clear BehaviorError when it cannot be)."""
     p = Path(path)
-    try:
-        return p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise BehaviorError(f"{p}: no such behavior file") from None
-    except IsADirectoryError:
-        raise BehaviorError(f"{p}: is a directory, not a behavior file") from None
-    except UnicodeDecodeError as e:
-        raise BehaviorError(f"{p}: not UTF-8 text (byte {e.start})") from None
-    except OSError as e:
-        raise BehaviorError(f"{p}: cannot read: {e.strerror}") from None
+    if not p.exists():
+        raise BehaviorError(f"{p}: no such behavior file")
+    return read_text_file(p, "behavior")
 
 
-def load_behavior(path: str | Path):
-    """Compile a behavior file (raises BehaviorFileError with every diagnostic)."""
-    return parse_behavior(read_text(path), str(path))
+def load_behavior(spec: str | Path) -> Behavior:
+    """Compile a behavior file, or a bundled behavior by name (``"mop_floor"``).
+
+    Raises BehaviorFileError with every diagnostic, or a BehaviorError naming the bundled behaviors
+    when ``spec`` is neither a file nor a bundled name.
+    """
+    src = resolve_behavior(spec)
+    return parse_behavior(src.text, src.path)
 
 
 def format_behavior(text: str, path: str = "<string>") -> str:

@@ -32,8 +32,6 @@ def task_parameters() -> list[dict]:
 
 
 def suggest_name(wrong: str, names) -> str:
-    """` (did you mean `x`?)` for the closest of `names`, or nothing."""
-    import difflib
-
-    m = difflib.get_close_matches(wrong, list(names), n=1, cutoff=0.6)
-    return f" (did you mean `{m[0]}`?)" if m else ""
+    """` (did you mean `x`?)` for the closest of `names` (the engine's own suggestion), or nothing."""
+    m = _core.suggest(wrong, [str(n) for n in names])
+    return f" (did you mean `{m}`?)" if m else ""

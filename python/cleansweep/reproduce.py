@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from cleansweep.api import run, run_batch
-from cleansweep.language import BEHAVIORS_DIR, load_behavior
+from cleansweep.language import load_behavior
 from cleansweep.rundir import RunDirError
 
-LEVELS = {"none": "vacuum.sweep", "state": "team_state.sweep", "goal": "team_goal.sweep"}
+LEVELS = {"none": "vacuum", "state": "team_state", "goal": "team_goal"}
 TEAM_SIZES = (1, 2, 3, 4, 6, 8)
 PAPER = {"t1": 7692, "vac1": 0.71, "t3": 1554, "speedup3": 2.9}
 
@@ -53,7 +53,7 @@ def _times(summaries) -> np.ndarray:
 
 def experiments(seeds: int, threads: int = 0, progress=print) -> dict:
     """Run everything; returns the raw times per (level, team size)."""
-    behaviors = {lvl: load_behavior(BEHAVIORS_DIR / f) for lvl, f in LEVELS.items()}
+    behaviors = {lvl: load_behavior(f) for lvl, f in LEVELS.items()}
     ss = list(range(seeds))
     res: dict = {"seeds": seeds, "times": {}, "vacuum": {}, "completed": {}}
     for n in TEAM_SIZES:
@@ -81,7 +81,7 @@ def _figures(img_dir: Path, prefix: str, res: dict) -> dict[str, Path]:
     from cleansweep.figure import draw_run
 
     out = {}
-    none = load_behavior(BEHAVIORS_DIR / LEVELS["none"])
+    none = load_behavior(LEVELS["none"])
     r1 = run(seed=0, behavior=none)
     out["fig4"] = draw_run(r1.world, r1.trace, r1.state_names, r1.summary, img_dir / f"{prefix}fig4.png")
     r3 = run(seed=0, agents=3, behavior=none)
@@ -123,7 +123,7 @@ def report(res: dict, figs: dict[str, Path], out_md: Path, seconds: float) -> st
     t1 = res["times"][("none", 1)]
     m1, l1, h1 = median_ci(t1)
     v1, vl1, vh1 = median_ci(res["vacuum"][("none", 1)])
-    L = []
+    L: list[str] = []
     w = L.append
     w("# Reproducing the paper's results")
     w("")
@@ -157,7 +157,7 @@ def report(res: dict, figs: dict[str, Path], out_md: Path, seconds: float) -> st
     w("")
     w("## Figures like the paper's")
     w("")
-    w(f"| Figure 4: one agent, seed 0 | Figure 5: three agents, seed 0, early | Figure 6: three agents, seed 0, done |")
+    w("| Figure 4: one agent, seed 0 | Figure 5: three agents, seed 0, early | Figure 6: three agents, seed 0, done |")
     w("|---|---|---|")
     w(f"| ![]({rel(figs['fig4'])}) | ![]({rel(figs['fig5'])}) | ![]({rel(figs['fig6'])}) |")
     w("")
@@ -223,7 +223,7 @@ def report(res: dict, figs: dict[str, Path], out_md: Path, seconds: float) -> st
     return "\n".join(L) + "\n"
 
 
-def reproduce(seeds: int = 30, out: Path = Path("docs/reproduction.md"), img_dir: Path | None = None, force: bool = False, threads: int = 0, progress=print) -> Path:
+def reproduce(seeds: int = 30, out: Path = Path("reproduction.md"), img_dir: Path | None = None, force: bool = False, threads: int = 0, progress=print) -> Path:
     out = Path(out)
     img_dir = Path(img_dir) if img_dir else out.parent / "img"
     if out.exists() and not force:

@@ -692,6 +692,14 @@ fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64)> {
         .collect()
 }
 
+/// The closest of `names` to `wrong` when it is a likely typo: the one "did you mean" of the
+/// engine, the language and the command line.
+#[pyfunction]
+fn suggest(wrong: &str, names: Vec<String>) -> Option<String> {
+    cleansweep_behavior::registry::suggest(wrong, names.iter().map(String::as_str))
+        .map(str::to_string)
+}
+
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
@@ -714,6 +722,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(compile_behavior_with, m)?)?;
     m.add_function(wrap_pyfunction!(override_paths, m)?)?;
     m.add_function(wrap_pyfunction!(diagnostic_codes, m)?)?;
+    m.add_function(wrap_pyfunction!(suggest, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

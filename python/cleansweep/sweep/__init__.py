@@ -1,9 +1,11 @@
 """Experiments at scale: sweeps over parameters and seeds, stored in SQLite, resumable, reported.
 
->>> from cleansweep import sweep
->>> exp = sweep.load_experiment("experiments/paper_gains.toml")   # doctest: +SKIP
->>> sweep.run(exp, "runs/gains")                                   # doctest: +SKIP
->>> df = sweep.load("runs/gains")                                  # doctest: +SKIP
+```python
+from cleansweep import sweep
+exp = sweep.load_experiment("paper_gains")   # a bundled example by name, or a TOML file's path
+sweep.run(exp, "runs/gains")                 # resumable: run it again and only what is missing runs
+df = sweep.load("runs/gains")                # a pandas DataFrame (needs the `report` extra)
+```
 """
 
 from __future__ import annotations

@@ -7,7 +7,7 @@ seeds = 30              # seeds 0..29 (seed_start shifts them)
 max_steps = 100000
 
 [grid]
-behavior = ["../behaviors/vacuum.sweep"]   # relative to this file
+behavior = ["vacuum", "my_vacuum.sweep"]   # bundled names, or files relative to this file
 world = ["paper"]
 agents = [1, 3]
 
@@ -112,14 +112,14 @@ def _line_of(text: str, key: str, table: str | None = None) -> int:
 
 
 def load(path: str | Path) -> Experiment:
-    path = Path(path)
+    """An experiment file, or a bundled example by name (``paper_gains``)."""
+    from cleansweep.bundled import resolve_experiment
+
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ExperimentError(f"{path}: no such experiment file") from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise ExperimentError(f"{path}: cannot read: {e}") from None
-    return parse(text, path)
+        src = resolve_experiment(path)
+    except CleansweepError as e:
+        raise ExperimentError(str(e)) from None
+    return parse(src.text, Path(src.path))
 
 
 def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
@@ -156,16 +156,19 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
         v = src.get(key, default)
         return v if isinstance(v, list) else [v]
 
-    behaviors = as_list("behavior", [str(Path(__file__).resolve().parent.parent / "behaviors" / "vacuum.sweep")])
+    from cleansweep.bundled import DEFAULT_BEHAVIOR_NAME, NotFound, resolve_behavior
+
+    behaviors = as_list("behavior", [DEFAULT_BEHAVIOR_NAME])
     texts = {}
     for b in behaviors:
         if not isinstance(b, str):
-            fail(f"`behavior` entries must be file paths, got {b!r}", "behavior", "grid")
-        p = (path.parent / b) if not Path(b).is_absolute() else Path(b)
+            fail(f"`behavior` entries must be bundled names or file paths, got {b!r}", "behavior", "grid")
         try:
-            texts[b] = p.read_text(encoding="utf-8")
-        except OSError:
-            fail(f"behavior file `{b}` not found (looked for {p})", "behavior", "grid")
+            texts[b] = resolve_behavior(b, base=path.parent).text
+        except NotFound as e:
+            fail(f"behavior file `{b}` not found (looked for {e.looked_for}), nor a bundled behavior{e.hint} (bundled: {', '.join(e.bundled)})", "behavior", "grid")
+        except CleansweepError as e:
+            fail(f"behavior `{b}`: {e}", "behavior", "grid")
     worlds = as_list("world", ["paper"])
     for w in worlds:
         if w not in WORLDS:
@@ -224,7 +227,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     cm_keys = list(comm)
     cm_lists = [v if isinstance(v, list) else [v] for v in comm.values()]
     rng = random.Random(sseed)
-    samples = [{}]
+    samples: list[dict] = [{}]
     if search_params:
         samples = []
         for _ in range(trials):

@@ -21,7 +21,7 @@ def run_on_ray(jobs, sink, address: str | None = None, workers: int = 0) -> None
     ray = _ray()
     started = False
     if not ray.is_initialized():
-        kw = {"include_dashboard": False, "log_to_driver": False, "configure_logging": False}
+        kw: dict[str, object] = {"include_dashboard": False, "log_to_driver": False, "configure_logging": False}
         if address:
             kw["address"] = address
         elif workers:

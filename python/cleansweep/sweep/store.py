@@ -73,7 +73,7 @@ class Store:
         self.path = path
 
     @staticmethod
-    def open(out: Path, exp, new: bool = False) -> "Store":
+    def open(out: Path, exp, new: bool = False) -> Store:
         out = Path(out)
         try:
             out.mkdir(parents=True, exist_ok=True)

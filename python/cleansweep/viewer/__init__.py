@@ -19,7 +19,12 @@ from pathlib import Path
 from cleansweep.rundir import RunDirError
 from cleansweep.verify import load_run_dir, recompute
 
-PAGE = Path(__file__).with_name("page.html")
+
+def page_template() -> str:
+    """The viewer's page (package data: the same file in a checkout and in an installed wheel)."""
+    from importlib.resources import files
+
+    return (files("cleansweep.viewer") / "page.html").read_text(encoding="utf-8")
 PART_ROWS = 100_000
 
 
@@ -32,7 +37,7 @@ def load_vectors(d: Path):
     if not p.exists():
         return None, None
     labels: list[str] = []
-    cols = {"t": [], "agent": [], "schema": [], "vx": [], "vy": []}
+    cols: dict[str, list] = {"t": [], "agent": [], "schema": [], "vx": [], "vy": []}
     with p.open(newline="") as f:
         r = csv.reader(f)
         head = next(r, None)
@@ -80,7 +85,7 @@ def export_html(run_dir: Path, out: Path, force: bool = False) -> Path:
     if out.exists() and not force:
         raise RunDirError(f"{out} already exists; pass --force to replace it")
     data = build_data(run_dir)
-    page = PAGE.read_text().replace("/*CLEANSWEEP_DATA*/", json.dumps(data, separators=(",", ":")).replace("</", "<\\/"))
+    page = page_template().replace("/*CLEANSWEEP_DATA*/", json.dumps(data, separators=(",", ":")).replace("</", "<\\/"))
     try:
         out.write_text(page)
     except OSError as e:
@@ -96,7 +101,7 @@ def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
     parts = [{k: v[i:i + PART_ROWS] for k, v in trace.items()} for i in range(0, max(n, 1), PART_ROWS)]
     vparts = [] if vectors is None else [{k: v[i:i + PART_ROWS] for k, v in vectors.items()} for i in range(0, max(len(vectors["t"]), 1), PART_ROWS)]
     data["trace_parts"], data["vector_parts"] = len(parts), len(vparts)
-    page = PAGE.read_text().encode()
+    page = page_template().encode()
     meta = json.dumps(data).encode()
 
     class Handler(BaseHTTPRequestHandler):

@@ -9,9 +9,9 @@ from __future__ import annotations
 import json
 import threading
 import time
-from pathlib import Path
+from typing import Any
 
-PAGE = Path(__file__).with_name("page.html")
+from cleansweep.viewer import page_template
 
 
 def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
@@ -21,8 +21,8 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
     from websockets.sync.server import serve
 
     data = {"live": True, "seed": seed, "max_steps": max_steps, "world": {"width": world["width"], "height": world["height"], "obstacles": world["obstacles"]}}
-    page = PAGE.read_text().replace("/*CLEANSWEEP_DATA*/", json.dumps(data)).encode()
-    state = {"summary": None, "stopping": threading.Event(), "connections": set()}
+    page = page_template().replace("/*CLEANSWEEP_DATA*/", json.dumps(data)).encode()
+    state: dict[str, Any] = {"summary": None, "stopping": threading.Event(), "connections": set()}
 
     def process_request(connection, request):
         if request.path == "/live":

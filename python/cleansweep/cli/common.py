@@ -1,0 +1,94 @@
+"""What every command shares: the error type, the one-line failure, argument converters, optional extras."""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+from collections.abc import Callable
+
+PROG = "cleansweep"
+
+
+class UsageError(Exception):
+    """The command line is wrong: one line on stderr and exit status 2."""
+
+
+class MissingExtra(Exception):
+    """A command needs an optional dependency that is not installed: one line and exit status 1."""
+
+
+def fail(msg: str, code: int = 2) -> int:
+    print(f"{PROG}: error: {msg}", file=sys.stderr)
+    return code
+
+
+def require(command: str, extra: str, *modules: str) -> None:
+    """Refuse `command` with the pip line to run when one of `modules` (an optional extra) is missing."""
+    missing = [m for m in modules if importlib.util.find_spec(m) is None]
+    if missing:
+        raise MissingExtra(
+            f"`cleansweep {command}` needs {', '.join(missing)}, which {'is' if len(missing) == 1 else 'are'} not installed: "
+            f"pip install 'cleansweep[{extra}]'"
+        )
+
+
+def parse_set(items: list[str] | None, flag: str = "--set") -> dict[str, float]:
+    """NAME=VALUE pairs (repeatable flags) as a dict of numbers."""
+    out: dict[str, float] = {}
+    for item in items or []:
+        name, eq, value = item.partition("=")
+        if not eq or not name:
+            raise UsageError(f"{flag} expects NAME=VALUE, got `{item}`")
+        try:
+            out[name.strip()] = float(value)
+        except ValueError:
+            raise UsageError(f"{flag} {name}: `{value}` is not a number") from None
+    return out
+
+
+def parse_starts(items: list[str] | None) -> list[tuple[float, float]] | None:
+    """--start X,Y (once per agent) as a list of points."""
+    if not items:
+        return None
+    out = []
+    for item in items:
+        try:
+            x, y = (float(v) for v in item.split(","))
+        except ValueError:
+            raise UsageError(f"--start expects X,Y (two numbers), got `{item}`") from None
+        out.append((x, y))
+    return out
+
+
+def nonneg_int(name: str) -> Callable[[str], int]:
+    """An argparse type: a whole number >= 0, with the flag's name in the message."""
+
+    def conv(v: str) -> int:
+        try:
+            n = int(v)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be a whole number, got `{v}`") from None
+        if n < 0:
+            raise argparse.ArgumentTypeError(f"{name} must not be negative, got {n}")
+        return n
+
+    return conv
+
+
+def write_replacing(path, text: str) -> None:
+    """Replace a file's text atomically, keeping its permissions (a crash leaves the old or the new)."""
+    import os
+    import tempfile
+    from pathlib import Path
+
+    p = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", dir=p.parent or Path("."))
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+        os.chmod(tmp, p.stat().st_mode & 0o777)
+        os.replace(tmp, p)
+    except OSError as e:
+        Path(tmp).unlink(missing_ok=True)
+        raise UsageError(f"cannot write {p}: {e.strerror}") from None

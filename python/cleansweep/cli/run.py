@@ -1,0 +1,179 @@
+"""`cleansweep run`: one run of a behavior in a world, written as a run directory."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+
+from cleansweep.cli.common import UsageError, fail, nonneg_int, parse_set, parse_starts
+
+NAME = "run"
+
+
+def add_parser(sub) -> None:
+    r = sub.add_parser("run", help="run the paper's vacuuming task and write a run directory", description=(
+        "Run the paper's vacuuming task A_vt in the paper's room (64 x 64, 15% obstacles, generated from the seed) "
+        "and write world.json, trace.csv, summary.json and figure.png into the run directory."))
+    r.add_argument("--seed", type=nonneg_int("--seed"), default=0, help="the run's seed: the room and every random draw (default 0)")
+    r.add_argument("--agents", type=nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
+    r.add_argument("--max-steps", type=nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
+    r.add_argument("--world", default="paper", help="the world (default: paper)")
+    r.add_argument("--behavior", metavar="NAME|FILE", action="append", help=(
+        "a bundled behavior by name (see `cleansweep behaviors`) or a behavior file (default: vacuum, the paper's task); "
+        "give it once for all agents or once per agent"))
+    r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
+    r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
+    r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
+    r.add_argument("--port", type=nonneg_int("--port"), default=0, help="with --live: the port (default: a free one)")
+    r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
+    r.add_argument("--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)")
+    r.add_argument("--snapshot", type=nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
+    r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
+    r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a task parameter (see `cleansweep params`); repeatable")
+    r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
+    r.add_argument("--force", action="store_true", help="replace the run directory if it exists")
+    r.add_argument("--no-figure", action="store_true", help="do not draw figure.png")
+    r.add_argument("--no-save", action="store_true", help="write nothing; only print the summary")
+    r.add_argument("--json", action="store_true", help="print summary.json instead of the table")
+    r.add_argument("--quiet", action="store_true", help="print nothing")
+    r.set_defaults(func=main)
+
+
+def _behavior_for_run(a: argparse.Namespace):
+    """The behavior to run: --behavior (once for everyone, or once per agent); else the built-in task when
+    --preset/--set change it; else the bundled `vacuum` (behaviors/vacuum.sweep, the paper's task)."""
+    from cleansweep.bundled import DEFAULT_BEHAVIOR_NAME
+    from cleansweep.language import load_behavior
+
+    if a.behavior:
+        if a.set or a.preset != "paper":
+            raise UsageError("--set and --preset change the built-in task; with --behavior, edit the file instead (or copy a bundled one: `cleansweep behaviors --paths`)")
+        if len(a.behavior) not in (1, a.agents):
+            raise UsageError(f"{len(a.behavior)} --behavior files for {a.agents} agents: give one for all, or one per agent")
+        loaded = [load_behavior(f) for f in a.behavior]
+        return loaded[0] if len(loaded) == 1 else loaded
+    if a.set or a.preset != "paper":
+        return None
+    return load_behavior(DEFAULT_BEHAVIOR_NAME)
+
+
+def main(a: argparse.Namespace) -> int:
+    from cleansweep.api import run
+
+    params = parse_set(a.set)
+    out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
+    if out.exists() and not a.force and not a.no_save:
+        return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    behavior = _behavior_for_run(a)
+    comm = parse_set(a.comm, flag="--comm")
+    starts = parse_starts(a.start)
+    if a.live:
+        return _run_live(a, out, behavior, params, comm, starts)
+    r = run(
+        world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset,
+        params=params, comm=comm, starts=starts, record_vectors=a.record_vectors,
+    )
+    if a.snapshot is not None and a.snapshot > r.summary["steps"]:
+        raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']})")
+    if not a.no_save:
+        r.save(out, force=a.force, figure=not a.no_figure)
+        if a.snapshot is not None:
+            from cleansweep.figure import draw_run
+
+            draw_run(r.world, r.trace, r.state_names, r.summary, out / f"figure-t{a.snapshot}.png", until=a.snapshot)
+    if a.json:
+        print(json.dumps(r.summary, indent=2))
+    elif not a.quiet:
+        summary_table(r.summary, None if a.no_save else out)
+    return 0
+
+
+def summary_table(summary: dict, out_dir: Path | None) -> None:
+    """The run's figures beside the paper's, in the terminal."""
+    from rich.console import Console
+    from rich.table import Table
+
+    lb = summary["lower_bound"]
+    n = summary["agents"]
+    # the paper's own figures: 7692 time units and 71% vacuuming for one agent, 1554 for three
+    paper_time = {1: 7692, 3: 1554}.get(n)
+    paper_vac = "71%" if n == 1 else ""
+    t = Table(title=f"cleansweep run: seed {summary['seed']}, {n} agent{'s' if n != 1 else ''}", show_header=True)
+    t.add_column("figure")
+    t.add_column("value", justify="right")
+    t.add_column(f"paper ({n} agent{'s' if n != 1 else ''})", justify="right")
+
+    def tu(v: int | None) -> str:
+        return "not reached" if v is None else f"{v:,}"
+
+    t.add_row("time to clean", tu(summary["time_to_clean"]), f"{paper_time:,}" if paper_time else "")
+    t.add_row("time in vacuum state", f"{summary['vacuum_fraction']:.1%}", paper_vac)
+    ratio = summary["ratio_to_lower_bound"]
+    t.add_row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", f"{paper_time / lb:.2f}x" if paper_time else "")
+    t.add_row("lower bound", f"{lb:,.0f}", "")
+    for key, label in (("0.9", "90%"), ("0.95", "95%"), ("0.99", "99%"), ("1.0", "100%")):
+        v = summary["milestones"][key]
+        t.add_row(f"coverage {label} at", tu(v) + ("" if v is None else f"  ({v / lb:.2f}x LB)"), "")
+    t.add_row("final coverage", f"{summary['coverage']:.2%}", "")
+    total = sum(summary["time_by_state"].values()) or 1
+    for state, v in summary["time_by_state"].items():
+        t.add_row(f"  {state}", f"{v:,} ({v / total:.0%})", "")
+    t.add_row("path length", f"{summary['path_length']:,.0f}", "")
+    t.add_row("collisions", f"{summary['collisions']:,}", "")
+    console = Console()
+    console.print(t)
+    if out_dir is not None:
+        console.print(f"run directory: {out_dir}")
+        if (out_dir / "figure.png").exists():
+            console.print(f"figure:        {out_dir / 'figure.png'}")
+
+
+def _run_live(a, out, behavior, params, comm, starts) -> int:
+    """`run --live`: compute in a Rust thread, stream to the page, then save the run directory as usual."""
+    import signal
+    import threading
+    import webbrowser
+
+    from cleansweep.cli.common import require
+
+    require("run --live", "viewer", "websockets")
+    from cleansweep import _core
+    from cleansweep.api import Run, _check, _comm, _team
+    from cleansweep.builder import _dotted
+    from cleansweep.viewer.live import serve_live, stop
+    from cleansweep.world_info import paper_world
+
+    def _stop(signum, frame):
+        raise KeyboardInterrupt
+
+    # Ctrl-C and a polite kill both end the serving (a shell that starts us in the background ignores
+    # SIGINT for us; the live server must still stop when asked)
+    signal.signal(signal.SIGINT, _stop)
+    signal.signal(signal.SIGTERM, _stop)
+    agents, seed, max_steps = _check(a.world, a.agents, a.seed, a.max_steps)
+    one, team = _team(behavior, agents)
+    live = _core.run_live(seed, agents, max_steps, one, a.preset, _dotted(params), team, starts, _comm(comm))
+    srv, url, state = serve_live(live, paper_world(seed), seed, max_steps, port=a.port)
+    print(f"live: {url} (Ctrl-C to stop)", flush=True)
+    if not a.no_open:
+        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+    try:
+        r = Run(live.result())
+        state["summary"] = r.summary
+        if not a.no_save:
+            r.save(out, force=a.force, figure=not a.no_figure)
+            print(f"run directory: {out}", flush=True)
+        print(f"finished at t = {r.summary['steps']}; still serving {url} (Ctrl-C to stop)", flush=True)
+        threading.Event().wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        stop(srv, state)
+    # The run directory is written and the server stopped; do not wait on connection threads that a
+    # browser may still hold open: leave now.
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(0)
