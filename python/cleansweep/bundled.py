@@ -68,11 +68,13 @@ def first_line(text: str) -> str:
             break
         lines.append(s.lstrip("#").strip())
     para = " ".join(lines)
-    for stop in (": ", ". "):
+    for stop in (". ", ": "):
         cut = para.find(stop)
-        if 0 < cut < 120:
+        if 0 < cut <= 140:
             return para[:cut]
-    return para[:120]
+    if len(para) <= 140:
+        return para.rstrip(".")
+    return para[:140].rsplit(" ", 1)[0] + " ..."
 
 
 def read_text_file(path: Path, what: str) -> str:

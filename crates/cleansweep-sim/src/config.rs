@@ -171,10 +171,8 @@ impl RunConfig {
     pub fn build_world(&self) -> Result<World, ConfigError> {
         match &self.world {
             WorldSpec::Paper => Ok(generate::paper_room(self.seed)),
-            WorldSpec::Given { world } => {
-                world.validate()?;
-                Ok(world.clone())
-            }
+            // a World is valid and indexed by construction (World::new is its only way in)
+            WorldSpec::Given { world } => Ok(world.clone()),
         }
     }
 

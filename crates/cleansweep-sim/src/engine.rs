@@ -74,7 +74,7 @@ fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f64>),
             }
             if s[..i]
                 .iter()
-                .any(|q| (*q - *p).norm() < 2.0 * world.robot_radius)
+                .any(|q| (*q - *p).norm() < 2.0 * world.robot_radius())
             {
                 return Err(ConfigError::Starts(format!(
                     "agent {i} at ({}, {}) overlaps another agent",
@@ -284,7 +284,7 @@ fn run_inner(cfg: &RunConfig, mut observer: Option<&mut dyn Observer>) -> Result
         );
     }
     let mut vac_now = vec![false; n];
-    let half = world.swath_width / 2.0;
+    let half = world.swath_width() / 2.0;
     // the medium: messages in flight, each agent's inbox (latest message per teammate), its RNG
     let talking = graphs.iter().any(|g| uses_messages(g).is_some());
     let mut in_flight: std::collections::VecDeque<InFlight> = std::collections::VecDeque::new();
@@ -356,13 +356,13 @@ fn run_inner(cfg: &RunConfig, mut observer: Option<&mut dyn Observer>) -> Result
                 for &(node, v) in minds[a].recorded() {
                     vectors.push((t as u32, a as u32, label_maps[which[a]][node], v.x, v.y));
                 }
-                let c = actions[a].v.clip(world.max_speed);
+                let c = actions[a].v.clip(world.max_speed());
                 vectors.push((t as u32, a as u32, 0, c.x, c.y));
             }
         }
         // actuate and move, agent by agent, with contact against the others' current positions
         for a in 0..n {
-            let v = actions[a].v.clip(world.max_speed);
+            let v = actions[a].v.clip(world.max_speed());
             let moved = motion::advance_skipping(&world, &pos, a, pos[a], v);
             let delta = moved.end - pos[a];
             if delta.norm2() > 1e-18 {

@@ -137,9 +137,9 @@ impl Summary {
             Some(k) => frac(by_state[k]),
             None => frac(vacuum_on),
         };
-        let cell_area = world.cell_size * world.cell_size;
-        let lower_bound =
-            cleanable as f64 * cell_area / (world.swath_width * world.max_speed * agents as f64);
+        let cell_area = world.cell_size() * world.cell_size();
+        let lower_bound = cleanable as f64 * cell_area
+            / (world.swath_width() * world.max_speed() * agents as f64);
         Summary {
             seed,
             agents,

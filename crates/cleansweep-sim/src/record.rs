@@ -35,14 +35,14 @@ struct WorldJson<'a> {
 pub fn world_json(run: &Run) -> String {
     let w = &run.world;
     let doc = WorldJson {
-        width: w.width,
-        height: w.height,
-        cell_size: w.cell_size,
-        robot_radius: w.robot_radius,
-        swath_width: w.swath_width,
-        max_speed: w.max_speed,
+        width: w.width(),
+        height: w.height(),
+        cell_size: w.cell_size(),
+        robot_radius: w.robot_radius(),
+        swath_width: w.swath_width(),
+        max_speed: w.max_speed(),
         obstacles: w
-            .obstacles
+            .obstacles()
             .iter()
             .map(|o| Obstacle {
                 x: o.x,

@@ -24,7 +24,7 @@ fn invariants_hold_over_many_seeds() {
             if let Some((x, y)) = prev {
                 let d = ((row.x - x).powi(2) + (row.y - y).powi(2)).sqrt();
                 assert!(
-                    d <= w.max_speed + 1e-12,
+                    d <= w.max_speed() + 1e-12,
                     "seed {seed} t {}: step {d}",
                     row.t
                 );

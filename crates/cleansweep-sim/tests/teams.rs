@@ -45,7 +45,7 @@ fn agents_never_overlap() {
                     for b in a + 1..n {
                         let d = (p - Vec2::new(frame[b].x, frame[b].y)).norm();
                         assert!(
-                            d >= 2.0 * r.world.robot_radius - 1e-9,
+                            d >= 2.0 * r.world.robot_radius() - 1e-9,
                             "seed {seed}, {n} agents: {a} and {b} overlap at t {} ({d})",
                             frame[a].t
                         );
@@ -181,7 +181,7 @@ fn bad_media_and_lonely_talkers_are_refused() {
 
 /// Time units in which two agents pursue targets within `radius` of each other.
 fn shared_pursuit(r: &cleansweep_sim::Run, agents: usize, radius: f64) -> usize {
-    let nx = r.world.width as usize;
+    let nx = r.world.width() as usize;
     let centre = |c: u32| {
         Vec2::new(
             (c as usize % nx) as f64 + 0.5,

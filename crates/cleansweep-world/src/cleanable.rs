@@ -44,8 +44,8 @@ fn segment_free(local: &[(Vec2, f64)], a: Vec2, b: Vec2) -> bool {
 impl Reach {
     /// Flood fill of the free space from every start, on a grid of spacing `h`.
     pub fn from_starts(world: &World, starts: &[Vec2], h: f64) -> Reach {
-        let nx = (world.width / h).ceil() as usize;
-        let ny = (world.height / h).ceil() as usize;
+        let nx = (world.width() / h).ceil() as usize;
+        let ny = (world.height() / h).ceil() as usize;
         let (lo, hi) = world.centre_box();
         let at = |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
         let mut free = vec![false; nx * ny];
@@ -55,8 +55,8 @@ impl Reach {
                 free[j * nx + i] = p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
             }
         }
-        let rr = world.robot_radius;
-        for o in &world.obstacles {
+        let rr = world.robot_radius();
+        for o in world.obstacles() {
             let big_r = o.r + rr;
             let i0 = (((o.x - big_r) / h).floor().max(0.0)) as usize;
             let j0 = (((o.y - big_r) / h).floor().max(0.0)) as usize;
@@ -165,7 +165,7 @@ impl Reach {
 
 /// The obstacles grown by the robot radius, as `(centre, grown radius)`, whose surface is within `within` of `p`.
 pub fn local_obstacles(world: &World, p: Vec2, within: f64) -> Vec<(Vec2, f64)> {
-    let rr = world.robot_radius;
+    let rr = world.robot_radius();
     world
         .near_x(p.x - rr - within, p.x + rr + within)
         .iter()
@@ -192,7 +192,7 @@ impl Cleanable {
     /// Cleanable cells given a reachability.
     pub fn compute_with(world: &World, reach: &Reach) -> Cleanable {
         let (nx, ny) = world.cells();
-        let limit = world.swath_width / 2.0 - CLEANABLE_TOLERANCE;
+        let limit = world.swath_width() / 2.0 - CLEANABLE_TOLERANCE;
         let (lo, hi) = world.centre_box();
         let mut approach = vec![None; nx * ny];
         let mut cands: Vec<Vec2> = Vec::new();

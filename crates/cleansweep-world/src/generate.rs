@@ -121,7 +121,7 @@ pub fn random_free_point<R: Rng>(
     rng: &mut R,
 ) -> Option<Vec2> {
     let (lo, hi) = world.centre_box();
-    let rr = world.robot_radius;
+    let rr = world.robot_radius();
     for _ in 0..100_000 {
         let p = Vec2::new(
             lo.x + (hi.x - lo.x) * rng.random::<f64>(),
@@ -145,7 +145,7 @@ mod tests {
         for seed in 0..20 {
             let w = paper_room(seed);
             let exact: f64 =
-                w.obstacles.iter().map(|c| PI * c.r * c.r).sum::<f64>() / (64.0 * 64.0);
+                w.obstacles().iter().map(|c| PI * c.r * c.r).sum::<f64>() / (64.0 * 64.0);
             assert!((exact - 0.15).abs() < 0.005, "seed {seed}: {exact}");
             let raster = w.obstacle_coverage(8);
             assert!(
@@ -159,9 +159,9 @@ mod tests {
     fn gaps_exceed_robot_diameter() {
         for seed in 0..20 {
             let w = paper_room(seed);
-            for (i, a) in w.obstacles.iter().enumerate() {
+            for (i, a) in w.obstacles().iter().enumerate() {
                 assert!(a.x - a.r > 1.0 && a.y - a.r > 1.0 && a.x + a.r < 63.0 && a.y + a.r < 63.0);
-                for b in &w.obstacles[i + 1..] {
+                for b in &w.obstacles()[i + 1..] {
                     assert!((a.centre() - b.centre()).norm() - a.r - b.r > 1.0);
                 }
             }

@@ -35,7 +35,7 @@ pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
 /// [`advance`], where `robots` holds every robot's centre and `me` is this robot's index in it.
 pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp: Vec2) -> Moved {
     let others = robots;
-    let rr = world.robot_radius;
+    let rr = world.robot_radius();
     let (lo, hi) = world.centre_box();
     let mut p = p;
     let mut rem = disp;

@@ -41,26 +41,91 @@ pub enum WorldError {
 }
 
 /// A room with obstacles. Immutable during a run; the dirt lives in [`crate::DirtGrid`].
+///
+/// The fields are private and there is one way in, [`World::new`] (serde's `Deserialize` goes through it
+/// too, via [`WorldData`]): the collision index is built from the obstacles once, and nothing can change
+/// the obstacles afterwards, so a world can never disagree with its own index.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "WorldData", into = "WorldData")]
 pub struct World {
-    pub width: f64,
-    pub height: f64,
-    pub cell_size: f64,
-    pub robot_radius: f64,
-    pub swath_width: f64,
-    pub max_speed: f64,
-    pub obstacles: Vec<Circle>,
-    /// The obstacles sorted by centre `x`, for range queries ([`World::near_x`]); built by [`World::new`].
-    #[serde(skip)]
+    width: f64,
+    height: f64,
+    cell_size: f64,
+    robot_radius: f64,
+    swath_width: f64,
+    max_speed: f64,
+    obstacles: Vec<Circle>,
+    /// The obstacles sorted by centre `x`, for range queries ([`World::near_x`]).
     by_x: Vec<Circle>,
-    #[serde(skip)]
     r_max: f64,
     /// Per unit square of the room, the obstacles whose disc grown by [`LOCAL_REACH`] touches it
     /// (compressed rows: `local_start[k]..local_start[k + 1]` indexes `local`). See [`World::near`].
-    #[serde(skip)]
     local_start: Vec<u32>,
-    #[serde(skip)]
     local: Vec<Circle>,
+}
+
+/// A world's defining data, as it is serialized: what [`World::new`] takes. Deserializing a [`World`]
+/// reads this and builds the world (and its index) through the constructor.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WorldData {
+    pub width: f64,
+    pub height: f64,
+    #[serde(default = "one")]
+    pub cell_size: f64,
+    #[serde(default = "robot_radius")]
+    pub robot_radius: f64,
+    #[serde(default = "swath_width")]
+    pub swath_width: f64,
+    #[serde(default = "max_speed")]
+    pub max_speed: f64,
+    pub obstacles: Vec<Circle>,
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn robot_radius() -> f64 {
+    ROBOT_RADIUS
+}
+fn swath_width() -> f64 {
+    SWATH_WIDTH
+}
+fn max_speed() -> f64 {
+    MAX_SPEED
+}
+
+impl TryFrom<WorldData> for World {
+    type Error = WorldError;
+    fn try_from(d: WorldData) -> Result<World, WorldError> {
+        let body = [
+            ("cell_size", d.cell_size, 1.0),
+            ("robot_radius", d.robot_radius, ROBOT_RADIUS),
+            ("swath_width", d.swath_width, SWATH_WIDTH),
+            ("max_speed", d.max_speed, MAX_SPEED),
+        ];
+        for (field, value, fixed) in body {
+            if value != fixed {
+                return Err(WorldError::Other(format!(
+                    "{field} is fixed at {fixed} by the contract (SIMULATION.md), got {value}"
+                )));
+            }
+        }
+        World::new(d.width, d.height, d.obstacles)
+    }
+}
+
+impl From<World> for WorldData {
+    fn from(w: World) -> WorldData {
+        WorldData {
+            width: w.width,
+            height: w.height,
+            cell_size: w.cell_size,
+            robot_radius: w.robot_radius,
+            swath_width: w.swath_width,
+            max_speed: w.max_speed,
+            obstacles: w.obstacles,
+        }
+    }
 }
 
 /// The largest reach that [`World::near`] answers from its per-square lists.
@@ -101,7 +166,43 @@ impl World {
         Ok(w)
     }
 
-    pub fn validate(&self) -> Result<(), WorldError> {
+    /// The room's width (units).
+    #[inline]
+    pub fn width(&self) -> f64 {
+        self.width
+    }
+    /// The room's height (units).
+    #[inline]
+    pub fn height(&self) -> f64 {
+        self.height
+    }
+    /// The dirt grid's cell side (1 unit).
+    #[inline]
+    pub fn cell_size(&self) -> f64 {
+        self.cell_size
+    }
+    /// The robot's radius (0.5 units).
+    #[inline]
+    pub fn robot_radius(&self) -> f64 {
+        self.robot_radius
+    }
+    /// The vacuum's swath (1 unit wide, centred on the robot).
+    #[inline]
+    pub fn swath_width(&self) -> f64 {
+        self.swath_width
+    }
+    /// The maximum speed (1 unit per time unit).
+    #[inline]
+    pub fn max_speed(&self) -> f64 {
+        self.max_speed
+    }
+    /// The obstacles, in the order they were given.
+    #[inline]
+    pub fn obstacles(&self) -> &[Circle] {
+        &self.obstacles
+    }
+
+    fn validate(&self) -> Result<(), WorldError> {
         for (field, v) in [("width", self.width), ("height", self.height)] {
             if !(v.is_finite() && (2.0..=4096.0).contains(&v) && v.fract() == 0.0) {
                 return Err(WorldError::BadDimension {
@@ -323,6 +424,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn a_world_through_serde_collides_exactly_like_the_original() {
+        let obs: Vec<Circle> = (0..40)
+            .map(|k| Circle {
+                x: (k * 7 % 31) as f64 + 0.5,
+                y: (k * 5 % 19) as f64 + 0.7,
+                r: 0.3 + (k % 4) as f64 * 0.6,
+            })
+            .collect();
+        let w = World::new(32.0, 20.0, obs).unwrap();
+        let back: World = serde_json::from_str(&serde_json::to_string(&w).unwrap()).unwrap();
+        assert_eq!(back, w, "the index is rebuilt, not lost");
+        for k in 0..2000 {
+            let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
+            assert_eq!(back.robot_fits(p, 0.0), w.robot_fits(p, 0.0), "at {p:?}");
+            assert_eq!(back.near(p, 1.0), w.near(p, 1.0));
+        }
+        // a blocked point stays blocked after the round trip
+        let o = w.obstacles()[0];
+        assert!(!back.robot_fits(o.centre(), 0.0));
+        // a serialized world with a bad obstacle is refused, as World::new refuses it
+        let bad = r#"{"width": 10, "height": 10, "obstacles": [{"x": 20, "y": 1, "r": 1}]}"#;
+        let e = serde_json::from_str::<World>(bad).unwrap_err().to_string();
+        assert!(e.contains("outside the room"), "{e}");
+        let body = r#"{"width": 10, "height": 10, "robot_radius": 2, "obstacles": []}"#;
+        assert!(serde_json::from_str::<World>(body).is_err());
     }
 
     #[test]

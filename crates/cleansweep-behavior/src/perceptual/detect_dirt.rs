@@ -55,7 +55,7 @@ impl State {
 }
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
-    let rr = s.world.robot_radius;
+    let rr = s.world.robot_radius();
     s.world
         .near_x(from.x.min(to.x) - rr, from.x.max(to.x) + rr)
         .iter()

@@ -27,14 +27,14 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let range = params[0];
     let w = s.world;
-    let rr = w.robot_radius;
+    let rr = w.robot_radius();
     let p = s.position;
     out.obstacles.clear();
     let walls = [
         (p.x, Vec2::new(-1.0, 0.0)),
-        (w.width - p.x, Vec2::new(1.0, 0.0)),
+        (w.width() - p.x, Vec2::new(1.0, 0.0)),
         (p.y, Vec2::new(0.0, -1.0)),
-        (w.height - p.y, Vec2::new(0.0, 1.0)),
+        (w.height() - p.y, Vec2::new(0.0, 1.0)),
     ];
     for (dist, dir) in walls {
         if dist - rr <= range {

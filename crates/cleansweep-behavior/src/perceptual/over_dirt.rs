@@ -32,17 +32,17 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let mut frac: f64 = 1.0;
     let end = p + d;
     let (ylo, yhi) = (
-        p.y.min(end.y) - w.robot_radius,
-        p.y.max(end.y) + w.robot_radius,
+        p.y.min(end.y) - w.robot_radius(),
+        p.y.max(end.y) + w.robot_radius(),
     );
     for o in w.near_x(
-        p.x.min(end.x) - w.robot_radius,
-        p.x.max(end.x) + w.robot_radius,
+        p.x.min(end.x) - w.robot_radius(),
+        p.x.max(end.x) + w.robot_radius(),
     ) {
         if o.y + o.r < ylo || o.y - o.r > yhi {
             continue;
         }
-        if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + w.robot_radius) {
+        if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + w.robot_radius()) {
             frac = frac.min(f);
         }
     }
@@ -61,7 +61,7 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let ahead = params[0];
     let p = s.position;
-    let half = s.world.swath_width / 2.0;
+    let half = s.world.swath_width() / 2.0;
     let end = if ahead > 0.0 {
         let u = s.heading_dir;
         p + u * clear_distance(s, p, u, ahead)

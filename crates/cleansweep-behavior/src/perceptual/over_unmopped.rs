@@ -27,5 +27,5 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     };
     out.flag = s
         .dirt
-        .any_unmopped_near_segment(p, end, s.world.swath_width / 2.0);
+        .any_unmopped_near_segment(p, end, s.world.swath_width() / 2.0);
 }
