@@ -27,8 +27,9 @@ def test_run_returns_summary_and_trace():
     assert r.state_names == ["forage", "acquire", "vacuum"]
     cov = r.coverage
     assert cov[0] == 0.0 and cov[-1] == 1.0 and np.all(np.diff(cov) >= 0)
-    # the vacuum state's share, from the trace
+    # the share of time with the vacuum on, from the trace; for the paper's task, the vacuum state's share
     vac_state = r.state_names.index("vacuum")
+    assert s["vacuum_fraction"] == pytest.approx(np.mean(tr.vacuum[1:]))
     assert s["vacuum_fraction"] == pytest.approx(np.mean(tr.state[1:] == vac_state))
 
 

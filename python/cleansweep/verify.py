@@ -153,7 +153,8 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
         milestones[key] = int(hit[0]) if len(hit) else None
     by_state = {name: int((S[1:] == k).sum()) for k, name in enumerate(state_names)}
     steps_total = steps * agents
-    vac_frac = by_state.get("vacuum", int(V[1:].sum())) / steps_total if steps_total else 0.0
+    # the share of agent time units with the vacuum on (the paper's task: its vacuum state's share)
+    vac_frac = int(V[1:].sum()) / steps_total if steps_total else 0.0
     dx, dy = np.diff(X, axis=0), np.diff(Y, axis=0)
     step_len = np.sqrt(dx * dx + dy * dy)
     # no overlap with walls, obstacles or other robots at any time unit

@@ -10,10 +10,13 @@
 //!   the one public way to make a graph (the behavior language compiles to it too).
 //! - [`coordination`]: the coordination operators: cooperative `@sum`, competitive `@priority`, `@max` and `@fsa`.
 //! - [`registry`]: one entry per schema and operator: name, parameters with units, defaults and ranges, doc, paper reference.
+//! - [`controller`]: the engine's boundary: a [`Controller`] decides each agent's action; the assemblage
+//!   controller (a graph and its [`Mind`]) is the paper's, baselines and policies are others.
 //! - [`mind`]: one agent's running state (schema memories, the FSA's state, its seeded RNG) and the per-tick evaluation.
 //! - [`task`]: the paper's vacuuming task `A_vt` (equations 2-7), built through the builder, with its presets.
 
 pub mod assemblage;
+pub mod controller;
 pub mod coordination;
 pub mod mind;
 pub mod motor;
@@ -23,6 +26,7 @@ pub mod registry;
 pub mod task;
 
 pub use assemblage::{Assemblage, BuildError, Builder, Condition, NodeId};
+pub use controller::{AssemblageController, Controller, Telemetry};
 pub use mind::{Action, Mind};
 pub use percept::Sensors;
 pub use task::TaskParams;

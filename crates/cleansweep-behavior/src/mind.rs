@@ -8,7 +8,7 @@
 
 pub use crate::motor::Action;
 
-use crate::assemblage::{Assemblage, Condition, Node, NodeId, Operator};
+use crate::assemblage::{Assemblage, Condition, Fsa, Member, Node, NodeId, Operator};
 use crate::coordination;
 use crate::motor;
 use crate::percept::{PerceptValue, Sensors};
@@ -172,103 +172,131 @@ impl Mind {
         }
     }
 
+    /// The action of node `id`: a motor schema acts, a coordinator combines its members.
     fn action(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) -> Action {
         match &g.nodes[id] {
             Node::Schema {
                 spec,
                 params,
                 inputs,
-            } => {
-                for &i in inputs {
-                    self.sense(g, i, s);
-                }
-                let p = |k: usize| &self.percepts[inputs[k]];
-                let out = match spec.kind {
-                    SchemaKind::AvoidStaticObstacle => {
-                        motor::avoid_static_obstacle::act(params, p(0))
-                    }
-                    SchemaKind::MoveToGoal => motor::move_to_goal::act(params, p(0)),
-                    SchemaKind::Probe => {
-                        motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i]))
-                    }
-                    SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
-                    SchemaKind::NullMotor => motor::null_motor::act(),
-                    SchemaKind::MopFloor => motor::mop_floor::act(),
-                    SchemaKind::BroadcastState => motor::broadcast::act_state(),
-                    SchemaKind::BroadcastGoal => motor::broadcast::act_goal(p(0)),
-                    SchemaKind::Noise => {
-                        let NodeState::Noise(st) = &mut self.states[id] else {
-                            unreachable!()
-                        };
-                        motor::noise::act(params, st, &mut self.rng)
-                    }
-                    _ => unreachable!("the builder lets only motor schemas act"),
-                };
-                if let Some(r) = &mut self.recorder {
-                    if out.present && out.v != cleansweep_world::Vec2::ZERO {
-                        r.push((id, out.v));
-                    }
-                }
-                out
-            }
+            } => self.motor(id, spec.kind, params, inputs, g, s),
             Node::Coordinator { op, members } => match op {
                 Operator::Trivial => self.action(g, members[0].node, s),
-                // every member runs (in order), so each keeps its memory current
-                Operator::Sum => {
-                    let mut acc = Action::NONE;
-                    for m in members {
-                        let a = self.action(g, m.node, s);
-                        coordination::sum_into(&mut acc, m.gain, a);
-                    }
-                    acc
-                }
-                Operator::Max => {
-                    let mut best = Action::NONE;
-                    for m in members {
-                        let a = self.action(g, m.node, s);
-                        best = coordination::max([(1.0, best), (m.gain, a)].into_iter());
-                    }
-                    best
-                }
-                Operator::Priority => {
-                    // lazily: members after the winner do not run
-                    for m in members {
-                        let a = self.action(g, m.node, s);
-                        if a.present {
-                            return coordination::priority(std::iter::once((m.gain, a)));
-                        }
-                    }
-                    Action::NONE
-                }
-                Operator::Fsa(f) => {
-                    let NodeState::Fsa { current } = self.states[id] else {
-                        unreachable!()
-                    };
-                    let mut cur = current;
-                    let mut visited: u64 = 1 << cur;
-                    'chain: loop {
-                        for &k in &f.outgoing[cur] {
-                            let t = &f.transitions[k];
-                            if self.condition(g, &t.when, s) {
-                                if visited & (1 << t.to) != 0 {
-                                    break 'chain;
-                                }
-                                cur = t.to;
-                                visited |= 1 << cur;
-                                continue 'chain;
-                            }
-                        }
-                        break;
-                    }
-                    self.states[id] = NodeState::Fsa { current: cur };
-                    let m = &members[f.states[cur].member];
-                    let a = self.action(g, m.node, s);
-                    Action {
-                        v: a.v * m.gain,
-                        ..a
-                    }
-                }
+                Operator::Sum => self.sum(g, members, s),
+                Operator::Max => self.max(g, members, s),
+                Operator::Priority => self.priority(g, members, s),
+                Operator::Fsa(f) => self.fsa(g, id, f, members, s),
             },
+        }
+    }
+
+    /// A motor schema: sense its embedded perceptual schemas, then act on their percepts.
+    fn motor(
+        &mut self,
+        id: NodeId,
+        kind: SchemaKind,
+        params: &[f64],
+        inputs: &[NodeId],
+        g: &Assemblage,
+        s: &Sensors,
+    ) -> Action {
+        for &i in inputs {
+            self.sense(g, i, s);
+        }
+        let p = |k: usize| &self.percepts[inputs[k]];
+        let out = match kind {
+            SchemaKind::AvoidStaticObstacle => motor::avoid_static_obstacle::act(params, p(0)),
+            SchemaKind::MoveToGoal => motor::move_to_goal::act(params, p(0)),
+            SchemaKind::Probe => {
+                motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i]))
+            }
+            SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
+            SchemaKind::NullMotor => motor::null_motor::act(),
+            SchemaKind::MopFloor => motor::mop_floor::act(),
+            SchemaKind::BroadcastState => motor::broadcast::act_state(),
+            SchemaKind::BroadcastGoal => motor::broadcast::act_goal(p(0)),
+            SchemaKind::Noise => {
+                let NodeState::Noise(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
+                motor::noise::act(params, st, &mut self.rng)
+            }
+            _ => unreachable!("the builder lets only motor schemas act"),
+        };
+        if let Some(r) = &mut self.recorder {
+            if out.present && out.v != cleansweep_world::Vec2::ZERO {
+                r.push((id, out.v));
+            }
+        }
+        out
+    }
+
+    /// `@sum`: every member runs (in order), so each keeps its memory current; the weighted sum.
+    fn sum(&mut self, g: &Assemblage, members: &[Member], s: &Sensors) -> Action {
+        let mut acc = Action::NONE;
+        for m in members {
+            let a = self.action(g, m.node, s);
+            coordination::sum_into(&mut acc, m.gain, a);
+        }
+        acc
+    }
+
+    /// `@max`: every member runs; the strongest weighted output wins (the first of equals).
+    fn max(&mut self, g: &Assemblage, members: &[Member], s: &Sensors) -> Action {
+        let mut best = Action::NONE;
+        for m in members {
+            let a = self.action(g, m.node, s);
+            best = coordination::max([(1.0, best), (m.gain, a)].into_iter());
+        }
+        best
+    }
+
+    /// `@priority`: lazily, in order; the first member with an output wins and the rest do not run.
+    fn priority(&mut self, g: &Assemblage, members: &[Member], s: &Sensors) -> Action {
+        for m in members {
+            let a = self.action(g, m.node, s);
+            if a.present {
+                return coordination::priority(std::iter::once((m.gain, a)));
+            }
+        }
+        Action::NONE
+    }
+
+    /// `@fsa`: follow the transitions first (chaining within the cycle, never revisiting a state),
+    /// then run the member of the state it ends in.
+    fn fsa(
+        &mut self,
+        g: &Assemblage,
+        id: NodeId,
+        f: &Fsa,
+        members: &[Member],
+        s: &Sensors,
+    ) -> Action {
+        let NodeState::Fsa { current } = self.states[id] else {
+            unreachable!()
+        };
+        let mut cur = current;
+        let mut visited: u64 = 1 << cur;
+        'chain: loop {
+            for &k in &f.outgoing[cur] {
+                let t = &f.transitions[k];
+                if self.condition(g, &t.when, s) {
+                    if visited & (1 << t.to) != 0 {
+                        break 'chain;
+                    }
+                    cur = t.to;
+                    visited |= 1 << cur;
+                    continue 'chain;
+                }
+            }
+            break;
+        }
+        self.states[id] = NodeState::Fsa { current: cur };
+        let m = &members[f.states[cur].member];
+        let a = self.action(g, m.node, s);
+        Action {
+            v: a.v * m.gain,
+            ..a
         }
     }
 }

@@ -126,9 +126,32 @@ pub struct SchemaSpec {
     pub inputs: &'static [InputSpec],
     /// What a perceptual schema reports.
     pub output: Option<PerceptType>,
+    /// What running the schema does besides its vector or percept: the engine acts on these
+    /// capabilities, never on schema kinds.
+    pub effects: &'static [Effect],
+}
+
+/// A schema's capability beyond its vector or percept.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Effect {
+    /// Turns the vacuum motor on while it runs.
+    Vacuum,
+    /// Turns the mop on while it runs.
+    Mop,
+    /// Sends a message to the teammates on the medium.
+    Broadcast,
+    /// Reads the messages the medium delivered.
+    Hears,
 }
 
 impl SchemaSpec {
+    /// Whether the schema uses the message medium (sends or hears).
+    pub fn talks(&self) -> bool {
+        self.effects
+            .iter()
+            .any(|e| matches!(e, Effect::Broadcast | Effect::Hears))
+    }
     pub fn param(&self, name: &str) -> Option<(usize, &ParamSpec)> {
         self.params.iter().enumerate().find(|(_, p)| p.name == name)
     }

@@ -544,20 +544,18 @@ struct LiveShared {
 
 struct LiveObserver(std::sync::Arc<std::sync::Mutex<LiveShared>>);
 
-impl cleansweep_sim::engine::Observer for LiveObserver {
-    fn start(
-        &mut self,
-        states: &[String],
-        cleanable: &cleansweep_world::cleanable::Cleanable,
-        first: &cleansweep_sim::engine::Frame,
-    ) {
-        let meta = serde_json::json!({ "states": states, "cleanable": cleanable.rows(), "agents": first.positions.len() }).to_string();
+impl cleansweep_sim::Recorder for LiveObserver {
+    fn start(&mut self, run: &cleansweep_sim::RunInfo, first: &cleansweep_sim::Frame) {
+        let meta = serde_json::json!({ "states": run.state_names, "cleanable": run.cleanable.rows(), "agents": first.positions.len() }).to_string();
         let f = RawFrame::of(first);
         let mut s = self.0.lock().expect("the live buffer is never poisoned");
         s.meta = Some(meta);
         s.frames.push(f);
     }
-    fn tick(&mut self, frame: &cleansweep_sim::engine::Frame) {
+    fn wants_cleaned(&self) -> bool {
+        true
+    }
+    fn tick(&mut self, frame: &cleansweep_sim::Frame) {
         let f = RawFrame::of(frame);
         self.0
             .lock()

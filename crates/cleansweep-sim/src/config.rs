@@ -200,16 +200,8 @@ fn build(b: &BehaviorSpec) -> Result<Assemblage, ConfigError> {
 /// Whether a graph talks on the medium (and so needs teammates).
 pub fn uses_messages(g: &Assemblage) -> Option<&'static str> {
     use cleansweep_behavior::assemblage::Node;
-    use cleansweep_behavior::registry::SchemaKind;
     g.nodes.iter().find_map(|n| match n {
-        Node::Schema { spec, .. }
-            if matches!(
-                spec.kind,
-                SchemaKind::HearTeam | SchemaKind::BroadcastState | SchemaKind::BroadcastGoal
-            ) =>
-        {
-            Some(spec.name)
-        }
+        Node::Schema { spec, .. } if spec.talks() => Some(spec.name),
         _ => None,
     })
 }

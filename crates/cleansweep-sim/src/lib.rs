@@ -3,9 +3,14 @@
 //! The simulation loop and everything a run produces; the Rust facade of the engine.
 //!
 //! - [`config`]: what a run is: world, behavior, agents, seed, step limit; checked before it starts.
-//! - [`engine`]: the loop. One tick, in a fixed order: every agent senses the same snapshot and its
-//!   assemblage decides; then, agent by agent, the command is clipped to the maximum speed and the
-//!   motion integrated with contact; then the swept swaths are cleaned; then the tick is recorded.
+//! - [`sim`]: the steppable simulation ([`Sim`]: `new`, `tick`, `observe`, `finish`). One tick is the
+//!   list of its phases: deliver messages, sense and decide (each agent's [`cleansweep_behavior::Controller`]),
+//!   actuate and move with contact, clean, send, record.
+//! - [`engine`]: a whole run ([`run`]) as a loop over a [`Sim`]; the finished [`Run`].
+//! - [`medium`]: the message medium (in-flight queue, delivery with range, delay and loss, counts).
+//! - [`placement`]: start positions and headings; [`progress`]: clean counts, milestones, time to clean.
+//! - [`recorder`]: the sinks a run writes to as it goes (trace in memory or streamed as CSV, goals,
+//!   vectors, the live viewer).
 //! - [`metrics`]: the per-run figures of `SIMULATION.md` (time to clean, milestones, time by state, ...).
 //! - [`record`]: the run directory (`world.json`, `trace.csv`, `summary.json`).
 //! - [`batch`]: many runs at once on all cores, each still a function of its own seed.
@@ -16,9 +21,16 @@
 pub mod batch;
 pub mod config;
 pub mod engine;
+pub mod medium;
 pub mod metrics;
+pub mod placement;
+pub mod progress;
 pub mod record;
+pub mod recorder;
+pub mod sim;
 
 pub use config::{BehaviorSpec, CommSpec, ConfigError, RunConfig, WorldSpec};
 pub use engine::{run, Run, TraceRow};
 pub use metrics::Summary;
+pub use recorder::{CsvTrace, Frame, Recorder, RunInfo};
+pub use sim::{Observation, Sim};

@@ -76,14 +76,13 @@ pub struct Summary {
     pub coverage: f64,
     pub milestones: Milestones,
     pub time_by_state: serde_json::Map<String, serde_json::Value>,
+    /// The share of agent time units with the vacuum on.
     pub vacuum_fraction: f64,
     pub cleanable_cells: usize,
     pub lower_bound: f64,
     pub ratio_to_lower_bound: Option<f64>,
     pub path_length: f64,
     pub collisions: u64,
-    /// Extra: the share of agent time units with the vacuum on (equals `vacuum_fraction` for the paper's task).
-    pub vacuum_on_fraction: f64,
     /// Extra: per-agent figures.
     pub per_agent: Vec<AgentSummary>,
     /// Extra, only for behaviors that mop: mopped cells over cleanable cells when the run ended.
@@ -91,7 +90,7 @@ pub struct Summary {
     pub mopped_coverage: Option<f64>,
     /// Extra, only for teams that talk: the medium's message counts.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub messages: Option<crate::engine::MessageStats>,
+    pub messages: Option<crate::medium::MessageStats>,
 }
 
 fn state_map(names: &[String], times: &[u64]) -> serde_json::Map<String, serde_json::Value> {
@@ -131,12 +130,10 @@ impl Summary {
                 x as f64 / total as f64
             }
         };
-        // The paper's figure is the vacuum state's share; a behavior without such a state reports the
-        // share of time with the vacuum on.
-        let vacuum_fraction = match state_names.iter().position(|s| s == "vacuum") {
-            Some(k) => frac(by_state[k]),
-            None => frac(vacuum_on),
-        };
+        // One meaning for every behavior: the share of agent time units with the vacuum on. (The
+        // paper's "time in the vacuum state" is time_by_state["vacuum"]; for its task the two agree,
+        // since only the vacuum state runs vacuum-dirt.)
+        let vacuum_fraction = frac(vacuum_on);
         let cell_area = world.cell_size() * world.cell_size();
         let lower_bound = cleanable as f64 * cell_area
             / (world.swath_width() * world.max_speed() * agents as f64);
@@ -166,7 +163,6 @@ impl Summary {
                 .map(|t| t as f64 / lower_bound),
             path_length: tally.iter().map(|a| a.path_length).sum(),
             collisions: tally.iter().map(|a| a.collisions).sum(),
-            vacuum_on_fraction: frac(vacuum_on),
             per_agent: tally
                 .iter()
                 .enumerate()

@@ -2,6 +2,7 @@
 //! (`figure.png` is drawn by the Python side, which reads these files).
 
 use crate::engine::Run;
+use crate::recorder::{write_trace_row, TRACE_HEADER};
 use serde::Serialize;
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -58,23 +59,13 @@ pub fn world_json(run: &Run) -> String {
     serde_json::to_string_pretty(&doc).expect("world.json always serialises")
 }
 
-/// Write `trace.csv` to `out`. Floats are written in the shortest form that reads back to the same
-/// bits, so a recomputation from the file sees exactly the positions the engine used.
+/// Write `trace.csv` to `out` from a trace kept in memory (the same bytes as a [`crate::CsvTrace`]
+/// streamed while the run went).
 pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
     let mut out = BufWriter::with_capacity(1 << 16, out);
-    writeln!(out, "t,agent,x,y,heading,state,vacuum")?;
+    writeln!(out, "{TRACE_HEADER}")?;
     for r in &run.trace {
-        writeln!(
-            out,
-            "{},{},{},{},{},{},{}",
-            r.t,
-            r.agent,
-            r.x,
-            r.y,
-            r.heading,
-            run.state_names[r.state as usize],
-            u8::from(r.vacuum)
-        )?;
+        write_trace_row(&mut out, r, &run.state_names)?;
     }
     out.flush()
 }

@@ -110,7 +110,7 @@ def summary_table(summary: dict, out_dir: Path | None) -> None:
         return "not reached" if v is None else f"{v:,}"
 
     t.add_row("time to clean", tu(summary["time_to_clean"]), f"{paper_time:,}" if paper_time else "")
-    t.add_row("time in vacuum state", f"{summary['vacuum_fraction']:.1%}", paper_vac)
+    t.add_row("time with the vacuum on", f"{summary['vacuum_fraction']:.1%}", paper_vac)
     ratio = summary["ratio_to_lower_bound"]
     t.add_row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", f"{paper_time / lb:.2f}x" if paper_time else "")
     t.add_row("lower bound", f"{lb:,.0f}", "")

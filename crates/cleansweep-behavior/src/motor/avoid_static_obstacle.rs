@@ -31,6 +31,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     ],
     inputs: &[InputSpec { name: "obstacles", percept: Some(PerceptType::Obstacles), required: true }],
     output: None,
+    effects: &[],
 };
 
 /// The magnitude of the repulsion from one obstacle at surface gap `gap`.

@@ -8,7 +8,7 @@
 
 use super::Action;
 use crate::percept::{PerceptType, PerceptValue};
-use crate::registry::{InputSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::registry::{Effect, InputSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const STATE_SPEC: SchemaSpec = SchemaSpec {
     name: "broadcast_state",
@@ -20,6 +20,7 @@ pub const STATE_SPEC: SchemaSpec = SchemaSpec {
     params: &[],
     inputs: &[],
     output: None,
+    effects: &[Effect::Broadcast],
 };
 
 pub const GOAL_SPEC: SchemaSpec = SchemaSpec {
@@ -32,6 +33,7 @@ pub const GOAL_SPEC: SchemaSpec = SchemaSpec {
     params: &[],
     inputs: &[InputSpec { name: "goal", percept: Some(PerceptType::Goal), required: true }],
     output: None,
+    effects: &[Effect::Broadcast],
 };
 
 pub fn act_state() -> Action {

@@ -3,7 +3,7 @@
 //! becomes mopped (mopping dirt just smears it, so a dirty cell does not count).
 
 use super::Action;
-use crate::registry::{SchemaClass, SchemaKind, SchemaSpec};
+use crate::registry::{Effect, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
@@ -16,6 +16,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     params: &[],
     inputs: &[],
     output: None,
+    effects: &[Effect::Mop],
 };
 
 pub fn act() -> Action {

@@ -20,6 +20,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     ],
     inputs: &[InputSpec { name: "goal", percept: Some(PerceptType::Goal), required: true }],
     output: None,
+    effects: &[],
 };
 
 pub fn act(params: &[f64], goal: &PerceptValue) -> Action {

@@ -18,6 +18,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     ],
     inputs: &[] as &[InputSpec],
     output: None,
+    effects: &[],
 };
 
 /// The direction held and the cycles it has left.

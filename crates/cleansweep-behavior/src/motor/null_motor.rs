@@ -13,6 +13,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     params: &[],
     inputs: &[InputSpec { name: "percept", percept: None, required: true }],
     output: None,
+    effects: &[],
 };
 
 pub fn act() -> Action {

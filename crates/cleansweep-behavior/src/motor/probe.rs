@@ -29,6 +29,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
         InputSpec { name: "obstacles", percept: Some(PerceptType::Obstacles), required: false },
     ],
     output: None,
+    effects: &[],
 };
 
 const SECTOR: f64 = PI / 6.0;

@@ -1,7 +1,7 @@
 //! vacuum-dirt(): turns the vacuum motor on for the cycle; no vector.
 
 use super::Action;
-use crate::registry::{SchemaClass, SchemaKind, SchemaSpec};
+use crate::registry::{Effect, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
@@ -14,6 +14,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     params: &[],
     inputs: &[],
     output: None,
+    effects: &[Effect::Vacuum],
 };
 
 pub fn act() -> Action {

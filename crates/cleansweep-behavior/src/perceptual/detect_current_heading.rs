@@ -13,6 +13,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     params: &[],
     inputs: &[],
     output: Some(PerceptType::Heading),
+    effects: &[],
 };
 
 pub fn sense(s: &Sensors, out: &mut PerceptValue) {

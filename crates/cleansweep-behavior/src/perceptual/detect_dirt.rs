@@ -36,6 +36,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     ],
     inputs: &[InputSpec { name: "team", percept: Some(PerceptType::Team), required: false }],
     output: Some(PerceptType::Goal),
+    effects: &[],
 };
 
 /// The schema's memory.

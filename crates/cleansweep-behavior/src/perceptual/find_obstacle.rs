@@ -22,6 +22,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     }],
     inputs: &[] as &[InputSpec],
     output: Some(PerceptType::Obstacles),
+    effects: &[],
 };
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {

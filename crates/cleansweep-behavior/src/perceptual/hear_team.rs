@@ -1,7 +1,9 @@
 //! hear-team: the messages teammates broadcast, as heard on the run's medium (beyond the paper).
 
 use crate::percept::{Heard, PerceptType, PerceptValue, Sensors};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::registry::{
+    Effect, InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec,
+};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "hear_team",
@@ -13,6 +15,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     params: &[ParamSpec { name: "memory", kind: ParamKind::Int, default: 5.0, min: 1.0, max: 1e6, unit: "cycles", doc: "how long a heard message counts" }],
     inputs: &[] as &[InputSpec],
     output: Some(PerceptType::Team),
+    effects: &[Effect::Hears],
 };
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {

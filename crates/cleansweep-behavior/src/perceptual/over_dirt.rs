@@ -23,6 +23,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     }],
     inputs: &[] as &[InputSpec],
     output: Some(PerceptType::Flag),
+    effects: &[],
 };
 
 /// How far the robot can go from `p` along the unit vector `u` before touching a surface (at most `len`).

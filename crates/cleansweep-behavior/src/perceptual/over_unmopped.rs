@@ -15,6 +15,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     params: &[ParamSpec { name: "ahead", kind: ParamKind::Real, default: 1.0, min: 0.0, max: 100.0, unit: "units", doc: "how far ahead along the heading the sensor looks" }],
     inputs: &[] as &[InputSpec],
     output: Some(PerceptType::Flag),
+    effects: &[],
 };
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {

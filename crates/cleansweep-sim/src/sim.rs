@@ -1,0 +1,570 @@
+//! The steppable simulation: [`Sim::new`], [`Sim::tick`], [`Sim::observe`], [`Sim::finish`].
+//!
+//! One tick is the list of its phases, in this order (ARCHITECTURE.md, "One tick"):
+//!
+//! 1. [`Sim::deliver_messages`]: the medium delivers what is due, before anyone senses;
+//! 2. [`Sim::sense_and_decide`]: every controller senses the same snapshot and decides;
+//! 3. [`Sim::actuate_and_move`]: agent by agent, the command is clipped to the maximum speed and the
+//!    motion integrated with contact against the others' current positions;
+//! 4. [`Sim::clean`]: the swept swaths are vacuumed, then mopped;
+//! 5. [`Sim::send`]: what each agent broadcast goes on the medium, from where it is now;
+//! 6. [`Sim::record`]: the recorders get the frame; the progress (coverage, milestones) is updated.
+
+use crate::config::{ConfigError, RunConfig, WorldSpec};
+use crate::engine::Run;
+use crate::medium::Medium;
+use crate::metrics::{AgentTally, Summary};
+use crate::placement::place_agents;
+use crate::progress::Progress;
+use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
+use cleansweep_behavior::percept::Heard;
+use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
+use cleansweep_world::cleanable::{Cleanable, Reach};
+use cleansweep_world::{motion, DirtGrid, Vec2, World};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
+
+/// The agents' state, laid out per phase (one array per quantity).
+struct Agents {
+    pos: Vec<Vec2>,
+    prev: Vec<Vec2>,
+    /// The heading as a unit vector; its angle is computed only where it is reported.
+    heading: Vec<Vec2>,
+    /// The team-wide state index that drove each agent's last motion.
+    state: Vec<u16>,
+    actions: Vec<Action>,
+    vacuum: Vec<bool>,
+}
+
+/// The team's controllers and how their own state and label indices map into the run's.
+struct Team {
+    controllers: Vec<Box<dyn Controller>>,
+    /// One list of state names for the whole team; `state_map[a][k]` is controller `a`'s state `k`.
+    state_names: Vec<String>,
+    state_map: Vec<Vec<u16>>,
+    vector_labels: Vec<String>,
+    label_map: Vec<Vec<u16>>,
+    talking: bool,
+}
+
+impl Team {
+    fn new(controllers: Vec<Box<dyn Controller>>) -> Team {
+        let mut state_names = Vec::new();
+        let mut vector_labels = vec!["sum".to_string()];
+        let state_map = controllers
+            .iter()
+            .map(|c| intern_all(&mut state_names, c.state_names()))
+            .collect();
+        let label_map = controllers
+            .iter()
+            .map(|c| intern_all(&mut vector_labels, c.motor_labels()))
+            .collect();
+        let talking = controllers.iter().any(|c| c.talks().is_some());
+        Team {
+            controllers,
+            state_names,
+            state_map,
+            vector_labels,
+            label_map,
+            talking,
+        }
+    }
+
+    #[inline]
+    fn state(&self, a: usize) -> u16 {
+        self.state_map[a][self.controllers[a].state()]
+    }
+}
+
+/// Each name's index in `all`, adding the new ones in order.
+fn intern_all(all: &mut Vec<String>, names: Vec<String>) -> Vec<u16> {
+    names
+        .into_iter()
+        .map(|s| match all.iter().position(|x| *x == s) {
+            Some(k) => k as u16,
+            None => {
+                all.push(s);
+                (all.len() - 1) as u16
+            }
+        })
+        .collect()
+}
+
+/// The telemetry of one tick, gathered from the controllers for the recorders.
+#[derive(Default)]
+struct Telemetries {
+    vectors: Vec<VectorRow>,
+    goals: Vec<(u32, u32)>,
+    /// Per agent, the target of each goal-seeking module last tick.
+    last_goal: Vec<Vec<Option<usize>>>,
+}
+
+/// A motor vector of one tick: `(agent, label, vx, vy)`.
+type VectorRow = (u32, u16, f64, f64);
+
+/// A visitor that files one agent's telemetry: its vectors, and its new goals (with what it had).
+struct Visit<'a> {
+    agent: u32,
+    labels: &'a [u16],
+    vectors: Option<&'a mut Vec<VectorRow>>,
+    goals: Option<GoalFiling<'a>>,
+}
+
+/// Where new goals go, and each module's goal of the last tick.
+type GoalFiling<'a> = (&'a mut Vec<(u32, u32)>, &'a mut Vec<Option<usize>>);
+
+impl Telemetry for Visit<'_> {
+    fn motor_output(&mut self, label: usize, v: Vec2) {
+        if let Some(out) = self.vectors.as_deref_mut() {
+            out.push((self.agent, self.labels[label], v.x, v.y));
+        }
+    }
+    fn goal(&mut self, module: usize, cell: Option<usize>) {
+        if let Some((out, last)) = &mut self.goals {
+            if module >= last.len() {
+                last.resize(module + 1, None);
+            }
+            if let Some(c) = cell {
+                if last[module] != Some(c) {
+                    out.push((self.agent, c as u32));
+                }
+            }
+            last[module] = cell;
+        }
+    }
+}
+
+/// A run in progress. Make it with [`Sim::new`], advance it with [`Sim::tick`], look at it with
+/// [`Sim::observe`] and close it with [`Sim::finish`]; [`crate::run`] is that loop.
+pub struct Sim<'r> {
+    cfg: RunConfig,
+    world: World,
+    starts: Vec<Vec2>,
+    cleanable: Cleanable,
+    dirt: DirtGrid,
+    team: Team,
+    agents: Agents,
+    medium: Medium,
+    tallies: Vec<AgentTally>,
+    progress: Progress,
+    t: u64,
+    telemetry: Telemetries,
+    recorders: Recorders<'r>,
+    started: bool,
+}
+
+/// The run's recorders: the built-in ones the config asks for, then any added.
+#[derive(Default)]
+struct Recorders<'r> {
+    trace: Option<TraceMemory>,
+    goals: Option<GoalLog>,
+    vectors: Option<VectorLog>,
+    sinks: Vec<Box<dyn Recorder + 'r>>,
+}
+
+impl Recorders<'_> {
+    fn is_empty(&self) -> bool {
+        self.trace.is_none()
+            && self.goals.is_none()
+            && self.vectors.is_none()
+            && self.sinks.is_empty()
+    }
+
+    fn each(&mut self, mut f: impl FnMut(&mut dyn Recorder)) {
+        if let Some(r) = self.trace.as_mut() {
+            f(r);
+        }
+        if let Some(r) = self.goals.as_mut() {
+            f(r);
+        }
+        if let Some(r) = self.vectors.as_mut() {
+            f(r);
+        }
+        for r in &mut self.sinks {
+            f(r.as_mut());
+        }
+    }
+}
+
+impl<'r> Sim<'r> {
+    /// A run of `cfg` at `t = 0`: the world built, the agents placed, each running its configured
+    /// behavior as an assemblage controller.
+    pub fn new(cfg: &RunConfig) -> Result<Sim<'r>, ConfigError> {
+        cfg.check()?;
+        let (graphs, which) = cfg.build_team()?;
+        let graphs: Vec<Arc<_>> = graphs.into_iter().map(Arc::new).collect();
+        let controllers = (0..cfg.agents)
+            .map(|i| {
+                let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+                rng.set_stream(i as u64 + 1);
+                Box::new(AssemblageController::new(graphs[which[i]].clone(), rng))
+                    as Box<dyn Controller>
+            })
+            .collect();
+        Sim::with_controllers(cfg, controllers)
+    }
+
+    /// A run of `cfg` whose agents are driven by the given controllers, one per agent (a baseline, a
+    /// planner's follower, a policy); `cfg`'s behaviors are not used.
+    pub fn with_controllers(
+        cfg: &RunConfig,
+        mut controllers: Vec<Box<dyn Controller>>,
+    ) -> Result<Sim<'r>, ConfigError> {
+        cfg.check()?;
+        if controllers.len() != cfg.agents {
+            return Err(ConfigError::Team(format!(
+                "{} controllers for {} agents",
+                controllers.len(),
+                cfg.agents
+            )));
+        }
+        if cfg.agents == 1 {
+            if let Some(name) = controllers[0].talks() {
+                return Err(ConfigError::Comm(format!(
+                    "the behavior talks to teammates (`{name}`) but runs alone: give it teammates (--agents 2 or more), or drop the messaging schemas"
+                )));
+            }
+        }
+        let world = cfg.build_world()?;
+        let (starts, headings) = place_agents(cfg, &world)?;
+        // The generator's rooms are connected by construction (see cleansweep_world::generate).
+        let cleanable = match cfg.world {
+            WorldSpec::Paper => Cleanable::compute_with(&world, &Reach::everywhere()),
+            WorldSpec::Given { .. } => Cleanable::compute(&world, &starts),
+        };
+        let dirt = DirtGrid::new(&cleanable);
+        if cfg.record_vectors {
+            for c in &mut controllers {
+                c.record_vectors();
+            }
+        }
+        let team = Team::new(controllers);
+        let n = cfg.agents;
+        let agents = Agents {
+            heading: headings.iter().map(|h| Vec2::from_angle(*h)).collect(),
+            pos: starts.clone(),
+            prev: starts.clone(),
+            state: (0..n).map(|a| team.state(a)).collect(),
+            actions: vec![Action::NONE; n],
+            vacuum: vec![false; n],
+        };
+        let progress = Progress::new(dirt.cleanable_cells(), dirt.clean_cells());
+        Ok(Sim {
+            medium: Medium::new(&cfg.comm, cfg.seed, n),
+            tallies: (0..n)
+                .map(|_| AgentTally::new(team.state_names.len()))
+                .collect(),
+            telemetry: Telemetries {
+                last_goal: vec![Vec::new(); n],
+                ..Default::default()
+            },
+            recorders: Recorders {
+                trace: cfg.record_trace.then(TraceMemory::default),
+                goals: cfg.record_goals.then(GoalLog::default),
+                vectors: cfg.record_vectors.then(VectorLog::default),
+                sinks: Vec::new(),
+            },
+            started: false,
+            cfg: cfg.clone(),
+            world,
+            starts,
+            cleanable,
+            dirt,
+            team,
+            agents,
+            progress,
+            t: 0,
+        })
+    }
+
+    /// Add a recorder: from the start (or from the next tick, if the run has started) it gets every frame.
+    pub fn add_recorder(&mut self, r: Box<dyn Recorder + 'r>) {
+        if r.wants_cleaned() && self.dirt.cleaned_log.is_none() {
+            self.dirt.cleaned_log = Some(Vec::new());
+        }
+        self.recorders.sinks.push(r);
+    }
+
+    /// Whether the run is over: the room is clean or `max_steps` time units have passed.
+    pub fn done(&self) -> bool {
+        self.progress.time_to_clean().is_some() || self.t >= self.cfg.max_steps
+    }
+
+    /// Advance one time unit; returns whether the run goes on.
+    pub fn tick(&mut self) -> bool {
+        self.start_recorders();
+        if self.done() {
+            return false;
+        }
+        self.t += 1;
+        self.dirt.now = self.t as u32;
+        self.deliver_messages();
+        self.sense_and_decide();
+        self.actuate_and_move();
+        self.clean();
+        self.send();
+        self.record();
+        !self.done()
+    }
+
+    /// The run as it stands.
+    pub fn observe(&self) -> Observation<'_> {
+        Observation {
+            t: self.t,
+            positions: &self.agents.pos,
+            headings: &self.agents.heading,
+            states: &self.agents.state,
+            state_names: &self.team.state_names,
+            vacuum: &self.agents.vacuum,
+            clean_cells: self.dirt.clean_cells(),
+            cleanable_cells: self.dirt.cleanable_cells(),
+            world: &self.world,
+            dirt: &self.dirt,
+        }
+    }
+
+    fn frame<'a>(&'a self, cleaned: &'a [u32]) -> Frame<'a> {
+        Frame {
+            t: self.t,
+            positions: &self.agents.pos,
+            headings: &self.agents.heading,
+            states: &self.agents.state,
+            vacuum: &self.agents.vacuum,
+            cleaned,
+            vectors: &self.telemetry.vectors,
+            goals: &self.telemetry.goals,
+        }
+    }
+
+    /// Hand this tick's frame to every recorder (`start` says whether it is the first, `t = 0`).
+    fn hand_to_recorders(&mut self, start: bool) {
+        if self.recorders.is_empty() {
+            return;
+        }
+        let mut recorders = std::mem::take(&mut self.recorders);
+        let log = self.dirt.cleaned_log.take();
+        {
+            let frame = self.frame(log.as_deref().unwrap_or(&[]));
+            if start {
+                let info = RunInfo {
+                    world: &self.world,
+                    cleanable: &self.cleanable,
+                    state_names: &self.team.state_names,
+                    vector_labels: &self.team.vector_labels,
+                };
+                recorders.each(|r| r.start(&info, &frame));
+            } else {
+                recorders.each(|r| r.tick(&frame));
+            }
+        }
+        self.recorders = recorders;
+        self.dirt.cleaned_log = log.map(|mut l| {
+            l.clear();
+            l
+        });
+    }
+
+    /// Frame `t = 0` to every recorder, once.
+    fn start_recorders(&mut self) {
+        if !self.started {
+            self.started = true;
+            self.hand_to_recorders(true);
+        }
+    }
+
+    /// Phase 1: the medium delivers the messages due now, in the order they were sent.
+    fn deliver_messages(&mut self) {
+        if self.team.talking {
+            self.medium.deliver(self.t, &self.agents.pos);
+        }
+    }
+
+    /// Phase 2: every controller senses the same snapshot and decides.
+    fn sense_and_decide(&mut self) {
+        let n = self.agents.pos.len();
+        let team: &[Vec2] = if n > 1 { &self.agents.pos } else { &[] };
+        for a in 0..n {
+            let s = Sensors {
+                world: &self.world,
+                dirt: &self.dirt,
+                position: self.agents.pos[a],
+                heading_dir: self.agents.heading[a],
+                others: team,
+                me: a as u32,
+                inbox: self.medium.inbox(a),
+                t: self.t,
+            };
+            self.agents.actions[a] = self.team.controllers[a].decide(&s);
+            self.agents.state[a] = self.team.state(a);
+        }
+        self.gather_telemetry();
+    }
+
+    /// The controllers' telemetry of this tick (only what is recorded).
+    fn gather_telemetry(&mut self) {
+        let want_vectors = self.recorders.vectors.is_some();
+        let want_goals = self.recorders.goals.is_some();
+        if !want_vectors && !want_goals {
+            return;
+        }
+        let tel = &mut self.telemetry;
+        tel.vectors.clear();
+        tel.goals.clear();
+        for a in 0..self.agents.pos.len() {
+            let mut v = Visit {
+                agent: a as u32,
+                labels: &self.team.label_map[a],
+                vectors: want_vectors.then_some(&mut tel.vectors),
+                goals: want_goals.then_some((&mut tel.goals, &mut tel.last_goal[a])),
+            };
+            self.team.controllers[a].visit(&mut v);
+            if want_vectors {
+                let c = self.agents.actions[a].v.clip(self.world.max_speed());
+                tel.vectors.push((a as u32, 0, c.x, c.y));
+            }
+        }
+    }
+
+    /// Phase 3: agent by agent, clip the command and move with contact against the others' current
+    /// positions; a cut move is a collision, the heading follows any non-zero motion.
+    fn actuate_and_move(&mut self) {
+        let ag = &mut self.agents;
+        for a in 0..ag.pos.len() {
+            let act = &ag.actions[a];
+            let v = act.v.clip(self.world.max_speed());
+            let moved = motion::advance_skipping(&self.world, &ag.pos, a, ag.pos[a], v);
+            let delta = moved.end - ag.pos[a];
+            if delta.norm2() > 1e-18 {
+                ag.heading[a] = delta.unit();
+            }
+            ag.prev[a] = ag.pos[a];
+            ag.pos[a] = moved.end;
+            ag.vacuum[a] = act.vacuum;
+            self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
+        }
+    }
+
+    /// Phase 4: clean the swept swaths, then mop (mopping counts only floor that is already clean).
+    fn clean(&mut self) {
+        let half = self.world.swath_width() / 2.0;
+        let ag = &self.agents;
+        for a in 0..ag.pos.len() {
+            if ag.actions[a].vacuum {
+                self.tallies[a].cells_cleaned +=
+                    self.dirt.clean_segment(ag.prev[a], ag.pos[a], half) as u64;
+            }
+        }
+        for a in 0..ag.pos.len() {
+            if ag.actions[a].mop {
+                self.tallies[a].cells_mopped +=
+                    self.dirt.mop_segment(ag.prev[a], ag.pos[a], half) as u64;
+                self.tallies[a].mop_on += 1;
+            }
+        }
+    }
+
+    /// Phase 5: what each agent broadcast this cycle goes on the medium, from where it is now.
+    fn send(&mut self) {
+        if !self.team.talking {
+            return;
+        }
+        let ag = &self.agents;
+        for a in 0..ag.pos.len() {
+            if ag.actions[a].broadcast {
+                self.medium.send(
+                    self.t,
+                    Heard {
+                        sender: a as u32,
+                        position: ag.pos[a],
+                        state: ag.state[a],
+                        vacuuming: ag.actions[a].vacuum,
+                        claim: ag.actions[a].claim,
+                        heard_at: 0,
+                    },
+                );
+            }
+        }
+    }
+
+    /// Phase 6: the frame to every recorder; the clean count, milestones and completion.
+    fn record(&mut self) {
+        self.hand_to_recorders(false);
+        self.progress.record(self.t, self.dirt.clean_cells());
+    }
+
+    /// Close the run: its summary and records.
+    pub fn finish(mut self) -> Run {
+        self.start_recorders();
+        let total = self.dirt.cleanable_cells();
+        let mut summary = Summary::new(
+            self.cfg.seed,
+            &self.world,
+            &self.team.state_names,
+            &self.tallies,
+            total,
+            self.dirt.clean_cells(),
+            self.t,
+            self.progress.time_to_clean(),
+            self.progress.milestones(),
+        );
+        if self.tallies.iter().any(|t| t.mop_on > 0) {
+            summary.mopped_coverage = Some(if total == 0 {
+                1.0
+            } else {
+                self.dirt.mopped_cells() as f64 / total as f64
+            });
+        }
+        if self.team.talking {
+            summary.messages = Some(self.medium.stats());
+        }
+        let cleaned_at = if self.cfg.record_goals {
+            self.dirt.clean_times().to_vec()
+        } else {
+            Vec::new()
+        };
+        Run {
+            seed: self.cfg.seed,
+            world: self.world,
+            starts: self.starts,
+            cleanable: self.cleanable,
+            state_names: self.team.state_names,
+            trace: self.recorders.trace.map(|r| r.rows).unwrap_or_default(),
+            clean_counts: self.progress.into_counts(),
+            summary,
+            goals: self.recorders.goals.map(|r| r.rows).unwrap_or_default(),
+            cleaned_at,
+            vectors: self.recorders.vectors.map(|r| r.rows).unwrap_or_default(),
+            vector_labels: if self.cfg.record_vectors {
+                self.team.vector_labels
+            } else {
+                Vec::new()
+            },
+        }
+    }
+}
+
+/// A look at a run in progress ([`Sim::observe`]).
+pub struct Observation<'a> {
+    pub t: u64,
+    pub positions: &'a [Vec2],
+    pub headings: &'a [Vec2],
+    pub states: &'a [u16],
+    pub state_names: &'a [String],
+    pub vacuum: &'a [bool],
+    pub clean_cells: usize,
+    pub cleanable_cells: usize,
+    pub world: &'a World,
+    pub dirt: &'a DirtGrid,
+}
+
+impl Observation<'_> {
+    /// Clean cleanable cells over cleanable cells.
+    pub fn coverage(&self) -> f64 {
+        if self.cleanable_cells == 0 {
+            1.0
+        } else {
+            self.clean_cells as f64 / self.cleanable_cells as f64
+        }
+    }
+}

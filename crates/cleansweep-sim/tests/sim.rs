@@ -1,0 +1,98 @@
+//! The steppable simulation: `Sim::tick` is `run` one time unit at a time, recorders stream what the run
+//! keeps in memory, and any `Controller` drives agents like an assemblage does.
+
+use cleansweep_behavior::{Action, Controller, Sensors};
+use cleansweep_sim::{record, run, CsvTrace, RunConfig, Sim};
+use cleansweep_world::Vec2;
+use sha2::{Digest, Sha256};
+
+const GOLDEN_SEED0: &str = "bedae1ac1747f8a6b98929ce15b29bb0bf44d0ee547297b75922e67f0ceef3cc";
+
+fn hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+#[test]
+fn stepping_by_hand_is_the_whole_run() {
+    let cfg = RunConfig::paper(5);
+    let whole = run(&cfg).unwrap();
+    let mut sim = Sim::new(&cfg).unwrap();
+    let mut last = (0, 0.0);
+    while sim.tick() {
+        let o = sim.observe();
+        assert_eq!(o.t, last.0 + 1, "one time unit per tick");
+        assert!(o.coverage() >= last.1, "coverage never falls");
+        assert_eq!(o.positions.len(), 1);
+        last = (o.t, o.coverage());
+    }
+    assert!(!sim.tick(), "a finished run does not advance");
+    let stepped = sim.finish();
+    assert_eq!(stepped.summary, whole.summary);
+    assert_eq!(stepped.trace, whole.trace);
+    assert_eq!(stepped.clean_counts, whole.clean_counts);
+}
+
+#[test]
+fn the_streamed_trace_is_the_golden_trace_and_the_run_keeps_none() {
+    let mut cfg = RunConfig::paper(0);
+    cfg.record_trace = false;
+    let mut bytes = Vec::new();
+    let mut csv = CsvTrace::new(&mut bytes);
+    // the recorder writes into `bytes` as the run goes; the run itself holds no trace
+    let mut sim = Sim::new(&cfg).unwrap();
+    sim.add_recorder(Box::new(&mut csv));
+    while sim.tick() {}
+    let run = sim.finish();
+    csv.finish().unwrap();
+    assert!(run.trace.is_empty());
+    assert_eq!(hex(&bytes), GOLDEN_SEED0);
+    // the same bytes as writing the in-memory trace afterwards
+    let kept = cleansweep_sim::run(&RunConfig::paper(0)).unwrap();
+    let mut written = Vec::new();
+    record::write_trace(&kept, &mut written).unwrap();
+    assert_eq!(bytes, written);
+}
+
+/// A scripted controller: drive east with the vacuum on, turn north at the wall.
+struct EastThenNorth;
+
+impl Controller for EastThenNorth {
+    fn state_names(&self) -> Vec<String> {
+        vec!["east".into()]
+    }
+    fn state(&self) -> usize {
+        0
+    }
+    fn decide(&mut self, s: &Sensors) -> Action {
+        let v = if s.position.x < s.world.width() - 1.0 {
+            Vec2::new(1.0, 0.0)
+        } else {
+            Vec2::new(0.0, 1.0)
+        };
+        Action {
+            v,
+            vacuum: true,
+            present: true,
+            ..Action::NONE
+        }
+    }
+}
+
+#[test]
+fn any_controller_drives_an_agent_and_is_recorded() {
+    let mut cfg = RunConfig::paper(1);
+    cfg.max_steps = 300;
+    let mut sim = Sim::with_controllers(&cfg, vec![Box::new(EastThenNorth)]).unwrap();
+    while sim.tick() {}
+    let r = sim.finish();
+    assert_eq!(r.state_names, ["east"]);
+    assert_eq!(r.trace.len(), 301);
+    assert!(r.trace.iter().skip(1).all(|row| row.vacuum));
+    assert!(r.summary.path_length > 10.0 && r.summary.coverage > 0.0);
+    // vacuum_fraction is the share of time with the vacuum on, whatever the states are called
+    assert_eq!(r.summary.vacuum_fraction, 1.0);
+    assert!(Sim::with_controllers(&cfg, vec![]).is_err(), "one controller per agent");
+}
