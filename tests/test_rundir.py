@@ -19,7 +19,7 @@ def seed0_dir(tmp_path_factory):
 
 
 def test_files_and_fields_follow_the_contract(seed0_dir):
-    assert sorted(p.name for p in seed0_dir.iterdir()) == ["figure.png", "summary.json", "trace.csv", "world.json"]
+    assert sorted(p.name for p in seed0_dir.iterdir()) == ["cleaning.json", "figure.png", "summary.json", "trace.csv", "world.json"]
     w = json.loads((seed0_dir / "world.json").read_text())
     for k in ("width", "height", "cell_size", "robot_radius", "swath_width", "max_speed", "obstacles", "start", "cleanable"):
         assert k in w
@@ -51,6 +51,23 @@ def test_recomputed_figures_agree_with_the_summary(seed0_dir):
     rec, bad = verify_run_dir(seed0_dir)
     assert bad == []
     assert rec["completed"] and rec["overlaps"] == 0 and rec["max_step"] <= 1.0 + 1e-9
+
+
+def test_cleaning_json_is_what_the_trace_gives_and_verify_catches_a_change(seed0_dir, tmp_path):
+    import shutil
+
+    c = json.loads((seed0_dir / "cleaning.json").read_text())
+    s = json.loads((seed0_dir / "summary.json").read_text())
+    assert len(c["clean_counts"]) == s["steps"] + 1 and c["clean_counts"][-1] == s["cleanable_cells"]
+    assert len(c["clean_time"]) == 64 * 64 and sum(1 for x in c["clean_time"] if x != -1) == s["cleanable_cells"]
+    assert max(x for x in c["clean_time"] if x is not None) == s["time_to_clean"]
+    d = tmp_path / "tampered"
+    shutil.copytree(seed0_dir, d)
+    k = next(i for i, x in enumerate(c["clean_time"]) if x not in (-1, None))
+    c["clean_time"][k] += 1
+    (d / "cleaning.json").write_text(json.dumps(c))
+    _, bad = verify_run_dir(d)
+    assert bad == [f"cleaning.json: clean_time differs from the trace's (first at cell {k})"]
 
 
 @pytest.mark.parametrize("seed", [21, 22, 23, 24])

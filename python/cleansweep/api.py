@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -12,10 +11,14 @@ import numpy as np
 from cleansweep import _core
 from cleansweep._core import ConfigError
 from cleansweep.builder import Behavior, _dotted
+from cleansweep.records import Trace
 
-WORLDS = ("paper",)
-MAX_SEED = 2**64 - 1
-MAX_STEPS = 100_000_000
+# the engine's limits (one source: the Rust constants)
+LIMITS = _core.limits()
+WORLDS: tuple[str, ...] = tuple(LIMITS["worlds"])
+MAX_SEED: int = LIMITS["max_seed"]
+MAX_STEPS: int = LIMITS["max_steps"]
+MAX_AGENTS: int = LIMITS["max_agents"]
 
 
 def _int(name: str, v, lo: int, hi: int) -> int:
@@ -30,26 +33,10 @@ def _check(world: str, agents, seed, max_steps) -> tuple[int, int, int]:
     if world not in WORLDS:
         raise ConfigError(f"unknown world `{world}` (worlds: {', '.join(WORLDS)})")
     return (
-        _int("agents", agents, 1, 10_000),
+        _int("agents", agents, 1, MAX_AGENTS),
         _int("seed", seed, 0, MAX_SEED),
         _int("max_steps", max_steps, 1, MAX_STEPS),
     )
-
-
-@dataclass(frozen=True)
-class Trace:
-    """The per-tick trace, one entry per agent per time unit, in (t, agent) order."""
-
-    t: np.ndarray
-    agent: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    heading: np.ndarray
-    state: np.ndarray  # index into Run.state_names
-    vacuum: np.ndarray
-
-    def __len__(self) -> int:
-        return len(self.t)
 
 
 class Run:

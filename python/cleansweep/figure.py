@@ -70,7 +70,7 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
 
 def draw_run_dir(run_dir: Path, out: Path | None = None, until: int | None = None) -> Path:
     """Redraw a run directory's figure from its files."""
-    from cleansweep.verify import load_run_dir
+    from cleansweep.records import load_run_dir
 
     rd = load_run_dir(Path(run_dir))
     return draw_run(rd.world, rd.trace, rd.state_names, rd.summary, out or Path(run_dir) / "figure.png", until=until)

@@ -12,13 +12,9 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from cleansweep._core import CleansweepError
+from cleansweep.records import RECORD_FILES, RunDirError
 
-RECORD_FILES = ("world.json", "trace.csv", "summary.json")
-
-
-class RunDirError(CleansweepError):
-    """A run directory cannot be written or read."""
+__all__ = ["RECORD_FILES", "RunDirError", "write_run_dir"]
 
 
 def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> Path:

@@ -8,92 +8,14 @@ same order (see ``cleansweep_world::geometry::segment_dist2``), so the recompute
 
 from __future__ import annotations
 
-import csv
-import json
 import math
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from cleansweep.api import Trace
-from cleansweep.rundir import RunDirError
+from cleansweep.records import MILESTONES, RunDir, RunDirError, Trace, load_cleaning, load_run_dir, load_trace
 
-MILESTONES = (("0.9", 90), ("0.95", 95), ("0.99", 99), ("1.0", 100))
-TRACE_HEADER = ["t", "agent", "x", "y", "heading", "state", "vacuum"]
-
-
-@dataclass
-class RunDir:
-    world: dict
-    trace: Trace
-    state_names: list[str]
-    summary: dict
-
-
-def _json(path: Path) -> dict:
-    try:
-        text = path.read_text()
-    except FileNotFoundError:
-        raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)") from None
-    except OSError as e:
-        raise RunDirError(f"{path}: cannot read: {e.strerror}") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as e:
-        raise RunDirError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
-
-
-def load_trace(path: Path, states: list[str] | None = None) -> tuple[Trace, list[str]]:
-    """Read trace.csv; errors name the file and line."""
-    names: list[str] = list(states or [])
-    cols: dict[str, list] = {k: [] for k in TRACE_HEADER}
-    try:
-        f = path.open(newline="")
-    except FileNotFoundError:
-        raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)") from None
-    with f:
-        rows = csv.reader(f)
-        header = next(rows, None)
-        if header != TRACE_HEADER:
-            raise RunDirError(f"{path}:1: expected the header {','.join(TRACE_HEADER)}, got {','.join(header or [])!r}")
-        for lineno, row in enumerate(rows, start=2):
-            if len(row) != 7:
-                raise RunDirError(f"{path}:{lineno}: expected 7 fields, got {len(row)} (truncated file?)")
-            try:
-                t, agent = int(row[0]), int(row[1])
-                x, y, hd = float(row[2]), float(row[3]), float(row[4])
-                vac = {"0": False, "1": True}[row[6]]
-            except (ValueError, KeyError):
-                raise RunDirError(f"{path}:{lineno}: malformed row {','.join(row)!r}") from None
-            if row[5] not in names:
-                names.append(row[5])
-            for k, v in zip(TRACE_HEADER, (t, agent, x, y, hd, names.index(row[5]), vac)):
-                cols[k].append(v)
-    tr = Trace(
-        t=np.array(cols["t"], dtype=np.uint32),
-        agent=np.array(cols["agent"], dtype=np.uint32),
-        x=np.array(cols["x"], dtype=float),
-        y=np.array(cols["y"], dtype=float),
-        heading=np.array(cols["heading"], dtype=float),
-        state=np.array(cols["state"], dtype=np.uint16),
-        vacuum=np.array(cols["vacuum"], dtype=bool),
-    )
-    return tr, names
-
-
-def load_run_dir(d: Path) -> RunDir:
-    d = Path(d)
-    if not d.is_dir():
-        raise RunDirError(f"{d}: not a directory")
-    world = _json(d / "world.json")
-    for key in ("width", "height", "obstacles", "start", "cleanable", "swath_width", "robot_radius", "max_speed"):
-        if key not in world:
-            raise RunDirError(f"{d / 'world.json'}: missing field `{key}`")
-    summary = _json(d / "summary.json")
-    trace, names = load_trace(d / "trace.csv", world.get("states"))
-    return RunDir(world, trace, names, summary)
-
+__all__ = ["MILESTONES", "RunDir", "RunDirError", "load_run_dir", "load_trace", "recompute", "verify_run_dir"]
 
 def _dist2(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
     # the same operations, in the same order, as cleansweep_world::geometry::segment_dist2
@@ -201,7 +123,25 @@ def compare(summary: dict, rec: dict, max_speed: float) -> list[str]:
     return bad
 
 
+def compare_cleaning(cleaning: dict, rec: dict) -> list[str]:
+    """Where cleaning.json and the recomputation disagree."""
+    bad = []
+    if cleaning["clean_counts"] != rec["clean_counts"].tolist():
+        bad.append("cleaning.json: clean_counts differ from the trace's")
+    never = rec["steps"] + 1
+    mine = [never if c is None else c for c in cleaning["clean_time"]]
+    if mine != rec["clean_time"]:
+        k = next(i for i, (a, b) in enumerate(zip(mine, rec["clean_time"])) if a != b) if len(mine) == len(rec["clean_time"]) else None
+        where = f" (first at cell {k})" if k is not None else f" ({len(mine)} cells, the world has {len(rec['clean_time'])})"
+        bad.append(f"cleaning.json: clean_time differs from the trace's{where}")
+    return bad
+
+
 def verify_run_dir(d: Path) -> tuple[dict, list[str]]:
+    """Recompute the run directory's figures and say where its files disagree with them."""
     rd = load_run_dir(d)
     rec = recompute(rd.world, rd.trace, rd.state_names)
-    return rec, compare(rd.summary, rec, rd.world["max_speed"])
+    bad = compare(rd.summary, rec, rd.world["max_speed"])
+    if (Path(d) / "cleaning.json").exists():
+        bad += compare_cleaning(load_cleaning(d), rec)
+    return rec, bad

@@ -9,7 +9,7 @@
 //! - [`assemblage`]: the recursive assemblage graph `A -> [@op A1, ..., An]` and its [`assemblage::Builder`],
 //!   the one public way to make a graph (the behavior language compiles to it too).
 //! - [`coordination`]: the coordination operators: cooperative `@sum`, competitive `@priority`, `@max` and `@fsa`.
-//! - [`registry`]: one entry per schema and operator: name, parameters with units, defaults and ranges, doc, paper reference.
+//! - [`spec`] (a leaf: what an entry is) and [`registry`]: one entry per schema and operator: name, parameters with units, defaults and ranges, doc, paper reference.
 //! - [`controller`]: the engine's boundary: a [`Controller`] decides each agent's action; the assemblage
 //!   controller (a graph and its [`Mind`]) is the paper's, baselines and policies are others.
 //! - [`mind`]: one agent's running state (schema memories, the FSA's state, its seeded RNG) and the per-tick evaluation.
@@ -23,6 +23,7 @@ pub mod motor;
 pub mod percept;
 pub mod perceptual;
 pub mod registry;
+pub mod spec;
 pub mod task;
 
 pub use assemblage::{Assemblage, BuildError, Builder, Condition, NodeId};

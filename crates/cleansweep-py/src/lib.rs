@@ -690,6 +690,19 @@ fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64)> {
         .collect()
 }
 
+/// The engine's limits, for Python's own checks (one source: these constants).
+#[pyfunction]
+fn limits<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+    use cleansweep_sim::config::{COMM_KEYS, MAX_AGENTS, MAX_STEPS_LIMIT, WORLDS};
+    let d = PyDict::new(py);
+    d.set_item("max_agents", MAX_AGENTS)?;
+    d.set_item("max_steps", MAX_STEPS_LIMIT)?;
+    d.set_item("max_seed", u64::MAX)?;
+    d.set_item("comm_keys", COMM_KEYS.to_vec())?;
+    d.set_item("worlds", WORLDS.to_vec())?;
+    Ok(d)
+}
+
 /// The closest of `names` to `wrong` when it is a likely typo: the one "did you mean" of the
 /// engine, the language and the command line.
 #[pyfunction]
@@ -721,6 +734,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(override_paths, m)?)?;
     m.add_function(wrap_pyfunction!(diagnostic_codes, m)?)?;
     m.add_function(wrap_pyfunction!(suggest, m)?)?;
+    m.add_function(wrap_pyfunction!(limits, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

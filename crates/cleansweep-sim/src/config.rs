@@ -51,10 +51,9 @@ impl CommSpec {
             "loss" if (0.0..=1.0).contains(&value) => self.loss = value,
             "loss" => return Err(bad("a probability in [0, 1]")),
             other => {
-                let hint =
-                    cleansweep_behavior::registry::suggest(other, ["range", "delay", "loss"])
-                        .map(|s| format!(" (did you mean `{s}`?)"))
-                        .unwrap_or_default();
+                let hint = cleansweep_behavior::registry::suggest(other, COMM_KEYS)
+                    .map(|s| format!(" (did you mean `{s}`?)"))
+                    .unwrap_or_default();
                 return Err(ConfigError::Comm(format!("unknown communication parameter `{other}`{hint}; the medium has range, delay and loss")));
             }
         }
@@ -98,6 +97,10 @@ pub struct RunConfig {
 pub const MAX_STEPS_LIMIT: u64 = 100_000_000;
 /// Most agents in one run.
 pub const MAX_AGENTS: usize = 10_000;
+/// The message medium's parameters, by name ([`CommSpec::set`]).
+pub const COMM_KEYS: [&str; 3] = ["range", "delay", "loss"];
+/// The worlds a run can name.
+pub const WORLDS: [&str; 1] = ["paper"];
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum ConfigError {

@@ -41,7 +41,7 @@ pub struct Run {
     pub summary: Summary,
     /// With `record_goals`: `(t, agent, cell)` each time an agent's detect-dirt chose a new target.
     pub goals: Vec<(u32, u32, u32)>,
-    /// With `record_goals`: the time unit each cell was cleaned (`u32::MAX`: never).
+    /// The time unit each cell was cleaned, row-major (`u32::MAX`: never, or not cleanable).
     pub cleaned_at: Vec<u32>,
     /// With `record_vectors`: `(t, agent, label, vx, vy)` for each motor schema that acted, and the
     /// command (label `sum`, clipped to the maximum speed); labels index `vector_labels`.

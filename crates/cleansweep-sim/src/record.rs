@@ -59,6 +59,27 @@ pub fn world_json(run: &Run) -> String {
     serde_json::to_string_pretty(&doc).expect("world.json always serialises")
 }
 
+/// `cleaning.json`: the clean-cell count at each time unit, and the time unit each cell was cleaned
+/// (row-major, `j * width + i`; -1 for a cell that is not cleanable, `null` for one never cleaned).
+/// What the viewer draws; `cleansweep verify` checks it against its own recomputation.
+pub fn cleaning_json(run: &Run) -> String {
+    let c = &run.cleanable;
+    let times: Vec<serde_json::Value> = (0..c.ny)
+        .flat_map(|j| (0..c.nx).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            if !c.is_cleanable(i, j) {
+                serde_json::Value::from(-1)
+            } else {
+                match run.cleaned_at[j * c.nx + i] {
+                    u32::MAX => serde_json::Value::Null,
+                    t => serde_json::Value::from(t),
+                }
+            }
+        })
+        .collect();
+    serde_json::json!({ "clean_counts": run.clean_counts, "clean_time": times }).to_string()
+}
+
 /// Write `trace.csv` to `out` from a trace kept in memory (the same bytes as a [`crate::CsvTrace`]
 /// streamed while the run went).
 pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
@@ -70,11 +91,13 @@ pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
     out.flush()
 }
 
-/// Write the three record files (and `vectors.csv` when vectors were recorded) into `dir`.
+/// Write the record files (`world.json`, `trace.csv`, `summary.json`, `cleaning.json`, and
+/// `vectors.csv` when vectors were recorded) into `dir`.
 pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
     fs::write(dir.join("world.json"), world_json(run) + "\n")?;
     write_trace(run, fs::File::create(dir.join("trace.csv"))?)?;
     fs::write(dir.join("summary.json"), run.summary.to_json() + "\n")?;
+    fs::write(dir.join("cleaning.json"), cleaning_json(run) + "\n")?;
     if !run.vector_labels.is_empty() {
         let mut out = BufWriter::new(fs::File::create(dir.join("vectors.csv"))?);
         writeln!(out, "t,agent,schema,vx,vy")?;

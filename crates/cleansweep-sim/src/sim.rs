@@ -518,11 +518,7 @@ impl<'r> Sim<'r> {
         if self.team.talking {
             summary.messages = Some(self.medium.stats());
         }
-        let cleaned_at = if self.cfg.record_goals {
-            self.dirt.clean_times().to_vec()
-        } else {
-            Vec::new()
-        };
+        let cleaned_at = self.dirt.clean_times().to_vec();
         Run {
             seed: self.cfg.seed,
             world: self.world,

@@ -94,5 +94,8 @@ fn any_controller_drives_an_agent_and_is_recorded() {
     assert!(r.summary.path_length > 10.0 && r.summary.coverage > 0.0);
     // vacuum_fraction is the share of time with the vacuum on, whatever the states are called
     assert_eq!(r.summary.vacuum_fraction, 1.0);
-    assert!(Sim::with_controllers(&cfg, vec![]).is_err(), "one controller per agent");
+    assert!(
+        Sim::with_controllers(&cfg, vec![]).is_err(),
+        "one controller per agent"
+    );
 }

@@ -42,14 +42,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from cleansweep._core import CleansweepError
+from cleansweep.api import LIMITS, MAX_AGENTS, MAX_STEPS, WORLDS
 
 
 class ExperimentError(CleansweepError):
     """An experiment file is malformed."""
 
 
-WORLDS = ("paper",)
-COMM_KEYS = ("range", "delay", "loss")
+COMM_KEYS: tuple[str, ...] = tuple(LIMITS["comm_keys"])
 
 
 @dataclass
@@ -144,7 +144,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     seeds = exp.get("seeds", 30)
     start = exp.get("seed_start", 0)
     max_steps = exp.get("max_steps", 100_000)
-    for key, v, lo, hi in (("seeds", seeds, 1, 1_000_000), ("seed_start", start, 0, 2**63), ("max_steps", max_steps, 1, 100_000_000)):
+    for key, v, lo, hi in (("seeds", seeds, 1, 1_000_000), ("seed_start", start, 0, 2**63), ("max_steps", max_steps, 1, MAX_STEPS)):
         if not isinstance(v, int) or isinstance(v, bool) or not lo <= v <= hi:
             fail(f"`{key}` must be a whole number in {lo}..={hi}, got {v!r}", key, "experiment")
     grid = doc.get("grid", {})
@@ -175,8 +175,8 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
             fail(f"unknown world `{w}` (worlds: {', '.join(WORLDS)})", "world", "grid")
     agents = as_list("agents", [1])
     for a in agents:
-        if not isinstance(a, int) or isinstance(a, bool) or not 1 <= a <= 10_000:
-            fail(f"`agents` must be whole numbers in 1..=10000, got {a!r}", "agents", "grid")
+        if not isinstance(a, int) or isinstance(a, bool) or not 1 <= a <= MAX_AGENTS:
+            fail(f"`agents` must be whole numbers in 1..={MAX_AGENTS}, got {a!r}", "agents", "grid")
     comm = grid.get("comm", {})
     if not isinstance(comm, dict):
         fail("[grid.comm] must be a table of medium parameters", "comm", "grid")

@@ -1,12 +1,15 @@
 """The Ray executor: the same jobs as remote tasks, on a local Ray instance or an existing cluster
 (`--address`). Ray is an optional extra: `pip install 'cleansweep[ray]'`. Each task runs one whole run in
-Rust on a worker; the driver writes every result into the same database, with the same resume rules."""
+Rust on a worker; the driver writes every result into the same database, with the same resume rules.
+It implements the executors' one protocol (:class:`cleansweep.sweep.executors.Executor`)."""
 
 from __future__ import annotations
 
-import json
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any
 
 from cleansweep._core import CleansweepError
+from cleansweep.sweep.executors import windowed
 
 
 def _ray():
@@ -17,41 +20,43 @@ def _ray():
     return ray
 
 
-def run_on_ray(jobs, sink, address: str | None = None, workers: int = 0) -> None:
-    ray = _ray()
-    started = False
-    if not ray.is_initialized():
-        kw: dict[str, object] = {"include_dashboard": False, "log_to_driver": False, "configure_logging": False}
-        if address:
-            kw["address"] = address
-        elif workers:
-            kw["num_cpus"] = workers
-        try:
-            ray.init(**kw)
-        except Exception as e:  # a bad address, no cluster there, no room to start one
-            raise CleansweepError(f"cannot start or reach Ray{' at ' + address if address else ''}: {e}") from None
-        started = True
-    try:
-        from cleansweep.sweep.runner import run_job
+class RayExecutor:
+    """Jobs as Ray tasks; a local Ray is started (and stopped) unless `address` names a cluster."""
 
-        task = ray.remote(num_cpus=1)(run_job)
+    def __init__(self, address: str | None = None, workers: int = 0):
+        self.address = address
+        self.workers = workers
+        self.started = False
+        self.ray: Any = None
+
+    def __enter__(self) -> RayExecutor:
+        ray = self.ray = _ray()
+        if not ray.is_initialized():
+            kw: dict[str, object] = {"include_dashboard": False, "log_to_driver": False, "configure_logging": False}
+            if self.address:
+                kw["address"] = self.address
+            elif self.workers:
+                kw["num_cpus"] = self.workers
+            try:
+                ray.init(**kw)
+            except Exception as e:  # a bad address, no cluster there, no room to start one
+                raise CleansweepError(f"cannot start or reach Ray{' at ' + self.address if self.address else ''}: {e}") from None
+            self.started = True
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.started:
+            self.ray.shutdown()
+            self.started = False
+
+    def map_unordered(self, fn: Callable[..., Any], args: Iterable[tuple]) -> Iterator[tuple[int, Any]]:
+        ray = self.ray
+        task = ray.remote(num_cpus=1)(fn)
         window = max(4, int(ray.cluster_resources().get("CPU", 1)) * 4)
-        it = iter(jobs)
-        pending = {}
-        for _ in range(window):
-            j = next(it, None)
-            if j is None:
-                break
-            pending[task.remote(json.dumps(j[0].settings()), j[0].behavior_text, j[1])] = j
-        while pending:
-            ready, _ = ray.wait(list(pending), num_returns=1)
-            for ref in ready:
-                c, s = pending.pop(ref)
-                summary, cv, dt = ray.get(ref)
-                sink(c, s, summary, cv, dt)
-                j = next(it, None)
-                if j is not None:
-                    pending[task.remote(json.dumps(j[0].settings()), j[0].behavior_text, j[1])] = j
-    finally:
-        if started:
-            ray.shutdown()
+        return windowed(
+            lambda a: task.remote(*a),
+            lambda refs: ray.wait(refs, num_returns=1)[0],
+            ray.get,
+            args,
+            window,
+        )

@@ -16,8 +16,7 @@ import webbrowser
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
-from cleansweep.rundir import RunDirError
-from cleansweep.verify import load_run_dir, recompute
+from cleansweep.records import RunDirError, load_cleaning, load_run_dir
 
 
 def page_template() -> str:
@@ -58,18 +57,20 @@ def load_vectors(d: Path):
 def build_data(run_dir: Path) -> dict:
     """Everything the page needs, from the run directory's files (errors name the file and line)."""
     rd = load_run_dir(Path(run_dir))
-    rec = recompute(rd.world, rd.trace, rd.state_names)
-    total = max(rec["cleanable_cells"], 1)
-    vectors, labels = load_vectors(Path(run_dir))
+    cleaning = load_cleaning(Path(run_dir))
     tr = rd.trace
+    steps = int(tr.t.max()) if len(tr) else 0
+    total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
+    vectors, labels = load_vectors(Path(run_dir))
     data = {
         "world": {"width": rd.world["width"], "height": rd.world["height"], "obstacles": rd.world["obstacles"]},
-        "agents": rec["agents"],
-        "steps": rec["steps"],
+        "agents": len(rd.world["start"]),
+        "steps": steps,
         "states": rd.state_names,
         "summary": rd.summary,
-        "clean_time": rec["clean_time"],
-        "coverage": [round(c / total, 5) for c in rec["clean_counts"].tolist()],
+        # -1: not cleanable; steps + 1: never cleaned
+        "clean_time": [steps + 1 if c is None else c for c in cleaning["clean_time"]],
+        "coverage": [round(c / total, 5) for c in cleaning["clean_counts"]],
         "trace": {
             "t": tr.t.tolist(), "agent": tr.agent.tolist(), "x": _round(tr.x), "y": _round(tr.y),
             "heading": _round(tr.heading), "state": tr.state.tolist(), "vacuum": tr.vacuum.astype(int).tolist(),

@@ -10,7 +10,7 @@
 
 use super::Action;
 use crate::percept::{PerceptType, PerceptValue};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 
 /// MissionLab's magnitude inside the safety margin.

@@ -8,7 +8,7 @@
 
 use super::Action;
 use crate::percept::{PerceptType, PerceptValue};
-use crate::registry::{Effect, InputSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{Effect, InputSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const STATE_SPEC: SchemaSpec = SchemaSpec {
     name: "broadcast_state",

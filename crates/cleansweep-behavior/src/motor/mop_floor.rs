@@ -3,7 +3,7 @@
 //! becomes mopped (mopping dirt just smears it, so a dirty cell does not count).
 
 use super::Action;
-use crate::registry::{Effect, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{Effect, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {

@@ -5,7 +5,7 @@
 
 use super::Action;
 use crate::percept::{PerceptType, PerceptValue};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "move_to_goal",

@@ -1,7 +1,7 @@
 //! noise(): a vector of fixed length in a random direction, held for `persistence` cycles.
 
 use super::Action;
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 use rand::Rng;
 

@@ -1,7 +1,7 @@
 //! null-motor(p): runs a perceptual schema for its output alone, with no motor action.
 
 use super::Action;
-use crate::registry::{InputSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "null_motor",

@@ -8,7 +8,7 @@
 
 use super::Action;
 use crate::percept::{PerceptType, PerceptValue};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 

@@ -1,7 +1,7 @@
 //! vacuum-dirt(): turns the vacuum motor on for the cycle; no vector.
 
 use super::Action;
-use crate::registry::{Effect, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{Effect, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {

@@ -1,7 +1,7 @@
 //! detect-current-heading: the robot's heading.
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
-use crate::registry::{SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{SchemaClass, SchemaKind, SchemaSpec};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "detect_current_heading",

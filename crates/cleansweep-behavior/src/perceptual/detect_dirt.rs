@@ -14,7 +14,7 @@
 //! than the room's size (pitfall 8).
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::dirt::BLOCK;
 use cleansweep_world::geometry::segment_dist2;
 use cleansweep_world::Vec2;

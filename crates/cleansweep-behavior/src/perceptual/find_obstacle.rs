@@ -1,7 +1,7 @@
 //! find-obstacle: the obstacles, walls and other robots whose surface is within range.
 
 use crate::percept::{Obstacle, PerceptType, PerceptValue, Sensors};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {

@@ -1,9 +1,7 @@
 //! hear-team: the messages teammates broadcast, as heard on the run's medium (beyond the paper).
 
 use crate::percept::{Heard, PerceptType, PerceptValue, Sensors};
-use crate::registry::{
-    Effect, InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec,
-};
+use crate::spec::{Effect, InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "hear_team",

@@ -1,7 +1,7 @@
 //! over-dirt: whether the area under the robot, or a short way ahead along its heading, is dirty.
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::geometry::ray_circle_entry;
 use cleansweep_world::Vec2;
 

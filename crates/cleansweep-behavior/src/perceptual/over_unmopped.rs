@@ -3,7 +3,7 @@
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::perceptual::over_dirt::clear_distance;
-use crate::registry::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
+use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "over_unmopped",

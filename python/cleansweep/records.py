@@ -1,0 +1,123 @@
+"""The run directory's records as Python reads them: the trace type, the reading of world.json,
+trace.csv, summary.json and cleaning.json, and the error they raise. A leaf module: the API, the
+writer, the figure, the verifier and the viewer all import it, and it imports none of them.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from cleansweep._core import CleansweepError
+
+RECORD_FILES = ("world.json", "trace.csv", "summary.json", "cleaning.json")
+
+
+class RunDirError(CleansweepError):
+    """A run directory cannot be written or read."""
+
+
+@dataclass(frozen=True)
+class Trace:
+    """The per-tick trace, one entry per agent per time unit, in (t, agent) order."""
+
+    t: np.ndarray
+    agent: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray
+    state: np.ndarray  # index into Run.state_names
+    vacuum: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.t)
+
+
+MILESTONES = (("0.9", 90), ("0.95", 95), ("0.99", 99), ("1.0", 100))
+TRACE_HEADER = ["t", "agent", "x", "y", "heading", "state", "vacuum"]
+
+
+@dataclass
+class RunDir:
+    world: dict
+    trace: Trace
+    state_names: list[str]
+    summary: dict
+
+
+def read_json(path: Path) -> dict:
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)") from None
+    except OSError as e:
+        raise RunDirError(f"{path}: cannot read: {e.strerror}") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise RunDirError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
+
+
+def load_trace(path: Path, states: list[str] | None = None) -> tuple[Trace, list[str]]:
+    """Read trace.csv; errors name the file and line."""
+    names: list[str] = list(states or [])
+    cols: dict[str, list] = {k: [] for k in TRACE_HEADER}
+    try:
+        f = path.open(newline="")
+    except FileNotFoundError:
+        raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)") from None
+    with f:
+        rows = csv.reader(f)
+        header = next(rows, None)
+        if header != TRACE_HEADER:
+            raise RunDirError(f"{path}:1: expected the header {','.join(TRACE_HEADER)}, got {','.join(header or [])!r}")
+        for lineno, row in enumerate(rows, start=2):
+            if len(row) != 7:
+                raise RunDirError(f"{path}:{lineno}: expected 7 fields, got {len(row)} (truncated file?)")
+            try:
+                t, agent = int(row[0]), int(row[1])
+                x, y, hd = float(row[2]), float(row[3]), float(row[4])
+                vac = {"0": False, "1": True}[row[6]]
+            except (ValueError, KeyError):
+                raise RunDirError(f"{path}:{lineno}: malformed row {','.join(row)!r}") from None
+            if row[5] not in names:
+                names.append(row[5])
+            for k, v in zip(TRACE_HEADER, (t, agent, x, y, hd, names.index(row[5]), vac)):
+                cols[k].append(v)
+    tr = Trace(
+        t=np.array(cols["t"], dtype=np.uint32),
+        agent=np.array(cols["agent"], dtype=np.uint32),
+        x=np.array(cols["x"], dtype=float),
+        y=np.array(cols["y"], dtype=float),
+        heading=np.array(cols["heading"], dtype=float),
+        state=np.array(cols["state"], dtype=np.uint16),
+        vacuum=np.array(cols["vacuum"], dtype=bool),
+    )
+    return tr, names
+
+
+def load_run_dir(d: Path) -> RunDir:
+    d = Path(d)
+    if not d.is_dir():
+        raise RunDirError(f"{d}: not a directory")
+    world = read_json(d / "world.json")
+    for key in ("width", "height", "obstacles", "start", "cleanable", "swath_width", "robot_radius", "max_speed"):
+        if key not in world:
+            raise RunDirError(f"{d / 'world.json'}: missing field `{key}`")
+    summary = read_json(d / "summary.json")
+    trace, names = load_trace(d / "trace.csv", world.get("states"))
+    return RunDir(world, trace, names, summary)
+
+
+def load_cleaning(d: Path) -> dict:
+    """cleaning.json: ``clean_counts`` (clean cells at each time unit) and ``clean_time`` (per cell,
+    row-major: -1 not cleanable, None never cleaned, else the time unit it was cleaned)."""
+    c = read_json(Path(d) / "cleaning.json")
+    for key in ("clean_counts", "clean_time"):
+        if key not in c:
+            raise RunDirError(f"{Path(d) / 'cleaning.json'}: missing field `{key}`")
+    return c
