@@ -54,12 +54,13 @@ test-python: $(BUILT) chromium
 chromium:
 	@command -v chromium >/dev/null 2>&1 || (apt-get update -qq && apt-get install -y -qq chromium)
 
-bench: $(BUILT)
+bench: $(BUILT) chromium
 	cargo run --release -q -p cleansweep-bench -- --seeds 30
 	cargo run --release -q -p cleansweep-bench -- --seeds 30 --trace
 	cargo run --release -q -p cleansweep-bench -- --seeds 30 --agents 3
 	cargo run --release -q -p cleansweep-bench -- --seeds 30 --agents 8
 	cargo bench -p cleansweep-bench
+	$(PY) benches/python/viewer_fps.py
 
 fuzz:
 	cargo run --release -q -p cleansweep-lang --bin sweep-fuzz -- --iterations 1000000

@@ -68,22 +68,49 @@ def test_cli_team_run_with_snapshot(run_cli, tmp_path):
 
 
 def test_reproduce_small(run_cli, tmp_path):
+    import re
+
+    import numpy as np
+
     report = tmp_path / "repro" / "report.md"
     report.parent.mkdir()
     code, o, e = run_cli("reproduce", "--seeds", "3", "--out", report, "--quiet")
     assert code == 0, e
     text = report.read_text()
-    for needle in ("| one agent: time to clean | 7692 |", "7692 / 1554 = 4.95", "| 8 |", "Wilcoxon", "Figure 5"):
+    # the report's numbers are the runs' numbers: recompute the medians of seeds 0-2 here
+    t1 = [s["time_to_clean"] for s in cleansweep.run_batch(range(3))]
+    vacuum = cleansweep.load_behavior("vacuum")
+    t3 = [s["time_to_clean"] for s in cleansweep.run_batch(range(3), agents=3, behavior=vacuum)]
+    m1, m3 = float(np.median(t1)), float(np.median(t3))
+    row1 = re.search(r"\| one agent: time to clean \| 7692 \| ([\d,]+) \[", text)
+    assert row1 and float(row1.group(1).replace(",", "")) == round(m1), (row1, m1)
+    row3 = re.search(r"\| three agents, communication `none`: time to clean \| 1554 \| ([\d,]+) \[", text)
+    assert row3 and float(row3.group(1).replace(",", "")) == round(m3), (row3, m3)
+    assert f"{m1 / m3:.2f} (ratio of medians)" in text
+    for needle in ("7692 / 1554 = 4.95", "| 8 |", "Wilcoxon", "Figure 5"):
         assert needle in text, needle
     for img in ("reproduction-fig4.png", "reproduction-fig5.png", "reproduction-fig6.png", "reproduction-teams.png"):
-        assert (report.parent / "img" / img).exists()
+        png = (report.parent / "img" / img).read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5_000, img
     code, o, e = run_cli("reproduce", "--seeds", "3", "--out", report)
     assert_clean_error(code, o, e, "already exists", "--force")
 
 
 def test_committed_reproduction_report_is_the_generated_one():
+    import re
+
+    import numpy as np
+
     text = (ROOT / "docs" / "reproduction.md").read_text()
     assert text.startswith("# Reproducing the paper's results")
-    assert "`cleansweep reproduce --seeds 30`" in text
+    seeds = int(re.search(r"`cleansweep reproduce --seeds (\d+)`", text).group(1))
+    # the committed figures are what the engine gives today for those rooms
+    m1 = float(np.median([s["time_to_clean"] for s in cleansweep.run_batch(range(seeds))]))
+    row1 = re.search(r"\| one agent: time to clean \| 7692 \| ([\d,]+) \[", text)
+    assert row1 and float(row1.group(1).replace(",", "")) == round(m1), "docs/reproduction.md is stale: make reproduce"
+    vacuum = cleansweep.load_behavior("vacuum")
+    m3 = float(np.median([s["time_to_clean"] for s in cleansweep.run_batch(range(seeds), agents=3, behavior=vacuum)]))
+    row3 = re.search(r"\| three agents, communication `none`: time to clean \| 1554 \| ([\d,]+) \[", text)
+    assert row3 and float(row3.group(1).replace(",", "")) == round(m3), "docs/reproduction.md is stale: make reproduce"
     for img in ("reproduction-fig4.png", "reproduction-fig5.png", "reproduction-fig6.png", "reproduction-teams.png"):
         assert (ROOT / "docs" / "img" / img).exists()

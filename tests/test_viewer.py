@@ -125,18 +125,6 @@ def test_a_page_without_data_says_so(browser, tmp_path):
     page.close()
 
 
-def test_a_long_team_run_renders_fast_enough_for_60_fps(browser, tmp_path):
-    wander = cleansweep.load_behavior(ROOT / "behaviors" / "random_wander.sweep")
-    d = tmp_path / "long"
-    r = cleansweep.run(seed=2, agents=3, behavior=wander, max_steps=10_000)
-    assert r.summary["steps"] == 10_000
-    r.save(d, figure=False)
-    page = open_page(browser, export_html(d, tmp_path / "long.html").as_uri())
-    ms = page.evaluate("viewer.benchmark(240)")
-    assert ms < 16.6, f"{ms:.1f} ms per frame"
-    page.close()
-
-
 def test_bad_run_directories(run_cli, tmp_path, team_run):
     code, out, err = run_cli("view", tmp_path, "--export", tmp_path / "x.html")
     assert_clean_error(code, out, err, "world.json: missing")

@@ -356,11 +356,9 @@ pub fn run(iterations: u64, seed: u64, corpus: &[String], mut progress: impl FnM
         };
         let t0 = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| exercise(&input)));
-        let dt = t0.elapsed();
-        report.slowest = report.slowest.max(dt);
-        if dt > Duration::from_secs(1) {
-            report.hangs.push(input.clone());
-        }
+        // the slowest input is reported (by `make fuzz`), never judged: a hang is found by the
+        // parser's work budget, which counts work, not seconds
+        report.slowest = report.slowest.max(t0.elapsed());
         match outcome {
             Ok(Ok(ok)) => {
                 report.compiled += u64::from(ok);
@@ -376,7 +374,11 @@ pub fn run(iterations: u64, seed: u64, corpus: &[String], mut progress: impl FnM
                     .cloned()
                     .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
                     .unwrap_or_else(|| "panic".into());
-                report.crashes.push((format!("panic: {msg}"), input));
+                if msg.starts_with(crate::parser::WORK_BUDGET_EXCEEDED) {
+                    report.hangs.push(input);
+                } else {
+                    report.crashes.push((format!("panic: {msg}"), input));
+                }
             }
         }
         report.inputs += 1;

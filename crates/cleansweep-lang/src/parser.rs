@@ -36,12 +36,27 @@ struct Parser<'a> {
     resync: bool,
     /// Names of statements that had a syntax error (the checker stays quiet about their uses).
     broken: Vec<Ident>,
+    /// Looks at a token so far, and how many the input's length allows.
+    work: u64,
+    budget: u64,
 }
 
 type PResult<T> = Result<T, ()>;
 
+/// How many looks at a token the parser may take per token of input: far above what any input needs
+/// (each token is looked at a few times), far below a loop that makes no progress.
+const WORK_PER_TOKEN: u64 = 1_000;
+/// The panic message of a parser that exceeded its work budget (a hang, caught).
+pub const WORK_BUDGET_EXCEEDED: &str = "the parser exceeded its work budget";
+
 /// Parse tokens (from [`crate::lexer::lex`]) into a file; returns the syntax errors too.
 pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
+    let (file, diags, _work) = parse_within(toks, WORK_PER_TOKEN * (toks.len() as u64 + 16));
+    (file, diags)
+}
+
+/// [`parse`] with a work budget (looks at a token); also returns the work done.
+fn parse_within(toks: &[Token], budget: u64) -> (File, Vec<Diagnostic>, u64) {
     let mut p = Parser {
         toks,
         pos: 0,
@@ -50,6 +65,8 @@ pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
         depth: 0,
         resync: false,
         broken: Vec::new(),
+        work: 0,
+        budget,
     };
     let mut stmts = Vec::new();
     loop {
@@ -108,6 +125,7 @@ pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
             broken: p.broken,
         },
         p.diags,
+        p.work,
     )
 }
 
@@ -118,6 +136,16 @@ impl<'a> Parser<'a> {
 
     /// Step over comments (recording them), and over newlines when inside brackets.
     fn skip_trivia(&mut self) {
+        // Every loop of the parser looks at a token, and every loop consumes one: the looks are bounded
+        // by the input's length. A bug that broke that would loop for ever; the budget turns it into a
+        // loud failure instead (the fuzzer counts it as a hang), measured in work, not in seconds.
+        self.work += 1;
+        assert!(
+            self.work <= self.budget,
+            "{WORK_BUDGET_EXCEEDED}: {} looks at {} tokens",
+            self.work,
+            self.toks.len()
+        );
         loop {
             let t = self.raw().clone();
             match &t.tok {
@@ -666,5 +694,24 @@ pub fn cond_span(c: &Cond) -> Span {
         Cond::Name(n) => n.span.clone(),
         Cond::Compare { span, .. } | Cond::Not(_, span) | Cond::Paren(_, span) => span.clone(),
         Cond::And(a, b) | Cond::Or(a, b) => cond_span(a).start..cond_span(b).end,
+    }
+}
+
+#[cfg(test)]
+mod work_budget {
+    use super::*;
+
+    #[test]
+    fn real_inputs_stay_far_inside_the_budget() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        for d in [root.join("../../behaviors"), root.join("tests/diagnostics")] {
+            for e in std::fs::read_dir(d).unwrap().flatten() {
+                let src = std::fs::read_to_string(e.path()).unwrap();
+                let (toks, _) = crate::lexer::lex(&src);
+                let (_, _, work) = parse_within(&toks, u64::MAX);
+                let per_token = work as f64 / (toks.len() as f64 + 16.0);
+                assert!(per_token < 20.0, "{e:?}: {per_token:.1} looks per token");
+            }
+        }
     }
 }
