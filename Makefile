@@ -68,7 +68,7 @@ fuzz:
 lint: $(BUILT)
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo fmt --all -- --check
-	$(VENV)/bin/ruff check python tests tools
+	$(VENV)/bin/ruff check python tests tools benches
 	$(VENV)/bin/mypy
 
 fmt:
