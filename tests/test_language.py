@@ -78,7 +78,26 @@ def test_cli_run_with_a_behavior_file(run_cli, tmp_path):
     code, out, err = run_cli("run", "--behavior", bad, "--no-save")
     assert code == 2 and "E201" in err and "did you mean `noise`?" in err and "Traceback" not in err
     code, out, err = run_cli("run", "--behavior", bad, "--set", "avoid.gain=1", "--no-save")
-    assert_clean_error(code, out, err, "edit the file")
+    assert code == 2 and "E201" in err, "the file's own errors come first"
+    # --set overrides any behavior's parameters by path; the task's names are aliases in vacuum.sweep
+    wander = ROOT / "behaviors" / "random_wander.sweep"
+    code, out, err = run_cli("run", "--behavior", wander, "--set", "wander.persistence=3", "--max-steps", "500", "--no-save", "--json")
+    assert code == 0, err
+    assert json.loads(out) != s, "the override changed the run"
+    code, out, err = run_cli("run", "--behavior", wander, "--set", "wander.persistance=3", "--no-save")
+    assert_clean_error(code, out, err, "the override `wander.persistance` matches nothing", "did you mean `wander.persistence`?")
+    code, out, err = run_cli("run", "--behavior", wander, "--set", "avoid.gain=1", "--no-save")
+    assert_clean_error(code, out, err, "the override `avoid.gain` matches nothing")
+
+
+def test_set_names_are_aliases_of_override_paths():
+    import cleansweep.language as lang
+
+    by_name = cleansweep.run(seed=6, max_steps=3000, params={"avoid.gain": 1.1, "noise.forage": 0.7}).summary
+    by_path = cleansweep.run(seed=6, max_steps=3000, behavior=lang.load_behavior("vacuum", {"b1.gain": 1.1, "A_f.b2.gain": 0.7})).summary
+    by_alias = cleansweep.run(seed=6, max_steps=3000, behavior=lang.load_behavior("vacuum", {"avoid.gain": 1.1, "noise.forage": 0.7})).summary
+    assert by_name == by_path == by_alias
+    assert by_name != cleansweep.run(seed=6, max_steps=3000).summary
 
 
 def test_cli_show_tree_and_dot(run_cli):

@@ -229,3 +229,14 @@ def test_the_tuned_preset_beats_the_targets_on_fresh_rooms():
     assert all(o["completed"] for o in out)
     assert np.median([o["ratio_to_lower_bound"] for o in out]) < 2.0
     assert np.median([o["milestones"]["0.99"] / o["lower_bound"] for o in out]) < 1.55
+
+
+def test_task_names_are_aliases_in_experiment_files(tmp_path):
+    from cleansweep.sweep.jobs import behavior_for
+
+    by_name = write_exp(tmp_path, '[experiment]\nseeds = 1\n[grid]\nbehavior = ["vacuum"]\n[grid.overrides]\n"avoid.gain" = [0.9]\n')
+    e1 = sweep.load_experiment(by_name)
+    (tmp_path / "exp.toml").write_text('[experiment]\nseeds = 1\n[grid]\nbehavior = ["vacuum"]\n[grid.overrides]\n"b1.gain" = [0.9]\n')
+    e2 = sweep.load_experiment(tmp_path / "exp.toml")
+    t1, t2 = behavior_for(e1.combos[0]).tree(), behavior_for(e2.combos[0]).tree()
+    assert t1 == t2 and "gain: 0.9" in t1

@@ -12,6 +12,7 @@ path, line, column, hint) and whose text is the rendered, compiler-style report 
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -72,14 +73,59 @@ def read_text(path: str | Path) -> str:
     return read_text_file(p, "behavior")
 
 
-def load_behavior(spec: str | Path) -> Behavior:
-    """Compile a behavior file, or a bundled behavior by name (``"mop_floor"``).
+def load_behavior(spec: str | Path, overrides: Mapping[str, float] | None = None) -> Behavior:
+    """Compile a behavior file, or a bundled behavior by name (``"mop_floor"``), with parameter overrides.
 
-    Raises BehaviorFileError with every diagnostic, or a BehaviorError naming the bundled behaviors
-    when ``spec`` is neither a file nor a bundled name.
+    ``overrides`` maps override paths (``"b1.gain"``, ``"A_f.b2.gain"``; see :func:`override_paths`) or the
+    vacuuming task's parameter names, which are aliases of paths (``"avoid.gain"`` is ``"b1.gain"``), to
+    values; each is checked like a written value. Raises BehaviorFileError with every diagnostic, or a
+    BehaviorError naming the bundled behaviors when ``spec`` is neither a file nor a bundled name, or an
+    override that matches nothing (with a "did you mean").
     """
     src = resolve_behavior(spec)
-    return parse_behavior(src.text, src.path)
+    if not overrides:
+        return parse_behavior(src.text, src.path)
+    paths = override_list(overrides)
+    behavior, recs, rendered, _root, unused = _core.compile_behavior_with(src.text, src.path, paths)
+    if behavior is None:  # the file's own errors (and an override's bad value) first
+        raise BehaviorFileError(rendered, _records(recs))
+    if unused:
+        from cleansweep.registry import suggest_name, task_parameters
+
+        offered = _core.override_paths(src.text)
+        names = offered + [p["name"] for p in task_parameters() if p["path"] in offered]
+        wrong = next(k for k in overrides if dict(_alias_map()).get(k, k) == unused[0])
+        raise BehaviorError(
+            f"{src.name or src.path}: the override `{wrong}` matches nothing{suggest_name(wrong, names)} "
+            "(paths are STATEMENT.param or ASSEMBLAGE.MEMBER.gain; `cleansweep show BEHAVIOR --paths` lists them)"
+        )
+    return behavior
+
+
+def _alias_map() -> dict[str, str | None]:
+    from cleansweep.registry import task_parameters
+
+    return {p["name"]: p["path"] for p in task_parameters()}
+
+
+def override_list(overrides: Mapping[str, float]) -> list[tuple[str, float]]:
+    """Overrides as (path, value) pairs, the task's parameter names replaced by the paths they alias."""
+    aliases = _alias_map()
+    out = []
+    for k, v in overrides.items():
+        path = aliases.get(k, k)
+        if path is None:
+            raise BehaviorError(f"`{k}` switches a transition of the built-in vacuuming task; it has no path in a behavior file (leave out the behavior to use it)")
+        try:
+            out.append((path, float(v)))
+        except (TypeError, ValueError):
+            raise BehaviorError(f"the override `{k}` must be a number, got {v!r}") from None
+    return out
+
+
+def override_paths(spec: str | Path) -> list[str]:
+    """Every override path a behavior offers (`STATEMENT.param`, `ASSEMBLAGE.MEMBER.gain`)."""
+    return _core.override_paths(resolve_behavior(spec).text)
 
 
 def format_behavior(text: str, path: str = "<string>") -> str:

@@ -1,4 +1,6 @@
-//! The paper's vacuuming task `A_vt` (equations 2-7), built through the public [`Builder`].
+//! The paper's vacuuming task `A_vt` (equations 2-7): its named parameters and presets. The task itself
+//! is one text, `behaviors/vacuum.sweep`, compiled by the language (`cleansweep_lang::paper_task`);
+//! each named parameter here is an alias of an override path in that file.
 //!
 //! ```text
 //! A_f  = [@sum b1, b2]                 forage:  avoid-static-obstacle + noise
@@ -20,8 +22,6 @@
 //!
 //! The paper gives no gains. [`TaskParams::paper`] is the preset chosen to reproduce its single-agent
 //! figures (see `docs/paper-preset.md` for the search and the sensitivity table).
-
-use crate::assemblage::{Assemblage, BuildError, Builder, Condition};
 
 /// The tunable numbers of the vacuuming task, by name.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,9 +46,12 @@ pub struct TaskParams {
     pub lost_goal_transition: f64,
 }
 
-/// One named parameter of the task: `(name, doc, min, max, accessor)`.
+/// One named parameter of the task: `(name, override path, doc, min, max, accessor)`.
 pub struct TaskParam {
     pub name: &'static str,
+    /// The override path it is an alias of in `behaviors/vacuum.sweep` (`avoid.gain` is `b1.gain`);
+    /// `None` for `fsa.lost_goal`, which chooses whether the file's fourth transition is there.
+    pub path: Option<&'static str>,
     pub doc: &'static str,
     pub min: f64,
     pub max: f64,
@@ -57,9 +60,10 @@ pub struct TaskParam {
 }
 
 macro_rules! p {
-    ($name:literal, $field:ident, $min:expr, $max:expr, $whole:expr, $doc:literal) => {
+    ($name:literal, $path:expr, $field:ident, $min:expr, $max:expr, $whole:expr, $doc:literal) => {
         TaskParam {
             name: $name,
+            path: $path,
             doc: $doc,
             min: $min,
             max: $max,
@@ -73,6 +77,7 @@ macro_rules! p {
 pub static TASK_PARAMS: &[TaskParam] = &[
     p!(
         "obstacle.range",
+        Some("fo.range"),
         obstacle_range,
         0.0,
         1000.0,
@@ -81,6 +86,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "avoid.gain",
+        Some("b1.gain"),
         avoid_gain,
         0.0,
         1000.0,
@@ -89,6 +95,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "avoid.sphere",
+        Some("b1.sphere"),
         avoid_sphere,
         0.0,
         1000.0,
@@ -97,6 +104,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "avoid.safety",
+        Some("b1.safety"),
         avoid_safety,
         0.0,
         100.0,
@@ -105,6 +113,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "noise.persistence",
+        Some("b2.persistence"),
         noise_persistence,
         1.0,
         1e9,
@@ -113,6 +122,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "noise.forage",
+        Some("A_f.b2.gain"),
         noise_forage,
         0.0,
         1000.0,
@@ -121,6 +131,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "noise.acquire",
+        Some("A_a.b2.gain"),
         noise_acquire,
         0.0,
         1000.0,
@@ -129,6 +140,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "noise.vacuum",
+        Some("A_v.b2.gain"),
         noise_vacuum,
         0.0,
         1000.0,
@@ -137,6 +149,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "goal.gain",
+        Some("A_a.b3.gain"),
         goal_gain,
         0.0,
         1000.0,
@@ -145,6 +158,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "probe.gain",
+        Some("A_v.b4.gain"),
         probe_gain,
         0.0,
         1000.0,
@@ -153,6 +167,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "probe.sphere",
+        Some("b4.sphere"),
         probe_sphere,
         0.0,
         1000.0,
@@ -161,6 +176,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "dirt.range",
+        Some("dd.range"),
         dirt_range,
         0.0,
         10_000.0,
@@ -169,6 +185,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "dirt.visible_only",
+        Some("dd.visible_only"),
         dirt_visible_only,
         0.0,
         1.0,
@@ -177,6 +194,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "dirt.give_up",
+        Some("dd.give_up"),
         dirt_give_up,
         1.0,
         1e9,
@@ -185,6 +203,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "dirt.ignore_for",
+        Some("dd.ignore_for"),
         dirt_ignore_for,
         0.0,
         1e9,
@@ -193,6 +212,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "over_dirt.ahead",
+        Some("od.ahead"),
         over_dirt_ahead,
         0.0,
         100.0,
@@ -201,6 +221,7 @@ pub static TASK_PARAMS: &[TaskParam] = &[
     ),
     p!(
         "fsa.lost_goal",
+        None,
         lost_goal_transition,
         0.0,
         1.0,
@@ -285,91 +306,14 @@ impl TaskParams {
             .collect()
     }
 
-    /// Build `A_vt` through the public builder.
-    pub fn build(&self) -> Result<Assemblage, BuildError> {
-        let mut b = Builder::new();
-        let fo = b.schema("find_obstacle", &[], &[("range", self.obstacle_range)])?;
-        let b1 = b.schema(
-            "avoid_static_obstacle",
-            &[fo],
-            &[
-                ("gain", self.avoid_gain),
-                ("sphere", self.avoid_sphere),
-                ("safety", self.avoid_safety),
-            ],
-        )?;
-        let b2 = b.schema("noise", &[], &[("persistence", self.noise_persistence)])?;
-        // One detect-dirt module serves both move-to-goal (b3) and the FSA's trigger (b6), so the goal the
-        // robot pursues is the dirt the FSA saw.
-        let dd = b.schema(
-            "detect_dirt",
-            &[],
-            &[
-                ("range", self.dirt_range),
-                ("visible_only", self.dirt_visible_only),
-                ("give_up", self.dirt_give_up),
-                ("ignore_for", self.dirt_ignore_for),
-            ],
-        )?;
-        let b3 = b.schema("move_to_goal", &[dd], &[])?;
-        let heading = b.schema("detect_current_heading", &[], &[])?;
-        let b4 = b.schema("probe", &[heading, fo], &[("sphere", self.probe_sphere)])?;
-        let b5 = b.schema("vacuum_dirt", &[], &[])?;
-        let b6 = b.schema("null_motor", &[dd], &[])?;
-        let od = b.schema("over_dirt", &[], &[("ahead", self.over_dirt_ahead)])?;
-        let b7 = b.schema("null_motor", &[od], &[])?;
-        for (id, n) in [
-            (b1, "b1"),
-            (b2, "b2"),
-            (b3, "b3"),
-            (b4, "b4"),
-            (b5, "b5"),
-            (b6, "b6"),
-            (b7, "b7"),
-        ] {
-            b.name(id, n)?;
-        }
-        let a_f = b.coordinate("sum", &[(b1, 1.0), (b2, self.noise_forage)])?;
-        let a_a = b.coordinate(
-            "sum",
-            &[(b1, 1.0), (b2, self.noise_acquire), (b3, self.goal_gain)],
-        )?;
-        let a_v = b.coordinate(
-            "sum",
-            &[
-                (b1, 1.0),
-                (b2, self.noise_vacuum),
-                (b4, self.probe_gain),
-                (b5, 1.0),
-            ],
-        )?;
-        let a_dd = b.trivial(b6)?;
-        let a_od = b.trivial(b7)?;
-        let mut transitions = vec![
-            ("forage", "acquire", Condition::on(a_dd)),
-            ("acquire", "vacuum", Condition::on(a_od)),
-            ("vacuum", "forage", Condition::not(Condition::on(a_od))),
-        ];
-        if self.lost_goal_transition != 0.0 {
-            transitions.push(("acquire", "forage", Condition::not(Condition::on(a_dd))));
-        }
-        let a_vt = b.fsa(
-            &[a_f, a_a, a_v, a_dd, a_od],
-            &[("forage", a_f), ("acquire", a_a), ("vacuum", a_v)],
-            "forage",
-            transitions,
-        )?;
-        for (id, n) in [
-            (a_f, "A_f"),
-            (a_a, "A_a"),
-            (a_v, "A_v"),
-            (a_dd, "A_dd"),
-            (a_od, "A_od"),
-            (a_vt, "A_vt"),
-        ] {
-            b.name(id, n)?;
-        }
-        b.finish(a_vt)
+    /// `(override path, value)` for every parameter that is one (what the language applies to
+    /// `behaviors/vacuum.sweep`), in the order of [`TASK_PARAMS`].
+    pub fn overrides(&self) -> Vec<(String, f64)> {
+        let mut copy = self.clone();
+        TASK_PARAMS
+            .iter()
+            .filter_map(|p| p.path.map(|path| (path.to_string(), *(p.get)(&mut copy))))
+            .collect()
     }
 }
 
@@ -378,13 +322,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn builds_the_paper_graph() {
-        let g = TaskParams::paper().build().unwrap();
-        assert_eq!(g.top_states(), vec!["forage", "acquire", "vacuum"]);
-        let tree = g.tree();
-        assert!(tree.starts_with("A_vt = @fsa\n"), "{tree}");
-        assert!(tree.contains("forage -> acquire when A_dd"));
-        assert!(tree.contains("vacuum -> forage when not A_od"));
+    fn every_parameter_but_the_transition_switch_is_an_override_path() {
+        let o = TaskParams::paper().overrides();
+        assert_eq!(o.len(), TASK_PARAMS.len() - 1);
+        assert!(o.contains(&("b1.gain".to_string(), 0.65)));
+        assert!(o.contains(&("A_a.b3.gain".to_string(), 4.5)));
     }
 
     #[test]

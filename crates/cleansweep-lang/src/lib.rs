@@ -8,6 +8,7 @@
 //!   same [`cleansweep_behavior::Builder`] the Rust and Python APIs use.
 //! - [`diagnostics`]: errors as data (code, message, span, label, hint), rendered in the compiler style.
 //! - [`fmt`]: the canonical layout.
+//! - [`task`]: the paper's task, `behaviors/vacuum.sweep` compiled with the task's named parameters.
 //! - [`fuzz`]: a seeded generator and mutator of inputs, to show that no input panics or hangs.
 //!
 //! ```
@@ -24,9 +25,11 @@ pub mod fmt;
 pub mod fuzz;
 pub mod lexer;
 pub mod parser;
+pub mod task;
 
 pub use diagnostics::{render, render_all, Diagnostic, Record, Severity};
 pub use fmt::format;
+pub use task::paper_task;
 
 use cleansweep_behavior::Assemblage;
 
@@ -101,6 +104,27 @@ pub fn override_paths(src: &str) -> Vec<String> {
     out
 }
 
+/// An override's number as the parameter is written: `true`/`false` for a switch (1/0), the choice's
+/// name for a choice (its index); anything else stays a number, to be checked like a written one.
+fn override_value(
+    spec: &cleansweep_behavior::registry::ParamSpec,
+    v: f64,
+    text: &str,
+    span: std::ops::Range<usize>,
+) -> ast::Value {
+    use cleansweep_behavior::registry::ParamKind;
+    match spec.kind {
+        ParamKind::Bool if v == 0.0 || v == 1.0 => ast::Value::Bool(v == 1.0, span),
+        ParamKind::Choice(names) if v.fract() == 0.0 && v >= 0.0 && (v as usize) < names.len() => {
+            ast::Value::Word(ast::Ident {
+                name: names[v as usize].to_string(),
+                span,
+            })
+        }
+        _ => ast::Value::Number(v, text.to_string(), span),
+    }
+}
+
 fn apply_overrides(file: &mut ast::File, overrides: &[(String, f64)]) -> Vec<String> {
     let mut unused = Vec::new();
     for (path, v) in overrides {
@@ -112,19 +136,25 @@ fn apply_overrides(file: &mut ast::File, overrides: &[(String, f64)]) -> Vec<Str
                 (ast::Expr::Call(c), 2) => {
                     let span = c.schema.span.clone();
                     let key = parts[1];
-                    let known = cleansweep_behavior::registry::schema(&c.schema.name)
-                        .is_some_and(|spec| spec.param(key).is_some());
-                    if !known {
+                    let Some((_, spec)) = cleansweep_behavior::registry::schema(&c.schema.name)
+                        .and_then(|spec| spec.param(key))
+                    else {
                         continue;
-                    }
+                    };
+                    let at = c
+                        .params
+                        .iter()
+                        .find(|p| p.key.name == key)
+                        .map_or(span.clone(), |p| p.value.span());
+                    let value = override_value(spec, *v, &text, at);
                     match c.params.iter_mut().find(|p| p.key.name == key) {
-                        Some(p) => p.value = ast::Value::Number(*v, text.clone(), p.value.span()),
+                        Some(p) => p.value = value,
                         None => c.params.push(ast::Param {
                             key: ast::Ident {
                                 name: key.to_string(),
                                 span: span.clone(),
                             },
-                            value: ast::Value::Number(*v, text.clone(), span),
+                            value,
                         }),
                     }
                     hit = true;

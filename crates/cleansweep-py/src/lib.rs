@@ -267,7 +267,7 @@ impl PyBuilder {
 fn vacuum_task(preset: &str, params: Option<HashMap<String, f64>>) -> PyResult<PyBehavior> {
     let t = task_params(preset, params)?;
     Ok(PyBehavior {
-        graph: t.build().map_err(build_err)?,
+        graph: cleansweep_lang::paper_task(&t).map_err(BehaviorError::new_err)?,
     })
 }
 
@@ -671,9 +671,10 @@ fn registry_json() -> String {
     serde_json::json!({ "schemas": SCHEMAS, "operators": OPERATORS }).to_string()
 }
 
-/// The vacuuming task's parameters: (name, doc, min, max, whole, paper value).
+/// The vacuuming task's parameters: (name, doc, min, max, whole, paper value, override path in vacuum.sweep).
 #[pyfunction]
-fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64)> {
+#[allow(clippy::type_complexity)]
+fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64, Option<String>)> {
     let paper = TaskParams::paper();
     TASK_PARAMS
         .iter()
@@ -685,6 +686,7 @@ fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64)> {
                 p.max,
                 p.whole,
                 paper.get(p.name).expect("every parameter has a value"),
+                p.path.map(str::to_string),
             )
         })
         .collect()

@@ -122,6 +122,8 @@ pub enum ConfigError {
     Comm(String),
     #[error("team: {0}")]
     Team(String),
+    #[error("the vacuuming task: {0}")]
+    Task(String),
 }
 
 impl RunConfig {
@@ -195,7 +197,7 @@ impl RunConfig {
 
 fn build(b: &BehaviorSpec) -> Result<Assemblage, ConfigError> {
     Ok(match b {
-        BehaviorSpec::Task(t) => t.build()?,
+        BehaviorSpec::Task(t) => cleansweep_lang::paper_task(t).map_err(ConfigError::Task)?,
         BehaviorSpec::Graph(g) => g.clone(),
     })
 }

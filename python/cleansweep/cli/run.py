@@ -32,7 +32,9 @@ def add_parser(sub) -> None:
     r.add_argument("--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)")
     r.add_argument("--snapshot", type=nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
-    r.add_argument("--set", action="append", metavar="NAME=VALUE", help="override a task parameter (see `cleansweep params`); repeatable")
+    r.add_argument("--set", action="append", metavar="PATH=VALUE", help=(
+        "override a parameter of the behavior by its path (b1.gain, A_f.b2.gain: `cleansweep show BEHAVIOR --paths`) or, "
+        "for the paper's task, by its name (avoid.gain: `cleansweep params`); repeatable"))
     r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
     r.add_argument("--force", action="store_true", help="replace the run directory if it exists")
     r.add_argument("--no-figure", action="store_true", help="do not draw figure.png")
@@ -42,22 +44,25 @@ def add_parser(sub) -> None:
     r.set_defaults(func=main)
 
 
-def _behavior_for_run(a: argparse.Namespace):
-    """The behavior to run: --behavior (once for everyone, or once per agent); else the built-in task when
-    --preset/--set change it; else the bundled `vacuum` (behaviors/vacuum.sweep, the paper's task)."""
+def _behavior_for_run(a: argparse.Namespace, params: dict[str, float]):
+    """The behavior to run: --behavior (once for everyone, or once per agent) with --set's overrides;
+    else the bundled `vacuum` (behaviors/vacuum.sweep, the paper's task) with them. None: the built-in
+    task with a --preset or `fsa.lost_goal`, which only the built-in task has."""
     from cleansweep.bundled import DEFAULT_BEHAVIOR_NAME
     from cleansweep.language import load_behavior
 
     if a.behavior:
-        if a.set or a.preset != "paper":
-            raise UsageError("--set and --preset change the built-in task; with --behavior, edit the file instead (or copy a bundled one: `cleansweep behaviors --paths`)")
+        if a.preset != "paper":
+            raise UsageError("--preset chooses the built-in task's values; with --behavior, use --set PATH=VALUE or edit the file")
         if len(a.behavior) not in (1, a.agents):
             raise UsageError(f"{len(a.behavior)} --behavior files for {a.agents} agents: give one for all, or one per agent")
-        loaded = [load_behavior(f) for f in a.behavior]
+        loaded = [load_behavior(f, params) for f in a.behavior]
         return loaded[0] if len(loaded) == 1 else loaded
-    if a.set or a.preset != "paper":
-        return None
-    return load_behavior(DEFAULT_BEHAVIOR_NAME)
+    from cleansweep.registry import task_parameters
+
+    if a.preset != "paper" or set(params) <= {p["name"] for p in task_parameters()}:
+        return None if params or a.preset != "paper" else load_behavior(DEFAULT_BEHAVIOR_NAME)
+    return load_behavior(DEFAULT_BEHAVIOR_NAME, params)
 
 
 def main(a: argparse.Namespace) -> int:
@@ -67,7 +72,9 @@ def main(a: argparse.Namespace) -> int:
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
     if out.exists() and not a.force and not a.no_save:
         return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
-    behavior = _behavior_for_run(a)
+    behavior = _behavior_for_run(a, params)
+    if behavior is not None:
+        params = {}  # applied to the behavior's text already
     comm = parse_set(a.comm, flag="--comm")
     starts = parse_starts(a.start)
     if a.live:

@@ -207,6 +207,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
                 fail(f"search range for `{k}` must be [low, high] numbers, got {r!r}", k, "search.params")
     # every override path must exist in every behavior file
     from cleansweep import _core
+    from cleansweep.registry import task_parameters
 
     for table, keys in (("grid.overrides", overrides), ("search.params", search_params)):
         for k, v in keys.items():
@@ -216,6 +217,8 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
                         fail(f"override `{k}` values must be numbers, got {x!r}", k, table)
             for b, t in texts.items():
                 paths = _core.override_paths(t)
+                # the vacuuming task's parameter names are aliases of paths (`avoid.gain` is `b1.gain`)
+                paths += [p["name"] for p in task_parameters() if p["path"] in paths]
                 if k not in paths:
                     from cleansweep.registry import suggest_name
 

@@ -29,7 +29,9 @@ def behavior_for(c: Combination):
         from cleansweep import _core
         from cleansweep.language import BehaviorFileError, _records
 
-        b, recs, rendered, _root, unused = _core.compile_behavior_with(c.behavior_text, c.behavior, list(c.overrides.items()))
+        from cleansweep.language import override_list
+
+        b, recs, rendered, _root, unused = _core.compile_behavior_with(c.behavior_text, c.behavior, override_list(c.overrides))
         if b is None:
             raise BehaviorFileError(rendered, _records(recs))
         _compiled[key] = b
