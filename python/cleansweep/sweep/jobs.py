@@ -27,9 +27,7 @@ def behavior_for(c: Combination):
     b = _compiled.get(key)
     if b is None:
         from cleansweep import _core
-        from cleansweep.language import BehaviorFileError, _records
-
-        from cleansweep.language import override_list
+        from cleansweep.language import BehaviorFileError, _records, override_list
 
         b, recs, rendered, _root, unused = _core.compile_behavior_with(c.behavior_text, c.behavior, override_list(c.overrides))
         if b is None:
