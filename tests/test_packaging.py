@@ -164,3 +164,16 @@ def test_editors_and_mypy_see_the_installed_types(installed, tmp_path):
     assert "missing library stubs" not in out and "py.typed" not in out, out
     assert code == 1 and 'user.py:5: error: Incompatible types in assignment (expression has type "str | None"' in out, out + err
     assert out.count("error:") == 1, out
+
+
+def test_the_stub_names_exactly_what_the_extension_has():
+    import ast
+
+    from cleansweep import _core
+
+    tree = ast.parse((ROOT / "python/cleansweep/_core.pyi").read_text())
+    stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
+    stubbed |= {t.id for n in tree.body if isinstance(n, (ast.Assign, ast.AnnAssign)) for t in ([n.target] if isinstance(n, ast.AnnAssign) else n.targets) if isinstance(t, ast.Name)}
+    helpers = {"Condition", "RunArgs"}  # typing aids in the stub, not objects of the extension
+    actual = {n for n in dir(_core) if not n.startswith("_")} | {"__version__"}
+    assert stubbed - helpers == actual, (sorted(stubbed - helpers - actual), sorted(actual - stubbed))

@@ -5,7 +5,7 @@ with ``crates/cleansweep-py/src/lib.rs`` (``tests/test_packaging.py`` checks tha
 """
 
 from os import PathLike
-from typing import Any
+from typing import Any, TypedDict
 
 import numpy as np
 import numpy.typing as npt
@@ -57,42 +57,25 @@ class LiveRun:
     def frames(self, start: int) -> tuple[list[str], bool]: ...
     def result(self) -> RawRun: ...
 
-def run(
-    seed: int,
-    agents: int,
-    max_steps: int,
-    behavior: Behavior | None = None,
-    preset: str = "paper",
-    params: dict[str, float] | None = None,
-    record_trace: bool = True,
-    team: list[Behavior] = ...,
-    starts: list[tuple[float, float]] | None = None,
-    comm: dict[str, float] = ...,
-    record_goals: bool = False,
-    record_vectors: bool = False,
-) -> RawRun: ...
-def run_batch(
-    seeds: list[int],
-    agents: int,
-    max_steps: int,
-    behavior: Behavior | None = None,
-    preset: str = "paper",
-    params: dict[str, float] | None = None,
-    threads: int = 0,
-    team: list[Behavior] = ...,
-    comm: dict[str, float] = ...,
-) -> list[str]: ...
-def run_live(
-    seed: int,
-    agents: int,
-    max_steps: int,
-    behavior: Behavior | None = None,
-    preset: str = "paper",
-    params: dict[str, float] | None = None,
-    team: list[Behavior] = ...,
-    starts: list[tuple[float, float]] | None = None,
-    comm: dict[str, float] = ...,
-) -> LiveRun: ...
+class RunArgs(TypedDict):
+    """What a run is (every key present; ``cleansweep.api.run_args`` makes one)."""
+
+    seed: int
+    agents: int
+    max_steps: int
+    behavior: Behavior | None
+    preset: str
+    params: dict[str, float]
+    team: list[Behavior]
+    starts: list[tuple[float, float]] | None
+    comm: dict[str, float]
+    record_trace: bool
+    record_goals: bool
+    record_vectors: bool
+
+def run(args: RunArgs | dict[str, Any]) -> RawRun: ...
+def run_batch(seeds: list[int], threads: int, args: RunArgs | dict[str, Any]) -> list[str]: ...
+def run_live(args: RunArgs | dict[str, Any]) -> LiveRun: ...
 def vacuum_task(preset: str = "paper", params: dict[str, float] | None = None) -> Behavior: ...
 def registry_json() -> str: ...
 def task_parameters() -> list[tuple[str, str, float, float, bool, float, str | None]]: ...

@@ -134,15 +134,38 @@ def run(
     agents' start positions (default: drawn from the seed). ``comm`` sets the message medium: ``range``
     (units, default infinite), ``delay`` (time units, default 1) and ``loss`` (probability, default 0).
     """
+    args = run_args(world, agents, seed, max_steps, behavior, preset, params, starts, comm, record_trace, record_goals, record_vectors)
+    return Run(_core.run(args))
+
+
+def run_args(
+    world: str = "paper",
+    agents: int = 1,
+    seed: int = 0,
+    max_steps: int = 100_000,
+    behavior: BehaviorLike | Sequence[BehaviorLike] | None = None,
+    preset: str = "paper",
+    params: Mapping[str, float] | None = None,
+    starts: Sequence[tuple[float, float]] | None = None,
+    comm: Mapping[str, float] | None = None,
+    record_trace: bool = True,
+    record_goals: bool = False,
+    record_vectors: bool = False,
+) -> dict:
+    """The engine's description of a run (``RunArgs`` in the binding), checked: one place for every entry point."""
     agents, seed, max_steps = _check(world, agents, seed, max_steps)
     one, team = _team(behavior, agents)
+    start_points = None
     if starts is not None:
         try:
-            starts = [(float(x), float(y)) for x, y in starts]
+            start_points = [(float(x), float(y)) for x, y in starts]
         except (TypeError, ValueError):
             raise ConfigError("starts must be a list of (x, y) pairs") from None
-    raw = _core.run(seed, agents, max_steps, one, preset, _dotted(params), record_trace, team, starts, _comm(comm), record_goals, record_vectors)
-    return Run(raw)
+    return {
+        "seed": seed, "agents": agents, "max_steps": max_steps, "behavior": one, "preset": preset,
+        "params": _dotted(params), "team": team, "starts": start_points, "comm": _comm(comm),
+        "record_trace": record_trace, "record_goals": record_goals, "record_vectors": record_vectors,
+    }
 
 
 def run_batch(
@@ -162,10 +185,10 @@ def run_batch(
     honoured between chunks.
     """
     seeds = [_check(world, agents, s, max_steps)[1] for s in seeds]
-    one, team = _team(behavior, agents)
+    args = run_args(world, agents, 0, max_steps, behavior, preset, params, None, comm, record_trace=False)
     out: list[dict] = []
     chunk = 64
     for k in range(0, len(seeds), chunk):
-        part = _core.run_batch(seeds[k : k + chunk], agents, max_steps, one, preset, _dotted(params), threads, team, _comm(comm))
+        part = _core.run_batch(seeds[k : k + chunk], threads, args)
         out.extend(json.loads(s) for s in part)
     return out

@@ -148,8 +148,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
 
     require("run --live", "viewer", "websockets")
     from cleansweep import _core
-    from cleansweep.api import Run, _check, _comm, _team
-    from cleansweep.builder import _dotted
+    from cleansweep.api import Run, run_args
     from cleansweep.viewer.live import serve_live, stop
     from cleansweep.world_info import paper_world
 
@@ -160,10 +159,9 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     # SIGINT for us; the live server must still stop when asked)
     signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
-    agents, seed, max_steps = _check(a.world, a.agents, a.seed, a.max_steps)
-    one, team = _team(behavior, agents)
-    live = _core.run_live(seed, agents, max_steps, one, a.preset, _dotted(params), team, starts, _comm(comm))
-    srv, url, state = serve_live(live, paper_world(seed), seed, max_steps, port=a.port)
+    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm)
+    live = _core.run_live(args)
+    srv, url, state = serve_live(live, paper_world(args["seed"]), args["seed"], args["max_steps"], port=a.port)
     print(f"live: {url} (Ctrl-C to stop)", flush=True)
     if not a.no_open:
         threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()

@@ -1,0 +1,148 @@
+//! Live runs (`cleansweep run --live`): the run computed in a background thread, each time unit
+//! copied raw into a buffer that the viewer's server reads; the simulation never waits for it.
+
+use crate::errors::ConfigError;
+use crate::run::{PyRun, RunArgs};
+use pyo3::prelude::*;
+
+/// One time unit of a live run, kept raw: the watcher formats it, so the simulation thread only copies.
+#[derive(Clone)]
+struct RawFrame {
+    t: u64,
+    pos: Vec<(f64, f64)>,
+    heading: Vec<cleansweep_world::Vec2>,
+    states: Vec<u16>,
+    vacuum: Vec<bool>,
+    cleaned: Vec<u32>,
+}
+
+impl RawFrame {
+    fn of(f: &cleansweep_sim::Frame) -> RawFrame {
+        RawFrame {
+            t: f.t,
+            pos: f.positions.iter().map(|v| (v.x, v.y)).collect(),
+            heading: f.headings.to_vec(),
+            states: f.states.to_vec(),
+            vacuum: f.vacuum.to_vec(),
+            cleaned: f.cleaned.to_vec(),
+        }
+    }
+    fn json(&self) -> String {
+        let p: Vec<f64> = self
+            .pos
+            .iter()
+            .flat_map(|&(x, y)| [(x * 1e4).round() / 1e4, (y * 1e4).round() / 1e4])
+            .collect();
+        let h: Vec<f64> = self
+            .heading
+            .iter()
+            .map(|v| (v.angle() * 1e4).round() / 1e4)
+            .collect();
+        let v: Vec<u8> = self.vacuum.iter().map(|&b| u8::from(b)).collect();
+        serde_json::json!({ "t": self.t, "p": p, "h": h, "s": self.states, "v": v, "c": self.cleaned }).to_string()
+    }
+}
+
+struct LiveShared {
+    meta: Option<String>,
+    frames: Vec<RawFrame>,
+    done: bool,
+    run: Option<cleansweep_sim::Run>,
+    error: Option<String>,
+}
+
+struct LiveObserver(std::sync::Arc<std::sync::Mutex<LiveShared>>);
+
+impl cleansweep_sim::Recorder for LiveObserver {
+    fn start(&mut self, run: &cleansweep_sim::RunInfo, first: &cleansweep_sim::Frame) {
+        let meta = serde_json::json!({ "states": run.state_names, "cleanable": run.cleanable.rows(), "agents": first.positions.len() }).to_string();
+        let f = RawFrame::of(first);
+        let mut s = self.0.lock().expect("the live buffer is never poisoned");
+        s.meta = Some(meta);
+        s.frames.push(f);
+    }
+    fn wants_cleaned(&self) -> bool {
+        true
+    }
+    fn tick(&mut self, frame: &cleansweep_sim::Frame) {
+        let f = RawFrame::of(frame);
+        self.0
+            .lock()
+            .expect("the live buffer is never poisoned")
+            .frames
+            .push(f);
+    }
+}
+
+/// A run computed in a background thread and watched as it goes (`cleansweep run --live`).
+#[pyclass(name = "LiveRun", module = "cleansweep._core")]
+pub struct PyLive {
+    shared: std::sync::Arc<std::sync::Mutex<LiveShared>>,
+    thread: Option<std::thread::JoinHandle<()>>,
+}
+
+#[pymethods]
+impl PyLive {
+    /// The run's metadata (state names, cleanable cells, agents) once it has started, as JSON.
+    fn meta(&self) -> Option<String> {
+        self.shared.lock().expect("not poisoned").meta.clone()
+    }
+    /// The frames from index `start` on (JSON strings), and whether the run has finished.
+    fn frames(&self, py: Python<'_>, start: usize) -> (Vec<String>, bool) {
+        // copy out under the lock, format outside it: the simulation thread waits only for the copy
+        let (raw, done) = {
+            let s = self.shared.lock().expect("not poisoned");
+            (
+                s.frames
+                    .get(start..)
+                    .map(|v| v.to_vec())
+                    .unwrap_or_default(),
+                s.done,
+            )
+        };
+        (py.detach(|| raw.iter().map(RawFrame::json).collect()), done)
+    }
+    /// Wait for the run to finish and return it.
+    fn result(&mut self, py: Python<'_>) -> PyResult<PyRun> {
+        if let Some(t) = self.thread.take() {
+            py.detach(|| t.join())
+                .map_err(|_| ConfigError::new_err("the live run's thread failed"))?;
+        }
+        let mut s = self.shared.lock().expect("not poisoned");
+        if let Some(e) = s.error.take() {
+            return Err(ConfigError::new_err(e));
+        }
+        s.run
+            .take()
+            .map(|run| PyRun { run })
+            .ok_or_else(|| ConfigError::new_err("the live run's result was already taken"))
+    }
+}
+
+/// Start a run in a background thread, observable as it is computed.
+#[pyfunction]
+pub fn run_live(args: RunArgs) -> PyResult<PyLive> {
+    let cfg = args.config()?;
+    let shared = std::sync::Arc::new(std::sync::Mutex::new(LiveShared {
+        meta: None,
+        frames: Vec::new(),
+        done: false,
+        run: None,
+        error: None,
+    }));
+    let sh = shared.clone();
+    let thread = std::thread::spawn(move || {
+        let mut obs = LiveObserver(sh.clone());
+        let r = cleansweep_sim::engine::run_observed(&cfg, &mut obs);
+        let mut s = sh.lock().expect("not poisoned");
+        match r {
+            Ok(run) => s.run = Some(run),
+            Err(e) => s.error = Some(e.to_string()),
+        }
+        s.done = true;
+    });
+    Ok(PyLive {
+        shared,
+        thread: Some(thread),
+    })
+}

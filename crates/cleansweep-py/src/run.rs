@@ -1,0 +1,173 @@
+//! Whole runs and batches of runs, with the GIL released. Python describes a run with one dict,
+//! [`RunArgs`] (the API's `_run_args` makes it), and gets a [`PyRun`] or summaries back.
+
+use crate::behavior::{task_params, PyBehavior};
+use crate::errors::{config_err, ConfigError};
+use cleansweep_sim::batch::run_many;
+use cleansweep_sim::{record, BehaviorSpec, RunConfig};
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::collections::HashMap;
+use std::path::PathBuf;
+
+/// What a run is, as Python passes it: a dict with every one of these keys.
+#[derive(FromPyObject)]
+#[pyo3(from_item_all)]
+pub struct RunArgs {
+    pub seed: u64,
+    pub agents: usize,
+    pub max_steps: u64,
+    /// The behavior everyone runs (None: the paper's task with `preset` and `params`).
+    pub behavior: Option<PyBehavior>,
+    pub preset: String,
+    pub params: HashMap<String, f64>,
+    /// One behavior per agent (a heterogeneous team), or empty.
+    pub team: Vec<PyBehavior>,
+    pub starts: Option<Vec<(f64, f64)>>,
+    pub comm: HashMap<String, f64>,
+    pub record_trace: bool,
+    pub record_goals: bool,
+    pub record_vectors: bool,
+}
+
+impl RunArgs {
+    /// The checked run configuration.
+    pub fn config(&self) -> PyResult<RunConfig> {
+        let mut cfg = RunConfig::paper(self.seed);
+        cfg.agents = self.agents;
+        cfg.max_steps = self.max_steps;
+        cfg.team = self
+            .team
+            .iter()
+            .map(|b| BehaviorSpec::Graph(b.graph.clone()))
+            .collect();
+        cfg.starts = self.starts.as_ref().map(|v| {
+            v.iter()
+                .map(|&(x, y)| cleansweep_world::Vec2::new(x, y))
+                .collect()
+        });
+        let mut keys: Vec<(&String, &f64)> = self.comm.iter().collect();
+        keys.sort_by(|a, b| a.0.cmp(b.0));
+        for (k, v) in keys {
+            cfg.comm.set(k, *v).map_err(config_err)?;
+        }
+        cfg.record_trace = self.record_trace;
+        cfg.record_goals = self.record_goals;
+        cfg.record_vectors = self.record_vectors;
+        cfg.behavior = match &self.behavior {
+            Some(b) => {
+                if !self.params.is_empty() {
+                    return Err(ConfigError::new_err(
+                        "task parameters apply to the built-in task only, not to a given behavior",
+                    ));
+                }
+                BehaviorSpec::Graph(b.graph.clone())
+            }
+            None => BehaviorSpec::Task(task_params(&self.preset, Some(self.params.clone()))?),
+        };
+        cfg.check().map_err(config_err)?;
+        Ok(cfg)
+    }
+}
+
+/// One finished run.
+#[pyclass(name = "RawRun", module = "cleansweep._core", frozen)]
+pub struct PyRun {
+    pub run: cleansweep_sim::Run,
+}
+
+#[pymethods]
+impl PyRun {
+    fn summary_json(&self) -> String {
+        self.run.summary.to_json()
+    }
+    fn world_json(&self) -> String {
+        record::world_json(&self.run)
+    }
+    fn state_names(&self) -> Vec<String> {
+        self.run.state_names.clone()
+    }
+    /// The trace as numpy arrays: t, agent, x, y, heading, state (index), vacuum.
+    fn trace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let tr = &self.run.trace;
+        let d = PyDict::new(py);
+        // one numpy array per trace column
+        macro_rules! column {
+            ($name:literal, $ty:ty, $f:expr) => {
+                d.set_item(
+                    $name,
+                    tr.iter().map($f).collect::<Vec<$ty>>().into_pyarray(py),
+                )?
+            };
+        }
+        column!("t", u32, |r| r.t);
+        column!("agent", u32, |r| r.agent);
+        column!("x", f64, |r| r.x);
+        column!("y", f64, |r| r.y);
+        column!("heading", f64, |r| r.heading);
+        column!("state", u16, |r| r.state);
+        column!("vacuum", bool, |r| r.vacuum);
+        Ok(d)
+    }
+    /// `(t, agent, cell)` rows for every dirt target an agent chose (with `record_goals`).
+    fn goals<'py>(&self, py: Python<'py>) -> Bound<'py, PyDict> {
+        let g = &self.run.goals;
+        let d = PyDict::new(py);
+        let _ = d.set_item(
+            "t",
+            g.iter().map(|r| r.0).collect::<Vec<u32>>().into_pyarray(py),
+        );
+        let _ = d.set_item(
+            "agent",
+            g.iter().map(|r| r.1).collect::<Vec<u32>>().into_pyarray(py),
+        );
+        let _ = d.set_item(
+            "cell",
+            g.iter().map(|r| r.2).collect::<Vec<u32>>().into_pyarray(py),
+        );
+        d
+    }
+    /// Clean cleanable cells at each time unit.
+    fn clean_counts<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u32>> {
+        self.run.clean_counts.clone().into_pyarray(py)
+    }
+    /// Write world.json, trace.csv and summary.json into the existing folder `dir`.
+    fn write_records(&self, py: Python<'_>, dir: PathBuf) -> PyResult<()> {
+        py.detach(|| record::write_dir(&self.run, &dir))
+            .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+    }
+}
+
+/// One run, with the GIL released.
+#[pyfunction]
+pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
+    let cfg = args.config()?;
+    let r = py
+        .detach(|| cleansweep_sim::run(&cfg))
+        .map_err(config_err)?;
+    Ok(PyRun { run: r })
+}
+
+/// The run `args` for each seed on `threads` threads (0: every core); summary JSON strings in seed order.
+#[pyfunction]
+pub fn run_batch(
+    py: Python<'_>,
+    seeds: Vec<u64>,
+    threads: usize,
+    args: RunArgs,
+) -> PyResult<Vec<String>> {
+    let base = args.config()?;
+    let configs: Vec<RunConfig> = seeds
+        .iter()
+        .map(|&s| RunConfig {
+            seed: s,
+            ..base.clone()
+        })
+        .collect();
+    let results = py.detach(|| run_many(&configs, threads));
+    results
+        .into_iter()
+        .map(|r| r.map(|s| s.to_json()).map_err(config_err))
+        .collect()
+}
