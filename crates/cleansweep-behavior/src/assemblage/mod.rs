@@ -1,0 +1,188 @@
+//! The assemblage graph: the paper's recursive `A -> [@op A1, ..., An]` (equation 1).
+//!
+//! A graph is a list of nodes; a node is a primitive behavior's part (a perceptual or motor schema
+//! instance, with its resolved parameters and embedded perceptual schemas) or a coordinator over
+//! member assemblages. Nodes refer to each other by [`NodeId`], so one schema instance may serve several
+//! assemblages (the paper's `b1` is in forage, acquire and vacuum alike) and keeps one memory.
+//!
+//! The [`Builder`] is the only way to make a graph; it checks everything against the registry, so a
+//! finished [`Assemblage`] needs no validation while it runs (guide principle 3: compile, then run).
+//! The graph's types are here; the builder and its errors in [`builder`], the tree and dot drawings in
+//! [`render`].
+
+mod builder;
+mod render;
+
+pub use builder::{BuildError, Builder};
+
+use crate::percept::PerceptType;
+use crate::registry::{OperatorKind, SchemaSpec};
+
+pub type NodeId = usize;
+
+#[derive(Clone, Debug)]
+pub struct Member {
+    pub node: NodeId,
+    pub gain: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cmp {
+    Lt,
+    Le,
+    Gt,
+    Ge,
+    Eq,
+    Ne,
+}
+
+impl Cmp {
+    pub fn holds(self, a: f64, b: f64) -> bool {
+        match self {
+            Cmp::Lt => a < b,
+            Cmp::Le => a <= b,
+            Cmp::Gt => a > b,
+            Cmp::Ge => a >= b,
+            Cmp::Eq => a == b,
+            Cmp::Ne => a != b,
+        }
+    }
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Cmp::Lt => "<",
+            Cmp::Le => "<=",
+            Cmp::Gt => ">",
+            Cmp::Ge => ">=",
+            Cmp::Eq => "==",
+            Cmp::Ne => "!=",
+        }
+    }
+}
+
+/// A transition's trigger. In a finished graph every `Percept`/`Compare` names a node that yields a percept.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Condition {
+    /// True when the assemblage's percept is: dirt found, over dirt, any obstacle.
+    Percept(NodeId),
+    /// A numeric percept compared with a number.
+    Compare(NodeId, Cmp, f64),
+    Not(Box<Condition>),
+    And(Box<Condition>, Box<Condition>),
+    Or(Box<Condition>, Box<Condition>),
+}
+
+#[allow(clippy::should_implement_trait)] // `not`/`and`/`or` build conditions; they are not operators on values
+impl Condition {
+    pub fn on(node: NodeId) -> Condition {
+        Condition::Percept(node)
+    }
+    pub fn not(c: Condition) -> Condition {
+        Condition::Not(Box::new(c))
+    }
+    pub fn and(a: Condition, b: Condition) -> Condition {
+        Condition::And(Box::new(a), Box::new(b))
+    }
+    pub fn or(a: Condition, b: Condition) -> Condition {
+        Condition::Or(Box::new(a), Box::new(b))
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct FsaState {
+    pub name: String,
+    /// Index into the coordinator's members.
+    pub member: usize,
+}
+
+#[derive(Clone, Debug)]
+pub struct Transition {
+    pub from: usize,
+    pub to: usize,
+    pub when: Condition,
+}
+
+#[derive(Clone, Debug)]
+pub struct Fsa {
+    pub states: Vec<FsaState>,
+    pub start: usize,
+    pub transitions: Vec<Transition>,
+    /// For each state, the indices of its transitions, in declaration order.
+    pub outgoing: Vec<Vec<usize>>,
+}
+
+/// Most states one FSA may have (the per-cycle chain keeps its visited set in one machine word).
+pub const MAX_FSA_STATES: usize = 64;
+
+#[derive(Clone, Debug)]
+pub enum Operator {
+    /// `[b]`: one member, passed through.
+    Trivial,
+    Sum,
+    Priority,
+    Max,
+    Fsa(Fsa),
+}
+
+impl Operator {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Operator::Trivial => "trivial",
+            Operator::Sum => "sum",
+            Operator::Priority => "priority",
+            Operator::Max => "max",
+            Operator::Fsa(_) => "fsa",
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub enum Node {
+    Schema {
+        spec: &'static SchemaSpec,
+        params: Vec<f64>,
+        inputs: Vec<NodeId>,
+    },
+    Coordinator {
+        op: Operator,
+        members: Vec<Member>,
+    },
+}
+
+/// A finished, checked assemblage graph.
+#[derive(Clone, Debug)]
+pub struct Assemblage {
+    pub nodes: Vec<Node>,
+    pub names: Vec<Option<String>>,
+    pub root: NodeId,
+    /// For each node, the perceptual node whose percept it yields (see [`Builder`]).
+    pub sources: Vec<Option<NodeId>>,
+}
+
+impl Assemblage {
+    /// The perceptual node whose percept `id` yields (conditions name assemblages such as `A_dd`).
+    #[inline]
+    pub fn source(&self, id: NodeId) -> NodeId {
+        self.sources[id].expect("the builder checked that conditions name percept sources")
+    }
+
+    /// What a perceptual node reports (`None` for other nodes).
+    pub fn percept_type(&self, id: NodeId) -> Option<PerceptType> {
+        match &self.nodes[id] {
+            Node::Schema { spec, .. } => spec.output,
+            Node::Coordinator { .. } => None,
+        }
+    }
+
+    /// The states of the top-level coordinator: the root FSA's state names, else the root's name.
+    pub fn top_states(&self) -> Vec<String> {
+        match &self.nodes[self.root] {
+            Node::Coordinator {
+                op: Operator::Fsa(f),
+                ..
+            } => f.states.iter().map(|s| s.name.clone()).collect(),
+            _ => vec![self.names[self.root]
+                .clone()
+                .unwrap_or_else(|| "main".to_string())],
+        }
+    }
+}
