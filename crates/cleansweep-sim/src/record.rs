@@ -3,27 +3,17 @@
 
 use crate::engine::Run;
 use crate::recorder::{write_trace_row, TRACE_HEADER};
+use cleansweep_world::WorldData;
 use serde::Serialize;
 use std::fs;
 use std::io::{self, BufWriter, Write};
 use std::path::Path;
 
 #[derive(Serialize)]
-struct Obstacle {
-    x: f64,
-    y: f64,
-    r: f64,
-}
-
-#[derive(Serialize)]
 struct WorldJson<'a> {
-    width: f64,
-    height: f64,
-    cell_size: f64,
-    robot_radius: f64,
-    swath_width: f64,
-    max_speed: f64,
-    obstacles: Vec<Obstacle>,
+    /// The world's defining data (size, body constants, obstacles), as the world serializes it.
+    #[serde(flatten)]
+    world: WorldData,
     start: Vec<[f64; 2]>,
     cleanable: Vec<String>,
     /// Extra: the top-level coordinator's states, in the order of their indices.
@@ -34,23 +24,8 @@ struct WorldJson<'a> {
 
 /// `world.json` as a string.
 pub fn world_json(run: &Run) -> String {
-    let w = &run.world;
     let doc = WorldJson {
-        width: w.width(),
-        height: w.height(),
-        cell_size: w.cell_size(),
-        robot_radius: w.robot_radius(),
-        swath_width: w.swath_width(),
-        max_speed: w.max_speed(),
-        obstacles: w
-            .obstacles()
-            .iter()
-            .map(|o| Obstacle {
-                x: o.x,
-                y: o.y,
-                r: o.r,
-            })
-            .collect(),
+        world: WorldData::from(run.world.clone()),
         start: run.starts.iter().map(|p| [p.x, p.y]).collect(),
         cleanable: run.cleanable.rows(),
         states: &run.state_names,

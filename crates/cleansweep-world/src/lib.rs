@@ -20,4 +20,4 @@ pub mod world;
 
 pub use dirt::DirtGrid;
 pub use geometry::Vec2;
-pub use world::{Circle, World, WorldError};
+pub use world::{Circle, World, WorldData, WorldError};

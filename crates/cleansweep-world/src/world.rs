@@ -403,15 +403,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn near_finds_every_obstacle_within_reach() {
-        let obs: Vec<Circle> = (0..40)
+    /// Forty circles of four sizes scattered over a 32 x 20 room, some overlapping.
+    fn scattered() -> Vec<Circle> {
+        (0..40)
             .map(|k| Circle {
                 x: (k * 7 % 31) as f64 + 0.5,
                 y: (k * 5 % 19) as f64 + 0.7,
                 r: 0.3 + (k % 4) as f64 * 0.6,
             })
-            .collect();
+            .collect()
+    }
+
+    #[test]
+    fn near_finds_every_obstacle_within_reach() {
+        let obs = scattered();
         let w = World::new(32.0, 20.0, obs.clone()).unwrap();
         for k in 0..500 {
             let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
@@ -428,13 +433,7 @@ mod tests {
 
     #[test]
     fn a_world_through_serde_collides_exactly_like_the_original() {
-        let obs: Vec<Circle> = (0..40)
-            .map(|k| Circle {
-                x: (k * 7 % 31) as f64 + 0.5,
-                y: (k * 5 % 19) as f64 + 0.7,
-                r: 0.3 + (k % 4) as f64 * 0.6,
-            })
-            .collect();
+        let obs = scattered();
         let w = World::new(32.0, 20.0, obs).unwrap();
         let back: World = serde_json::from_str(&serde_json::to_string(&w).unwrap()).unwrap();
         assert_eq!(back, w, "the index is rebuilt, not lost");
