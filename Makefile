@@ -19,7 +19,8 @@ SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pypr
 
 .PHONY: demo test test-rust test-python chromium develop wheel bench fuzz lint fmt reproduce preset-search preset-doc clean
 
-# the dependencies come from pyproject.toml's extras (test, lint, ray); Ray is pinned to the tested release
+# the dependencies come from pyproject.toml's extras (every one: maturin develop does not follow an extra that names
+# other extras); Ray is pinned to the tested release
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
@@ -28,7 +29,7 @@ $(STAMP): pyproject.toml
 
 # the Rust extension, built in release mode into the virtual environment, with the extras' dependencies
 $(BUILT): $(STAMP) $(SOURCES)
-	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet --extras test,lint,ray
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet --extras report,viewer,ray,test,lint
 	touch $@
 
 develop: $(BUILT)
