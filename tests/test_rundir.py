@@ -136,3 +136,16 @@ def test_malformed_trace_is_reported_with_file_and_line(tmp_path, seed0_dir):
         load_run_dir(d)
     with pytest.raises(RunDirError, match="missing"):
         load_run_dir(tmp_path)
+
+
+def test_a_run_streamed_into_its_directory_writes_the_same_files(tmp_path):
+    from cleansweep.api import run_args
+    from cleansweep.rundir import RECORD_FILES, run_into_dir
+
+    streamed = run_into_dir(run_args(seed=3, agents=2), tmp_path / "streamed", figure=False)
+    cleansweep.run(seed=3, agents=2).save(tmp_path / "kept", figure=False)
+    for name in RECORD_FILES:
+        assert (tmp_path / "streamed" / name).read_bytes() == (tmp_path / "kept" / name).read_bytes(), name
+    # the streamed run's trace is its file
+    assert len(streamed.trace) == 2 * (streamed.summary["steps"] + 1)
+    assert streamed.trace_file == tmp_path / "streamed" / "trace.csv"

@@ -42,8 +42,10 @@ def _check(world: str, agents, seed, max_steps) -> tuple[int, int, int]:
 class Run:
     """A finished run: ``summary`` (the dict of summary.json), ``world`` (world.json), ``trace``, ``coverage``."""
 
-    def __init__(self, raw):
+    def __init__(self, raw, trace_file: Path | None = None):
         self._raw = raw
+        # a run streamed into a run directory keeps its trace there, not here
+        self.trace_file = trace_file
         self.summary: dict = json.loads(raw.summary_json())
         self.world: dict = json.loads(raw.world_json())
         self.state_names: list[str] = raw.state_names()
@@ -51,6 +53,10 @@ class Run:
 
     @property
     def trace(self) -> Trace:
+        if self._trace is None and self.trace_file is not None:
+            from cleansweep.records import load_trace
+
+            self._trace, _ = load_trace(self.trace_file, self.state_names)
         if self._trace is None:
             self._trace = Trace(**self._raw.trace())
         return self._trace

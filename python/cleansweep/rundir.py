@@ -7,17 +7,21 @@ only with ``force=True``.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import tempfile
+from collections.abc import Iterator
 from pathlib import Path
 
 from cleansweep.records import RECORD_FILES, RunDirError
 
-__all__ = ["RECORD_FILES", "RunDirError", "write_run_dir"]
+__all__ = ["RECORD_FILES", "RunDirError", "run_into_dir", "write_run_dir"]
 
 
-def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> Path:
+@contextlib.contextmanager
+def _atomic_dir(out: Path, force: bool) -> Iterator[Path]:
+    """A hidden sibling folder to write into; moved into place as `out` when the block succeeds."""
     out = Path(out)
     if out.exists() and not force:
         raise RunDirError(f"{out} already exists; pass --force (force=True) to replace it")
@@ -30,11 +34,7 @@ def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> P
     except OSError as e:
         raise RunDirError(f"cannot write into {parent}: {e.strerror or e}") from None
     try:
-        run._raw.write_records(str(tmp))
-        if figure:
-            from cleansweep.figure import draw_run
-
-            draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png")
+        yield tmp
         if out.exists():
             old = Path(tempfile.mkdtemp(prefix=f".{out.name}.old-", dir=parent))
             os.rename(out, old / "run")
@@ -48,4 +48,30 @@ def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> P
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    return out
+
+
+def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> Path:
+    """Write a finished run (held in memory) as a run directory."""
+    with _atomic_dir(out, force) as tmp:
+        run._raw.write_records(str(tmp))
+        if figure:
+            from cleansweep.figure import draw_run
+
+            draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png")
+    return Path(out)
+
+
+def run_into_dir(args: dict, out: Path, force: bool = False, figure: bool = True):
+    """Run `args` (see :func:`cleansweep.api.run_args`) straight into a run directory: the engine streams
+    trace.csv as it goes, so the run's memory does not grow with its trace. Returns the run (its
+    ``summary`` and ``world``; its trace is the file)."""
+    from cleansweep import _core
+    from cleansweep.api import Run
+
+    with _atomic_dir(out, force) as tmp:
+        run = Run(_core.run_to_dir(args, str(tmp)), trace_file=Path(out) / "trace.csv")
+        if figure:
+            from cleansweep.figure import draw_run_dir
+
+            draw_run_dir(tmp)
+    return run

@@ -149,6 +149,20 @@ pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
     Ok(PyRun { run: r })
 }
 
+/// One run streamed into the existing folder `dir` (trace.csv written as it goes, then the other
+/// record files); the returned run holds no trace.
+#[pyfunction]
+pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf) -> PyResult<PyRun> {
+    let cfg = args.config()?;
+    let r = py
+        .detach(|| record::run_to_dir(&cfg, &dir))
+        .map_err(|e| match e {
+            record::RunToDirError::Config(c) => config_err(c),
+            record::RunToDirError::Io(io) => pyo3::exceptions::PyOSError::new_err(io.to_string()),
+        })?;
+    Ok(PyRun { run: r })
+}
+
 /// The run `args` for each seed on `threads` threads (0: every core); summary JSON strings in seed order.
 #[pyfunction]
 pub fn run_batch(

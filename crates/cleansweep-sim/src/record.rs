@@ -66,11 +66,40 @@ pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
     out.flush()
 }
 
+/// Run `cfg` into the run directory `dir` (an existing folder): the trace is streamed to `trace.csv`
+/// as the run goes (the run keeps none in memory), then the other record files are written.
+pub fn run_to_dir(cfg: &crate::RunConfig, dir: &Path) -> Result<Run, RunToDirError> {
+    let mut cfg = cfg.clone();
+    cfg.record_trace = false;
+    let mut csv = crate::CsvTrace::new(fs::File::create(dir.join("trace.csv"))?);
+    let mut sim = crate::Sim::new(&cfg)?;
+    sim.add_recorder(Box::new(&mut csv));
+    while sim.tick() {}
+    let run = sim.finish();
+    csv.finish()?;
+    write_dir_but_trace(&run, dir)?;
+    Ok(run)
+}
+
+/// Why [`run_to_dir`] failed: the configuration, or the files.
+#[derive(Debug, thiserror::Error)]
+pub enum RunToDirError {
+    #[error(transparent)]
+    Config(#[from] crate::ConfigError),
+    #[error(transparent)]
+    Io(#[from] io::Error),
+}
+
 /// Write the record files (`world.json`, `trace.csv`, `summary.json`, `cleaning.json`, and
 /// `vectors.csv` when vectors were recorded) into `dir`.
 pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
-    fs::write(dir.join("world.json"), world_json(run) + "\n")?;
     write_trace(run, fs::File::create(dir.join("trace.csv"))?)?;
+    write_dir_but_trace(run, dir)
+}
+
+/// Write every record file except `trace.csv` (for a run that streamed its trace there as it went).
+pub fn write_dir_but_trace(run: &Run, dir: &Path) -> io::Result<()> {
+    fs::write(dir.join("world.json"), world_json(run) + "\n")?;
     fs::write(dir.join("summary.json"), run.summary.to_json() + "\n")?;
     fs::write(dir.join("cleaning.json"), cleaning_json(run) + "\n")?;
     if !run.vector_labels.is_empty() {

@@ -66,7 +66,9 @@ def _behavior_for_run(a: argparse.Namespace, params: dict[str, float]):
 
 
 def main(a: argparse.Namespace) -> int:
-    from cleansweep.api import run
+    from cleansweep import _core
+    from cleansweep.api import Run, run_args
+    from cleansweep.rundir import run_into_dir
 
     params = parse_set(a.set)
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
@@ -79,18 +81,19 @@ def main(a: argparse.Namespace) -> int:
     starts = parse_starts(a.start)
     if a.live:
         return _run_live(a, out, behavior, params, comm, starts)
-    r = run(
-        world=a.world, agents=a.agents, seed=a.seed, max_steps=a.max_steps, behavior=behavior, preset=a.preset,
-        params=params, comm=comm, starts=starts, record_vectors=a.record_vectors,
-    )
+    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors)
+    if a.no_save:
+        r = Run(_core.run({**args, "record_trace": False}))
+    else:
+        # straight into the run directory: the engine streams trace.csv as it goes
+        r = run_into_dir(args, out, force=a.force, figure=not a.no_figure)
     if a.snapshot is not None and a.snapshot > r.summary["steps"]:
-        raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']})")
-    if not a.no_save:
-        r.save(out, force=a.force, figure=not a.no_figure)
-        if a.snapshot is not None:
-            from cleansweep.figure import draw_run
+        kept = "" if a.no_save else f"; {out} is written, without figure-t{a.snapshot}.png"
+        raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']}){kept}")
+    if not a.no_save and a.snapshot is not None:
+        from cleansweep.figure import draw_run_dir
 
-            draw_run(r.world, r.trace, r.state_names, r.summary, out / f"figure-t{a.snapshot}.png", until=a.snapshot)
+        draw_run_dir(out, out / f"figure-t{a.snapshot}.png", until=a.snapshot)
     if a.json:
         print(json.dumps(r.summary, indent=2))
     elif not a.quiet:
