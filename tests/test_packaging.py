@@ -55,6 +55,7 @@ def installed(wheel, tmp_path_factory):
         exe = bin_ / prog if (bin_ / prog).exists() else prog
         return _sh([exe, *args[1:]], cwd=cwd or empty, env=env)
 
+    run.env = env  # type: ignore[attr-defined]
     return run, empty, bin_
 
 
@@ -74,7 +75,7 @@ def test_the_wheel_carries_every_file_the_package_reads(wheel):
 
 
 def test_installed_commands_work_from_an_empty_folder(installed):
-    run, empty, _ = installed
+    run, empty, bin_ = installed
     # the default run: the bundled paper task
     code, out, err = run("cleansweep", "run", "--seed", "0", "--out", "r0")
     assert code == 0, err
@@ -110,6 +111,21 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     assert code == 0, err
     page = (empty / "r0.html").read_text()
     assert "<canvas" in page and '"obstacles"' in page and "/*CLEANSWEEP_DATA*/" not in page
+    # the served viewer finds its page in the package too
+    import re
+    import signal
+    import urllib.request
+
+    p = subprocess.Popen([bin_ / "cleansweep", "view", "r0", "--no-open"], cwd=empty, env=run.env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = p.stdout.readline()
+        m = re.search(r"http://127\.0\.0\.1:\d+/", line)
+        assert m, line + p.stderr.read()
+        html = urllib.request.urlopen(m.group(0), timeout=30).read().decode()
+        assert "<canvas" in html
+    finally:
+        p.send_signal(signal.SIGTERM)
+        p.communicate(timeout=30)
     # an experiment of the user's naming a bundled behavior, and a bundled experiment by name
     (empty / "exp.toml").write_text('[experiment]\nseeds = 3\n[grid]\nbehavior = ["tuned", "mine.sweep"]\n')
     code, out, err = run("cleansweep", "sweep", "exp.toml", "--out", "sw", "--quiet")

@@ -139,8 +139,8 @@ def test_malformed_trace_is_reported_with_file_and_line(tmp_path, seed0_dir):
 
 
 def test_a_run_streamed_into_its_directory_writes_the_same_files(tmp_path):
-    from cleansweep.api import run_args
-    from cleansweep.rundir import RECORD_FILES, run_into_dir
+    from cleansweep.api import run_args, run_into_dir
+    from cleansweep.rundir import RECORD_FILES
 
     streamed = run_into_dir(run_args(seed=3, agents=2), tmp_path / "streamed", figure=False)
     cleansweep.run(seed=3, agents=2).save(tmp_path / "kept", figure=False)

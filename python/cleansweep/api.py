@@ -198,3 +198,18 @@ def run_batch(
         part = _core.run_batch(seeds[k : k + chunk], threads, args)
         out.extend(json.loads(s) for s in part)
     return out
+
+
+def run_into_dir(args: dict, out: str | Path, force: bool = False, figure: bool = True) -> Run:
+    """Run ``args`` (see :func:`run_args`) straight into a run directory: the engine streams trace.csv as it
+    goes, so the run's memory does not grow with its trace. Returns the run (its ``summary`` and
+    ``world``; its ``trace`` is read back from the file when asked for)."""
+    from cleansweep.rundir import atomic_dir
+
+    with atomic_dir(Path(out), force) as tmp:
+        r = Run(_core.run_to_dir(args, str(tmp)), trace_file=Path(out) / "trace.csv")
+        if figure:
+            from cleansweep.figure import draw_run_dir
+
+            draw_run_dir(tmp)
+    return r

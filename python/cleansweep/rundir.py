@@ -16,11 +16,11 @@ from pathlib import Path
 
 from cleansweep.records import RECORD_FILES, RunDirError
 
-__all__ = ["RECORD_FILES", "RunDirError", "run_into_dir", "write_run_dir"]
+__all__ = ["RECORD_FILES", "RunDirError", "atomic_dir", "write_run_dir"]
 
 
 @contextlib.contextmanager
-def _atomic_dir(out: Path, force: bool) -> Iterator[Path]:
+def atomic_dir(out: Path, force: bool) -> Iterator[Path]:
     """A hidden sibling folder to write into; moved into place as `out` when the block succeeds."""
     out = Path(out)
     if out.exists() and not force:
@@ -52,26 +52,10 @@ def _atomic_dir(out: Path, force: bool) -> Iterator[Path]:
 
 def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> Path:
     """Write a finished run (held in memory) as a run directory."""
-    with _atomic_dir(out, force) as tmp:
+    with atomic_dir(out, force) as tmp:
         run._raw.write_records(str(tmp))
         if figure:
             from cleansweep.figure import draw_run
 
             draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png")
     return Path(out)
-
-
-def run_into_dir(args: dict, out: Path, force: bool = False, figure: bool = True):
-    """Run `args` (see :func:`cleansweep.api.run_args`) straight into a run directory: the engine streams
-    trace.csv as it goes, so the run's memory does not grow with its trace. Returns the run (its
-    ``summary`` and ``world``; its trace is the file)."""
-    from cleansweep import _core
-    from cleansweep.api import Run
-
-    with _atomic_dir(out, force) as tmp:
-        run = Run(_core.run_to_dir(args, str(tmp)), trace_file=Path(out) / "trace.csv")
-        if figure:
-            from cleansweep.figure import draw_run_dir
-
-            draw_run_dir(tmp)
-    return run

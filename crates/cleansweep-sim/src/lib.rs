@@ -6,7 +6,7 @@
 //! - [`sim`]: the steppable simulation ([`Sim`]: `new`, `tick`, `observe`, `finish`). One tick is the
 //!   list of its phases: deliver messages, sense and decide (each agent's [`cleansweep_behavior::Controller`]),
 //!   actuate and move with contact, clean, send, record.
-//! - [`engine`]: a whole run ([`run`]) as a loop over a [`Sim`]; the finished [`Run`].
+//! - [`engine`]: a whole run ([`run()`]) as a loop over a [`Sim`]; [`run`](mod@run): the finished [`Run`].
 //! - [`medium`]: the message medium (in-flight queue, delivery with range, delay and loss, counts).
 //! - [`placement`]: start positions and headings; [`progress`]: clean counts, milestones, time to clean.
 //! - [`recorder`]: the sinks a run writes to as it goes (trace in memory or streamed as CSV, goals,
@@ -27,10 +27,12 @@ pub mod placement;
 pub mod progress;
 pub mod record;
 pub mod recorder;
+pub mod run;
 pub mod sim;
 
 pub use config::{BehaviorSpec, CommSpec, ConfigError, RunConfig, WorldSpec};
-pub use engine::{run, Run, TraceRow};
+pub use engine::run;
 pub use metrics::Summary;
 pub use recorder::{CsvTrace, Frame, Recorder, RunInfo};
+pub use run::{Run, TraceRow};
 pub use sim::{Observation, Sim};

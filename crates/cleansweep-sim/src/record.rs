@@ -1,8 +1,8 @@
 //! The run directory of `SIMULATION.md`: `world.json`, `trace.csv` and `summary.json`
 //! (`figure.png` is drawn by the Python side, which reads these files).
 
-use crate::engine::Run;
 use crate::recorder::{write_trace_row, TRACE_HEADER};
+use crate::run::Run;
 use cleansweep_world::WorldData;
 use serde::Serialize;
 use std::fs;

@@ -4,7 +4,7 @@
 //! run's memory does not grow with its trace), the goal and vector logs, and the live viewer's observer
 //! are all [`Recorder`]s. The loop hands each a [`Frame`] after every time unit and never waits on one.
 
-use crate::engine::TraceRow;
+use crate::run::TraceRow;
 use cleansweep_world::cleanable::Cleanable;
 use cleansweep_world::{Vec2, World};
 use std::io::{self, BufWriter, Write};

@@ -11,12 +11,12 @@
 //! 6. [`Sim::record`]: the recorders get the frame; the progress (coverage, milestones) is updated.
 
 use crate::config::{ConfigError, RunConfig, WorldSpec};
-use crate::engine::Run;
 use crate::medium::Medium;
 use crate::metrics::{AgentTally, Summary};
 use crate::placement::place_agents;
 use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
+use crate::run::Run;
 use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
 use cleansweep_world::cleanable::{Cleanable, Reach};

@@ -67,8 +67,7 @@ def _behavior_for_run(a: argparse.Namespace, params: dict[str, float]):
 
 def main(a: argparse.Namespace) -> int:
     from cleansweep import _core
-    from cleansweep.api import Run, run_args
-    from cleansweep.rundir import run_into_dir
+    from cleansweep.api import Run, run_args, run_into_dir
 
     params = parse_set(a.set)
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
