@@ -1,8 +1,7 @@
 //! A coordinated group: its operator, its members and their gains.
 
-use super::{Checker, Class, Lowered};
+use super::{diag, Checker, Class, Lowered};
 use crate::ast::*;
-use crate::diagnostics::Diagnostic;
 use cleansweep_behavior::registry::{self, OperatorKind};
 
 impl Checker<'_> {
@@ -12,19 +11,12 @@ impl Checker<'_> {
             Some(id) => match registry::operator(&id.name) {
                 Some(o) => Some(o.kind),
                 None => {
-                    self.err(
-                        Diagnostic::error(
-                            "E206",
-                            format!("unknown operator `@{}`", id.name),
-                            id.span.clone(),
-                        )
-                        .with_label("no operator of this name")
-                        .with_hint(
-                            registry::suggest(&id.name, registry::OPERATORS.iter().map(|o| o.name))
-                                .map(|o| format!("did you mean `@{o}`?"))
-                                .unwrap_or_else(|| "operators: @sum, @priority, @max, @fsa".into()),
-                        ),
-                    );
+                    self.err(diag::e206_unknown_operator(
+                        id,
+                        registry::suggest(&id.name, registry::OPERATORS.iter().map(|o| o.name))
+                            .map(|o| format!("did you mean `@{o}`?"))
+                            .unwrap_or_else(|| "operators: @sum, @priority, @max, @fsa".into()),
+                    ));
                     for m in &a.members {
                         self.expr(&m.expr);
                     }
@@ -34,29 +26,16 @@ impl Checker<'_> {
         };
         let members: Vec<Option<Lowered>> = a.members.iter().map(|m| self.expr(&m.expr)).collect();
         if a.members.is_empty() {
-            self.err(
-                Diagnostic::error("E307", "an empty assemblage", a.span.clone())
-                    .with_label("no members")
-                    .with_hint(
-                        "an assemblage coordinates one or more members: `[b1]` or `[@sum b1, b2]`",
-                    ),
-            );
+            self.err(diag::e307_empty(a.span.clone()));
             return None;
         }
         if op != Some(OperatorKind::Fsa) {
             if let Some(body) = &a.body {
-                self.err(
-                    Diagnostic::error(
-                        "E409",
-                        "only an `@fsa` assemblage has a body of states and transitions",
-                        body.span.clone(),
-                    )
-                    .with_label("a state and transition body")
-                    .with_hint_opt(
-                        a.op.as_ref()
-                            .map(|o| format!("write `[@fsa ...]` instead of `[@{} ...]`", o.name)),
-                    ),
-                );
+                self.err(diag::e409_body_without_fsa(
+                    body.span.clone(),
+                    a.op.as_ref()
+                        .map(|o| format!("write `[@fsa ...]` instead of `[@{} ...]`", o.name)),
+                ));
                 return None;
             }
         }
@@ -64,22 +43,15 @@ impl Checker<'_> {
         match op {
             None => {
                 if a.members.len() > 1 {
-                    self.err(
-                        Diagnostic::error("E306", format!("an assemblage of {} members needs a coordination operator", a.members.len()), a.span.clone())
-                            .with_label("no operator")
-                            .with_hint("name one first: `[@sum ...]`, `[@priority ...]`, `[@max ...]` or `[@fsa ...] { ... }`"),
-                    );
+                    self.err(diag::e306_no_operator(a.members.len(), a.span.clone()));
                     return None;
                 }
                 if let Some(g) = &a.members[0].gain {
-                    self.err(
-                        Diagnostic::error(
-                            "E002",
-                            "a trivial assemblage `[b]` takes no gain",
-                            g.2.clone(),
-                        )
-                        .with_hint("gains weigh the members of `@sum`, `@priority` and `@max`"),
-                    );
+                    self.err(diag::e002_not_allowed(
+                        "a trivial assemblage `[b]` takes no gain",
+                        g.2.clone(),
+                        Some("gains weigh the members of `@sum`, `@priority` and `@max`"),
+                    ));
                     return None;
                 }
                 let m = members[0].clone()?;
@@ -96,31 +68,21 @@ impl Checker<'_> {
             }
             Some(OperatorKind::Fsa) => {
                 let Some(body) = &a.body else {
-                    self.err(
-                        Diagnostic::error(
-                            "E401",
-                            "an `@fsa` assemblage needs a body of states and transitions",
-                            a.span.clone(),
-                        )
-                        .with_label("no `{ ... }` after the members")
-                        .with_hint(
-                            "add `{ state s = A start  ...  s -> t when A_dd }` after the `]`",
-                        ),
-                    );
+                    self.err(diag::e401_no_states(
+                        "an `@fsa` assemblage needs a body of states and transitions",
+                        "no `{ ... }` after the members",
+                        "add `{ state s = A start  ...  s -> t when A_dd }` after the `]`",
+                        a.span.clone(),
+                    ));
                     return None;
                 };
                 for m in &a.members {
                     if let Some(g) = &m.gain {
-                        self.err(
-                            Diagnostic::error(
-                                "E002",
-                                "the members of an `@fsa` take no gain",
-                                g.2.clone(),
-                            )
-                            .with_hint(
-                                "an FSA runs one member at a time; put gains inside that member",
-                            ),
-                        );
+                        self.err(diag::e002_not_allowed(
+                            "the members of an `@fsa` take no gain",
+                            g.2.clone(),
+                            Some("an FSA runs one member at a time; put gains inside that member"),
+                        ));
                         ok = false;
                     }
                 }
@@ -157,9 +119,11 @@ impl Checker<'_> {
     pub(super) fn motor_member(&mut self, m: &Lowered, e: &Expr) -> bool {
         if m.class == Class::Perceptual {
             self.err(
-                Diagnostic::error("E301", format!("{} is a perceptual schema, but an assemblage's members must produce motor output", m.what), e.span())
-                    .with_label("yields a percept, not an action")
-                    .with_hint("to use its percept, wrap it: `null_motor(...)`, as the paper's b6 and b7 do"),
+                diag::e301_percept_not_action(
+                    format!("{} is a perceptual schema, but an assemblage's members must produce motor output", m.what),
+                    e.span(),
+                    "to use its percept, wrap it: `null_motor(...)`, as the paper's b6 and b7 do",
+                ),
             );
             return false;
         }

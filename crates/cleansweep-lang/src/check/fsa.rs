@@ -1,8 +1,8 @@
 //! An FSA: its states, start, transitions and their conditions.
 
-use super::{suggest, Checker, Class, Lowered};
+use super::{diag, suggest, Checker, Class, Lowered};
 use crate::ast::*;
-use crate::diagnostics::{Diagnostic, Span};
+use crate::diagnostics::Span;
 use cleansweep_behavior::assemblage::{Cmp, Condition};
 use cleansweep_behavior::NodeId;
 use std::collections::HashMap;
@@ -41,15 +41,7 @@ impl Checker<'_> {
                 continue;
             };
             if let Some(first) = state_spans.get(&name.name) {
-                self.err(
-                    Diagnostic::error(
-                        "E408",
-                        format!("state `{}` is defined twice", name.name),
-                        name.span.clone(),
-                    )
-                    .with_label("defined again here")
-                    .with_note(first.clone(), "first defined here"),
-                );
+                self.err(diag::e408_state_twice(name, first.clone()));
                 ok = false;
                 continue;
             }
@@ -61,18 +53,7 @@ impl Checker<'_> {
                 let named: Vec<&str> = member_names.iter().flatten().copied().collect();
                 let hint = suggest(&member.name, named.iter().copied())
                     .unwrap_or_else(|| format!("the FSA's members: {}", named.join(", ")));
-                self.err(
-                    Diagnostic::error(
-                        "E407",
-                        format!(
-                            "state `{}` runs `{}`, which is not a member of this `@fsa`",
-                            name.name, member.name
-                        ),
-                        member.span.clone(),
-                    )
-                    .with_label("not among the members in `[@fsa ...]`")
-                    .with_hint(hint),
-                );
+                self.err(diag::e407_not_a_member(&name.name, member, hint));
                 ok = false;
                 continue;
             };
@@ -88,11 +69,12 @@ impl Checker<'_> {
             }
         }
         if state_spans.is_empty() {
-            self.err(
-                Diagnostic::error("E401", "this `@fsa` declares no states", body.span.clone())
-                    .with_label("no `state NAME = MEMBER` lines")
-                    .with_hint("declare each state: `state forage = A_f start`"),
-            );
+            self.err(diag::e401_no_states(
+                "this `@fsa` declares no states",
+                "no `state NAME = MEMBER` lines",
+                "declare each state: `state forage = A_f start`",
+                body.span.clone(),
+            ));
             return None;
         }
         let start = match starts.len() {
@@ -105,28 +87,16 @@ impl Checker<'_> {
                     }
                 });
                 let (first, span) = first_state.unwrap_or_else(|| ("s".into(), body.span.clone()));
-                self.err(
-                    Diagnostic::error("E402", "this `@fsa` has no start state", span)
-                        .with_label("no state is marked `start`")
-                        .with_hint(format!(
-                            "mark the state to begin in: `state {first} = ... start`"
-                        )),
-                );
+                self.err(diag::e402_no_start(&first, span));
                 ok = false;
                 None
             }
             1 => Some(starts[0].0.clone()),
             _ => {
-                let mut d = Diagnostic::error(
-                    "E403",
-                    "this `@fsa` has several start states",
+                self.err(diag::e403_several_starts(
                     starts[1].1.clone(),
-                )
-                .with_label("a second `start`");
-                d = d
-                    .with_note(starts[0].1.clone(), "the first `start`")
-                    .with_hint("an FSA starts in exactly one state");
-                self.err(d);
+                    starts[0].1.clone(),
+                ));
                 ok = false;
                 None
             }
@@ -147,15 +117,7 @@ impl Checker<'_> {
                             n.sort();
                             format!("the states: {}", n.join(", "))
                         });
-                    self.err(
-                        Diagnostic::error(
-                            "E404",
-                            format!("no state `{}` in this `@fsa`", s.name),
-                            s.span.clone(),
-                        )
-                        .with_label("unknown state")
-                        .with_hint(hint),
-                    );
+                    self.err(diag::e404_unknown_state(s, hint));
                     good = false;
                 }
             }
@@ -187,17 +149,7 @@ impl Checker<'_> {
         unreachable.sort_by_key(|(_, s)| s.start);
         if !unreachable.is_empty() {
             for (n, s) in unreachable {
-                self.err(
-                    Diagnostic::error(
-                        "E405",
-                        format!("state `{n}` is unreachable from the start state `{start}`"),
-                        s.clone(),
-                    )
-                    .with_label("no transition leads here")
-                    .with_hint(format!(
-                        "add a transition such as `{start} -> {n} when ...`, or remove the state"
-                    )),
-                );
+                self.err(diag::e405_unreachable(n, &start, s.clone()));
             }
             return None;
         }
@@ -205,20 +157,11 @@ impl Checker<'_> {
         if state_spans.len() > max {
             let mut spans: Vec<&Span> = state_spans.values().collect();
             spans.sort_by_key(|s| s.start);
-            self.err(
-                Diagnostic::error(
-                    "E410",
-                    format!(
-                        "this `@fsa` has {} states; at most {max} are allowed",
-                        state_spans.len()
-                    ),
-                    spans[max].clone(),
-                )
-                .with_label(format!("state number {}", max + 1))
-                .with_hint(
-                    "split the behavior into nested FSAs: a state may run an `@fsa` of its own",
-                ),
-            );
+            self.err(diag::e410_too_many_states(
+                state_spans.len(),
+                max,
+                spans[max].clone(),
+            ));
             return None;
         }
         let ids: Vec<NodeId> = members
@@ -238,11 +181,7 @@ impl Checker<'_> {
                 what: "an `@fsa` assemblage".into(),
             }),
             Err(e) => {
-                self.err(Diagnostic::error(
-                    "E002",
-                    format!("internal check failed: {e}"),
-                    a.span.clone(),
-                ));
+                self.err(diag::e002_internal(e, a.span.clone()));
                 None
             }
         }
@@ -281,11 +220,7 @@ impl Checker<'_> {
     pub(super) fn percept_ref(&mut self, id: &Ident) -> Option<NodeId> {
         let l = self.reference(id)?;
         if l.percept.is_none() {
-            self.err(
-                Diagnostic::error("E406", format!("the condition uses `{}`, which yields no percept", id.name), id.span.clone())
-                    .with_label(format!("{} produces only motor output", l.what))
-                    .with_hint("conditions test percepts: a perceptual schema, or a `null_motor(...)` assemblage such as `A_dd = [null_motor(detect_dirt())]`"),
-            );
+            self.err(diag::e406_no_percept(id, &l.what));
             return None;
         }
         Some(l.node)

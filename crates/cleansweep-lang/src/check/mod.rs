@@ -9,6 +9,7 @@
 //! [`assemblage`] (a coordinated group and its members), [`fsa`] (states, transitions, conditions).
 
 mod assemblage;
+mod diag;
 mod fsa;
 mod schema;
 
@@ -83,16 +84,7 @@ impl<'a> Checker<'a> {
         for (k, s) in file.stmts.iter().enumerate() {
             if let Some(&first) = self.defs.get(s.name.name.as_str()) {
                 let first_span = file.stmts[first].name.span.clone();
-                self.err(
-                    Diagnostic::error(
-                        "E102",
-                        format!("`{}` is defined twice", s.name.name),
-                        s.name.span.clone(),
-                    )
-                    .with_label("defined again here")
-                    .with_note(first_span, "first defined here")
-                    .with_hint("give each statement its own name"),
-                );
+                self.err(diag::e102_defined_twice(&s.name, first_span));
             } else {
                 self.defs.insert(s.name.name.as_str(), k);
             }
@@ -109,10 +101,7 @@ impl<'a> Checker<'a> {
         });
         let Some(root) = root else {
             let span = file.stmts.last().map_or(0..0, |s| s.span.clone());
-            self.err(
-                Diagnostic::error("E501", "nothing to run: the file defines no assemblage", span)
-                    .with_hint("the robot runs the assemblage named `main`, or else the last one defined, e.g. `main = [@sum b1, b2]`"),
-            );
+            self.err(diag::e501_nothing_to_run(span));
             return (None, None, self.diags);
         };
         let root_name = file.stmts[root].name.name.clone();
@@ -124,22 +113,18 @@ impl<'a> Checker<'a> {
         if let Some(l) = lowered {
             if l.class == Class::Perceptual {
                 let s = &file.stmts[root];
-                self.err(
-                    Diagnostic::error("E301", format!("`{root_name}` is a perceptual schema, but the robot needs a motor output to run"), s.value.span())
-                        .with_label("yields a percept, not an action")
-                        .with_hint("run an assemblage, e.g. `main = [@sum ...]`"),
-                );
+                self.err(diag::e301_percept_not_action(
+                    format!("`{root_name}` is a perceptual schema, but the robot needs a motor output to run"),
+                    s.value.span(),
+                    "run an assemblage, e.g. `main = [@sum ...]`",
+                ));
             } else if self.diags.is_empty() {
                 let b = std::mem::take(&mut self.builder);
                 match b.finish(l.node) {
                     Ok(g) => graph = Some(g),
                     Err(e) => {
                         let span = file.stmts[root].span.clone();
-                        self.err(Diagnostic::error(
-                            "E002",
-                            format!("internal check failed: {e}"),
-                            span,
-                        ));
+                        self.err(diag::e002_internal(e, span));
                     }
                 }
             }
@@ -176,12 +161,6 @@ impl<'a> Checker<'a> {
             return None; // its statement has a syntax error, reported already
         }
         let Some(&k) = self.defs.get(id.name.as_str()) else {
-            let mut d = Diagnostic::error(
-                "E101",
-                format!("`{}` is not defined", id.name),
-                id.span.clone(),
-            )
-            .with_label("not defined in this file");
             // in definition order, so that ties between suggestions always resolve the same way
             let names: Vec<&str> = self
                 .file
@@ -189,15 +168,13 @@ impl<'a> Checker<'a> {
                 .iter()
                 .map(|s| s.name.name.as_str())
                 .collect();
-            if let Some(h) = suggest(&id.name, names) {
-                d = d.with_hint(h);
-            } else if registry::schema(&id.name.replace('-', "_")).is_some() {
-                d = d.with_hint(format!(
-                    "`{}` is a schema: call it, `{}()`",
-                    id.name,
-                    id.name.replace('-', "_")
-                ));
-            }
+            let hint = suggest(&id.name, names).or_else(|| {
+                let fixed = id.name.replace('-', "_");
+                registry::schema(&fixed)
+                    .is_some()
+                    .then(|| format!("`{}` is a schema: call it, `{fixed}()`", id.name))
+            });
+            let d = diag::e101_undefined(id, hint);
             self.err(d);
             return None;
         };
@@ -208,19 +185,11 @@ impl<'a> Checker<'a> {
                 .map(|&s| format!("`{}`", self.file.stmts[s].name.name))
                 .collect();
             names.push(format!("`{}`", id.name));
-            self.err(
-                Diagnostic::error(
-                    "E103",
-                    format!("reference cycle: {}", names.join(" -> ")),
-                    id.span.clone(),
-                )
-                .with_label("refers back to a statement that is still being defined")
-                .with_note(
-                    self.file.stmts[k].name.span.clone(),
-                    "the cycle starts here",
-                )
-                .with_hint("an assemblage cannot contain itself; break the cycle"),
-            );
+            self.err(diag::e103_cycle(
+                id,
+                &names,
+                self.file.stmts[k].name.span.clone(),
+            ));
             return None;
         }
         self.stmt(k)

@@ -1,8 +1,8 @@
 //! A schema call: the schema exists, its embedded perceptual schemas fit, its parameters are known and in range.
 
-use super::{suggest, Checker, Class, Lowered};
+use super::{diag, suggest, Checker, Class, Lowered};
 use crate::ast::*;
-use crate::diagnostics::{Diagnostic, Span};
+use crate::diagnostics::Span;
 use cleansweep_behavior::percept::PerceptType;
 use cleansweep_behavior::registry::{self, ParamKind, SchemaClass, SchemaSpec};
 use cleansweep_behavior::NodeId;
@@ -12,21 +12,14 @@ impl Checker<'_> {
     pub(super) fn call(&mut self, c: &Call) -> Option<Lowered> {
         let name = c.schema.name.as_str();
         let Some(spec) = registry::schema(name) else {
-            let mut d = Diagnostic::error(
-                "E201",
-                format!("unknown schema `{name}`"),
-                c.schema.span.clone(),
-            )
-            .with_label("no schema of this name");
             let fixed = name.replace('-', "_");
-            if registry::schema(&fixed).is_some() {
-                d = d.with_hint(format!("schema names use underscores: `{fixed}`"));
-            } else if let Some(h) = suggest(name, registry::SCHEMAS.iter().map(|s| s.name)) {
-                d = d.with_hint(h);
+            let hint = if registry::schema(&fixed).is_some() {
+                format!("schema names use underscores: `{fixed}`")
             } else {
-                d = d.with_hint("`cleansweep schemas` lists them");
-            }
-            self.err(d);
+                suggest(name, registry::SCHEMAS.iter().map(|s| s.name))
+                    .unwrap_or_else(|| "`cleansweep schemas` lists them".into())
+            };
+            self.err(diag::e201_unknown_schema(&c.schema, hint));
             // still check the inputs, for their own errors
             for i in &c.inputs {
                 self.expr(i);
@@ -39,71 +32,49 @@ impl Checker<'_> {
         let takes = spec.describe_inputs();
         if inputs.len() > spec.inputs.len() {
             let extra = &c.inputs[spec.inputs.len()];
-            self.err(
-                Diagnostic::error(
-                    "E305",
-                    format!(
-                        "`{}` takes {takes}, but was given {} input{}",
-                        spec.name,
-                        inputs.len(),
-                        if inputs.len() == 1 { "" } else { "s" }
-                    ),
-                    extra.span(),
-                )
-                .with_label("one input too many")
-                .with_hint_opt(
-                    (!spec.inputs.is_empty()).then(|| format!("write `{}`", example_call(spec))),
-                ),
-            );
+            self.err(diag::e305_too_many_inputs(
+                spec.name,
+                &takes,
+                inputs.len(),
+                extra.span(),
+                (!spec.inputs.is_empty()).then(|| example_call(spec)),
+            ));
             ok = false;
         }
         for (k, ispec) in spec.inputs.iter().enumerate() {
             match (inputs.get(k), c.inputs.get(k)) {
                 (None, _) if ispec.required => {
-                    self.err(
-                        Diagnostic::error(
-                            "E304",
-                            format!("`{}` needs {takes}", spec.name),
-                            c.span.clone(),
-                        )
-                        .with_label(format!(
-                            "missing {}",
-                            ispec
-                                .percept
-                                .map_or("its perceptual schema".to_string(), a_percept)
-                        ))
-                        .with_hint(format!("write `{}`", example_call(spec))),
-                    );
+                    self.err(diag::e304_missing_input(
+                        spec.name,
+                        &takes,
+                        ispec
+                            .percept
+                            .map_or("its perceptual schema".to_string(), a_percept),
+                        c.span.clone(),
+                        example_call(spec),
+                    ));
                     ok = false;
                 }
                 (Some(Some(l)), Some(ex)) => {
                     if l.class != Class::Perceptual {
-                        self.err(
-                            Diagnostic::error("E302", format!("{} produces a motor output, but `{}` embeds a perceptual schema here", l.what, spec.name), ex.span())
-                                .with_label("a motor output, not a percept")
-                                .with_hint(format!("`{}` takes {takes}", spec.name)),
-                        );
+                        self.err(diag::e302_action_not_percept(
+                            &l.what,
+                            spec.name,
+                            &takes,
+                            ex.span(),
+                        ));
                         ok = false;
                     } else if let (Some(want), Some(got)) = (ispec.percept, l.percept) {
                         if want != got {
-                            self.err(
-                                Diagnostic::error(
-                                    "E303",
-                                    format!(
-                                        "`{}` takes {takes}, but {} reports {}",
-                                        spec.name,
-                                        l.what,
-                                        a_percept(got)
-                                    ),
-                                    ex.span(),
-                                )
-                                .with_label(format!(
-                                    "{}; {} is needed",
-                                    a_percept(got),
-                                    a_percept(want)
-                                ))
-                                .with_hint(format!("write `{}`", example_call(spec))),
-                            );
+                            self.err(diag::e303_wrong_percept(
+                                spec.name,
+                                &takes,
+                                &l.what,
+                                &a_percept(got),
+                                &a_percept(want),
+                                ex.span(),
+                                example_call(spec),
+                            ));
                             ok = false;
                         }
                     }
@@ -141,11 +112,7 @@ impl Checker<'_> {
                 })
             }
             Err(e) => {
-                self.err(Diagnostic::error(
-                    "E002",
-                    format!("internal check failed: {e}"),
-                    c.span.clone(),
-                ));
+                self.err(diag::e002_internal(e, c.span.clone()));
                 None
             }
         }
@@ -171,28 +138,12 @@ impl Checker<'_> {
                 let hint = suggest(key, known.iter().copied())
                     .map(|h| format!("{h} ({list})"))
                     .unwrap_or(list);
-                self.err(
-                    Diagnostic::error(
-                        "E202",
-                        format!("`{}` has no parameter `{key}`", spec.name),
-                        p.key.span.clone(),
-                    )
-                    .with_label("unknown parameter")
-                    .with_hint(hint),
-                );
+                self.err(diag::e202_unknown_parameter(spec.name, &p.key, hint));
                 *ok = false;
                 continue;
             };
             if let Some(first) = seen.get(key) {
-                self.err(
-                    Diagnostic::error(
-                        "E203",
-                        format!("parameter `{key}` is given twice"),
-                        p.key.span.clone(),
-                    )
-                    .with_label("given again here")
-                    .with_note(first.clone(), "first given here"),
-                );
+                self.err(diag::e203_parameter_twice(&p.key, first.clone()));
                 *ok = false;
                 continue;
             }
@@ -204,20 +155,13 @@ impl Checker<'_> {
                     match choices.iter().position(|c| *c == w.name) {
                         Some(i) => Some(i as f64),
                         None => {
-                            self.err(
-                                Diagnostic::error(
-                                    "E204",
-                                    format!(
-                                        "`{}` parameter `{key}` must be one of {}, got `{}`",
-                                        spec.name,
-                                        choices.join(", "),
-                                        w.name
-                                    ),
-                                    w.span.clone(),
-                                )
-                                .with_label("not one of the choices")
-                                .with_hint_opt(suggest(&w.name, choices.iter().copied())),
-                            );
+                            self.err(diag::e204_not_a_choice(
+                                spec.name,
+                                key,
+                                choices,
+                                w,
+                                suggest(&w.name, choices.iter().copied()),
+                            ));
                             *ok = false;
                             None
                         }
@@ -235,41 +179,27 @@ impl Checker<'_> {
                         Value::Bool(b, _) => format!("`{b}`"),
                         Value::Word(w) => format!("the word `{}`", w.name),
                     };
-                    self.err(
-                        Diagnostic::error(
-                            "E204",
-                            format!(
-                                "`{}` parameter `{key}` must be {want}, got {got}",
-                                spec.name
-                            ),
-                            v.span(),
-                        )
-                        .with_label(format!("expected {want}"))
-                        .with_hint(format!(
-                            "{}: {}",
-                            key,
-                            ps.show(ps.default)
-                        )),
-                    );
+                    self.err(diag::e204_wrong_kind(
+                        spec.name,
+                        key,
+                        &want,
+                        &got,
+                        v.span(),
+                        format!("{}: {}", key, ps.show(ps.default)),
+                    ));
                     *ok = false;
                     None
                 }
             };
             if let Some(v) = value {
                 if let Err(why) = ps.check(v) {
-                    self.err(
-                        Diagnostic::error(
-                            "E205",
-                            format!("`{}` parameter `{key}` {why}", spec.name),
-                            p.value.span(),
-                        )
-                        .with_label("out of range")
-                        .with_hint(format!(
-                            "{}: {}",
-                            ps.doc,
-                            ps.show(ps.default)
-                        )),
-                    );
+                    self.err(diag::e205_out_of_range(
+                        spec.name,
+                        key,
+                        &why,
+                        p.value.span(),
+                        format!("{}: {}", ps.doc, ps.show(ps.default)),
+                    ));
                     *ok = false;
                 } else {
                     out.push((ps.name, v));
