@@ -149,3 +149,19 @@ def test_a_run_streamed_into_its_directory_writes_the_same_files(tmp_path):
     # the streamed run's trace is its file
     assert len(streamed.trace) == 2 * (streamed.summary["steps"] + 1)
     assert streamed.trace_file == tmp_path / "streamed" / "trace.csv"
+
+
+def test_verify_checks_walls_and_polygons_of_world_json(seed0_dir, tmp_path):
+    import shutil
+
+    d = tmp_path / "walled"
+    shutil.copytree(seed0_dir, d)
+    w = json.loads((d / "world.json").read_text())
+    assert w["walls"] == [] and w["polygons"] == [], "present, empty, in the paper's room (WORLDS.md)"
+    x0, y0 = json.loads((d / "world.json").read_text())["start"][0]
+    # a wall and a polygon over the start: every position there overlaps them
+    w["walls"] = [{"points": [[x0 - 1, y0], [x0 + 1, y0]], "thickness": 0.3}]
+    w["polygons"] = [{"points": [[x0 - 0.2, y0 - 0.2], [x0 + 0.2, y0 - 0.2], [x0, y0 + 0.2]], "kind": "box", "fragile": False}]
+    (d / "world.json").write_text(json.dumps(w))
+    rec, bad = verify_run_dir(d)
+    assert rec["overlaps"] >= 2 and any("overlap" in b for b in bad)

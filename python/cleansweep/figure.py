@@ -16,6 +16,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
+from matplotlib.patches import Polygon as MplPolygon  # noqa: E402
 
 AGENT_COLOURS = ["#1f4e9c", "#c0392b", "#1e8449", "#8e44ad", "#d35400", "#117a8b", "#7d6608", "#5d6d7e"]
 
@@ -35,6 +36,13 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, color="black"))
     for o in world["obstacles"]:
         ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
+    for poly in world.get("polygons", []):
+        ax.add_patch(MplPolygon(poly["points"], closed=True, color="black", lw=0))
+    for w in world.get("walls", []):
+        xs, ys = zip(*w["points"])
+        # a wall's thickness in data units, as a line width in points
+        width_pt = w["thickness"] * ax.get_window_extent().width / max(world["width"], 1) * 72 / fig.dpi
+        ax.plot(xs, ys, color="black", lw=width_pt, solid_capstyle="round")
     agents = int(trace.agent.max()) + 1 if len(trace) else 0
     for a in range(agents):
         sel = trace.agent == a

@@ -17,6 +17,40 @@ from cleansweep.records import MILESTONES, RunDir, RunDirError, Trace, load_clea
 
 __all__ = ["MILESTONES", "RunDir", "RunDirError", "load_run_dir", "load_trace", "recompute", "verify_run_dir"]
 
+def _edges(world: dict) -> list[tuple[tuple[float, float], tuple[float, float], float]]:
+    """Every wall segment (with half its thickness) and polygon side (with none) of a world.json."""
+    out = []
+    for w in world.get("walls", []):
+        pts = w["points"]
+        out += [(tuple(pts[k]), tuple(pts[k + 1]), w["thickness"] / 2) for k in range(len(pts) - 1)]
+    for poly in world.get("polygons", []):
+        pts = poly["points"]
+        out += [(tuple(pts[k]), tuple(pts[(k + 1) % len(pts)]), 0.0) for k in range(len(pts))]
+    return out
+
+
+def _segment_dist(X: np.ndarray, Y: np.ndarray, a, b) -> np.ndarray:
+    """Distance from every (X, Y) to the segment a-b."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    l2 = dx * dx + dy * dy
+    s = np.zeros_like(X) if l2 == 0 else np.clip(((X - a[0]) * dx + (Y - a[1]) * dy) / l2, 0.0, 1.0)
+    return np.hypot(a[0] + s * dx - X, a[1] + s * dy - Y)
+
+
+def _inside(X: np.ndarray, Y: np.ndarray, pts) -> np.ndarray:
+    """Even-odd test of every (X, Y) against a polygon."""
+    inside = np.zeros(X.shape, dtype=bool)
+    n = len(pts)
+    for i in range(n):
+        (xi, yi), (xj, yj) = pts[i], pts[i - 1]
+        if yi == yj:
+            continue
+        crosses = (yi > Y) != (yj > Y)
+        xc = (xj - xi) * (Y - yi) / (yj - yi) + xi
+        inside ^= crosses & (X < xc)
+    return inside
+
+
 def _dist2(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
     # the same operations, in the same order, as cleansweep_world::geometry::segment_dist2
     dx = bx - ax
@@ -86,6 +120,11 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     overlaps += int(((X < r - tol) | (Y < r - tol) | (X > W - r + tol) | (Y > H - r + tol)).sum())
     for o in world["obstacles"]:
         overlaps += int((np.hypot(X - o["x"], Y - o["y"]) < o["r"] + r - tol).sum())
+    # walls (polylines with a thickness) and solid polygons (WORLDS.md), as edges grown by the robot radius
+    for a, b, half in _edges(world):
+        overlaps += int((_segment_dist(X, Y, a, b) < half + r - tol).sum())
+    for poly in world.get("polygons", []):
+        overlaps += int(_inside(X, Y, poly["points"]).sum())
     for a in range(agents):
         for b in range(a + 1, agents):
             overlaps += int((np.hypot(X[:, a] - X[:, b], Y[:, a] - Y[:, b]) < 2 * r - tol).sum())

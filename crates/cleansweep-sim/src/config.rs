@@ -9,7 +9,7 @@ pub enum WorldSpec {
     /// The paper's room, generated from the run's seed.
     Paper,
     /// A given world.
-    Given { world: World },
+    Given { world: Box<World> },
 }
 
 /// The medium that explicit messages travel on (`broadcast_state`, `broadcast_goal`, `hear_team`).
@@ -177,7 +177,7 @@ impl RunConfig {
         match &self.world {
             WorldSpec::Paper => Ok(generate::paper_room(self.seed)),
             // a World is valid and indexed by construction (World::new is its only way in)
-            WorldSpec::Given { world } => Ok(world.clone()),
+            WorldSpec::Given { world } => Ok((**world).clone()),
         }
     }
 

@@ -18,7 +18,7 @@ fn peak_vm_kib() -> u64 {
 fn ten_thousand_agents_for_two_steps_stay_small() {
     let mut cfg = RunConfig::paper(1);
     cfg.world = WorldSpec::Given {
-        world: World::empty(400.0, 400.0).unwrap(),
+        world: Box::new(World::empty(400.0, 400.0).unwrap()),
     };
     cfg.agents = 10_000;
     cfg.max_steps = 2;

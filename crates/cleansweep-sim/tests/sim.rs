@@ -99,3 +99,58 @@ fn any_controller_drives_an_agent_and_is_recorded() {
         "one controller per agent"
     );
 }
+
+#[test]
+fn in_a_walled_world_robots_stay_out_of_walls_polygons_and_rooms_they_do_not_fit_into() {
+    use cleansweep_sim::WorldSpec;
+    use cleansweep_world::shape::{Polygon, Wall};
+    use cleansweep_world::World;
+    let world = World::with_solids(
+        30.0,
+        10.0,
+        vec![],
+        vec![
+            Wall {
+                points: vec![[10.0, 0.0], [10.0, 4.0]],
+                thickness: 0.3,
+            },
+            Wall {
+                points: vec![[10.0, 5.9], [10.0, 10.0]],
+                thickness: 0.3,
+            },
+            Wall {
+                points: vec![[20.0, 0.0], [20.0, 5.0]],
+                thickness: 0.3,
+            },
+            Wall {
+                points: vec![[20.0, 6.2], [20.0, 10.0]],
+                thickness: 0.3,
+            },
+        ],
+        vec![Polygon::from_box(2.0, 2.0, 5.0, 4.0)],
+    )
+    .unwrap();
+    let mut cfg = RunConfig::paper(4);
+    cfg.world = WorldSpec::Given {
+        world: Box::new(world.clone()),
+    };
+    cfg.starts = Some(vec![Vec2::new(1.0, 1.0)]);
+    cfg.max_steps = 4000;
+    let r = run(&cfg).unwrap();
+    assert!(r.summary.coverage > 0.3, "coverage {}", r.summary.coverage);
+    for row in &r.trace {
+        let p = Vec2::new(row.x, row.y);
+        assert!(world.robot_fits(p, 1e-9), "t = {}: overlap at {p:?}", row.t);
+        assert!(
+            p.x < 20.0,
+            "t = {}: in the room behind the narrow door at {p:?}",
+            row.t
+        );
+    }
+    let json = record::world_json(&r);
+    assert!(
+        json.contains("\"walls\"")
+            && json.contains("\"polygons\"")
+            && json.contains("\"thickness\": 0.3")
+    );
+}

@@ -41,6 +41,19 @@ fn segment_free(local: &[(Vec2, f64)], a: Vec2, b: Vec2) -> bool {
     })
 }
 
+/// Whether the robot's centre can go straight from `a` to `b` (at most a couple of units apart)
+/// without touching a circle of `local` or a wall's or polygon's edge.
+fn path_clear(world: &World, local: &[(Vec2, f64)], a: Vec2, b: Vec2) -> bool {
+    segment_free(local, a, b)
+        && (world.edges().is_empty()
+            || world
+                .near_edges(a, (b - a).norm() + world.robot_radius())
+                .all(|e| {
+                    let reach = e.half + world.robot_radius() - SLACK;
+                    e.dist2_to_segment(a, b) >= reach * reach
+                }))
+}
+
 impl Reach {
     /// Flood fill of the free space from every start, on a grid of spacing `h`.
     pub fn from_starts(world: &World, starts: &[Vec2], h: f64) -> Reach {
@@ -70,6 +83,41 @@ impl Reach {
                 }
             }
         }
+        // walls' and polygons' edges grown by the robot radius, and the polygons' insides
+        for e in world.edges() {
+            let g = e.half + rr;
+            let i0 = (((e.a.x.min(e.b.x) - g) / h).floor().max(0.0)) as usize;
+            let j0 = (((e.a.y.min(e.b.y) - g) / h).floor().max(0.0)) as usize;
+            let i1 = ((((e.a.x.max(e.b.x) + g) / h).ceil()) as usize).min(nx);
+            let j1 = ((((e.a.y.max(e.b.y) + g) / h).ceil()) as usize).min(ny);
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    if e.dist2(at(i, j)) < g * g {
+                        free[j * nx + i] = false;
+                    }
+                }
+            }
+        }
+        for poly in world.polygons() {
+            let xs = poly.points.iter().map(|p| p[0]);
+            let ys = poly.points.iter().map(|p| p[1]);
+            let (x0, x1) = (
+                xs.clone().fold(f64::INFINITY, f64::min),
+                xs.fold(f64::NEG_INFINITY, f64::max),
+            );
+            let (y0, y1) = (
+                ys.clone().fold(f64::INFINITY, f64::min),
+                ys.fold(f64::NEG_INFINITY, f64::max),
+            );
+            for j in ((y0 / h).floor().max(0.0) as usize)..(((y1 / h).ceil() as usize).min(ny)) {
+                for i in ((x0 / h).floor().max(0.0) as usize)..(((x1 / h).ceil() as usize).min(nx))
+                {
+                    if poly.contains(at(i, j)) {
+                        free[j * nx + i] = false;
+                    }
+                }
+            }
+        }
         let mut reach = Reach {
             h,
             nx,
@@ -84,7 +132,7 @@ impl Reach {
             let seeds: Vec<(usize, usize)> = reach.near(s).collect();
             for (i, j) in seeds {
                 let k = j * nx + i;
-                if reach.free[k] && !reach.mask[k] && segment_free(&local, s, at(i, j)) {
+                if reach.free[k] && !reach.mask[k] && path_clear(world, &local, s, at(i, j)) {
                     reach.mask[k] = true;
                     stack.push((i, j));
                 }
@@ -150,8 +198,30 @@ impl Reach {
         }
         self.near(p).any(|(i, j)| {
             let s = Vec2::new((i as f64 + 0.5) * self.h, (j as f64 + 0.5) * self.h);
-            self.mask[j * self.nx + i] && segment_free(local, p, s)
+            self.mask[j * self.nx + i] && path_clear(world, local, p, s)
         })
+    }
+
+    /// The reachable samples within `within` of `p`, in grid order.
+    fn samples_near(&self, p: Vec2, within: f64) -> Vec<Vec2> {
+        if self.everywhere {
+            return Vec::new();
+        }
+        let h = self.h;
+        let i0 = ((p.x - within) / h).floor().max(0.0) as usize;
+        let j0 = ((p.y - within) / h).floor().max(0.0) as usize;
+        let i1 = (((p.x + within) / h).ceil() as usize).min(self.nx);
+        let j1 = (((p.y + within) / h).ceil() as usize).min(self.ny);
+        let mut out = Vec::new();
+        for j in j0..j1 {
+            for i in i0..i1 {
+                let s = Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+                if self.mask[j * self.nx + i] && (s - p).norm() <= within {
+                    out.push(s);
+                }
+            }
+        }
+        out
     }
 
     /// Number of reachable samples and of free samples (equal when the free space is connected).
@@ -161,6 +231,15 @@ impl Reach {
             self.free.iter().filter(|m| **m).count(),
         )
     }
+}
+
+/// Whether a point lies inside a wall (within half its thickness of its line) or a solid polygon.
+pub fn inside_wall_or_polygon(world: &World, p: Vec2) -> bool {
+    !world.edges().is_empty()
+        && (world
+            .near_edges(p, 0.0)
+            .any(|e| e.half > 0.0 && e.dist2(p) <= e.half * e.half)
+            || world.inside_polygon(p))
 }
 
 /// The obstacles grown by the robot radius, as `(centre, grown radius)`, whose surface is within `within` of `p`.
@@ -203,6 +282,7 @@ impl Cleanable {
                     .near_x(c.x, c.x)
                     .iter()
                     .any(|o| (c - o.centre()).norm2() <= o.r * o.r)
+                    || inside_wall_or_polygon(world, c)
                 {
                     continue;
                 }
@@ -235,6 +315,27 @@ impl Cleanable {
                     for &(oc2, r2) in &near[k + 1..] {
                         cands.extend(circle_circle(oc, big_r, oc2, r2));
                     }
+                }
+                // walls' and polygons' edges: the nearest point of each grown edge, its grown ends'
+                // crossings with the box lines, and (their boundary pieces being lines too) the free
+                // samples of the reachability grid near the cell
+                if !world.edges().is_empty() {
+                    let rr = world.robot_radius();
+                    for e in world.near_edges(c, limit + rr) {
+                        let q = e.nearest(c);
+                        let d = c - q;
+                        if d.norm2() > 0.0 {
+                            cands.push(q + d.unit() * (e.half + rr));
+                        }
+                        for end in [e.a, e.b] {
+                            for (v, vertical) in
+                                [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)]
+                            {
+                                cands.extend(circle_axis_line(end, e.half + rr, v, vertical));
+                            }
+                        }
+                    }
+                    cands.extend(reach.samples_near(c, limit));
                 }
                 // nearest first; ties keep the earlier candidate, so the choice is deterministic
                 let mut order: Vec<(f64, usize)> = cands

@@ -16,6 +16,7 @@ pub mod dirt;
 pub mod generate;
 pub mod geometry;
 pub mod motion;
+pub mod shape;
 pub mod world;
 
 pub use dirt::DirtGrid;

@@ -8,6 +8,7 @@
 //! robot never overlaps anything (the pitfall list of `SCHEMAS.md`: stopping without sliding froze robots).
 
 use crate::geometry::{ray_circle_entry, Vec2};
+use crate::shape::Edge;
 use crate::world::World;
 
 /// How far from a surface a robot comes to rest after a contact.
@@ -24,6 +25,8 @@ pub struct Moved {
 
 enum Hit {
     Circle(Vec2, f64),
+    /// A wall's or polygon's edge, and the outward normal at the contact.
+    Edge(Edge, Vec2),
     Wall(Vec2),
 }
 
@@ -59,6 +62,13 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
             let big_r = o.r + rr;
             if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
                 consider(s, Hit::Circle(c, big_r));
+            }
+        }
+        if !world.edges().is_empty() {
+            for e in world.near_edges(p, reach) {
+                if let Some((s, n)) = e.entry(p, rem, rr) {
+                    consider(s, Hit::Edge(*e, n));
+                }
             }
         }
         for (k, &q) in others.iter().enumerate() {
@@ -105,6 +115,14 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
                 let n = (touch - c).unit();
                 // rest just outside the surface
                 p = c + n * (big_r + CONTACT_GAP);
+                n
+            }
+            Hit::Edge(e, n0) => {
+                // rest just outside the edge's capsule, on the normal through the contact
+                let q = e.nearest(touch);
+                let off = touch - q;
+                let n = if off.norm2() > 0.0 { off.unit() } else { n0 };
+                p = q + n * (e.half + rr + CONTACT_GAP);
                 n
             }
             Hit::Wall(n) => {
@@ -186,6 +204,86 @@ mod tests {
         );
         assert!(m.cut);
         assert!((m.end.x - 2.0).abs() < 1e-6);
+    }
+
+    /// Two rooms joined by a door in a thick wall, and a solid polygon in one of them.
+    fn walled() -> World {
+        use crate::shape::{Polygon, Wall};
+        World::with_solids(
+            12.0,
+            8.0,
+            vec![Circle {
+                x: 3.0,
+                y: 2.0,
+                r: 0.6,
+            }],
+            vec![
+                Wall {
+                    points: vec![[6.0, 0.0], [6.0, 3.0]],
+                    thickness: 0.3,
+                },
+                Wall {
+                    points: vec![[6.0, 4.6], [6.0, 8.0], [9.0, 8.0]],
+                    thickness: 0.3,
+                },
+            ],
+            vec![Polygon {
+                points: vec![[8.0, 2.0], [10.5, 2.5], [9.0, 5.0]],
+                kind: None,
+                fragile: true,
+            }],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn a_wall_stops_a_robot_at_its_surface_and_lets_it_slide() {
+        let w = walled();
+        let m = advance(&w, &[], Vec2::new(5.0, 1.0), Vec2::new(1.0, 0.0));
+        assert!(m.cut);
+        assert!((m.end.x - (6.0 - 0.15 - 0.5)).abs() < 1e-6, "{:?}", m.end);
+        // obliquely: it slides along the wall, never into it
+        let m = advance(&w, &[], Vec2::new(5.2, 1.0), Vec2::new(0.6, 0.8));
+        assert!(
+            m.cut && m.end.x <= 6.0 - 0.65 + 1e-9 && m.end.y > 1.5,
+            "{:?}",
+            m.end
+        );
+        // through the door: no contact
+        let m = advance(&w, &[], Vec2::new(5.4, 3.8), Vec2::new(1.0, 0.0));
+        assert!(!m.cut && (m.end.x - 6.4).abs() < 1e-12);
+        assert!(
+            !w.robot_fits(Vec2::new(9.0, 3.0), 0.0),
+            "inside the polygon"
+        );
+        assert!(
+            !w.robot_fits(Vec2::new(6.5, 1.0), 0.0),
+            "overlapping the wall"
+        );
+    }
+
+    proptest! {
+        /// In rooms with walls and a polygon, a robot moved anyhow never comes nearer to a wall than its
+        /// radius plus half the thickness, to a polygon or circle than its radius, at any resting point,
+        /// and passes from one room to the other only through the door.
+        #[test]
+        fn never_overlaps_walls_or_polygons(x in 0.5f64..11.5, y in 0.5f64..7.5, a in 0.0f64..6.3, steps in 1usize..150) {
+            let w = walled();
+            prop_assume!(w.robot_fits(Vec2::new(x, y), 0.0));
+            let mut p = Vec2::new(x, y);
+            for k in 0..steps {
+                let dir = Vec2::from_angle(a + k as f64 * 0.61) * (0.3 + (k % 3) as f64 * 0.35);
+                let m = advance(&w, &[], p, dir);
+                prop_assert!(w.robot_fits(m.end, 1e-9), "overlap at {:?} from {:?}", m.end, p);
+                // it changes sides of the dividing wall only through the door (y in 3.0 to 4.6, and a
+                // move is at most one unit long)
+                if (p.x - 6.0).signum() != (m.end.x - 6.0).signum() {
+                    prop_assert!(p.y > 2.65 && p.y < 4.95 && m.end.y > 2.65 && m.end.y < 4.95, "crossed the wall: {:?} -> {:?}", p, m.end);
+                }
+                prop_assert!((m.end - p).norm() <= dir.norm() + 1e-9);
+                p = m.end;
+            }
+        }
     }
 
     proptest! {

@@ -2,6 +2,7 @@
 //! body constants of `SIMULATION.md` (radius 0.5, swath 1.0, maximum speed 1.0 unit per time unit).
 
 use crate::geometry::Vec2;
+use crate::shape::{Edge, Polygon, Wall};
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle.
@@ -55,6 +56,13 @@ pub struct World {
     swath_width: f64,
     max_speed: f64,
     obstacles: Vec<Circle>,
+    walls: Vec<Wall>,
+    polygons: Vec<Polygon>,
+    /// The walls' and polygons' edges ([`crate::shape`]), and per unit square the indices of those
+    /// within [`LOCAL_REACH`] of it (`edge_start[k]..edge_start[k + 1]` indexes `edge_local`).
+    edges: Vec<Edge>,
+    edge_start: Vec<u32>,
+    edge_local: Vec<u32>,
     /// The obstacles sorted by centre `x`, for range queries ([`World::near_x`]).
     by_x: Vec<Circle>,
     r_max: f64,
@@ -79,6 +87,10 @@ pub struct WorldData {
     #[serde(default = "max_speed")]
     pub max_speed: f64,
     pub obstacles: Vec<Circle>,
+    #[serde(default)]
+    pub walls: Vec<Wall>,
+    #[serde(default)]
+    pub polygons: Vec<Polygon>,
 }
 
 fn one() -> f64 {
@@ -110,7 +122,7 @@ impl TryFrom<WorldData> for World {
                 )));
             }
         }
-        World::new(d.width, d.height, d.obstacles)
+        World::with_solids(d.width, d.height, d.obstacles, d.walls, d.polygons)
     }
 }
 
@@ -124,6 +136,8 @@ impl From<World> for WorldData {
             swath_width: w.swath_width,
             max_speed: w.max_speed,
             obstacles: w.obstacles,
+            walls: w.walls,
+            polygons: w.polygons,
         }
     }
 }
@@ -144,6 +158,17 @@ impl World {
 
     /// A room with the given obstacles, checked.
     pub fn new(width: f64, height: f64, obstacles: Vec<Circle>) -> Result<World, WorldError> {
+        World::with_solids(width, height, obstacles, Vec::new(), Vec::new())
+    }
+
+    /// A room with circles, thick walls and solid polygons, checked and indexed.
+    pub fn with_solids(
+        width: f64,
+        height: f64,
+        obstacles: Vec<Circle>,
+        walls: Vec<Wall>,
+        polygons: Vec<Polygon>,
+    ) -> Result<World, WorldError> {
         let mut w = World {
             width,
             height,
@@ -156,6 +181,11 @@ impl World {
             local_start: Vec::new(),
             local: Vec::new(),
             obstacles,
+            edges: crate::shape::edges_of(&walls, &polygons),
+            walls,
+            polygons,
+            edge_start: Vec::new(),
+            edge_local: Vec::new(),
         };
         w.validate()?;
         w.by_x = w.obstacles.clone();
@@ -163,6 +193,7 @@ impl World {
             .sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
         w.r_max = w.obstacles.iter().map(|o| o.r).fold(0.0, f64::max);
         w.build_local();
+        w.build_edge_index();
         Ok(w)
     }
 
@@ -201,6 +232,91 @@ impl World {
     pub fn obstacles(&self) -> &[Circle] {
         &self.obstacles
     }
+    /// The thick walls.
+    #[inline]
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+    /// The solid polygons.
+    #[inline]
+    pub fn polygons(&self) -> &[Polygon] {
+        &self.polygons
+    }
+    /// Every edge of the walls and polygons.
+    #[inline]
+    pub fn edges(&self) -> &[Edge] {
+        &self.edges
+    }
+
+    /// The edges whose surface may lie within `reach` of `p`: the short list of `p`'s unit square
+    /// for `reach <= LOCAL_REACH`, else every edge whose box comes that near.
+    pub fn near_edges(&self, p: Vec2, reach: f64) -> impl Iterator<Item = &Edge> + '_ {
+        let local = reach <= LOCAL_REACH
+            && p.x >= 0.0
+            && p.y >= 0.0
+            && p.x < self.width
+            && p.y < self.height
+            && !self.edge_start.is_empty();
+        let (a, b) = if local {
+            let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+            (self.edge_start[k] as usize, self.edge_start[k + 1] as usize)
+        } else {
+            (0, 0)
+        };
+        let listed = self.edge_local[a..b]
+            .iter()
+            .map(|&i| &self.edges[i as usize]);
+        let all = self.edges.iter().filter(move |e| {
+            let g = reach + e.half;
+            p.x >= e.a.x.min(e.b.x) - g
+                && p.x <= e.a.x.max(e.b.x) + g
+                && p.y >= e.a.y.min(e.b.y) - g
+                && p.y <= e.a.y.max(e.b.y) + g
+        });
+        let (listed, all) = if local {
+            (Some(listed), None)
+        } else {
+            (None, Some(all))
+        };
+        listed
+            .into_iter()
+            .flatten()
+            .chain(all.into_iter().flatten())
+    }
+
+    /// Whether `p` is inside a solid polygon.
+    pub fn inside_polygon(&self, p: Vec2) -> bool {
+        self.polygons.iter().any(|poly| poly.contains(p))
+    }
+
+    fn build_edge_index(&mut self) {
+        let (nx, ny) = self.cells();
+        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
+        for (k, e) in self.edges.iter().enumerate() {
+            let g = e.half + LOCAL_REACH;
+            let i0 = ((e.a.x.min(e.b.x) - g).floor().max(0.0) as usize).min(nx);
+            let i1 = ((e.a.x.max(e.b.x) + g).ceil().max(0.0) as usize).min(nx);
+            let j0 = ((e.a.y.min(e.b.y) - g).floor().max(0.0) as usize).min(ny);
+            let j1 = ((e.a.y.max(e.b.y) + g).ceil().max(0.0) as usize).min(ny);
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    // the square's centre within g + half its diagonal of the segment
+                    let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                    let reach = g + std::f64::consts::FRAC_1_SQRT_2;
+                    if e.dist2(c) <= reach * reach {
+                        lists[j * nx + i].push(k as u32);
+                    }
+                }
+            }
+        }
+        self.edge_start = Vec::with_capacity(nx * ny + 1);
+        self.edge_local.clear();
+        for l in &lists {
+            self.edge_start.push(self.edge_local.len() as u32);
+            self.edge_local.extend_from_slice(l);
+        }
+        self.edge_start.push(self.edge_local.len() as u32);
+    }
 
     fn validate(&self) -> Result<(), WorldError> {
         for (field, v) in [("width", self.width), ("height", self.height)] {
@@ -228,6 +344,46 @@ impl World {
             }
             if o.x < 0.0 || o.y < 0.0 || o.x > self.width || o.y > self.height {
                 return Err(bad("has its centre outside the room"));
+            }
+        }
+        let inside = |p: &[f64; 2]| {
+            p[0].is_finite()
+                && p[1].is_finite()
+                && (0.0..=self.width).contains(&p[0])
+                && (0.0..=self.height).contains(&p[1])
+        };
+        for (k, w) in self.walls.iter().enumerate() {
+            if w.points.len() < 2 {
+                return Err(WorldError::Other(format!(
+                    "wall {k} has {} point(s); a wall needs at least two",
+                    w.points.len()
+                )));
+            }
+            if let Some(p) = w.points.iter().find(|p| !inside(p)) {
+                return Err(WorldError::Other(format!(
+                    "wall {k} has the point ({}, {}) outside the room",
+                    p[0], p[1]
+                )));
+            }
+            if !(w.thickness.is_finite() && w.thickness > 0.0 && w.thickness <= 10.0) {
+                return Err(WorldError::Other(format!(
+                    "wall {k} has thickness {}; it must be in (0, 10]",
+                    w.thickness
+                )));
+            }
+        }
+        for (k, poly) in self.polygons.iter().enumerate() {
+            if poly.points.len() < 3 {
+                return Err(WorldError::Other(format!(
+                    "polygon {k} has {} point(s); a polygon needs at least three",
+                    poly.points.len()
+                )));
+            }
+            if let Some(p) = poly.points.iter().find(|p| !inside(p)) {
+                return Err(WorldError::Other(format!(
+                    "polygon {k} has the point ({}, {}) outside the room",
+                    p[0], p[1]
+                )));
             }
         }
         Ok(())
@@ -314,7 +470,11 @@ impl World {
         self.near(p, rr).iter().all(|o| {
             let reach = o.r + rr - slack;
             (p - o.centre()).norm2() >= reach * reach
-        })
+        }) && (self.edges.is_empty()
+            || self.near_edges(p, rr).all(|e| {
+                let reach = e.half + rr - slack;
+                e.dist2(p) >= reach * reach
+            }) && !self.inside_polygon(p))
     }
 
     /// Fraction of the room's area covered by the union of the obstacles, measured on a

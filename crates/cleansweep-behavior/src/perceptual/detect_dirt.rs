@@ -64,6 +64,10 @@ fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
             let reach = o.r + rr - 1e-6;
             segment_dist2(from, to, o.centre()) >= reach * reach
         })
+        && s.world.near_edges(from, (to - from).norm() + rr).all(|e| {
+            let reach = e.half + rr - 1e-6;
+            e.dist2_to_segment(from, to) >= reach * reach
+        })
 }
 
 /// The nearest dirty, not ignored (and, if asked, visible) cell within range, by squared centre

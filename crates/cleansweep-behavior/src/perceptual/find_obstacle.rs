@@ -47,6 +47,23 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
             });
         }
     }
+    // a wall's or polygon's edge is sensed like a wall, at its nearest point
+    if !w.edges().is_empty() {
+        for e in w.near_edges(p, range + rr) {
+            let q = e.nearest(p);
+            let d = q - p;
+            let dist = d.norm();
+            let grown = e.half + rr;
+            if dist - grown <= range && dist > 0.0 {
+                out.obstacles.push(Obstacle {
+                    dir: d.unit(),
+                    dist,
+                    grown_radius: grown,
+                    wall: true,
+                });
+            }
+        }
+    }
     let mut push_circle = |c: Vec2, grown: f64| {
         let d = c - p;
         let dist = d.norm();

@@ -47,6 +47,13 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
             frac = frac.min(f);
         }
     }
+    if !w.edges().is_empty() {
+        for e in w.near_edges(p, len + w.robot_radius()) {
+            if let Some((f, _)) = e.entry(p, d, w.robot_radius()) {
+                frac = frac.min(f);
+            }
+        }
+    }
     let (lo, hi) = w.centre_box();
     for (pv, dv, l, h) in [(p.x, d.x, lo.x, hi.x), (p.y, d.y, lo.y, hi.y)] {
         if pv + dv > h && dv > 0.0 {

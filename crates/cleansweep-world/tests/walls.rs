@@ -1,0 +1,91 @@
+//! Walls and polygons in the world: what is cleanable (not inside a solid, reachable through doors the
+//! robot fits through) and where each cell is cleaned from.
+
+use cleansweep_world::cleanable::{Cleanable, CLEANABLE_TOLERANCE};
+use cleansweep_world::shape::{Polygon, Wall};
+use cleansweep_world::{Circle, Vec2, World};
+
+/// Three rooms side by side: a door 1.9 wide between the first two (the robot, 1 wide, fits through
+/// its 1.6 clear of the wall ends' thickness) and one 1.2 wide between the second and the third (0.9
+/// clear: it does not); a table and a chair leg in the first.
+fn flat() -> World {
+    World::with_solids(
+        30.0,
+        10.0,
+        vec![Circle {
+            x: 4.0,
+            y: 7.0,
+            r: 0.3,
+        }],
+        vec![
+            Wall {
+                points: vec![[10.0, 0.0], [10.0, 4.0]],
+                thickness: 0.3,
+            },
+            Wall {
+                points: vec![[10.0, 5.9], [10.0, 10.0]],
+                thickness: 0.3,
+            },
+            Wall {
+                points: vec![[20.0, 0.0], [20.0, 5.0]],
+                thickness: 0.3,
+            },
+            Wall {
+                points: vec![[20.0, 6.2], [20.0, 10.0]],
+                thickness: 0.3,
+            },
+        ],
+        vec![Polygon::from_box(2.0, 2.0, 5.0, 4.0)],
+    )
+    .unwrap()
+}
+
+#[test]
+fn cleanable_cells_are_outside_solids_and_reachable_through_doors_that_fit() {
+    let w = flat();
+    let c = Cleanable::compute(&w, &[Vec2::new(1.0, 1.0)]);
+    assert!(!c.is_cleanable(3, 3), "under the table top");
+    assert!(
+        c.is_cleanable(0, 0) && c.is_cleanable(15, 5),
+        "the first two rooms"
+    );
+    for j in 0..10 {
+        for i in 21..30 {
+            assert!(
+                !c.is_cleanable(i, j),
+                "cell ({i}, {j}) is behind a door narrower than the robot"
+            );
+        }
+    }
+    // every approach point is a place the robot fits, within the tolerance of its cell's centre
+    let limit = w.swath_width() / 2.0 - CLEANABLE_TOLERANCE;
+    let mut n = 0;
+    for j in 0..10 {
+        for i in 0..30 {
+            if let Some(p) = c.approach[j * 30 + i] {
+                n += 1;
+                assert!(w.robot_fits(p, 1e-9), "approach {p:?} of cell ({i}, {j})");
+                assert!((p - Vec2::new(i as f64 + 0.5, j as f64 + 0.5)).norm() <= limit + 1e-12);
+            }
+        }
+    }
+    // two rooms of 10 x 10 less the table (6 cells) and the cells along the walls
+    assert!((150..=200).contains(&n), "{n} cleanable cells");
+}
+
+#[test]
+fn a_world_with_walls_comes_back_through_serde_whole() {
+    let w = flat();
+    let back: World = serde_json::from_str(&serde_json::to_string(&w).unwrap()).unwrap();
+    assert_eq!(back, w);
+    assert_eq!(back.edges().len(), w.edges().len());
+    assert!(
+        !back.robot_fits(Vec2::new(10.3, 2.0), 0.0),
+        "the wall is still there"
+    );
+    let bad = r#"{"width": 10, "height": 10, "obstacles": [], "walls": [{"points": [[1, 1]], "thickness": 0.3}]}"#;
+    assert!(serde_json::from_str::<World>(bad)
+        .unwrap_err()
+        .to_string()
+        .contains("at least two"));
+}
