@@ -121,8 +121,8 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     for o in world["obstacles"]:
         overlaps += int((np.hypot(X - o["x"], Y - o["y"]) < o["r"] + r - tol).sum())
     # walls (polylines with a thickness) and solid polygons (WORLDS.md), as edges grown by the robot radius
-    for a, b, half in _edges(world):
-        overlaps += int((_segment_dist(X, Y, a, b) < half + r - tol).sum())
+    for ea, eb, half in _edges(world):
+        overlaps += int((_segment_dist(X, Y, ea, eb) < half + r - tol).sum())
     for poly in world.get("polygons", []):
         overlaps += int(_inside(X, Y, poly["points"]).sum())
     for a in range(agents):
