@@ -15,6 +15,7 @@ from cleansweep.api import Run, run, run_batch
 from cleansweep.builder import Behavior, Builder, Node, vacuum_task
 from cleansweep.language import BehaviorFileError, check_behavior, format_behavior, load_behavior, parse_behavior
 from cleansweep.registry import operators, schemas, task_parameters
+from cleansweep.worlds import World, WorldFileError, check_world, load_world, parse_world
 
 __version__ = "0.1.0"
 
@@ -27,12 +28,17 @@ __all__ = [
     "ConfigError",
     "Node",
     "Run",
+    "World",
     "WorldError",
+    "WorldFileError",
     "check_behavior",
+    "check_world",
     "format_behavior",
     "load_behavior",
+    "load_world",
     "operators",
     "parse_behavior",
+    "parse_world",
     "run",
     "run_batch",
     "schemas",

@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from cleansweep import _core
 from cleansweep._core import ConfigError
 from cleansweep.builder import Behavior, _dotted
 from cleansweep.records import Trace
+
+if TYPE_CHECKING:
+    from cleansweep.worlds import World
 
 # the engine's limits (one source: the Rust constants)
 LIMITS = _core.limits()
@@ -29,9 +33,21 @@ def _int(name: str, v, lo: int, hi: int) -> int:
     return int(v)
 
 
-def _check(world: str, agents, seed, max_steps) -> tuple[int, int, int]:
-    if world not in WORLDS:
-        raise ConfigError(f"unknown world `{world}` (worlds: {', '.join(WORLDS)})")
+def _world(world) -> Any:
+    """The engine's world for `world`: None for the paper's room, else a world file's (a path or a loaded one)."""
+    from cleansweep.worlds import World, load_world
+
+    if isinstance(world, World):
+        return world.raw
+    if isinstance(world, str) and world in WORLDS:
+        return None
+    if isinstance(world, (str, Path)) and (Path(world).suffix == ".toml" or Path(world).exists()):
+        return load_world(world).raw
+    raise ConfigError(f"unknown world `{world}` (worlds: {', '.join(WORLDS)}, or a world file's path)")
+
+
+def _check(world, agents, seed, max_steps) -> tuple[int, int, int]:
+    _world(world)
     return (
         _int("agents", agents, 1, MAX_AGENTS),
         _int("seed", seed, 0, MAX_SEED),
@@ -119,7 +135,7 @@ def _comm(comm: Mapping[str, float] | None) -> dict[str, float]:
 
 
 def run(
-    world: str = "paper",
+    world: str | Path | World = "paper",
     agents: int = 1,
     seed: int = 0,
     max_steps: int = 100_000,
@@ -145,7 +161,7 @@ def run(
 
 
 def run_args(
-    world: str = "paper",
+    world: str | Path | World = "paper",
     agents: int = 1,
     seed: int = 0,
     max_steps: int = 100_000,
@@ -168,6 +184,7 @@ def run_args(
         except (TypeError, ValueError):
             raise ConfigError("starts must be a list of (x, y) pairs") from None
     return {
+        "world": _world(world),
         "seed": seed, "agents": agents, "max_steps": max_steps, "behavior": one, "preset": preset,
         "params": _dotted(params), "team": team, "starts": start_points, "comm": _comm(comm),
         "record_trace": record_trace, "record_goals": record_goals, "record_vectors": record_vectors,
@@ -176,7 +193,7 @@ def run_args(
 
 def run_batch(
     seeds: Sequence[int],
-    world: str = "paper",
+    world: str | Path | World = "paper",
     agents: int = 1,
     max_steps: int = 100_000,
     behavior: BehaviorLike | Sequence[BehaviorLike] | None = None,

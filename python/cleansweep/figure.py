@@ -32,16 +32,17 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
 def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: int | None = None, dpi: int = 120) -> Path:
     """Draw the run (up to time ``until`` if given) into ``out`` (PNG)."""
     w, h = world["width"], world["height"]
-    fig, ax = plt.subplots(figsize=(6.4, 6.9), dpi=dpi)
+    # the paper's square room is 6.4 x 6.9 inches (room and title); other rooms keep their aspect
+    fig, ax = plt.subplots(figsize=(6.4, 0.5 + 6.4 * min(max(h / w, 0.25), 4.0)), dpi=dpi)
     ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, color="black"))
     for o in world["obstacles"]:
         ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
     for poly in world.get("polygons", []):
         ax.add_patch(MplPolygon(poly["points"], closed=True, color="black", lw=0))
-    for w in world.get("walls", []):
-        xs, ys = zip(*w["points"])
+    for wall in world.get("walls", []):
+        xs, ys = zip(*wall["points"])
         # a wall's thickness in data units, as a line width in points
-        width_pt = w["thickness"] * ax.get_window_extent().width / max(world["width"], 1) * 72 / fig.dpi
+        width_pt = wall["thickness"] * ax.get_window_extent().width / max(world["width"], 1) * 72 / fig.dpi
         ax.plot(xs, ys, color="black", lw=width_pt, solid_capstyle="round")
     agents = int(trace.agent.max()) + 1 if len(trace) else 0
     for a in range(agents):

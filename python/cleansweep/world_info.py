@@ -5,11 +5,10 @@ from __future__ import annotations
 import json
 
 
-def paper_world(seed: int) -> dict:
-    """The paper's room for `seed`, as world.json describes it (obstacles, size)."""
+def world_of(args: dict) -> dict:
+    """The world that the run `args` (see ``cleansweep.api.run_args``) will run in, as world.json describes it."""
     from cleansweep import _core
-    from cleansweep.api import run_args
 
-    r = _core.run(run_args(seed=seed, max_steps=1, record_trace=False))
+    r = _core.run({**args, "max_steps": 1, "record_trace": False})
     w = json.loads(r.world_json())
-    return {"width": w["width"], "height": w["height"], "obstacles": w["obstacles"]}
+    return {k: w[k] for k in ("width", "height", "obstacles", "walls", "polygons")}

@@ -9,12 +9,14 @@
 //! - [`run`]: one run described by [`run::RunArgs`], batches, the finished run's records.
 //! - [`live`]: a run in a background thread, watched as it goes.
 //! - [`registry`]: the registry, the task's parameters, the limits, the one "did you mean".
+//! - [`world`]: world files, read with compiler-style diagnostics.
 
 mod behavior;
 mod errors;
 mod live;
 mod registry;
 mod run;
+mod world;
 
 use pyo3::prelude::*;
 
@@ -43,6 +45,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(registry::task_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(registry::suggest, m)?)?;
     m.add_function(wrap_pyfunction!(registry::limits, m)?)?;
+    m.add_class::<world::PyWorld>()?;
+    m.add_function(wrap_pyfunction!(world::compile_world, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

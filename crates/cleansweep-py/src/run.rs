@@ -3,6 +3,7 @@
 
 use crate::behavior::{task_params, PyBehavior};
 use crate::errors::{config_err, ConfigError};
+use crate::world::PyWorld;
 use cleansweep_sim::batch::run_many;
 use cleansweep_sim::{record, BehaviorSpec, RunConfig};
 use numpy::{IntoPyArray, PyArray1};
@@ -29,6 +30,8 @@ pub struct RunArgs {
     pub record_trace: bool,
     pub record_goals: bool,
     pub record_vectors: bool,
+    /// A world from a world file (None: the paper's room from the seed).
+    pub world: Option<PyWorld>,
 }
 
 impl RunArgs {
@@ -51,6 +54,22 @@ impl RunArgs {
         keys.sort_by(|a, b| a.0.cmp(b.0));
         for (k, v) in keys {
             cfg.comm.set(k, *v).map_err(config_err)?;
+        }
+        if let Some(w) = &self.world {
+            cfg.world = cleansweep_sim::WorldSpec::Given {
+                world: Box::new(w.world.clone()),
+            };
+            let given = &w.file.starts;
+            if cfg.starts.is_none() && !given.is_empty() {
+                if given.len() < self.agents {
+                    return Err(ConfigError::new_err(format!(
+                        "the world file gives {} start(s) for {} agents: add [[start]] tables, or give --start for each agent",
+                        given.len(),
+                        self.agents
+                    )));
+                }
+                cfg.starts = Some(given.iter().take(self.agents).map(|s| s.at).collect());
+            }
         }
         cfg.record_trace = self.record_trace;
         cfg.record_goals = self.record_goals;

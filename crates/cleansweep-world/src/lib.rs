@@ -13,12 +13,15 @@
 
 pub mod cleanable;
 pub mod dirt;
+pub mod file;
 pub mod generate;
 pub mod geometry;
 pub mod motion;
 pub mod shape;
+mod suggest;
 pub mod world;
 
 pub use dirt::DirtGrid;
 pub use geometry::Vec2;
+pub use suggest::suggest;
 pub use world::{Circle, World, WorldData, WorldError};

@@ -20,7 +20,7 @@ def add_parser(sub) -> None:
     r.add_argument("--seed", type=nonneg_int("--seed"), default=0, help="the run's seed: the room and every random draw (default 0)")
     r.add_argument("--agents", type=nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
     r.add_argument("--max-steps", type=nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
-    r.add_argument("--world", default="paper", help="the world (default: paper)")
+    r.add_argument("--world", default="paper", metavar="paper|FILE", help="the world: `paper` (the paper's room, from the seed; default) or a world file (TOML, docs/worlds.md)")
     r.add_argument("--behavior", metavar="NAME|FILE", action="append", help=(
         "a bundled behavior by name (see `cleansweep behaviors`) or a behavior file (default: vacuum, the paper's task); "
         "give it once for all agents or once per agent"))
@@ -152,7 +152,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     from cleansweep import _core
     from cleansweep.api import Run, run_args
     from cleansweep.viewer.live import serve_live, stop
-    from cleansweep.world_info import paper_world
+    from cleansweep.world_info import world_of
 
     def _stop(signum, frame):
         raise KeyboardInterrupt
@@ -163,7 +163,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     signal.signal(signal.SIGTERM, _stop)
     args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm)
     live = _core.run_live(args)
-    srv, url, state = serve_live(live, paper_world(args["seed"]), args["seed"], args["max_steps"], port=a.port)
+    srv, url, state = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
     print(f"live: {url} (Ctrl-C to stop)", flush=True)
     if not a.no_open:
         threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()

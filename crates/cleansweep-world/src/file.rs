@@ -1,0 +1,705 @@
+//! The world file (WORLDS.md, TOML, `format = 1`): size, thick walls, solid circles, boxes and
+//! polygons, regions and starts, read with every problem found at once, each with the byte span of
+//! what is wrong (the caller turns spans into `path:line:column` and renders them).
+//!
+//! ```
+//! let w = cleansweep_world::file::parse("format = 1\nwidth = 12\nheight = 8\n[[wall]]\npoints = [[6, 0], [6, 3]]\n").unwrap();
+//! assert_eq!(w.world().unwrap().walls().len(), 1);
+//! ```
+
+use crate::shape::{Polygon, Wall};
+use crate::{suggest, Circle, Vec2, World, WorldError};
+use std::ops::Range;
+use toml_edit::{Document, Item, Table, Value};
+
+/// One problem in a world file: where, what, and how to fix it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FileError {
+    pub code: &'static str,
+    pub span: Range<usize>,
+    pub message: String,
+    pub hint: Option<String>,
+}
+
+/// Every code a world file error can have, with its meaning.
+pub const CODES: &[(&str, &str)] = &[
+    ("W001", "not valid TOML"),
+    ("W002", "unknown key or table"),
+    ("W003", "a value of the wrong type or out of range"),
+    ("W004", "a required key is missing"),
+    (
+        "W005",
+        "the geometry is invalid (outside the room, too few points, a start inside a solid)",
+    ),
+];
+
+/// A named area of a world (its `kind` is what region-sensing schemas report).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Region {
+    pub name: String,
+    pub kind: String,
+    pub points: Vec<[f64; 2]>,
+}
+
+/// A start position from the file (`heading` in radians, when given).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Start {
+    pub at: Vec2,
+    pub heading: Option<f64>,
+}
+
+/// What a world file describes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldFile {
+    pub name: Option<String>,
+    pub width: f64,
+    pub height: f64,
+    pub metres_per_unit: f64,
+    pub seconds_per_time_unit: f64,
+    pub circles: Vec<Circle>,
+    pub walls: Vec<Wall>,
+    pub polygons: Vec<Polygon>,
+    pub regions: Vec<Region>,
+    pub starts: Vec<Start>,
+}
+
+impl WorldFile {
+    /// The world it describes, checked and indexed.
+    pub fn world(&self) -> Result<World, WorldError> {
+        World::with_solids(
+            self.width,
+            self.height,
+            self.circles.clone(),
+            self.walls.clone(),
+            self.polygons.clone(),
+        )
+    }
+}
+
+const TOP: &[&str] = &[
+    "format",
+    "name",
+    "width",
+    "height",
+    "metres_per_unit",
+    "seconds_per_time_unit",
+    "wall",
+    "obstacle",
+    "region",
+    "start",
+];
+
+struct Reader<'a> {
+    errors: Vec<FileError>,
+    whole: Range<usize>,
+    _src: &'a str,
+}
+
+impl Reader<'_> {
+    fn err(
+        &mut self,
+        code: &'static str,
+        span: Option<Range<usize>>,
+        message: String,
+        hint: Option<String>,
+    ) {
+        let span = span.unwrap_or_else(|| self.whole.clone());
+        self.errors.push(FileError {
+            code,
+            span,
+            message,
+            hint,
+        });
+    }
+
+    /// The keys of `t` that are not in `known` are errors, with a "did you mean".
+    fn unknown_keys(&mut self, t: &Table, known: &[&str], what: &str) {
+        for (k, _) in t.iter() {
+            if !known.contains(&k) {
+                let span = t.key(k).and_then(|key| key.span());
+                let hint = suggest(k, known.iter().copied())
+                    .map(|s| format!("did you mean `{s}`?"))
+                    .or_else(|| Some(format!("{what} takes {}", known.join(", "))));
+                self.err("W002", span, format!("unknown key `{k}` in {what}"), hint);
+            }
+        }
+    }
+
+    fn number(&mut self, t: &Table, key: &str, what: &str) -> Option<(f64, Option<Range<usize>>)> {
+        let item = t.get(key)?;
+        let span = item.span();
+        match item.as_value() {
+            Some(Value::Integer(i)) => Some((*i.value() as f64, span)),
+            Some(Value::Float(f)) if f.value().is_finite() => Some((*f.value(), span)),
+            _ => {
+                self.err(
+                    "W003",
+                    span,
+                    format!("`{key}` in {what} must be a number"),
+                    None,
+                );
+                None
+            }
+        }
+    }
+
+    fn required_number(
+        &mut self,
+        t: &Table,
+        key: &str,
+        what: &str,
+        table_span: Option<Range<usize>>,
+    ) -> Option<(f64, Option<Range<usize>>)> {
+        if t.get(key).is_none() {
+            self.err("W004", table_span, format!("{what} needs `{key}`"), None);
+            return None;
+        }
+        self.number(t, key, what)
+    }
+
+    fn string(&mut self, t: &Table, key: &str, what: &str) -> Option<String> {
+        let item = t.get(key)?;
+        match item.as_str() {
+            Some(s) => Some(s.to_string()),
+            None => {
+                self.err(
+                    "W003",
+                    item.span(),
+                    format!("`{key}` in {what} must be a string"),
+                    None,
+                );
+                None
+            }
+        }
+    }
+
+    fn boolean(&mut self, t: &Table, key: &str, what: &str) -> Option<bool> {
+        let item = t.get(key)?;
+        match item.as_bool() {
+            Some(b) => Some(b),
+            None => {
+                self.err(
+                    "W003",
+                    item.span(),
+                    format!("`{key}` in {what} must be true or false"),
+                    None,
+                );
+                None
+            }
+        }
+    }
+
+    /// A list of `[x, y]` points.
+    fn points(&mut self, item: &Item, key: &str, what: &str, min: usize) -> Option<Vec<[f64; 2]>> {
+        let span = item.span();
+        let Some(arr) = item.as_array() else {
+            self.err(
+                "W003",
+                span,
+                format!("`{key}` in {what} must be a list of [x, y] points"),
+                Some(format!("{key} = [[1, 2], [3, 4]]")),
+            );
+            return None;
+        };
+        let mut out = Vec::new();
+        for v in arr.iter() {
+            match v
+                .as_array()
+                .map(|p| p.iter().map(num).collect::<Option<Vec<f64>>>())
+            {
+                Some(Some(p)) if p.len() == 2 => out.push([p[0], p[1]]),
+                _ => {
+                    self.err(
+                        "W003",
+                        v.span(),
+                        format!("a point of `{key}` in {what} must be [x, y], two numbers"),
+                        None,
+                    );
+                    return None;
+                }
+            }
+        }
+        if out.len() < min {
+            self.err(
+                "W005",
+                span,
+                format!(
+                    "`{key}` in {what} has {} point(s); it needs at least {min}",
+                    out.len()
+                ),
+                None,
+            );
+            return None;
+        }
+        Some(out)
+    }
+
+    /// `[a, b, ...]`: exactly `n` numbers.
+    fn numbers(
+        &mut self,
+        item: &Item,
+        key: &str,
+        what: &str,
+        n: usize,
+        form: &str,
+    ) -> Option<Vec<f64>> {
+        let got = item
+            .as_array()
+            .map(|a| a.iter().map(num).collect::<Option<Vec<f64>>>());
+        match got {
+            Some(Some(v)) if v.len() == n => Some(v),
+            _ => {
+                self.err(
+                    "W003",
+                    item.span(),
+                    format!("`{key}` in {what} must be {form}"),
+                    None,
+                );
+                None
+            }
+        }
+    }
+
+    fn tables<'t>(&mut self, doc: &'t Table, key: &str) -> Vec<(usize, &'t Table)> {
+        match doc.get(key) {
+            None => Vec::new(),
+            Some(Item::ArrayOfTables(a)) => a.iter().enumerate().collect(),
+            Some(other) => {
+                self.err(
+                    "W003",
+                    other.span(),
+                    format!("`{key}` must be a list of tables: [[{key}]]"),
+                    Some(format!("write each one as [[{key}]] followed by its keys")),
+                );
+                Vec::new()
+            }
+        }
+    }
+}
+
+fn num(v: &Value) -> Option<f64> {
+    match v {
+        Value::Integer(i) => Some(*i.value() as f64),
+        Value::Float(f) if f.value().is_finite() => Some(*f.value()),
+        _ => None,
+    }
+}
+
+/// Read a world file. Every problem is reported, not only the first.
+pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
+    let doc = match Document::parse(src) {
+        Ok(d) => d,
+        Err(e) => {
+            return Err(vec![FileError {
+                code: "W001",
+                span: e.span().unwrap_or(0..0),
+                message: format!("not valid TOML: {}", e.message()),
+                hint: None,
+            }])
+        }
+    };
+    let mut r = Reader {
+        errors: Vec::new(),
+        whole: 0..src.len().min(1),
+        _src: src,
+    };
+    let top = doc.as_table();
+    r.unknown_keys(top, TOP, "the world file");
+    match top.get("format") {
+        None => r.err(
+            "W004",
+            Some(0..0),
+            "the world file needs `format = 1` (the version of this format)".into(),
+            Some("add `format = 1` as the first line".into()),
+        ),
+        Some(item) if item.as_integer() == Some(1) => {}
+        Some(item) => r.err(
+            "W003",
+            item.span(),
+            "`format` must be 1 (the only version so far)".into(),
+            None,
+        ),
+    }
+    let name = r.string(top, "name", "the world file");
+    let size = |r: &mut Reader, key: &str| -> f64 {
+        match r.required_number(top, key, "the world file", Some(0..0)) {
+            Some((v, span)) => {
+                if !(2.0..=4096.0).contains(&v) || v.fract() != 0.0 {
+                    r.err(
+                        "W003",
+                        span,
+                        format!("`{key}` must be a whole number of units in 2..=4096, got {v}"),
+                        None,
+                    );
+                    0.0
+                } else {
+                    v
+                }
+            }
+            None => 0.0,
+        }
+    };
+    let width = size(&mut r, "width");
+    let height = size(&mut r, "height");
+    let metres_per_unit = match r.number(top, "metres_per_unit", "the world file") {
+        Some((v, _)) if v > 0.0 => v,
+        Some((v, span)) => {
+            r.err(
+                "W003",
+                span,
+                format!("`metres_per_unit` must be positive, got {v}"),
+                None,
+            );
+            0.34
+        }
+        None => 0.34,
+    };
+    let seconds_per_time_unit = match r.number(top, "seconds_per_time_unit", "the world file") {
+        Some((v, _)) if v > 0.0 => v,
+        Some((v, span)) => {
+            r.err(
+                "W003",
+                span,
+                format!("`seconds_per_time_unit` must be positive, got {v}"),
+                None,
+            );
+            metres_per_unit / 0.3
+        }
+        None => metres_per_unit / 0.3,
+    };
+    let room = |p: &[f64; 2]| (0.0..=width).contains(&p[0]) && (0.0..=height).contains(&p[1]);
+    let sized = width > 0.0 && height > 0.0;
+
+    let mut walls = Vec::new();
+    for (k, t) in r.tables(top, "wall") {
+        let what = format!("wall {}", k + 1);
+        r.unknown_keys(t, &["points", "thickness"], &what);
+        let thickness = match r.number(t, "thickness", &what) {
+            Some((v, _)) if v > 0.0 && v <= 10.0 => v,
+            Some((v, span)) => {
+                r.err(
+                    "W003",
+                    span,
+                    format!("`thickness` in {what} must be in (0, 10] units, got {v}"),
+                    None,
+                );
+                continue;
+            }
+            None if t.get("thickness").is_some() => continue,
+            None => 0.3,
+        };
+        let Some(item) = t.get("points") else {
+            r.err(
+                "W004",
+                t.span(),
+                format!("{what} needs `points`, a polyline"),
+                Some("points = [[0, 5], [10, 5]]".into()),
+            );
+            continue;
+        };
+        if let Some(points) = r.points(item, "points", &what, 2) {
+            if sized && !points.iter().all(room) {
+                r.err(
+                    "W005",
+                    item.span(),
+                    format!("{what} has a point outside the room [0, {width}] x [0, {height}]"),
+                    None,
+                );
+                continue;
+            }
+            walls.push(Wall { points, thickness });
+        }
+    }
+
+    let mut circles = Vec::new();
+    let mut polygons = Vec::new();
+    for (k, t) in r.tables(top, "obstacle") {
+        let what = format!("obstacle {}", k + 1);
+        r.unknown_keys(t, &["circle", "box", "polygon", "kind", "fragile"], &what);
+        let kind = r.string(t, "kind", &what);
+        let fragile = r.boolean(t, "fragile", &what).unwrap_or(false);
+        let shapes: Vec<&str> = ["circle", "box", "polygon"]
+            .into_iter()
+            .filter(|s| t.get(s).is_some())
+            .collect();
+        if shapes.len() != 1 {
+            r.err("W004", t.span(), format!("{what} needs exactly one of circle = [x, y, r], box = [x0, y0, x1, y1] or polygon = [[x, y], ...]; it has {}", if shapes.is_empty() { "none".to_string() } else { shapes.join(" and ") }), None);
+            continue;
+        }
+        let item = t.get(shapes[0]).expect("present");
+        match shapes[0] {
+            "circle" => {
+                if let Some(v) = r.numbers(item, "circle", &what, 3, "[x, y, r], three numbers") {
+                    if v[2] <= 0.0 || (sized && !room(&[v[0], v[1]])) {
+                        r.err("W005", item.span(), format!("{what}: a circle needs a positive radius and its centre in the room"), None);
+                        continue;
+                    }
+                    circles.push(Circle {
+                        x: v[0],
+                        y: v[1],
+                        r: v[2],
+                    });
+                }
+            }
+            "box" => {
+                if let Some(v) = r.numbers(item, "box", &what, 4, "[x0, y0, x1, y1], four numbers")
+                {
+                    if v[0] >= v[2]
+                        || v[1] >= v[3]
+                        || (sized && !(room(&[v[0], v[1]]) && room(&[v[2], v[3]])))
+                    {
+                        r.err(
+                            "W005",
+                            item.span(),
+                            format!("{what}: a box needs x0 < x1 and y0 < y1, inside the room"),
+                            None,
+                        );
+                        continue;
+                    }
+                    let mut p = Polygon::from_box(v[0], v[1], v[2], v[3]);
+                    p.kind = kind;
+                    p.fragile = fragile;
+                    polygons.push(p);
+                }
+            }
+            _ => {
+                if let Some(points) = r.points(item, "polygon", &what, 3) {
+                    if sized && !points.iter().all(room) {
+                        r.err(
+                            "W005",
+                            item.span(),
+                            format!("{what} has a point outside the room"),
+                            None,
+                        );
+                        continue;
+                    }
+                    polygons.push(Polygon {
+                        points,
+                        kind,
+                        fragile,
+                    });
+                }
+            }
+        }
+    }
+
+    let mut regions = Vec::new();
+    for (k, t) in r.tables(top, "region") {
+        let what = format!("region {}", k + 1);
+        r.unknown_keys(t, &["name", "kind", "box", "polygon"], &what);
+        let name = r
+            .string(t, "name", &what)
+            .unwrap_or_else(|| format!("region {}", k + 1));
+        let Some(kind) = r.string(t, "kind", &what) else {
+            if t.get("kind").is_none() {
+                r.err("W004", t.span(), format!("{what} needs `kind` (hallway, dining_room, kitchen, living_room, bedroom, bathroom, ...)"), None);
+            }
+            continue;
+        };
+        let points = match (t.get("box"), t.get("polygon")) {
+            (Some(b), None) => r
+                .numbers(b, "box", &what, 4, "[x0, y0, x1, y1], four numbers")
+                .map(|v| Polygon::from_box(v[0], v[1], v[2], v[3]).points),
+            (None, Some(p)) => r.points(p, "polygon", &what, 3),
+            _ => {
+                r.err("W004", t.span(), format!("{what} needs exactly one of box = [x0, y0, x1, y1] or polygon = [[x, y], ...]"), None);
+                None
+            }
+        };
+        if let Some(points) = points {
+            regions.push(Region { name, kind, points });
+        }
+    }
+
+    let mut starts = Vec::new();
+    for (k, t) in r.tables(top, "start") {
+        let what = format!("start {}", k + 1);
+        r.unknown_keys(t, &["x", "y", "heading"], &what);
+        let x = r.required_number(t, "x", &what, t.span());
+        let y = r.required_number(t, "y", &what, t.span());
+        let heading = r.number(t, "heading", &what).map(|(v, _)| v);
+        if let (Some((x, span)), Some((y, _))) = (x, y) {
+            if sized && !room(&[x, y]) {
+                r.err(
+                    "W005",
+                    span,
+                    format!(
+                        "{what} at ({x}, {y}) is outside the room [0, {width}] x [0, {height}]"
+                    ),
+                    None,
+                );
+                continue;
+            }
+            starts.push((
+                Start {
+                    at: Vec2::new(x, y),
+                    heading,
+                },
+                span,
+                what,
+            ));
+        }
+    }
+
+    let file = WorldFile {
+        name,
+        width,
+        height,
+        metres_per_unit,
+        seconds_per_time_unit,
+        circles,
+        walls,
+        polygons,
+        regions,
+        starts: starts.iter().map(|(s, _, _)| *s).collect(),
+    };
+    // the geometry as a whole: a world that builds, starts where a robot fits
+    if r.errors.is_empty() {
+        match file.world() {
+            Err(e) => r.err("W005", Some(0..0), e.to_string(), None),
+            Ok(w) => {
+                for (s, span, what) in &starts {
+                    if !w.robot_fits(s.at, 0.0) {
+                        r.err("W005", span.clone(), format!("{what} at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", s.at.x, s.at.y, w.robot_radius()), None);
+                    }
+                }
+            }
+        }
+    }
+    if r.errors.is_empty() {
+        Ok(file)
+    } else {
+        r.errors.sort_by_key(|e| (e.span.start, e.span.end));
+        Err(r.errors)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TWO_ROOMS: &str = r#"format = 1
+name = "two rooms and a hall"
+width = 40
+height = 30
+
+[[wall]]
+points = [[20, 0], [20, 12]]
+thickness = 0.3
+[[wall]]
+points = [[20, 15], [20, 30]]
+
+[[obstacle]]
+circle = [10, 12, 0.4]
+kind = "chair_leg"
+fragile = true
+[[obstacle]]
+box = [24, 14, 30, 18]
+kind = "table"
+
+[[region]]
+name = "hall"
+kind = "hallway"
+box = [0, 0, 20, 4]
+
+[[start]]
+x = 2
+y = 2
+heading = 0.0
+"#;
+
+    #[test]
+    fn the_documented_example_reads() {
+        let f = parse(TWO_ROOMS).unwrap();
+        assert_eq!(
+            (f.width, f.height, f.name.as_deref()),
+            (40.0, 30.0, Some("two rooms and a hall"))
+        );
+        assert_eq!(f.walls.len(), 2);
+        assert_eq!(f.walls[1].thickness, 0.3, "the default thickness");
+        assert_eq!(
+            f.circles,
+            vec![Circle {
+                x: 10.0,
+                y: 12.0,
+                r: 0.4
+            }]
+        );
+        assert_eq!(f.polygons[0].kind.as_deref(), Some("table"));
+        assert_eq!(f.regions[0].kind, "hallway");
+        assert_eq!(
+            f.starts,
+            vec![Start {
+                at: Vec2::new(2.0, 2.0),
+                heading: Some(0.0)
+            }]
+        );
+        assert!((f.seconds_per_time_unit - 0.34 / 0.3).abs() < 1e-12);
+        let w = f.world().unwrap();
+        assert!(
+            !w.robot_fits(Vec2::new(20.2, 5.0), 0.0) && w.robot_fits(Vec2::new(20.0, 13.5), 0.0),
+            "the door at y 12-15"
+        );
+    }
+
+    fn codes(src: &str) -> Vec<(&'static str, String)> {
+        parse(src)
+            .unwrap_err()
+            .into_iter()
+            .map(|e| (e.code, e.message))
+            .collect()
+    }
+
+    #[test]
+    fn every_mistake_is_reported_at_once_with_where() {
+        let src = "format = 1\nwidth = 40\nheigth = 30\n[[wall]]\npoints = [[1, 1]]\n[[obstacle]]\ncircle = [1, 2]\n[[start]]\nx = 1\n";
+        let errs = parse(src).unwrap_err();
+        let msgs: Vec<String> = errs
+            .iter()
+            .map(|e| format!("{} {}", e.code, e.message))
+            .collect();
+        assert!(
+            msgs.iter().any(|m| m.contains("W002 unknown key `heigth`")),
+            "{msgs:?}"
+        );
+        assert!(
+            msgs.iter()
+                .any(|m| m.contains("W004 the world file needs `height`")),
+            "{msgs:?}"
+        );
+        assert!(
+            msgs.iter()
+                .any(|m| m.contains("W005 `points` in wall 1 has 1 point(s)")),
+            "{msgs:?}"
+        );
+        assert!(
+            msgs.iter()
+                .any(|m| m.contains("W003 `circle` in obstacle 1 must be [x, y, r]")),
+            "{msgs:?}"
+        );
+        assert!(
+            msgs.iter().any(|m| m.contains("W004 start 1 needs `y`")),
+            "{msgs:?}"
+        );
+        let typo = errs.iter().find(|e| e.message.contains("heigth")).unwrap();
+        assert_eq!(&src[typo.span.clone()], "heigth");
+        assert_eq!(typo.hint.as_deref(), Some("did you mean `height`?"));
+    }
+
+    #[test]
+    fn bad_toml_bad_format_and_starts_inside_solids_are_refused() {
+        assert_eq!(codes("format = 1\nwidth = [\n")[0].0, "W001");
+        assert!(codes("format = 2\nwidth = 10\nheight = 10\n")[0]
+            .1
+            .contains("`format` must be 1"));
+        let inside = "format = 1\nwidth = 10\nheight = 10\n[[obstacle]]\nbox = [2, 2, 5, 5]\n[[start]]\nx = 3\ny = 3\n";
+        let e = codes(inside);
+        assert!(
+            e[0].0 == "W005" && e[0].1.contains("start 1 at (3, 3) is inside a solid"),
+            "{e:?}"
+        );
+        assert!(codes("width = 10\nheight = 10\n")[0]
+            .1
+            .contains("needs `format = 1`"));
+    }
+}

@@ -1,0 +1,50 @@
+"""`cleansweep world check`: world files read with every problem reported, compiler style."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+NAME = "world"
+
+
+def add_parser(sub) -> None:
+    w = sub.add_parser("world", help="check world files (rooms with walls, furniture, regions and starts)", description=(
+        "Work with world files (TOML, format = 1; docs/worlds.md): `cleansweep world check FILE...` reads each and reports "
+        "every problem at once in the compiler style (code, message, file:line:column, the line, a hint); exit 0 when all "
+        "are sound, 1 otherwise. Run in one with `cleansweep run --world FILE`."))
+    ws = w.add_subparsers(dest="world_command", metavar="SUBCOMMAND")
+    ws.required = True
+    c = ws.add_parser("check", help="read world files and report every problem", description=(
+        "Read world files and report every problem at once, compiler style. Exit 0 when every file is sound, 1 otherwise."))
+    c.add_argument("files", nargs="+", metavar="FILE")
+    c.add_argument("--json", action="store_true", help="one JSON record per file, with structured diagnostics")
+    c.set_defaults(func=check)
+
+
+def check(a: argparse.Namespace) -> int:
+    from dataclasses import asdict
+
+    from cleansweep.worlds import WorldFileError, load_world
+
+    bad = 0
+    for f in a.files:
+        try:
+            w = load_world(f)
+        except WorldFileError as e:
+            bad += 1
+            if a.json:
+                print(json.dumps({"path": f, "ok": False, "diagnostics": [asdict(d) for d in e.diagnostics]}))
+            else:
+                sys.stderr.write(e.rendered)
+            continue
+        d = w.describe()
+        if a.json:
+            print(json.dumps({"path": f, "ok": True, "world": d, "diagnostics": []}))
+        else:
+            print(
+                f"{f}: ok ({d['width']:g} x {d['height']:g} units, {d['walls']} walls, {d['circles']} circles, "
+                f"{d['polygons']} polygons, {len(d['regions'])} regions, {len(d['starts'])} starts)"
+            )
+    return 1 if bad else 0

@@ -1,0 +1,72 @@
+"""World files (WORLDS.md): rooms with thick walls, solid circles, boxes and polygons, regions and starts.
+
+>>> import cleansweep
+>>> w = cleansweep.parse_world("format = 1\\nwidth = 12\\nheight = 8\\n[[wall]]\\npoints = [[6, 0], [6, 3]]\\n")
+>>> w.describe()["walls"]
+1
+
+Errors come as :class:`WorldFileError`, whose ``diagnostics`` are structured records (code, message, path,
+line, column, hint) and whose text is the rendered, compiler-style report of all of them.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cleansweep import _core
+from cleansweep._core import WorldError
+from cleansweep.language import Diagnostic, _records
+
+
+class WorldFileError(WorldError):
+    """A world file with errors: ``diagnostics`` holds them all, ``rendered`` their report."""
+
+    def __init__(self, rendered: str, diagnostics: list[Diagnostic]):
+        super().__init__(rendered.rstrip("\n"))
+        self.rendered = rendered
+        self.diagnostics = diagnostics
+
+
+@dataclass(frozen=True)
+class World:
+    """A world read from a world file, ready to run in (``cleansweep.run(world=...)``)."""
+
+    raw: Any  # _core.World
+    path: str
+
+    def describe(self) -> dict:
+        """Its size, counts of walls, circles and polygons, its regions and starts, its units."""
+        return json.loads(self.raw.describe())
+
+
+def parse_world(text: str, path: str = "<string>") -> World:
+    """Read world-file text (raises WorldFileError with every problem)."""
+    raw, recs, rendered = _core.compile_world(text, path)
+    if raw is None:
+        raise WorldFileError(rendered, _records(recs))
+    return World(raw, path)
+
+
+def check_world(text: str, path: str = "<string>") -> list[Diagnostic]:
+    """Every problem in world-file text (an empty list when it is sound)."""
+    _, recs, _ = _core.compile_world(text, path)
+    return _records(recs)
+
+
+def load_world(path: str | Path) -> World:
+    """Read a world file from disk."""
+    p = Path(path)
+    if not p.exists():
+        raise WorldError(f"{p}: no such world file (a world is `paper` or a world file's path)")
+    if p.is_dir():
+        raise WorldError(f"{p}: is a directory, not a world file")
+    try:
+        text = p.read_text(encoding="utf-8")
+    except UnicodeDecodeError as e:
+        raise WorldError(f"{p}: not UTF-8 text (byte {e.start})") from None
+    except OSError as e:
+        raise WorldError(f"{p}: cannot read: {e.strerror}") from None
+    return parse_world(text, str(p))

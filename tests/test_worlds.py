@@ -1,0 +1,109 @@
+"""World files: read with every problem at once, run in, recorded and replayed."""
+
+import json
+
+import pytest
+
+import cleansweep
+from conftest import assert_clean_error
+
+HOUSE = """format = 1
+name = "two rooms"
+width = 24
+height = 12
+
+[[wall]]                    # a door from y = 4 to 7 into the second room
+points = [[12, 0], [12, 4]]
+[[wall]]
+points = [[12, 7], [12, 12]]
+[[wall]]                    # a cupboard corner the robot cannot enter: a 0.8-wide gap
+points = [[18, 12], [18, 9.5], [24, 9.5]]
+[[wall]]
+points = [[19.1, 12], [19.1, 10.3]]
+
+[[obstacle]]
+circle = [5, 9, 0.4]
+kind = "chair_leg"
+fragile = true
+[[obstacle]]
+box = [15, 2, 18, 5]
+kind = "table"
+
+[[start]]
+x = 2
+y = 2
+"""
+
+
+@pytest.fixture
+def house(tmp_path):
+    p = tmp_path / "house.toml"
+    p.write_text(HOUSE)
+    return p
+
+
+def test_a_world_file_checks_runs_and_replays(run_cli, house, tmp_path):
+    code, out, err = run_cli("world", "check", house)
+    assert code == 0 and "ok (24 x 12 units, 4 walls, 1 circles, 1 polygons" in out, err
+    d = tmp_path / "run"
+    code, out, err = run_cli("run", "--world", house, "--max-steps", "6000", "--out", d, "--quiet")
+    assert code == 0, err
+    w = json.loads((d / "world.json").read_text())
+    assert len(w["walls"]) == 4 and w["walls"][0] == {"points": [[12.0, 0.0], [12.0, 4.0]], "thickness": 0.3}
+    assert w["polygons"][0]["kind"] == "table" and w["start"] == [[2.0, 2.0]]
+    code, out, err = run_cli("verify", d)
+    assert code == 0 and "ok" in out, err
+    s = json.loads((d / "summary.json").read_text())
+    assert s["coverage"] > 0.5
+    # no cell behind the narrow gap is cleanable, the cells under the table are not either
+    rows = w["cleanable"]
+    assert rows[11][18] == "0" and rows[3][16] == "0" and rows[0][0] == "1" and rows[5][20] == "1"
+
+
+def test_the_python_api_takes_a_world_file(house):
+    w = cleansweep.load_world(house)
+    assert w.describe()["walls"] == 4
+    a = cleansweep.run(world=house, max_steps=2000, seed=3)
+    b = cleansweep.run(world=w, max_steps=2000, seed=3)
+    assert a.summary == b.summary, "a path and a loaded world are the same world"
+    assert len(a.world["walls"]) == 4
+    # beside the wall x = 12 (below the door), the robot's centre keeps radius + half the thickness away
+    tr = a.trace
+    low = tr.y < 4.0 - 0.5
+    assert low.any() and (abs(tr.x[low] - 12.0) >= 0.65 - 1e-9).all()
+    with pytest.raises(cleansweep.ConfigError, match="start"):
+        cleansweep.run(world=house, agents=2, max_steps=10)
+
+
+def test_every_mistake_in_a_world_file_is_reported_with_file_line_and_column(run_cli, tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("format = 1\nwidth = 24\nheigth = 16\n[[wall]]\npoints = [[12, 0]]\n[[obstacle]]\ncircle = [5, 12]\n")
+    code, out, err = run_cli("world", "check", bad)
+    assert code == 1 and "Traceback" not in err
+    for needle in ("W004", "needs `height`", "W002", f"{bad}:3:1", "did you mean `height`?", "W005", f"{bad}:5:10", "W003", f"{bad}:7:10", "4 errors"):
+        assert needle in err, needle
+    diags = cleansweep.check_world(bad.read_text(), str(bad))
+    assert [d.code for d in diags] == ["W004", "W002", "W005", "W003"]
+    assert (diags[1].line, diags[1].column) == (3, 1)
+    code, out, err = run_cli("run", "--world", bad, "--no-save")
+    assert code == 2 and "W002" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize(
+    "args, needles",
+    [
+        (["run", "--world", "nowhere.toml", "--no-save"], ["no such world file"]),
+        (["run", "--world", "house", "--no-save"], ["unknown world `house`"]),
+        (["world", "check", "nowhere.toml"], ["no such world file"]),
+    ],
+)
+def test_bad_world_arguments_are_one_clear_line(run_cli, args, needles):
+    code, out, err = run_cli(*args)
+    assert_clean_error(code, out, err, *needles)
+
+
+def test_a_start_inside_a_solid_is_refused(tmp_path):
+    src = "format = 1\nwidth = 10\nheight = 10\n[[obstacle]]\nbox = [2, 2, 5, 5]\n[[start]]\nx = 3\ny = 3\n"
+    with pytest.raises(cleansweep.WorldFileError) as e:
+        cleansweep.parse_world(src, "w.toml")
+    assert "inside a solid" in str(e.value) and e.value.diagnostics[0].line == 7
