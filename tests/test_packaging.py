@@ -67,6 +67,8 @@ def test_the_wheel_carries_every_file_the_package_reads(wheel):
         assert f"cleansweep/behaviors/{b}" in names
     for e in (ROOT / "python/cleansweep/experiments").glob("*.toml"):
         assert f"cleansweep/experiments/{e.name}" in names
+    for w in (ROOT / "python/cleansweep/worlds").glob("*.toml"):
+        assert f"cleansweep/worlds/{w.name}" in names
     for f in ("cleansweep/viewer/page.html", "cleansweep/py.typed", "cleansweep/_core.pyi", "cleansweep/cli/__init__.py"):
         assert f in names, f
     # no symbolic link stands in for a file (a link to the checkout does not survive installation)
@@ -111,6 +113,9 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     assert code == 0, err
     page = (empty / "r0.html").read_text()
     assert "<canvas" in page and '"obstacles"' in page and "/*CLEANSWEEP_DATA*/" not in page
+    # a bundled world by name
+    code, out, err = run("cleansweep", "run", "--world", "dining_room", "--max-steps", "300", "--no-save", "--json")
+    assert code == 0 and json.loads(out)["cleanable_cells"] > 100, err
     # the served viewer finds its page in the package too
     import re
     import signal

@@ -107,3 +107,36 @@ def test_a_start_inside_a_solid_is_refused(tmp_path):
     with pytest.raises(cleansweep.WorldFileError) as e:
         cleansweep.parse_world(src, "w.toml")
     assert "inside a solid" in str(e.value) and e.value.diagnostics[0].line == 7
+
+
+def test_the_bundled_worlds_are_listed_check_and_run(run_cli, tmp_path):
+    from cleansweep.bundled import bundled_worlds
+
+    names = list(bundled_worlds())
+    assert {"hallway", "dining_room", "flat", "office"} <= set(names)
+    code, out, err = run_cli("worlds")
+    assert code == 0, err
+    listed = [line.split()[0] for line in out.splitlines() if line.strip()]
+    assert listed[0] == "paper" and set(names) <= set(listed)
+    for name in names:
+        w = cleansweep.load_world(name)
+        r = cleansweep.run(world=name, max_steps=1500, seed=1)
+        assert r.summary["cleanable_cells"] > 100 and r.summary["coverage"] > 0.05, name
+        assert len(r.world["walls"]) == w.describe()["walls"]
+    # the single-room presets are cleaned by the paper's robot
+    for name in ("hallway", "dining_room"):
+        s = cleansweep.run(world=name, seed=0).summary
+        assert s["completed"] and s["ratio_to_lower_bound"] < 3.0, (name, s["ratio_to_lower_bound"])
+    code, out, err = run_cli("run", "--world", "flta", "--no-save")
+    assert_clean_error(code, out, err, "unknown world `flta`", "did you mean `flat`?")
+
+
+def test_world_show_draws_a_world_and_keeps_what_exists(run_cli, tmp_path):
+    out = tmp_path / "flat.png"
+    code, o, err = run_cli("world", "show", "flat", "--out", out)
+    assert code == 0, err
+    png = out.read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+    code, o, e = run_cli("world", "show", "flat", "--out", out)
+    assert_clean_error(code, o, e, "already exists", "--force")
+    assert out.read_bytes() == png

@@ -41,9 +41,9 @@ def _world(world) -> Any:
         return world.raw
     if isinstance(world, str) and world in WORLDS:
         return None
-    if isinstance(world, (str, Path)) and (Path(world).suffix == ".toml" or Path(world).exists()):
+    if isinstance(world, (str, Path)):
         return load_world(world).raw
-    raise ConfigError(f"unknown world `{world}` (worlds: {', '.join(WORLDS)}, or a world file's path)")
+    raise ConfigError(f"a world is `paper`, a bundled world's name or a world file's path, got {world!r}")
 
 
 def _check(world, agents, seed, max_steps) -> tuple[int, int, int]:

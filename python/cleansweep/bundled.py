@@ -24,6 +24,7 @@ from cleansweep.registry import suggest_name
 
 BEHAVIOR_SUFFIX = ".sweep"
 EXPERIMENT_SUFFIX = ".toml"
+WORLD_SUFFIX = ".toml"
 DEFAULT_BEHAVIOR_NAME = "vacuum"
 
 
@@ -52,6 +53,11 @@ def _bundled(kind: str, suffix: str) -> dict[str, Traversable]:
 def bundled_behaviors() -> dict[str, Traversable]:
     """Every bundled behavior file by name (``vacuum``, ``mop_floor``, ...), in name order."""
     return _bundled("behaviors", BEHAVIOR_SUFFIX)
+
+
+def bundled_worlds() -> dict[str, Traversable]:
+    """Every bundled world file by name (``flat``, ``dining_room``, ...), in name order."""
+    return _bundled("worlds", WORLD_SUFFIX)
 
 
 def bundled_experiments() -> dict[str, Traversable]:

@@ -83,3 +83,44 @@ def draw_run_dir(run_dir: Path, out: Path | None = None, until: int | None = Non
 
     rd = load_run_dir(Path(run_dir))
     return draw_run(rd.world, rd.trace, rd.state_names, rd.summary, out or Path(run_dir) / "figure.png", until=until)
+
+
+REGION_COLOURS = ("#8dd3c7", "#fdb462", "#bebada", "#fb8072", "#80b1d3", "#b3de69", "#fccde5", "#ffffb3")
+
+
+def draw_world(world: dict, regions: list[dict], out: Path, title: str = "", dpi: int = 120) -> Path:
+    """A world before any run: its regions coloured (with a legend), its solids black, the cells no robot
+    can clean grey, the starts marked (``cleansweep world show``)."""
+    w, h = world["width"], world["height"]
+    fig, ax = plt.subplots(figsize=(6.4, 0.8 + 6.4 * min(max(h / w, 0.25), 4.0)), dpi=dpi)
+    for k, reg in enumerate(regions):
+        ax.add_patch(MplPolygon(reg["points"], closed=True, color=REGION_COLOURS[k % len(REGION_COLOURS)], alpha=0.45, lw=0, label=f"{reg['name']} ({reg['kind']})"))
+    mask = np.array([[c == "1" for c in row] for row in world["cleanable"]], dtype=float)
+    # the cells no robot from the starts can clean, in grey (under the solids too, which cover them)
+    ax.imshow(np.ma.masked_where(mask == 1, 1 - mask), extent=(0, w, 0, h), origin="lower", cmap="Greys", vmin=0, vmax=2.5, interpolation="nearest")
+    ax.add_patch(Rectangle((0, 0), 0, 0, color="#b0b0b0", label="not cleanable"))
+    ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, color="black"))
+    for o in world["obstacles"]:
+        ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
+    for poly in world.get("polygons", []):
+        ax.add_patch(MplPolygon(poly["points"], closed=True, color="black", lw=0))
+    for wall in world.get("walls", []):
+        xs, ys = zip(*wall["points"])
+        width_pt = wall["thickness"] * ax.get_window_extent().width / max(w, 1) * 72 / fig.dpi
+        ax.plot(xs, ys, color="black", lw=width_pt, solid_capstyle="round")
+    for k, (x, y) in enumerate(world["start"]):
+        ax.plot([x], [y], marker="o", ms=8, mfc="white", mec="#c0392b", mew=2, label="start" if k == 0 else None)
+    cleanable = int(mask.sum())
+    ax.set_title(f"{title}{w:g} x {h:g} units, {cleanable:,} cleanable cells", fontsize=10)
+    ax.set_xlim(-0.5, w + 0.5)
+    ax.set_ylim(-0.5, h + 0.5)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    if regions or world["start"]:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.02), ncol=3, fontsize=8, frameon=False)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+    return Path(out)
+

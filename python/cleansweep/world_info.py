@@ -11,4 +11,4 @@ def world_of(args: dict) -> dict:
 
     r = _core.run({**args, "max_steps": 1, "record_trace": False})
     w = json.loads(r.world_json())
-    return {k: w[k] for k in ("width", "height", "obstacles", "walls", "polygons")}
+    return {k: w[k] for k in ("width", "height", "obstacles", "walls", "polygons", "start", "cleanable")}

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from cleansweep import _core
-from cleansweep._core import WorldError
+from cleansweep._core import ConfigError, WorldError
 from cleansweep.language import Diagnostic, _records
 
 
@@ -57,10 +57,19 @@ def check_world(text: str, path: str = "<string>") -> list[Diagnostic]:
 
 
 def load_world(path: str | Path) -> World:
-    """Read a world file from disk."""
+    """Read a world file from disk, or a bundled world by name (``flat``, ``dining_room``, ...)."""
+    from cleansweep.bundled import bundled_worlds
+    from cleansweep.registry import suggest_name
+
     p = Path(path)
     if not p.exists():
-        raise WorldError(f"{p}: no such world file (a world is `paper` or a world file's path)")
+        names = bundled_worlds()
+        name = str(path).removesuffix(".toml")
+        if name in names:
+            return parse_world(names[name].read_text(encoding="utf-8"), str(names[name]))
+        if "/" not in str(path) and not str(path).endswith(".toml"):
+            raise ConfigError(f"unknown world `{path}`{suggest_name(name, ['paper', *names])} (worlds: paper, {', '.join(names)}, or a world file's path)")
+        raise WorldError(f"{p}: no such world file (a world is `paper`, a bundled world's name or a world file's path)")
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a world file")
     try:

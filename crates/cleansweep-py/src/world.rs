@@ -22,7 +22,7 @@ impl PyWorld {
             "walls": self.file.walls.len(),
             "circles": self.file.circles.len(),
             "polygons": self.file.polygons.len(),
-            "regions": self.file.regions.iter().map(|r| serde_json::json!({"name": r.name, "kind": r.kind})).collect::<Vec<_>>(),
+            "regions": self.file.regions.iter().map(|r| serde_json::json!({"name": r.name, "kind": r.kind, "points": r.points})).collect::<Vec<_>>(),
             "starts": self.file.starts.iter().map(|s| [s.at.x, s.at.y]).collect::<Vec<_>>(),
             "metres_per_unit": self.file.metres_per_unit,
             "seconds_per_time_unit": self.file.seconds_per_time_unit,

@@ -26,11 +26,12 @@ from cleansweep.cli import (
     verify,
     view,
     world,
+    worlds,
 )
 from cleansweep.cli.common import PROG, MissingExtra, UsageError, fail
 
 # the order `cleansweep --help` lists them in
-COMMANDS = (run, behaviors, check, show, fmt, world, schemas, params, sweep, report, reproduce, view, verify, figure)
+COMMANDS = (run, behaviors, check, show, fmt, worlds, world, schemas, params, sweep, report, reproduce, view, verify, figure)
 
 
 def build_parser() -> argparse.ArgumentParser:

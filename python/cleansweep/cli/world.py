@@ -21,6 +21,35 @@ def add_parser(sub) -> None:
     c.add_argument("files", nargs="+", metavar="FILE")
     c.add_argument("--json", action="store_true", help="one JSON record per file, with structured diagnostics")
     c.set_defaults(func=check)
+    s = ws.add_parser("show", help="draw a world: regions, solids, starts and the cleanable cells", description=(
+        "Draw a world file (or a bundled world by name) as a PNG: regions coloured with a legend, walls and solids in "
+        "black, the cells no robot from the starts can clean in grey, the starts marked."))
+    s.add_argument("file", metavar="FILE|NAME")
+    s.add_argument("--out", metavar="PNG", help="the picture to write (default: NAME.png here)")
+    s.add_argument("--force", action="store_true", help="replace the picture if it exists")
+    s.set_defaults(func=show)
+
+
+def show(a: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from cleansweep.api import run_args
+    from cleansweep.cli.common import fail
+    from cleansweep.figure import draw_world
+    from cleansweep.world_info import world_of
+    from cleansweep.worlds import load_world
+
+    w = load_world(a.file)
+    out = Path(a.out) if a.out else Path(Path(a.file).stem + ".png")
+    if out.exists() and not a.force:
+        return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    d = w.describe()
+    starts = d["starts"] or None
+    full = world_of(run_args(world=w, agents=max(1, len(d["starts"])), starts=starts))
+    draw_world(full, d["regions"], out, title=f"{d['name']}: " if d["name"] else "")
+    print(out)
+    return 0
+
 
 
 def check(a: argparse.Namespace) -> int:
