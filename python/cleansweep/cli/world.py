@@ -10,8 +10,8 @@ NAME = "world"
 
 
 def add_parser(sub) -> None:
-    w = sub.add_parser("world", help="check world files (rooms with walls, furniture, regions and starts)", description=(
-        "Work with world files (TOML, format = 1; docs/worlds.md): `cleansweep world check FILE...` reads each and reports "
+    w = sub.add_parser("world", help="check and draw world files (rooms with walls, furniture, regions and starts)", description=(
+        "Work with world files (TOML, format = 1; docs/worlds.md): `cleansweep world show FILE|NAME` draws one; `cleansweep world check FILE...` reads each and reports "
         "every problem at once in the compiler style (code, message, file:line:column, the line, a hint); exit 0 when all "
         "are sound, 1 otherwise. Run in one with `cleansweep run --world FILE`."))
     ws = w.add_subparsers(dest="world_command", metavar="SUBCOMMAND")
