@@ -123,10 +123,13 @@ def test_the_bundled_worlds_are_listed_check_and_run(run_cli, tmp_path):
         r = cleansweep.run(world=name, max_steps=1500, seed=1)
         assert r.summary["cleanable_cells"] > 100 and r.summary["coverage"] > 0.05, name
         assert len(r.world["walls"]) == w.describe()["walls"]
-    # the single-room presets are cleaned by the paper's robot
-    for name in ("hallway", "dining_room"):
-        s = cleansweep.run(world=name, seed=0).summary
-        assert s["completed"] and s["ratio_to_lower_bound"] < 3.0, (name, s["ratio_to_lower_bound"])
+    # the default behavior in a world file (the paper's task with the planner) cleans every bundled world
+    for name, most in (("hallway", 3.0), ("dining_room", 4.5), ("flat", 3.0), ("office", 3.0)):
+        s = cleansweep.run(world=name, seed=0, max_steps=30_000).summary
+        assert s["completed"] and s["ratio_to_lower_bound"] < most, (name, s["ratio_to_lower_bound"])
+    # without the planner, the paper's straight pull gets stuck behind the flat's walls
+    stuck = cleansweep.run(world="flat", seed=0, behavior="vacuum", max_steps=30_000).summary
+    assert not stuck["completed"]
     code, out, err = run_cli("run", "--world", "flta", "--no-save")
     assert_clean_error(code, out, err, "unknown world `flta`", "did you mean `flat`?")
 

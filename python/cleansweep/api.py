@@ -176,6 +176,13 @@ def run_args(
 ) -> dict:
     """The engine's description of a run (``RunArgs`` in the binding), checked: one place for every entry point."""
     agents, seed, max_steps = _check(world, agents, seed, max_steps)
+    raw_world = _world(world)
+    if behavior is None and raw_world is not None and preset == "paper":
+        # a world file: the paper's task with the planner (the task's parameter names still apply)
+        from cleansweep.bundled import DEFAULT_WORLD_BEHAVIOR_NAME
+        from cleansweep.language import load_behavior
+
+        behavior, params = load_behavior(DEFAULT_WORLD_BEHAVIOR_NAME, params), None
     one, team = _team(behavior, agents)
     start_points = None
     if starts is not None:
@@ -184,7 +191,7 @@ def run_args(
         except (TypeError, ValueError):
             raise ConfigError("starts must be a list of (x, y) pairs") from None
     return {
-        "world": _world(world),
+        "world": raw_world,
         "seed": seed, "agents": agents, "max_steps": max_steps, "behavior": one, "preset": preset,
         "params": _dotted(params), "team": team, "starts": start_points, "comm": _comm(comm),
         "record_trace": record_trace, "record_goals": record_goals, "record_vectors": record_vectors,

@@ -26,6 +26,8 @@ BEHAVIOR_SUFFIX = ".sweep"
 EXPERIMENT_SUFFIX = ".toml"
 WORLD_SUFFIX = ".toml"
 DEFAULT_BEHAVIOR_NAME = "vacuum"
+# in a world with walls (a world file), the paper's task with AuRA's planner handing move-to-goal waypoints
+DEFAULT_WORLD_BEHAVIOR_NAME = "vacuum_planned"
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,7 @@ enum NodeState {
     None,
     Noise(motor::noise::State),
     DetectDirt(perceptual::detect_dirt::State),
+    PlanPath(perceptual::plan_path::State),
     Fsa { current: usize },
 }
 
@@ -46,6 +47,7 @@ impl Mind {
                 Node::Schema { spec, .. } => match spec.kind {
                     SchemaKind::Noise => NodeState::Noise(Default::default()),
                     SchemaKind::DetectDirt => NodeState::DetectDirt(Default::default()),
+                    SchemaKind::PlanPath => NodeState::PlanPath(Default::default()),
                     _ => NodeState::None,
                 },
                 Node::Coordinator {
@@ -147,6 +149,15 @@ impl Mind {
                 if let (Some(&i), Some(t)) = (inputs.first(), team) {
                     self.percepts[i] = t;
                 }
+            }
+            SchemaKind::PlanPath => {
+                // the embedded goal is borrowed out of its slot for the call (it is another node's)
+                let goal = std::mem::take(&mut self.percepts[inputs[0]]);
+                let NodeState::PlanPath(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
+                perceptual::plan_path::sense(params, s, st, &goal, &mut self.percepts[id]);
+                self.percepts[inputs[0]] = goal;
             }
             _ => unreachable!("motor schemas are not sensed"),
         }

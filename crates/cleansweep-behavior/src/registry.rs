@@ -17,6 +17,7 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::detect_current_heading::SPEC,
     perceptual::over_unmopped::SPEC,
     perceptual::hear_team::SPEC,
+    perceptual::plan_path::SPEC,
     motor::avoid_static_obstacle::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,

@@ -12,6 +12,7 @@ use serde::Serialize;
 pub enum SchemaKind {
     FindObstacle,
     DetectDirt,
+    PlanPath,
     OverDirt,
     DetectCurrentHeading,
     OverUnmopped,

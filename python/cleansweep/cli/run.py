@@ -60,6 +60,8 @@ def _behavior_for_run(a: argparse.Namespace, params: dict[str, float]):
         return loaded[0] if len(loaded) == 1 else loaded
     from cleansweep.registry import task_parameters
 
+    if a.world != "paper" and a.preset == "paper":
+        return None  # a world file: the API's default for it (the paper's task with the planner), with --set
     if a.preset != "paper" or set(params) <= {p["name"] for p in task_parameters()}:
         return None if params or a.preset != "paper" else load_behavior(DEFAULT_BEHAVIOR_NAME)
     return load_behavior(DEFAULT_BEHAVIOR_NAME, params)

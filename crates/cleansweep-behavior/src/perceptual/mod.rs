@@ -7,3 +7,4 @@ pub mod find_obstacle;
 pub mod hear_team;
 pub mod over_dirt;
 pub mod over_unmopped;
+pub mod plan_path;
