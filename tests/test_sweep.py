@@ -240,3 +240,44 @@ def test_task_names_are_aliases_in_experiment_files(tmp_path):
     e2 = sweep.load_experiment(tmp_path / "exp.toml")
     t1, t2 = behavior_for(e1.combos[0]).tree(), behavior_for(e2.combos[0]).tree()
     assert t1 == t2 and "gain: 0.9" in t1
+
+
+def test_experiments_sweep_over_world_files(tmp_path):
+    (tmp_path / "rooms").mkdir()
+    (tmp_path / "rooms" / "two.toml").write_text(
+        "format = 1\nwidth = 20\nheight = 10\n[[wall]]\npoints = [[10, 0], [10, 4]]\n[[wall]]\npoints = [[10, 6], [10, 10]]\n[[start]]\nx = 2\ny = 2\n"
+    )
+    exp = write_exp(tmp_path, '[experiment]\nseeds = 2\nmax_steps = 20000\n[grid]\nbehavior = ["vacuum_planned"]\nworld = ["flat", "rooms/two.toml"]\n')
+    e = sweep.load_experiment(exp)
+    assert [c.world for c in e.combos] == ["flat", "rooms/two.toml"]
+    r = sweep.run(exp, tmp_path / "out")
+    assert r["ran"] == 4
+    con = sqlite3.connect(tmp_path / "out" / "results.sqlite")
+    rows = con.execute("SELECT combo, seed, summary FROM runs").fetchall()
+    con.close()
+    import json
+
+    by_world = {}
+    for combo, _seed, summary in rows:
+        world = next(c.world for c in e.combos if c.id == combo)
+        by_world.setdefault(world, []).append(json.loads(summary))
+    assert by_world["flat"][0]["cleanable_cells"] != by_world["rooms/two.toml"][0]["cleanable_cells"]
+    # the same as single runs in those worlds
+    s = cleansweep.run(world=tmp_path / "rooms" / "two.toml", behavior="vacuum_planned", seed=0, max_steps=20000).summary
+    assert s in by_world["rooms/two.toml"]
+    # a paper-room combination keeps its id (no world text in its settings)
+    assert "world_sha" not in sweep.parse_experiment('[grid]\nbehavior = ["vacuum"]\n').combos[0].settings()
+
+
+@pytest.mark.parametrize(
+    "body, needles",
+    [
+        ('[grid]\nworld = ["flta"]\n', ["exp.toml:2:", "unknown world `flta`", "did you mean `flat`?"]),
+        ('[grid]\nworld = ["bad.toml"]\n', ["exp.toml:2:", "world `bad.toml` has", "W002"]),
+    ],
+)
+def test_bad_worlds_in_experiment_files(tmp_path, run_cli, body, needles):
+    (tmp_path / "bad.toml").write_text("format = 1\nwidth = 10\nheight = 10\nwalls = 3\n")
+    exp = write_exp(tmp_path, body)
+    code, out, err = run_cli("sweep", exp, "--out", tmp_path / "o")
+    assert_clean_error(code, out, err, *needles)

@@ -8,7 +8,7 @@ max_steps = 100000
 
 [grid]
 behavior = ["vacuum", "my_vacuum.sweep"]   # bundled names, or files relative to this file
-world = ["paper"]
+world = ["paper", "flat", "my_house.toml"]   # the paper's room, bundled worlds, world files
 agents = [1, 3]
 
 [grid.comm]             # the message medium, each a list (optional)
@@ -61,6 +61,9 @@ class Combination:
     comm: dict = field(default_factory=dict)
     overrides: dict = field(default_factory=dict)
     max_steps: int = 100_000
+    # a world file's text ("" for the paper's room): the run reads the world from it, so a cluster's
+    # workers need no copy of the file
+    world_text: str = ""
 
     def settings(self) -> dict:
         """What defines the combination (its id is a hash of this)."""
@@ -72,6 +75,8 @@ class Combination:
             "comm": dict(sorted(self.comm.items())),
             "overrides": dict(sorted(self.overrides.items())),
             "max_steps": self.max_steps,
+            # only for world files, so that the ids of paper-room combinations stay what they were
+            **({"world_sha": hashlib.sha256(self.world_text.encode()).hexdigest()[:16]} if self.world_text else {}),
         }
 
     @property
@@ -170,9 +175,14 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
         except CleansweepError as e:
             fail(f"behavior `{b}`: {e}", "behavior", "grid")
     worlds = as_list("world", ["paper"])
+    world_texts: dict[str, str] = {}
     for w in worlds:
-        if w not in WORLDS:
-            fail(f"unknown world `{w}` (worlds: {', '.join(WORLDS)})", "world", "grid")
+        if not isinstance(w, str):
+            fail(f"`world` entries must be `paper`, bundled world names or world files' paths, got {w!r}", "world", "grid")
+        if w in WORLDS:
+            world_texts[w] = ""
+            continue
+        world_texts[w] = _world_text(w, path, lambda msg: fail(msg, "world", "grid"))
     agents = as_list("agents", [1])
     for a in agents:
         if not isinstance(a, int) or isinstance(a, bool) or not 1 <= a <= MAX_AGENTS:
@@ -242,11 +252,34 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     for b, w, a, cm, ov, sm in itertools.product(behaviors, worlds, agents, itertools.product(*cm_lists), itertools.product(*ov_lists), samples):
         overrides_all = dict(zip(ov_keys, ov))
         overrides_all.update(sm)
-        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps))
+        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps, world_text=world_texts[w]))
     ids = [c.id for c in combos]
     if len(set(ids)) != len(ids):
         fail("two combinations are identical (a value is listed twice)", line=1)
     return Experiment(path, text, name, list(range(start, start + seeds)), combos)
+
+
+def _world_text(w: str, experiment: Path, fail) -> str:
+    """A world file's text, by bundled name or by path relative to the experiment file; checked."""
+    from cleansweep.bundled import bundled_worlds
+    from cleansweep.worlds import WorldFileError, parse_world
+
+    p = Path(w) if Path(w).is_absolute() else experiment.parent / w
+    if p.exists():
+        text, where = p.read_text(encoding="utf-8"), str(p)
+    elif w.removesuffix(".toml") in bundled_worlds():
+        entry = bundled_worlds()[w.removesuffix(".toml")]
+        text, where = entry.read_text(encoding="utf-8"), str(entry)
+    else:
+        from cleansweep.registry import suggest_name
+
+        fail(f"unknown world `{w}`: no such world file (looked for {p}), nor a bundled world{suggest_name(w, ['paper', *bundled_worlds()])} (worlds: paper, {', '.join(bundled_worlds())})")
+    try:
+        parse_world(text, where)
+    except WorldFileError as e:
+        d = e.diagnostics[0]
+        fail(f"world `{w}` has {len(e.diagnostics)} error(s), the first {d.path}:{d.line}:{d.column}: {d.code} {d.message} (`cleansweep world check {where}` lists them)")
+    return text
 
 
 def _table_line(text: str, name: str) -> int:

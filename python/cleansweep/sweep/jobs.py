@@ -36,13 +36,28 @@ def behavior_for(c: Combination):
     return b
 
 
-def run_job(settings_json: str, behavior_text: str, seed: int):
+_worlds: dict = {}
+
+
+def world_for(c: Combination):
+    """The combination's world: `paper`, or its world file read once per process."""
+    if not c.world_text:
+        return c.world
+    w = _worlds.get(c.world_text)
+    if w is None:
+        from cleansweep.worlds import parse_world
+
+        w = _worlds[c.world_text] = parse_world(c.world_text, c.world)
+    return w
+
+
+def run_job(settings_json: str, behavior_text: str, seed: int, world_text: str = ""):
     """One run (also the Ray task's body): returns (summary, curve, seconds)."""
     from cleansweep.api import run
 
     s = json.loads(settings_json)
-    c = Combination(s["behavior"], behavior_text, s["world"], s["agents"], s["comm"], s["overrides"], s["max_steps"])
+    c = Combination(s["behavior"], behavior_text, s["world"], s["agents"], s["comm"], s["overrides"], s["max_steps"], world_text=world_text)
     t0 = time.perf_counter()
-    r = run(world=c.world, agents=c.agents, seed=seed, max_steps=c.max_steps, behavior=behavior_for(c), comm=c.comm, record_trace=False)
+    r = run(world=world_for(c), agents=c.agents, seed=seed, max_steps=c.max_steps, behavior=behavior_for(c), comm=c.comm, record_trace=False)
     dt = time.perf_counter() - t0
     return r.summary, curve(r._raw.clean_counts(), r.summary["cleanable_cells"]), dt

@@ -63,7 +63,7 @@ def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int =
         if prog:
             prog.start()
         with make_executor(executor, workers=workers, address=address) as ex:
-            args = ((json.dumps(c.settings()), c.behavior_text, s) for c, s in jobs)
+            args = ((json.dumps(c.settings()), c.behavior_text, s, c.world_text) for c, s in jobs)
             for k, (summary, cv, dt) in ex.map_unordered(run_job, args):
                 c, s = jobs[k]
                 store.add(c.id, s, summary, cv, dt)
