@@ -143,3 +143,35 @@ def test_world_show_draws_a_world_and_keeps_what_exists(run_cli, tmp_path):
     code, o, e = run_cli("world", "show", "flat", "--out", out)
     assert_clean_error(code, o, e, "already exists", "--force")
     assert out.read_bytes() == png
+
+
+def test_runs_in_worlds_with_regions_report_them_and_verify_recomputes_them(tmp_path):
+    import shutil
+
+    from cleansweep.verify import verify_run_dir
+
+    d = tmp_path / "flat"
+    r = cleansweep.run(world="flat", seed=2, max_steps=30_000)
+    r.save(d, figure=False)
+    w = json.loads((d / "world.json").read_text())
+    assert [x["name"] for x in w["regions"]] == ["hallway", "dining room", "living room", "bedroom"]
+    regions = r.summary["regions"]
+    assert sum(x["cleanable_cells"] for x in regions.values()) == r.summary["cleanable_cells"]
+    assert sum(x["agent_time"] for x in regions.values()) == r.summary["steps"], "every position is in some room"
+    assert max(x["time_to_clean"] for x in regions.values()) == r.summary["time_to_clean"]
+    assert regions["bedroom"]["kind"] == "bedroom"
+    _, bad = verify_run_dir(d)
+    assert bad == []
+    t = tmp_path / "tampered"
+    shutil.copytree(d, t)
+    s = json.loads((t / "summary.json").read_text())
+    s["regions"]["bedroom"]["agent_time"] += 1
+    (t / "summary.json").write_text(json.dumps(s))
+    _, bad = verify_run_dir(t)
+    assert bad == [f"regions.bedroom.agent_time: summary.json says {regions['bedroom']['agent_time'] + 1}, the trace gives {regions['bedroom']['agent_time']}"]
+
+
+def test_region_names_are_unique(tmp_path):
+    src = 'format = 1\nwidth = 10\nheight = 10\n[[region]]\nname = "a"\nkind = "hallway"\nbox = [0, 0, 5, 5]\n[[region]]\nname = "a"\nkind = "bedroom"\nbox = [5, 5, 10, 10]\n'
+    diags = cleansweep.check_world(src, "w.toml")
+    assert [d.code for d in diags] == ["W005"] and "already named `a`" in diags[0].message and diags[0].line == 9

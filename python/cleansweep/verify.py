@@ -162,6 +162,53 @@ def compare(summary: dict, rec: dict, max_speed: float) -> list[str]:
     return bad
 
 
+def regions_of(world: dict, trace: Trace, rec: dict) -> dict:
+    """Per region of world.json: cleanable and clean cells (by each cell centre's region, the first listed
+    that contains it), the time all were clean, and agent-time units with a robot's centre in it (t >= 1)."""
+    regions = world.get("regions", [])
+    W, H = int(world["width"]), int(world["height"])
+    ci, cj = np.meshgrid(np.arange(W) + 0.5, np.arange(H) + 0.5)
+    cell_region = np.full((H, W), -1)
+    pos_region = np.full(len(trace), -1)
+    later = trace.t >= 1
+    for k in reversed(range(len(regions))):  # the first listed region wins
+        pts = regions[k]["points"]
+        cell_region[_inside(ci, cj, pts)] = k
+        pos_region[_inside(trace.x, trace.y, pts)] = k
+    times = np.array(rec["clean_time"]).reshape(H, W)
+    never = rec["steps"] + 1
+    out = {}
+    for k, reg in enumerate(regions):
+        mine = (cell_region == k) & (times >= 0)
+        cleaned = mine & (times != never)
+        done = bool(mine.any()) and int(cleaned.sum()) == int(mine.sum())
+        out[reg["name"]] = {
+            "kind": reg["kind"],
+            "cleanable_cells": int(mine.sum()),
+            "clean_cells": int(cleaned.sum()),
+            "time_to_clean": int(times[mine].max()) if done else None,
+            "agent_time": int(((pos_region == k) & later).sum()),
+        }
+    return out
+
+
+def compare_regions(summary: dict, world: dict, trace: Trace, rec: dict) -> list[str]:
+    """Where summary.json's regions and the recomputation disagree (collisions cannot be seen in the trace)."""
+    if not world.get("regions"):
+        return []
+    mine = regions_of(world, trace, rec)
+    bad = []
+    for name, want in mine.items():
+        got = (summary.get("regions") or {}).get(name)
+        if got is None:
+            bad.append(f"regions: summary.json has no region `{name}`")
+            continue
+        for k, v in want.items():
+            if got.get(k) != v:
+                bad.append(f"regions.{name}.{k}: summary.json says {got.get(k)!r}, the trace gives {v!r}")
+    return bad
+
+
 def compare_cleaning(cleaning: dict, rec: dict) -> list[str]:
     """Where cleaning.json and the recomputation disagree."""
     bad = []
@@ -180,7 +227,7 @@ def verify_run_dir(d: Path) -> tuple[dict, list[str]]:
     """Recompute the run directory's figures and say where its files disagree with them."""
     rd = load_run_dir(d)
     rec = recompute(rd.world, rd.trace, rd.state_names)
-    bad = compare(rd.summary, rec, rd.world["max_speed"])
+    bad = compare(rd.summary, rec, rd.world["max_speed"]) + compare_regions(rd.summary, rd.world, rd.trace, rec)
     if (Path(d) / "cleaning.json").exists():
         bad += compare_cleaning(load_cleaning(d), rec)
     return rec, bad

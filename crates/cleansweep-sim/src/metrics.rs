@@ -88,6 +88,10 @@ pub struct Summary {
     /// Extra, only for behaviors that mop: mopped cells over cleanable cells when the run ended.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub mopped_coverage: Option<f64>,
+    /// Only for worlds with regions (WORLDS.md): per region its kind, cleanable and clean cells, the first
+    /// time all of them were clean, the agent-time units with a robot's centre in it, the collisions there.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub regions: Option<serde_json::Map<String, serde_json::Value>>,
     /// Extra, only for teams that talk: the medium's message counts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub messages: Option<crate::medium::MessageStats>,
@@ -176,6 +180,7 @@ impl Summary {
                 })
                 .collect(),
             mopped_coverage: None,
+            regions: None,
             messages: None,
         }
     }

@@ -147,6 +147,9 @@ pub struct Sim<'r> {
     agents: Agents,
     medium: Medium,
     tallies: Vec<AgentTally>,
+    /// Per region: agent-time units with a robot's centre in it, and collisions there (empty without regions).
+    region_time: Vec<u64>,
+    region_collisions: Vec<u64>,
     progress: Progress,
     t: u64,
     telemetry: Telemetries,
@@ -255,6 +258,8 @@ impl<'r> Sim<'r> {
             tallies: (0..n)
                 .map(|_| AgentTally::new(team.state_names.len()))
                 .collect(),
+            region_time: vec![0; world.regions().len()],
+            region_collisions: vec![0; world.regions().len()],
             telemetry: Telemetries {
                 last_goal: vec![Vec::new(); n],
                 ..Default::default()
@@ -442,6 +447,12 @@ impl<'r> Sim<'r> {
             ag.pos[a] = moved.end;
             ag.vacuum[a] = act.vacuum;
             self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
+            if !self.region_time.is_empty() {
+                if let Some(r) = self.world.region_at(ag.pos[a]) {
+                    self.region_time[r] += 1;
+                    self.region_collisions[r] += u64::from(moved.cut);
+                }
+            }
         }
     }
 
@@ -493,6 +504,53 @@ impl<'r> Sim<'r> {
         self.progress.record(self.t, self.dirt.clean_cells());
     }
 
+    /// Per region: cleanable and clean cells (by the region of each cell's centre), the time all of them
+    /// were clean, agent time and collisions.
+    fn region_summary(&self) -> serde_json::Map<String, serde_json::Value> {
+        let regions = self.world.regions();
+        let (nx, ny) = self.world.cells();
+        let times = self.dirt.clean_times();
+        let mut cleanable = vec![0u64; regions.len()];
+        let mut clean = vec![0u64; regions.len()];
+        let mut last = vec![0u32; regions.len()];
+        for j in 0..ny {
+            for i in 0..nx {
+                if !self.cleanable.is_cleanable(i, j) {
+                    continue;
+                }
+                if let Some(r) = self
+                    .world
+                    .region_at(Vec2::new(i as f64 + 0.5, j as f64 + 0.5))
+                {
+                    cleanable[r] += 1;
+                    let t = times[j * nx + i];
+                    if t != u32::MAX {
+                        clean[r] += 1;
+                        last[r] = last[r].max(t);
+                    }
+                }
+            }
+        }
+        regions
+            .iter()
+            .enumerate()
+            .map(|(r, reg)| {
+                let done = cleanable[r] > 0 && clean[r] == cleanable[r];
+                (
+                    reg.name.clone(),
+                    serde_json::json!({
+                        "kind": reg.kind,
+                        "cleanable_cells": cleanable[r],
+                        "clean_cells": clean[r],
+                        "time_to_clean": done.then_some(last[r]),
+                        "agent_time": self.region_time[r],
+                        "collisions": self.region_collisions[r],
+                    }),
+                )
+            })
+            .collect()
+    }
+
     /// Close the run: its summary and records.
     pub fn finish(mut self) -> Run {
         self.start_recorders();
@@ -517,6 +575,9 @@ impl<'r> Sim<'r> {
         }
         if self.team.talking {
             summary.messages = Some(self.medium.stats());
+        }
+        if !self.world.regions().is_empty() {
+            summary.regions = Some(self.region_summary());
         }
         let cleaned_at = self.dirt.clean_times().to_vec();
         Run {

@@ -7,6 +7,7 @@
 //! assert_eq!(w.world().unwrap().walls().len(), 1);
 //! ```
 
+pub use crate::shape::Region;
 use crate::shape::{Polygon, Wall};
 use crate::{suggest, Circle, Vec2, World, WorldError};
 use std::ops::Range;
@@ -32,14 +33,6 @@ pub const CODES: &[(&str, &str)] = &[
         "the geometry is invalid (outside the room, too few points, a start inside a solid)",
     ),
 ];
-
-/// A named area of a world (its `kind` is what region-sensing schemas report).
-#[derive(Clone, Debug, PartialEq)]
-pub struct Region {
-    pub name: String,
-    pub kind: String,
-    pub points: Vec<[f64; 2]>,
-}
 
 /// A start position from the file (`heading` in radians, when given).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -73,6 +66,7 @@ impl WorldFile {
             self.walls.clone(),
             self.polygons.clone(),
         )
+        .map(|w| w.with_regions(self.regions.clone()))
     }
 }
 
@@ -507,6 +501,15 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
             }
         };
         if let Some(points) = points {
+            if regions.iter().any(|r: &Region| r.name == name) {
+                r.err(
+                    "W005",
+                    t.get("name").and_then(|i| i.span()).or(t.span()),
+                    format!("{what}: another region is already named `{name}`"),
+                    Some("give each region its own name".into()),
+                );
+                continue;
+            }
             regions.push(Region { name, kind, points });
         }
     }

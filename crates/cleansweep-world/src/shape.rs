@@ -56,6 +56,26 @@ impl Polygon {
     }
 }
 
+/// A named area of a world (its `kind` is what region-sensing schemas report): not a solid.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Region {
+    pub name: String,
+    pub kind: String,
+    pub points: Vec<[f64; 2]>,
+}
+
+impl Region {
+    /// Whether `p` lies inside (even-odd rule).
+    pub fn contains(&self, p: Vec2) -> bool {
+        Polygon {
+            points: self.points.clone(),
+            kind: None,
+            fragile: false,
+        }
+        .contains(p)
+    }
+}
+
 /// One straight piece of a solid: the segment `a`-`b` grown by `half`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Edge {

@@ -2,7 +2,7 @@
 //! body constants of `SIMULATION.md` (radius 0.5, swath 1.0, maximum speed 1.0 unit per time unit).
 
 use crate::geometry::Vec2;
-use crate::shape::{Edge, Polygon, Wall};
+use crate::shape::{Edge, Polygon, Region, Wall};
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle.
@@ -58,6 +58,8 @@ pub struct World {
     obstacles: Vec<Circle>,
     walls: Vec<Wall>,
     polygons: Vec<Polygon>,
+    /// Named areas (not solids); a point's region is the first listed that contains it.
+    regions: Vec<Region>,
     /// The walls' and polygons' edges ([`crate::shape`]), and per unit square the indices of those
     /// within [`LOCAL_REACH`] of it (`edge_start[k]..edge_start[k + 1]` indexes `edge_local`).
     edges: Vec<Edge>,
@@ -91,6 +93,8 @@ pub struct WorldData {
     pub walls: Vec<Wall>,
     #[serde(default)]
     pub polygons: Vec<Polygon>,
+    #[serde(default)]
+    pub regions: Vec<Region>,
 }
 
 fn one() -> f64 {
@@ -123,6 +127,7 @@ impl TryFrom<WorldData> for World {
             }
         }
         World::with_solids(d.width, d.height, d.obstacles, d.walls, d.polygons)
+            .map(|w| w.with_regions(d.regions))
     }
 }
 
@@ -138,6 +143,7 @@ impl From<World> for WorldData {
             obstacles: w.obstacles,
             walls: w.walls,
             polygons: w.polygons,
+            regions: w.regions,
         }
     }
 }
@@ -184,6 +190,7 @@ impl World {
             edges: crate::shape::edges_of(&walls, &polygons),
             walls,
             polygons,
+            regions: Vec::new(),
             edge_start: Vec::new(),
             edge_local: Vec::new(),
         };
@@ -242,6 +249,23 @@ impl World {
     pub fn polygons(&self) -> &[Polygon] {
         &self.polygons
     }
+    /// The same world with named regions (they are not solids: nothing to index).
+    pub fn with_regions(mut self, regions: Vec<Region>) -> World {
+        self.regions = regions;
+        self
+    }
+
+    /// The named regions, in the order given.
+    #[inline]
+    pub fn regions(&self) -> &[Region] {
+        &self.regions
+    }
+
+    /// The index of the first region containing `p`, if any.
+    pub fn region_at(&self, p: Vec2) -> Option<usize> {
+        self.regions.iter().position(|r| r.contains(p))
+    }
+
     /// Every edge of the walls and polygons.
     #[inline]
     pub fn edges(&self) -> &[Edge] {
