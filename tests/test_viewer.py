@@ -181,3 +181,18 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
             out_, err = p.communicate()
             raise AssertionError(f"the live run did not stop when asked; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
         assert p.returncode == 0, err
+
+
+def test_the_page_draws_the_walls_and_furniture_of_a_world_file(browser, tmp_path):
+    d = tmp_path / "flat"
+    cleansweep.run(world="flat", seed=0, max_steps=400).save(d, figure=False)
+    page = open_page(browser, export_html(d, tmp_path / "flat.html").as_uri())
+    page.evaluate("viewer.setTime(0)")
+    # a point on the wall between the living room and the bedroom (x = 24, y 5-20), the bed, and open floor
+    # (the dirt left is drawn in translucent grey over its cells, so a wall between dirty cells is dark grey)
+    assert sum(pixel(page, *to_canvas(page, 24.0, 15.0))[:3]) < 240, "the wall is dark"
+    assert pixel(page, *to_canvas(page, 30.0, 15.0))[:3] == [0, 0, 0], "the bed is black"
+    assert sum(pixel(page, *to_canvas(page, 18.0, 12.0))[:3]) > 450, "the living room's floor is light"
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "viewer-flat.png"))
+    page.close()

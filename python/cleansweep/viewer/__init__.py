@@ -63,7 +63,7 @@ def build_data(run_dir: Path) -> dict:
     total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
     vectors, labels = load_vectors(Path(run_dir))
     data = {
-        "world": {"width": rd.world["width"], "height": rd.world["height"], "obstacles": rd.world["obstacles"]},
+        "world": {k: rd.world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons")},
         "agents": len(rd.world["start"]),
         "steps": steps,
         "states": rd.state_names,

@@ -20,7 +20,7 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
     from websockets.http11 import Response
     from websockets.sync.server import serve
 
-    data = {"live": True, "seed": seed, "max_steps": max_steps, "world": {"width": world["width"], "height": world["height"], "obstacles": world["obstacles"]}}
+    data = {"live": True, "seed": seed, "max_steps": max_steps, "world": {k: world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons")}}
     page = page_template().replace("/*CLEANSWEEP_DATA*/", json.dumps(data)).encode()
     state: dict[str, Any] = {"summary": None, "stopping": threading.Event(), "connections": set()}
 
