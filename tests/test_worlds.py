@@ -175,3 +175,12 @@ def test_region_names_are_unique(tmp_path):
     src = 'format = 1\nwidth = 10\nheight = 10\n[[region]]\nname = "a"\nkind = "hallway"\nbox = [0, 0, 5, 5]\n[[region]]\nname = "a"\nkind = "bedroom"\nbox = [5, 5, 10, 10]\n'
     diags = cleansweep.check_world(src, "w.toml")
     assert [d.code for d in diags] == ["W005"] and "already named `a`" in diags[0].message and diags[0].line == 9
+
+
+def test_a_world_says_how_big_its_units_are(tmp_path):
+    p = tmp_path / "big.toml"
+    p.write_text("format = 1\nwidth = 10\nheight = 10\nmetres_per_unit = 0.5\n")
+    w = cleansweep.run(world=p, max_steps=5).world
+    assert w["metres_per_unit"] == 0.5 and abs(w["seconds_per_time_unit"] - 0.5 / 0.3) < 1e-12
+    paper = cleansweep.run(max_steps=5).world
+    assert (paper["metres_per_unit"], paper["walls"], paper["polygons"], paper["regions"]) == (0.34, [], [], [])

@@ -66,7 +66,10 @@ impl WorldFile {
             self.walls.clone(),
             self.polygons.clone(),
         )
-        .map(|w| w.with_regions(self.regions.clone()))
+        .and_then(|w| {
+            w.with_regions(self.regions.clone())
+                .with_units(self.metres_per_unit, self.seconds_per_time_unit)
+        })
     }
 }
 

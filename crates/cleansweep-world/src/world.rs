@@ -60,6 +60,9 @@ pub struct World {
     polygons: Vec<Polygon>,
     /// Named areas (not solids); a point's region is the first listed that contains it.
     regions: Vec<Region>,
+    /// How big a unit is and how long a time unit lasts (WORLDS.md; for reports, not for the physics).
+    metres_per_unit: f64,
+    seconds_per_time_unit: f64,
     /// The walls' and polygons' edges ([`crate::shape`]), and per unit square the indices of those
     /// within [`LOCAL_REACH`] of it (`edge_start[k]..edge_start[k + 1]` indexes `edge_local`).
     edges: Vec<Edge>,
@@ -95,6 +98,20 @@ pub struct WorldData {
     pub polygons: Vec<Polygon>,
     #[serde(default)]
     pub regions: Vec<Region>,
+    #[serde(default = "metres_per_unit")]
+    pub metres_per_unit: f64,
+    #[serde(default = "seconds_per_time_unit")]
+    pub seconds_per_time_unit: f64,
+}
+
+/// A household robot vacuum's diameter, in metres (WORLDS.md's default unit).
+pub const METRES_PER_UNIT: f64 = 0.34;
+
+fn metres_per_unit() -> f64 {
+    METRES_PER_UNIT
+}
+fn seconds_per_time_unit() -> f64 {
+    METRES_PER_UNIT / 0.3
 }
 
 fn one() -> f64 {
@@ -126,8 +143,10 @@ impl TryFrom<WorldData> for World {
                 )));
             }
         }
-        World::with_solids(d.width, d.height, d.obstacles, d.walls, d.polygons)
-            .map(|w| w.with_regions(d.regions))
+        World::with_solids(d.width, d.height, d.obstacles, d.walls, d.polygons).and_then(|w| {
+            w.with_regions(d.regions)
+                .with_units(d.metres_per_unit, d.seconds_per_time_unit)
+        })
     }
 }
 
@@ -144,6 +163,8 @@ impl From<World> for WorldData {
             walls: w.walls,
             polygons: w.polygons,
             regions: w.regions,
+            metres_per_unit: w.metres_per_unit,
+            seconds_per_time_unit: w.seconds_per_time_unit,
         }
     }
 }
@@ -191,6 +212,8 @@ impl World {
             walls,
             polygons,
             regions: Vec::new(),
+            metres_per_unit: METRES_PER_UNIT,
+            seconds_per_time_unit: METRES_PER_UNIT / 0.3,
             edge_start: Vec::new(),
             edge_local: Vec::new(),
         };
@@ -253,6 +276,41 @@ impl World {
     pub fn with_regions(mut self, regions: Vec<Region>) -> World {
         self.regions = regions;
         self
+    }
+
+    /// The same world with its scale: metres per unit, seconds per time unit (both positive).
+    pub fn with_units(
+        mut self,
+        metres_per_unit: f64,
+        seconds_per_time_unit: f64,
+    ) -> Result<World, WorldError> {
+        for (field, v) in [
+            ("metres_per_unit", metres_per_unit),
+            ("seconds_per_time_unit", seconds_per_time_unit),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(WorldError::BadDimension {
+                    field,
+                    what: "a positive number",
+                    value: v,
+                });
+            }
+        }
+        self.metres_per_unit = metres_per_unit;
+        self.seconds_per_time_unit = seconds_per_time_unit;
+        Ok(self)
+    }
+
+    /// Metres per unit (default 0.34, a household robot vacuum's diameter).
+    #[inline]
+    pub fn metres_per_unit(&self) -> f64 {
+        self.metres_per_unit
+    }
+
+    /// Seconds per time unit (default `metres_per_unit / 0.3`: a vacuum at 0.3 m/s).
+    #[inline]
+    pub fn seconds_per_time_unit(&self) -> f64 {
+        self.seconds_per_time_unit
     }
 
     /// The named regions, in the order given.
