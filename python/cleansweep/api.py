@@ -46,8 +46,7 @@ def _world(world) -> Any:
     raise ConfigError(f"a world is `paper`, a bundled world's name or a world file's path, got {world!r}")
 
 
-def _check(world, agents, seed, max_steps) -> tuple[int, int, int]:
-    _world(world)
+def _check(agents, seed, max_steps) -> tuple[int, int, int]:
     return (
         _int("agents", agents, 1, MAX_AGENTS),
         _int("seed", seed, 0, MAX_SEED),
@@ -175,8 +174,9 @@ def run_args(
     record_vectors: bool = False,
 ) -> dict:
     """The engine's description of a run (``RunArgs`` in the binding), checked: one place for every entry point."""
-    agents, seed, max_steps = _check(world, agents, seed, max_steps)
+    # the world first (its errors name the file), read once per call
     raw_world = _world(world)
+    agents, seed, max_steps = _check(agents, seed, max_steps)
     if behavior is None and raw_world is not None and preset == "paper":
         # a world file: the paper's task with the planner (the task's parameter names still apply)
         from cleansweep.bundled import DEFAULT_WORLD_BEHAVIOR_NAME
@@ -214,8 +214,9 @@ def run_batch(
     Results do not depend on ``threads``. The batch goes to the engine in chunks so that Ctrl-C is
     honoured between chunks.
     """
-    seeds = [_check(world, agents, s, max_steps)[1] for s in seeds]
+    # the world file is read (and the behavior compiled) once for the whole batch
     args = run_args(world, agents, 0, max_steps, behavior, preset, params, None, comm, record_trace=False)
+    seeds = [_int("seed", s, 0, MAX_SEED) for s in seeds]
     out: list[dict] = []
     chunk = 64
     for k in range(0, len(seeds), chunk):

@@ -86,13 +86,12 @@ const TOP: &[&str] = &[
     "start",
 ];
 
-struct Reader<'a> {
+struct Reader {
     errors: Vec<FileError>,
     whole: Range<usize>,
-    _src: &'a str,
 }
 
-impl Reader<'_> {
+impl Reader {
     fn err(
         &mut self,
         code: &'static str,
@@ -298,7 +297,6 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
     let mut r = Reader {
         errors: Vec::new(),
         whole: 0..src.len().min(1),
-        _src: src,
     };
     let top = doc.as_table();
     r.unknown_keys(top, TOP, "the world file");

@@ -366,6 +366,24 @@ impl World {
             .chain(all.into_iter().flatten())
     }
 
+    /// Whether a robot's disc can sweep straight from `a` to `b` without touching a circle or a wall's or
+    /// polygon's edge (`slack` of tolerance; the room's walls are not checked). The one line-of-sight
+    /// query: detect-dirt's `visible_only` and the planner's "in plain view" both use it.
+    pub fn sweep_clear(&self, a: Vec2, b: Vec2, slack: f64) -> bool {
+        let rr = self.robot_radius;
+        self.near_x(a.x.min(b.x) - rr, a.x.max(b.x) + rr)
+            .iter()
+            .all(|o| {
+                let reach = o.r + rr - slack;
+                crate::geometry::segment_dist2(a, b, o.centre()) >= reach * reach
+            })
+            && (self.edges.is_empty()
+                || self.near_edges(a, (b - a).norm() + rr).all(|e| {
+                    let reach = e.half + rr - slack;
+                    e.dist2_to_segment(a, b) >= reach * reach
+                }))
+    }
+
     /// Whether `p` is inside a solid polygon.
     pub fn inside_polygon(&self, p: Vec2) -> bool {
         self.polygons.iter().any(|poly| poly.contains(p))

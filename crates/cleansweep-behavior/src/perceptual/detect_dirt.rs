@@ -16,7 +16,6 @@
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::dirt::BLOCK;
-use cleansweep_world::geometry::segment_dist2;
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
@@ -56,18 +55,7 @@ impl State {
 }
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
-    let rr = s.world.robot_radius();
-    s.world
-        .near_x(from.x.min(to.x) - rr, from.x.max(to.x) + rr)
-        .iter()
-        .all(|o| {
-            let reach = o.r + rr - 1e-6;
-            segment_dist2(from, to, o.centre()) >= reach * reach
-        })
-        && s.world.near_edges(from, (to - from).norm() + rr).all(|e| {
-            let reach = e.half + rr - 1e-6;
-            e.dist2_to_segment(from, to) >= reach * reach
-        })
+    s.world.sweep_clear(from, to, 1e-6)
 }
 
 /// The nearest dirty, not ignored (and, if asked, visible) cell within range, by squared centre

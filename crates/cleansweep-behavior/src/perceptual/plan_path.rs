@@ -175,24 +175,9 @@ pub struct State {
 
 /// Whether a robot can drive straight from `a` to `b` without touching anything.
 pub fn in_plain_view(world: &World, a: Vec2, b: Vec2) -> bool {
-    let rr = world.robot_radius();
     let (lo, hi) = world.centre_box();
     let inside = |p: Vec2| p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
-    if !inside(a) || !inside(b) {
-        return false;
-    }
-    let circles = world
-        .near_x(a.x.min(b.x) - rr, a.x.max(b.x) + rr)
-        .iter()
-        .all(|o| {
-            let reach = o.r + rr - 1e-6;
-            cleansweep_world::geometry::segment_dist2(a, b, o.centre()) >= reach * reach
-        });
-    circles
-        && world.near_edges(a, (b - a).norm() + rr).all(|e| {
-            let reach = e.half + rr - 1e-6;
-            e.dist2_to_segment(a, b) >= reach * reach
-        })
+    inside(a) && inside(b) && world.sweep_clear(a, b, 1e-6)
 }
 
 pub fn sense(
