@@ -1,7 +1,9 @@
 """World files: read with every problem at once, run in, recorded and replayed."""
 
 import json
+import math
 
+import numpy as np
 import pytest
 
 import cleansweep
@@ -121,7 +123,8 @@ def test_the_bundled_worlds_are_listed_check_and_run(run_cli, tmp_path):
     for name in names:
         w = cleansweep.load_world(name)
         r = cleansweep.run(world=name, max_steps=1500, seed=1)
-        assert r.summary["cleanable_cells"] > 100 and r.summary["coverage"] > 0.05, name
+        cleaned = r.summary["coverage"] * r.summary["cleanable_cells"]
+        assert r.summary["cleanable_cells"] > 100 and cleaned > 0.05 * min(r.summary["cleanable_cells"], 2000), name
         assert len(r.world["walls"]) == w.describe()["walls"]
     # the default behavior in a world file (the paper's task with the planner) cleans every bundled world
     for name, most in (("hallway", 3.0), ("dining_room", 4.5), ("flat", 3.0), ("office", 3.0)):
@@ -184,3 +187,23 @@ def test_a_world_says_how_big_its_units_are(tmp_path):
     assert w["metres_per_unit"] == 0.5 and abs(w["seconds_per_time_unit"] - 0.5 / 0.3) < 1e-12
     paper = cleansweep.run(max_steps=5).world
     assert (paper["metres_per_unit"], paper["walls"], paper["polygons"], paper["regions"]) == (0.34, [], [], [])
+
+
+def test_the_scalable_paper_room_is_the_paper_room_at_64(tmp_path):
+    """`paper_room` (a world file with [generate]) is `--world paper` bit for bit: same room, same trace."""
+    a = cleansweep.run(seed=3)
+    b = cleansweep.run(seed=3, world="paper_room")
+    assert a.world["obstacles"] == b.world["obstacles"]
+    assert a.summary["time_to_clean"] == b.summary["time_to_clean"]
+    for k in ("x", "y", "heading", "state", "vacuum"):
+        assert np.array_equal(getattr(a.trace, k), getattr(b.trace, k)), k
+    # a bigger copy: same density, circles from the seed, every gap wider than the robot
+    big = tmp_path / "big.toml"
+    big.write_text("format = 1\nwidth = 160\nheight = 96\n[generate]\ncoverage = 0.15\n")
+    r = cleansweep.run(seed=5, world=big, max_steps=500)
+    circles = r.world["obstacles"]
+    area = sum(math.pi * c["r"] ** 2 for c in circles) / (160 * 96)
+    assert abs(area - 0.15) < 0.005
+    assert r.world["width"] == 160 and r.summary["cleanable_cells"] > 0.8 * 160 * 96
+    r2 = cleansweep.run(seed=6, world=big, max_steps=500)
+    assert r2.world["obstacles"] != circles, "the circles come from the run's seed"

@@ -159,6 +159,11 @@ def run(
     return Run(_core.run(args))
 
 
+def _has_walls(raw_world: Any) -> bool:
+    d = json.loads(raw_world.describe())
+    return bool(d["walls"] or d["polygons"])
+
+
 def run_args(
     world: str | Path | World = "paper",
     agents: int = 1,
@@ -177,8 +182,9 @@ def run_args(
     # the world first (its errors name the file), read once per call
     raw_world = _world(world)
     agents, seed, max_steps = _check(agents, seed, max_steps)
-    if behavior is None and raw_world is not None and preset == "paper":
-        # a world file: the paper's task with the planner (the task's parameter names still apply)
+    if behavior is None and raw_world is not None and preset == "paper" and _has_walls(raw_world):
+        # a world file with walls or solid polygons: the paper's task with the planner (the task's parameter
+        # names still apply); a room of circles keeps the paper's own robot
         from cleansweep.bundled import DEFAULT_WORLD_BEHAVIOR_NAME
         from cleansweep.language import load_behavior
 

@@ -56,8 +56,14 @@ impl RunArgs {
             cfg.comm.set(k, *v).map_err(config_err)?;
         }
         if let Some(w) = &self.world {
-            cfg.world = cleansweep_sim::WorldSpec::Given {
-                world: Box::new(w.world.clone()),
+            cfg.world = match &w.file.generate {
+                None => cleansweep_sim::WorldSpec::Given {
+                    world: Box::new(w.world.clone()),
+                },
+                Some(spec) => cleansweep_sim::WorldSpec::Generated {
+                    base: Box::new(w.world.clone()),
+                    spec: spec.clone(),
+                },
             };
             let given = &w.file.starts;
             if cfg.starts.is_none() && !given.is_empty() {

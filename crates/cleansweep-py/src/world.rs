@@ -26,6 +26,9 @@ impl PyWorld {
             "starts": self.file.starts.iter().map(|s| [s.at.x, s.at.y]).collect::<Vec<_>>(),
             "metres_per_unit": self.file.metres_per_unit,
             "seconds_per_time_unit": self.file.seconds_per_time_unit,
+            "generate": self.file.generate.as_ref().map(|g| serde_json::json!({
+                "coverage": g.coverage, "r_min": g.r_min, "r_max": g.r_max, "min_gap": g.min_gap,
+            })),
         })
         .to_string()
     }

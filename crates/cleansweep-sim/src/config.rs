@@ -10,6 +10,25 @@ pub enum WorldSpec {
     Paper,
     /// A given world.
     Given { world: Box<World> },
+    /// A given world with circles added from the run's seed (a world file's `[generate]`).
+    Generated {
+        base: Box<World>,
+        spec: generate::RoomSpec,
+    },
+}
+
+impl WorldSpec {
+    /// Whether every robot position of the world is reachable from every other by construction (the
+    /// generator's rooms: see `cleansweep_world::generate`), so that no flood fill is needed.
+    pub fn connected_by_construction(&self) -> bool {
+        match self {
+            WorldSpec::Paper => true,
+            WorldSpec::Given { .. } => false,
+            WorldSpec::Generated { base, .. } => {
+                base.obstacles().is_empty() && base.edges().is_empty()
+            }
+        }
+    }
 }
 
 /// The medium that explicit messages travel on (`broadcast_state`, `broadcast_goal`, `hear_team`).
@@ -178,6 +197,7 @@ impl RunConfig {
             WorldSpec::Paper => Ok(generate::paper_room(self.seed)),
             // a World is valid and indexed by construction (World::new is its only way in)
             WorldSpec::Given { world } => Ok((**world).clone()),
+            WorldSpec::Generated { base, spec } => Ok(generate::fill(base, spec, self.seed)?),
         }
     }
 

@@ -10,7 +10,7 @@
 //! 5. [`Sim::send`]: what each agent broadcast goes on the medium, from where it is now;
 //! 6. [`Sim::record`]: the recorders get the frame; the progress (coverage, milestones) is updated.
 
-use crate::config::{ConfigError, RunConfig, WorldSpec};
+use crate::config::{ConfigError, RunConfig};
 use crate::medium::Medium;
 use crate::metrics::{AgentTally, Summary};
 use crate::placement::place_agents;
@@ -232,9 +232,10 @@ impl<'r> Sim<'r> {
         let world = cfg.build_world()?;
         let (starts, headings) = place_agents(cfg, &world)?;
         // The generator's rooms are connected by construction (see cleansweep_world::generate).
-        let cleanable = match cfg.world {
-            WorldSpec::Paper => Cleanable::compute_with(&world, &Reach::everywhere()),
-            WorldSpec::Given { .. } => Cleanable::compute(&world, &starts),
+        let cleanable = if cfg.world.connected_by_construction() {
+            Cleanable::compute_with(&world, &Reach::everywhere())
+        } else {
+            Cleanable::compute(&world, &starts)
         };
         let dirt = DirtGrid::new(&cleanable);
         if cfg.record_vectors {

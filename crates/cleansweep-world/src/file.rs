@@ -7,6 +7,7 @@
 //! assert_eq!(w.world().unwrap().walls().len(), 1);
 //! ```
 
+use crate::generate::RoomSpec;
 pub use crate::shape::Region;
 use crate::shape::{Polygon, Wall};
 use crate::{suggest, Circle, Vec2, World, WorldError};
@@ -54,10 +55,30 @@ pub struct WorldFile {
     pub polygons: Vec<Polygon>,
     pub regions: Vec<Region>,
     pub starts: Vec<Start>,
+    /// `[generate]`: circles drawn from each run's seed like the paper's room, added where they fit.
+    pub generate: Option<RoomSpec>,
 }
 
 impl WorldFile {
-    /// The world it describes, checked and indexed.
+    /// The world of a run with `seed`: [`WorldFile::world`] plus, with `[generate]`, the seed's circles.
+    pub fn world_for_seed(&self, seed: u64) -> Result<World, WorldError> {
+        let base = self.world()?;
+        match &self.generate {
+            None => Ok(base),
+            Some(spec) => crate::generate::fill(&base, spec, seed),
+        }
+    }
+
+    /// Whether every robot position is reachable from every other by construction (only generated
+    /// circles, no walls, polygons or fixed circles: see [`crate::generate`]).
+    pub fn connected_by_construction(&self) -> bool {
+        self.generate.is_some()
+            && self.circles.is_empty()
+            && self.walls.is_empty()
+            && self.polygons.is_empty()
+    }
+
+    /// The fixed world it describes (without `[generate]`'s circles), checked and indexed.
     pub fn world(&self) -> Result<World, WorldError> {
         World::with_solids(
             self.width,
@@ -84,6 +105,7 @@ const TOP: &[&str] = &[
     "obstacle",
     "region",
     "start",
+    "generate",
 ];
 
 struct Reader {
@@ -545,7 +567,89 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         }
     }
 
+    let generate = top.get("generate").and_then(|item| {
+        let what = "[generate]";
+        let Some(t) = item.as_table() else {
+            r.err(
+                "W003",
+                item.span(),
+                "`generate` must be a table: [generate] with coverage, r_min, r_max, min_gap"
+                    .into(),
+                None,
+            );
+            return None;
+        };
+        r.unknown_keys(t, &["coverage", "r_min", "r_max", "min_gap"], what);
+        let mut spec = RoomSpec {
+            width,
+            height,
+            ..RoomSpec::paper()
+        };
+        let mut ok = true;
+        let fields: [(&str, &mut f64, f64, f64, &str); 4] = [
+            (
+                "coverage",
+                &mut spec.coverage,
+                0.0,
+                0.45,
+                "a fraction of the room's area in [0, 0.45]",
+            ),
+            (
+                "r_min",
+                &mut spec.r_min,
+                0.05,
+                50.0,
+                "a radius in [0.05, 50] units",
+            ),
+            (
+                "r_max",
+                &mut spec.r_max,
+                0.05,
+                50.0,
+                "a radius in [0.05, 50] units",
+            ),
+            (
+                "min_gap",
+                &mut spec.min_gap,
+                1.05,
+                50.0,
+                "a gap wider than the robot, in [1.05, 50] units",
+            ),
+        ];
+        for (key, slot, lo, hi, what_range) in fields {
+            if let Some((v, span)) = r.number(t, key, what) {
+                if (lo..=hi).contains(&v) {
+                    *slot = v;
+                } else {
+                    r.err(
+                        "W003",
+                        span,
+                        format!("`{key}` in [generate] must be {what_range}, got {v}"),
+                        None,
+                    );
+                    ok = false;
+                }
+            } else if t.get(key).is_some() {
+                ok = false;
+            }
+        }
+        if ok && spec.r_max < spec.r_min {
+            r.err(
+                "W003",
+                t.get("r_max").and_then(|i| i.span()).or(item.span()),
+                format!(
+                    "[generate] needs r_min <= r_max, got {} > {}",
+                    spec.r_min, spec.r_max
+                ),
+                None,
+            );
+            ok = false;
+        }
+        ok.then_some(spec)
+    });
+
     let file = WorldFile {
+        generate,
         name,
         width,
         height,
@@ -562,6 +666,17 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         match file.world() {
             Err(e) => r.err("W005", Some(0..0), e.to_string(), None),
             Ok(w) => {
+                if let Some(spec) = &file.generate {
+                    if let Err(e) = crate::generate::fill(&w, spec, 0) {
+                        let span = top.get("generate").and_then(|i| i.span());
+                        r.err(
+                            "W005",
+                            span,
+                            format!("[generate]: {e} around the fixed solids"),
+                            Some("lower `coverage`, or make room".into()),
+                        );
+                    }
+                }
                 for (s, span, what) in &starts {
                     if !w.robot_fits(s.at, 0.0) {
                         r.err("W005", span.clone(), format!("{what} at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", s.at.x, s.at.y, w.robot_radius()), None);
@@ -705,5 +820,70 @@ heading = 0.0
         assert!(codes("width = 10\nheight = 10\n")[0]
             .1
             .contains("needs `format = 1`"));
+    }
+
+    #[test]
+    fn generate_at_the_paper_size_is_the_paper_room() {
+        let f =
+            parse("format = 1\nwidth = 64\nheight = 64\n[generate]\ncoverage = 0.15\n").unwrap();
+        assert!(f.connected_by_construction());
+        for seed in 0..5 {
+            assert_eq!(
+                f.world_for_seed(seed).unwrap(),
+                crate::generate::paper_room(seed)
+            );
+        }
+    }
+
+    #[test]
+    fn generated_circles_keep_their_gap_from_walls_and_solids() {
+        let src = "format = 1\nwidth = 40\nheight = 30\n[[wall]]\npoints = [[20, 0], [20, 22]]\n[[obstacle]]\nbox = [4, 4, 12, 10]\n[[obstacle]]\ncircle = [30, 20, 2]\n[generate]\ncoverage = 0.1\n";
+        let f = parse(src).unwrap();
+        assert!(!f.connected_by_construction());
+        for seed in 0..10 {
+            let w = f.world_for_seed(seed).unwrap();
+            assert_eq!(
+                w.obstacles()[0],
+                Circle {
+                    x: 30.0,
+                    y: 20.0,
+                    r: 2.0
+                },
+                "the fixed circle first"
+            );
+            assert!(w.obstacles().len() > 10);
+            for c in &w.obstacles()[1..] {
+                for e in w.edges() {
+                    let d = e.dist2(c.centre()).sqrt() - e.half - c.r;
+                    assert!(d >= 1.2 - 1e-9, "seed {seed}: {c:?} {d} from an edge");
+                }
+                assert!(!w.inside_polygon(c.centre()));
+                for o in w.obstacles() {
+                    if o != c {
+                        assert!((o.centre() - c.centre()).norm() - o.r - c.r >= 1.2 - 1e-9);
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn a_bad_generate_table_is_reported() {
+        let e =
+            codes("format = 1\nwidth = 20\nheight = 20\n[generate]\ncoverage = 0.9\nr_mni = 1\n");
+        assert!(
+            e.iter()
+                .any(|(c, m)| *c == "W003" && m.contains("`coverage` in [generate] must be")),
+            "{e:?}"
+        );
+        assert!(
+            e.iter().any(|(c, m)| *c == "W002" && m.contains("`r_mni`")),
+            "{e:?}"
+        );
+        let e = codes("format = 1\nwidth = 20\nheight = 20\n[generate]\nr_min = 2\nr_max = 1\n");
+        assert!(e[0].1.contains("r_min <= r_max"), "{e:?}");
+        let full = "format = 1\nwidth = 10\nheight = 10\n[[obstacle]]\nbox = [1, 1, 9, 9]\n[generate]\ncoverage = 0.3\n";
+        let e = codes(full);
+        assert!(e[0].0 == "W005" && e[0].1.contains("[generate]"), "{e:?}");
     }
 }

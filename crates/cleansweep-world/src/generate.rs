@@ -54,29 +54,119 @@ pub fn paper_room(seed: u64) -> World {
 
 /// A room of circles for `seed`, following `spec`.
 pub fn generate(spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
-    if !(0.0..0.5).contains(&spec.coverage) {
-        return Err(WorldError::Other(format!(
-            "coverage must be in [0, 0.5), got {}",
-            spec.coverage
-        )));
+    let base = World::empty(spec.width, spec.height)?;
+    fill(&base, spec, seed)
+}
+
+impl RoomSpec {
+    fn check(&self) -> Result<(), WorldError> {
+        if !(0.0..0.5).contains(&self.coverage) {
+            return Err(WorldError::Other(format!(
+                "coverage must be in [0, 0.5), got {}",
+                self.coverage
+            )));
+        }
+        if !(self.r_min > 0.0 && self.r_max >= self.r_min) {
+            return Err(WorldError::Other("need 0 < r_min <= r_max".into()));
+        }
+        if self.min_gap.is_nan() || self.min_gap <= 2.0 * crate::world::ROBOT_RADIUS {
+            return Err(WorldError::Other(
+                "min_gap must exceed the robot's diameter".into(),
+            ));
+        }
+        Ok(())
     }
-    if !(spec.r_min > 0.0 && spec.r_max >= spec.r_min) {
-        return Err(WorldError::Other("need 0 < r_min <= r_max".into()));
+}
+
+/// The circles placed so far, bucketed on a grid whose squares are as wide as the largest distance two
+/// circles must keep between centres, so that a candidate meets only the nine squares around it. An
+/// accelerator only: it gives exactly the answer of testing every circle.
+struct Placed {
+    circles: Vec<Circle>,
+    side: f64,
+    nx: usize,
+    ny: usize,
+    buckets: Vec<Vec<u32>>,
+}
+
+impl Placed {
+    fn new(width: f64, height: f64, side: f64) -> Placed {
+        let nx = (width / side).ceil().max(1.0) as usize;
+        let ny = (height / side).ceil().max(1.0) as usize;
+        Placed {
+            circles: Vec::new(),
+            side,
+            nx,
+            ny,
+            buckets: vec![Vec::new(); nx * ny],
+        }
     }
-    if spec.min_gap <= 2.0 * crate::world::ROBOT_RADIUS {
-        return Err(WorldError::Other(
-            "min_gap must exceed the robot's diameter".into(),
-        ));
+
+    fn square(&self, x: f64, y: f64) -> (usize, usize) {
+        let i = ((x / self.side) as usize).min(self.nx - 1);
+        let j = ((y / self.side) as usize).min(self.ny - 1);
+        (i, j)
     }
+
+    /// Whether a circle at `(x, y)` of radius `r` keeps `gap` from every placed circle.
+    fn clear(&self, x: f64, y: f64, r: f64, gap: f64) -> bool {
+        let (i, j) = self.square(x, y);
+        for jj in j.saturating_sub(1)..=(j + 1).min(self.ny - 1) {
+            for ii in i.saturating_sub(1)..=(i + 1).min(self.nx - 1) {
+                for &k in &self.buckets[jj * self.nx + ii] {
+                    let c = &self.circles[k as usize];
+                    let need = c.r + r + gap;
+                    if (c.x - x).powi(2) + (c.y - y).powi(2) < need * need {
+                        return false;
+                    }
+                }
+            }
+        }
+        true
+    }
+
+    fn push(&mut self, c: Circle) {
+        let (i, j) = self.square(c.x, c.y);
+        self.buckets[j * self.nx + i].push(self.circles.len() as u32);
+        self.circles.push(c);
+    }
+}
+
+/// Whether a circle at `p` of radius `r` keeps `gap` from every solid of `base` (its circles, walls and
+/// polygons; the room's walls are kept by where the centre is drawn).
+fn clear_of_base(base: &World, p: Vec2, r: f64, gap: f64) -> bool {
+    let reach = r + gap;
+    base.near_x(p.x - reach, p.x + reach).iter().all(|c| {
+        let need = c.r + reach;
+        (c.centre() - p).norm2() >= need * need
+    }) && (base.edges().is_empty()
+        || (base.near_edges(p, reach).all(|e| {
+            let need = e.half + reach;
+            e.dist2(p) >= need * need
+        }) && !base.inside_polygon(p)))
+}
+
+/// `base` with circles added from `seed`, following `spec` (the world file's `[generate]`): the paper's
+/// procedure, each circle also keeping `min_gap` from the base's solids. With an empty base this is the
+/// paper's room exactly. The base's circles come first in the result; its walls, polygons, regions and
+/// scale are kept.
+pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
+    spec.check()?;
+    let (width, height) = (base.width(), base.height());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(WORLD_STREAM);
-    let target = spec.coverage * spec.width * spec.height;
+    let target = spec.coverage * width * height;
+    // the paper's room allows 20,000 rejections; a bigger room as many per 64 x 64 of its area
+    let allowed = 20_000usize.max((20_000.0 * width * height / 4096.0) as usize);
+    // the last circle may come out a little larger than r_max (it takes what is left)
+    let side = 2.0 * (spec.r_max + spec.r_min) + spec.min_gap;
+    let plain = base.obstacles().is_empty() && base.edges().is_empty();
     // Restart from scratch (with fresh draws) if the room jams; in practice the first try succeeds.
     for _attempt in 0..100 {
-        let mut circles: Vec<Circle> = Vec::new();
+        let mut placed = Placed::new(width, height, side);
         let mut area = 0.0;
         let mut failures = 0;
-        while target - area > PI * 0.25 * 0.25 && failures < 20_000 {
+        while target - area > PI * 0.25 * 0.25 && failures < allowed {
             let remaining = target - area;
             let mut r = spec.r_min + (spec.r_max - spec.r_min) * rng.random::<f64>();
             if PI * r * r > remaining || remaining - PI * r * r < PI * spec.r_min * spec.r_min * 0.5
@@ -85,25 +175,35 @@ pub fn generate(spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
                 r = (remaining / PI).sqrt();
             }
             let lo = r + spec.min_gap;
-            if 2.0 * lo >= spec.width || 2.0 * lo >= spec.height {
+            if 2.0 * lo >= width || 2.0 * lo >= height {
                 failures += 1;
                 continue;
             }
-            let x = lo + (spec.width - 2.0 * lo) * rng.random::<f64>();
-            let y = lo + (spec.height - 2.0 * lo) * rng.random::<f64>();
-            let ok = circles.iter().all(|c| {
-                let need = c.r + r + spec.min_gap;
-                (c.x - x).powi(2) + (c.y - y).powi(2) >= need * need
-            });
+            let x = lo + (width - 2.0 * lo) * rng.random::<f64>();
+            let y = lo + (height - 2.0 * lo) * rng.random::<f64>();
+            let ok = placed.clear(x, y, r, spec.min_gap)
+                && (plain || clear_of_base(base, Vec2::new(x, y), r, spec.min_gap));
             if ok {
-                circles.push(Circle { x, y, r });
+                placed.push(Circle { x, y, r });
                 area += PI * r * r;
             } else {
                 failures += 1;
             }
         }
         if target - area <= PI * 0.25 * 0.25 {
-            return World::new(spec.width, spec.height, circles);
+            let mut circles = base.obstacles().to_vec();
+            circles.extend(placed.circles);
+            return World::with_solids(
+                width,
+                height,
+                circles,
+                base.walls().to_vec(),
+                base.polygons().to_vec(),
+            )
+            .and_then(|w| {
+                w.with_regions(base.regions().to_vec())
+                    .with_units(base.metres_per_unit(), base.seconds_per_time_unit())
+            });
         }
     }
     Err(WorldError::Other(format!(

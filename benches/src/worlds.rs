@@ -1,0 +1,83 @@
+//! `cargo run --release -p cleansweep-bench --bin worlds -- --world FILE.toml [--behavior FILE.sweep]
+//! [--steps N] [--seeds S]`
+//!
+//! A world file's costs, apart: reading it, building the run (generating `[generate]`'s circles, placing
+//! the agent, the cleanable mask: what `Sim::new` does), and stepping (agent-steps per second, trace off).
+//! Without `--behavior` the run uses the paper's task.
+
+use cleansweep_behavior::TaskParams;
+use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
+use std::time::Instant;
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut world = None;
+    let mut behavior = None;
+    let mut steps = 100_000u64;
+    let mut seeds = 3u64;
+    let mut i = 0;
+    while i + 1 < args.len() {
+        match args[i].as_str() {
+            "--world" => world = Some(args[i + 1].clone()),
+            "--behavior" => behavior = Some(args[i + 1].clone()),
+            "--steps" => steps = args[i + 1].parse().expect("--steps N"),
+            "--seeds" => seeds = args[i + 1].parse().expect("--seeds S"),
+            other => panic!("unknown argument {other}"),
+        }
+        i += 2;
+    }
+    let path = world.expect("--world FILE.toml");
+    let t0 = Instant::now();
+    let src = std::fs::read_to_string(&path).expect("a readable world file");
+    let file = cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
+    let base = file.world().expect("a valid world");
+    let read = t0.elapsed().as_secs_f64();
+    let spec = match &file.generate {
+        None => WorldSpec::Given {
+            world: Box::new(base),
+        },
+        Some(g) => WorldSpec::Generated {
+            base: Box::new(base),
+            spec: g.clone(),
+        },
+    };
+    let graph = behavior.map(|b| {
+        let src = std::fs::read_to_string(&b).expect("a readable behavior file");
+        cleansweep_lang::compile(&src)
+            .graph
+            .unwrap_or_else(|| panic!("{b} does not compile"))
+    });
+    println!("world                {path} (read in {:.3} s)", read);
+    let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
+    for seed in 0..seeds {
+        let mut cfg = RunConfig::paper(seed);
+        cfg.world = spec.clone();
+        cfg.max_steps = steps;
+        cfg.record_trace = false;
+        cfg.behavior = match &graph {
+            Some(g) => BehaviorSpec::Graph(g.clone()),
+            None => BehaviorSpec::Task(TaskParams::paper()),
+        };
+        let t1 = Instant::now();
+        let mut sim = Sim::new(&cfg).expect("a valid run");
+        prepare.push(t1.elapsed().as_secs_f64());
+        let t2 = Instant::now();
+        while sim.tick() {}
+        stepping += t2.elapsed().as_secs_f64();
+        let run = sim.finish();
+        done += run.summary.steps;
+        println!(
+            "seed {seed}: prepare {:.3} s, {} steps, coverage {:.4}, time_to_clean {:?}",
+            prepare[prepare.len() - 1],
+            run.summary.steps,
+            run.summary.coverage,
+            run.summary.time_to_clean
+        );
+    }
+    prepare.sort_by(f64::total_cmp);
+    println!(
+        "prepare (generate + place + mask)  median {:.3} s",
+        prepare[prepare.len() / 2]
+    );
+    println!("agent-steps/s        {:.0}", done as f64 / stepping);
+}
