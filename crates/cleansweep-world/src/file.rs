@@ -693,6 +693,90 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
     }
 }
 
+/// The world file text of `f` (format 1), with `comment` as `#` lines at the top: what an importer
+/// writes. Reading the text back gives `f` again ([`parse`]); numbers are written in their shortest form
+/// that reads back to the same value.
+pub fn write(f: &WorldFile, comment: &str) -> String {
+    use std::fmt::Write;
+    let pts = |ps: &[[f64; 2]]| {
+        let items: Vec<String> = ps.iter().map(|p| format!("[{}, {}]", p[0], p[1])).collect();
+        format!("[{}]", items.join(", "))
+    };
+    // a JSON string is a TOML basic string (the same escapes)
+    let quote = |s: &str| serde_json::to_string(s).expect("a string serialises");
+    let mut out = String::new();
+    for line in comment.lines() {
+        let _ = writeln!(out, "# {line}");
+    }
+    let _ = writeln!(out, "format = 1");
+    if let Some(n) = &f.name {
+        let _ = writeln!(out, "name = {}", quote(n));
+    }
+    let _ = writeln!(out, "width = {}\nheight = {}", f.width, f.height);
+    let _ = writeln!(
+        out,
+        "metres_per_unit = {}\nseconds_per_time_unit = {}",
+        f.metres_per_unit, f.seconds_per_time_unit
+    );
+    for w in &f.walls {
+        let _ = writeln!(
+            out,
+            "\n[[wall]]\npoints = {}\nthickness = {}",
+            pts(&w.points),
+            w.thickness
+        );
+    }
+    let meta = |out: &mut String, kind: &Option<String>, fragile: bool| {
+        if let Some(k) = kind {
+            let _ = writeln!(out, "kind = {}", quote(k));
+        }
+        if fragile {
+            let _ = writeln!(out, "fragile = true");
+        }
+    };
+    for c in &f.circles {
+        let _ = writeln!(out, "\n[[obstacle]]\ncircle = [{}, {}, {}]", c.x, c.y, c.r);
+    }
+    for p in &f.polygons {
+        match p.as_box() {
+            Some(b) => {
+                let _ = writeln!(
+                    out,
+                    "\n[[obstacle]]\nbox = [{}, {}, {}, {}]",
+                    b[0], b[1], b[2], b[3]
+                );
+            }
+            None => {
+                let _ = writeln!(out, "\n[[obstacle]]\npolygon = {}", pts(&p.points));
+            }
+        }
+        meta(&mut out, &p.kind, p.fragile);
+    }
+    for r in &f.regions {
+        let _ = writeln!(
+            out,
+            "\n[[region]]\nname = {}\nkind = {}\npolygon = {}",
+            quote(&r.name),
+            quote(&r.kind),
+            pts(&r.points)
+        );
+    }
+    for st in &f.starts {
+        let _ = writeln!(out, "\n[[start]]\nx = {}\ny = {}", st.at.x, st.at.y);
+        if let Some(h) = st.heading {
+            let _ = writeln!(out, "heading = {h}");
+        }
+    }
+    if let Some(g) = &f.generate {
+        let _ = writeln!(
+            out,
+            "\n[generate]\ncoverage = {}\nr_min = {}\nr_max = {}\nmin_gap = {}",
+            g.coverage, g.r_min, g.r_max, g.min_gap
+        );
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

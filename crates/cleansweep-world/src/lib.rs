@@ -15,6 +15,7 @@ pub mod cleanable;
 pub mod dirt;
 pub mod file;
 pub mod generate;
+pub mod import;
 pub mod geometry;
 pub mod motion;
 pub mod shape;

@@ -41,19 +41,51 @@ impl Polygon {
 
     /// Whether `p` lies strictly inside (even-odd rule; a point on the boundary may go either way).
     pub fn contains(&self, p: Vec2) -> bool {
-        let n = self.points.len();
-        let mut inside = false;
-        let mut j = n - 1;
-        for i in 0..n {
-            let (xi, yi) = (self.points[i][0], self.points[i][1]);
-            let (xj, yj) = (self.points[j][0], self.points[j][1]);
-            if (yi > p.y) != (yj > p.y) && p.x < (xj - xi) * (p.y - yi) / (yj - yi) + xi {
-                inside = !inside;
-            }
-            j = i;
-        }
-        inside
+        ring_contains(&self.points, p)
     }
+
+    /// Whether it is the axis-aligned box that [`Polygon::from_box`] makes, and which.
+    pub fn as_box(&self) -> Option<[f64; 4]> {
+        match self.points.as_slice() {
+            [[x0, y0], [x1, y0b], [x1b, y1], [x0b, y1b]]
+                if y0 == y0b && x1 == x1b && y1 == y1b && x0 == x0b && x0 < x1 && y0 < y1 =>
+            {
+                Some([*x0, *y0, *x1, *y1])
+            }
+            _ => None,
+        }
+    }
+}
+
+/// Whether `p` lies strictly inside the closed ring `points` (even-odd rule, so a ring that crosses
+/// itself counts the parts it winds round an odd number of times).
+pub fn ring_contains(points: &[[f64; 2]], p: Vec2) -> bool {
+    let n = points.len();
+    if n < 3 {
+        return false;
+    }
+    let mut inside = false;
+    let mut j = n - 1;
+    for i in 0..n {
+        let (xi, yi) = (points[i][0], points[i][1]);
+        let (xj, yj) = (points[j][0], points[j][1]);
+        if (yi > p.y) != (yj > p.y) && p.x < (xj - xi) * (p.y - yi) / (yj - yi) + xi {
+            inside = !inside;
+        }
+        j = i;
+    }
+    inside
+}
+
+/// The area enclosed by a ring (absolute; the shoelace formula).
+pub fn ring_area(points: &[[f64; 2]]) -> f64 {
+    let n = points.len();
+    let mut a = 0.0;
+    for i in 0..n {
+        let (p, q) = (points[i], points[(i + 1) % n]);
+        a += p[0] * q[1] - q[0] * p[1];
+    }
+    (a / 2.0).abs()
 }
 
 /// A named area of a world (its `kind` is what region-sensing schemas report): not a solid.
@@ -67,12 +99,7 @@ pub struct Region {
 impl Region {
     /// Whether `p` lies inside (even-odd rule).
     pub fn contains(&self, p: Vec2) -> bool {
-        Polygon {
-            points: self.points.clone(),
-            kind: None,
-            fragile: false,
-        }
-        .contains(p)
+        ring_contains(&self.points, p)
     }
 }
 

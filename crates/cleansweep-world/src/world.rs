@@ -68,6 +68,10 @@ pub struct World {
     edges: Vec<Edge>,
     edge_start: Vec<u32>,
     edge_local: Vec<u32>,
+    /// Per unit square, the polygons whose bounding box covers it (`poly_start[k]..poly_start[k + 1]`
+    /// indexes `poly_local`).
+    poly_start: Vec<u32>,
+    poly_local: Vec<u32>,
     /// The obstacles sorted by centre `x`, for range queries ([`World::near_x`]).
     by_x: Vec<Circle>,
     r_max: f64,
@@ -172,6 +176,10 @@ impl From<World> for WorldData {
 /// The largest reach that [`World::near`] answers from its per-square lists.
 pub const LOCAL_REACH: f64 = 2.5;
 
+/// The spacing of the points whose squares [`World::sweep_clear`] looks at (at most
+/// `2 * (LOCAL_REACH - robot_radius)`).
+pub const SIGHT_STEP: f64 = 2.0;
+
 /// The robot body constants of the contract.
 pub const ROBOT_RADIUS: f64 = 0.5;
 pub const SWATH_WIDTH: f64 = 1.0;
@@ -216,6 +224,8 @@ impl World {
             seconds_per_time_unit: METRES_PER_UNIT / 0.3,
             edge_start: Vec::new(),
             edge_local: Vec::new(),
+            poly_start: Vec::new(),
+            poly_local: Vec::new(),
         };
         w.validate()?;
         w.by_x = w.obstacles.clone();
@@ -224,6 +234,7 @@ impl World {
         w.r_max = w.obstacles.iter().map(|o| o.r).fold(0.0, f64::max);
         w.build_local();
         w.build_edge_index();
+        w.build_polygon_index();
         Ok(w)
     }
 
@@ -369,7 +380,53 @@ impl World {
     /// Whether a robot's disc can sweep straight from `a` to `b` without touching a circle or a wall's or
     /// polygon's edge (`slack` of tolerance; the room's walls are not checked). The one line-of-sight
     /// query: detect-dirt's `visible_only` and the planner's "in plain view" both use it.
+    ///
+    /// Inside the room it looks only at the unit squares of points every [`SIGHT_STEP`] along the
+    /// segment: a solid within a robot radius of the segment is within `robot_radius + SIGHT_STEP / 2`
+    /// (at most [`LOCAL_REACH`]) of one of those points, so it is in that point's short lists. The cost
+    /// grows with the segment's length and the solids near it, not with the world's size.
     pub fn sweep_clear(&self, a: Vec2, b: Vec2, slack: f64) -> bool {
+        let rr = self.robot_radius;
+        let inside = |p: Vec2| p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
+        if !(inside(a) && inside(b)) || self.local_start.is_empty() {
+            return self.sweep_clear_scan(a, b, slack);
+        }
+        let circle_clear = |o: &Circle| {
+            let reach = o.r + rr - slack;
+            crate::geometry::segment_dist2(a, b, o.centre()) >= reach * reach
+        };
+        let edge_clear = |e: &Edge| {
+            let reach = e.half + rr - slack;
+            e.dist2_to_segment(a, b) >= reach * reach
+        };
+        let steps = ((b - a).norm() / SIGHT_STEP).ceil().max(1.0) as usize;
+        let nx = self.width as usize;
+        let mut last = usize::MAX;
+        for k in 0..=steps {
+            let q = a + (b - a) * (k as f64 / steps as f64);
+            let sq = ((q.y as usize).min(self.height as usize - 1)) * nx + (q.x as usize).min(nx - 1);
+            if sq == last {
+                continue;
+            }
+            last = sq;
+            let circles = &self.local[self.local_start[sq] as usize..self.local_start[sq + 1] as usize];
+            if !circles.iter().all(circle_clear) {
+                return false;
+            }
+            if !self.edge_start.is_empty() {
+                let listed = &self.edge_local
+                    [self.edge_start[sq] as usize..self.edge_start[sq + 1] as usize];
+                if !listed.iter().all(|&i| edge_clear(&self.edges[i as usize])) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+
+    /// [`World::sweep_clear`] by looking at every solid near the segment's strip: the reference the
+    /// short-list version is tested against, and the answer for segments leaving the room.
+    pub fn sweep_clear_scan(&self, a: Vec2, b: Vec2, slack: f64) -> bool {
         let rr = self.robot_radius;
         self.near_x(a.x.min(b.x) - rr, a.x.max(b.x) + rr)
             .iter()
@@ -377,16 +434,74 @@ impl World {
                 let reach = o.r + rr - slack;
                 crate::geometry::segment_dist2(a, b, o.centre()) >= reach * reach
             })
-            && (self.edges.is_empty()
-                || self.near_edges(a, (b - a).norm() + rr).all(|e| {
-                    let reach = e.half + rr - slack;
-                    e.dist2_to_segment(a, b) >= reach * reach
-                }))
+            && self.edges.iter().all(|e| {
+                let reach = e.half + rr - slack;
+                e.dist2_to_segment(a, b) >= reach * reach
+            })
     }
 
-    /// Whether `p` is inside a solid polygon.
+    /// Whether `p` is inside a solid polygon (looking only at the polygons whose box covers `p`'s unit
+    /// square).
     pub fn inside_polygon(&self, p: Vec2) -> bool {
-        self.polygons.iter().any(|poly| poly.contains(p))
+        let in_room = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
+        if !in_room || self.poly_start.is_empty() {
+            return self.polygons.iter().any(|poly| poly.contains(p));
+        }
+        let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+        self.poly_local[self.poly_start[k] as usize..self.poly_start[k + 1] as usize]
+            .iter()
+            .any(|&i| self.polygons[i as usize].contains(p))
+    }
+
+    fn build_polygon_index(&mut self) {
+        if self.polygons.is_empty() {
+            return;
+        }
+        let (nx, ny) = self.cells();
+        let mut counts = vec![0u32; nx * ny];
+        let boxes: Vec<(usize, usize, usize, usize)> = self
+            .polygons
+            .iter()
+            .map(|poly| {
+                let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+                for q in &poly.points {
+                    x0 = x0.min(q[0]);
+                    x1 = x1.max(q[0]);
+                    y0 = y0.min(q[1]);
+                    y1 = y1.max(q[1]);
+                }
+                let i0 = (x0.floor().max(0.0) as usize).min(nx);
+                let i1 = ((x1.floor() as usize) + 1).min(nx);
+                let j0 = (y0.floor().max(0.0) as usize).min(ny);
+                let j1 = ((y1.floor() as usize) + 1).min(ny);
+                (i0, i1, j0, j1)
+            })
+            .collect();
+        for &(i0, i1, j0, j1) in &boxes {
+            for j in j0..j1 {
+                for c in &mut counts[j * nx + i0..j * nx + i1] {
+                    *c += 1;
+                }
+            }
+        }
+        self.poly_start = Vec::with_capacity(nx * ny + 1);
+        let mut total = 0u32;
+        for c in &counts {
+            self.poly_start.push(total);
+            total += c;
+        }
+        self.poly_start.push(total);
+        self.poly_local = vec![0; total as usize];
+        let mut fill = self.poly_start[..nx * ny].to_vec();
+        for (k, &(i0, i1, j0, j1)) in boxes.iter().enumerate() {
+            for j in j0..j1 {
+                for i in i0..i1 {
+                    let f = &mut fill[j * nx + i];
+                    self.poly_local[*f as usize] = k as u32;
+                    *f += 1;
+                }
+            }
+        }
     }
 
     fn build_edge_index(&mut self) {

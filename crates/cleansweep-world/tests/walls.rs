@@ -89,3 +89,53 @@ fn a_world_with_walls_comes_back_through_serde_whole() {
         .to_string()
         .contains("at least two"));
 }
+
+mod short_lists_agree_with_the_reference {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A 40 x 30 room of random circles, walls (some thick) and polygons (boxes and triangles).
+    fn world(seed: &[f64]) -> World {
+        let mut k = 0;
+        let mut next = || {
+            k += 1;
+            seed[k % seed.len()] * (1.0 + (k as f64 * 0.618).fract())
+        };
+        let circles = (0..12)
+            .map(|_| Circle { x: 2.0 + next() * 36.0 % 36.0, y: 2.0 + next() * 26.0 % 26.0, r: 0.2 + next() % 2.0 })
+            .collect();
+        let walls = (0..6)
+            .map(|_| Wall {
+                points: vec![[next() * 40.0 % 40.0, next() * 30.0 % 30.0], [next() * 40.0 % 40.0, next() * 30.0 % 30.0]],
+                thickness: 0.1 + next() % 3.0,
+            })
+            .collect();
+        let mut polygons: Vec<Polygon> = (0..5)
+            .map(|_| {
+                let (x, y) = (next() * 34.0 % 34.0, next() * 24.0 % 24.0);
+                Polygon::from_box(x, y, x + 0.5 + next() % 5.0, y + 0.5 + next() % 5.0)
+            })
+            .collect();
+        polygons.push(Polygon { points: vec![[3.0, 20.0], [12.0, 21.0], [6.0, 28.0]], kind: None, fragile: false });
+        World::with_solids(40.0, 30.0, circles, walls, polygons).unwrap()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn sweep_clear_and_inside_polygon(seed in proptest::collection::vec(0.0f64..1.0, 8..16),
+                                          pts in proptest::collection::vec((0.0f64..40.0, 0.0f64..30.0), 40)) {
+            let w = world(&seed);
+            for pair in pts.chunks(2) {
+                let (a, b) = (Vec2::new(pair[0].0, pair[0].1), Vec2::new(pair[1].0, pair[1].1));
+                // long and short segments alike
+                let c = a + (b - a) * 0.07;
+                for (p, q) in [(a, b), (a, c)] {
+                    prop_assert_eq!(w.sweep_clear(p, q, 1e-6), w.sweep_clear_scan(p, q, 1e-6), "{:?} -> {:?}", p, q);
+                }
+                let brute = w.polygons().iter().any(|poly| poly.contains(a));
+                prop_assert_eq!(w.inside_polygon(a), brute);
+            }
+        }
+    }
+}

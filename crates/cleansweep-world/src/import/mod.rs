@@ -1,0 +1,109 @@
+//! Maps people already have, read into world files (WORLDS.md, "Maps people already have"):
+//!
+//! - [`ros`]: ROS occupancy grids, a `map.yaml` and its PGM or PNG image (map_server / Nav2);
+//! - [`ros::plain_image`]: a floor-plan picture with its scale given (dark is solid, light is floor);
+//! - [`houseexpo`]: HouseExpo's JSON plans (one polygon of walkable space, rooms as labelled boxes).
+//!
+//! Each gives a [`WorldFile`], the same value a world file reads to, so that
+//! `cleansweep world import SRC --out FILE.toml` ([`crate::file::write`]) and `--world SRC` agree.
+//! Grids go through [`grid`]: the floor is the largest connected free area, everything else becomes
+//! boxes.
+
+pub mod grid;
+pub mod houseexpo;
+pub mod ros;
+
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+
+/// What went wrong reading a map, and where: the file, a byte span in it when the problem is in text
+/// (`map.yaml`, HouseExpo JSON), and a hint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportError {
+    pub code: &'static str,
+    pub path: PathBuf,
+    /// The file's text, when the span points into it.
+    pub source: Option<String>,
+    pub span: Option<Range<usize>>,
+    pub message: String,
+    pub hint: Option<String>,
+}
+
+/// Every code an import error can have, with its meaning.
+pub const CODES: &[(&str, &str)] = &[
+    ("M001", "the map file cannot be read"),
+    ("M002", "not valid YAML or JSON"),
+    ("M003", "a key is missing, unknown or has a bad value"),
+    ("M004", "the image cannot be decoded"),
+    ("M005", "the map has no floor a robot fits on, or is too big"),
+];
+
+impl ImportError {
+    pub(crate) fn new(code: &'static str, path: &Path, message: String) -> ImportError {
+        ImportError {
+            code,
+            path: path.to_path_buf(),
+            source: None,
+            span: None,
+            message,
+            hint: None,
+        }
+    }
+    pub(crate) fn at(mut self, source: &str, span: Range<usize>) -> ImportError {
+        self.source = Some(source.to_string());
+        self.span = Some(span);
+        self
+    }
+    pub(crate) fn hint(mut self, hint: impl Into<String>) -> ImportError {
+        self.hint = Some(hint.into());
+        self
+    }
+}
+
+impl std::fmt::Display for ImportError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let at = match (&self.source, &self.span) {
+            (Some(src), Some(span)) => {
+                let before = &src[..span.start.min(src.len())];
+                let line = before.matches('\n').count() + 1;
+                let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                format!(":{line}:{col}")
+            }
+            _ => String::new(),
+        };
+        write!(f, "{}{at}: {} [{}]", self.path.display(), self.message, self.code)?;
+        if let Some(h) = &self.hint {
+            write!(f, " (hint: {h})")?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for ImportError {}
+
+pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
+    let bytes = std::fs::read(path).map_err(|e| {
+        ImportError::new("M001", path, format!("cannot read the map: {}", io_reason(&e)))
+    })?;
+    String::from_utf8(bytes).map_err(|e| {
+        ImportError::new(
+            "M001",
+            path,
+            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+        )
+    })
+}
+
+pub(crate) fn io_reason(e: &std::io::Error) -> String {
+    match e.kind() {
+        std::io::ErrorKind::NotFound => "no such file".into(),
+        std::io::ErrorKind::PermissionDenied => "permission denied".into(),
+        _ => e.to_string(),
+    }
+}
+
+/// `x` rounded to a millionth of a unit: imported coordinates are written and read back exactly
+/// (`n / 1e6` is the double nearest the decimal the file shows).
+pub(crate) fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
