@@ -15,7 +15,7 @@ from cleansweep.api import Run, run, run_batch
 from cleansweep.builder import Behavior, Builder, Node, vacuum_task
 from cleansweep.language import BehaviorFileError, check_behavior, format_behavior, load_behavior, parse_behavior
 from cleansweep.registry import operators, schemas, task_parameters
-from cleansweep.worlds import World, WorldFileError, check_world, load_world, parse_world
+from cleansweep.worlds import World, WorldFileError, check_world, import_map, load_world, parse_world
 
 __version__ = "0.1.0"
 
@@ -35,6 +35,7 @@ __all__ = [
     "check_world",
     "format_behavior",
     "load_behavior",
+    "import_map",
     "load_world",
     "operators",
     "parse_behavior",

@@ -36,6 +36,8 @@ class World:
 
     raw: Any  # _core.World
     path: str
+    #: the world file's text, for a world imported from a map (what ``cleansweep world import`` writes)
+    text: str | None = None
 
     def describe(self) -> dict:
         """Its size, counts of walls, circles and polygons, its regions and starts, its units."""
@@ -56,8 +58,36 @@ def check_world(text: str, path: str = "<string>") -> list[Diagnostic]:
     return _records(recs)
 
 
-def load_world(path: str | Path) -> World:
-    """Read a world file from disk, or a bundled world by name (``flat``, ``dining_room``, ...)."""
+#: what each map format's file names end with
+MAP_KINDS = {".yaml": "ros", ".yml": "ros", ".json": "houseexpo", ".png": "image", ".pgm": "image", ".ppm": "image", ".pnm": "image"}
+
+
+def import_map(path: str | Path, *, resolution: float | None = None, metres_per_unit: float = 0.34,
+               threshold: float = 0.5) -> World:
+    """Read a map people already have into a world (WORLDS.md): a ROS ``map.yaml`` (with its PGM or PNG),
+    a HouseExpo ``.json`` plan, or a plain image (``.png``, ``.pgm``) whose ``resolution`` (metres per pixel)
+    is given (dark is solid: occupancy ``1 - brightness`` at or above ``threshold``). ``metres_per_unit``
+    converts metres to the engine's units (0.34: a robot vacuum's diameter). The result's ``text`` is the
+    same world as a world file."""
+    p = Path(path)
+    kind = MAP_KINDS.get(p.suffix.lower())
+    if kind is None:
+        raise WorldError(f"{p}: not a map format cleansweep reads (a ROS map.yaml, a HouseExpo .json, or a .png/.pgm image)")
+    if kind == "image" and resolution is None:
+        raise ConfigError(f"{p}: a plain image needs its scale: give resolution (metres per pixel), e.g. "
+                          f"`cleansweep world import {p} --resolution 0.05 --out {p.stem}.toml`")
+    if p.is_dir():
+        raise WorldError(f"{p}: is a directory, not a map")
+    raw, text, recs, rendered = _core.import_map(kind, str(p), float(metres_per_unit),
+                                                 None if resolution is None else float(resolution), float(threshold))
+    if raw is None:
+        raise WorldFileError(rendered, _records(recs))
+    return World(raw, str(p), text)
+
+
+def load_world(path: str | Path, *, resolution: float | None = None) -> World:
+    """Read a world file from disk, a bundled world by name (``flat``, ``dining_room``, ...), or a map
+    (``map.yaml``, a HouseExpo ``.json``; an image with its ``resolution``): see :func:`import_map`."""
     from cleansweep.bundled import bundled_worlds
     from cleansweep.registry import suggest_name
 
@@ -72,6 +102,8 @@ def load_world(path: str | Path) -> World:
         raise WorldError(f"{p}: no such world file (a world is `paper`, a bundled world's name or a world file's path)")
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a world file")
+    if p.suffix.lower() in MAP_KINDS:
+        return import_map(p, resolution=resolution)
     try:
         text = p.read_text(encoding="utf-8")
     except UnicodeDecodeError as e:

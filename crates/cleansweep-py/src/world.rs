@@ -81,3 +81,98 @@ fn report(errs: &[file::FileError], path: &str, src: &str) -> (Option<PyWorld>, 
         cleansweep_lang::render_all(&ds, path, src),
     )
 }
+
+/// Read a map into a world (`kind`: `ros`, `image` or `houseexpo`): (world or None, the world file's
+/// text, diagnostics as JSON records, rendered diagnostics). The GIL is released while it reads.
+#[pyfunction]
+#[pyo3(signature = (kind, path, metres_per_unit, resolution=None, threshold=0.5))]
+#[allow(clippy::result_large_err)] // one import, one report
+pub fn import_map(
+    py: Python<'_>,
+    kind: &str,
+    path: &str,
+    metres_per_unit: f64,
+    resolution: Option<f64>,
+    threshold: f64,
+) -> PyResult<(Option<PyWorld>, String, String, String)> {
+    use cleansweep_world::import;
+    let p = std::path::PathBuf::from(path);
+    if !(metres_per_unit.is_finite() && metres_per_unit > 0.0) {
+        return Err(crate::errors::ConfigError::new_err(format!(
+            "metres_per_unit must be a positive number, got {metres_per_unit}"
+        )));
+    }
+    if !(0.0..=1.0).contains(&threshold) {
+        return Err(crate::errors::ConfigError::new_err(format!(
+            "the threshold must be in [0, 1], got {threshold}"
+        )));
+    }
+    let got = py.detach(|| match kind {
+        "ros" => import::ros::ros_map(&p, metres_per_unit),
+        "houseexpo" => import::houseexpo::houseexpo(&p, metres_per_unit),
+        "image" => import::ros::plain_image(
+            &p,
+            resolution.unwrap_or(f64::NAN),
+            threshold,
+            metres_per_unit,
+        ),
+        other => Err(import::ImportError {
+            code: "M003",
+            path: p.clone(),
+            source: None,
+            span: None,
+            message: format!("unknown map kind `{other}`"),
+            hint: None,
+        }),
+    });
+    let imported = match got {
+        Ok(i) => i,
+        Err(e) => {
+            let (_, recs, rendered) = match (&e.source, &e.span) {
+                (Some(src), Some(span)) => report(
+                    &[file::FileError {
+                        code: e.code,
+                        span: span.clone(),
+                        message: e.message.clone(),
+                        hint: e.hint.clone(),
+                    }],
+                    path,
+                    src,
+                ),
+                _ => (
+                    None,
+                    whole_file(e.code, &e.message, path, e.hint.as_deref()),
+                    format!("{e}\n"),
+                ),
+            };
+            return Ok((None, String::new(), recs, rendered));
+        }
+    };
+    let text = file::write(&imported.file, &imported.provenance);
+    match imported.file.world() {
+        Ok(world) => Ok((
+            Some(PyWorld {
+                file: imported.file,
+                world,
+            }),
+            text,
+            "[]".into(),
+            String::new(),
+        )),
+        Err(e) => Ok((
+            None,
+            String::new(),
+            whole_file("M005", &e.to_string(), path, None),
+            format!("{path}: {e} [M005]\n"),
+        )),
+    }
+}
+
+/// A diagnostic record about a whole file (line and column 0: no place in a text).
+fn whole_file(code: &str, message: &str, path: &str, hint: Option<&str>) -> String {
+    serde_json::json!([{
+        "code": code, "severity": "error", "message": message, "path": path,
+        "line": 0, "column": 0, "end_line": 0, "end_column": 0, "label": null, "hint": hint,
+    }])
+    .to_string()
+}

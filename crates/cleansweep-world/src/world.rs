@@ -404,12 +404,14 @@ impl World {
         let mut last = usize::MAX;
         for k in 0..=steps {
             let q = a + (b - a) * (k as f64 / steps as f64);
-            let sq = ((q.y as usize).min(self.height as usize - 1)) * nx + (q.x as usize).min(nx - 1);
+            let sq =
+                ((q.y as usize).min(self.height as usize - 1)) * nx + (q.x as usize).min(nx - 1);
             if sq == last {
                 continue;
             }
             last = sq;
-            let circles = &self.local[self.local_start[sq] as usize..self.local_start[sq + 1] as usize];
+            let circles =
+                &self.local[self.local_start[sq] as usize..self.local_start[sq + 1] as usize];
             if !circles.iter().all(circle_clear) {
                 return false;
             }
@@ -463,7 +465,12 @@ impl World {
             .polygons
             .iter()
             .map(|poly| {
-                let (mut x0, mut y0, mut x1, mut y1) = (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+                let (mut x0, mut y0, mut x1, mut y1) = (
+                    f64::INFINITY,
+                    f64::INFINITY,
+                    f64::NEG_INFINITY,
+                    f64::NEG_INFINITY,
+                );
                 for q in &poly.points {
                     x0 = x0.min(q[0]);
                     x1 = x1.max(q[0]);

@@ -102,11 +102,18 @@ mod short_lists_agree_with_the_reference {
             seed[k % seed.len()] * (1.0 + (k as f64 * 0.618).fract())
         };
         let circles = (0..12)
-            .map(|_| Circle { x: 2.0 + next() * 36.0 % 36.0, y: 2.0 + next() * 26.0 % 26.0, r: 0.2 + next() % 2.0 })
+            .map(|_| Circle {
+                x: 2.0 + next() * 36.0 % 36.0,
+                y: 2.0 + next() * 26.0 % 26.0,
+                r: 0.2 + next() % 2.0,
+            })
             .collect();
         let walls = (0..6)
             .map(|_| Wall {
-                points: vec![[next() * 40.0 % 40.0, next() * 30.0 % 30.0], [next() * 40.0 % 40.0, next() * 30.0 % 30.0]],
+                points: vec![
+                    [next() * 40.0 % 40.0, next() * 30.0 % 30.0],
+                    [next() * 40.0 % 40.0, next() * 30.0 % 30.0],
+                ],
                 thickness: 0.1 + next() % 3.0,
             })
             .collect();
@@ -116,7 +123,11 @@ mod short_lists_agree_with_the_reference {
                 Polygon::from_box(x, y, x + 0.5 + next() % 5.0, y + 0.5 + next() % 5.0)
             })
             .collect();
-        polygons.push(Polygon { points: vec![[3.0, 20.0], [12.0, 21.0], [6.0, 28.0]], kind: None, fragile: false });
+        polygons.push(Polygon {
+            points: vec![[3.0, 20.0], [12.0, 21.0], [6.0, 28.0]],
+            kind: None,
+            fragile: false,
+        });
         World::with_solids(40.0, 30.0, circles, walls, polygons).unwrap()
     }
 

@@ -28,6 +28,20 @@ def add_parser(sub) -> None:
     s.add_argument("--out", metavar="PNG", help="the picture to write (default: NAME.png here)")
     s.add_argument("--force", action="store_true", help="replace the picture if it exists")
     s.set_defaults(func=show)
+    i = ws.add_parser("import", help="turn a map (ROS map.yaml, HouseExpo .json, a floor-plan image) into a world file", description=(
+        "Read a map people already have and write it as a world file: a ROS occupancy grid (map.yaml with its PGM or PNG), "
+        "a HouseExpo plan (.json; its rooms become regions), or a plain image (.png, .pgm) with --resolution. The floor is "
+        "the largest connected free area; everything else becomes solid. The file's header says where the world's (0, 0) "
+        "lies in the map. Runs take the map directly too: `cleansweep run --world map.yaml`."))
+    i.add_argument("src", metavar="SRC", help="map.yaml, plan.json, or an image with --resolution")
+    i.add_argument("--out", metavar="FILE.toml", required=True, help="the world file to write")
+    i.add_argument("--resolution", type=float, metavar="M", help="metres per pixel of a plain image (a map.yaml says its own)")
+    i.add_argument("--metres-per-unit", type=float, default=0.34, metavar="M",
+                   help="how many metres one unit (the robot's diameter) is (default 0.34)")
+    i.add_argument("--threshold", type=float, default=0.5, metavar="P",
+                   help="a plain image's pixel is solid when 1 - brightness is at least this (default 0.5)")
+    i.add_argument("--force", action="store_true", help="replace FILE.toml if it exists")
+    i.set_defaults(func=import_)
 
 
 def show(a: argparse.Namespace) -> int:
@@ -50,6 +64,33 @@ def show(a: argparse.Namespace) -> int:
     print(out)
     return 0
 
+
+
+def import_(a: argparse.Namespace) -> int:
+    import time
+    from pathlib import Path
+
+    from cleansweep.cli.common import fail
+    from cleansweep.worlds import WorldFileError, import_map
+
+    out = Path(a.out)
+    if out.exists() and not a.force:
+        return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    t0 = time.perf_counter()
+    try:
+        w = import_map(a.src, resolution=a.resolution, metres_per_unit=a.metres_per_unit, threshold=a.threshold)
+    except WorldFileError as e:
+        sys.stderr.write(e.rendered)
+        return 1
+    took = time.perf_counter() - t0
+    assert w.text is not None
+    tmp = out.with_name(out.name + ".part")
+    tmp.write_text(w.text, encoding="utf-8")
+    tmp.replace(out)
+    d = w.describe()
+    print(f"{out}: {d['width']:g} x {d['height']:g} units, {d['polygons']} solids, {len(d['regions'])} regions "
+          f"(imported in {took:.2f} s)")
+    return 0
 
 
 def check(a: argparse.Namespace) -> int:

@@ -190,7 +190,10 @@ mod tests {
         Occupancy {
             nx: rows[0].len(),
             ny: rows.len(),
-            free: rows.iter().flat_map(|r| r.bytes().map(|b| b == b'.')).collect(),
+            free: rows
+                .iter()
+                .flat_map(|r| r.bytes().map(|b| b == b'.'))
+                .collect(),
         }
     }
 
@@ -211,7 +214,10 @@ mod tests {
         assert_eq!((f.width, f.height), (10.0, 6.0));
         let w = f.world().unwrap();
         let solid = |x: f64, y: f64| w.inside_polygon(crate::Vec2::new(x, y));
-        assert!(solid(3.5, 3.5) && solid(4.5, 2.5), "the pillar, rows 2-3 of the image");
+        assert!(
+            solid(3.5, 3.5) && solid(4.5, 2.5),
+            "the pillar, rows 2-3 of the image"
+        );
         assert!(!solid(1.5, 1.5) && !solid(8.5, 4.5));
         assert!(solid(0.5, 3.0) && solid(5.0, 0.5) && solid(5.0, 5.5));
         // the pillar is one box, the side walls one box each

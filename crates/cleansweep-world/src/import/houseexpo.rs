@@ -39,10 +39,17 @@ pub fn region_kind(label: &str) -> String {
 
 /// Which kind wins when one box carries several labels: the rooms that need care first.
 fn priority(kind: &str) -> usize {
-    ["dining_room", "kitchen", "living_room", "bedroom", "bathroom", "hallway"]
-        .iter()
-        .position(|k| *k == kind)
-        .unwrap_or(6)
+    [
+        "dining_room",
+        "kitchen",
+        "living_room",
+        "bedroom",
+        "bathroom",
+        "hallway",
+    ]
+    .iter()
+    .position(|k| *k == kind)
+    .unwrap_or(6)
 }
 
 /// Read a HouseExpo JSON plan into a world; `metres_per_unit` sets the scale.
@@ -50,8 +57,16 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
     let src = read_text(path)?;
     let plan: Plan = serde_json::from_str(&src).map_err(|e| {
         let at = line_col_offset(&src, e.line(), e.column());
-        let code = if e.is_syntax() || e.is_eof() { "M002" } else { "M003" };
-        let msg = if code == "M002" { format!("not valid JSON: {e}") } else { format!("not a HouseExpo plan: {e}") };
+        let code = if e.is_syntax() || e.is_eof() {
+            "M002"
+        } else {
+            "M003"
+        };
+        let msg = if code == "M002" {
+            format!("not valid JSON: {e}")
+        } else {
+            format!("not a HouseExpo plan: {e}")
+        };
         ImportError::new(code, path, msg)
             .at(&src, at..at + 1)
             .hint("a HouseExpo plan has `verts` ([[x, y], ...] in metres) and `room_category`")
@@ -60,7 +75,12 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
     let mut ring: Vec<[f64; 2]> = Vec::with_capacity(plan.verts.len());
     for v in &plan.verts {
         if !(v[0].is_finite() && v[1].is_finite()) {
-            return Err(ImportError::new("M003", path, "`verts` has a coordinate that is not a finite number".into()).at(&src, verts_at));
+            return Err(ImportError::new(
+                "M003",
+                path,
+                "`verts` has a coordinate that is not a finite number".into(),
+            )
+            .at(&src, verts_at));
         }
         if ring.last() != Some(v) {
             ring.push(*v);
@@ -70,21 +90,44 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
         ring.pop();
     }
     if ring.len() < 3 {
-        return Err(ImportError::new("M003", path, format!("`verts` has {} distinct points; the floor needs at least three", ring.len())).at(&src, verts_at));
+        return Err(ImportError::new(
+            "M003",
+            path,
+            format!(
+                "`verts` has {} distinct points; the floor needs at least three",
+                ring.len()
+            ),
+        )
+        .at(&src, verts_at));
     }
     let min_x = ring.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min);
     let min_y = ring.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
-    let to_units = |p: [f64; 2]| [round6((p[0] - min_x) / metres_per_unit), round6((p[1] - min_y) / metres_per_unit)];
+    let to_units = |p: [f64; 2]| {
+        [
+            round6((p[0] - min_x) / metres_per_unit),
+            round6((p[1] - min_y) / metres_per_unit),
+        ]
+    };
     let floor: Vec<[f64; 2]> = ring.iter().map(|p| to_units(*p)).collect();
     let fw = floor.iter().map(|p| p[0]).fold(0.0, f64::max);
     let fh = floor.iter().map(|p| p[1]).fold(0.0, f64::max);
     let width = fw.ceil().max(2.0);
     let height = fh.ceil().max(2.0);
     if width > 4096.0 || height > 4096.0 {
-        return Err(ImportError::new("M005", path, format!("the plan is {width} x {height} units; a world is at most 4096 x 4096")).at(&src, verts_at));
+        return Err(ImportError::new(
+            "M005",
+            path,
+            format!("the plan is {width} x {height} units; a world is at most 4096 x 4096"),
+        )
+        .at(&src, verts_at));
     }
     if ring_area(&floor) < 1.0 {
-        return Err(ImportError::new("M005", path, "the floor polygon encloses less than one unit of area".into()).at(&src, verts_at));
+        return Err(ImportError::new(
+            "M005",
+            path,
+            "the floor polygon encloses less than one unit of area".into(),
+        )
+        .at(&src, verts_at));
     }
     let polygons = outside(&floor, width, height);
 
@@ -96,7 +139,10 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
             if !b.iter().all(|v| v.is_finite()) {
                 continue;
             }
-            let (lo, hi) = (to_units([b[0].min(b[2]), b[1].min(b[3])]), to_units([b[0].max(b[2]), b[1].max(b[3])]));
+            let (lo, hi) = (
+                to_units([b[0].min(b[2]), b[1].min(b[3])]),
+                to_units([b[0].max(b[2]), b[1].max(b[3])]),
+            );
             let key = [lo[0], lo[1], hi[0], hi[1]];
             match boxes.iter_mut().find(|(k, _)| *k == key) {
                 Some((_, k)) if priority(&kind) < priority(k) => *k = kind.clone(),
@@ -108,11 +154,19 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
     let mut clipped: Vec<(f64, Vec<[f64; 2]>, String)> = boxes
         .into_iter()
         .filter_map(|(b, kind)| {
-            let b = [b[0].max(0.0), b[1].max(0.0), b[2].min(width), b[3].min(height)];
+            let b = [
+                b[0].max(0.0),
+                b[1].max(0.0),
+                b[2].min(width),
+                b[3].min(height),
+            ];
             if b[0] >= b[2] || b[1] >= b[3] {
                 return None;
             }
-            let pts: Vec<[f64; 2]> = clip_to_box(&floor, b).into_iter().map(|p| [round6(p[0]), round6(p[1])]).collect();
+            let pts: Vec<[f64; 2]> = clip_to_box(&floor, b)
+                .into_iter()
+                .map(|p| [round6(p[0]), round6(p[1])])
+                .collect();
             let area = ring_area(&pts);
             (pts.len() >= 3 && area >= 0.5).then_some((area, pts, kind))
         })
@@ -124,11 +178,18 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
         .map(|(_, points, kind)| {
             let n = count.entry(kind.clone()).or_insert(0);
             *n += 1;
-            Region { name: format!("{kind} {n}"), kind, points }
+            Region {
+                name: format!("{kind} {n}"),
+                kind,
+                points,
+            }
         })
         .collect();
     let file = WorldFile {
-        name: plan.id.clone().or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned())),
+        name: plan
+            .id
+            .clone()
+            .or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned())),
         width,
         height,
         metres_per_unit,
@@ -149,7 +210,11 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
 }
 
 fn line_col_offset(src: &str, line: usize, col: usize) -> usize {
-    let start: usize = src.split_inclusive('\n').take(line.saturating_sub(1)).map(str::len).sum();
+    let start: usize = src
+        .split_inclusive('\n')
+        .take(line.saturating_sub(1))
+        .map(str::len)
+        .sum();
     (start + col.saturating_sub(1)).min(src.len().saturating_sub(1))
 }
 
@@ -207,7 +272,11 @@ pub fn outside(ring: &[[f64; 2]], w: f64, h: f64) -> Vec<Polygon> {
                 if pts.len() == 4 && la == lb && ha == hb {
                     out.push(Polygon::from_box(xa, la, xb, ha));
                 } else {
-                    out.push(Polygon { points: pts, kind: None, fragile: false });
+                    out.push(Polygon {
+                        points: pts,
+                        kind: None,
+                        fragile: false,
+                    });
                 }
             }
         }
@@ -287,7 +356,18 @@ mod tests {
     fn the_outside_of_a_polygon_is_covered_exactly_by_trapezoids() {
         // an L-shaped floor with a slit, and a bow tie that crosses itself
         let shapes: Vec<Vec<[f64; 2]>> = vec![
-            vec![[0.0, 0.0], [10.0, 0.0], [10.0, 4.0], [5.0, 4.0], [5.0, 3.9], [9.0, 3.9], [9.0, 3.8], [4.0, 3.8], [4.0, 10.0], [0.0, 10.0]],
+            vec![
+                [0.0, 0.0],
+                [10.0, 0.0],
+                [10.0, 4.0],
+                [5.0, 4.0],
+                [5.0, 3.9],
+                [9.0, 3.9],
+                [9.0, 3.8],
+                [4.0, 3.8],
+                [4.0, 10.0],
+                [0.0, 10.0],
+            ],
             vec![[1.0, 1.0], [9.0, 9.0], [9.0, 1.0], [1.0, 9.0]],
             vec![[0.5, 0.2], [7.3, 1.1], [9.6, 8.8], [3.3, 5.5], [0.4, 9.9]],
         ];
@@ -299,7 +379,11 @@ mod tests {
                     let n = ring.len();
                     let near_edge = (0..n).any(|k| {
                         let (a, b) = (ring[k], ring[(k + 1) % n]);
-                        crate::geometry::segment_dist2(Vec2::new(a[0], a[1]), Vec2::new(b[0], b[1]), p) < 1e-8
+                        crate::geometry::segment_dist2(
+                            Vec2::new(a[0], a[1]),
+                            Vec2::new(b[0], b[1]),
+                            p,
+                        ) < 1e-8
                     });
                     if near_edge {
                         continue; // on the boundary either answer is right
@@ -314,7 +398,14 @@ mod tests {
 
     #[test]
     fn clipping_keeps_the_part_of_the_floor_in_the_box() {
-        let l = vec![[0.0, 0.0], [10.0, 0.0], [10.0, 4.0], [4.0, 4.0], [4.0, 10.0], [0.0, 10.0]];
+        let l = vec![
+            [0.0, 0.0],
+            [10.0, 0.0],
+            [10.0, 4.0],
+            [4.0, 4.0],
+            [4.0, 10.0],
+            [0.0, 10.0],
+        ];
         let c = clip_to_box(&l, [2.0, 2.0, 8.0, 8.0]);
         assert!((ring_area(&c) - (36.0 - 16.0)).abs() < 1e-9, "{c:?}");
         assert!(ring_contains(&c, Vec2::new(3.0, 7.0)) && !ring_contains(&c, Vec2::new(6.0, 6.0)));

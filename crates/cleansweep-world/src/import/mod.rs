@@ -9,6 +9,9 @@
 //! Grids go through [`grid`]: the floor is the largest connected free area, everything else becomes
 //! boxes.
 
+// an import fails at most once, with the whole report (file, text, span, hint): its size does not matter
+#![allow(clippy::result_large_err)]
+
 pub mod grid;
 pub mod houseexpo;
 pub mod ros;
@@ -35,7 +38,10 @@ pub const CODES: &[(&str, &str)] = &[
     ("M002", "not valid YAML or JSON"),
     ("M003", "a key is missing, unknown or has a bad value"),
     ("M004", "the image cannot be decoded"),
-    ("M005", "the map has no floor a robot fits on, or is too big"),
+    (
+        "M005",
+        "the map has no floor a robot fits on, or is too big",
+    ),
 ];
 
 impl ImportError {
@@ -64,14 +70,24 @@ impl std::fmt::Display for ImportError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let at = match (&self.source, &self.span) {
             (Some(src), Some(span)) => {
-                let before = &src[..span.start.min(src.len())];
+                let mut start = span.start.min(src.len());
+                while !src.is_char_boundary(start) {
+                    start -= 1;
+                }
+                let before = &src[..start];
                 let line = before.matches('\n').count() + 1;
                 let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
                 format!(":{line}:{col}")
             }
             _ => String::new(),
         };
-        write!(f, "{}{at}: {} [{}]", self.path.display(), self.message, self.code)?;
+        write!(
+            f,
+            "{}{at}: {} [{}]",
+            self.path.display(),
+            self.message,
+            self.code
+        )?;
         if let Some(h) = &self.hint {
             write!(f, " (hint: {h})")?;
         }
@@ -83,7 +99,11 @@ impl std::error::Error for ImportError {}
 
 pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
     let bytes = std::fs::read(path).map_err(|e| {
-        ImportError::new("M001", path, format!("cannot read the map: {}", io_reason(&e)))
+        ImportError::new(
+            "M001",
+            path,
+            format!("cannot read the map: {}", io_reason(&e)),
+        )
     })?;
     String::from_utf8(bytes).map_err(|e| {
         ImportError::new(

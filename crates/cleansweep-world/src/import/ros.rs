@@ -89,7 +89,16 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
     let docs = YamlLoader::load_from_str(&src).map_err(|e| {
         let m = e.marker();
         ImportError::new("M002", yaml_path, format!("not valid YAML: {}", e.info()))
-            .at(&src, m.index()..m.index() + 1)
+            // an error at the end of the text points at its last character
+            .at(&src, {
+                // the marker counts characters; spans are bytes
+                let chars = src.trim_end().chars().count().saturating_sub(1);
+                let i = src
+                    .char_indices()
+                    .nth(m.index().min(chars))
+                    .map_or(0, |(b, _)| b);
+                i..i + src[i..].chars().next().map_or(0, char::len_utf8)
+            })
     })?;
     let bad = |key: &str, msg: String| {
         ImportError::new("M003", yaml_path, msg).at(&src, key_span(&src, key))
@@ -116,26 +125,46 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
         Some(Yaml::String(s)) => s.clone(),
         Some(_) => return Err(bad("image", "`image` must be a file name".into())),
         None => {
-            return Err(ImportError::new("M003", yaml_path, "the map.yaml needs `image`, the map's picture (PGM or PNG)".into())
-                .at(&src, 0..0)
-                .hint("image: map.pgm"))
+            return Err(ImportError::new(
+                "M003",
+                yaml_path,
+                "the map.yaml needs `image`, the map's picture (PGM or PNG)".into(),
+            )
+            .at(&src, 0..0)
+            .hint("image: map.pgm"))
         }
     };
     let resolution = match get.get("resolution").map(|v| number(v)) {
         Some(Some(r)) if r > 0.0 => r,
-        Some(_) => return Err(bad("resolution", "`resolution` must be a positive number (metres per pixel)".into())),
+        Some(_) => {
+            return Err(bad(
+                "resolution",
+                "`resolution` must be a positive number (metres per pixel)".into(),
+            ))
+        }
         None => {
-            return Err(ImportError::new("M003", yaml_path, "the map.yaml needs `resolution` (metres per pixel)".into())
-                .at(&src, 0..0)
-                .hint("resolution: 0.05"))
+            return Err(ImportError::new(
+                "M003",
+                yaml_path,
+                "the map.yaml needs `resolution` (metres per pixel)".into(),
+            )
+            .at(&src, 0..0)
+            .hint("resolution: 0.05"))
         }
     };
     let origin = match get.get("origin") {
         None => [0.0, 0.0, 0.0],
-        Some(Yaml::Array(a)) if a.len() == 3 && a.iter().all(|v| number(v).is_some()) => {
-            [number(&a[0]).unwrap_or(0.0), number(&a[1]).unwrap_or(0.0), number(&a[2]).unwrap_or(0.0)]
+        Some(Yaml::Array(a)) if a.len() == 3 && a.iter().all(|v| number(v).is_some()) => [
+            number(&a[0]).unwrap_or(0.0),
+            number(&a[1]).unwrap_or(0.0),
+            number(&a[2]).unwrap_or(0.0),
+        ],
+        Some(_) => {
+            return Err(bad(
+                "origin",
+                "`origin` must be [x, y, yaw], three numbers".into(),
+            ))
         }
-        Some(_) => return Err(bad("origin", "`origin` must be [x, y, yaw], three numbers".into())),
     };
     let mut th = Thresholds::default();
     match get.get("negate") {
@@ -144,7 +173,10 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
         Some(Yaml::Integer(1)) | Some(Yaml::Boolean(true)) => th.negate = true,
         Some(_) => return Err(bad("negate", "`negate` must be 0 or 1".into())),
     }
-    for (key, slot) in [("occupied_thresh", &mut th.occupied), ("free_thresh", &mut th.free)] {
+    for (key, slot) in [
+        ("occupied_thresh", &mut th.occupied),
+        ("free_thresh", &mut th.free),
+    ] {
         match get.get(key).map(|v| number(v)) {
             None => {}
             Some(Some(v)) if (0.0..=1.0).contains(&v) => *slot = v,
@@ -152,7 +184,13 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
         }
     }
     if th.free > th.occupied {
-        return Err(bad("free_thresh", format!("`free_thresh` ({}) is above `occupied_thresh` ({})", th.free, th.occupied)));
+        return Err(bad(
+            "free_thresh",
+            format!(
+                "`free_thresh` ({}) is above `occupied_thresh` ({})",
+                th.free, th.occupied
+            ),
+        ));
     }
     th.mode = match get.get("mode") {
         None => Mode::Trinary,
@@ -163,38 +201,89 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
     };
     let image_path = yaml_path.parent().unwrap_or(Path::new(".")).join(&image);
     let bytes = std::fs::read(&image_path).map_err(|e| {
-        bad("image", format!("cannot read the image {}: {}", image_path.display(), io_reason(&e)))
+        bad(
+            "image",
+            format!(
+                "cannot read the image {}: {}",
+                image_path.display(),
+                io_reason(&e)
+            ),
+        )
     })?;
     let grid = classify(&bytes, &image_path, &th)?;
     let (px_w, px_h) = (grid.nx, grid.ny);
-    let name = yaml_path.file_stem().map(|s| s.to_string_lossy().into_owned());
-    let (file, crop) = to_world(grid, resolution / metres_per_unit, metres_per_unit, name, yaml_path)?;
+    let name = yaml_path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned());
+    let (file, crop) = to_world(
+        grid,
+        resolution / metres_per_unit,
+        metres_per_unit,
+        name,
+        yaml_path,
+    )?;
     let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, [origin[0], origin[1]], metres_per_unit);
     Ok(Imported { file, provenance })
 }
 
 /// A plain floor-plan image (PNG, PGM, PPM), `resolution` metres per pixel: dark is solid, light is
 /// floor (`threshold`: the occupancy `1 - brightness` above which a pixel is solid; transparent is solid).
-pub fn plain_image(path: &Path, resolution: f64, threshold: f64, metres_per_unit: f64) -> Result<Imported, ImportError> {
+pub fn plain_image(
+    path: &Path,
+    resolution: f64,
+    threshold: f64,
+    metres_per_unit: f64,
+) -> Result<Imported, ImportError> {
     if !(resolution.is_finite() && resolution > 0.0) {
-        return Err(ImportError::new("M003", path, format!("the resolution must be a positive number of metres per pixel, got {resolution}")));
+        return Err(ImportError::new(
+            "M003",
+            path,
+            format!(
+                "the resolution must be a positive number of metres per pixel, got {resolution}"
+            ),
+        ));
     }
-    let bytes = std::fs::read(path)
-        .map_err(|e| ImportError::new("M001", path, format!("cannot read the image: {}", io_reason(&e))))?;
-    let th = Thresholds { negate: false, occupied: threshold, free: threshold, mode: Mode::Scale };
+    let bytes = std::fs::read(path).map_err(|e| {
+        ImportError::new(
+            "M001",
+            path,
+            format!("cannot read the image: {}", io_reason(&e)),
+        )
+    })?;
+    let th = Thresholds {
+        negate: false,
+        occupied: threshold,
+        free: threshold,
+        mode: Mode::Scale,
+    };
     let grid = classify(&bytes, path, &th)?;
     let (px_w, px_h) = (grid.nx, grid.ny);
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-    let (file, crop) = to_world(grid, resolution / metres_per_unit, metres_per_unit, name, path)?;
-    let provenance = provenance(&format!("the image {} ({px_w} x {px_h} pixels of {resolution} m)", path.display()), &crop, resolution, [0.0, 0.0], metres_per_unit);
+    let (file, crop) = to_world(
+        grid,
+        resolution / metres_per_unit,
+        metres_per_unit,
+        name,
+        path,
+    )?;
+    let provenance = provenance(
+        &format!(
+            "the image {} ({px_w} x {px_h} pixels of {resolution} m)",
+            path.display()
+        ),
+        &crop,
+        resolution,
+        [0.0, 0.0],
+        metres_per_unit,
+    );
     Ok(Imported { file, provenance })
 }
 
 fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 2], mpu: f64) -> String {
     format!(
         "Imported from {what}.\nThe world's (0, 0) is the map's ({}, {}) m (pixel column {}, row {} from the bottom); {} x {} pixels kept, 1 unit = {mpu} m.",
-        origin[0] + crop.x0 as f64 * resolution,
-        origin[1] + crop.y0 as f64 * resolution,
+        super::round6(origin[0] + crop.x0 as f64 * resolution),
+        super::round6(origin[1] + crop.y0 as f64 * resolution),
         crop.x0,
         crop.y0,
         crop.nx,
@@ -213,7 +302,11 @@ pub fn classify(bytes: &[u8], path: &Path, th: &Thresholds) -> Result<Occupancy,
         return Err(ImportError::new("M004", path, "the image is empty".into()));
     }
     if nx.saturating_mul(ny) > 200_000_000 {
-        return Err(ImportError::new("M005", path, format!("the image has {nx} x {ny} pixels, more than 200 million")));
+        return Err(ImportError::new(
+            "M005",
+            path,
+            format!("the image has {nx} x {ny} pixels, more than 200 million"),
+        ));
     }
     let color = img.color();
     let has_alpha = color.has_alpha();
@@ -225,7 +318,11 @@ pub fn classify(bytes: &[u8], path: &Path, th: &Thresholds) -> Result<Occupancy,
         .pixels()
         .map(|p| {
             let [r, g, b, a] = p.0;
-            let colour = if colour_channels == 3.0 { r as f64 + g as f64 + b as f64 } else { r as f64 };
+            let colour = if colour_channels == 3.0 {
+                r as f64 + g as f64 + b as f64
+            } else {
+                r as f64
+            };
             let mean = if with_alpha {
                 (colour + a as f64) / (colour_channels + 1.0)
             } else {

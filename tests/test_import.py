@@ -1,0 +1,258 @@
+"""Maps people already have (WORLDS.md): ROS occupancy grids, plain images and HouseExpo plans, each written
+here by the test, imported, run in, and written as a world file that reads back to the same world."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+import cleansweep
+from conftest import assert_clean_error
+
+FREE, WALL, UNKNOWN = 254, 0, 205
+
+
+def two_rooms(px: int = 4) -> np.ndarray:
+    """Two rooms (6 m x 4 m each at 0.05 m/pixel when px = 4... scaled by px per 0.2 m) joined by a door,
+    unknown outside, a free pocket outside the walls that is not floor. Row 0 is the top."""
+    a = np.full((26 * px, 64 * px), UNKNOWN, np.uint8)
+    a[2 * px:22 * px, 2 * px:62 * px] = WALL
+    a[3 * px:21 * px, 3 * px:61 * px] = FREE
+    a[3 * px:21 * px, 32 * px:33 * px] = WALL
+    a[10 * px:15 * px, 32 * px:33 * px] = FREE  # the door, 1 m wide at 0.05 m per pixel
+    a[23 * px:25 * px, 2 * px:6 * px] = FREE  # a pocket outside: unreachable, not floor
+    return a
+
+
+def write_pgm(path: Path, a: np.ndarray) -> None:
+    path.write_bytes(f"P5\n{a.shape[1]} {a.shape[0]}\n255\n".encode() + a.tobytes())
+
+
+def ros(tmp: Path, image: str, extra: str = "", origin: str = "[0.0, 0.0, 0.0]") -> Path:
+    y = tmp / "map.yaml"
+    y.write_text(f"image: {image}\nresolution: 0.05\norigin: {origin}\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n{extra}")
+    return y
+
+
+def solid(w: cleansweep.World, x: float, y: float) -> bool:
+    """Whether the imported world has a solid at (x, y) (units), read from its world file."""
+    return _solid_from_text(w, x, y)
+
+
+def _inside(pts, x, y) -> bool:
+    inside = False
+    for i in range(len(pts)):
+        (xi, yi), (xj, yj) = pts[i], pts[i - 1]
+        if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
+            inside = not inside
+    return inside
+
+
+def _solid_from_text(w: cleansweep.World, x: float, y: float) -> bool:
+    import tomllib
+
+    doc = tomllib.loads(w.text or "")
+    for o in doc.get("obstacle", []):
+        if "box" in o:
+            x0, y0, x1, y1 = o["box"]
+            if x0 < x < x1 and y0 < y < y1:
+                return True
+        elif "polygon" in o and _inside(o["polygon"], x, y):
+            return True
+    return False
+
+
+def test_a_ros_map_imports_cropped_to_its_floor_and_runs(tmp_path):
+    write_pgm(tmp_path / "map.pgm", two_rooms())
+    w = cleansweep.import_map(ros(tmp_path, "map.pgm", origin="[-3.2, 10.5, 0.0]"))
+    d = w.describe()
+    # the floor's pixels and one pixel of wall around them: 234 x 74 pixels of 0.05 m, at 0.34 m per unit
+    assert (d["width"], d["height"]) == (35, 11)
+    assert w.text is not None and "(pixel column 11, row 19 from the bottom)" in w.text
+    assert "the map's (-2.65, 11.45) m" in w.text
+    px = 0.05 / 0.34
+
+    def at(col: float, row: float) -> tuple[float, float]:  # image column and row (row 0 at the top) to units
+        return (col - 11 + 0.5) * px, (84 - row + 0.5) * px
+
+    assert solid(w, *at(11, 50)) and not solid(w, *at(31, 50)), "the outer wall kept, the floor free"
+    assert solid(w, *at(130, 20)) and not solid(w, *at(130, 50)), "the inner wall, and its door open"
+    r = cleansweep.run(world=w, seed=0, max_steps=20_000)
+    s = r.summary
+    assert s["completed"], s
+    # the pocket outside the walls is neither floor nor cleanable
+    assert s["cleanable_cells"] < 35 * 11
+
+
+def test_the_written_world_file_is_the_same_world(tmp_path, run_cli):
+    write_pgm(tmp_path / "map.pgm", two_rooms())
+    y = ros(tmp_path, "map.pgm")
+    code, out, err = run_cli("world", "import", y, "--out", tmp_path / "map.toml")
+    assert code == 0, err
+    assert "map.toml: 35 x 11 units" in out
+    direct = cleansweep.run(world=y, seed=2, max_steps=3000)
+    via_file = cleansweep.run(world=tmp_path / "map.toml", seed=2, max_steps=3000)
+    assert direct.world == via_file.world
+    assert np.array_equal(direct.trace.x, via_file.trace.x)
+    # nothing the user has is overwritten without --force
+    code, out, err = run_cli("world", "import", y, "--out", tmp_path / "map.toml")
+    assert_clean_error(code, out, err, "already exists", "--force")
+    assert run_cli("world", "import", y, "--out", tmp_path / "map.toml", "--force")[0] == 0
+    code, out, err = run_cli("world", "check", tmp_path / "map.toml")
+    assert code == 0 and "ok" in out
+
+
+@pytest.mark.parametrize("mode", ["L", "RGB", "RGBA", "LA"])
+def test_grey_colour_and_alpha_pngs_read_as_map_server_reads_them(tmp_path, mode):
+    a = two_rooms()
+    img = Image.fromarray(a, "L").convert(mode)
+    img.save(tmp_path / "map.png")
+    w = cleansweep.import_map(ros(tmp_path, "map.png"))
+    assert (w.describe()["width"], w.describe()["height"]) == (35, 11), mode
+
+
+def test_negate_thresholds_and_modes(tmp_path):
+    # negated: dark is free; the same rooms drawn in reverse read the same
+    write_pgm(tmp_path / "inv.pgm", 255 - two_rooms())
+    w = cleansweep.import_map(ros(tmp_path, "inv.pgm", extra="").with_name("map.yaml"))
+    assert w.describe()["width"] != 35  # not negated: the unknown (50) reads occupied, the walls free
+    (tmp_path / "map.yaml").write_text((tmp_path / "map.yaml").read_text().replace("negate: 0", "negate: 1"))
+    assert cleansweep.import_map(tmp_path / "map.yaml").describe()["width"] == 35
+    # unknown is not floor: a map that is all unknown grey has no floor
+    write_pgm(tmp_path / "grey.pgm", np.full((20, 20), UNKNOWN, np.uint8))
+    with pytest.raises(cleansweep.WorldFileError) as e:
+        cleansweep.import_map(ros(tmp_path, "grey.pgm"))
+    assert "M005" in str(e.value) and "no free pixel" in str(e.value)
+    # raw mode: the values are occupancy in percent
+    raw = np.where(two_rooms() == FREE, 0, 100).astype(np.uint8)
+    write_pgm(tmp_path / "raw.pgm", raw)
+    assert cleansweep.import_map(ros(tmp_path, "raw.pgm", extra="mode: raw\n")).describe()["width"] == 35
+    # scale mode: a transparent pixel is unknown
+    rgba = Image.fromarray(two_rooms(), "L").convert("RGBA")
+    px = np.array(rgba)
+    px[:, : 33 * 4, 3] = 0  # the left room transparent
+    Image.fromarray(px, "RGBA").save(tmp_path / "half.png")
+    half = cleansweep.import_map(ros(tmp_path, "half.png", extra="mode: scale\n"))
+    assert half.describe()["width"] < 20
+
+
+def test_bad_map_yaml_is_reported_with_file_line_and_column(tmp_path, run_cli):
+    write_pgm(tmp_path / "map.pgm", two_rooms())
+    y = tmp_path / "map.yaml"
+    cases = [
+        ("image: map.pgm\nresolution: -1\n", "M003", 2, "`resolution` must be a positive number"),
+        ("image: map.pgm\nresolutoin: 0.05\n", "M003", 2, "unknown key `resolutoin`"),
+        ("image: missing.pgm\nresolution: 0.05\n", "M003", 1, "cannot read the image"),
+        ("image: map.pgm\nresolution: 0.05\norigin: [1, 2]\n", "M003", 3, "`origin` must be [x, y, yaw]"),
+        ("image: map.pgm\nresolution: 0.05\nfree_thresh: 0.9\n", "M003", 3, "above `occupied_thresh`"),
+        ("image: [map.pgm\n", "M002", 1, "not valid YAML"),
+        ("resolution: 0.05\n", "M003", 1, "needs `image`"),
+    ]
+    for text, code_, line, needle in cases:
+        y.write_text(text)
+        with pytest.raises(cleansweep.WorldFileError) as e:
+            cleansweep.import_map(y)
+        d = e.value.diagnostics[0]
+        assert (d.code, d.line) == (code_, line) and needle in d.message, (text, d)
+        code, out, err = run_cli("world", "import", y, "--out", tmp_path / "x.toml")
+        assert code == 1 and f"map.yaml:{line}:" in err and "Traceback" not in err, err
+    assert not (tmp_path / "x.toml").exists()
+    (tmp_path / "bad.pgm").write_bytes(b"P5\n10 10\n255\nshort")
+    y.write_text("image: bad.pgm\nresolution: 0.05\n")
+    with pytest.raises(cleansweep.WorldFileError) as e:
+        cleansweep.import_map(y)
+    assert e.value.diagnostics[0].code == "M004"
+
+
+def test_a_plain_image_needs_its_resolution(tmp_path, run_cli):
+    a = two_rooms()
+    a[a == UNKNOWN] = WALL  # a drawing: black and white
+    Image.fromarray(a, "L").save(tmp_path / "plan.png")
+    code, out, err = run_cli("world", "import", tmp_path / "plan.png", "--out", tmp_path / "plan.toml")
+    assert_clean_error(code, out, err, "needs its scale", "--resolution")
+    code, out, err = run_cli("world", "import", tmp_path / "plan.png", "--resolution", "0.05", "--out", tmp_path / "plan.toml")
+    assert code == 0, err
+    w = cleansweep.load_world(tmp_path / "plan.toml")
+    assert (w.describe()["width"], w.describe()["height"]) == (35, 11)
+    # twice the metres per unit, half the units
+    code, out, err = run_cli("world", "import", tmp_path / "plan.png", "--resolution", "0.05", "--metres-per-unit", "0.68",
+                             "--out", tmp_path / "big.toml")
+    assert code == 0 and "18 x 6 units" in out, out
+
+
+def houseexpo_plan() -> dict:
+    """A HouseExpo-style plan in metres: an L-shaped flat whose interior wall is a 0.1 m slit with a doorway, one
+    self-crossing glitch, and rough, overlapping room boxes (one with two labels, one past the walls)."""
+    verts = [
+        [0, 0], [8, 0], [8, 5],
+        [4.1, 5], [4.1, 2.0], [4.0, 2.0], [4.0, 5],  # a slit from the top wall down to y = 2 (a doorway below)
+        [3, 5], [3, 9], [0, 9],
+    ]
+    verts = [[x + 101.3, y - 7.0] for x, y in verts]
+    return {
+        "id": "0a1b2c",
+        "room_num": 3,
+        "bbox": {"min": [101.3, -7.0], "max": [109.3, 2.0]},
+        "verts": verts,
+        "room_category": {
+            "Living_Room": [[101.3, -7.0, 105.35, -1.9]],
+            "Dining_Room": [[105.3, -7.2, 109.6, -2.0]],
+            "Kitchen": [[105.3, -7.2, 109.6, -2.0]],
+            "Bedroom": [[101.0, -2.1, 104.4, 2.3]],
+            "Hallway": [[101.3, -7.0, 109.3, 2.0]],
+        },
+    }
+
+
+def test_a_houseexpo_plan_imports_with_its_rooms_and_runs(tmp_path):
+    p = tmp_path / "0a1b2c.json"
+    p.write_text(json.dumps(houseexpo_plan()))
+    w = cleansweep.import_map(p)
+    d = w.describe()
+    mpu = 0.34
+    assert d["name"] == "0a1b2c" and (d["width"], d["height"]) == (24, 27)
+    kinds = [r["kind"] for r in d["regions"]]
+    # one region per distinct box, the double-labelled box the dining room, the whole-flat box last
+    assert sorted(kinds) == ["bedroom", "dining_room", "hallway", "living_room"] and kinds[-1] == "hallway"
+    # outside the L is solid, the slit is solid, the doorway below it is open
+    assert solid(w, 5 / mpu, 7 / mpu) and solid(w, 4.05 / mpu, 4 / mpu)
+    assert not solid(w, 4.05 / mpu, 1 / mpu) and not solid(w, 1 / mpu, 8 / mpu)
+    r = cleansweep.run(world=w, seed=0, max_steps=40_000)
+    s = r.summary
+    assert s["completed"], s
+    assert set(s["regions"]) == {x["name"] for x in d["regions"]}
+    assert sum(x["cleanable_cells"] for x in s["regions"].values()) == s["cleanable_cells"]
+
+
+def test_a_self_crossing_houseexpo_polygon_is_repaired(tmp_path):
+    plan = houseexpo_plan()
+    # swap two vertices of the outline: the edges now cross (a real flaw of some HouseExpo files)
+    v = plan["verts"]
+    v[1], v[2] = v[2], v[1]
+    plan["verts"] = v + [v[0]]  # and a repeated last vertex
+    p = tmp_path / "bent.json"
+    p.write_text(json.dumps(plan))
+    w = cleansweep.import_map(p)
+    r = cleansweep.run(world=w, seed=1, max_steps=2000)
+    assert r.summary["cleanable_cells"] > 100
+    # the written file reads back to the same world
+    assert cleansweep.parse_world(w.text or "").describe() == w.describe()
+
+
+def test_bad_houseexpo_files_are_reported(tmp_path):
+    p = tmp_path / "h.json"
+    for text, code, needle in [
+        ('{"verts": [[0, 0], [1, 0]]}', "M003", "needs at least three"),
+        ('{"verts": [[0, 0], [1, 0], [1, 1]],\n "room_category": 3}', "M003", "not a HouseExpo plan"),
+        ('{"verts": [[0, 0], [1, 0], [1, 1]', "M002", "not valid JSON"),
+        ('{"id": "x"}', "M003", "missing field `verts`"),
+    ]:
+        p.write_text(text)
+        with pytest.raises(cleansweep.WorldFileError) as e:
+            cleansweep.import_map(p)
+        d = e.value.diagnostics[0]
+        assert d.code == code and needle in d.message and d.line >= 1, (text, d)
