@@ -207,3 +207,27 @@ def test_the_scalable_paper_room_is_the_paper_room_at_64(tmp_path):
     assert r.world["width"] == 160 and r.summary["cleanable_cells"] > 0.8 * 160 * 96
     r2 = cleansweep.run(seed=6, world=big, max_steps=500)
     assert r2.world["obstacles"] != circles, "the circles come from the run's seed"
+
+
+def test_impacts_are_measured_with_fragile_solids_apart_and_verified(tmp_path, run_cli):
+    """WORLDS.md: an impact is a move cut short by a solid; its energy the square of the speed toward the surface."""
+    r = cleansweep.run(world="dining_room", seed=0, max_steps=30_000)
+    imp = r.summary["impacts"]
+    assert 0 < imp["fragile_count"] <= imp["count"] <= r.summary["collisions"]
+    assert 0 < imp["fragile_energy"] <= imp["energy"] <= imp["count"] * imp["max_speed"] ** 2 + 1e-9
+    assert imp["max_speed"] <= 1.0
+    assert sum(x["impact_energy"] for x in r.summary["regions"].values()) == pytest.approx(imp["energy"])
+    legs = [o for o in r.world["obstacles"] if o.get("kind") == "chair_leg"]
+    assert legs and all(o["fragile"] for o in legs)
+    # the paper's room has no fragile solid
+    paper = cleansweep.run(seed=0).summary["impacts"]
+    assert paper["count"] > 0 and paper["fragile_count"] == 0 and paper["fragile_energy"] == 0
+    # verify holds the summary's impacts to what they must satisfy
+    out = tmp_path / "run"
+    assert run_cli("run", "--world", "dining_room", "--seed", "1", "--max-steps", "3000", "--out", out)[0] == 0
+    assert run_cli("verify", out)[0] == 0
+    s = json.loads((out / "summary.json").read_text())
+    s["impacts"]["count"] = s["collisions"] + 1
+    (out / "summary.json").write_text(json.dumps(s))
+    code, o, e = run_cli("verify", out)
+    assert code == 1 and "impacts:" in (o + e), o + e

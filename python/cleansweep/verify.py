@@ -209,6 +209,30 @@ def compare_regions(summary: dict, world: dict, trace: Trace, rec: dict) -> list
     return bad
 
 
+def check_impacts(summary: dict, world: dict) -> list[str]:
+    """What summary.json's impacts must satisfy (their speeds are the commanded moves', which the trace does not
+    keep): no more impacts than collisions, fragile ones a part of them, no speed above the robot's, energies
+    that add up, none fragile in a world with no fragile solid, and the regions' energies within the total."""
+    imp = summary.get("impacts")
+    if imp is None:
+        return ["impacts: summary.json has none"]
+    bad = []
+    tol = 1e-9 * max(1.0, imp["energy"])
+    fragile_world = any(o.get("fragile") for o in world.get("obstacles", []) + world.get("polygons", []))
+    rules = [
+        (imp["count"] <= summary["collisions"], f"{imp['count']} impacts but {summary['collisions']} collisions"),
+        (imp["fragile_count"] <= imp["count"], "more fragile impacts than impacts"),
+        (imp["max_speed"] <= world["max_speed"] + 1e-12, f"an impact at {imp['max_speed']}, above the robot's top speed"),
+        (imp["energy"] <= imp["count"] * imp["max_speed"] ** 2 + tol, "more energy than count x max_speed squared"),
+        (imp["fragile_energy"] <= imp["energy"] + tol, "more fragile energy than energy"),
+        (fragile_world or imp["fragile_count"] == 0, "fragile impacts in a world with no fragile solid"),
+    ]
+    regions = (summary.get("regions") or {}).values()
+    rules.append((sum(r.get("impact_energy", 0.0) for r in regions) <= imp["energy"] + tol, "the regions' impact energy exceeds the total"))
+    bad += [f"impacts: {why}" for ok, why in rules if not ok]
+    return bad
+
+
 def compare_cleaning(cleaning: dict, rec: dict) -> list[str]:
     """Where cleaning.json and the recomputation disagree."""
     bad = []
@@ -228,6 +252,7 @@ def verify_run_dir(d: Path) -> tuple[dict, list[str]]:
     rd = load_run_dir(d)
     rec = recompute(rd.world, rd.trace, rd.state_names)
     bad = compare(rd.summary, rec, rd.world["max_speed"]) + compare_regions(rd.summary, rd.world, rd.trace, rec)
+    bad += check_impacts(rd.summary, rd.world)
     if (Path(d) / "cleaning.json").exists():
         bad += compare_cleaning(load_cleaning(d), rec)
     return rec, bad

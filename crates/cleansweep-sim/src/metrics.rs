@@ -65,6 +65,39 @@ pub struct AgentSummary {
     pub cells_cleaned: u64,
 }
 
+/// `summary.json`'s `impacts` (WORLDS.md): moves cut short by a solid, their speed toward the surface at
+/// contact and its square, the energy; fragile solids apart.
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct Impacts {
+    pub count: u64,
+    pub fragile_count: u64,
+    pub max_speed: f64,
+    pub energy: f64,
+    pub fragile_energy: f64,
+}
+
+impl Impacts {
+    pub fn add(&mut self, i: &cleansweep_world::motion::Impact) {
+        let e = i.speed * i.speed;
+        self.count += 1;
+        self.max_speed = self.max_speed.max(i.speed);
+        self.energy += e;
+        if i.fragile {
+            self.fragile_count += 1;
+            self.fragile_energy += e;
+        }
+    }
+}
+
+/// What happened in one region: agent-time units with a robot's centre in it, the collisions and the
+/// impact energy there.
+#[derive(Clone, Debug, Default)]
+pub struct RegionTally {
+    pub agent_time: u64,
+    pub collisions: u64,
+    pub impact_energy: f64,
+}
+
 /// `summary.json`. The first fields are the contract's; the rest are extras.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Summary {
@@ -83,6 +116,8 @@ pub struct Summary {
     pub ratio_to_lower_bound: Option<f64>,
     pub path_length: f64,
     pub collisions: u64,
+    /// WORLDS.md: the impacts with solids (every world; fragile ones apart).
+    pub impacts: Impacts,
     /// Extra: per-agent figures.
     pub per_agent: Vec<AgentSummary>,
     /// Extra, only for behaviors that mop: mopped cells over cleanable cells when the run ended.
@@ -179,6 +214,7 @@ impl Summary {
                     cells_cleaned: a.cells_cleaned,
                 })
                 .collect(),
+            impacts: Impacts::default(),
             mopped_coverage: None,
             regions: None,
             messages: None,

@@ -12,7 +12,7 @@
 
 use crate::config::{ConfigError, RunConfig};
 use crate::medium::Medium;
-use crate::metrics::{AgentTally, Summary};
+use crate::metrics::{AgentTally, Impacts, RegionTally, Summary};
 use crate::placement::place_agents;
 use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
@@ -148,8 +148,9 @@ pub struct Sim<'r> {
     medium: Medium,
     tallies: Vec<AgentTally>,
     /// Per region: agent-time units with a robot's centre in it, and collisions there (empty without regions).
-    region_time: Vec<u64>,
-    region_collisions: Vec<u64>,
+    /// Per region of the world, what happened there.
+    region_tally: Vec<RegionTally>,
+    impacts: Impacts,
     progress: Progress,
     t: u64,
     telemetry: Telemetries,
@@ -259,8 +260,8 @@ impl<'r> Sim<'r> {
             tallies: (0..n)
                 .map(|_| AgentTally::new(team.state_names.len()))
                 .collect(),
-            region_time: vec![0; world.regions().len()],
-            region_collisions: vec![0; world.regions().len()],
+            region_tally: vec![RegionTally::default(); world.regions().len()],
+            impacts: Impacts::default(),
             telemetry: Telemetries {
                 last_goal: vec![Vec::new(); n],
                 ..Default::default()
@@ -448,10 +449,15 @@ impl<'r> Sim<'r> {
             ag.pos[a] = moved.end;
             ag.vacuum[a] = act.vacuum;
             self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
-            if !self.region_time.is_empty() {
+            if let Some(i) = &moved.impact {
+                self.impacts.add(i);
+            }
+            if !self.region_tally.is_empty() {
                 if let Some(r) = self.world.region_at(ag.pos[a]) {
-                    self.region_time[r] += 1;
-                    self.region_collisions[r] += u64::from(moved.cut);
+                    let t = &mut self.region_tally[r];
+                    t.agent_time += 1;
+                    t.collisions += u64::from(moved.cut);
+                    t.impact_energy += moved.impact.map_or(0.0, |i| i.speed * i.speed);
                 }
             }
         }
@@ -544,8 +550,9 @@ impl<'r> Sim<'r> {
                         "cleanable_cells": cleanable[r],
                         "clean_cells": clean[r],
                         "time_to_clean": done.then_some(last[r]),
-                        "agent_time": self.region_time[r],
-                        "collisions": self.region_collisions[r],
+                        "agent_time": self.region_tally[r].agent_time,
+                        "collisions": self.region_tally[r].collisions,
+                        "impact_energy": self.region_tally[r].impact_energy,
                     }),
                 )
             })
@@ -577,6 +584,7 @@ impl<'r> Sim<'r> {
         if self.team.talking {
             summary.messages = Some(self.medium.stats());
         }
+        summary.impacts = self.impacts.clone();
         if !self.world.regions().is_empty() {
             summary.regions = Some(self.region_summary());
         }

@@ -10,7 +10,7 @@
 use crate::generate::RoomSpec;
 pub use crate::shape::Region;
 use crate::shape::{Polygon, Wall};
-use crate::{suggest, Circle, Vec2, World, WorldError};
+use crate::{suggest, Circle, SolidInfo, Vec2, World, WorldError};
 use std::ops::Range;
 use toml_edit::{Document, Item, Table, Value};
 
@@ -51,6 +51,8 @@ pub struct WorldFile {
     pub metres_per_unit: f64,
     pub seconds_per_time_unit: f64,
     pub circles: Vec<Circle>,
+    /// What each circle is (`kind`, `fragile`), one per circle.
+    pub circle_info: Vec<SolidInfo>,
     pub walls: Vec<Wall>,
     pub polygons: Vec<Polygon>,
     pub regions: Vec<Region>,
@@ -88,7 +90,8 @@ impl WorldFile {
             self.polygons.clone(),
         )
         .and_then(|w| {
-            w.with_regions(self.regions.clone())
+            w.with_circle_info(self.circle_info.clone())?
+                .with_regions(self.regions.clone())
                 .with_units(self.metres_per_unit, self.seconds_per_time_unit)
         })
     }
@@ -429,6 +432,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
     }
 
     let mut circles = Vec::new();
+    let mut circle_info = Vec::new();
     let mut polygons = Vec::new();
     for (k, t) in r.tables(top, "obstacle") {
         let what = format!("obstacle {}", k + 1);
@@ -456,6 +460,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
                         y: v[1],
                         r: v[2],
                     });
+                    circle_info.push(SolidInfo { kind, fragile });
                 }
             }
             "box" => {
@@ -656,6 +661,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         metres_per_unit,
         seconds_per_time_unit,
         circles,
+        circle_info,
         walls,
         polygons,
         regions,
@@ -734,8 +740,11 @@ pub fn write(f: &WorldFile, comment: &str) -> String {
             let _ = writeln!(out, "fragile = true");
         }
     };
-    for c in &f.circles {
+    for (k, c) in f.circles.iter().enumerate() {
         let _ = writeln!(out, "\n[[obstacle]]\ncircle = [{}, {}, {}]", c.x, c.y, c.r);
+        if let Some(i) = f.circle_info.get(k) {
+            meta(&mut out, &i.kind, i.fragile);
+        }
     }
     for p in &f.polygons {
         match p.as_box() {

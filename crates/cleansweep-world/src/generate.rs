@@ -192,6 +192,10 @@ pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldErro
         }
         if target - area <= PI * 0.25 * 0.25 {
             let mut circles = base.obstacles().to_vec();
+            let info: Vec<crate::SolidInfo> = (0..circles.len())
+                .map(|k| base.circle_info(k))
+                .chain(placed.circles.iter().map(|_| crate::SolidInfo::default()))
+                .collect();
             circles.extend(placed.circles);
             return World::with_solids(
                 width,
@@ -201,7 +205,8 @@ pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldErro
                 base.polygons().to_vec(),
             )
             .and_then(|w| {
-                w.with_regions(base.regions().to_vec())
+                w.with_circle_info(info)?
+                    .with_regions(base.regions().to_vec())
                     .with_units(base.metres_per_unit(), base.seconds_per_time_unit())
             });
         }

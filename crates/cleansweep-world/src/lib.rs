@@ -25,4 +25,4 @@ pub mod world;
 pub use dirt::DirtGrid;
 pub use geometry::Vec2;
 pub use suggest::suggest;
-pub use world::{Circle, World, WorldData, WorldError};
+pub use world::{Circle, CircleRecord, SolidInfo, World, WorldData, WorldError};

@@ -16,15 +16,27 @@ pub const CONTACT_GAP: f64 = 1e-9;
 /// Most contacts resolved within one move.
 pub const MAX_CONTACTS: usize = 4;
 
-/// Where a move ended and whether it was cut short at a contact (one collision).
+/// Where a move ended, whether it was cut short at a contact (one collision), and its impact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Moved {
     pub end: Vec2,
     pub cut: bool,
+    /// The move's first contact with a solid (a circle, a wall or polygon, the room's walls; not another
+    /// robot), if it had one.
+    pub impact: Option<Impact>,
+}
+
+/// A move cut short by a solid (WORLDS.md): the robot's speed toward the surface at the contact
+/// (units per time unit; its energy is the square), and whether the solid is fragile.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Impact {
+    pub speed: f64,
+    pub fragile: bool,
 }
 
 enum Hit {
-    Circle(Vec2, f64),
+    /// A circle (grown by the robot radius): a solid's (with whether it is fragile) or another robot's.
+    Circle(Vec2, f64, Option<bool>),
     /// A wall's or polygon's edge, and the outward normal at the contact.
     Edge(Edge, Vec2),
     Wall(Vec2),
@@ -43,6 +55,7 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
     let mut p = p;
     let mut rem = disp;
     let mut cut = false;
+    let mut impact = None;
     for _ in 0..MAX_CONTACTS {
         if rem.norm2() < 1e-24 {
             break;
@@ -61,7 +74,7 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
             let c = o.centre();
             let big_r = o.r + rr;
             if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
-                consider(s, Hit::Circle(c, big_r));
+                consider(s, Hit::Circle(c, big_r, Some(world.is_fragile(o))));
             }
         }
         if !world.edges().is_empty() {
@@ -76,7 +89,7 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
                 continue;
             }
             if let Some(s) = ray_circle_entry(p, rem, q, 2.0 * rr) {
-                consider(s, Hit::Circle(q, 2.0 * rr));
+                consider(s, Hit::Circle(q, 2.0 * rr, None));
             }
         }
         // walls: the centre box
@@ -110,12 +123,12 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
         };
         cut = true;
         let touch = p + rem * s;
-        let normal = match hit {
-            Hit::Circle(c, big_r) => {
+        let (normal, fragile) = match hit {
+            Hit::Circle(c, big_r, fragile) => {
                 let n = (touch - c).unit();
                 // rest just outside the surface
                 p = c + n * (big_r + CONTACT_GAP);
-                n
+                (n, fragile)
             }
             Hit::Edge(e, n0) => {
                 // rest just outside the edge's capsule, on the normal through the contact
@@ -123,16 +136,24 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
                 let off = touch - q;
                 let n = if off.norm2() > 0.0 { off.unit() } else { n0 };
                 p = q + n * (e.half + rr + CONTACT_GAP);
-                n
+                (n, Some(e.fragile))
             }
             Hit::Wall(n) => {
                 p = Vec2::new(
                     touch.x.clamp(lo.x + CONTACT_GAP, hi.x - CONTACT_GAP),
                     touch.y.clamp(lo.y + CONTACT_GAP, hi.y - CONTACT_GAP),
                 );
-                n
+                (n, Some(false))
             }
         };
+        // the first contact with a solid: the speed toward it is the move's (one time unit long)
+        // component into the surface
+        if let (None, Some(fragile)) = (impact, fragile) {
+            impact = Some(Impact {
+                speed: (-rem.dot(normal)).max(0.0),
+                fragile,
+            });
+        }
         let left = rem * (1.0 - s);
         let into = left.dot(normal);
         rem = if into < 0.0 {
@@ -144,7 +165,11 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
     // A robot that ended a resolved move against a wall it started on may sit a hair outside the box
     // after sliding along a circle: clamp (a no-op in all other cases).
     p = Vec2::new(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y));
-    Moved { end: p, cut }
+    Moved {
+        end: p,
+        cut,
+        impact,
+    }
 }
 
 #[cfg(test)]
@@ -167,13 +192,59 @@ mod tests {
     }
 
     #[test]
+    fn impacts_measure_the_speed_toward_the_surface_and_know_fragile_solids() {
+        use crate::shape::Polygon;
+        use crate::SolidInfo;
+        let mut table = Polygon::from_box(7.0, 1.0, 9.0, 3.0);
+        table.fragile = true;
+        let w = World::with_solids(
+            10.0,
+            10.0,
+            vec![Circle {
+                x: 5.0,
+                y: 5.0,
+                r: 1.0,
+            }],
+            Vec::new(),
+            vec![table],
+        )
+        .unwrap()
+        .with_circle_info(vec![SolidInfo {
+            kind: Some("vase".into()),
+            fragile: true,
+        }])
+        .unwrap();
+        // head on into the circle at full speed: speed 1, fragile
+        let m = advance(&w, &[], Vec2::new(5.0, 2.9), Vec2::new(0.0, 1.0));
+        let i = m.impact.unwrap();
+        assert!(m.cut && (i.speed - 1.0).abs() < 1e-12 && i.fragile, "{m:?}");
+        // at 30 degrees to the table's side: the speed toward it is half the move's
+        let d = Vec2::new(30f64.to_radians().sin(), 30f64.to_radians().cos()) * 0.8;
+        let m = advance(&w, &[], Vec2::new(6.3, 1.5), d);
+        let i = m.impact.unwrap();
+        assert!((i.speed - 0.4).abs() < 1e-9 && i.fragile, "{m:?}");
+        // the room's walls are solids, never fragile
+        let m = advance(&w, &[], Vec2::new(1.0, 8.0), Vec2::new(-0.9, 0.0));
+        assert!(!m.impact.unwrap().fragile && (m.impact.unwrap().speed - 0.9).abs() < 1e-12);
+        // another robot is no solid: a collision, no impact
+        let m = advance(
+            &w,
+            &[Vec2::new(2.5, 8.0)],
+            Vec2::new(1.2, 8.0),
+            Vec2::new(0.8, 0.0),
+        );
+        assert!(m.cut && m.impact.is_none(), "{m:?}");
+    }
+
+    #[test]
     fn free_move_is_exact() {
         let m = advance(&room(), &[], Vec2::new(1.0, 1.0), Vec2::new(0.6, 0.8));
         assert_eq!(
             m,
             Moved {
                 end: Vec2::new(1.6, 1.8),
-                cut: false
+                cut: false,
+                impact: None
             }
         );
     }

@@ -109,6 +109,8 @@ pub struct Edge {
     pub a: Vec2,
     pub b: Vec2,
     pub half: f64,
+    /// Whether the solid it belongs to is fragile (a polygon marked `fragile`; walls never are).
+    pub fragile: bool,
 }
 
 impl Edge {
@@ -207,6 +209,7 @@ pub fn edges_of(walls: &[Wall], polygons: &[Polygon]) -> Vec<Edge> {
                 a: v(&pair[0]),
                 b: v(&pair[1]),
                 half: w.thickness / 2.0,
+                fragile: false,
             });
         }
     }
@@ -217,6 +220,7 @@ pub fn edges_of(walls: &[Wall], polygons: &[Polygon]) -> Vec<Edge> {
                 a: v(&poly.points[i]),
                 b: v(&poly.points[(i + 1) % n]),
                 half: 0.0,
+                fragile: poly.fragile,
             });
         }
     }
@@ -243,6 +247,7 @@ mod tests {
             a: Vec2::new(0.0, 0.0),
             b: Vec2::new(4.0, 0.0),
             half: 0.15,
+            fragile: false,
         };
         // straight down onto the middle: the side at y = 0.65
         let (s, n) = e
@@ -270,6 +275,7 @@ mod tests {
             a: Vec2::new(0.0, 0.0),
             b: Vec2::new(4.0, 0.0),
             half: 0.0,
+            fragile: false,
         };
         assert_eq!(
             e.dist2_to_segment(Vec2::new(1.0, -1.0), Vec2::new(2.0, 1.0)),
@@ -288,7 +294,7 @@ mod tests {
         /// sooner than the entry says, and at the entry the centre is on the capsule's surface.
         #[test]
         fn entry_agrees_with_a_brute_force_walk(a in pt(), b in pt(), p in pt(), d in pt(), half in 0.0..0.5f64) {
-            let e = Edge { a, b, half };
+            let e = Edge { a, b, half, fragile: false };
             let r = half + 0.5;
             prop_assume!(e.dist2(p) > (r + 1e-6) * (r + 1e-6));
             let steps = 4000;

@@ -20,6 +20,29 @@ impl Circle {
     }
 }
 
+/// What a solid circle is (WORLDS.md: `kind`, `fragile`). The paper's circles are neither.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SolidInfo {
+    pub kind: Option<String>,
+    pub fragile: bool,
+}
+
+/// A circle as `world.json` writes it: `x`, `y`, `r`, and `kind` and `fragile` when it has them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CircleRecord {
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kind: Option<String>,
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub fragile: bool,
+}
+
+fn circle_key(c: &Circle) -> [u64; 3] {
+    [c.x.to_bits(), c.y.to_bits(), c.r.to_bits()]
+}
+
 /// What can be wrong with a world.
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum WorldError {
@@ -56,6 +79,10 @@ pub struct World {
     swath_width: f64,
     max_speed: f64,
     obstacles: Vec<Circle>,
+    /// Per circle, what it is (empty: nothing is said of any).
+    circle_info: Vec<SolidInfo>,
+    /// The fragile circles' `(x, y, r)` bits, sorted: an impact asks whether the circle it met is fragile.
+    fragile_circles: Vec<[u64; 3]>,
     walls: Vec<Wall>,
     polygons: Vec<Polygon>,
     /// Named areas (not solids); a point's region is the first listed that contains it.
@@ -95,7 +122,7 @@ pub struct WorldData {
     pub swath_width: f64,
     #[serde(default = "max_speed")]
     pub max_speed: f64,
-    pub obstacles: Vec<Circle>,
+    pub obstacles: Vec<CircleRecord>,
     #[serde(default)]
     pub walls: Vec<Wall>,
     #[serde(default)]
@@ -147,8 +174,26 @@ impl TryFrom<WorldData> for World {
                 )));
             }
         }
-        World::with_solids(d.width, d.height, d.obstacles, d.walls, d.polygons).and_then(|w| {
-            w.with_regions(d.regions)
+        let circles = d
+            .obstacles
+            .iter()
+            .map(|c| Circle {
+                x: c.x,
+                y: c.y,
+                r: c.r,
+            })
+            .collect();
+        let info = d
+            .obstacles
+            .into_iter()
+            .map(|c| SolidInfo {
+                kind: c.kind,
+                fragile: c.fragile,
+            })
+            .collect();
+        World::with_solids(d.width, d.height, circles, d.walls, d.polygons).and_then(|w| {
+            w.with_circle_info(info)?
+                .with_regions(d.regions)
                 .with_units(d.metres_per_unit, d.seconds_per_time_unit)
         })
     }
@@ -163,7 +208,21 @@ impl From<World> for WorldData {
             robot_radius: w.robot_radius,
             swath_width: w.swath_width,
             max_speed: w.max_speed,
-            obstacles: w.obstacles,
+            obstacles: w
+                .obstacles
+                .iter()
+                .enumerate()
+                .map(|(k, c)| {
+                    let info = w.circle_info.get(k).cloned().unwrap_or_default();
+                    CircleRecord {
+                        x: c.x,
+                        y: c.y,
+                        r: c.r,
+                        kind: info.kind,
+                        fragile: info.fragile,
+                    }
+                })
+                .collect(),
             walls: w.walls,
             polygons: w.polygons,
             regions: w.regions,
@@ -216,6 +275,8 @@ impl World {
             local_start: Vec::new(),
             local: Vec::new(),
             obstacles,
+            circle_info: Vec::new(),
+            fragile_circles: Vec::new(),
             edges: crate::shape::edges_of(&walls, &polygons),
             walls,
             polygons,
@@ -284,6 +345,43 @@ impl World {
         &self.polygons
     }
     /// The same world with named regions (they are not solids: nothing to index).
+    /// The same world with what each circle is (one entry per circle, in order).
+    pub fn with_circle_info(mut self, info: Vec<SolidInfo>) -> Result<World, WorldError> {
+        if !info.is_empty() && info.len() != self.obstacles.len() {
+            return Err(WorldError::Other(format!(
+                "{} circle descriptions for {} circles",
+                info.len(),
+                self.obstacles.len()
+            )));
+        }
+        self.fragile_circles = self
+            .obstacles
+            .iter()
+            .zip(&info)
+            .filter(|(_, i)| i.fragile)
+            .map(|(c, _)| circle_key(c))
+            .collect();
+        self.fragile_circles.sort_unstable();
+        self.circle_info = if info.iter().all(|i| *i == SolidInfo::default()) {
+            Vec::new()
+        } else {
+            info
+        };
+        Ok(self)
+    }
+
+    /// What circle `k` is (its kind, whether it is fragile).
+    pub fn circle_info(&self, k: usize) -> SolidInfo {
+        self.circle_info.get(k).cloned().unwrap_or_default()
+    }
+
+    /// Whether `c` (one of the world's circles) is fragile.
+    #[inline]
+    pub fn is_fragile(&self, c: &Circle) -> bool {
+        !self.fragile_circles.is_empty()
+            && self.fragile_circles.binary_search(&circle_key(c)).is_ok()
+    }
+
     pub fn with_regions(mut self, regions: Vec<Region>) -> World {
         self.regions = regions;
         self

@@ -167,6 +167,7 @@ pub fn to_world(
         metres_per_unit,
         seconds_per_time_unit: metres_per_unit / 0.3,
         circles: Vec::new(),
+        circle_info: Vec::new(),
         walls: Vec::new(),
         polygons,
         regions: Vec::new(),

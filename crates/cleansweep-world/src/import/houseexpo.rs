@@ -195,6 +195,7 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
         metres_per_unit,
         seconds_per_time_unit: metres_per_unit / 0.3,
         circles: Vec::new(),
+        circle_info: Vec::new(),
         walls: Vec::new(),
         polygons,
         regions,
