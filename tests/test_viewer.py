@@ -196,3 +196,40 @@ def test_the_page_draws_the_walls_and_furniture_of_a_world_file(browser, tmp_pat
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "viewer-flat.png"))
     page.close()
+
+
+def test_the_page_shows_regions_their_cleaning_and_each_robots_region(browser, tmp_path):
+    d = tmp_path / "flat"
+    r = cleansweep.run(world="flat", seed=0, max_steps=30_000)
+    r.save(d, figure=False)
+    page = open_page(browser, export_html(d, tmp_path / "flat.html").as_uri())
+    names = [reg["name"] for reg in r.world["regions"]]
+    rows = page.eval_on_selector_all("#regions tr", "rs => rs.map(r => r.cells[0].textContent)")
+    assert rows == names
+    end = r.summary["steps"]
+    page.evaluate(f"viewer.setTime({end})")
+    shares = page.eval_on_selector_all("[data-region-clean]", "cs => cs.map(c => c.textContent)")
+    assert shares == ["100%"] * len(names), shares
+    page.evaluate("viewer.setTime(0)")
+    at0 = page.eval_on_selector_all("[data-region-clean]", "cs => cs.map(c => c.textContent)")
+    assert all(s != "100%" for s in at0), at0
+    # the robot's region at t = 0 is the region its start lies in
+    x0, y0 = r.world["start"][0]
+    first = next(reg["name"] for reg in r.world["regions"] if _inside(reg["points"], x0, y0))
+    assert page.text_content('[data-agent-region="0"]') == first
+    # a region's colour shows through under the dirt (the hallway is the first region: teal)
+    px = pixel(page, *to_canvas(page, 2.0, 2.0))
+    assert px[1] > px[0], px
+    # the summary says how long that was in minutes, and how many impacts
+    text = page.text_content("#summary")
+    assert " min" in text and "impacts" in text
+    page.close()
+
+
+def _inside(pts, x, y) -> bool:
+    c = False
+    for i in range(len(pts)):
+        (xi, yi), (xj, yj) = pts[i], pts[i - 1]
+        if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
+            c = not c
+    return c

@@ -34,16 +34,17 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     w, h = world["width"], world["height"]
     # the paper's square room is 6.4 x 6.9 inches (room and title); other rooms keep their aspect
     fig, ax = plt.subplots(figsize=(6.4, 0.5 + 6.4 * min(max(h / w, 0.25), 4.0)), dpi=dpi)
-    ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, color="black"))
-    for o in world["obstacles"]:
-        ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
-    for poly in world.get("polygons", []):
-        ax.add_patch(MplPolygon(poly["points"], closed=True, color="black", lw=0))
-    for wall in world.get("walls", []):
-        xs, ys = zip(*wall["points"])
-        # a wall's thickness in data units, as a line width in points
-        width_pt = wall["thickness"] * ax.get_window_extent().width / max(world["width"], 1) * 72 / fig.dpi
-        ax.plot(xs, ys, color="black", lw=width_pt, solid_capstyle="round")
+    regions = world.get("regions", [])
+    per_region = summary.get("regions") or {}
+
+    def label(reg: dict) -> str:
+        r = per_region.get(reg["name"])
+        if not r or not r["cleanable_cells"]:
+            return f"{reg['name']} ({reg['kind']})"
+        return f"{reg['name']} ({reg['kind']}): {r['clean_cells'] / r['cleanable_cells']:.0%} clean"
+
+    _draw_regions(ax, regions, label)
+    _draw_solids(ax, fig, world)
     agents = int(trace.agent.max()) + 1 if len(trace) else 0
     for a in range(agents):
         sel = trace.agent == a
@@ -64,6 +65,8 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     ax.set_ylim(-1, h + 1)
     ax.set_aspect("equal")
     ax.axis("off")
+    if regions:
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, 0.0), ncol=2, fontsize=7, frameon=False)
     ttc = summary.get("time_to_clean")
     when = f"t = {until}" if until is not None else (f"clean at t = {ttc}" if ttc is not None else f"stopped at t = {summary['steps']}")
     ax.set_title(
@@ -88,26 +91,38 @@ def draw_run_dir(run_dir: Path, out: Path | None = None, until: int | None = Non
 REGION_COLOURS = ("#8dd3c7", "#fdb462", "#bebada", "#fb8072", "#80b1d3", "#b3de69", "#fccde5", "#ffffb3")
 
 
-def draw_world(world: dict, regions: list[dict], out: Path, title: str = "", dpi: int = 120) -> Path:
-    """A world before any run: its regions coloured (with a legend), its solids black, the cells no robot
-    can clean grey, the starts marked (``cleansweep world show``)."""
-    w, h = world["width"], world["height"]
-    fig, ax = plt.subplots(figsize=(6.4, 0.8 + 6.4 * min(max(h / w, 0.25), 4.0)), dpi=dpi)
+def _draw_regions(ax, regions: list[dict], label) -> None:
+    """The regions as translucent colours under everything, each with its legend label."""
     for k, reg in enumerate(regions):
-        ax.add_patch(MplPolygon(reg["points"], closed=True, color=REGION_COLOURS[k % len(REGION_COLOURS)], alpha=0.45, lw=0, label=f"{reg['name']} ({reg['kind']})"))
-    mask = np.array([[c == "1" for c in row] for row in world["cleanable"]], dtype=float)
-    # the cells no robot from the starts can clean, in grey (under the solids too, which cover them)
-    ax.imshow(np.ma.masked_where(mask == 1, 1 - mask), extent=(0, w, 0, h), origin="lower", cmap="Greys", vmin=0, vmax=2.5, interpolation="nearest")
-    ax.add_patch(Rectangle((0, 0), 0, 0, color="#b0b0b0", label="not cleanable"))
-    ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, color="black"))
+        ax.add_patch(MplPolygon(reg["points"], closed=True, color=REGION_COLOURS[k % len(REGION_COLOURS)], alpha=0.45, lw=0,
+                                label=label(reg)))
+
+
+def _draw_solids(ax, fig, world: dict) -> None:
+    """The room's outline, its circles and polygons filled black, its walls as thick black lines."""
+    ax.add_patch(Rectangle((0, 0), world["width"], world["height"], fill=False, lw=1.5, color="black"))
     for o in world["obstacles"]:
         ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
     for poly in world.get("polygons", []):
         ax.add_patch(MplPolygon(poly["points"], closed=True, color="black", lw=0))
     for wall in world.get("walls", []):
         xs, ys = zip(*wall["points"])
-        width_pt = wall["thickness"] * ax.get_window_extent().width / max(w, 1) * 72 / fig.dpi
+        # a wall's thickness in data units, as a line width in points
+        width_pt = wall["thickness"] * ax.get_window_extent().width / max(world["width"], 1) * 72 / fig.dpi
         ax.plot(xs, ys, color="black", lw=width_pt, solid_capstyle="round")
+
+
+def draw_world(world: dict, regions: list[dict], out: Path, title: str = "", dpi: int = 120) -> Path:
+    """A world before any run: its regions coloured (with a legend), its solids black, the cells no robot
+    can clean grey, the starts marked (``cleansweep world show``)."""
+    w, h = world["width"], world["height"]
+    fig, ax = plt.subplots(figsize=(6.4, 0.8 + 6.4 * min(max(h / w, 0.25), 4.0)), dpi=dpi)
+    _draw_regions(ax, regions, lambda reg: f"{reg['name']} ({reg['kind']})")
+    mask = np.array([[c == "1" for c in row] for row in world["cleanable"]], dtype=float)
+    # the cells no robot from the starts can clean, in grey (under the solids too, which cover them)
+    ax.imshow(np.ma.masked_where(mask == 1, 1 - mask), extent=(0, w, 0, h), origin="lower", cmap="Greys", vmin=0, vmax=2.5, interpolation="nearest")
+    ax.add_patch(Rectangle((0, 0), 0, 0, color="#b0b0b0", label="not cleanable"))
+    _draw_solids(ax, fig, world)
     for k, (x, y) in enumerate(world["start"]):
         ax.plot([x], [y], marker="o", ms=8, mfc="white", mec="#c0392b", mew=2, label="start" if k == 0 else None)
     cleanable = int(mask.sum())

@@ -98,42 +98,65 @@ def main(a: argparse.Namespace) -> int:
     if a.json:
         print(json.dumps(r.summary, indent=2))
     elif not a.quiet:
-        summary_table(r.summary, None if a.no_save else out)
+        summary_table(r.summary, None if a.no_save else out, r.world)
     return 0
 
 
-def summary_table(summary: dict, out_dir: Path | None) -> None:
-    """The run's figures beside the paper's, in the terminal."""
+def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None) -> None:
+    """The run's figures beside the paper's, in the terminal; with the world, in metres and minutes too."""
     from rich.console import Console
     from rich.table import Table
 
+    from cleansweep.units import area, distance, duration, scale
+
+    world = world or {}
     lb = summary["lower_bound"]
     n = summary["agents"]
-    # the paper's own figures: 7692 time units and 71% vacuuming for one agent, 1554 for three
-    paper_time = {1: 7692, 3: 1554}.get(n)
-    paper_vac = "71%" if n == 1 else ""
+    # the paper's own figures (its room): 7692 time units and 71% vacuuming for one agent, 1554 for three
+    paper_room = not world.get("walls") and not world.get("polygons") and world.get("width", 64) == 64 == world.get("height", 64)
+    paper_time = {1: 7692, 3: 1554}.get(n) if paper_room else None
+    paper_vac = "71%" if n == 1 and paper_room else ""
     t = Table(title=f"cleansweep run: seed {summary['seed']}, {n} agent{'s' if n != 1 else ''}", show_header=True)
     t.add_column("figure")
     t.add_column("value", justify="right")
-    t.add_column(f"paper ({n} agent{'s' if n != 1 else ''})", justify="right")
+    t.add_column("in metres and minutes", justify="right")
+    if paper_room:
+        t.add_column(f"paper ({n} agent{'s' if n != 1 else ''})", justify="right")
+    add_row = t.add_row
+
+    def row(*cells: str) -> None:
+        add_row(*(cells if paper_room else cells[:3]))
 
     def tu(v: int | None) -> str:
         return "not reached" if v is None else f"{v:,}"
 
-    t.add_row("time to clean", tu(summary["time_to_clean"]), f"{paper_time:,}" if paper_time else "")
-    t.add_row("time with the vacuum on", f"{summary['vacuum_fraction']:.1%}", paper_vac)
+    def real(v: float | None) -> str:
+        return "" if v is None else duration(v, world)
+
+    ttc = summary["time_to_clean"]
+    row("time to clean", tu(ttc), real(ttc), f"{paper_time:,}" if paper_time else "")
+    row("time with the vacuum on", f"{summary['vacuum_fraction']:.1%}", "", paper_vac)
     ratio = summary["ratio_to_lower_bound"]
-    t.add_row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", f"{paper_time / lb:.2f}x" if paper_time else "")
-    t.add_row("lower bound", f"{lb:,.0f}", "")
+    row("time / lower bound", "-" if ratio is None else f"{ratio:.2f}x", "", f"{paper_time / lb:.2f}x" if paper_time else "")
+    row("lower bound", f"{lb:,.0f}", real(lb), "")
+    row("cleanable cells", f"{summary['cleanable_cells']:,}", area(summary["cleanable_cells"], world), "")
     for key, label in (("0.9", "90%"), ("0.95", "95%"), ("0.99", "99%"), ("1.0", "100%")):
         v = summary["milestones"][key]
-        t.add_row(f"coverage {label} at", tu(v) + ("" if v is None else f"  ({v / lb:.2f}x LB)"), "")
-    t.add_row("final coverage", f"{summary['coverage']:.2%}", "")
+        row(f"coverage {label} at", tu(v) + ("" if v is None else f"  ({v / lb:.2f}x LB)"), real(v), "")
+    row("final coverage", f"{summary['coverage']:.2%}", "", "")
     total = sum(summary["time_by_state"].values()) or 1
     for state, v in summary["time_by_state"].items():
-        t.add_row(f"  {state}", f"{v:,} ({v / total:.0%})", "")
-    t.add_row("path length", f"{summary['path_length']:,.0f}", "")
-    t.add_row("collisions", f"{summary['collisions']:,}", "")
+        row(f"  {state}", f"{v:,} ({v / total:.0%})", "", "")
+    row("path length", f"{summary['path_length']:,.0f}", distance(summary["path_length"], world), "")
+    row("collisions", f"{summary['collisions']:,}", "", "")
+    imp = summary.get("impacts")
+    if imp:
+        fragile = f", {imp['fragile_count']:,} fragile (energy {imp['fragile_energy']:.1f})" if imp["fragile_count"] else ""
+        row("impacts", f"{imp['count']:,}{fragile}", f"top {imp['max_speed'] * scale(world)[0] / scale(world)[1]:.2f} m/s" if imp["count"] else "", "")
+    for name, reg in (summary.get("regions") or {}).items():
+        share = reg["clean_cells"] / reg["cleanable_cells"] if reg["cleanable_cells"] else 1.0
+        done = f", clean at {reg['time_to_clean']:,}" if reg["time_to_clean"] is not None else ""
+        row(f"  {name} ({reg['kind']})", f"{share:.0%}{done}", real(reg["time_to_clean"]), "")
     console = Console()
     console.print(t)
     if out_dir is not None:

@@ -54,6 +54,12 @@ def load_vectors(d: Path):
     return cols, labels
 
 
+def view_world(world: dict) -> dict:
+    """What the page draws of a world.json: size, solids, regions and scale."""
+    return {k: world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons", "regions")} | {
+        k: world[k] for k in ("metres_per_unit", "seconds_per_time_unit") if k in world}
+
+
 def build_data(run_dir: Path) -> dict:
     """Everything the page needs, from the run directory's files (errors name the file and line)."""
     rd = load_run_dir(Path(run_dir))
@@ -63,7 +69,7 @@ def build_data(run_dir: Path) -> dict:
     total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
     vectors, labels = load_vectors(Path(run_dir))
     data = {
-        "world": {k: rd.world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons")},
+        "world": view_world(rd.world),
         "agents": len(rd.world["start"]),
         "steps": steps,
         "states": rd.state_names,

@@ -11,7 +11,7 @@ import threading
 import time
 from typing import Any
 
-from cleansweep.viewer import page_template
+from cleansweep.viewer import page_template, view_world
 
 
 def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
@@ -20,7 +20,7 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
     from websockets.http11 import Response
     from websockets.sync.server import serve
 
-    data = {"live": True, "seed": seed, "max_steps": max_steps, "world": {k: world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons")}}
+    data = {"live": True, "seed": seed, "max_steps": max_steps, "world": view_world(world)}
     page = page_template().replace("/*CLEANSWEEP_DATA*/", json.dumps(data)).encode()
     state: dict[str, Any] = {"summary": None, "stopping": threading.Event(), "connections": set()}
 
