@@ -96,6 +96,27 @@ def test_reproduce_small(run_cli, tmp_path):
     assert_clean_error(code, o, e, "already exists", "--force")
 
 
+def test_reproduce_in_a_world_with_walls_uses_the_planned_behaviors(run_cli, tmp_path):
+    import re
+
+    import numpy as np
+
+    report = tmp_path / "flat.md"
+    code, o, e = run_cli("reproduce", "--world", "flat", "--seeds", "2", "--out", report, "--quiet")
+    assert code == 0, e
+    text = report.read_text()
+    assert text.startswith("# The paper's experiments in `flat`") and "`vacuum_planned` (none)" in text
+    t1 = [s["time_to_clean"] for s in cleansweep.run_batch(range(2), world="flat", behavior=cleansweep.load_behavior("vacuum_planned"))]
+    row1 = re.search(r"\| one agent: time to clean \| 7692 \| ([\d,]+) \[", text)
+    assert row1 and float(row1.group(1).replace(",", "")) == round(float(np.median(t1))), (row1, t1)
+    assert "Where the paper disagrees with itself" not in text and " min " in text
+    assert (tmp_path / "img" / "reproduction-flat-fig4.png").exists()
+    # a team bigger than the world file's starts: the first agent starts at the file's start, the rest are drawn
+    r = cleansweep.run(world="hallway", agents=3, max_steps=10)
+    start = cleansweep.load_world("hallway").describe()["starts"][0]
+    assert r.world["start"][0] == start and len(r.world["start"]) == 3
+
+
 def test_committed_reproduction_report_is_the_generated_one():
     import re
 

@@ -45,6 +45,15 @@ impl RunArgs {
             .iter()
             .map(|b| BehaviorSpec::Graph(b.graph.clone()))
             .collect();
+        if let Some(s) = &self.starts {
+            if s.len() != self.agents {
+                return Err(ConfigError::new_err(format!(
+                    "start positions: {} start positions for {} agents (give --start once per agent)",
+                    s.len(),
+                    self.agents
+                )));
+            }
+        }
         cfg.starts = self.starts.as_ref().map(|v| {
             v.iter()
                 .map(|&(x, y)| cleansweep_world::Vec2::new(x, y))
@@ -65,16 +74,11 @@ impl RunArgs {
                     spec: spec.clone(),
                 },
             };
+            // the file's starts place the first agents; any others are drawn from the seed (WORLDS.md)
             let given = &w.file.starts;
             if cfg.starts.is_none() && !given.is_empty() {
-                if given.len() < self.agents {
-                    return Err(ConfigError::new_err(format!(
-                        "the world file gives {} start(s) for {} agents: add [[start]] tables, or give --start for each agent",
-                        given.len(),
-                        self.agents
-                    )));
-                }
                 cfg.starts = Some(given.iter().take(self.agents).map(|s| s.at).collect());
+                cfg.start_headings = given.iter().take(self.agents).map(|s| s.heading).collect();
             }
         }
         cfg.record_trace = self.record_trace;

@@ -99,6 +99,9 @@ pub struct RunConfig {
     pub team: Vec<BehaviorSpec>,
     /// Start positions, one per agent (none: drawn from the seed).
     pub starts: Option<Vec<Vec2>>,
+    /// Headings (radians) for the first agents, where given (a world file's `[[start]] heading`); the others
+    /// are drawn from the seed.
+    pub start_headings: Vec<Option<f64>>,
     /// The medium for explicit messages.
     pub comm: CommSpec,
     /// Log every dirt target an agent chooses, with the time (for tests and analysis).
@@ -153,6 +156,7 @@ impl RunConfig {
             behavior: BehaviorSpec::Task(TaskParams::paper()),
             team: Vec::new(),
             starts: None,
+            start_headings: Vec::new(),
             comm: CommSpec::default(),
             record_goals: false,
             record_vectors: false,

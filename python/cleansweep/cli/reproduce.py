@@ -17,6 +17,8 @@ def add_parser(sub) -> None:
         "teams of 1, 2, 3, 4, 6 and 8 at each level, over --seeds rooms; write a Markdown report with tables beside the "
         "paper's figures, confidence intervals, significance tests and figures like the paper's 4, 5 and 6. "
         "Needs the `report` extra (SciPy)."))
+    rp.add_argument("--world", default="paper", metavar="NAME|FILE",
+                    help="where to run them: paper (default), a bundled world, a world file or a map; worlds with walls use the planned behaviors")
     rp.add_argument("--seeds", type=nonneg_int("--seeds"), default=30, help="rooms per experiment (default 30)")
     rp.add_argument("--out", default="reproduction.md", help="the report (default reproduction.md here; the project's copy is docs/reproduction.md)")
     rp.add_argument("--img-dir", help="where the figures go (default: img/ beside the report)")
@@ -32,6 +34,6 @@ def main(a: argparse.Namespace) -> int:
 
     t0 = time.time()
     progress = (lambda m: None) if a.quiet else print
-    out = reproduce(a.seeds, Path(a.out), Path(a.img_dir) if a.img_dir else None, force=a.force, threads=a.threads, progress=progress)
+    out = reproduce(a.seeds, Path(a.out), Path(a.img_dir) if a.img_dir else None, force=a.force, threads=a.threads, progress=progress, world=a.world)
     print(f"wrote {out} in {time.time() - t0:.0f} s")
     return 0
