@@ -73,8 +73,11 @@ def test_the_python_api_takes_a_world_file(house):
     tr = a.trace
     low = tr.y < 4.0 - 0.5
     assert low.any() and (abs(tr.x[low] - 12.0) >= 0.65 - 1e-9).all()
+    # the file's one start places the first agent; the second is drawn from the seed (WORLDS.md: "drawn where absent")
+    two = cleansweep.run(world=house, agents=2, max_steps=10, seed=3)
+    assert two.world["start"][0] == w.describe()["starts"][0] and two.world["start"][1] != two.world["start"][0]
     with pytest.raises(cleansweep.ConfigError, match="start"):
-        cleansweep.run(world=house, agents=2, max_steps=10)
+        cleansweep.run(world=house, agents=2, max_steps=10, starts=[(2, 2)])
 
 
 def test_every_mistake_in_a_world_file_is_reported_with_file_line_and_column(run_cli, tmp_path):

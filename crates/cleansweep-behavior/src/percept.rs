@@ -136,6 +136,9 @@ pub struct Sensors<'a> {
     pub inbox: &'a [Heard],
     /// The current time unit.
     pub t: u64,
+    /// The run's known map (nav grids for the planner and for detect-dirt's search by path), shared by
+    /// the team and built on first use.
+    pub map: &'a crate::perceptual::known_map::KnownMap,
 }
 
 impl Sensors<'_> {

@@ -6,6 +6,7 @@
 //! the cell under the robot is dirty). The robot stands on a cell that is cleaned, the rest of the
 //! room is dirty: detect-dirt holds and over-dirt does not.
 
+use cleansweep_behavior::perceptual::known_map::KnownMap;
 use cleansweep_behavior::{Assemblage, Builder, Condition, Mind, NodeId, Sensors};
 use cleansweep_world::cleanable::Cleanable;
 use cleansweep_world::{DirtGrid, Vec2, World};
@@ -15,6 +16,7 @@ use rand_chacha::ChaCha8Rng;
 struct Room {
     world: World,
     dirt: DirtGrid,
+    map: KnownMap,
 }
 
 const AT: Vec2 = Vec2 { x: 5.5, y: 5.5 };
@@ -23,7 +25,11 @@ fn room() -> Room {
     let world = World::empty(12.0, 12.0).unwrap();
     let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &[AT]));
     dirt.clean_segment(AT, AT, 0.5);
-    Room { world, dirt }
+    Room {
+        world,
+        dirt,
+        map: KnownMap::default(),
+    }
 }
 
 fn sensors(r: &Room) -> Sensors<'_> {
@@ -36,6 +42,7 @@ fn sensors(r: &Room) -> Sensors<'_> {
         me: 0,
         inbox: &[],
         t: 1,
+        map: &r.map,
     }
 }
 

@@ -46,7 +46,11 @@ pub fn place_agents(cfg: &RunConfig, world: &World) -> Result<(Vec<Vec2>, Vec<f6
     let headings = (0..starts.len())
         .map(|i| {
             let drawn = rng.random::<f64>() * std::f64::consts::TAU - std::f64::consts::PI;
-            cfg.start_headings.get(i).copied().flatten().unwrap_or(drawn)
+            cfg.start_headings
+                .get(i)
+                .copied()
+                .flatten()
+                .unwrap_or(drawn)
         })
         .collect();
     Ok((starts, headings))

@@ -18,6 +18,7 @@ use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
 use crate::run::Run;
 use cleansweep_behavior::percept::Heard;
+use cleansweep_behavior::perceptual::known_map::KnownMap;
 use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
 use cleansweep_world::cleanable::{Cleanable, Reach};
 use cleansweep_world::{motion, DirtGrid, Vec2, World};
@@ -151,6 +152,8 @@ pub struct Sim<'r> {
     /// Per region of the world, what happened there.
     region_tally: Vec<RegionTally>,
     impacts: Impacts,
+    /// The known map the deliberative schemas plan over, shared by the team.
+    known_map: KnownMap,
     progress: Progress,
     t: u64,
     telemetry: Telemetries,
@@ -262,6 +265,7 @@ impl<'r> Sim<'r> {
                 .collect(),
             region_tally: vec![RegionTally::default(); world.regions().len()],
             impacts: Impacts::default(),
+            known_map: KnownMap::default(),
             telemetry: Telemetries {
                 last_goal: vec![Vec::new(); n],
                 ..Default::default()
@@ -401,6 +405,7 @@ impl<'r> Sim<'r> {
                 me: a as u32,
                 inbox: self.medium.inbox(a),
                 t: self.t,
+                map: &self.known_map,
             };
             self.agents.actions[a] = self.team.controllers[a].decide(&s);
             self.agents.state[a] = self.team.state(a);

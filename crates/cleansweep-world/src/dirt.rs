@@ -90,6 +90,11 @@ impl DirtGrid {
     pub fn is_dirty(&self, cell: usize) -> bool {
         self.dirty[cell]
     }
+    /// Cells along x and y.
+    #[inline]
+    pub fn size(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
     #[inline]
     pub fn approach(&self, cell: usize) -> Option<Vec2> {
         self.approach[cell]

@@ -41,6 +41,7 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         let mut out = PerceptValue::default();
         sense(&s, &mut out);

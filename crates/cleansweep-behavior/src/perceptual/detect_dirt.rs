@@ -9,6 +9,10 @@
 //! 3. **Giving up**: after `give_up` cycles of pursuing one target it is dropped and ignored for
 //!    `ignore_for` cycles.
 //!
+//! Beyond the paper, `by_path` measures "nearest" by the length of the path to the dirt through free
+//! space (a Dijkstra search over the run's known map, see [`super::known_map`]) instead of the straight
+//! distance: in a house, the dirt behind the wall is far, and the robot finishes the room it is in.
+//!
 //! The search visits the dirt grid's 8 x 8 blocks in rings around the robot and stops as soon as no
 //! unvisited block can hold a nearer candidate, so its cost follows the dirt left near the robot rather
 //! than the room's size (pitfall 8).
@@ -32,6 +36,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
         ParamSpec { name: "ignore_for", kind: ParamKind::Int, default: 300.0, min: 0.0, max: 1e9, unit: "cycles", doc: "how long a dropped target is ignored" },
         ParamSpec { name: "claim_radius", kind: ParamKind::Real, default: 2.0, min: 0.0, max: 1000.0, unit: "units", doc: "with a team input: skip dirt this close to a teammate's claimed cell" },
         ParamSpec { name: "teammate_radius", kind: ParamKind::Real, default: 0.0, min: 0.0, max: 1000.0, unit: "units", doc: "with a team input: skip dirt this close to a teammate that is vacuuming" },
+        ParamSpec { name: "by_path", kind: ParamKind::Bool, default: 0.0, min: 0.0, max: 1.0, unit: "", doc: "nearest by the length of the path to it through free space (the known map), not by straight distance; range bounds the path" },
     ],
     inputs: &[InputSpec { name: "team", percept: Some(PerceptType::Team), required: false }],
     output: Some(PerceptType::Goal),
@@ -175,6 +180,45 @@ fn search(
     best.map(|(_, cell)| cell)
 }
 
+/// The grid spacing of the search by path (the planner's default).
+const PATH_SPACING: f64 = 0.5;
+
+/// The dirty, not ignored, not left-to-a-teammate cell whose approach point is nearest by path (within
+/// `range` units of path); among the cells cleaned from one grid cell, the lowest index. Falls back to
+/// the straight-distance search where the robot is off the grid.
+fn search_by_path(
+    params: &[f64],
+    s: &Sensors,
+    st: &mut State,
+    team: Option<&PerceptValue>,
+) -> Option<usize> {
+    if s.dirt.all_clean() {
+        return None;
+    }
+    let t = s.t;
+    st.ignored.retain(|&(_, until)| until > t);
+    let grid = s.map.grid(s.world, PATH_SPACING);
+    let index = s.map.dirt_index(s.world, s.dirt, PATH_SPACING);
+    let Some(from) = grid.nearest_free(s.position) else {
+        return search(params, s, st, team);
+    };
+    let wanted = |cell: usize| {
+        s.dirt.is_dirty(cell)
+            && !st.ignored.iter().any(|&(c, _)| c == cell)
+            && !left_to_team(params, s, team, cell)
+    };
+    let mut chosen = None;
+    grid.nearest_by_path(from, params[0], |k| {
+        chosen = index
+            .cells(k)
+            .iter()
+            .map(|&c| c as usize)
+            .find(|&c| wanted(c));
+        chosen.is_some()
+    });
+    chosen
+}
+
 pub fn sense(
     params: &[f64],
     s: &Sensors,
@@ -205,7 +249,11 @@ pub fn sense(
         }
     }
     if st.target.is_none() {
-        st.target = search(params, s, st, team);
+        st.target = if params[6] != 0.0 {
+            search_by_path(params, s, st, team)
+        } else {
+            search(params, s, st, team)
+        };
         st.pursued = 0;
     }
     st.pursued += 1;
@@ -225,6 +273,67 @@ mod tests {
         let w = World::new(32.0, 32.0, obstacles).unwrap();
         let d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(1.0, 1.0)]));
         (w, d)
+    }
+
+    #[test]
+    fn by_path_prefers_the_dirt_in_this_room_to_the_dirt_behind_the_wall() {
+        use cleansweep_world::shape::Wall;
+        // a wall at x = 10 with a door at its top end (y 28-32)
+        let w = World::with_solids(
+            32.0,
+            32.0,
+            vec![],
+            vec![Wall {
+                points: vec![[10.0, 0.0], [10.0, 28.0]],
+                thickness: 0.3,
+            }],
+            vec![],
+        )
+        .unwrap();
+        let mut d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
+        // dirt 3 units away behind the wall, and 6 units away on this side of it
+        clean_all_but(&mut d, &[(11, 5), (2, 10)]);
+        let map = crate::perceptual::known_map::KnownMap::default();
+        let s = Sensors {
+            world: &w,
+            dirt: &d,
+            position: Vec2::new(8.5, 5.5),
+            heading_dir: Vec2::from_angle(0.0),
+            others: &[],
+            me: 0,
+            inbox: &[],
+            t: 0,
+            map: &map,
+        };
+        let pick = |by_path: f64| {
+            let mut st = State::default();
+            let mut out = PerceptValue::default();
+            sense(
+                &[1000.0, 0.0, 200.0, 300.0, 2.0, 0.0, by_path],
+                &s,
+                &mut st,
+                None,
+                &mut out,
+            );
+            out.goal_cell
+        };
+        assert_eq!(
+            pick(0.0),
+            Some(5 * 32 + 11),
+            "straight distance: behind the wall"
+        );
+        assert_eq!(pick(1.0), Some(10 * 32 + 2), "by path: this room first");
+        // a path longer than the range finds nothing
+        let mut st = State::default();
+        let mut out = PerceptValue::default();
+        sense(
+            &[3.0, 0.0, 200.0, 300.0, 2.0, 0.0, 1.0],
+            &s,
+            &mut st,
+            None,
+            &mut out,
+        );
+        assert_eq!(out.goal_cell, None);
     }
 
     fn clean_all_but(d: &mut DirtGrid, keep: &[(usize, usize)]) {
@@ -250,6 +359,7 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
@@ -268,7 +378,7 @@ mod tests {
         clean_all_but(&mut d, &[(20, 20), (10, 3)]);
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0];
+        let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0];
         let s = Sensors {
             world: &w,
             dirt: &d,
@@ -278,13 +388,14 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
         assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
         let mut st = State::default();
         sense(
-            &[2.0, 1.0, 200.0, 300.0, 2.0, 0.0],
+            &[2.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
             &s,
             &mut st,
             None,
@@ -310,10 +421,11 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         let mut out = PerceptValue::default();
         sense(
-            &[30.0, 1.0, 200.0, 300.0, 2.0, 0.0],
+            &[30.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
             &s,
             &mut State::default(),
             None,
@@ -325,7 +437,7 @@ mod tests {
             "the nearer cell at (13, 10) is hidden"
         );
         sense(
-            &[30.0, 0.0, 200.0, 300.0, 2.0, 0.0],
+            &[30.0, 0.0, 200.0, 300.0, 2.0, 0.0, 0.0],
             &s,
             &mut State::default(),
             None,
@@ -342,7 +454,7 @@ mod tests {
     fn holds_its_target_then_gives_up() {
         let (w, mut d) = setup(vec![]);
         clean_all_but(&mut d, &[(5, 5), (9, 5)]);
-        let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0];
+        let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0, 0.0];
         let mut st = State::default();
         let mut out = PerceptValue::default();
         let mut s = Sensors {
@@ -354,6 +466,7 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
@@ -410,10 +523,11 @@ mod tests {
                     me: 0,
                     inbox: &[],
                     t: 0,
+                    map: &Default::default(),
                 };
                 let mut out = PerceptValue::default();
                 sense(
-                    &[range, 1.0, 200.0, 300.0, 2.0, 0.0],
+                    &[range, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
                     &s,
                     &mut State::default(),
                     None,
@@ -425,7 +539,7 @@ mod tests {
                     "case {k}, range {range}"
                 );
                 sense(
-                    &[range, 0.0, 200.0, 300.0, 2.0, 0.0],
+                    &[range, 0.0, 200.0, 300.0, 2.0, 0.0, 0.0],
                     &s,
                     &mut State::default(),
                     None,

@@ -129,6 +129,7 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);

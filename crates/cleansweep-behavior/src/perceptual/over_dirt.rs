@@ -110,6 +110,7 @@ mod tests {
             me: 0,
             inbox: &[],
             t: 0,
+            map: &Default::default(),
         };
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);

@@ -10,9 +10,6 @@
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::{Vec2, World};
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
-use std::sync::Arc;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "plan_path",
@@ -30,143 +27,9 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     effects: &[],
 };
 
-/// The positions a robot's centre fits, on a grid (built once per agent, on first use).
-#[derive(Debug)]
-struct NavGrid {
-    h: f64,
-    nx: usize,
-    ny: usize,
-    free: Vec<bool>,
-}
-
-impl NavGrid {
-    fn build(world: &World, h: f64) -> NavGrid {
-        let nx = (world.width() / h).floor() as usize;
-        let ny = (world.height() / h).floor() as usize;
-        let mut free = vec![false; nx * ny];
-        for j in 0..ny {
-            for i in 0..nx {
-                free[j * nx + i] = world.robot_fits(Self::at(h, i, j), -0.05);
-            }
-        }
-        NavGrid { h, nx, ny, free }
-    }
-
-    fn at(h: f64, i: usize, j: usize) -> Vec2 {
-        Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h)
-    }
-
-    fn cell(&self, p: Vec2) -> (usize, usize) {
-        let i = ((p.x / self.h) as usize).min(self.nx.saturating_sub(1));
-        let j = ((p.y / self.h) as usize).min(self.ny.saturating_sub(1));
-        (i, j)
-    }
-
-    /// The free cell nearest to `p` (rings of growing size; ties go to the lower index).
-    fn nearest_free(&self, p: Vec2) -> Option<usize> {
-        let (ci, cj) = self.cell(p);
-        for r in 0..8i64 {
-            let mut best: Option<(f64, usize)> = None;
-            for dj in -r..=r {
-                for di in -r..=r {
-                    if di.abs() != r && dj.abs() != r {
-                        continue;
-                    }
-                    let (i, j) = (ci as i64 + di, cj as i64 + dj);
-                    if i < 0 || j < 0 || i as usize >= self.nx || j as usize >= self.ny {
-                        continue;
-                    }
-                    let k = j as usize * self.nx + i as usize;
-                    if self.free[k] {
-                        let d = (Self::at(self.h, i as usize, j as usize) - p).norm2();
-                        if best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk)) {
-                            best = Some((d, k));
-                        }
-                    }
-                }
-            }
-            if let Some((_, k)) = best {
-                return Some(k);
-            }
-        }
-        None
-    }
-
-    /// A shortest 8-connected path of free cells from `from` to `to` (diagonal steps only where both
-    /// orthogonal neighbours are free), as cell centres; integer costs keep it the same on every machine.
-    fn astar(&self, from: usize, to: usize) -> Option<Vec<Vec2>> {
-        let n = self.nx * self.ny;
-        let (tx, ty) = ((to % self.nx) as i64, (to / self.nx) as i64);
-        let h = |k: usize| {
-            let (dx, dy) = (
-                ((k % self.nx) as i64 - tx).abs(),
-                ((k / self.nx) as i64 - ty).abs(),
-            );
-            (1000 * dx.max(dy) + 414 * dx.min(dy)) as u64
-        };
-        let mut g = vec![u64::MAX; n];
-        let mut came = vec![usize::MAX; n];
-        let mut open = BinaryHeap::new();
-        g[from] = 0;
-        open.push(Reverse((h(from), 0u64, from)));
-        while let Some(Reverse((_, gk, k))) = open.pop() {
-            if k == to {
-                let mut path = vec![k];
-                while path[path.len() - 1] != from {
-                    path.push(came[path[path.len() - 1]]);
-                }
-                path.reverse();
-                return Some(
-                    path.iter()
-                        .map(|&c| Self::at(self.h, c % self.nx, c / self.nx))
-                        .collect(),
-                );
-            }
-            if gk > g[k] {
-                continue;
-            }
-            let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
-            for (di, dj, cost) in [
-                (1, 0, 1000),
-                (-1, 0, 1000),
-                (0, 1, 1000),
-                (0, -1, 1000),
-                (1, 1, 1414),
-                (1, -1, 1414),
-                (-1, 1, 1414),
-                (-1, -1, 1414),
-            ] {
-                let (a, b) = (i + di, j + dj);
-                if a < 0 || b < 0 || a as usize >= self.nx || b as usize >= self.ny {
-                    continue;
-                }
-                let m = b as usize * self.nx + a as usize;
-                if !self.free[m] {
-                    continue;
-                }
-                if di != 0
-                    && dj != 0
-                    && !(self.free[j as usize * self.nx + a as usize]
-                        && self.free[b as usize * self.nx + i as usize])
-                {
-                    continue;
-                }
-                let gm = gk + cost;
-                if gm < g[m] {
-                    g[m] = gm;
-                    came[m] = k;
-                    open.push(Reverse((gm + h(m), gm, m)));
-                }
-            }
-        }
-        None
-    }
-}
-
 /// The schema's memory: the grid, the path being followed and the goal it leads to.
 #[derive(Clone, Debug, Default)]
 pub struct State {
-    grid: Option<Arc<NavGrid>>,
     path: Vec<Vec2>,
     next: usize,
     planned_for: Option<Vec2>,
@@ -200,10 +63,7 @@ pub fn sense(
         out.goal = Some(rel);
         return;
     }
-    let grid = st
-        .grid
-        .get_or_insert_with(|| Arc::new(NavGrid::build(s.world, spacing)))
-        .clone();
+    let grid = s.map.grid(s.world, spacing);
     let stale = st.planned_for.is_none_or(|g| (g - target).norm() > 0.25)
         || s.t >= st.planned_at + replan
         || st.next >= st.path.len();
@@ -280,6 +140,7 @@ mod tests {
                 me: 0,
                 inbox: &[],
                 t,
+                map: &crate::perceptual::known_map::KnownMap::default(),
             };
             let goal = PerceptValue {
                 goal: Some(goal_at - p),

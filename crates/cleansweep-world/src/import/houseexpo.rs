@@ -24,16 +24,18 @@ struct Plan {
     room_category: BTreeMap<String, Vec<[f64; 4]>>,
 }
 
-/// HouseExpo's room labels as the region kinds the bundled behaviors know (others: lower case).
+/// HouseExpo's room labels (any case) as the region kinds the bundled behaviors know (others: lower case).
 pub fn region_kind(label: &str) -> String {
-    match label {
-        "Hallway" | "Hall" | "Entryway" | "Lobby" | "Corridor" | "Stairs" => "hallway".into(),
-        "Dining_Room" => "dining_room".into(),
-        "Kitchen" => "kitchen".into(),
-        "Living_Room" | "Family_Room" | "Lounge" => "living_room".into(),
-        "Bedroom" | "Guest_Room" | "Child_Room" => "bedroom".into(),
-        "Bathroom" | "Toilet" | "Bath" | "Washroom" => "bathroom".into(),
-        other => other.to_lowercase(),
+    let l = label.trim().to_lowercase().replace([' ', '-'], "_");
+    match l.as_str() {
+        "hallway" | "hall" | "entryway" | "entrance" | "lobby" | "corridor" | "aisle"
+        | "stairs" => "hallway".into(),
+        "dining_room" | "dining" => "dining_room".into(),
+        "kitchen" => "kitchen".into(),
+        "living_room" | "family_room" | "lounge" => "living_room".into(),
+        "bedroom" | "guest_room" | "child_room" | "master_bedroom" => "bedroom".into(),
+        "bathroom" | "toilet" | "bath" | "washroom" | "restroom" => "bathroom".into(),
+        _ => l,
     }
 }
 

@@ -1,0 +1,296 @@
+//! The known map: what AuRA's deliberative layer reasons over, built once per run and shared by every
+//! schema and agent that asks (the planner, detect-dirt's search by path). It is a pure function of the
+//! world (and of the run's cleanable cells), so sharing it changes no result.
+//!
+//! - [`NavGrid`]: the positions a robot's centre fits, on a grid, with A* between two of them and a
+//!   Dijkstra search for the nearest cell that satisfies a test; integer step costs (1000 straight, 1414
+//!   diagonal) keep both the same on every machine.
+//! - [`DirtIndex`]: for each grid cell, the dirt cells whose approach point is nearest to it, so that a
+//!   search over the grid finds dirt by the length of the path to it.
+
+use cleansweep_world::{DirtGrid, Vec2, World};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+use std::sync::{Arc, Mutex};
+
+/// The run's known map: nav grids per spacing and their dirt indexes, made on first use.
+#[derive(Debug, Default)]
+pub struct KnownMap {
+    grids: Mutex<Vec<(u64, Arc<NavGrid>)>>,
+    dirt: Mutex<Vec<(u64, Arc<DirtIndex>)>>,
+}
+
+impl KnownMap {
+    /// The nav grid of `world` at `spacing`.
+    pub fn grid(&self, world: &World, spacing: f64) -> Arc<NavGrid> {
+        let key = spacing.to_bits();
+        let mut g = self
+            .grids
+            .lock()
+            .expect("the known map's lock is never poisoned");
+        if let Some((_, grid)) = g.iter().find(|(k, _)| *k == key) {
+            return grid.clone();
+        }
+        let grid = Arc::new(NavGrid::build(world, spacing));
+        g.push((key, grid.clone()));
+        grid
+    }
+
+    /// Which grid cell each dirt cell is cleaned from, at `spacing`.
+    pub fn dirt_index(&self, world: &World, dirt: &DirtGrid, spacing: f64) -> Arc<DirtIndex> {
+        let key = spacing.to_bits();
+        {
+            let d = self
+                .dirt
+                .lock()
+                .expect("the known map's lock is never poisoned");
+            if let Some((_, idx)) = d.iter().find(|(k, _)| *k == key) {
+                return idx.clone();
+            }
+        }
+        let grid = self.grid(world, spacing);
+        let idx = Arc::new(DirtIndex::build(&grid, dirt));
+        self.dirt
+            .lock()
+            .expect("the known map's lock is never poisoned")
+            .push((key, idx.clone()));
+        idx
+    }
+}
+
+/// Per nav-grid cell, the dirt cells whose approach point lies nearest to it (compressed rows:
+/// `start[k]..start[k + 1]` indexes `cells`, in increasing cell order).
+#[derive(Debug)]
+pub struct DirtIndex {
+    start: Vec<u32>,
+    cells: Vec<u32>,
+}
+
+impl DirtIndex {
+    fn build(grid: &NavGrid, dirt: &DirtGrid) -> DirtIndex {
+        let n = grid.nx * grid.ny;
+        let (nx, ny) = dirt.size();
+        let mut node_of: Vec<(u32, u32)> = Vec::new();
+        for cell in 0..nx * ny {
+            if let Some(a) = dirt.approach(cell) {
+                if let Some(k) = grid.nearest_free(a) {
+                    node_of.push((k as u32, cell as u32));
+                }
+            }
+        }
+        node_of.sort_unstable();
+        let mut start = vec![0u32; n + 1];
+        for &(k, _) in &node_of {
+            start[k as usize + 1] += 1;
+        }
+        for k in 0..n {
+            start[k + 1] += start[k];
+        }
+        DirtIndex {
+            start,
+            cells: node_of.into_iter().map(|(_, c)| c).collect(),
+        }
+    }
+
+    /// The dirt cells cleaned from grid cell `k`, in increasing order.
+    pub fn cells(&self, k: usize) -> &[u32] {
+        &self.cells[self.start[k] as usize..self.start[k + 1] as usize]
+    }
+}
+
+/// The positions a robot's centre fits, on a grid of spacing `h` (cell `(i, j)` centred at
+/// `((i + 0.5) h, (j + 0.5) h)`).
+#[derive(Debug)]
+pub struct NavGrid {
+    h: f64,
+    nx: usize,
+    ny: usize,
+    free: Vec<bool>,
+}
+
+impl NavGrid {
+    pub fn build(world: &World, h: f64) -> NavGrid {
+        let nx = (world.width() / h).floor() as usize;
+        let ny = (world.height() / h).floor() as usize;
+        let mut free = vec![false; nx * ny];
+        for j in 0..ny {
+            for i in 0..nx {
+                free[j * nx + i] = world.robot_fits(Self::at(h, i, j), -0.05);
+            }
+        }
+        NavGrid { h, nx, ny, free }
+    }
+
+    pub fn at(h: f64, i: usize, j: usize) -> Vec2 {
+        Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h)
+    }
+
+    pub fn cell(&self, p: Vec2) -> (usize, usize) {
+        let i = ((p.x / self.h) as usize).min(self.nx.saturating_sub(1));
+        let j = ((p.y / self.h) as usize).min(self.ny.saturating_sub(1));
+        (i, j)
+    }
+
+    /// The free cell nearest to `p` (rings of growing size; ties go to the lower index).
+    pub fn nearest_free(&self, p: Vec2) -> Option<usize> {
+        let (ci, cj) = self.cell(p);
+        for r in 0..8i64 {
+            let mut best: Option<(f64, usize)> = None;
+            for dj in -r..=r {
+                for di in -r..=r {
+                    if di.abs() != r && dj.abs() != r {
+                        continue;
+                    }
+                    let (i, j) = (ci as i64 + di, cj as i64 + dj);
+                    if i < 0 || j < 0 || i as usize >= self.nx || j as usize >= self.ny {
+                        continue;
+                    }
+                    let k = j as usize * self.nx + i as usize;
+                    if self.free[k] {
+                        let d = (Self::at(self.h, i as usize, j as usize) - p).norm2();
+                        if best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk)) {
+                            best = Some((d, k));
+                        }
+                    }
+                }
+            }
+            if let Some((_, k)) = best {
+                return Some(k);
+            }
+        }
+        None
+    }
+
+    /// A shortest 8-connected path of free cells from `from` to `to` (diagonal steps only where both
+    /// orthogonal neighbours are free), as cell centres; integer costs keep it the same on every machine.
+    pub fn astar(&self, from: usize, to: usize) -> Option<Vec<Vec2>> {
+        let n = self.nx * self.ny;
+        let (tx, ty) = ((to % self.nx) as i64, (to / self.nx) as i64);
+        let h = |k: usize| {
+            let (dx, dy) = (
+                ((k % self.nx) as i64 - tx).abs(),
+                ((k / self.nx) as i64 - ty).abs(),
+            );
+            (1000 * dx.max(dy) + 414 * dx.min(dy)) as u64
+        };
+        let mut g = vec![u64::MAX; n];
+        let mut came = vec![usize::MAX; n];
+        let mut open = BinaryHeap::new();
+        g[from] = 0;
+        open.push(Reverse((h(from), 0u64, from)));
+        while let Some(Reverse((_, gk, k))) = open.pop() {
+            if k == to {
+                let mut path = vec![k];
+                while path[path.len() - 1] != from {
+                    path.push(came[path[path.len() - 1]]);
+                }
+                path.reverse();
+                return Some(
+                    path.iter()
+                        .map(|&c| Self::at(self.h, c % self.nx, c / self.nx))
+                        .collect(),
+                );
+            }
+            if gk > g[k] {
+                continue;
+            }
+            let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
+            for (di, dj, cost) in [
+                (1, 0, 1000),
+                (-1, 0, 1000),
+                (0, 1, 1000),
+                (0, -1, 1000),
+                (1, 1, 1414),
+                (1, -1, 1414),
+                (-1, 1, 1414),
+                (-1, -1, 1414),
+            ] {
+                let (a, b) = (i + di, j + dj);
+                if a < 0 || b < 0 || a as usize >= self.nx || b as usize >= self.ny {
+                    continue;
+                }
+                let m = b as usize * self.nx + a as usize;
+                if !self.free[m] {
+                    continue;
+                }
+                if di != 0
+                    && dj != 0
+                    && !(self.free[j as usize * self.nx + a as usize]
+                        && self.free[b as usize * self.nx + i as usize])
+                {
+                    continue;
+                }
+                let gm = gk + cost;
+                if gm < g[m] {
+                    g[m] = gm;
+                    came[m] = k;
+                    open.push(Reverse((gm + h(m), gm, m)));
+                }
+            }
+        }
+        None
+    }
+}
+
+impl NavGrid {
+    /// The free cell nearest to `from` by path (Dijkstra, 8-connected as [`NavGrid::astar`]) that `found`
+    /// accepts, searching no farther than `limit` units; ties go to the lower cell index.
+    pub fn nearest_by_path(
+        &self,
+        from: usize,
+        limit: f64,
+        mut found: impl FnMut(usize) -> bool,
+    ) -> Option<usize> {
+        let n = self.nx * self.ny;
+        let most = (limit / self.h * 1000.0).min(u64::MAX as f64 / 2.0) as u64;
+        let mut g = vec![u64::MAX; n];
+        let mut open = BinaryHeap::new();
+        g[from] = 0;
+        open.push(Reverse((0u64, from)));
+        while let Some(Reverse((gk, k))) = open.pop() {
+            if gk > g[k] {
+                continue;
+            }
+            if found(k) {
+                return Some(k);
+            }
+            for (m, cost) in self.steps(k) {
+                let gm = gk + cost;
+                if gm < g[m] && gm <= most {
+                    g[m] = gm;
+                    open.push(Reverse((gm, m)));
+                }
+            }
+        }
+        None
+    }
+
+    /// The free neighbours of cell `k` and the cost of the step to each (diagonal steps only where both
+    /// orthogonal neighbours are free).
+    fn steps(&self, k: usize) -> impl Iterator<Item = (usize, u64)> + '_ {
+        let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
+        [
+            (1, 0, 1000),
+            (-1, 0, 1000),
+            (0, 1, 1000),
+            (0, -1, 1000),
+            (1, 1, 1414),
+            (1, -1, 1414),
+            (-1, 1, 1414),
+            (-1, -1, 1414),
+        ]
+        .into_iter()
+        .filter_map(move |(di, dj, cost)| {
+            let (a, b) = (i + di, j + dj);
+            if a < 0 || b < 0 || a as usize >= self.nx || b as usize >= self.ny {
+                return None;
+            }
+            let m = b as usize * self.nx + a as usize;
+            let diagonal_blocked = di != 0
+                && dj != 0
+                && !(self.free[j as usize * self.nx + a as usize]
+                    && self.free[b as usize * self.nx + i as usize]);
+            (self.free[m] && !diagonal_blocked).then_some((m, cost))
+        })
+    }
+}
