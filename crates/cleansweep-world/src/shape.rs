@@ -150,8 +150,18 @@ impl Edge {
     /// The first `s` in `[0, 1]` at which `p + s * d` enters the capsule of radius `half + grow` around
     /// the segment, with the outward normal there; `Some((0, n))` when `p` is already inside and moving
     /// further in. `None` when the path does not enter it.
+    #[inline]
     pub fn entry(&self, p: Vec2, d: Vec2, grow: f64) -> Option<(f64, Vec2)> {
         let r = self.half + grow;
+        // the path's box and the capsule's box apart: no contact (most edges of a short list)
+        let e = p + d;
+        if p.x.max(e.x) < self.a.x.min(self.b.x) - r
+            || p.x.min(e.x) > self.a.x.max(self.b.x) + r
+            || p.y.max(e.y) < self.a.y.min(self.b.y) - r
+            || p.y.min(e.y) > self.a.y.max(self.b.y) + r
+        {
+            return None;
+        }
         let q0 = self.nearest(p);
         let off = p - q0;
         if off.norm2() <= r * r {

@@ -91,7 +91,7 @@ pub struct World {
     metres_per_unit: f64,
     seconds_per_time_unit: f64,
     /// The walls' and polygons' edges ([`crate::shape`]), and per unit square the indices of those
-    /// within [`LOCAL_REACH`] of it (`edge_start[k]..edge_start[k + 1]` indexes `edge_local`).
+    /// within [`EDGE_REACH`] of it (`edge_start[k]..edge_start[k + 1]` indexes `edge_local`).
     edges: Vec<Edge>,
     edge_start: Vec<u32>,
     edge_local: Vec<u32>,
@@ -235,8 +235,13 @@ impl From<World> for WorldData {
 /// The largest reach that [`World::near`] answers from its per-square lists.
 pub const LOCAL_REACH: f64 = 2.5;
 
+/// The largest reach that [`World::near_edges`] answers from its per-square lists: what motion (a radius
+/// and a move of at most 1, which rounding may make a hair longer) and find-obstacle (range 1) need. Shorter than [`LOCAL_REACH`] because an edge
+/// test costs more than a circle test and a polygon has many edges.
+pub const EDGE_REACH: f64 = 1.6;
+
 /// The spacing of the points whose squares [`World::sweep_clear`] looks at (at most
-/// `2 * (LOCAL_REACH - robot_radius)`).
+/// `2 * (EDGE_REACH - robot_radius)`).
 pub const SIGHT_STEP: f64 = 2.0;
 
 /// The robot body constants of the contract.
@@ -440,9 +445,9 @@ impl World {
     }
 
     /// The edges whose surface may lie within `reach` of `p`: the short list of `p`'s unit square
-    /// for `reach <= LOCAL_REACH`, else every edge whose box comes that near.
+    /// for `reach <= EDGE_REACH`, else every edge whose box comes that near.
     pub fn near_edges(&self, p: Vec2, reach: f64) -> impl Iterator<Item = &Edge> + '_ {
-        let local = reach <= LOCAL_REACH
+        let local = reach <= EDGE_REACH
             && p.x >= 0.0
             && p.y >= 0.0
             && p.x < self.width
@@ -481,22 +486,44 @@ impl World {
     ///
     /// Inside the room it looks only at the unit squares of points every [`SIGHT_STEP`] along the
     /// segment: a solid within a robot radius of the segment is within `robot_radius + SIGHT_STEP / 2`
-    /// (at most [`LOCAL_REACH`]) of one of those points, so it is in that point's short lists. The cost
+    /// (at most [`EDGE_REACH`]) of one of those points, so it is in that point's short lists. The cost
     /// grows with the segment's length and the solids near it, not with the world's size.
     pub fn sweep_clear(&self, a: Vec2, b: Vec2, slack: f64) -> bool {
         let rr = self.robot_radius;
+        self.visit_near_segment(
+            a,
+            b,
+            |o| {
+                let reach = o.r + rr - slack;
+                crate::geometry::segment_dist2(a, b, o.centre()) >= reach * reach
+            },
+            |e| {
+                let reach = e.half + rr - slack;
+                e.dist2_to_segment(a, b) >= reach * reach
+            },
+        )
+    }
+
+    /// Visit every circle and edge that may come within a robot radius of the segment `a`-`b` (some more
+    /// than once), until a visitor returns `false`; returns whether none did. Inside the room it looks only
+    /// at the short lists of the unit squares of points every [`SIGHT_STEP`] along the segment (see
+    /// [`World::sweep_clear`]); a segment that leaves the room gets every solid of its strip.
+    pub fn visit_near_segment(
+        &self,
+        a: Vec2,
+        b: Vec2,
+        mut circle: impl FnMut(&Circle) -> bool,
+        mut edge: impl FnMut(&Edge) -> bool,
+    ) -> bool {
         let inside = |p: Vec2| p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
         if !(inside(a) && inside(b)) || self.local_start.is_empty() {
-            return self.sweep_clear_scan(a, b, slack);
+            let rr = self.robot_radius;
+            return self
+                .near_x(a.x.min(b.x) - rr, a.x.max(b.x) + rr)
+                .iter()
+                .all(&mut circle)
+                && self.edges.iter().all(&mut edge);
         }
-        let circle_clear = |o: &Circle| {
-            let reach = o.r + rr - slack;
-            crate::geometry::segment_dist2(a, b, o.centre()) >= reach * reach
-        };
-        let edge_clear = |e: &Edge| {
-            let reach = e.half + rr - slack;
-            e.dist2_to_segment(a, b) >= reach * reach
-        };
         let steps = ((b - a).norm() / SIGHT_STEP).ceil().max(1.0) as usize;
         let nx = self.width as usize;
         let mut last = usize::MAX;
@@ -510,13 +537,13 @@ impl World {
             last = sq;
             let circles =
                 &self.local[self.local_start[sq] as usize..self.local_start[sq + 1] as usize];
-            if !circles.iter().all(circle_clear) {
+            if !circles.iter().all(&mut circle) {
                 return false;
             }
             if !self.edge_start.is_empty() {
                 let listed = &self.edge_local
                     [self.edge_start[sq] as usize..self.edge_start[sq + 1] as usize];
-                if !listed.iter().all(|&i| edge_clear(&self.edges[i as usize])) {
+                if !listed.iter().all(|&i| edge(&self.edges[i as usize])) {
                     return false;
                 }
             }
@@ -613,7 +640,7 @@ impl World {
         let (nx, ny) = self.cells();
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
         for (k, e) in self.edges.iter().enumerate() {
-            let g = e.half + LOCAL_REACH;
+            let g = e.half + EDGE_REACH;
             let i0 = ((e.a.x.min(e.b.x) - g).floor().max(0.0) as usize).min(nx);
             let i1 = ((e.a.x.max(e.b.x) + g).ceil().max(0.0) as usize).min(nx);
             let j0 = ((e.a.y.min(e.b.y) - g).floor().max(0.0) as usize).min(ny);

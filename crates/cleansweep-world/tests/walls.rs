@@ -146,6 +146,17 @@ mod short_lists_agree_with_the_reference {
                 }
                 let brute = w.polygons().iter().any(|poly| poly.contains(a));
                 prop_assert_eq!(w.inside_polygon(a), brute);
+                // every solid within a robot radius of the segment is visited
+                let (mut circles, mut edges) = (Vec::new(), Vec::new());
+                w.visit_near_segment(a, b, |o| { circles.push(*o); true }, |e| { edges.push(*e); true });
+                for o in w.obstacles() {
+                    let near = cleansweep_world::geometry::segment_dist2(a, b, o.centre()).sqrt() <= o.r + 0.5;
+                    prop_assert!(!near || circles.contains(o), "{:?} near {:?} -> {:?} missed", o, a, b);
+                }
+                for e in w.edges() {
+                    let near = e.dist2_to_segment(a, b).sqrt() <= e.half + 0.5;
+                    prop_assert!(!near || edges.contains(e), "{:?} near {:?} -> {:?} missed", e, a, b);
+                }
             }
         }
     }

@@ -50,6 +50,8 @@ pub struct State {
     pursued: u64,
     ignored: Vec<(usize, u64)>,
     cands: Vec<(f64, usize)>,
+    /// The search by path's working memory.
+    scratch: super::known_map::Scratch,
 }
 
 impl State {
@@ -208,7 +210,7 @@ fn search_by_path(
             && !left_to_team(params, s, team, cell)
     };
     let mut chosen = None;
-    grid.nearest_by_path(from, params[0], |k| {
+    grid.nearest_by_path(&mut st.scratch, from, params[0], |k| {
         chosen = index
             .cells(k)
             .iter()

@@ -58,6 +58,44 @@ impl KnownMap {
     }
 }
 
+/// Working memory of the searches over a [`NavGrid`], kept by the schema that searches so that a search
+/// costs what it visits, not the grid's size: a cell's cost and parent are valid only when its stamp is
+/// the current search's.
+#[derive(Clone, Debug, Default)]
+pub struct Scratch {
+    g: Vec<u64>,
+    came: Vec<u32>,
+    stamp: Vec<u32>,
+    now: u32,
+}
+
+impl Scratch {
+    /// Start a search over `n` cells.
+    fn begin(&mut self, n: usize) {
+        if self.stamp.len() != n || self.now == u32::MAX {
+            self.g = vec![u64::MAX; n];
+            self.came = vec![u32::MAX; n];
+            self.stamp = vec![0; n];
+            self.now = 0;
+        }
+        self.now += 1;
+    }
+    #[inline]
+    fn g(&self, k: usize) -> u64 {
+        if self.stamp[k] == self.now {
+            self.g[k]
+        } else {
+            u64::MAX
+        }
+    }
+    #[inline]
+    fn set(&mut self, k: usize, g: u64, came: usize) {
+        self.stamp[k] = self.now;
+        self.g[k] = g;
+        self.came[k] = came as u32;
+    }
+}
+
 /// Per nav-grid cell, the dirt cells whose approach point lies nearest to it (compressed rows:
 /// `start[k]..start[k + 1]` indexes `cells`, in increasing cell order).
 #[derive(Debug)]
@@ -163,8 +201,7 @@ impl NavGrid {
 
     /// A shortest 8-connected path of free cells from `from` to `to` (diagonal steps only where both
     /// orthogonal neighbours are free), as cell centres; integer costs keep it the same on every machine.
-    pub fn astar(&self, from: usize, to: usize) -> Option<Vec<Vec2>> {
-        let n = self.nx * self.ny;
+    pub fn astar(&self, scratch: &mut Scratch, from: usize, to: usize) -> Option<Vec<Vec2>> {
         let (tx, ty) = ((to % self.nx) as i64, (to / self.nx) as i64);
         let h = |k: usize| {
             let (dx, dy) = (
@@ -173,16 +210,15 @@ impl NavGrid {
             );
             (1000 * dx.max(dy) + 414 * dx.min(dy)) as u64
         };
-        let mut g = vec![u64::MAX; n];
-        let mut came = vec![usize::MAX; n];
+        scratch.begin(self.nx * self.ny);
         let mut open = BinaryHeap::new();
-        g[from] = 0;
+        scratch.set(from, 0, usize::MAX);
         open.push(Reverse((h(from), 0u64, from)));
         while let Some(Reverse((_, gk, k))) = open.pop() {
             if k == to {
                 let mut path = vec![k];
                 while path[path.len() - 1] != from {
-                    path.push(came[path[path.len() - 1]]);
+                    path.push(scratch.came[path[path.len() - 1]] as usize);
                 }
                 path.reverse();
                 return Some(
@@ -191,39 +227,13 @@ impl NavGrid {
                         .collect(),
                 );
             }
-            if gk > g[k] {
+            if gk > scratch.g(k) {
                 continue;
             }
-            let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
-            for (di, dj, cost) in [
-                (1, 0, 1000),
-                (-1, 0, 1000),
-                (0, 1, 1000),
-                (0, -1, 1000),
-                (1, 1, 1414),
-                (1, -1, 1414),
-                (-1, 1, 1414),
-                (-1, -1, 1414),
-            ] {
-                let (a, b) = (i + di, j + dj);
-                if a < 0 || b < 0 || a as usize >= self.nx || b as usize >= self.ny {
-                    continue;
-                }
-                let m = b as usize * self.nx + a as usize;
-                if !self.free[m] {
-                    continue;
-                }
-                if di != 0
-                    && dj != 0
-                    && !(self.free[j as usize * self.nx + a as usize]
-                        && self.free[b as usize * self.nx + i as usize])
-                {
-                    continue;
-                }
+            for (m, cost) in self.steps(k) {
                 let gm = gk + cost;
-                if gm < g[m] {
-                    g[m] = gm;
-                    came[m] = k;
+                if gm < scratch.g(m) {
+                    scratch.set(m, gm, k);
                     open.push(Reverse((gm + h(m), gm, m)));
                 }
             }
@@ -237,18 +247,18 @@ impl NavGrid {
     /// accepts, searching no farther than `limit` units; ties go to the lower cell index.
     pub fn nearest_by_path(
         &self,
+        scratch: &mut Scratch,
         from: usize,
         limit: f64,
         mut found: impl FnMut(usize) -> bool,
     ) -> Option<usize> {
-        let n = self.nx * self.ny;
         let most = (limit / self.h * 1000.0).min(u64::MAX as f64 / 2.0) as u64;
-        let mut g = vec![u64::MAX; n];
+        scratch.begin(self.nx * self.ny);
         let mut open = BinaryHeap::new();
-        g[from] = 0;
+        scratch.set(from, 0, usize::MAX);
         open.push(Reverse((0u64, from)));
         while let Some(Reverse((gk, k))) = open.pop() {
-            if gk > g[k] {
+            if gk > scratch.g(k) {
                 continue;
             }
             if found(k) {
@@ -256,8 +266,8 @@ impl NavGrid {
             }
             for (m, cost) in self.steps(k) {
                 let gm = gk + cost;
-                if gm < g[m] && gm <= most {
-                    g[m] = gm;
+                if gm < scratch.g(m) && gm <= most {
+                    scratch.set(m, gm, k);
                     open.push(Reverse((gm, m)));
                 }
             }

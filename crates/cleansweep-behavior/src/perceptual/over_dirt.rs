@@ -32,28 +32,25 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let d = u * len;
     let mut frac: f64 = 1.0;
     let end = p + d;
-    let (ylo, yhi) = (
-        p.y.min(end.y) - w.robot_radius(),
-        p.y.max(end.y) + w.robot_radius(),
-    );
-    for o in w.near_x(
-        p.x.min(end.x) - w.robot_radius(),
-        p.x.max(end.x) + w.robot_radius(),
-    ) {
-        if o.y + o.r < ylo || o.y - o.r > yhi {
-            continue;
-        }
-        if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + w.robot_radius()) {
-            frac = frac.min(f);
-        }
-    }
-    if !w.edges().is_empty() {
-        for e in w.near_edges(p, len + w.robot_radius()) {
-            if let Some((f, _)) = e.entry(p, d, w.robot_radius()) {
-                frac = frac.min(f);
+    let rr = w.robot_radius();
+    let (mut by_circle, mut by_edge) = (1.0f64, 1.0f64);
+    w.visit_near_segment(
+        p,
+        end,
+        |o| {
+            if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + rr) {
+                by_circle = by_circle.min(f);
             }
-        }
-    }
+            true
+        },
+        |e| {
+            if let Some((f, _)) = e.entry(p, d, rr) {
+                by_edge = by_edge.min(f);
+            }
+            true
+        },
+    );
+    frac = frac.min(by_circle).min(by_edge);
     let (lo, hi) = w.centre_box();
     for (pv, dv, l, h) in [(p.x, d.x, lo.x, hi.x), (p.y, d.y, lo.y, hi.y)] {
         if pv + dv > h && dv > 0.0 {

@@ -30,6 +30,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 /// The schema's memory: the grid, the path being followed and the goal it leads to.
 #[derive(Clone, Debug, Default)]
 pub struct State {
+    scratch: crate::perceptual::known_map::Scratch,
     path: Vec<Vec2>,
     next: usize,
     planned_for: Option<Vec2>,
@@ -69,7 +70,7 @@ pub fn sense(
         || st.next >= st.path.len();
     if stale {
         st.path = match (grid.nearest_free(p), grid.nearest_free(target)) {
-            (Some(a), Some(b)) => grid.astar(a, b).unwrap_or_default(),
+            (Some(a), Some(b)) => grid.astar(&mut st.scratch, a, b).unwrap_or_default(),
             _ => Vec::new(),
         };
         st.path.push(target);
