@@ -3,6 +3,7 @@
 #   make demo     build everything into .venv and run the paper's room (seed 0)
 #   make test     build, then every Rust and Python test
 #   make bench    the engine benchmark (agent-steps/s, time per run, peak memory) and criterion
+#   make bench-worlds   worlds: generation, import, stepping in big and walled worlds, houses (part of bench)
 #   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
 #   make lint     clippy, rustfmt --check, ruff and mypy (CI runs it too)
 #   make wheel    build the wheel into dist/ (what `pip install .` builds)
@@ -17,7 +18,7 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python chromium develop wheel bench fuzz lint fmt reproduce preset-search preset-doc clean
+.PHONY: demo test test-rust test-python chromium develop wheel bench bench-worlds fuzz lint fmt reproduce preset-search preset-doc clean
 
 # the dependencies come from pyproject.toml's extras (every one: maturin develop does not follow an extra that names
 # other extras); Ray is pinned to the tested release
@@ -62,6 +63,22 @@ bench: $(BUILT) chromium
 	cargo run --release -q -p cleansweep-bench -- --seeds 30 --agents 8
 	cargo bench -p cleansweep-bench
 	$(PY) benches/python/viewer_fps.py
+	$(MAKE) bench-worlds
+
+# worlds: the 1024 x 1024 paper room, 10,000 boxes, the imported 100 m office, houses (docs/worlds.md, Speed)
+bench-worlds: $(BUILT)
+	$(PY) benches/python/import_office.py --run 3 --write target/office.toml
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/paper_room.toml --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/paper_room.toml --behavior behaviors/vacuum_planned.sweep --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/paper_room.toml --behavior behaviors/random_wander.sweep --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/paper_room_1024.toml --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --boxes 10000 --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --boxes 10000 --behavior behaviors/vacuum_planned.sweep --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --boxes 10000 --behavior behaviors/random_wander.sweep --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world target/office.toml --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world target/office.toml --behavior behaviors/vacuum_planned.sweep --steps 100000 --seeds 3
+	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/flat.toml --behavior behaviors/vacuum_planned.sweep --steps 100000 --seeds 3
+	$(PY) benches/python/household_plans.py --seeds 30
 
 fuzz:
 	cargo run --release -q -p cleansweep-lang --bin sweep-fuzz -- --iterations 1000000

@@ -1,7 +1,7 @@
 """Import speed: a 100 m x 50 m office as a ROS map at 0.05 m per pixel (2,000 x 1,000 pixels), written here,
 then read with `cleansweep.import_map` (best of 5), and the world file it makes read back.
 
-    .venv/bin/python benches/python/import_office.py [--run SEEDS]
+    .venv/bin/python benches/python/import_office.py [--run SEEDS] [--write FILE.toml]
 
 The office: outer walls 0.2 m thick, a 2 m corridor along its length, 2 x 10 offices of 5 m x 24 m with 1 m
 doors onto it, desks (1.6 m x 0.8 m) in each office, unknown beyond the walls. `--run N` also runs the
@@ -61,6 +61,7 @@ def office(dir: Path) -> Path:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--run", type=int, default=0, metavar="SEEDS")
+    ap.add_argument("--write", metavar="FILE.toml", help="also write the imported world file here (for the worlds bench)")
     a = ap.parse_args()
     with tempfile.TemporaryDirectory() as d:
         yaml = office(Path(d))
@@ -75,6 +76,8 @@ def main() -> None:
         again = cleansweep.parse_world(w.text, "office.toml")
         reread = time.perf_counter() - t0
         assert again.describe()["polygons"] == desc["polygons"]
+        if a.write:
+            Path(a.write).write_text(w.text)
         print(f"office map          2,040 x 1,040 pixels at {RES} m ({yaml.name})")
         print(f"import              best {min(times):.3f} s, median {statistics.median(times):.3f} s")
         print(f"world               {desc['width']:g} x {desc['height']:g} units, {desc['polygons']} boxes; "

@@ -1,5 +1,8 @@
-//! `cargo run --release -p cleansweep-bench --bin worlds -- --world FILE.toml [--behavior FILE.sweep]
-//! [--steps N] [--seeds S]`
+//! `cargo run --release -p cleansweep-bench --bin worlds -- (--world FILE.toml | --boxes N)
+//! [--behavior FILE.sweep] [--steps N] [--seeds S]`
+//!
+//! `--boxes N`: instead of a file, N square boxes (sides 1 to 2 units) on a jittered lattice at the paper's
+//! density (about 15% of the area), every gap wider than the robot: a world of many solid polygons.
 //!
 //! A world file's costs, apart: reading it, building the run (generating `[generate]`'s circles, placing
 //! the agent, the cleanable mask: what `Sim::new` does), and stepping (agent-steps per second, trace off).
@@ -7,7 +10,27 @@
 
 use cleansweep_behavior::TaskParams;
 use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
+use cleansweep_world::shape::Polygon;
+use cleansweep_world::World;
+use rand::{Rng, SeedableRng};
 use std::time::Instant;
+
+/// `n` boxes on a jittered square lattice of pitch 3.97, sides in [1, 2]: about 15% of the area.
+fn box_world(n: usize) -> World {
+    let side = (n as f64).sqrt().ceil() as usize;
+    let pitch = 3.97;
+    let size = (side as f64 * pitch + 3.0).ceil();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+    let mut polys = Vec::with_capacity(n);
+    for k in 0..n {
+        let (i, j) = ((k % side) as f64, (k / side) as f64);
+        let s = 1.0 + rng.random::<f64>();
+        let x = 1.5 + i * pitch + rng.random::<f64>() * (pitch - s - 1.2);
+        let y = 1.5 + j * pitch + rng.random::<f64>() * (pitch - s - 1.2);
+        polys.push(Polygon::from_box(x, y, x + s, y + s));
+    }
+    World::with_solids(size, size, Vec::new(), Vec::new(), polys).expect("a valid box world")
+}
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -15,6 +38,7 @@ fn main() {
     let mut behavior = None;
     let mut steps = 100_000u64;
     let mut seeds = 3u64;
+    let mut boxes = None;
     let mut i = 0;
     while i + 1 < args.len() {
         match args[i].as_str() {
@@ -22,25 +46,38 @@ fn main() {
             "--behavior" => behavior = Some(args[i + 1].clone()),
             "--steps" => steps = args[i + 1].parse().expect("--steps N"),
             "--seeds" => seeds = args[i + 1].parse().expect("--seeds S"),
+            "--boxes" => boxes = Some(args[i + 1].parse::<usize>().expect("--boxes N")),
             other => panic!("unknown argument {other}"),
         }
         i += 2;
     }
-    let path = world.expect("--world FILE.toml");
     let t0 = Instant::now();
-    let src = std::fs::read_to_string(&path).expect("a readable world file");
-    let file = cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
-    let base = file.world().expect("a valid world");
-    let read = t0.elapsed().as_secs_f64();
-    let spec = match &file.generate {
-        None => WorldSpec::Given {
-            world: Box::new(base),
-        },
-        Some(g) => WorldSpec::Generated {
-            base: Box::new(base),
-            spec: g.clone(),
-        },
+    let (path, spec) = match (world, boxes) {
+        (Some(path), None) => {
+            let src = std::fs::read_to_string(&path).expect("a readable world file");
+            let file =
+                cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
+            let base = file.world().expect("a valid world");
+            let spec = match &file.generate {
+                None => WorldSpec::Given {
+                    world: Box::new(base),
+                },
+                Some(g) => WorldSpec::Generated {
+                    base: Box::new(base),
+                    spec: g.clone(),
+                },
+            };
+            (path, spec)
+        }
+        (None, Some(n)) => (
+            format!("{n} boxes"),
+            WorldSpec::Given {
+                world: Box::new(box_world(n)),
+            },
+        ),
+        _ => panic!("give --world FILE.toml or --boxes N"),
     };
+    let read = t0.elapsed().as_secs_f64();
     let graph = behavior.map(|b| {
         let src = std::fs::read_to_string(&b).expect("a readable behavior file");
         cleansweep_lang::compile(&src)
@@ -67,11 +104,13 @@ fn main() {
         let run = sim.finish();
         done += run.summary.steps;
         println!(
-            "seed {seed}: prepare {:.3} s, {} steps, coverage {:.4}, time_to_clean {:?}",
+            "seed {seed}: prepare {:.3} s, {} steps, coverage {:.4}, time_to_clean {:?}, collisions {}, states {:?}",
             prepare[prepare.len() - 1],
             run.summary.steps,
             run.summary.coverage,
-            run.summary.time_to_clean
+            run.summary.time_to_clean,
+            run.summary.collisions,
+            run.summary.time_by_state
         );
     }
     prepare.sort_by(f64::total_cmp);

@@ -80,3 +80,33 @@ fn the_issue_example_with_placeholder_numbers_runs() {
     assert!(r.summary.coverage > 0.05, "coverage {}", r.summary.coverage);
     assert!(r.summary.time_by_state["vacuum"].as_u64().unwrap() > 0);
 }
+
+/// The household behavior in the paper's room: its search by path meets grid slivers beside the circles
+/// (cells whose approach point the planner's grid cuts off), finds that dirt by straight distance, and so
+/// never runs out of targets while dirt is left.
+#[test]
+fn the_planned_behavior_never_forages_while_dirt_is_left_in_the_paper_room() {
+    let src = files()
+        .into_iter()
+        .find(|(n, _)| n == "vacuum_planned.sweep")
+        .expect("vacuum_planned ships")
+        .1;
+    let graph = cleansweep_lang::compile(&src).graph.expect("it compiles");
+    for seed in 0..3 {
+        let mut cfg = RunConfig::paper(seed);
+        cfg.behavior = BehaviorSpec::Graph(graph.clone());
+        cfg.record_trace = false;
+        let s = run(&cfg).unwrap().summary;
+        assert!(s.completed, "seed {seed}");
+        assert_eq!(
+            s.time_by_state["forage"], 0,
+            "seed {seed}: {:?}",
+            s.time_by_state
+        );
+        assert!(
+            s.ratio_to_lower_bound.unwrap() < 2.2,
+            "seed {seed}: {:?}",
+            s.ratio_to_lower_bound
+        );
+    }
+}

@@ -201,7 +201,7 @@ fn search_by_path(
     st.ignored.retain(|&(_, until)| until > t);
     let grid = s.map.grid(s.world, PATH_SPACING);
     let index = s.map.dirt_index(s.world, s.dirt, PATH_SPACING);
-    let Some(from) = grid.nearest_free(s.position) else {
+    let Some(from) = grid.nearest_on_floor(s.position) else {
         return search(params, s, st, team);
     };
     let wanted = |cell: usize| {
@@ -210,7 +210,7 @@ fn search_by_path(
             && !left_to_team(params, s, team, cell)
     };
     let mut chosen = None;
-    grid.nearest_by_path(&mut st.scratch, from, params[0], |k| {
+    let (_, cut) = grid.nearest_by_path(&mut st.scratch, from, params[0], |k| {
         chosen = index
             .cells(k)
             .iter()
@@ -218,7 +218,12 @@ fn search_by_path(
             .find(|&c| wanted(c));
         chosen.is_some()
     });
-    chosen
+    // dirt that no path of the known map reaches at all (a sliver the grid's sampling cut off, a robot in
+    // another part of the map): the straight-distance search still finds it
+    match chosen {
+        None if !cut => search(params, s, st, team),
+        c => c,
+    }
 }
 
 pub fn sense(

@@ -111,7 +111,7 @@ impl DirtIndex {
         let mut node_of: Vec<(u32, u32)> = Vec::new();
         for cell in 0..nx * ny {
             if let Some(a) = dirt.approach(cell) {
-                if let Some(k) = grid.nearest_free(a) {
+                if let Some(k) = grid.nearest_on_floor(a) {
                     node_of.push((k as u32, cell as u32));
                 }
             }
@@ -144,6 +144,10 @@ pub struct NavGrid {
     nx: usize,
     ny: usize,
     free: Vec<bool>,
+    /// Each free cell's connected part (8-connected as the searches step), `u32::MAX` for the others,
+    /// and the largest part: the floor, apart from slivers the grid's sampling cuts off.
+    part: Vec<u32>,
+    main: u32,
 }
 
 impl NavGrid {
@@ -156,7 +160,51 @@ impl NavGrid {
                 free[j * nx + i] = world.robot_fits(Self::at(h, i, j), -0.05);
             }
         }
-        NavGrid { h, nx, ny, free }
+        let mut g = NavGrid {
+            h,
+            nx,
+            ny,
+            free,
+            part: vec![u32::MAX; nx * ny],
+            main: 0,
+        };
+        g.label_parts();
+        g
+    }
+
+    /// Label the connected parts of the free cells and find the largest (the lowest label of equals).
+    fn label_parts(&mut self) {
+        let mut sizes = Vec::new();
+        let mut stack = Vec::new();
+        for start in 0..self.nx * self.ny {
+            if !self.free[start] || self.part[start] != u32::MAX {
+                continue;
+            }
+            let label = sizes.len() as u32;
+            let mut size = 0usize;
+            self.part[start] = label;
+            stack.push(start);
+            while let Some(k) = stack.pop() {
+                size += 1;
+                let next: Vec<usize> = self.steps(k).map(|(m, _)| m).collect();
+                for m in next {
+                    if self.part[m] == u32::MAX {
+                        self.part[m] = label;
+                        stack.push(m);
+                    }
+                }
+            }
+            sizes.push(size);
+        }
+        self.main = (0..sizes.len())
+            .max_by_key(|&l| (sizes[l], std::cmp::Reverse(l)))
+            .unwrap_or(0) as u32;
+    }
+
+    /// [`NavGrid::nearest_free`] among the cells of the largest part (any free cell when none is near).
+    pub fn nearest_on_floor(&self, p: Vec2) -> Option<usize> {
+        self.nearest_where(p, |k| self.part[k] == self.main)
+            .or_else(|| self.nearest_free(p))
     }
 
     pub fn at(h: f64, i: usize, j: usize) -> Vec2 {
@@ -171,6 +219,11 @@ impl NavGrid {
 
     /// The free cell nearest to `p` (rings of growing size; ties go to the lower index).
     pub fn nearest_free(&self, p: Vec2) -> Option<usize> {
+        self.nearest_where(p, |k| self.free[k])
+    }
+
+    /// The cell nearest to `p` (within 8 rings) that `ok` accepts; ties go to the lower index.
+    fn nearest_where(&self, p: Vec2, ok: impl Fn(usize) -> bool) -> Option<usize> {
         let (ci, cj) = self.cell(p);
         for r in 0..8i64 {
             let mut best: Option<(f64, usize)> = None;
@@ -184,7 +237,7 @@ impl NavGrid {
                         continue;
                     }
                     let k = j as usize * self.nx + i as usize;
-                    if self.free[k] {
+                    if ok(k) {
                         let d = (Self::at(self.h, i as usize, j as usize) - p).norm2();
                         if best.is_none_or(|(bd, bk)| d < bd || (d == bd && k < bk)) {
                             best = Some((d, k));
@@ -244,17 +297,19 @@ impl NavGrid {
 
 impl NavGrid {
     /// The free cell nearest to `from` by path (Dijkstra, 8-connected as [`NavGrid::astar`]) that `found`
-    /// accepts, searching no farther than `limit` units; ties go to the lower cell index.
+    /// accepts, searching no farther than `limit` units; ties go to the lower cell index. With it, whether
+    /// the limit cut the search short (`false`: every cell reachable from `from` was looked at).
     pub fn nearest_by_path(
         &self,
         scratch: &mut Scratch,
         from: usize,
         limit: f64,
         mut found: impl FnMut(usize) -> bool,
-    ) -> Option<usize> {
+    ) -> (Option<usize>, bool) {
         let most = (limit / self.h * 1000.0).min(u64::MAX as f64 / 2.0) as u64;
         scratch.begin(self.nx * self.ny);
         let mut open = BinaryHeap::new();
+        let mut cut = false;
         scratch.set(from, 0, usize::MAX);
         open.push(Reverse((0u64, from)));
         while let Some(Reverse((gk, k))) = open.pop() {
@@ -262,17 +317,21 @@ impl NavGrid {
                 continue;
             }
             if found(k) {
-                return Some(k);
+                return (Some(k), cut);
             }
             for (m, cost) in self.steps(k) {
                 let gm = gk + cost;
-                if gm < scratch.g(m) && gm <= most {
+                if gm < scratch.g(m) {
+                    if gm > most {
+                        cut = true;
+                        continue;
+                    }
                     scratch.set(m, gm, k);
                     open.push(Reverse((gm, m)));
                 }
             }
         }
-        None
+        (None, cut)
     }
 
     /// The free neighbours of cell `k` and the cost of the step to each (diagonal steps only where both
