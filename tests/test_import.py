@@ -256,3 +256,22 @@ def test_bad_houseexpo_files_are_reported(tmp_path):
             cleansweep.import_map(p)
         d = e.value.diagnostics[0]
         assert d.code == code and needle in d.message and d.line >= 1, (text, d)
+
+
+def test_sweeps_take_maps_and_run_directories_as_worlds(tmp_path, run_cli):
+    p = tmp_path / "plan.json"
+    p.write_text(json.dumps(houseexpo_plan()))
+    r = cleansweep.run(world="dining_room", seed=1, max_steps=500)
+    r.save(tmp_path / "rd", figure=False)
+    (tmp_path / "exp.toml").write_text('[experiment]\nseeds = 2\nmax_steps = 3000\n[grid]\nworld = ["plan.json", "rd"]\n')
+    code, out, err = run_cli("sweep", tmp_path / "exp.toml", "--out", tmp_path / "sw", "--quiet")
+    assert code == 0, err
+    import sqlite3
+
+    with sqlite3.connect(tmp_path / "sw" / "results.sqlite") as db:
+        rows = db.execute("select count(*) from runs").fetchone()[0]
+    assert rows == 4
+    (tmp_path / "bad.toml").write_text('[experiment]\nseeds = 2\n[grid]\nworld = ["plan.png"]\n')
+    Image.fromarray(two_rooms(), "L").save(tmp_path / "plan.png")
+    code, out, err = run_cli("sweep", tmp_path / "bad.toml", "--out", tmp_path / "sw2", "--quiet")
+    assert code != 0 and "needs its scale" in err and "Traceback" not in err, err

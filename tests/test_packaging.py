@@ -147,8 +147,26 @@ def test_installed_commands_work_from_an_empty_folder(installed):
         "print(r.summary['coverage'] > 0.5, cleansweep.load_behavior('mop_floor').states())"))
     assert code == 0, err
     assert out.split()[0] == "True" and "mop" in out
+    # the scalable paper room is package data and is the paper's room at 64 x 64
+    code, out, err = run("cleansweep", "run", "--world", "paper_room", "--seed", "0", "--out", "pr", "--no-figure")
+    assert code == 0, err
+    assert hashlib.sha256((empty / "pr" / "trace.csv").read_bytes()).hexdigest() == GOLDEN_SEED0
+    # a ROS map the user has: imported to a world file, run directly, and the written file is the same world
+    pgm = bytearray(b"P5\n40 30\n255\n" + bytes([205]) * 1200)
+    for j in range(3, 27):
+        for i in range(3, 37):
+            pgm[14 + j * 40 + i] = 0 if j in (3, 26) or i in (3, 36) or (i == 20 and j < 18) else 254
+    (empty / "map.pgm").write_bytes(bytes(pgm))
+    (empty / "map.yaml").write_text("image: map.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+                                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    code, out, err = run("cleansweep", "world", "import", "map.yaml", "--out", "map.toml")
+    assert code == 0 and "map.toml:" in out, err
+    a = run("cleansweep", "run", "--world", "map.yaml", "--seed", "4", "--max-steps", "2000", "--json", "--no-save")
+    b = run("cleansweep", "run", "--world", "map.toml", "--seed", "4", "--max-steps", "2000", "--json", "--no-save")
+    assert a[0] == b[0] == 0 and json.loads(a[1]) == json.loads(b[1]), a[2] + b[2]
     # nothing was written outside the folder's own outputs
-    assert sorted(p.name for p in empty.iterdir()) == ["exp.toml", "mine.sweep", "r0", "r0.html", "sw"]
+    assert sorted(p.name for p in empty.iterdir()) == [
+        "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pr", "r0", "r0.html", "sw"]
 
 
 def test_installed_reproduce_and_report_with_the_report_extra(installed, wheel):

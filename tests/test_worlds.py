@@ -234,3 +234,28 @@ def test_impacts_are_measured_with_fragile_solids_apart_and_verified(tmp_path, r
     (out / "summary.json").write_text(json.dumps(s))
     code, o, e = run_cli("verify", out)
     assert code == 1 and "impacts:" in (o + e), o + e
+
+
+def test_a_run_directorys_world_json_is_the_same_world_again(tmp_path, run_cli):
+    """--world takes a run directory or its world.json: the same geometry, colliding exactly as it did; with the
+    starts drawn from the seed, a run in a world without given starts repeats exactly."""
+    for world in ("paper", "dining_room"):
+        r = cleansweep.run(world=world, seed=5, max_steps=3000)
+        d = tmp_path / world
+        r.save(d, figure=False)
+        for again in (d, d / "world.json"):
+            r2 = cleansweep.run(world=again, seed=5, max_steps=3000)
+            for k in ("obstacles", "walls", "polygons", "regions", "cleanable", "metres_per_unit"):
+                assert r2.world[k] == r.world[k], (world, k)
+        if world == "paper":
+            assert np.array_equal(r2.trace.x, r.trace.x) and r2.summary == r.summary
+    code, out, err = run_cli("run", "--world", tmp_path / "paper", "--seed", "5", "--max-steps", "3000", "--json", "--no-save")
+    assert code == 0 and json.loads(out)["time_to_clean"] == cleansweep.run(seed=5, max_steps=3000).summary["time_to_clean"]
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"width": 10, "height": 10,\n "obstacles": [{"x": 1}]}\n')
+    with pytest.raises(cleansweep.WorldFileError) as e:
+        cleansweep.load_world(bad)
+    d = e.value.diagnostics[0]
+    assert d.code == "W006" and d.line == 2 and "missing field `y`" in d.message
+    code, out, err = run_cli("run", "--world", tmp_path, "--no-save")
+    assert code == 2 and "not a world file (nor a run directory" in err and "Traceback" not in err

@@ -85,9 +85,35 @@ def import_map(path: str | Path, *, resolution: float | None = None, metres_per_
     return World(raw, str(p), text)
 
 
+def _is_world_json(p: Path) -> bool:
+    """Whether a .json file is a run directory's world.json (a room with its size and circles) rather than a
+    HouseExpo plan (whose importer reports whatever else is wrong with it)."""
+    try:
+        doc = json.loads(p.read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, ValueError):
+        return False
+    return isinstance(doc, dict) and "verts" not in doc and "width" in doc and "obstacles" in doc
+
+
+def world_from_json(path: str | Path) -> World:
+    """A run directory's ``world.json`` as a world: the same geometry, regions and scale, colliding exactly as the
+    recorded run did. Starts are drawn from each run's seed, so the same seed and behavior repeat a run in a world
+    that gave no starts."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise WorldError(f"{p}: cannot read: {e}") from None
+    raw, recs, rendered = _core.world_from_json(text, str(p))
+    if raw is None:
+        raise WorldFileError(rendered, _records(recs))
+    return World(raw, str(p))
+
+
 def load_world(path: str | Path, *, resolution: float | None = None) -> World:
-    """Read a world file from disk, a bundled world by name (``flat``, ``dining_room``, ...), or a map
-    (``map.yaml``, a HouseExpo ``.json``; an image with its ``resolution``): see :func:`import_map`."""
+    """Read a world file from disk, a bundled world by name (``flat``, ``dining_room``, ...), a run directory (or its
+    ``world.json``), or a map (``map.yaml``, a HouseExpo ``.json``; an image with its ``resolution``): see
+    :func:`import_map`."""
     from cleansweep.bundled import bundled_worlds
     from cleansweep.registry import suggest_name
 
@@ -101,7 +127,11 @@ def load_world(path: str | Path, *, resolution: float | None = None) -> World:
             raise ConfigError(f"unknown world `{path}`{suggest_name(name, ['paper', *names])} (worlds: paper, {', '.join(names)}, or a world file's path)")
         raise WorldError(f"{p}: no such world file (a world is `paper`, a bundled world's name or a world file's path)")
     if p.is_dir():
-        raise WorldError(f"{p}: is a directory, not a world file")
+        if (p / "world.json").is_file():
+            return world_from_json(p / "world.json")
+        raise WorldError(f"{p}: is a directory, not a world file (nor a run directory with a world.json)")
+    if p.suffix.lower() == ".json" and _is_world_json(p):
+        return world_from_json(p)
     if p.suffix.lower() in MAP_KINDS:
         return import_map(p, resolution=resolution)
     try:

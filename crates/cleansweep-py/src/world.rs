@@ -32,6 +32,10 @@ impl PyWorld {
         })
         .to_string()
     }
+    /// The world as world-file text (with `comment` as `#` lines on top): what reads back to this world.
+    fn to_toml(&self, comment: &str) -> String {
+        file::write(&self.file, comment)
+    }
     fn __repr__(&self) -> String {
         format!(
             "<World {} {} x {}>",
@@ -175,4 +179,53 @@ fn whole_file(code: &str, message: &str, path: &str, hint: Option<&str>) -> Stri
         "line": 0, "column": 0, "end_line": 0, "end_column": 0, "label": null, "hint": hint,
     }])
     .to_string()
+}
+
+/// Read a run directory's `world.json` as a world (its geometry, regions and scale; the starts are drawn
+/// from each run's seed, so a run of the same seed and behavior in a world without given starts repeats
+/// exactly): (world or None, diagnostics as JSON records, rendered diagnostics).
+#[pyfunction]
+pub fn world_from_json(src: &str, path: &str) -> (Option<PyWorld>, String, String) {
+    match serde_json::from_str::<cleansweep_world::World>(src) {
+        Ok(world) => {
+            let file = WorldFile {
+                name: None,
+                width: world.width(),
+                height: world.height(),
+                metres_per_unit: world.metres_per_unit(),
+                seconds_per_time_unit: world.seconds_per_time_unit(),
+                circles: world.obstacles().to_vec(),
+                circle_info: (0..world.obstacles().len())
+                    .map(|k| world.circle_info(k))
+                    .collect(),
+                walls: world.walls().to_vec(),
+                polygons: world.polygons().to_vec(),
+                regions: world.regions().to_vec(),
+                starts: Vec::new(),
+                generate: None,
+            };
+            (Some(PyWorld { file, world }), "[]".into(), String::new())
+        }
+        Err(e) => {
+            // serde_json counts lines and columns from 1; point at that character
+            let line_start: usize = src
+                .split_inclusive('\n')
+                .take(e.line().saturating_sub(1))
+                .map(str::len)
+                .sum();
+            let at = (line_start + e.column().saturating_sub(1)).min(src.len().saturating_sub(1));
+            report(
+                &[file::FileError {
+                    code: "W006",
+                    span: at..(at + 1).min(src.len()),
+                    message: format!("not a world.json: {e}"),
+                    hint: Some(
+                        "a run directory's world.json, as cleansweep run --out writes it".into(),
+                    ),
+                }],
+                path,
+                src,
+            )
+        }
+    }
 }

@@ -33,6 +33,10 @@ pub const CODES: &[(&str, &str)] = &[
         "W005",
         "the geometry is invalid (outside the room, too few points, a start inside a solid)",
     ),
+    (
+        "W006",
+        "not a world.json (a run directory's record of its world)",
+    ),
 ];
 
 /// A start position from the file (`heading` in radians, when given).

@@ -262,9 +262,19 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
 def _world_text(w: str, experiment: Path, fail) -> str:
     """A world file's text, by bundled name or by path relative to the experiment file; checked."""
     from cleansweep.bundled import bundled_worlds
-    from cleansweep.worlds import WorldFileError, parse_world
+    from cleansweep.worlds import MAP_KINDS, WorldFileError, load_world, parse_world
 
     p = Path(w) if Path(w).is_absolute() else experiment.parent / w
+    if p.exists() and (p.is_dir() or p.suffix.lower() in MAP_KINDS):
+        # a map or a run directory's world.json: its world as world-file text, which travels with each job
+        try:
+            loaded = load_world(p)
+        except WorldFileError as e:
+            d = e.diagnostics[0]
+            fail(f"world `{w}` has {len(e.diagnostics)} error(s), the first {d.path}:{d.line}:{d.column}: {d.code} {d.message}")
+        except CleansweepError as e:
+            fail(f"world `{w}`: {e}")
+        return loaded.text or loaded.raw.to_toml(f"The world of {p}.")
     if p.exists():
         text, where = p.read_text(encoding="utf-8"), str(p)
     elif w.removesuffix(".toml") in bundled_worlds():
