@@ -217,6 +217,10 @@ def test_the_page_shows_regions_their_cleaning_and_each_robots_region(browser, t
     x0, y0 = r.world["start"][0]
     first = next(reg["name"] for reg in r.world["regions"] if _inside(reg["points"], x0, y0))
     assert page.text_content('[data-agent-region="0"]') == first
+    # the start is marked with a ring in the agent's colour (outside the agent's own disc)
+    ring = page.evaluate(f"[Math.round(viewer.X({x0}) + Math.max(4, 0.6 * viewer.scale)), Math.round(viewer.Y({y0}))]")
+    rgb = pixel(page, *ring)[:3]
+    assert rgb[0] < 100 and rgb[1] < 130 and rgb[2] > 110, rgb  # the agent's blue, not the floor's teal and grey
     # a region's colour shows through under the dirt (the hallway is the first region: teal)
     px = pixel(page, *to_canvas(page, 2.0, 2.0))
     assert px[1] > px[0], px
