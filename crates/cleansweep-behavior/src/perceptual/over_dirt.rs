@@ -26,6 +26,9 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     effects: &[],
 };
 
+/// Most circles in a ray's x-strip for the strip to be the cheaper way to find those it can meet.
+const STRIP_MOST: usize = 24;
+
 /// How far the robot can go from `p` along the unit vector `u` before touching a surface (at most `len`).
 pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let w = s.world;
@@ -33,23 +36,40 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     let mut frac: f64 = 1.0;
     let end = p + d;
     let rr = w.robot_radius();
-    let (mut by_circle, mut by_edge) = (1.0f64, 1.0f64);
-    w.visit_near_segment(
-        p,
-        end,
-        |o| {
+    // circles: the x-strip of the ray when it holds few (a room of the paper's size), else the short lists
+    // of the squares along the ray (a big room, where a strip crosses thousands); both see every circle
+    // the ray can meet
+    let strip = w.near_x(p.x.min(end.x) - rr, p.x.max(end.x) + rr);
+    let (ylo, yhi) = (p.y.min(end.y) - rr, p.y.max(end.y) + rr);
+    let mut by_circle = 1.0f64;
+    let mut circle = |o: &cleansweep_world::Circle| {
+        if o.y + o.r >= ylo && o.y - o.r <= yhi {
             if let Some(f) = ray_circle_entry(p, d, o.centre(), o.r + rr) {
                 by_circle = by_circle.min(f);
             }
-            true
-        },
-        |e| {
-            if let Some((f, _)) = e.entry(p, d, rr) {
-                by_edge = by_edge.min(f);
-            }
-            true
-        },
-    );
+        }
+        true
+    };
+    let few = strip.len() <= STRIP_MOST;
+    if few {
+        strip.iter().for_each(|o| {
+            circle(o);
+        });
+    }
+    let mut by_edge = 1.0f64;
+    if !few || !w.edges().is_empty() {
+        w.visit_near_segment(
+            p,
+            end,
+            |o| few || circle(o),
+            |e| {
+                if let Some((f, _)) = e.entry(p, d, rr) {
+                    by_edge = by_edge.min(f);
+                }
+                true
+            },
+        );
+    }
     frac = frac.min(by_circle).min(by_edge);
     let (lo, hi) = w.centre_box();
     for (pv, dv, l, h) in [(p.x, d.x, lo.x, hi.x), (p.y, d.y, lo.y, hi.y)] {
