@@ -66,6 +66,32 @@ pub struct WorldFile {
 }
 
 impl WorldFile {
+    /// An empty room of this size and scale (the default time unit), with only the given solid polygons and
+    /// regions: what the importers make.
+    pub fn of_polygons(
+        name: Option<String>,
+        width: f64,
+        height: f64,
+        metres_per_unit: f64,
+        polygons: Vec<Polygon>,
+        regions: Vec<Region>,
+    ) -> WorldFile {
+        WorldFile {
+            name,
+            width,
+            height,
+            metres_per_unit,
+            seconds_per_time_unit: metres_per_unit / 0.3,
+            circles: Vec::new(),
+            circle_info: Vec::new(),
+            walls: Vec::new(),
+            polygons,
+            regions,
+            starts: Vec::new(),
+            generate: None,
+        }
+    }
+
     /// The world of a run with `seed`: [`WorldFile::world`] plus, with `[generate]`, the seed's circles.
     pub fn world_for_seed(&self, seed: u64) -> Result<World, WorldError> {
         let base = self.world()?;

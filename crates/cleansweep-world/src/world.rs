@@ -699,19 +699,24 @@ impl World {
                 && (0.0..=self.width).contains(&p[0])
                 && (0.0..=self.height).contains(&p[1])
         };
-        for (k, w) in self.walls.iter().enumerate() {
-            if w.points.len() < 2 {
+        // a wall's or polygon's points: enough of them, all in the room
+        let points = |what: &str, k: usize, pts: &[[f64; 2]], least: usize| {
+            if pts.len() < least {
                 return Err(WorldError::Other(format!(
-                    "wall {k} has {} point(s); a wall needs at least two",
-                    w.points.len()
+                    "{what} {k} has {} point(s); a {what} needs at least {least}",
+                    pts.len()
                 )));
             }
-            if let Some(p) = w.points.iter().find(|p| !inside(p)) {
-                return Err(WorldError::Other(format!(
-                    "wall {k} has the point ({}, {}) outside the room",
+            match pts.iter().find(|p| !inside(p)) {
+                Some(p) => Err(WorldError::Other(format!(
+                    "{what} {k} has the point ({}, {}) outside the room",
                     p[0], p[1]
-                )));
+                ))),
+                None => Ok(()),
             }
+        };
+        for (k, w) in self.walls.iter().enumerate() {
+            points("wall", k, &w.points, 2)?;
             if !(w.thickness.is_finite() && w.thickness > 0.0 && w.thickness <= 10.0) {
                 return Err(WorldError::Other(format!(
                     "wall {k} has thickness {}; it must be in (0, 10]",
@@ -720,18 +725,7 @@ impl World {
             }
         }
         for (k, poly) in self.polygons.iter().enumerate() {
-            if poly.points.len() < 3 {
-                return Err(WorldError::Other(format!(
-                    "polygon {k} has {} point(s); a polygon needs at least three",
-                    poly.points.len()
-                )));
-            }
-            if let Some(p) = poly.points.iter().find(|p| !inside(p)) {
-                return Err(WorldError::Other(format!(
-                    "polygon {k} has the point ({}, {}) outside the room",
-                    p[0], p[1]
-                )));
-            }
+            points("polygon", k, &poly.points, 3)?;
         }
         Ok(())
     }

@@ -87,7 +87,7 @@ fn a_world_with_walls_comes_back_through_serde_whole() {
     assert!(serde_json::from_str::<World>(bad)
         .unwrap_err()
         .to_string()
-        .contains("at least two"));
+        .contains("a wall needs at least 2"));
 }
 
 mod short_lists_agree_with_the_reference {

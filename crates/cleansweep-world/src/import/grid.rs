@@ -160,20 +160,7 @@ pub fn to_world(
     if gy < height {
         polygons.push(Polygon::from_box(0.0, gy, gx.min(width), height));
     }
-    let file = WorldFile {
-        name,
-        width,
-        height,
-        metres_per_unit,
-        seconds_per_time_unit: metres_per_unit / 0.3,
-        circles: Vec::new(),
-        circle_info: Vec::new(),
-        walls: Vec::new(),
-        polygons,
-        regions: Vec::new(),
-        starts: Vec::new(),
-        generate: None,
-    };
+    let file = WorldFile::of_polygons(name, width, height, metres_per_unit, polygons, Vec::new());
     let crop = Crop {
         x0: i0,
         y0: g.ny - j1,

@@ -187,23 +187,11 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
             }
         })
         .collect();
-    let file = WorldFile {
-        name: plan
-            .id
-            .clone()
-            .or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned())),
-        width,
-        height,
-        metres_per_unit,
-        seconds_per_time_unit: metres_per_unit / 0.3,
-        circles: Vec::new(),
-        circle_info: Vec::new(),
-        walls: Vec::new(),
-        polygons,
-        regions,
-        starts: Vec::new(),
-        generate: None,
-    };
+    let name = plan
+        .id
+        .clone()
+        .or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()));
+    let file = WorldFile::of_polygons(name, width, height, metres_per_unit, polygons, regions);
     let provenance = format!(
         "Imported from the HouseExpo plan {} ({} vertices).\nThe world's (0, 0) is the plan's ({min_x}, {min_y}) m; 1 unit = {metres_per_unit} m. Outside the floor is solid.",
         path.display(),
