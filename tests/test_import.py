@@ -275,3 +275,19 @@ def test_sweeps_take_maps_and_run_directories_as_worlds(tmp_path, run_cli):
     Image.fromarray(two_rooms(), "L").save(tmp_path / "plan.png")
     code, out, err = run_cli("sweep", tmp_path / "bad.toml", "--out", tmp_path / "sw2", "--quiet")
     assert code != 0 and "needs its scale" in err and "Traceback" not in err, err
+
+
+def test_pgm_variants_of_real_map_savers_read_alike(tmp_path):
+    """map_saver writes a comment in the PGM header; other tools write ASCII (P2) or 16-bit grids."""
+    a = two_rooms()
+    (tmp_path / "c.pgm").write_bytes(f"P5\n# CREATOR: map_saver.cpp 0.050 m/pix\n{a.shape[1]} {a.shape[0]}\n255\n".encode() + a.tobytes())
+    rows = "\n".join(" ".join(map(str, r)) for r in a)
+    (tmp_path / "a.pgm").write_text(f"P2\n# ascii\n{a.shape[1]} {a.shape[0]}\n255\n{rows}\n")
+    (tmp_path / "w.pgm").write_bytes(f"P5\n{a.shape[1]} {a.shape[0]}\n65535\n".encode() + (a.astype(">u2") * 257).tobytes())
+    worlds = []
+    for n in ("c", "a", "w"):
+        y = tmp_path / f"{n}.yaml"
+        y.write_text(f"image: {n}.pgm\nresolution: 0.05\norigin: [-10.000000, -10.000000, 0.000000]\nnegate: 0\n"
+                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+        worlds.append(cleansweep.import_map(y).describe() | {"name": None})
+    assert worlds[0] == worlds[1] == worlds[2] and (worlds[0]["width"], worlds[0]["height"]) == (35, 11)
