@@ -259,3 +259,32 @@ def test_a_run_directorys_world_json_is_the_same_world_again(tmp_path, run_cli):
     assert d.code == "W006" and d.line == 2 and "missing field `y`" in d.message
     code, out, err = run_cli("run", "--world", tmp_path, "--no-save")
     assert code == 2 and "not a world file (nor a run directory" in err and "Traceback" not in err
+
+
+def test_household_slows_in_the_dining_room_and_speed_caps_hold():
+    """household runs the careful states (at most 0.3 units per time unit) in and before the dining room, the fast
+    ones elsewhere; the cap is a language feature and a builder option."""
+    r = cleansweep.run(world="flat", seed=0, behavior="household", max_steps=30_000)
+    assert r.summary["completed"]
+    t = r.trace
+    names = np.array(r.state_names)[t.state]
+    step = np.hypot(np.diff(t.x), np.diff(t.y))
+    # row t's state is the one that made the move from t - 1 to t
+    careful = np.char.startswith(names[1:], "careful")
+    assert careful.any() and (~careful).any()
+    assert step[careful].max() <= 0.3 + 1e-9 and step[~careful].max() > 0.9
+    # careful states happen where the dining room is (WORLDS.md's region of kind dining_room), or just before it
+    dining = next(reg for reg in r.world["regions"] if reg["kind"] == "dining_room")
+    xs = [p[0] for p in dining["points"]]
+    ys = [p[1] for p in dining["points"]]
+    x, y = t.x[1:], t.y[1:]
+    inside = (x >= min(xs) - 2.5) & (x <= max(xs) + 2.5) & (y >= min(ys) - 2.5) & (y <= max(ys) + 2.5)
+    assert inside[careful].all()
+    # the same cap from the Python builder
+    b = cleansweep.Builder()
+    root = b.sum(b.schema("noise", persistence=5), b.schema("vacuum_dirt"), max_speed=0.25)
+    r2 = cleansweep.run(behavior=b.finish(root), max_steps=300)
+    assert np.hypot(np.diff(r2.trace.x), np.diff(r2.trace.y)).max() <= 0.25 + 1e-9
+    b = cleansweep.Builder()
+    with pytest.raises(cleansweep.BehaviorError, match="max_speed"):
+        b.sum(b.schema("noise"), max_speed=1.5)

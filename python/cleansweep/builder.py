@@ -119,17 +119,22 @@ class Builder:
                 out.append((self._own(m), 1.0))
         return out
 
-    def sum(self, *members: MemberLike, name: str | None = None) -> Node:
-        """``[@sum m1, m2, ...]``: cooperative weighted vector sum."""
-        return self._named(self._raw.coordinate("sum", self._members(members)), name)
+    def _capped(self, nid: int, max_speed: float | None) -> int:
+        if max_speed is not None:
+            self._raw.cap_speed(nid, _number("the assemblage", "max_speed", max_speed))
+        return nid
 
-    def priority(self, *members: MemberLike, name: str | None = None) -> Node:
+    def sum(self, *members: MemberLike, name: str | None = None, max_speed: float | None = None) -> Node:
+        """``[@sum m1, m2, ...]``: cooperative weighted vector sum (``max_speed``: ``[@sum(max_speed: v) ...]``)."""
+        return self._named(self._capped(self._raw.coordinate("sum", self._members(members)), max_speed), name)
+
+    def priority(self, *members: MemberLike, name: str | None = None, max_speed: float | None = None) -> Node:
         """``[@priority m1, m2, ...]``: the first member with output wins."""
-        return self._named(self._raw.coordinate("priority", self._members(members)), name)
+        return self._named(self._capped(self._raw.coordinate("priority", self._members(members)), max_speed), name)
 
-    def max(self, *members: MemberLike, name: str | None = None) -> Node:
+    def max(self, *members: MemberLike, name: str | None = None, max_speed: float | None = None) -> Node:
         """``[@max m1, m2, ...]``: the longest weighted vector wins."""
-        return self._named(self._raw.coordinate("max", self._members(members)), name)
+        return self._named(self._capped(self._raw.coordinate("max", self._members(members)), max_speed), name)
 
     def trivial(self, member: Node, name: str | None = None) -> Node:
         """``[b]``: the trivial assemblage."""

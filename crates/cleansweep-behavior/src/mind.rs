@@ -136,6 +136,10 @@ impl Mind {
                 perceptual::over_unmopped::sense(params, s, &mut self.percepts[id])
             }
             SchemaKind::HearTeam => perceptual::hear_team::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::InRegion => perceptual::in_region::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::RegionAhead => {
+                perceptual::in_region::sense_ahead(params, s, &mut self.percepts[id])
+            }
             SchemaKind::DetectDirt => {
                 // the team percept is borrowed out of its slot for the call (it is another node's)
                 let team = inputs
@@ -191,13 +195,20 @@ impl Mind {
                 params,
                 inputs,
             } => self.motor(id, spec.kind, params, inputs, g, s),
-            Node::Coordinator { op, members } => match op {
-                Operator::Trivial => self.action(g, members[0].node, s),
-                Operator::Sum => self.sum(g, members, s),
-                Operator::Max => self.max(g, members, s),
-                Operator::Priority => self.priority(g, members, s),
-                Operator::Fsa(f) => self.fsa(g, id, f, members, s),
-            },
+            Node::Coordinator { op, members } => {
+                let mut a = match op {
+                    Operator::Trivial => self.action(g, members[0].node, s),
+                    Operator::Sum => self.sum(g, members, s),
+                    Operator::Max => self.max(g, members, s),
+                    Operator::Priority => self.priority(g, members, s),
+                    Operator::Fsa(f) => self.fsa(g, id, f, members, s),
+                };
+                // an operating state's speed cap (`@sum(max_speed: 0.3)`)
+                if let Some(cap) = g.caps.get(id).copied().flatten() {
+                    a.v = a.v.clip(cap);
+                }
+                a
+            }
         }
     }
 

@@ -18,6 +18,8 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::over_unmopped::SPEC,
     perceptual::hear_team::SPEC,
     perceptual::plan_path::SPEC,
+    perceptual::in_region::SPEC,
+    perceptual::in_region::AHEAD_SPEC,
     motor::avoid_static_obstacle::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,

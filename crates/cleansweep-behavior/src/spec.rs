@@ -17,6 +17,8 @@ pub enum SchemaKind {
     DetectCurrentHeading,
     OverUnmopped,
     HearTeam,
+    InRegion,
+    RegionAhead,
     AvoidStaticObstacle,
     Noise,
     MoveToGoal,

@@ -88,6 +88,8 @@ pub struct Member {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assemblage {
     pub op: Option<Ident>,
+    /// The operator's options, `@sum(max_speed: 0.3)`.
+    pub options: Vec<Param>,
     pub members: Vec<Member>,
     pub body: Option<FsaBody>,
     pub span: Span,

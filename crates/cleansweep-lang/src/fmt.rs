@@ -194,11 +194,7 @@ impl Printer<'_> {
                     first = false;
                     self.out.push_str(&p.key.name);
                     self.out.push_str(": ");
-                    match &p.value {
-                        Value::Number(_, t, _) => self.out.push_str(t),
-                        Value::Bool(b, _) => self.out.push_str(if *b { "true" } else { "false" }),
-                        Value::Word(w) => self.out.push_str(&w.name),
-                    }
+                    self.value(&p.value);
                 }
                 self.out.push(')');
             }
@@ -207,6 +203,18 @@ impl Printer<'_> {
                 if let Some(op) = &a.op {
                     self.out.push('@');
                     self.out.push_str(&op.name);
+                    if !a.options.is_empty() {
+                        self.out.push('(');
+                        for (k, p) in a.options.iter().enumerate() {
+                            if k > 0 {
+                                self.out.push_str(", ");
+                            }
+                            self.out.push_str(&p.key.name);
+                            self.out.push_str(": ");
+                            self.value(&p.value);
+                        }
+                        self.out.push(')');
+                    }
                     self.out.push(' ');
                 }
                 for (k, m) in a.members.iter().enumerate() {
@@ -224,6 +232,14 @@ impl Printer<'_> {
                     self.body(b, indent + 1);
                 }
             }
+        }
+    }
+
+    fn value(&mut self, v: &Value) {
+        match v {
+            Value::Number(_, t, _) => self.out.push_str(t),
+            Value::Bool(b, _) => self.out.push_str(if *b { "true" } else { "false" }),
+            Value::Word(w) => self.out.push_str(&w.name),
         }
     }
 

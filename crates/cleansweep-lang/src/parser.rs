@@ -426,11 +426,15 @@ impl<'a> Parser<'a> {
     fn assemblage(&mut self) -> PResult<Assemblage> {
         let open = self.bump(); // [
         self.depth += 1;
-        let result = (|| -> PResult<(Option<Ident>, Vec<Member>)> {
+        let result = (|| -> PResult<(Option<Ident>, Vec<Param>, Vec<Member>)> {
             let mut op = None;
+            let mut options = Vec::new();
             if self.at(&Tok::At) {
                 self.bump();
                 op = Some(self.ident("an operator name after `@`, such as `@sum`")?);
+                if self.at(&Tok::LParen) {
+                    options = self.options()?;
+                }
             }
             let mut members = Vec::new();
             while !self.at(&Tok::RBracket) {
@@ -453,10 +457,10 @@ impl<'a> Parser<'a> {
                     )?;
                 }
             }
-            Ok((op, members))
+            Ok((op, options, members))
         })();
         self.depth -= 1;
-        let (op, members) = result?;
+        let (op, options, members) = result?;
         let close = self.bump(); // ]
         let mut span = open.span.start..close.span.end;
         let body = if self.at(&Tok::LBrace) {
@@ -468,10 +472,51 @@ impl<'a> Parser<'a> {
         };
         Ok(Assemblage {
             op,
+            options,
             members,
             body,
             span,
         })
+    }
+
+    /// An operator's options: `(key: value, ...)` right after `@op`.
+    fn options(&mut self) -> PResult<Vec<Param>> {
+        let open = self.bump().span; // (
+        self.depth += 1;
+        let mut params = Vec::new();
+        let result = (|| -> PResult<()> {
+            while !self.at(&Tok::RParen) {
+                if self.at(&Tok::Eof) {
+                    return self
+                        .expected("`)` to close the operator's options", None)
+                        .map(|_| ());
+                }
+                if self.unclosed(&open, ")") {
+                    return Err(());
+                }
+                let key = self.ident("an option name, such as `max_speed`")?;
+                self.expect(
+                    Tok::Colon,
+                    "`:` after the option's name",
+                    Some("options are written `@sum(max_speed: 0.3)`"),
+                )?;
+                let value = self.value()?;
+                params.push(Param { key, value });
+                if self.at(&Tok::Comma) {
+                    self.bump();
+                } else if !self.at(&Tok::RParen) {
+                    if self.unclosed(&open, ")") {
+                        return Err(());
+                    }
+                    return self.expected("`,` or `)`", None).map(|_| ());
+                }
+            }
+            Ok(())
+        })();
+        self.depth -= 1;
+        result?;
+        self.bump(); // )
+        Ok(params)
     }
 
     fn member(&mut self) -> PResult<Member> {

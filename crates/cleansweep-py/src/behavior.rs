@@ -210,6 +210,10 @@ impl PyBuilder {
         self.b()?.name(id, name).map_err(build_err)
     }
 
+    fn cap_speed(&mut self, id: NodeId, max_speed: f64) -> PyResult<()> {
+        self.b()?.cap_speed(id, max_speed).map_err(build_err)
+    }
+
     fn finish(&mut self, root: NodeId) -> PyResult<PyBehavior> {
         let b = self
             .inner

@@ -67,6 +67,7 @@ fn hint(s: &Option<String>) -> String {
 pub struct Builder {
     nodes: Vec<Node>,
     names: Vec<Option<String>>,
+    caps: Vec<Option<f64>>,
 }
 
 impl Builder {
@@ -93,7 +94,30 @@ impl Builder {
     fn push(&mut self, n: Node) -> NodeId {
         self.nodes.push(n);
         self.names.push(None);
+        self.caps.push(None);
         self.nodes.len() - 1
+    }
+
+    /// Cap the speed of what a coordinated assemblage commands: its output vector is clipped to
+    /// `max_speed` units per time unit (a careful operating state; the robot's own maximum is 1).
+    pub fn cap_speed(&mut self, id: NodeId, max_speed: f64) -> Result<(), BuildError> {
+        self.check_id(id)?;
+        if !matches!(self.nodes[id], Node::Coordinator { .. }) {
+            return Err(BuildError::BadParam {
+                schema: self.describe(id),
+                param: "max_speed".into(),
+                why: "caps an assemblage's speed; this is a schema".into(),
+            });
+        }
+        if !(max_speed > 0.0 && max_speed <= 1.0) {
+            return Err(BuildError::BadParam {
+                schema: self.describe(id),
+                param: "max_speed".into(),
+                why: format!("must be in (0, 1] units per time unit, got {max_speed}"),
+            });
+        }
+        self.caps[id] = Some(max_speed);
+        Ok(())
     }
 
     /// Give a node a name (for trees, conditions and error messages).
@@ -452,6 +476,7 @@ impl Builder {
         Ok(Assemblage {
             nodes: self.nodes,
             names: self.names,
+            caps: self.caps,
             root,
             sources,
         })

@@ -153,6 +153,8 @@ pub enum Node {
 pub struct Assemblage {
     pub nodes: Vec<Node>,
     pub names: Vec<Option<String>>,
+    /// Per node, the speed its output is clipped to (`@sum(max_speed: 0.3)`), if capped.
+    pub caps: Vec<Option<f64>>,
     pub root: NodeId,
     /// For each node, the perceptual node whose percept it yields (see [`Builder`]).
     pub sources: Vec<Option<NodeId>>,

@@ -18,7 +18,10 @@ impl Assemblage {
                     format!("{}({})", spec.name, ps.join(", "))
                 }
             }
-            Node::Coordinator { op, .. } => format!("@{}", op.name()),
+            Node::Coordinator { op, .. } => match self.caps.get(id).copied().flatten() {
+                Some(c) => format!("@{}(max_speed: {c})", op.name()),
+                None => format!("@{}", op.name()),
+            },
         };
         match &self.names[id] {
             Some(n) => format!("{n} = {base}"),
@@ -137,9 +140,15 @@ impl Assemblage {
                     }
                 }
                 Node::Coordinator { op, members } => {
+                    let cap = self
+                        .caps
+                        .get(id)
+                        .copied()
+                        .flatten()
+                        .map_or(String::new(), |c| format!(" (max_speed {c})"));
                     let label = match &name {
-                        Some(n) => format!("{n}\\n@{}", op.name()),
-                        None => format!("@{}", op.name()),
+                        Some(n) => format!("{n}\\n@{}{cap}", op.name()),
+                        None => format!("@{}{cap}", op.name()),
                     };
                     out.push_str(&format!(
                         "  n{id} [label=\"{}\", shape=box, style=rounded];\n",

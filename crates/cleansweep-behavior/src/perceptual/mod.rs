@@ -5,6 +5,7 @@ pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;
 pub mod hear_team;
+pub mod in_region;
 pub mod known_map;
 pub mod over_dirt;
 pub mod over_unmopped;

@@ -4,8 +4,86 @@ use super::{diag, Checker, Class, Lowered};
 use crate::ast::*;
 use cleansweep_behavior::registry::{self, OperatorKind};
 
+/// The options every coordination operator takes: `@sum(max_speed: 0.3)`.
+const OPTIONS: &[&str] = &["max_speed"];
+
 impl Checker<'_> {
     pub(super) fn assemblage(&mut self, a: &Assemblage) -> Option<Lowered> {
+        let cap = self.operator_options(a);
+        let lowered = self.assemblage_members(a)?;
+        match cap {
+            Some(Some(v)) => {
+                self.builder.cap_speed(lowered.node, v).ok()?;
+                Some(lowered)
+            }
+            Some(None) => None,
+            None => Some(lowered),
+        }
+    }
+
+    /// The operator's options, checked: `None` when there are none, `Some(None)` when one is wrong
+    /// (reported), `Some(Some(max_speed))` otherwise.
+    fn operator_options(&mut self, a: &Assemblage) -> Option<Option<f64>> {
+        if a.options.is_empty() {
+            return None;
+        }
+        let what =
+            a.op.as_ref()
+                .map_or("the assemblage".to_string(), |o| format!("@{}", o.name));
+        let mut cap = None;
+        let mut ok = true;
+        let mut seen: Vec<&Ident> = Vec::new();
+        for p in &a.options {
+            if let Some(first) = seen.iter().find(|k| k.name == p.key.name) {
+                self.err(diag::e203_parameter_twice(&p.key, first.span.clone()));
+                ok = false;
+                continue;
+            }
+            seen.push(&p.key);
+            if !OPTIONS.contains(&p.key.name.as_str()) {
+                let hint = registry::suggest(&p.key.name, OPTIONS.iter().copied())
+                    .map(|o| format!("did you mean `{o}`?"))
+                    .unwrap_or_else(|| {
+                        "an operator takes `max_speed` (units per time unit, at most 1)".into()
+                    });
+                self.err(diag::e202_unknown_parameter(&what, &p.key, hint));
+                ok = false;
+                continue;
+            }
+            match &p.value {
+                Value::Number(v, _, _) if *v > 0.0 && *v <= 1.0 => cap = Some(*v),
+                Value::Number(v, _, span) => {
+                    self.err(diag::e205_out_of_range(
+                        &what,
+                        "max_speed",
+                        &format!("must be in (0, 1] units per time unit, got {v}"),
+                        span.clone(),
+                        "a careful state moves at most 0.3: `@sum(max_speed: 0.3)`".into(),
+                    ));
+                    ok = false;
+                }
+                other => {
+                    let got = match other {
+                        Value::Bool(b, _) => format!("`{b}`"),
+                        Value::Word(w) => format!("the word `{}`", w.name),
+                        Value::Number(..) => unreachable!("numbers are matched above"),
+                    };
+                    self.err(diag::e204_wrong_kind(
+                        &what,
+                        "max_speed",
+                        "a number",
+                        &got,
+                        other.span(),
+                        "`@sum(max_speed: 0.3)`".into(),
+                    ));
+                    ok = false;
+                }
+            }
+        }
+        Some(if ok { cap } else { None })
+    }
+
+    fn assemblage_members(&mut self, a: &Assemblage) -> Option<Lowered> {
         let op = match &a.op {
             None => None,
             Some(id) => match registry::operator(&id.name) {
