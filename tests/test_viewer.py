@@ -221,6 +221,10 @@ def test_the_page_shows_regions_their_cleaning_and_each_robots_region(browser, t
     ring = page.evaluate(f"[Math.round(viewer.X({x0}) + Math.max(4, 0.6 * viewer.scale)), Math.round(viewer.Y({y0}))]")
     rgb = pixel(page, *ring)[:3]
     assert rgb[0] < 100 and rgb[1] < 130 and rgb[2] > 110, rgb  # the agent's blue, not the floor's teal and grey
+    # the dock is a green square
+    dock = r.world["dock"]
+    g = pixel(page, *to_canvas(page, dock["x"], dock["y"]))[:3]
+    assert g[1] > g[0] + 30 and g[1] > g[2] + 15, g
     # a region's colour shows through under the dirt (the hallway is the first region: teal)
     px = pixel(page, *to_canvas(page, 2.0, 2.0))
     assert px[1] > px[0], px

@@ -288,3 +288,33 @@ def test_household_slows_in_the_dining_room_and_speed_caps_hold():
     b = cleansweep.Builder()
     with pytest.raises(cleansweep.BehaviorError, match="max_speed"):
         b.sum(b.schema("noise"), max_speed=1.5)
+
+
+def test_the_dock_and_the_battery(tmp_path, run_cli):
+    """--battery T: running costs charge (the vacuum more), household goes home when low and charges at the
+    world's [dock]; a robot that runs out stops where it is and the summary says so."""
+    r = cleansweep.run(world="flat", seed=0, behavior="household", max_steps=60_000, battery=600)
+    s = r.summary
+    assert s["completed"] and s["battery"]["charges"] >= 1 and not s["battery"]["ran_out"], s["battery"]
+    assert s["time_by_state"]["charge"] == s["battery"]["time_charging"] > 0
+    dock = r.world["dock"]
+    t = r.trace
+    charging = np.array(r.state_names)[t.state] == "charge"
+    assert (np.hypot(t.x[charging] - dock["x"], t.y[charging] - dock["y"]) <= 0.6).all()
+    # a behavior that never goes home runs out: it stops, and so does the run
+    out = cleansweep.run(world="flat", seed=0, behavior="fast_everywhere", max_steps=60_000, battery=300)
+    assert out.summary["battery"]["ran_out"] and not out.summary["completed"]
+    assert out.summary["steps"] < 300  # driving costs 1 per time unit, vacuuming 1.5
+    # no battery, no battery key; the paper's room has no dock
+    assert "battery" not in cleansweep.run(world="flat", seed=0, max_steps=100).summary
+    assert cleansweep.run(seed=0, max_steps=10).world["dock"] is None
+    # the command line
+    code, o, e = run_cli("run", "--world", "flat", "--behavior", "household", "--battery", "600", "--no-save", "--json")
+    assert code == 0 and json.loads(o)["battery"]["charges"] >= 1, e
+    code, o, e = run_cli("run", "--battery", "0", "--no-save")
+    assert code == 2 and "--battery must be" in e and "Traceback" not in e
+    bad = tmp_path / "w.toml"
+    bad.write_text("format = 1\nwidth = 10\nheight = 10\n[[obstacle]]\nbox = [2, 2, 5, 5]\n[dock]\nx = 3\ny = 3\n")
+    with pytest.raises(cleansweep.WorldFileError) as ex:
+        cleansweep.load_world(bad)
+    assert "the dock at (3, 3) is inside a solid" in str(ex.value) and ex.value.diagnostics[0].line == 7

@@ -80,6 +80,7 @@ class RunArgs(TypedDict):
     record_trace: bool
     record_goals: bool
     record_vectors: bool
+    battery: float | None
 
 def run(args: RunArgs | dict[str, Any]) -> RawRun: ...
 def run_batch(seeds: list[int], threads: int, args: RunArgs | dict[str, Any]) -> list[str]: ...

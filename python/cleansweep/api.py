@@ -146,6 +146,7 @@ def run(
     comm: Mapping[str, float] | None = None,
     record_goals: bool = False,
     record_vectors: bool = False,
+    battery: float | None = None,
 ) -> Run:
     """Run the vacuuming task (or ``behavior``) in ``world`` and return the finished :class:`Run`.
 
@@ -154,8 +155,10 @@ def run(
     or a list with one of these per agent (a heterogeneous team). ``starts`` gives the
     agents' start positions (default: drawn from the seed). ``comm`` sets the message medium: ``range``
     (units, default infinite), ``delay`` (time units, default 1) and ``loss`` (probability, default 0).
+    ``battery`` gives the robots batteries of that many time units of running (docs/household.md).
     """
-    args = run_args(world, agents, seed, max_steps, behavior, preset, params, starts, comm, record_trace, record_goals, record_vectors)
+    args = run_args(world, agents, seed, max_steps, behavior, preset, params, starts, comm, record_trace, record_goals, record_vectors,
+                    battery)
     return Run(_core.run(args))
 
 
@@ -177,8 +180,10 @@ def run_args(
     record_trace: bool = True,
     record_goals: bool = False,
     record_vectors: bool = False,
+    battery: float | None = None,
 ) -> dict:
-    """The engine's description of a run (``RunArgs`` in the binding), checked: one place for every entry point."""
+    """The engine's description of a run (``RunArgs`` in the binding), checked: one place for every entry point.
+    ``battery``: time units of running on a full charge (none: no battery; see docs/household.md)."""
     # the world first (its errors name the file), read once per call
     raw_world = _world(world)
     agents, seed, max_steps = _check(agents, seed, max_steps)
@@ -201,6 +206,7 @@ def run_args(
         "seed": seed, "agents": agents, "max_steps": max_steps, "behavior": one, "preset": preset,
         "params": _dotted(params), "team": team, "starts": start_points, "comm": _comm(comm),
         "record_trace": record_trace, "record_goals": record_goals, "record_vectors": record_vectors,
+        "battery": None if battery is None else float(battery),
     }
 
 

@@ -45,6 +45,8 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
 
     _draw_regions(ax, regions, label)
     _draw_solids(ax, fig, world)
+    if world.get("dock"):
+        ax.plot([world["dock"]["x"]], [world["dock"]["y"]], marker="s", ms=7, color="#1e8449", label="dock" if regions else None)
     agents = int(trace.agent.max()) + 1 if len(trace) else 0
     for a in range(agents):
         sel = trace.agent == a

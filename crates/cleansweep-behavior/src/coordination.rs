@@ -23,6 +23,7 @@ pub fn sum_into(acc: &mut Action, gain: f64, a: Action) {
         acc.mop |= a.mop;
         acc.broadcast |= a.broadcast;
         acc.claim = acc.claim.or(a.claim);
+        acc.charge |= a.charge;
         acc.present = true;
     }
 }

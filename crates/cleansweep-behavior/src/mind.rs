@@ -137,6 +137,13 @@ impl Mind {
             }
             SchemaKind::HearTeam => perceptual::hear_team::sense(params, s, &mut self.percepts[id]),
             SchemaKind::InRegion => perceptual::in_region::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::BatteryLow => {
+                perceptual::battery::sense_low(params, s, &mut self.percepts[id])
+            }
+            SchemaKind::AtDock => {
+                perceptual::battery::sense_at_dock(params, s, &mut self.percepts[id])
+            }
+            SchemaKind::DockGoal => perceptual::battery::sense_dock_goal(s, &mut self.percepts[id]),
             SchemaKind::RegionAhead => {
                 perceptual::in_region::sense_ahead(params, s, &mut self.percepts[id])
             }
@@ -235,6 +242,7 @@ impl Mind {
             SchemaKind::VacuumDirt => motor::vacuum_dirt::act(),
             SchemaKind::NullMotor => motor::null_motor::act(),
             SchemaKind::MopFloor => motor::mop_floor::act(),
+            SchemaKind::Charge => motor::charge::act(),
             SchemaKind::BroadcastState => motor::broadcast::act_state(),
             SchemaKind::BroadcastGoal => motor::broadcast::act_goal(p(0)),
             SchemaKind::Noise => {

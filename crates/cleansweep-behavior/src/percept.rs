@@ -136,6 +136,8 @@ pub struct Sensors<'a> {
     pub inbox: &'a [Heard],
     /// The current time unit.
     pub t: u64,
+    /// The battery's charge as a share of a full one (`None`: the run has no battery).
+    pub battery: Option<f64>,
     /// The run's known map (nav grids for the planner and for detect-dirt's search by path), shared by
     /// the team and built on first use.
     pub map: &'a crate::perceptual::known_map::KnownMap,

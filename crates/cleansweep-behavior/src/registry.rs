@@ -20,6 +20,9 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::plan_path::SPEC,
     perceptual::in_region::SPEC,
     perceptual::in_region::AHEAD_SPEC,
+    perceptual::battery::LOW_SPEC,
+    perceptual::battery::AT_DOCK_SPEC,
+    perceptual::battery::DOCK_GOAL_SPEC,
     motor::avoid_static_obstacle::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,
@@ -27,6 +30,7 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     motor::vacuum_dirt::SPEC,
     motor::null_motor::SPEC,
     motor::mop_floor::SPEC,
+    motor::charge::SPEC,
     motor::broadcast::STATE_SPEC,
     motor::broadcast::GOAL_SPEC,
 ];

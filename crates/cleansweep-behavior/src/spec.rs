@@ -19,6 +19,10 @@ pub enum SchemaKind {
     HearTeam,
     InRegion,
     RegionAhead,
+    BatteryLow,
+    AtDock,
+    DockGoal,
+    Charge,
     AvoidStaticObstacle,
     Noise,
     MoveToGoal,
@@ -143,6 +147,8 @@ pub enum Effect {
     Broadcast,
     /// Reads the messages the medium delivered.
     Hears,
+    /// Charges the battery while the robot is at the dock.
+    Charge,
 }
 
 impl SchemaSpec {

@@ -43,6 +43,7 @@ fn sensors(r: &Room) -> Sensors<'_> {
         inbox: &[],
         t: 1,
         map: &r.map,
+        battery: None,
     }
 }
 

@@ -32,6 +32,8 @@ pub struct RunArgs {
     pub record_vectors: bool,
     /// A world from a world file (None: the paper's room from the seed).
     pub world: Option<PyWorld>,
+    /// Time units of running on a full charge (None: no battery).
+    pub battery: Option<f64>,
 }
 
 impl RunArgs {
@@ -81,6 +83,7 @@ impl RunArgs {
                 cfg.start_headings = given.iter().take(self.agents).map(|s| s.heading).collect();
             }
         }
+        cfg.battery = self.battery;
         cfg.record_trace = self.record_trace;
         cfg.record_goals = self.record_goals;
         cfg.record_vectors = self.record_vectors;

@@ -202,6 +202,7 @@ pub fn world_from_json(src: &str, path: &str) -> (Option<PyWorld>, String, Strin
                 polygons: world.polygons().to_vec(),
                 regions: world.regions().to_vec(),
                 starts: Vec::new(),
+                dock: world.dock(),
                 generate: None,
             };
             (Some(PyWorld { file, world }), "[]".into(), String::new())

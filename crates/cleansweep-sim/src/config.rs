@@ -108,6 +108,9 @@ pub struct RunConfig {
     pub record_goals: bool,
     /// Record every motor schema's output vector per agent per tick (for the viewer's arrows).
     pub record_vectors: bool,
+    /// Time units of running on a full charge (`--battery T`; none: no battery). Running costs one unit of
+    /// charge per time unit, 1.5 with the vacuum on; charging at the dock adds 2% of a full charge per time unit.
+    pub battery: Option<f64>,
     pub agents: usize,
     pub seed: u64,
     pub max_steps: u64,
@@ -160,6 +163,7 @@ impl RunConfig {
             comm: CommSpec::default(),
             record_goals: false,
             record_vectors: false,
+            battery: None,
             agents: 1,
             seed,
             max_steps: 100_000,
@@ -168,6 +172,13 @@ impl RunConfig {
     }
 
     pub fn check(&self) -> Result<(), ConfigError> {
+        if let Some(b) = self.battery {
+            if !(b.is_finite() && (1.0..=1e9).contains(&b)) {
+                return Err(ConfigError::Comm(format!(
+                    "--battery must be a number of time units in 1..=1e9, got {b}"
+                )));
+            }
+        }
         if self.agents == 0 {
             return Err(ConfigError::NoAgents(0));
         }

@@ -89,6 +89,15 @@ impl Impacts {
     }
 }
 
+/// `summary.json`'s `battery` (WORLDS.md's household): the charging sessions started at the dock, the
+/// agent-time units spent charging, and whether a robot ran out (and stopped where it was).
+#[derive(Clone, Debug, Default, Serialize, PartialEq)]
+pub struct BatteryStats {
+    pub charges: u64,
+    pub time_charging: u64,
+    pub ran_out: bool,
+}
+
 /// What happened in one region: agent-time units with a robot's centre in it, the collisions and the
 /// impact energy there.
 #[derive(Clone, Debug, Default)]
@@ -127,6 +136,9 @@ pub struct Summary {
     /// time all of them were clean, the agent-time units with a robot's centre in it, the collisions there.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub regions: Option<serde_json::Map<String, serde_json::Value>>,
+    /// Only with a battery (`--battery T`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub battery: Option<BatteryStats>,
     /// Extra, only for teams that talk: the medium's message counts.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub messages: Option<crate::medium::MessageStats>,
@@ -216,6 +228,7 @@ impl Summary {
                 .collect(),
             impacts: Impacts::default(),
             mopped_coverage: None,
+            battery: None,
             regions: None,
             messages: None,
         }

@@ -12,7 +12,7 @@
 
 use crate::config::{ConfigError, RunConfig};
 use crate::medium::Medium;
-use crate::metrics::{AgentTally, Impacts, RegionTally, Summary};
+use crate::metrics::{AgentTally, BatteryStats, Impacts, RegionTally, Summary};
 use crate::placement::place_agents;
 use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
@@ -154,6 +154,8 @@ pub struct Sim<'r> {
     impacts: Impacts,
     /// The known map the deliberative schemas plan over, shared by the team.
     known_map: KnownMap,
+    /// The agents' batteries, with a battery.
+    power: Option<Power>,
     progress: Progress,
     t: u64,
     telemetry: Telemetries,
@@ -266,6 +268,7 @@ impl<'r> Sim<'r> {
             region_tally: vec![RegionTally::default(); world.regions().len()],
             impacts: Impacts::default(),
             known_map: KnownMap::default(),
+            power: cfg.battery.map(|full| Power::new(full, n)),
             telemetry: Telemetries {
                 last_goal: vec![Vec::new(); n],
                 ..Default::default()
@@ -299,7 +302,12 @@ impl<'r> Sim<'r> {
 
     /// Whether the run is over: the room is clean or `max_steps` time units have passed.
     pub fn done(&self) -> bool {
-        self.progress.time_to_clean().is_some() || self.t >= self.cfg.max_steps
+        self.progress.time_to_clean().is_some()
+            || self.t >= self.cfg.max_steps
+            || self
+                .power
+                .as_ref()
+                .is_some_and(|p| p.ran_out.iter().all(|&r| r))
     }
 
     /// Advance one time unit; returns whether the run goes on.
@@ -406,6 +414,7 @@ impl<'r> Sim<'r> {
                 inbox: self.medium.inbox(a),
                 t: self.t,
                 map: &self.known_map,
+                battery: self.power.as_ref().map(|p| p.share(a)),
             };
             self.agents.actions[a] = self.team.controllers[a].decide(&s);
             self.agents.state[a] = self.team.state(a);
@@ -443,6 +452,10 @@ impl<'r> Sim<'r> {
     fn actuate_and_move(&mut self) {
         let ag = &mut self.agents;
         for a in 0..ag.pos.len() {
+            // a robot whose battery ran out stays where it is, vacuum off
+            if self.power.as_ref().is_some_and(|p| p.ran_out[a]) {
+                ag.actions[a] = Action::NONE;
+            }
             let act = &ag.actions[a];
             let v = act.v.clip(self.world.max_speed());
             let moved = motion::advance_skipping(&self.world, &ag.pos, a, ag.pos[a], v);
@@ -454,6 +467,9 @@ impl<'r> Sim<'r> {
             ag.pos[a] = moved.end;
             ag.vacuum[a] = act.vacuum;
             self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
+            if let Some(p) = &mut self.power {
+                p.spend(a, act, ag.pos[a], self.world.dock());
+            }
             if let Some(i) = &moved.impact {
                 self.impacts.add(i);
             }
@@ -590,6 +606,7 @@ impl<'r> Sim<'r> {
             summary.messages = Some(self.medium.stats());
         }
         summary.impacts = self.impacts.clone();
+        summary.battery = self.power.as_ref().map(|p| p.stats.clone());
         if !self.world.regions().is_empty() {
             summary.regions = Some(self.region_summary());
         }
@@ -637,5 +654,57 @@ impl Observation<'_> {
         } else {
             self.clean_cells as f64 / self.cleanable_cells as f64
         }
+    }
+}
+
+/// The agents' batteries (`--battery T`): a full charge is `full` time units of running.
+struct Power {
+    full: f64,
+    charge: Vec<f64>,
+    ran_out: Vec<bool>,
+    charging: Vec<bool>,
+    stats: BatteryStats,
+}
+
+/// How far from the dock's point a robot charges.
+pub const DOCK_REACH: f64 = 0.6;
+
+impl Power {
+    fn new(full: f64, agents: usize) -> Power {
+        Power {
+            full,
+            charge: vec![full; agents],
+            ran_out: vec![false; agents],
+            charging: vec![false; agents],
+            stats: BatteryStats::default(),
+        }
+    }
+
+    fn share(&self, a: usize) -> f64 {
+        self.charge[a] / self.full
+    }
+
+    /// One time unit of agent `a`: charging at the dock adds 2% of a full charge; otherwise running costs
+    /// one unit of charge, 1.5 with the vacuum on. A battery that empties stops its robot for good.
+    fn spend(&mut self, a: usize, act: &Action, at: Vec2, dock: Option<Vec2>) {
+        if self.ran_out[a] {
+            return;
+        }
+        let docked = act.charge && dock.is_some_and(|d| (d - at).norm() <= DOCK_REACH);
+        if docked {
+            if !self.charging[a] {
+                self.stats.charges += 1;
+            }
+            self.charge[a] = (self.charge[a] + 0.02 * self.full).min(self.full);
+            self.stats.time_charging += 1;
+        } else {
+            self.charge[a] -= if act.vacuum { 1.5 } else { 1.0 };
+            if self.charge[a] <= 0.0 {
+                self.charge[a] = 0.0;
+                self.ran_out[a] = true;
+                self.stats.ran_out = true;
+            }
+        }
+        self.charging[a] = docked;
     }
 }

@@ -61,6 +61,8 @@ pub struct WorldFile {
     pub polygons: Vec<Polygon>,
     pub regions: Vec<Region>,
     pub starts: Vec<Start>,
+    /// `[dock]`: where a robot recharges.
+    pub dock: Option<Vec2>,
     /// `[generate]`: circles drawn from each run's seed like the paper's room, added where they fit.
     pub generate: Option<RoomSpec>,
 }
@@ -88,6 +90,7 @@ impl WorldFile {
             polygons,
             regions,
             starts: Vec::new(),
+            dock: None,
             generate: None,
         }
     }
@@ -122,7 +125,8 @@ impl WorldFile {
         .and_then(|w| {
             w.with_circle_info(self.circle_info.clone())?
                 .with_regions(self.regions.clone())
-                .with_units(self.metres_per_unit, self.seconds_per_time_unit)
+                .with_units(self.metres_per_unit, self.seconds_per_time_unit)?
+                .with_dock(self.dock)
         })
     }
 }
@@ -139,6 +143,7 @@ const TOP: &[&str] = &[
     "region",
     "start",
     "generate",
+    "dock",
 ];
 
 struct Reader {
@@ -683,7 +688,40 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         ok.then_some(spec)
     });
 
+    let dock = top.get("dock").and_then(|item| {
+        let what = "[dock]";
+        let Some(t) = item.as_table() else {
+            r.err(
+                "W003",
+                item.span(),
+                "`dock` must be a table: [dock] with x and y".into(),
+                None,
+            );
+            return None;
+        };
+        r.unknown_keys(t, &["x", "y"], what);
+        let x = r.required_number(t, "x", what, t.span());
+        let y = r.required_number(t, "y", what, t.span());
+        match (x, y) {
+            (Some((x, span)), Some((y, _))) => {
+                if sized && !room(&[x, y]) {
+                    r.err(
+                        "W005",
+                        span,
+                        format!("the dock at ({x}, {y}) is outside the room"),
+                        None,
+                    );
+                    None
+                } else {
+                    Some((Vec2::new(x, y), span))
+                }
+            }
+            _ => None,
+        }
+    });
+
     let file = WorldFile {
+        dock: dock.as_ref().map(|d| d.0),
         generate,
         name,
         width,
@@ -699,7 +737,12 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
     };
     // the geometry as a whole: a world that builds, starts where a robot fits
     if r.errors.is_empty() {
-        match file.world() {
+        // the dock is checked apart below, where its span is known
+        let without_dock = WorldFile {
+            dock: None,
+            ..file.clone()
+        };
+        match without_dock.world() {
             Err(e) => r.err("W005", Some(0..0), e.to_string(), None),
             Ok(w) => {
                 if let Some(spec) = &file.generate {
@@ -711,6 +754,11 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
                             format!("[generate]: {e} around the fixed solids"),
                             Some("lower `coverage`, or make room".into()),
                         );
+                    }
+                }
+                if let Some((at, span)) = &dock {
+                    if !w.robot_fits(*at, 0.0) {
+                        r.err("W005", span.clone(), format!("the dock at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", at.x, at.y, w.robot_radius()), None);
                     }
                 }
                 for (s, span, what) in &starts {
@@ -805,6 +853,9 @@ pub fn write(f: &WorldFile, comment: &str) -> String {
         if let Some(h) = st.heading {
             let _ = writeln!(out, "heading = {h}");
         }
+    }
+    if let Some(d) = f.dock {
+        let _ = writeln!(out, "\n[dock]\nx = {}\ny = {}", d.x, d.y);
     }
     if let Some(g) = &f.generate {
         let _ = writeln!(

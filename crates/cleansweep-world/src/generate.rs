@@ -207,7 +207,8 @@ pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldErro
             .and_then(|w| {
                 w.with_circle_info(info)?
                     .with_regions(base.regions().to_vec())
-                    .with_units(base.metres_per_unit(), base.seconds_per_time_unit())
+                    .with_units(base.metres_per_unit(), base.seconds_per_time_unit())?
+                    .with_dock(base.dock())
             });
         }
     }

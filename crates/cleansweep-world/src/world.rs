@@ -87,6 +87,8 @@ pub struct World {
     polygons: Vec<Polygon>,
     /// Named areas (not solids); a point's region is the first listed that contains it.
     regions: Vec<Region>,
+    /// Where a robot recharges (WORLDS.md `[dock]`), if anywhere.
+    dock: Option<Vec2>,
     /// How big a unit is and how long a time unit lasts (WORLDS.md; for reports, not for the physics).
     metres_per_unit: f64,
     seconds_per_time_unit: f64,
@@ -133,6 +135,16 @@ pub struct WorldData {
     pub metres_per_unit: f64,
     #[serde(default = "seconds_per_time_unit")]
     pub seconds_per_time_unit: f64,
+    /// Where a robot recharges: `{"x", "y"}`, or null.
+    #[serde(default)]
+    pub dock: Option<Dock>,
+}
+
+/// A dock's place, as world.json writes it.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Dock {
+    pub x: f64,
+    pub y: f64,
 }
 
 /// A household robot vacuum's diameter, in metres (WORLDS.md's default unit).
@@ -194,7 +206,8 @@ impl TryFrom<WorldData> for World {
         World::with_solids(d.width, d.height, circles, d.walls, d.polygons).and_then(|w| {
             w.with_circle_info(info)?
                 .with_regions(d.regions)
-                .with_units(d.metres_per_unit, d.seconds_per_time_unit)
+                .with_units(d.metres_per_unit, d.seconds_per_time_unit)?
+                .with_dock(d.dock.map(|k| Vec2::new(k.x, k.y)))
         })
     }
 }
@@ -228,6 +241,7 @@ impl From<World> for WorldData {
             regions: w.regions,
             metres_per_unit: w.metres_per_unit,
             seconds_per_time_unit: w.seconds_per_time_unit,
+            dock: w.dock.map(|p| Dock { x: p.x, y: p.y }),
         }
     }
 }
@@ -286,6 +300,7 @@ impl World {
             walls,
             polygons,
             regions: Vec::new(),
+            dock: None,
             metres_per_unit: METRES_PER_UNIT,
             seconds_per_time_unit: METRES_PER_UNIT / 0.3,
             edge_start: Vec::new(),
@@ -385,6 +400,26 @@ impl World {
     pub fn is_fragile(&self, c: &Circle) -> bool {
         !self.fragile_circles.is_empty()
             && self.fragile_circles.binary_search(&circle_key(c)).is_ok()
+    }
+
+    /// The same world with a dock at `at` (a robot must fit there), or none.
+    pub fn with_dock(mut self, at: Option<Vec2>) -> Result<World, WorldError> {
+        if let Some(p) = at {
+            if !(p.x.is_finite() && p.y.is_finite() && self.robot_fits(p, 0.0)) {
+                return Err(WorldError::Other(format!(
+                    "the dock at ({}, {}) is where a robot does not fit",
+                    p.x, p.y
+                )));
+            }
+        }
+        self.dock = at;
+        Ok(self)
+    }
+
+    /// Where a robot recharges, if anywhere.
+    #[inline]
+    pub fn dock(&self) -> Option<Vec2> {
+        self.dock
     }
 
     pub fn with_regions(mut self, regions: Vec<Region>) -> World {

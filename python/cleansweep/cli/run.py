@@ -29,6 +29,9 @@ def add_parser(sub) -> None:
     r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
     r.add_argument("--port", type=nonneg_int("--port"), default=0, help="with --live: the port (default: a free one)")
     r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
+    r.add_argument("--battery", type=float, metavar="T", help=(
+        "give the robots batteries of T time units of running (the vacuum on costs 1.5 per time unit, driving 1; "
+        "charging at the world's [dock] adds 2%% of a full charge per time unit); a robot that runs out stops"))
     r.add_argument("--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)")
     r.add_argument("--snapshot", type=nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
@@ -82,7 +85,8 @@ def main(a: argparse.Namespace) -> int:
     starts = parse_starts(a.start)
     if a.live:
         return _run_live(a, out, behavior, params, comm, starts)
-    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors)
+    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors,
+                    battery=a.battery)
     if a.no_save:
         r = Run(_core.run({**args, "record_trace": False}))
     else:
@@ -153,6 +157,10 @@ def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None
     if imp:
         fragile = f", {imp['fragile_count']:,} fragile (energy {imp['fragile_energy']:.1f})" if imp["fragile_count"] else ""
         row("impacts", f"{imp['count']:,}{fragile}", f"top {imp['max_speed'] * scale(world)[0] / scale(world)[1]:.2f} m/s" if imp["count"] else "", "")
+    bat = summary.get("battery")
+    if bat:
+        row("battery", f"{bat['charges']:,} charges, {bat['time_charging']:,} charging" + (", ran out" if bat["ran_out"] else ""),
+            real(bat["time_charging"]) if bat["time_charging"] else "", "")
     for name, reg in (summary.get("regions") or {}).items():
         share = reg["clean_cells"] / reg["cleanable_cells"] if reg["cleanable_cells"] else 1.0
         done = f", clean at {reg['time_to_clean']:,}" if reg["time_to_clean"] is not None else ""
@@ -186,7 +194,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     # SIGINT for us; the live server must still stop when asked)
     signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
-    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm)
+    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, battery=a.battery)
     live = _core.run_live(args)
     srv, url, state = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
     print(f"live: {url} (Ctrl-C to stop)", flush=True)

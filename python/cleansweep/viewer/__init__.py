@@ -57,7 +57,7 @@ def load_vectors(d: Path):
 def view_world(world: dict) -> dict:
     """What the page draws of a world.json: size, solids, regions and scale."""
     return {k: world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons", "regions")} | {
-        k: world[k] for k in ("metres_per_unit", "seconds_per_time_unit") if k in world}
+        k: world[k] for k in ("metres_per_unit", "seconds_per_time_unit", "dock") if k in world}
 
 
 def build_data(run_dir: Path) -> dict:

@@ -3,6 +3,7 @@
 
 pub mod avoid_static_obstacle;
 pub mod broadcast;
+pub mod charge;
 pub mod mop_floor;
 pub mod move_to_goal;
 pub mod noise;
@@ -25,6 +26,8 @@ pub struct Action {
     pub broadcast: bool,
     /// The dirt cell this agent claims in its broadcast (goal communication).
     pub claim: Option<u32>,
+    /// Whether to charge (at the dock; the `charge` state).
+    pub charge: bool,
     /// Whether there is an output at all (for competitive coordination: a priority member without
     /// output lets the next one through).
     pub present: bool,
@@ -37,6 +40,7 @@ impl Action {
         mop: false,
         broadcast: false,
         claim: None,
+        charge: false,
         present: false,
     };
 

@@ -42,6 +42,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         let mut out = PerceptValue::default();
         sense(&s, &mut out);

@@ -311,6 +311,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &map,
+            battery: None,
         };
         let pick = |by_path: f64| {
             let mut st = State::default();
@@ -367,6 +368,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
@@ -396,6 +398,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
@@ -429,6 +432,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         let mut out = PerceptValue::default();
         sense(
@@ -474,6 +478,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
@@ -531,6 +536,7 @@ mod tests {
                     inbox: &[],
                     t: 0,
                     map: &Default::default(),
+                    battery: None,
                 };
                 let mut out = PerceptValue::default();
                 sense(

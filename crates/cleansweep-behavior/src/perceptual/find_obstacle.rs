@@ -130,6 +130,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);

@@ -135,6 +135,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &map,
+            battery: None,
         };
         let dining = KINDS.iter().position(|k| *k == "dining_room").unwrap() as f64;
         let mut out = PerceptValue::default();

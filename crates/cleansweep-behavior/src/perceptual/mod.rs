@@ -1,6 +1,7 @@
 //! Perceptual schemas: feature detectors that turn what the robot senses into percepts.
 //! Each reads only the read-only [`crate::percept::Sensors`] view.
 
+pub mod battery;
 pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;

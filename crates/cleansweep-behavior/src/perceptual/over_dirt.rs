@@ -128,6 +128,7 @@ mod tests {
             inbox: &[],
             t: 0,
             map: &Default::default(),
+            battery: None,
         };
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);

@@ -142,6 +142,7 @@ mod tests {
                 inbox: &[],
                 t,
                 map: &crate::perceptual::known_map::KnownMap::default(),
+                battery: None,
             };
             let goal = PerceptValue {
                 goal: Some(goal_at - p),
