@@ -11,19 +11,10 @@ import argparse
 import numpy as np
 
 import cleansweep
+from cleansweep.reproduce import median_ci as ci
 
 BEHAVIORS = ("fast_everywhere", "careful_everywhere", "household")
 WORLDS = ("flat", "dining_room")
-
-
-def ci(x) -> tuple[float, float, float]:
-    from scipy import stats
-
-    a = np.asarray(x, float)
-    if np.all(a == a[0]):
-        return float(a[0]), float(a[0]), float(a[0])
-    r = stats.bootstrap((a,), np.median, n_resamples=2000, method="percentile", random_state=np.random.default_rng(0))
-    return float(np.median(a)), float(r.confidence_interval.low), float(r.confidence_interval.high)
 
 
 def main() -> None:

@@ -15,23 +15,12 @@ import statistics
 import time
 from pathlib import Path
 
-import numpy as np
-
 import cleansweep
+from cleansweep.reproduce import median_ci as ci
 from cleansweep.units import duration
 
 ROOT = Path(__file__).resolve().parent.parent.parent
 PLANS = sorted((ROOT / "docs/examples/houseexpo").glob("*.json")) + [ROOT / "docs/examples/ros/two_bed_flat.yaml"]
-
-
-def ci(x: list[float]) -> tuple[float, float, float]:
-    from scipy import stats
-
-    a = np.asarray(x, float)
-    if np.all(a == a[0]):
-        return float(a[0]), float(a[0]), float(a[0])
-    r = stats.bootstrap((a,), np.median, n_resamples=2000, method="percentile", random_state=np.random.default_rng(0))
-    return float(np.median(a)), float(r.confidence_interval.low), float(r.confidence_interval.high)
 
 
 def main() -> None:

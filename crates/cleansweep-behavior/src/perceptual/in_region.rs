@@ -17,6 +17,17 @@ pub const KINDS: &[&str] = &[
     "office",
 ];
 
+/// The `kind` parameter both schemas take (dining_room by default).
+const KIND: ParamSpec = ParamSpec {
+    name: "kind",
+    kind: ParamKind::Choice(KINDS),
+    default: 1.0,
+    min: 0.0,
+    max: 6.0,
+    unit: "",
+    doc: "the region kind",
+};
+
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "in_region",
     paper_name: "in-region (operating state sensing)",
@@ -24,15 +35,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     class: SchemaClass::Perceptual,
     doc: "True when the robot's centre is in a region of the given kind (the first region listed that contains it, as WORLDS.md says).",
     source: "paper section on operating states (hallway: fast; dining room: slow and deliberate)",
-    params: &[ParamSpec {
-        name: "kind",
-        kind: ParamKind::Choice(KINDS),
-        default: 1.0,
-        min: 0.0,
-        max: 6.0,
-        unit: "",
-        doc: "the region kind",
-    }],
+    params: &[KIND],
     inputs: &[] as &[InputSpec],
     output: Some(PerceptType::Flag),
     effects: &[],
@@ -46,15 +49,7 @@ pub const AHEAD_SPEC: SchemaSpec = SchemaSpec {
     doc: "True when a region of the given kind contains the robot's centre or a point within `ahead` units along its heading (points every half unit): a robot can slow before it goes through the door.",
     source: "paper section on operating states; beyond the paper (anticipation)",
     params: &[
-        ParamSpec {
-            name: "kind",
-            kind: ParamKind::Choice(KINDS),
-            default: 1.0,
-            min: 0.0,
-            max: 6.0,
-            unit: "",
-            doc: "the region kind",
-        },
+        KIND,
         ParamSpec {
             name: "ahead",
             kind: ParamKind::Real,
