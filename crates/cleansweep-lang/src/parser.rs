@@ -367,14 +367,7 @@ impl<'a> Parser<'a> {
                     }
                     inputs.push(self.expr()?);
                 }
-                if self.at(&Tok::Comma) {
-                    self.bump();
-                } else if !self.at(&Tok::RParen) {
-                    if self.unclosed(&open, ")") {
-                        return Err(());
-                    }
-                    return self.expected("`,` or `)`", None).map(|_| ());
-                }
+                self.after_list_item(&open)?;
             }
             Ok(())
         })();
@@ -479,6 +472,19 @@ impl<'a> Parser<'a> {
         })
     }
 
+    /// After an item of a parenthesised list opened at `open`: a comma, or the closing `)` ahead.
+    fn after_list_item(&mut self, open: &Span) -> PResult<()> {
+        if self.at(&Tok::Comma) {
+            self.bump();
+        } else if !self.at(&Tok::RParen) {
+            if self.unclosed(open, ")") {
+                return Err(());
+            }
+            self.expected("`,` or `)`", None)?;
+        }
+        Ok(())
+    }
+
     /// An operator's options: `(key: value, ...)` right after `@op`.
     fn options(&mut self) -> PResult<Vec<Param>> {
         let open = self.bump().span; // (
@@ -502,14 +508,7 @@ impl<'a> Parser<'a> {
                 )?;
                 let value = self.value()?;
                 params.push(Param { key, value });
-                if self.at(&Tok::Comma) {
-                    self.bump();
-                } else if !self.at(&Tok::RParen) {
-                    if self.unclosed(&open, ")") {
-                        return Err(());
-                    }
-                    return self.expected("`,` or `)`", None).map(|_| ());
-                }
+                self.after_list_item(&open)?;
             }
             Ok(())
         })();
