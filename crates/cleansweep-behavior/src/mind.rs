@@ -128,6 +128,9 @@ impl Mind {
             SchemaKind::FindObstacle => {
                 perceptual::find_obstacle::sense(params, s, &mut self.percepts[id])
             }
+            SchemaKind::FindPeople => {
+                perceptual::find_people::sense(params, s, &mut self.percepts[id])
+            }
             SchemaKind::OverDirt => perceptual::over_dirt::sense(params, s, &mut self.percepts[id]),
             SchemaKind::DetectCurrentHeading => {
                 perceptual::detect_current_heading::sense(s, &mut self.percepts[id])
@@ -235,6 +238,8 @@ impl Mind {
         let p = |k: usize| &self.percepts[inputs[k]];
         let out = match kind {
             SchemaKind::AvoidStaticObstacle => motor::avoid_static_obstacle::act(params, p(0)),
+            SchemaKind::AvoidPeople => motor::avoid_people::act(params, p(0)),
+            SchemaKind::Wait => motor::wait::act(params, p(0)),
             SchemaKind::MoveToGoal => motor::move_to_goal::act(params, p(0)),
             SchemaKind::Probe => {
                 motor::probe::act(params, p(0), inputs.get(1).map(|&i| &self.percepts[i]))

@@ -138,6 +138,8 @@ pub struct Sensors<'a> {
     pub t: u64,
     /// The battery's charge as a share of a full one (`None`: the run has no battery).
     pub battery: Option<f64>,
+    /// The household's people, pets and present clutter (WORLDS.md "Actors"; empty in the paper's room).
+    pub discs: &'a [cleansweep_world::actors::Disc],
     /// The run's known map (nav grids for the planner and for detect-dirt's search by path), shared by
     /// the team and built on first use.
     pub map: &'a crate::perceptual::known_map::KnownMap,

@@ -12,6 +12,7 @@ pub use crate::spec::*;
 /// Every schema, perceptual first.
 pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::find_obstacle::SPEC,
+    perceptual::find_people::SPEC,
     perceptual::detect_dirt::SPEC,
     perceptual::over_dirt::SPEC,
     perceptual::detect_current_heading::SPEC,
@@ -24,6 +25,8 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::battery::AT_DOCK_SPEC,
     perceptual::battery::DOCK_GOAL_SPEC,
     motor::avoid_static_obstacle::SPEC,
+    motor::avoid_people::SPEC,
+    motor::wait::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,
     motor::probe::SPEC,

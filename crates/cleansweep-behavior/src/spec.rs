@@ -11,6 +11,7 @@ use serde::Serialize;
 #[serde(rename_all = "snake_case")]
 pub enum SchemaKind {
     FindObstacle,
+    FindPeople,
     DetectDirt,
     PlanPath,
     OverDirt,
@@ -24,6 +25,8 @@ pub enum SchemaKind {
     DockGoal,
     Charge,
     AvoidStaticObstacle,
+    AvoidPeople,
+    Wait,
     Noise,
     MoveToGoal,
     Probe,

@@ -44,6 +44,7 @@ fn sensors(r: &Room) -> Sensors<'_> {
         t: 1,
         map: &r.map,
         battery: None,
+        discs: &[],
     }
 }
 

@@ -204,6 +204,7 @@ pub fn world_from_json(src: &str, path: &str) -> (Option<PyWorld>, String, Strin
                 starts: Vec::new(),
                 dock: world.dock(),
                 generate: None,
+                cast: world.cast().clone(),
             };
             (Some(PyWorld { file, world }), "[]".into(), String::new())
         }

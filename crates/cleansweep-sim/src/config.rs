@@ -149,6 +149,8 @@ pub enum ConfigError {
     Team(String),
     #[error("the vacuuming task: {0}")]
     Task(String),
+    #[error("the household: {0}")]
+    Actors(String),
 }
 
 impl RunConfig {

@@ -7,6 +7,7 @@
 //!   list of its phases: deliver messages, sense and decide (each agent's [`cleansweep_behavior::Controller`]),
 //!   actuate and move with contact, clean, send, record.
 //! - [`engine`]: a whole run ([`run()`]) as a loop over a [`Sim`]; [`run`](mod@run): the finished [`Run`].
+//! - [`actors`]: the household's people and pets (the social force) and clutter, during a run.
 //! - [`medium`]: the message medium (in-flight queue, delivery with range, delay and loss, counts).
 //! - [`placement`]: start positions and headings; [`progress`]: clean counts, milestones, time to clean.
 //! - [`recorder`]: the sinks a run writes to as it goes (trace in memory or streamed as CSV, goals,
@@ -16,8 +17,10 @@
 //! - [`batch`]: many runs at once on all cores, each still a function of its own seed.
 //!
 //! Seeding: the world generator draws from ChaCha8 stream 0 of the run's seed, start positions from
-//! stream [`engine::PLACEMENT_STREAM`], and agent `i`'s schemas from stream `i + 1`. Nothing else draws.
+//! stream [`engine::PLACEMENT_STREAM`], agent `i`'s schemas from stream `i + 1`, the medium from its stream, people
+//! and pets from [`actors::ACTOR_STREAM`] and clutter from [`actors::CLUTTER_STREAM`]. Nothing else draws.
 
+pub mod actors;
 pub mod batch;
 pub mod config;
 pub mod engine;

@@ -136,6 +136,13 @@ pub struct Summary {
     /// time all of them were clean, the agent-time units with a robot's centre in it, the collisions there.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub regions: Option<serde_json::Map<String, serde_json::Value>>,
+    /// Only in a world with people or pets (WORLDS.md `actors`): contacts, least clearance, time in
+    /// intimate and personal space.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub actors: Option<crate::actors::safety::ActorSafety>,
+    /// Only in a world with clutter: cleanable cells under clutter at the end.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub occluded_at_end: Option<u64>,
     /// Only with a battery (`--battery T`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub battery: Option<BatteryStats>,
@@ -229,6 +236,8 @@ impl Summary {
             impacts: Impacts::default(),
             mopped_coverage: None,
             battery: None,
+            actors: None,
+            occluded_at_end: None,
             regions: None,
             messages: None,
         }

@@ -20,6 +20,10 @@ struct WorldJson<'a> {
     states: &'a [String],
     /// Extra: the run's seed (the paper's room is generated from it).
     seed: u64,
+    /// WORLDS.md: the people and pets (indexed by actors.csv's `actor`), and the clutter with the times
+    /// each piece appeared and was taken away.
+    actors: &'a [crate::actors::ActorInfo],
+    clutter: &'a [crate::actors::ClutterRecord],
 }
 
 /// `world.json` as a string.
@@ -30,6 +34,8 @@ pub fn world_json(run: &Run) -> String {
         cleanable: run.cleanable.rows(),
         states: &run.state_names,
         seed: run.seed,
+        actors: &run.household.actors,
+        clutter: &run.household.clutter,
     };
     serde_json::to_string_pretty(&doc).expect("world.json always serialises")
 }
@@ -53,6 +59,19 @@ pub fn cleaning_json(run: &Run) -> String {
         })
         .collect();
     serde_json::json!({ "clean_counts": run.clean_counts, "clean_time": times }).to_string()
+}
+
+/// Write `actors.csv` (WORLDS.md): `t,actor,x,y`, one row per actor per time unit from `t = 0`.
+pub fn write_actors<W: Write>(run: &Run, out: W) -> io::Result<()> {
+    let mut out = BufWriter::with_capacity(1 << 16, out);
+    writeln!(out, "t,actor,x,y")?;
+    let n = run.household.actors.len();
+    if n > 0 {
+        for (k, p) in run.household.track.iter().enumerate() {
+            writeln!(out, "{},{},{},{}", k / n, k % n, p.x, p.y)?;
+        }
+    }
+    out.flush()
 }
 
 /// Write `trace.csv` to `out` from a trace kept in memory (the same bytes as a [`crate::CsvTrace`]
@@ -90,8 +109,8 @@ pub enum RunToDirError {
     Io(#[from] io::Error),
 }
 
-/// Write the record files (`world.json`, `trace.csv`, `summary.json`, `cleaning.json`, and
-/// `vectors.csv` when vectors were recorded) into `dir`.
+/// Write the record files (`world.json`, `trace.csv`, `summary.json`, `cleaning.json`, `actors.csv`
+/// in a world with people or pets, and `vectors.csv` when vectors were recorded) into `dir`.
 pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
     write_trace(run, fs::File::create(dir.join("trace.csv"))?)?;
     write_dir_but_trace(run, dir)
@@ -102,6 +121,9 @@ pub fn write_dir_but_trace(run: &Run, dir: &Path) -> io::Result<()> {
     fs::write(dir.join("world.json"), world_json(run) + "\n")?;
     fs::write(dir.join("summary.json"), run.summary.to_json() + "\n")?;
     fs::write(dir.join("cleaning.json"), cleaning_json(run) + "\n")?;
+    if !run.household.actors.is_empty() {
+        write_actors(run, fs::File::create(dir.join("actors.csv"))?)?;
+    }
     if !run.vector_labels.is_empty() {
         let mut out = BufWriter::new(fs::File::create(dir.join("vectors.csv"))?);
         writeln!(out, "t,agent,schema,vx,vy")?;

@@ -41,4 +41,16 @@ pub struct Run {
     /// command (label `sum`, clipped to the maximum speed); labels index `vector_labels`.
     pub vectors: Vec<(u32, u32, u16, f64, f64)>,
     pub vector_labels: Vec<String>,
+    /// The household's people, pets and clutter as recorded (empty without a cast).
+    pub household: HouseholdRecord,
+}
+
+/// What a run records of its people, pets and clutter (WORLDS.md): world.json's `actors` and `clutter`,
+/// and `actors.csv`.
+#[derive(Clone, Debug, Default)]
+pub struct HouseholdRecord {
+    pub actors: Vec<crate::actors::ActorInfo>,
+    pub clutter: Vec<crate::actors::ClutterRecord>,
+    /// The actors' places at every time unit from 0, time-major (`actors.len()` per time unit).
+    pub track: Vec<Vec2>,
 }

@@ -3,12 +3,14 @@
 //! One tick is the list of its phases, in this order (ARCHITECTURE.md, "One tick"):
 //!
 //! 1. [`Sim::deliver_messages`]: the medium delivers what is due, before anyone senses;
-//! 2. [`Sim::sense_and_decide`]: every controller senses the same snapshot and decides;
-//! 3. [`Sim::actuate_and_move`]: agent by agent, the command is clipped to the maximum speed and the
-//!    motion integrated with contact against the others' current positions;
-//! 4. [`Sim::clean`]: the swept swaths are vacuumed, then mopped;
-//! 5. [`Sim::send`]: what each agent broadcast goes on the medium, from where it is now;
-//! 6. [`Sim::record`]: the recorders get the frame; the progress (coverage, milestones) is updated.
+//! 2. [`Sim::clutter_comes_and_goes`]: in a household, toys and shoes due now appear, others are taken away;
+//! 3. [`Sim::sense_and_decide`]: every controller senses the same snapshot and decides;
+//! 4. [`Sim::actuate_and_move`]: agent by agent, the command is clipped to the maximum speed and the
+//!    motion integrated with contact against the others' current positions (and people, pets, clutter);
+//! 5. [`Sim::people_and_pets_move`]: in sub-steps, against the robots' new positions;
+//! 6. [`Sim::clean`]: the swept swaths are vacuumed, then mopped;
+//! 7. [`Sim::send`]: what each agent broadcast goes on the medium, from where it is now;
+//! 8. [`Sim::record`]: the recorders get the frame; the progress (coverage, milestones) is updated.
 
 use crate::config::{ConfigError, RunConfig};
 use crate::medium::Medium;
@@ -16,7 +18,8 @@ use crate::metrics::{AgentTally, BatteryStats, Impacts, RegionTally, Summary};
 use crate::placement::place_agents;
 use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
-use crate::run::Run;
+use crate::actors::Household;
+use crate::run::{HouseholdRecord, Run};
 use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::perceptual::known_map::KnownMap;
 use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
@@ -156,6 +159,8 @@ pub struct Sim<'r> {
     known_map: KnownMap,
     /// The agents' batteries, with a battery.
     power: Option<Power>,
+    /// The people, pets and clutter, in a world with a cast.
+    household: Option<Household>,
     progress: Progress,
     t: u64,
     telemetry: Telemetries,
@@ -243,7 +248,8 @@ impl<'r> Sim<'r> {
         } else {
             Cleanable::compute(&world, &starts)
         };
-        let dirt = DirtGrid::new(&cleanable);
+        let mut dirt = DirtGrid::new(&cleanable);
+        let household = Household::new(&world, &mut dirt, &starts, cfg.seed)?;
         if cfg.record_vectors {
             for c in &mut controllers {
                 c.record_vectors();
@@ -259,7 +265,11 @@ impl<'r> Sim<'r> {
             actions: vec![Action::NONE; n],
             vacuum: vec![false; n],
         };
-        let progress = Progress::new(dirt.cleanable_cells(), dirt.clean_cells());
+        let progress = Progress::new(
+            dirt.cleanable_cells(),
+            dirt.clean_cells(),
+            dirt.occluded_cells(),
+        );
         Ok(Sim {
             medium: Medium::new(&cfg.comm, cfg.seed, n),
             tallies: (0..n)
@@ -269,6 +279,7 @@ impl<'r> Sim<'r> {
             impacts: Impacts::default(),
             known_map: KnownMap::default(),
             power: cfg.battery.map(|full| Power::new(full, n)),
+            household,
             telemetry: Telemetries {
                 last_goal: vec![Vec::new(); n],
                 ..Default::default()
@@ -319,8 +330,10 @@ impl<'r> Sim<'r> {
         self.t += 1;
         self.dirt.now = self.t as u32;
         self.deliver_messages();
+        self.clutter_comes_and_goes();
         self.sense_and_decide();
         self.actuate_and_move();
+        self.people_and_pets_move();
         self.clean();
         self.send();
         self.record();
@@ -399,10 +412,19 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// Phase 2: every controller senses the same snapshot and decides.
+    /// Phase 2: in a household, the clutter due now appears where it fits and the clutter whose stay is
+    /// over is taken away.
+    fn clutter_comes_and_goes(&mut self) {
+        if let Some(h) = &mut self.household {
+            h.come_and_go(self.t, &self.world, &self.agents.pos, &mut self.dirt);
+        }
+    }
+
+    /// Phase 3: every controller senses the same snapshot and decides.
     fn sense_and_decide(&mut self) {
         let n = self.agents.pos.len();
         let team: &[Vec2] = if n > 1 { &self.agents.pos } else { &[] };
+        let discs = self.household.as_ref().map_or(&[][..], |h| h.discs());
         for a in 0..n {
             let s = Sensors {
                 world: &self.world,
@@ -415,6 +437,7 @@ impl<'r> Sim<'r> {
                 t: self.t,
                 map: &self.known_map,
                 battery: self.power.as_ref().map(|p| p.share(a)),
+                discs,
             };
             self.agents.actions[a] = self.team.controllers[a].decide(&s);
             self.agents.state[a] = self.team.state(a);
@@ -447,10 +470,12 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// Phase 3: agent by agent, clip the command and move with contact against the others' current
-    /// positions; a cut move is a collision, the heading follows any non-zero motion.
+    /// Phase 4: agent by agent, clip the command and move with contact against the others' current
+    /// positions (and the household's people, pets and clutter); a cut move is a collision, the heading
+    /// follows any non-zero motion.
     fn actuate_and_move(&mut self) {
         let ag = &mut self.agents;
+        let discs = self.household.as_ref().map_or(&[][..], |h| h.discs());
         for a in 0..ag.pos.len() {
             // a robot whose battery ran out stays where it is, vacuum off
             if self.power.as_ref().is_some_and(|p| p.ran_out[a]) {
@@ -458,7 +483,7 @@ impl<'r> Sim<'r> {
             }
             let act = &ag.actions[a];
             let v = act.v.clip(self.world.max_speed());
-            let moved = motion::advance_skipping(&self.world, &ag.pos, a, ag.pos[a], v);
+            let moved = motion::advance_among(&self.world, &ag.pos, a, discs, ag.pos[a], v);
             let delta = moved.end - ag.pos[a];
             if delta.norm2() > 1e-18 {
                 ag.heading[a] = delta.unit();
@@ -484,7 +509,16 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// Phase 4: clean the swept swaths, then mop (mopping counts only floor that is already clean).
+    /// Phase 5: in a household, people and pets move (in sub-steps, against the robots' new positions),
+    /// and the robots' clearance to them is measured.
+    fn people_and_pets_move(&mut self) {
+        if let Some(h) = &mut self.household {
+            h.move_actors(self.t, &self.world, &self.agents.pos);
+            h.measure(&self.agents.pos, &self.world);
+        }
+    }
+
+    /// Phase 6: clean the swept swaths, then mop (mopping counts only floor that is already clean).
     fn clean(&mut self) {
         let half = self.world.swath_width() / 2.0;
         let ag = &self.agents;
@@ -503,7 +537,7 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// Phase 5: what each agent broadcast this cycle goes on the medium, from where it is now.
+    /// Phase 7: what each agent broadcast this cycle goes on the medium, from where it is now.
     fn send(&mut self) {
         if !self.team.talking {
             return;
@@ -526,10 +560,11 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// Phase 6: the frame to every recorder; the clean count, milestones and completion.
+    /// Phase 8: the frame to every recorder; the clean count, milestones and completion.
     fn record(&mut self) {
         self.hand_to_recorders(false);
-        self.progress.record(self.t, self.dirt.clean_cells());
+        self.progress
+            .record(self.t, self.dirt.clean_cells(), self.dirt.occluded_cells());
     }
 
     /// Per region: cleanable and clean cells (by the region of each cell's centre), the time all of them
@@ -610,6 +645,18 @@ impl<'r> Sim<'r> {
         if !self.world.regions().is_empty() {
             summary.regions = Some(self.region_summary());
         }
+        let mut household = HouseholdRecord::default();
+        if let Some(h) = self.household.take() {
+            if h.actor_count() > 0 {
+                summary.actors = Some(h.safety.figures.clone());
+            }
+            if h.has_clutter() {
+                summary.occluded_at_end = Some(h.cells_under_clutter() as u64);
+            }
+            household.actors = h.actor_info();
+            household.clutter = h.clutter_records();
+            household.track = h.into_track();
+        }
         let cleaned_at = self.dirt.clean_times().to_vec();
         Run {
             seed: self.cfg.seed,
@@ -628,6 +675,7 @@ impl<'r> Sim<'r> {
             } else {
                 Vec::new()
             },
+            household,
         }
     }
 }

@@ -34,6 +34,11 @@ pub struct DirtGrid {
     pub now: u32,
     /// When set, every cell cleaned is appended here (for live viewing).
     pub cleaned_log: Option<Vec<u32>>,
+    /// Per cell, how many pieces of clutter lie on it (empty until the first does): dirt under clutter is
+    /// out of every search and cannot be cleaned until the piece is taken away.
+    covered: Vec<u8>,
+    /// Dirty cells under clutter now.
+    occluded: usize,
 }
 
 /// The set bits of `word` within `[lo, hi)` (bit positions in 0..64).
@@ -69,6 +74,8 @@ impl DirtGrid {
             clean_time: vec![u32::MAX; nx * ny],
             now: 0,
             cleaned_log: None,
+            covered: Vec::new(),
+            occluded: 0,
         };
         for j in 0..ny {
             for i in 0..nx {
@@ -86,9 +93,54 @@ impl DirtGrid {
         1u64 << ((j % BLOCK) * BLOCK + i % BLOCK)
     }
 
+    /// Whether the cell is dirty and can be seen (not under clutter).
     #[inline]
     pub fn is_dirty(&self, cell: usize) -> bool {
-        self.dirty[cell]
+        self.dirty[cell] && (self.covered.is_empty() || self.covered[cell] == 0)
+    }
+
+    /// A piece of clutter now lies on `cell`: its dirt, if any, leaves the searches until [`Self::uncover`].
+    pub fn cover(&mut self, cell: usize) {
+        if self.covered.is_empty() {
+            self.covered = vec![0; self.nx * self.ny];
+        }
+        self.covered[cell] += 1;
+        if self.covered[cell] == 1 && self.dirty[cell] {
+            self.occluded += 1;
+            self.set_bits(cell, false);
+        }
+    }
+
+    /// A piece of clutter on `cell` is taken away.
+    pub fn uncover(&mut self, cell: usize) {
+        self.covered[cell] -= 1;
+        if self.covered[cell] == 0 && self.dirty[cell] {
+            self.occluded -= 1;
+            self.set_bits(cell, true);
+        }
+    }
+
+    /// Dirty cells under clutter now.
+    pub fn occluded_cells(&self) -> usize {
+        self.occluded
+    }
+
+    /// Dirty cells not under clutter: what the robots' searches can find.
+    pub fn visible_dirty_cells(&self) -> usize {
+        self.cleanable - self.cleaned - self.occluded
+    }
+
+    fn set_bits(&mut self, cell: usize, on: bool) {
+        let (i, j) = (cell % self.nx, cell / self.nx);
+        let b = &mut self.block_bits[(j / BLOCK) * self.bx + i / BLOCK];
+        let r = &mut self.row_bits[j * self.words + i / 64];
+        if on {
+            *b |= Self::bit(i, j);
+            *r |= 1 << (i % 64);
+        } else {
+            *b &= !Self::bit(i, j);
+            *r &= !(1 << (i % 64));
+        }
     }
     /// Cells along x and y.
     #[inline]
@@ -117,8 +169,9 @@ impl DirtGrid {
             self.cleaned as f64 / self.cleanable as f64
         }
     }
+    /// Every cleanable cell clean, or under clutter (WORLDS.md: the run is complete).
     pub fn all_clean(&self) -> bool {
-        self.cleaned == self.cleanable
+        self.cleaned + self.occluded == self.cleanable
     }
 
     /// The dirty bits of word `w` of row `j`, restricted to cells `i0 <= i < i1`.

@@ -209,6 +209,11 @@ pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldErro
                     .with_regions(base.regions().to_vec())
                     .with_units(base.metres_per_unit(), base.seconds_per_time_unit())?
                     .with_dock(base.dock())
+                    .map(|mut w| {
+                        // the base's cast was checked against its walls; generated circles add none
+                        w.set_cast(base.cast().clone());
+                        w
+                    })
             });
         }
     }

@@ -7,10 +7,12 @@
 //! - [`generate`]: the seeded generator of the paper's room (64 x 64, 15% covered by circles, connected).
 //! - [`cleanable`]: which dirt cells a robot can ever clean, and the robot position ("approach point") that cleans each.
 //! - [`dirt`]: the dirt grid, cleaning of the swept swath, and a block index for nearest-dirt queries.
+//! - [`actors`]: the household's people, pets and clutter, as a world file gives them, and the discs they are.
 //! - [`motion`]: moving a disc robot with contact: a move is cut short at the first surface and slides along it.
 //!
 //! Units are the paper's abstract "units"; time advances in whole time units.
 
+pub mod actors;
 pub mod cleanable;
 pub mod dirt;
 pub mod file;

@@ -7,6 +7,7 @@
 //! between surfaces simply stops. Resting positions keep [`CONTACT_GAP`] away from every surface, so the
 //! robot never overlaps anything (the pitfall list of `SCHEMAS.md`: stopping without sliding froze robots).
 
+use crate::actors::{Disc, DiscKind};
 use crate::geometry::{ray_circle_entry, Vec2};
 use crate::shape::Edge;
 use crate::world::World;
@@ -49,9 +50,51 @@ pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
 
 /// [`advance`], where `robots` holds every robot's centre and `me` is this robot's index in it.
 pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp: Vec2) -> Moved {
+    advance_among(world, robots, me, &[], p, disp)
+}
+
+/// [`advance_skipping`] in a household: the people, pets and present clutter (`discs`) stop the robot
+/// too; clutter is a solid (its impacts count), people and pets are not.
+pub fn advance_among(
+    world: &World,
+    robots: &[Vec2],
+    me: usize,
+    discs: &[Disc],
+    p: Vec2,
+    disp: Vec2,
+) -> Moved {
+    let body = Body {
+        radius: world.robot_radius(),
+        robot: me,
+        disc: usize::MAX,
+    };
+    advance_body(world, robots, discs, body, p, disp)
+}
+
+/// Who is moving: a disc of `radius` that is robot `robot` or disc `disc` of the lists (`usize::MAX`:
+/// neither), so that it does not collide with itself.
+#[derive(Clone, Copy, Debug)]
+pub struct Body {
+    pub radius: f64,
+    pub robot: usize,
+    pub disc: usize,
+}
+
+/// Move a disc `body` centred at `p` by `disp`, with contact against the world's solids, the room's walls,
+/// the robots (of the world's robot radius) and the household's discs.
+pub fn advance_body(
+    world: &World,
+    robots: &[Vec2],
+    discs: &[Disc],
+    body: Body,
+    p: Vec2,
+    disp: Vec2,
+) -> Moved {
     let others = robots;
+    let me = body.robot;
+    let rb = body.radius;
     let rr = world.robot_radius();
-    let (lo, hi) = world.centre_box();
+    let (lo, hi) = (Vec2::new(rb, rb), Vec2::new(world.width() - rb, world.height() - rb));
     let mut p = p;
     let mut rem = disp;
     let mut cut = false;
@@ -66,20 +109,20 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
                 first = Some((s, h));
             }
         };
-        let reach = rr + rem.norm();
+        let reach = rb + rem.norm();
         for o in world.near(p, reach) {
             if (o.y - p.y).abs() > o.r + reach {
                 continue;
             }
             let c = o.centre();
-            let big_r = o.r + rr;
+            let big_r = o.r + rb;
             if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
                 consider(s, Hit::Circle(c, big_r, Some(world.is_fragile(o))));
             }
         }
         if !world.edges().is_empty() {
             for e in world.near_edges(p, reach) {
-                if let Some((s, n)) = e.entry(p, rem, rr) {
+                if let Some((s, n)) = e.entry(p, rem, rb) {
                     consider(s, Hit::Edge(*e, n));
                 }
             }
@@ -88,8 +131,22 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
             if k == me || (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
                 continue;
             }
-            if let Some(s) = ray_circle_entry(p, rem, q, 2.0 * rr) {
-                consider(s, Hit::Circle(q, 2.0 * rr, None));
+            if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
+                consider(s, Hit::Circle(q, rb + rr, None));
+            }
+        }
+        for (k, d) in discs.iter().enumerate() {
+            let big_r = d.r + rb;
+            if k == body.disc
+                || (d.c.x - p.x).abs() > rem.norm() + big_r
+                || (d.c.y - p.y).abs() > rem.norm() + big_r
+            {
+                continue;
+            }
+            if let Some(s) = ray_circle_entry(p, rem, d.c, big_r) {
+                // clutter is a solid (never fragile); people and pets are not
+                let solid = (d.kind == DiscKind::Clutter).then_some(false);
+                consider(s, Hit::Circle(d.c, big_r, solid));
             }
         }
         // walls: the centre box
@@ -135,7 +192,7 @@ pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp
                 let q = e.nearest(touch);
                 let off = touch - q;
                 let n = if off.norm2() > 0.0 { off.unit() } else { n0 };
-                p = q + n * (e.half + rr + CONTACT_GAP);
+                p = q + n * (e.half + rb + CONTACT_GAP);
                 (n, Some(e.fragile))
             }
             Hit::Wall(n) => {

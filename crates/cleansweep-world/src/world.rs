@@ -3,6 +3,7 @@
 
 use crate::geometry::Vec2;
 use crate::shape::{Edge, Polygon, Region, Wall};
+use crate::actors::Cast;
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle.
@@ -89,6 +90,8 @@ pub struct World {
     regions: Vec<Region>,
     /// Where a robot recharges (WORLDS.md `[dock]`), if anywhere.
     dock: Option<Vec2>,
+    /// The people, pets and clutter of the household (WORLDS.md "Actors"); empty in the paper's room.
+    cast: Cast,
     /// How big a unit is and how long a time unit lasts (WORLDS.md; for reports, not for the physics).
     metres_per_unit: f64,
     seconds_per_time_unit: f64,
@@ -97,6 +100,9 @@ pub struct World {
     edges: Vec<Edge>,
     edge_start: Vec<u32>,
     edge_local: Vec<u32>,
+    /// The same within [`WIDE_REACH`], built only for worlds with people or pets.
+    wide_start: Vec<u32>,
+    wide_local: Vec<u32>,
     /// Per unit square, the polygons whose bounding box covers it (`poly_start[k]..poly_start[k + 1]`
     /// indexes `poly_local`).
     poly_start: Vec<u32>,
@@ -138,6 +144,10 @@ pub struct WorldData {
     /// Where a robot recharges: `{"x", "y"}`, or null.
     #[serde(default)]
     pub dock: Option<Dock>,
+    /// Extra: the people, pets and clutter as the world file gave them (what `--world run/world.json`
+    /// runs again); the run's own record of them is world.json's `actors` and `clutter`.
+    #[serde(default, skip_serializing_if = "Cast::is_empty")]
+    pub cast: Cast,
 }
 
 /// A dock's place, as world.json writes it.
@@ -207,7 +217,8 @@ impl TryFrom<WorldData> for World {
             w.with_circle_info(info)?
                 .with_regions(d.regions)
                 .with_units(d.metres_per_unit, d.seconds_per_time_unit)?
-                .with_dock(d.dock.map(|k| Vec2::new(k.x, k.y)))
+                .with_dock(d.dock.map(|k| Vec2::new(k.x, k.y)))?
+                .with_cast(d.cast)
         })
     }
 }
@@ -242,6 +253,7 @@ impl From<World> for WorldData {
             metres_per_unit: w.metres_per_unit,
             seconds_per_time_unit: w.seconds_per_time_unit,
             dock: w.dock.map(|p| Dock { x: p.x, y: p.y }),
+            cast: w.cast,
         }
     }
 }
@@ -253,6 +265,8 @@ pub const LOCAL_REACH: f64 = 2.5;
 /// and a move of at most 1, which rounding may make a hair longer) and find-obstacle (range 1) need. Shorter than [`LOCAL_REACH`] because an edge
 /// test costs more than a circle test and a polygon has many edges.
 pub const EDGE_REACH: f64 = 1.6;
+/// The reach of the wider lists for people and pets: a person's radius and a sub-step of two units.
+pub const WIDE_REACH: f64 = 2.8;
 
 /// The spacing of the points whose squares [`World::sweep_clear`] looks at (at most
 /// `2 * (EDGE_REACH - robot_radius)`).
@@ -301,10 +315,13 @@ impl World {
             polygons,
             regions: Vec::new(),
             dock: None,
+            cast: Cast::default(),
             metres_per_unit: METRES_PER_UNIT,
             seconds_per_time_unit: METRES_PER_UNIT / 0.3,
             edge_start: Vec::new(),
             edge_local: Vec::new(),
+            wide_start: Vec::new(),
+            wide_local: Vec::new(),
             poly_start: Vec::new(),
             poly_local: Vec::new(),
         };
@@ -422,6 +439,20 @@ impl World {
         self.dock
     }
 
+    /// The household's people, pets and clutter (empty in the paper's room).
+    #[inline]
+    pub fn cast(&self) -> &Cast {
+        &self.cast
+    }
+
+    pub(crate) fn set_cast(&mut self, cast: Cast) {
+        let moving = cast.actor_count() > 0;
+        self.cast = cast;
+        if moving {
+            self.build_wide_edge_index();
+        }
+    }
+
     pub fn with_regions(mut self, regions: Vec<Region>) -> World {
         self.regions = regions;
         self
@@ -482,19 +513,20 @@ impl World {
     /// The edges whose surface may lie within `reach` of `p`: the short list of `p`'s unit square
     /// for `reach <= EDGE_REACH`, else every edge whose box comes that near.
     pub fn near_edges(&self, p: Vec2, reach: f64) -> impl Iterator<Item = &Edge> + '_ {
-        let local = reach <= EDGE_REACH
-            && p.x >= 0.0
-            && p.y >= 0.0
-            && p.x < self.width
-            && p.y < self.height
-            && !self.edge_start.is_empty();
+        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
+        let (start, lists) = if reach <= EDGE_REACH {
+            (&self.edge_start, &self.edge_local)
+        } else {
+            (&self.wide_start, &self.wide_local)
+        };
+        let local = inside && reach <= WIDE_REACH && !start.is_empty();
         let (a, b) = if local {
             let k = (p.y as usize) * (self.width as usize) + p.x as usize;
-            (self.edge_start[k] as usize, self.edge_start[k + 1] as usize)
+            (start[k] as usize, start[k + 1] as usize)
         } else {
             (0, 0)
         };
-        let listed = self.edge_local[a..b]
+        let listed = lists[a..b]
             .iter()
             .map(|&i| &self.edges[i as usize]);
         let all = self.edges.iter().filter(move |e| {
@@ -672,10 +704,15 @@ impl World {
     }
 
     fn build_edge_index(&mut self) {
+        (self.edge_start, self.edge_local) = self.edge_lists(EDGE_REACH);
+    }
+
+    /// Per unit square, the edges within `reach` of it, as compressed rows (`start`, `local`).
+    fn edge_lists(&self, reach: f64) -> (Vec<u32>, Vec<u32>) {
         let (nx, ny) = self.cells();
         let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
         for (k, e) in self.edges.iter().enumerate() {
-            let g = e.half + EDGE_REACH;
+            let g = e.half + reach;
             let i0 = ((e.a.x.min(e.b.x) - g).floor().max(0.0) as usize).min(nx);
             let i1 = ((e.a.x.max(e.b.x) + g).ceil().max(0.0) as usize).min(nx);
             let j0 = ((e.a.y.min(e.b.y) - g).floor().max(0.0) as usize).min(ny);
@@ -691,13 +728,22 @@ impl World {
                 }
             }
         }
-        self.edge_start = Vec::with_capacity(nx * ny + 1);
-        self.edge_local.clear();
+        let mut start = Vec::with_capacity(nx * ny + 1);
+        let mut local = Vec::new();
         for l in &lists {
-            self.edge_start.push(self.edge_local.len() as u32);
-            self.edge_local.extend_from_slice(l);
+            start.push(local.len() as u32);
+            local.extend_from_slice(l);
         }
-        self.edge_start.push(self.edge_local.len() as u32);
+        start.push(local.len() as u32);
+        (start, local)
+    }
+
+    /// Build the wider per-square edge lists that people and pets use (they move farther per sub-step
+    /// than a robot per time unit: see [`WIDE_REACH`]). Only worlds with actors pay for them.
+    pub(crate) fn build_wide_edge_index(&mut self) {
+        if !self.edges.is_empty() {
+            (self.wide_start, self.wide_local) = self.edge_lists(WIDE_REACH);
+        }
     }
 
     fn validate(&self) -> Result<(), WorldError> {
@@ -838,17 +884,22 @@ impl World {
 
     /// Whether a robot centred at `p` overlaps no wall and no obstacle (with `slack` of tolerance).
     pub fn robot_fits(&self, p: Vec2, slack: f64) -> bool {
-        let (lo, hi) = self.centre_box();
+        self.fits(p, self.robot_radius, slack)
+    }
+
+    /// Whether a disc of radius `r` centred at `p` overlaps no wall and no obstacle (with `slack` of
+    /// tolerance).
+    pub fn fits(&self, p: Vec2, r: f64, slack: f64) -> bool {
+        let (lo, hi) = (Vec2::new(r, r), Vec2::new(self.width - r, self.height - r));
         if p.x < lo.x - slack || p.y < lo.y - slack || p.x > hi.x + slack || p.y > hi.y + slack {
             return false;
         }
-        let rr = self.robot_radius;
-        self.near(p, rr).iter().all(|o| {
-            let reach = o.r + rr - slack;
+        self.near(p, r).iter().all(|o| {
+            let reach = o.r + r - slack;
             (p - o.centre()).norm2() >= reach * reach
         }) && (self.edges.is_empty()
-            || self.near_edges(p, rr).all(|e| {
-                let reach = e.half + rr - slack;
+            || self.near_edges(p, r).all(|e| {
+                let reach = e.half + r - slack;
                 e.dist2(p) >= reach * reach
             }) && !self.inside_polygon(p))
     }

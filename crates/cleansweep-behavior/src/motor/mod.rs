@@ -1,6 +1,7 @@
 //! Motor schemas: each turns the percepts of its embedded perceptual schemas into an [`Action`].
 //! They never see the world itself (guide principle 5), so each is testable alone.
 
+pub mod avoid_people;
 pub mod avoid_static_obstacle;
 pub mod broadcast;
 pub mod charge;
@@ -10,6 +11,7 @@ pub mod noise;
 pub mod null_motor;
 pub mod probe;
 pub mod vacuum_dirt;
+pub mod wait;
 
 use cleansweep_world::Vec2;
 

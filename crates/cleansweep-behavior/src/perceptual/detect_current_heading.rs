@@ -43,6 +43,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         let mut out = PerceptValue::default();
         sense(&s, &mut out);

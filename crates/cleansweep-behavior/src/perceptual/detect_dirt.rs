@@ -61,6 +61,14 @@ impl State {
     }
 }
 
+/// Whether every dirty cell in sight of the searches (not under clutter) is one this robot gave up on for
+/// now: then no search can find anything, wherever the robot is (the searches would visit every cell to
+/// say so).
+fn all_dirt_ignored(s: &Sensors, st: &State) -> bool {
+    let left = s.dirt.visible_dirty_cells();
+    left <= st.ignored.len() && st.ignored.iter().filter(|&&(c, _)| s.dirt.is_dirty(c)).count() == left
+}
+
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     s.world.sweep_clear(from, to, 1e-6)
 }
@@ -96,6 +104,9 @@ fn search(
     let p = s.position;
     let t = s.t;
     st.ignored.retain(|&(_, until)| until > t);
+    if all_dirt_ignored(s, st) {
+        return None;
+    }
     st.cands.clear();
     let (nbx, nby) = s.dirt.blocks();
     let bsz = BLOCK as f64;
@@ -199,6 +210,9 @@ fn search_by_path(
     }
     let t = s.t;
     st.ignored.retain(|&(_, until)| until > t);
+    if all_dirt_ignored(s, st) {
+        return None;
+    }
     let grid = s.map.grid(s.world, PATH_SPACING);
     let index = s.map.dirt_index(s.world, s.dirt, PATH_SPACING);
     let Some(from) = grid.nearest_on_floor(s.position) else {
@@ -312,6 +326,7 @@ mod tests {
             t: 0,
             map: &map,
             battery: None,
+            discs: &[],
         };
         let pick = |by_path: f64| {
             let mut st = State::default();
@@ -369,6 +384,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
@@ -399,6 +415,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
@@ -433,6 +450,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         let mut out = PerceptValue::default();
         sense(
@@ -479,6 +497,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
@@ -537,6 +556,7 @@ mod tests {
                     t: 0,
                     map: &Default::default(),
                     battery: None,
+                    discs: &[],
                 };
                 let mut out = PerceptValue::default();
                 sense(

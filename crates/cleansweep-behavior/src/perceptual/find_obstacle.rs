@@ -1,4 +1,5 @@
-//! find-obstacle: the obstacles, walls and other robots whose surface is within range.
+//! find-obstacle: the obstacles, walls, other robots, and a household's people, pets and clutter, whose
+//! surface is within range.
 
 use crate::percept::{Obstacle, PerceptType, PerceptValue, Sensors};
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
@@ -9,7 +10,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
     paper_name: "find-obstacle",
     kind: SchemaKind::FindObstacle,
     class: SchemaClass::Perceptual,
-    doc: "Reports the obstacles (circles, walls and other robots) whose surface is within range of the robot's surface.",
+    doc: "Reports the obstacles (circles, walls, other robots, and a household's people, pets and clutter) whose surface is within range of the robot's surface.",
     source: "paper section II; SCHEMAS.md",
     params: &[ParamSpec {
         name: "range",
@@ -90,6 +91,13 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
             push_circle(q, 2.0 * rr);
         }
     }
+    // a household's people, pets and present clutter
+    for d in s.discs {
+        let reach = range + rr + d.r;
+        if (d.c.x - p.x).abs() <= reach && (d.c.y - p.y).abs() <= reach {
+            push_circle(d.c, d.r + rr);
+        }
+    }
 }
 
 #[cfg(test)]
@@ -131,6 +139,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);

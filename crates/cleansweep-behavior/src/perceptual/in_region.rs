@@ -131,6 +131,7 @@ mod tests {
             t: 0,
             map: &map,
             battery: None,
+            discs: &[],
         };
         let dining = KINDS.iter().position(|k| *k == "dining_room").unwrap() as f64;
         let mut out = PerceptValue::default();

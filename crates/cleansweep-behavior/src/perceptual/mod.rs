@@ -5,6 +5,7 @@ pub mod battery;
 pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;
+pub mod find_people;
 pub mod hear_team;
 pub mod in_region;
 pub mod known_map;

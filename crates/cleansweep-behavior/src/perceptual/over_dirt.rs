@@ -129,6 +129,7 @@ mod tests {
             t: 0,
             map: &Default::default(),
             battery: None,
+            discs: &[],
         };
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);

@@ -143,6 +143,7 @@ mod tests {
                 t,
                 map: &crate::perceptual::known_map::KnownMap::default(),
                 battery: None,
+                discs: &[],
             };
             let goal = PerceptValue {
                 goal: Some(goal_at - p),

@@ -7,6 +7,9 @@
 //! assert_eq!(w.world().unwrap().walls().len(), 1);
 //! ```
 
+mod cast;
+
+use crate::actors::Cast;
 use crate::generate::RoomSpec;
 pub use crate::shape::Region;
 use crate::shape::{Polygon, Wall};
@@ -65,6 +68,8 @@ pub struct WorldFile {
     pub dock: Option<Vec2>,
     /// `[generate]`: circles drawn from each run's seed like the paper's room, added where they fit.
     pub generate: Option<RoomSpec>,
+    /// `[[person]]`, `[[pet]]`, `[[clutter]]`: the household's cast.
+    pub cast: Cast,
 }
 
 impl WorldFile {
@@ -92,6 +97,7 @@ impl WorldFile {
             starts: Vec::new(),
             dock: None,
             generate: None,
+            cast: Cast::default(),
         }
     }
 
@@ -126,7 +132,8 @@ impl WorldFile {
             w.with_circle_info(self.circle_info.clone())?
                 .with_regions(self.regions.clone())
                 .with_units(self.metres_per_unit, self.seconds_per_time_unit)?
-                .with_dock(self.dock)
+                .with_dock(self.dock)?
+                .with_cast(self.cast.clone())
         })
     }
 }
@@ -144,6 +151,9 @@ const TOP: &[&str] = &[
     "start",
     "generate",
     "dock",
+    "person",
+    "pet",
+    "clutter",
 ];
 
 struct Reader {
@@ -720,7 +730,10 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         }
     });
 
+    let (cast, person_spans) = cast::read(&mut r, top, &room);
+
     let file = WorldFile {
+        cast,
         dock: dock.as_ref().map(|d| d.0),
         generate,
         name,
@@ -740,6 +753,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         // the dock is checked apart below, where its span is known
         let without_dock = WorldFile {
             dock: None,
+            cast: Cast::default(),
             ..file.clone()
         };
         match without_dock.world() {
@@ -765,6 +779,24 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
                     if !w.robot_fits(s.at, 0.0) {
                         r.err("W005", span.clone(), format!("{what} at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", s.at.x, s.at.y, w.robot_radius()), None);
                     }
+                }
+                let w = w.with_regions(file.regions.clone());
+                for (who, why) in file.cast.problems(&w) {
+                    // "person k (...)" or "clutter k": point at that table
+                    let k: usize = who
+                        .split_whitespace()
+                        .nth(1)
+                        .and_then(|n| n.parse().ok())
+                        .unwrap_or(1);
+                    let span = if who.starts_with("person") {
+                        person_spans.get(k - 1).cloned().flatten()
+                    } else {
+                        top.get("clutter")
+                            .and_then(|i| i.as_array_of_tables())
+                            .and_then(|a| a.get(k - 1))
+                            .and_then(|t| t.span())
+                    };
+                    r.err("W005", span, format!("{who}: {why}"), None);
                 }
             }
         }
@@ -863,6 +895,45 @@ pub fn write(f: &WorldFile, comment: &str) -> String {
             "\n[generate]\ncoverage = {}\nr_min = {}\nr_max = {}\nmin_gap = {}",
             g.coverage, g.r_min, g.r_max, g.min_gap
         );
+    }
+    for p in &f.cast.people {
+        let _ = writeln!(
+            out,
+            "\n[[person]]\nname = {}\nradius = {}\nspeed = {}\nroute = {}\npause = [{}, {}]",
+            quote(&p.name),
+            p.radius,
+            p.speed,
+            pts(&p.route),
+            p.pause[0],
+            p.pause[1]
+        );
+    }
+    for p in &f.cast.pets {
+        let _ = writeln!(
+            out,
+            "\n[[pet]]\nname = {}\nkind = \"{}\"\nradius = {}\nspeed = {}",
+            quote(&p.name),
+            p.species.name(),
+            p.radius,
+            p.speed
+        );
+    }
+    for c in &f.cast.clutter {
+        let _ = writeln!(
+            out,
+            "\n[[clutter]]\nkind = {}\ncount = {}\nradius = {}\nappear = [{}, {}]",
+            quote(&c.kind),
+            c.count,
+            c.radius,
+            c.appear[0],
+            c.appear[1]
+        );
+        if let Some(s) = c.stay {
+            let _ = writeln!(out, "stay = [{}, {}]", s[0], s[1]);
+        }
+        if let Some(r) = &c.region {
+            let _ = writeln!(out, "region = {}", quote(r));
+        }
     }
     out
 }

@@ -1,0 +1,323 @@
+//! The household during a run (WORLDS.md, "Actors"): people walking their routes, pets, and clutter that
+//! comes and goes. The simulation keeps one [`Household`] when the world has a cast; each tick it lets
+//! the clutter come and go ([`Household::come_and_go`]) before anyone senses, and moves the people and
+//! pets ([`Household::move_actors`]) after the robots have moved, in sub-steps, against the robots' new
+//! places. Every draw comes from two streams of the run's seed: [`ACTOR_STREAM`], [`CLUTTER_STREAM`].
+
+pub mod clutter;
+pub mod people;
+pub mod pets;
+pub mod safety;
+pub mod social;
+
+use crate::config::ConfigError;
+use clutter::Clutter;
+use cleansweep_world::actors::{Cast, Disc, DiscKind};
+use cleansweep_world::{DirtGrid, Vec2, World};
+use people::Walker;
+use pets::Pet;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use safety::Safety;
+use social::{substep, Mover};
+
+/// The RNG streams of the people and pets, and of the clutter.
+pub const ACTOR_STREAM: u64 = (1 << 32) + 1;
+pub const CLUTTER_STREAM: u64 = (1 << 32) + 2;
+
+/// One actor as world.json lists it.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ActorInfo {
+    pub name: String,
+    pub kind: &'static str,
+    /// Extra: a pet's species (dog, cat).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub species: Option<&'static str>,
+    pub radius: f64,
+    pub max_speed: f64,
+}
+
+/// One piece of clutter as world.json lists it: where, and when it appeared and was taken away.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct ClutterRecord {
+    pub x: f64,
+    pub y: f64,
+    pub r: f64,
+    pub kind: String,
+    pub appear: u64,
+    pub remove: Option<u64>,
+}
+
+/// The people, pets and clutter of a run.
+pub struct Household {
+    /// The people, then the pets, then the clutter present now: what robots sense and collide with.
+    discs: Vec<Disc>,
+    movers: Vec<Mover>,
+    people: Vec<Walker>,
+    pets: Vec<Pet>,
+    clutter: Clutter,
+    actor_rng: ChaCha8Rng,
+    clutter_rng: ChaCha8Rng,
+    pub safety: Safety,
+    /// The actors' places at every time unit from 0, time-major (what actors.csv holds).
+    track: Vec<Vec2>,
+    /// Working memory of [`Household::move_actors`], kept between ticks.
+    goals: Vec<Option<social::Goal>>,
+    people_at: Vec<(Vec2, f64)>,
+}
+
+impl Household {
+    /// The household of `world` at `t = 0`, around the robots at `robots`; `None` when the world has no
+    /// cast. People start at the first waypoint of their route where they fit apart from the robots and
+    /// those placed before; pets and clutter on cleanable floor.
+    pub fn new(
+        world: &World,
+        dirt: &mut DirtGrid,
+        robots: &[Vec2],
+        seed: u64,
+    ) -> Result<Option<Household>, ConfigError> {
+        let cast: &Cast = world.cast();
+        if cast.is_empty() {
+            return Ok(None);
+        }
+        let mut actor_rng = ChaCha8Rng::seed_from_u64(seed);
+        actor_rng.set_stream(ACTOR_STREAM);
+        let mut clutter_rng = ChaCha8Rng::seed_from_u64(seed);
+        clutter_rng.set_stream(CLUTTER_STREAM);
+        let rr = world.robot_radius();
+        let mut taken: Vec<Disc> = robots
+            .iter()
+            .map(|&c| Disc {
+                c,
+                r: rr,
+                kind: DiscKind::Person,
+            })
+            .collect();
+        let apart = |taken: &[Disc], p: Vec2, r: f64| {
+            taken.iter().all(|d| (d.c - p).norm() >= d.r + r + 0.1)
+        };
+        let mut movers = Vec::new();
+        let mut discs = Vec::new();
+        let mut people = Vec::new();
+        for spec in &cast.people {
+            let start = (0..spec.route.len()).find(|&k| {
+                let w = spec.route[k];
+                apart(&taken, Vec2::new(w[0], w[1]), spec.radius)
+            });
+            let Some(k) = start else {
+                return Err(ConfigError::Actors(format!(
+                    "person `{}`: every waypoint of the route is taken by a robot or another actor at the start",
+                    spec.name
+                )));
+            };
+            let at = Vec2::new(spec.route[k][0], spec.route[k][1]);
+            let d = Disc {
+                c: at,
+                r: spec.radius,
+                kind: DiscKind::Person,
+            };
+            taken.push(d);
+            discs.push(d);
+            movers.push(Mover {
+                pos: at,
+                vel: Vec2::ZERO,
+                radius: spec.radius,
+                max_speed: spec.speed,
+            });
+            people.push(Walker::new(spec.clone(), k));
+        }
+        let (nx, ny) = dirt.size();
+        let floor: Vec<usize> = (0..nx * ny).filter(|&c| dirt.approach(c).is_some()).collect();
+        let mut pets = Vec::new();
+        for spec in &cast.pets {
+            let at = (0..10_000).find_map(|_| {
+                if floor.is_empty() {
+                    return None;
+                }
+                let p = dirt.approach(floor[actor_rng.random_range(0..floor.len())])?;
+                (world.fits(p, spec.radius, 0.0) && apart(&taken, p, spec.radius)).then_some(p)
+            });
+            let Some(at) = at else {
+                return Err(ConfigError::Actors(format!(
+                    "pet `{}`: no room for it on the floor",
+                    spec.name
+                )));
+            };
+            let d = Disc {
+                c: at,
+                r: spec.radius,
+                kind: DiscKind::Pet,
+            };
+            taken.push(d);
+            discs.push(d);
+            movers.push(Mover {
+                pos: at,
+                vel: Vec2::ZERO,
+                radius: spec.radius,
+                max_speed: spec.speed,
+            });
+            pets.push(Pet::new(spec.clone(), people.len(), &mut actor_rng));
+        }
+        let mut h = Household {
+            clutter: Clutter::new(&cast.clutter, dirt, &mut clutter_rng),
+            track: movers.iter().map(|m| m.pos).collect(),
+            discs,
+            movers,
+            people,
+            pets,
+            actor_rng,
+            clutter_rng,
+            safety: Safety::new(world.metres_per_unit()),
+            goals: Vec::new(),
+            people_at: Vec::new(),
+        };
+        h.come_and_go(0, world, robots, dirt);
+        Ok(Some(h))
+    }
+
+    /// The discs robots sense and collide with: people, pets, present clutter.
+    #[inline]
+    pub fn discs(&self) -> &[Disc] {
+        &self.discs
+    }
+
+    /// People and pets.
+    #[inline]
+    pub fn actor_count(&self) -> usize {
+        self.movers.len()
+    }
+
+    /// Phase "clutter comes and goes" at time `t`: pieces whose stay is over are taken away, pieces that
+    /// are due appear where they fit (apart from robots and actors).
+    pub fn come_and_go(&mut self, t: u64, world: &World, robots: &[Vec2], dirt: &mut DirtGrid) {
+        if !self.clutter.anything_due(t) {
+            return;
+        }
+        let rr = world.robot_radius();
+        let n = self.movers.len();
+        let mut movers: Vec<Disc> = self.discs[..n].to_vec();
+        movers.extend(robots.iter().map(|&c| Disc {
+            c,
+            r: rr,
+            kind: DiscKind::Person,
+        }));
+        if self
+            .clutter
+            .come_and_go(t, world, &movers, dirt, &mut self.clutter_rng)
+        {
+            self.discs.truncate(n);
+            self.clutter.discs(&mut self.discs);
+        }
+    }
+
+    /// Phase "people and pets move" at time `t`, after the robots: each decides its goal, then all move in
+    /// sub-steps, one after another, with contact against the robots (at their new places), each other
+    /// and the clutter.
+    pub fn move_actors(&mut self, t: u64, world: &World, robots: &[Vec2]) {
+        let np = self.people.len();
+        let rr = world.robot_radius();
+        let mut goals = std::mem::take(&mut self.goals);
+        goals.clear();
+        for (k, w) in self.people.iter_mut().enumerate() {
+            goals.push(w.goal(self.movers[k].pos, &mut self.actor_rng));
+        }
+        let mut people = std::mem::take(&mut self.people_at);
+        people.clear();
+        people.extend(self.movers[..np].iter().map(|m| (m.pos, m.radius)));
+        for (k, p) in self.pets.iter_mut().enumerate() {
+            let at = self.movers[np + k].pos;
+            goals.push(p.goal(world, t, at, &people, robots, &mut self.actor_rng));
+        }
+        self.people_at = people;
+        for (k, goal) in goals.iter().enumerate() {
+            let m = &mut self.movers[k];
+            // standing still (or arrived) and unpushed: nothing to integrate
+            let standing = goal.is_none_or(|g| g.arrived(m.pos));
+            if standing && m.vel.norm2() < 0.0025 && !crowded(robots, m, rr) {
+                m.vel = Vec2::ZERO;
+                continue;
+            }
+            let n = social::substeps(m, *goal);
+            let dt = 1.0 / n as f64;
+            for _ in 0..n {
+                substep(world, robots, &self.discs, k, m, *goal, dt);
+            }
+            self.discs[k].c = m.pos;
+        }
+        self.goals = goals;
+        self.track.extend(self.movers.iter().map(|m| m.pos));
+    }
+
+    /// The safety tally of time `t` (from 1): every robot's clearance to every actor.
+    pub fn measure(&mut self, robots: &[Vec2], world: &World) {
+        let rr = world.robot_radius();
+        let n = self.movers.len();
+        for &q in robots {
+            self.safety.robot(
+                self.discs[..n]
+                    .iter()
+                    .map(|d| (d.c - q).norm() - d.r - rr),
+            );
+        }
+    }
+
+    /// The actors as world.json lists them.
+    pub fn actor_info(&self) -> Vec<ActorInfo> {
+        let people = self.people.iter().map(|w| ActorInfo {
+            name: w.spec.name.clone(),
+            kind: "person",
+            species: None,
+            radius: w.spec.radius,
+            max_speed: w.spec.speed,
+        });
+        let pets = self.pets.iter().map(|p| ActorInfo {
+            name: p.spec.name.clone(),
+            kind: "pet",
+            species: Some(p.spec.species.name()),
+            radius: p.spec.radius,
+            max_speed: p.spec.speed,
+        });
+        people.chain(pets).collect()
+    }
+
+    /// The pieces of clutter that appeared, as world.json lists them.
+    pub fn clutter_records(&self) -> Vec<ClutterRecord> {
+        self.clutter
+            .pieces
+            .iter()
+            .filter_map(|p| {
+                let at = p.at?;
+                Some(ClutterRecord {
+                    x: at.x,
+                    y: at.y,
+                    r: p.r,
+                    kind: p.kind.clone(),
+                    appear: p.appeared?,
+                    remove: p.removed,
+                })
+            })
+            .collect()
+    }
+
+    /// Cleanable cells under the clutter present now.
+    pub fn cells_under_clutter(&self) -> usize {
+        self.clutter.cells_under_present()
+    }
+
+    /// Whether the world has clutter at all.
+    pub fn has_clutter(&self) -> bool {
+        !self.clutter.pieces.is_empty()
+    }
+
+    /// The actors' places, time-major from `t = 0`.
+    pub fn into_track(self) -> Vec<Vec2> {
+        self.track
+    }
+}
+
+/// Whether a robot comes near enough to push a standing mover (people and pets standing side by side
+/// stay as they are; one who walks steps round the others).
+fn crowded(robots: &[Vec2], m: &Mover, rr: f64) -> bool {
+    let reach = m.radius + rr + 2.0 * social::B_OTHERS;
+    robots.iter().any(|q| (*q - m.pos).norm2() < reach * reach)
+}
