@@ -7,6 +7,7 @@ import threading
 import pytest
 
 import cleansweep
+from cleansweep.records import load_actors, load_battery
 from cleansweep.viewer import export_html, make_server
 from conftest import ROOT, assert_clean_error, wait_until
 
@@ -241,3 +242,35 @@ def _inside(pts, x, y) -> bool:
         if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
             c = not c
     return c
+
+
+def test_the_page_draws_people_pets_clutter_and_the_battery(browser, tmp_path):
+    d = tmp_path / "busy"
+    r = cleansweep.run(world="flat_busy", behavior="household", seed=2, battery=700, max_steps=1500)
+    r.save(d, figure=False)
+    page = open_page(browser, export_html(d, tmp_path / "busy.html").as_uri())
+    names = page.eval_on_selector_all("[data-actor]", "xs => xs.map(x => x.textContent)")
+    assert names == ["ann (person)", "bob (person)", "cleo (person)", "rex (dog)"], names
+    track = load_actors(d, r.world)
+    t = 300
+    page.evaluate(f"viewer.setTime({t})")
+    # each person is drawn in purple where actors.csv has them at t (unless a robot is drawn over them)
+    robot = (float(r.trace.x[t]), float(r.trace.y[t]))
+    for k in range(3):
+        x, y = track[t, k]
+        if (x - robot[0]) ** 2 + (y - robot[1]) ** 2 < 4:
+            continue
+        rgb = pixel(page, *to_canvas(page, x, y))[:3]
+        assert rgb[2] > rgb[1] + 40 and rgb[0] > rgb[1], (k, rgb)
+    # the clutter on the floor at t, by kind, as world.json's times say
+    present = [c["kind"] for c in r.world["clutter"] if c["appear"] <= t and (c["remove"] is None or t < c["remove"])]
+    text = page.text_content("#clutter-now")
+    assert (text == "none") == (not present), (text, present)
+    for kind in set(present):
+        assert kind in text
+    # the battery, as battery.csv has it
+    share = load_battery(d, 1)[t, 0]
+    assert page.text_content('[data-agent-battery="0"]') == f"{round(100 * share)}%"
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "viewer-household.png"))
+    page.close()

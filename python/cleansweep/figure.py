@@ -29,8 +29,11 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
 
 
-def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: int | None = None, dpi: int = 120) -> Path:
-    """Draw the run (up to time ``until`` if given) into ``out`` (PNG)."""
+def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: int | None = None, dpi: int = 120,
+             actors: np.ndarray | None = None, battery: np.ndarray | None = None) -> Path:
+    """Draw the run (up to time ``until`` if given) into ``out`` (PNG). In a household, ``actors`` (actors.csv as
+    time x actor x 2) draws where people and pets went, and world.json's clutter is drawn as it was at the end;
+    with a battery, ``battery`` (time x agent) is drawn as an inset."""
     w, h = world["width"], world["height"]
     # the paper's square room is 6.4 x 6.9 inches (room and title); other rooms keep their aspect
     fig, ax = plt.subplots(figsize=(6.4, 0.5 + 6.4 * min(max(h / w, 0.25), 4.0)), dpi=dpi)
@@ -63,6 +66,8 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
         if len(x):
             ax.plot(x[0], y[0], "o", ms=5, mfc="white", mec=colour, mew=1.5)
             ax.plot(x[-1], y[-1], "o", ms=5, color=colour)
+    end = until if until is not None else summary["steps"]
+    _draw_household(ax, world, actors, end, bool(regions))
     ax.set_xlim(-1, w + 1)
     ax.set_ylim(-1, h + 1)
     ax.set_aspect("equal")
@@ -76,18 +81,70 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
         f"vacuum state {summary['vacuum_fraction']:.0%} of the time; solid: vacuuming, dashed: searching or moving to dirt",
         fontsize=9,
     )
-    fig.tight_layout()
-    fig.savefig(out)
+    if battery is not None and len(battery):
+        # room for the battery's strip below the legend
+        fig.set_size_inches(fig.get_figwidth(), fig.get_figheight() + 0.9)
+        fig.tight_layout(rect=(0, 0.17, 1, 0.97))
+        _draw_battery(fig, battery[: end + 1])
+        fig.savefig(out, bbox_inches="tight")
+    else:
+        fig.tight_layout()
+        fig.savefig(out)
     plt.close(fig)
     return Path(out)
 
 
+ACTOR_COLOURS = {"person": "#7d3c98", "pet": "#d35400"}
+
+
+def _draw_household(ax, world: dict, actors: np.ndarray | None, end: int, legend: bool) -> None:
+    """People's and pets' paths (faint) and where they were at ``end``; the clutter present at ``end`` (filled)
+    and what came and went before it (hollow)."""
+    from matplotlib.patches import Circle
+
+    labelled = set()
+    if actors is not None:
+        for k, a in enumerate(world.get("actors", [])):
+            path = actors[: end + 1, k]
+            colour = ACTOR_COLOURS.get(a["kind"], "#555555")
+            ax.plot(path[:, 0], path[:, 1], color=colour, lw=0.4, alpha=0.35)
+            name = "people" if a["kind"] == "person" else "pets"
+            ax.add_patch(Circle(tuple(path[-1]), a["radius"], color=colour, alpha=0.85, lw=0,
+                                label=name if legend and name not in labelled else None))
+            labelled.add(name)
+            ax.annotate(a["name"], tuple(path[-1]), fontsize=5, ha="center", va="center", color="white")
+    for c in world.get("clutter", []):
+        if c["appear"] > end:
+            continue
+        present = c["remove"] is None or end < c["remove"]
+        ax.add_patch(Circle((c["x"], c["y"]), c["r"], fill=present, color="#6e2c00", lw=0.8,
+                            alpha=0.9 if present else 0.4,
+                            label="clutter" if legend and present and "clutter" not in labelled else None))
+        if present:
+            labelled.add("clutter")
+
+
+def _draw_battery(fig, battery: np.ndarray) -> None:
+    """An inset of each robot's charge over time."""
+    inset = fig.add_axes((0.1, 0.035, 0.85, 0.07))
+    for a in range(battery.shape[1]):
+        inset.plot(battery[:, a], lw=0.8, color=AGENT_COLOURS[a % len(AGENT_COLOURS)])
+    inset.set_ylim(0, 1.05)
+    inset.set_yticks([0, 0.5, 1])
+    inset.tick_params(labelsize=5)
+    inset.set_ylabel("battery", fontsize=6)
+    inset.set_xlabel("time units", fontsize=6, labelpad=1)
+
+
 def draw_run_dir(run_dir: Path, out: Path | None = None, until: int | None = None) -> Path:
     """Redraw a run directory's figure from its files."""
-    from cleansweep.records import load_run_dir
+    from cleansweep.records import load_actors, load_battery, load_run_dir
 
-    rd = load_run_dir(Path(run_dir))
-    return draw_run(rd.world, rd.trace, rd.state_names, rd.summary, out or Path(run_dir) / "figure.png", until=until)
+    d = Path(run_dir)
+    rd = load_run_dir(d)
+    agents = len(rd.world["start"])
+    return draw_run(rd.world, rd.trace, rd.state_names, rd.summary, out or d / "figure.png", until=until,
+                    actors=load_actors(d, rd.world), battery=load_battery(d, agents))
 
 
 REGION_COLOURS = ("#8dd3c7", "#fdb462", "#bebada", "#fb8072", "#80b1d3", "#b3de69", "#fccde5", "#ffffb3")

@@ -113,6 +113,57 @@ def load_run_dir(d: Path) -> RunDir:
     return RunDir(world, trace, names, summary)
 
 
+ACTORS_HEADER = ["t", "actor", "x", "y"]
+
+
+def load_actors(d: Path, world: dict) -> np.ndarray | None:
+    """actors.csv as an array of shape (time units, actors, 2), or None for a world without people or pets.
+    Errors name the file and line."""
+    actors = world.get("actors") or []
+    path = Path(d) / "actors.csv"
+    if not actors:
+        return None
+    try:
+        lines = path.read_text().splitlines()
+    except FileNotFoundError:
+        raise RunDirError(f"{path}: missing (world.json lists {len(actors)} actors)") from None
+    if not lines or lines[0].split(",") != ACTORS_HEADER:
+        raise RunDirError(f"{path}:1: expected the header {','.join(ACTORS_HEADER)}")
+    n = len(actors)
+    rows = []
+    for lineno, line in enumerate(lines[1:], start=2):
+        parts = line.split(",")
+        try:
+            t, a, x, y = int(parts[0]), int(parts[1]), float(parts[2]), float(parts[3])
+        except (ValueError, IndexError):
+            raise RunDirError(f"{path}:{lineno}: malformed row {line!r}") from None
+        k = lineno - 2
+        if (t, a) != (k // n, k % n):
+            raise RunDirError(f"{path}:{lineno}: expected t = {k // n}, actor = {k % n}, got {t}, {a}")
+        rows.append((x, y))
+    if len(rows) % n:
+        raise RunDirError(f"{path}: {len(rows)} rows is not a whole number of time units for {n} actors")
+    return np.array(rows, dtype=float).reshape(-1, n, 2)
+
+
+def load_battery(d: Path, agents: int) -> np.ndarray | None:
+    """battery.csv (a run with --battery) as an array of shape (time units, agents): each agent's charge as a
+    share of a full one; None without one."""
+    path = Path(d) / "battery.csv"
+    if not path.exists():
+        return None
+    lines = path.read_text().splitlines()
+    if not lines or lines[0] != "t,agent,charge":
+        raise RunDirError(f"{path}:1: expected the header t,agent,charge")
+    try:
+        values = [float(line.split(",")[2]) for line in lines[1:]]
+    except (ValueError, IndexError):
+        raise RunDirError(f"{path}: malformed row") from None
+    if agents < 1 or len(values) % agents:
+        raise RunDirError(f"{path}: {len(values)} rows is not a whole number of time units for {agents} agents")
+    return np.array(values).reshape(-1, agents)
+
+
 def load_cleaning(d: Path) -> dict:
     """cleaning.json: ``clean_counts`` (clean cells at each time unit) and ``clean_time`` (per cell,
     row-major: -1 not cleanable, None never cleaned, else the time unit it was cleaned)."""

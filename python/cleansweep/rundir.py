@@ -56,6 +56,8 @@ def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> P
         run._raw.write_records(str(tmp))
         if figure:
             from cleansweep.figure import draw_run
+            from cleansweep.records import load_actors, load_battery
 
-            draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png")
+            draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png",
+                     actors=load_actors(tmp, run.world), battery=load_battery(tmp, len(run.world["start"])))
     return Path(out)

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from cleansweep.records import MILESTONES, RunDir, RunDirError, Trace, load_cleaning, load_run_dir, load_trace
+from cleansweep.records import MILESTONES, RunDir, RunDirError, Trace, load_actors, load_cleaning, load_run_dir, load_trace
 
 __all__ = ["MILESTONES", "RunDir", "RunDirError", "load_run_dir", "load_trace", "recompute", "verify_run_dir"]
 
@@ -247,12 +247,145 @@ def compare_cleaning(cleaning: dict, rec: dict) -> list[str]:
     return bad
 
 
+# WORLDS.md's safety zones (metres of clearance) and contact; a cell is under clutter within its radius and
+# this much of its centre (the engine's cleansweep_sim::actors::clutter::UNDER)
+INTIMATE_M, PERSONAL_M, CONTACT, UNDER = 0.45, 1.2, 0.01, 0.05
+
+
+def clutter_cover(world: dict, steps: int) -> tuple[list[np.ndarray], list[tuple[int, int | None]]]:
+    """Per piece of world.json's clutter, the mask of cleanable cells under it, and when it was present."""
+    W, H = int(world["width"]), int(world["height"])
+    cleanable = np.array([[ch == "1" for ch in row] for row in world["cleanable"]])
+    ci, cj = np.meshgrid(np.arange(W) + 0.5, np.arange(H) + 0.5)
+    masks, times = [], []
+    for c in world.get("clutter", []):
+        reach = c["r"] + UNDER
+        masks.append(cleanable & ((ci - c["x"]) ** 2 + (cj - c["y"]) ** 2 < reach * reach))
+        times.append((int(c["appear"]), None if c["remove"] is None else int(c["remove"])))
+    return masks, times
+
+
+def recompute_completion(world: dict, rec: dict) -> dict:
+    """With clutter (WORLDS.md): the run is complete at the first time every cleanable cell is clean or under
+    a piece present then; occluded_at_end counts the cleanable cells under clutter at the end."""
+    steps = rec["steps"]
+    W, H = int(world["width"]), int(world["height"])
+    masks, times = clutter_cover(world, steps)
+    clean_time = np.array(rec["clean_time"]).reshape(H, W)
+    dirty_after = lambda t: (clean_time > t) & (clean_time != -1)  # noqa: E731
+    present = lambda t: [m for m, (a, r) in zip(masks, times) if a <= t and (r is None or t < r)]  # noqa: E731
+    done = None
+    # the count of dirty cells only falls between the events of the clutter, so test every time unit
+    for t in range(steps + 1):
+        left = dirty_after(t)
+        if not left.any():
+            done = t
+            break
+        cover = np.zeros((H, W), dtype=bool)
+        for m in present(t):
+            cover |= m
+        if not (left & ~cover).any():
+            done = t
+            break
+    end_cover = np.zeros((H, W), dtype=bool)
+    for m in present(steps):
+        end_cover |= m
+    return {"time_to_clean": done, "completed": done is not None, "occluded_at_end": int(end_cover.sum())}
+
+
+def recompute_actors(world: dict, trace: Trace, track: np.ndarray) -> tuple[dict, list[str]]:
+    """From actors.csv and trace.csv: no robot overlaps an actor, no actor overlaps a solid's disc or another
+    actor or steps faster than its max_speed; and the safety figures (measured at every time unit from 1)."""
+    actors = world["actors"]
+    r = world["robot_radius"]
+    agents = int(trace.agent.max()) + 1
+    steps = int(trace.t.max())
+    bad = []
+    if track.shape[0] != steps + 1:
+        return {}, [f"actors.csv: {track.shape[0]} time units, trace.csv has {steps + 1}"]
+    X, Y = trace.x.reshape(steps + 1, agents), trace.y.reshape(steps + 1, agents)
+    radii = np.array([a["radius"] for a in actors])
+    tol = 1e-9
+    # clearance[t, robot, actor]
+    clear = np.hypot(X[:, :, None] - track[None, :, :, 0].transpose(1, 0, 2), Y[:, :, None] - track[None, :, :, 1].transpose(1, 0, 2))
+    clear = clear - radii[None, None, :] - r
+    if (clear < -tol).any():
+        t, a, k = np.argwhere(clear < -tol)[0]
+        bad.append(f"actors: robot {a} overlaps {actors[k]['name']} at t = {t} (clearance {clear[t, a, k]:.3g})")
+    step = np.hypot(*np.diff(track, axis=0).transpose(2, 0, 1))
+    for k, a in enumerate(actors):
+        if step.size and step[:, k].max() > a["max_speed"] + 1e-9:
+            bad.append(f"actors: {a['name']} moved {step[:, k].max():.4g} units in a time unit, above its max_speed {a['max_speed']}")
+    for j in range(len(actors)):
+        for k in range(j):
+            d = np.hypot(*(track[:, j] - track[:, k]).T) - radii[j] - radii[k]
+            if (d < -tol).any():
+                bad.append(f"actors: {actors[j]['name']} and {actors[k]['name']} overlap at t = {int(np.argmax(d < -tol))}")
+    for o in world["obstacles"]:
+        d = np.hypot(track[..., 0] - o["x"], track[..., 1] - o["y"]) - o["r"] - radii[None, :]
+        if (d < -tol).any():
+            bad.append(f"actors: an actor overlaps the obstacle at ({o['x']}, {o['y']})")
+    later = clear[1:]
+    mpu = world.get("metres_per_unit", 0.34)
+    least = later.min(axis=2) if later.size else np.zeros((0, agents))
+    figures = {
+        "contacts": int((later <= CONTACT).sum()),
+        "min_clearance": float(later.min()) if later.size else None,
+        "time_intimate": int((least <= INTIMATE_M / mpu).sum()),
+        "time_personal": int((least <= PERSONAL_M / mpu).sum()),
+    }
+    return figures, bad
+
+
+def check_clutter_overlap(world: dict, trace: Trace) -> list[str]:
+    """No robot overlaps a piece of clutter while it is present."""
+    r = world["robot_radius"]
+    bad = []
+    for c in world.get("clutter", []):
+        a, rm = int(c["appear"]), c["remove"]
+        when = (trace.t >= a) & (trace.t < (rm if rm is not None else np.iinfo(np.int64).max))
+        d = np.hypot(trace.x[when] - c["x"], trace.y[when] - c["y"]) - c["r"] - r
+        if (d < -1e-9).any():
+            bad.append(f"clutter: a robot overlaps the {c['kind']} at ({c['x']}, {c['y']}) while it is there")
+    return bad
+
+
+def compare_household(summary: dict, world: dict, trace: Trace, rec: dict, d: Path) -> list[str]:
+    """The household's checks: actors replayed from actors.csv, clutter never overlapped, completion with
+    clutter and occluded_at_end."""
+    bad = []
+    if world.get("actors"):
+        track = load_actors(d, world)
+        assert track is not None
+        mine, problems = recompute_actors(world, trace, track)
+        bad += problems
+        got = summary.get("actors")
+        if got is None:
+            bad.append("actors: summary.json has none, but world.json lists actors")
+        else:
+            for k, v in mine.items():
+                same = got.get(k) == v if not isinstance(v, float) else math.isclose(got.get(k) or float("nan"), v, rel_tol=1e-9, abs_tol=1e-12)
+                if not same:
+                    bad.append(f"actors.{k}: summary.json says {got.get(k)!r}, actors.csv gives {v!r}")
+    if world.get("clutter"):
+        bad += check_clutter_overlap(world, trace)
+    return bad
+
+
 def verify_run_dir(d: Path) -> tuple[dict, list[str]]:
     """Recompute the run directory's figures and say where its files disagree with them."""
     rd = load_run_dir(d)
     rec = recompute(rd.world, rd.trace, rd.state_names)
+    if rd.world.get("clutter") or "occluded_at_end" in rd.summary:
+        done = recompute_completion(rd.world, rec)
+        rec["time_to_clean"], rec["completed"] = done["time_to_clean"], done["completed"]
+        rec["occluded_at_end"] = done["occluded_at_end"]
     bad = compare(rd.summary, rec, rd.world["max_speed"]) + compare_regions(rd.summary, rd.world, rd.trace, rec)
     bad += check_impacts(rd.summary, rd.world)
+    bad += compare_household(rd.summary, rd.world, rd.trace, rec, Path(d))
+    rec["household"] = bool(rd.world.get("actors") or rd.world.get("clutter"))
+    if "occluded_at_end" in rec and rd.summary.get("occluded_at_end") != rec["occluded_at_end"]:
+        bad.append(f"occluded_at_end: summary.json says {rd.summary.get('occluded_at_end')!r}, the trace gives {rec['occluded_at_end']!r}")
     if (Path(d) / "cleaning.json").exists():
         bad += compare_cleaning(load_cleaning(d), rec)
     return rec, bad

@@ -110,7 +110,8 @@ pub enum RunToDirError {
 }
 
 /// Write the record files (`world.json`, `trace.csv`, `summary.json`, `cleaning.json`, `actors.csv`
-/// in a world with people or pets, and `vectors.csv` when vectors were recorded) into `dir`.
+/// in a world with people or pets, `battery.csv` with a battery, and `vectors.csv` when vectors were
+/// recorded) into `dir`.
 pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
     write_trace(run, fs::File::create(dir.join("trace.csv"))?)?;
     write_dir_but_trace(run, dir)
@@ -123,6 +124,15 @@ pub fn write_dir_but_trace(run: &Run, dir: &Path) -> io::Result<()> {
     fs::write(dir.join("cleaning.json"), cleaning_json(run) + "\n")?;
     if !run.household.actors.is_empty() {
         write_actors(run, fs::File::create(dir.join("actors.csv"))?)?;
+    }
+    if !run.battery.is_empty() {
+        let mut out = BufWriter::new(fs::File::create(dir.join("battery.csv"))?);
+        writeln!(out, "t,agent,charge")?;
+        let n = run.starts.len().max(1);
+        for (k, c) in run.battery.iter().enumerate() {
+            writeln!(out, "{},{},{}", k / n, k % n, c)?;
+        }
+        out.flush()?;
     }
     if !run.vector_labels.is_empty() {
         let mut out = BufWriter::new(fs::File::create(dir.join("vectors.csv"))?);

@@ -43,6 +43,9 @@ pub struct Run {
     pub vector_labels: Vec<String>,
     /// The household's people, pets and clutter as recorded (empty without a cast).
     pub household: HouseholdRecord,
+    /// With a battery: every agent's charge, as a share of a full one, at every time unit from 0,
+    /// time-major (battery.csv); empty without.
+    pub battery: Vec<f64>,
 }
 
 /// What a run records of its people, pets and clutter (WORLDS.md): world.json's `actors` and `clutter`,

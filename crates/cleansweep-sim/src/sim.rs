@@ -333,6 +333,9 @@ impl<'r> Sim<'r> {
         self.clutter_comes_and_goes();
         self.sense_and_decide();
         self.actuate_and_move();
+        if let Some(p) = &mut self.power {
+            p.record();
+        }
         self.people_and_pets_move();
         self.clean();
         self.send();
@@ -642,6 +645,7 @@ impl<'r> Sim<'r> {
         }
         summary.impacts = self.impacts.clone();
         summary.battery = self.power.as_ref().map(|p| p.stats.clone());
+        let battery = self.power.take().map(|p| p.track).unwrap_or_default();
         if !self.world.regions().is_empty() {
             summary.regions = Some(self.region_summary());
         }
@@ -676,6 +680,7 @@ impl<'r> Sim<'r> {
                 Vec::new()
             },
             household,
+            battery,
         }
     }
 }
@@ -709,6 +714,8 @@ impl Observation<'_> {
 struct Power {
     full: f64,
     charge: Vec<f64>,
+    /// Every agent's charge (a share of a full one) at every time unit from 0, time-major: battery.csv.
+    track: Vec<f64>,
     ran_out: Vec<bool>,
     charging: Vec<bool>,
     stats: BatteryStats,
@@ -722,6 +729,7 @@ impl Power {
         Power {
             full,
             charge: vec![full; agents],
+            track: vec![1.0; agents],
             ran_out: vec![false; agents],
             charging: vec![false; agents],
             stats: BatteryStats::default(),
@@ -730,6 +738,13 @@ impl Power {
 
     fn share(&self, a: usize) -> f64 {
         self.charge[a] / self.full
+    }
+
+    /// Every agent's charge now, for battery.csv.
+    fn record(&mut self) {
+        for a in 0..self.charge.len() {
+            self.track.push(self.charge[a] / self.full);
+        }
     }
 
     /// One time unit of agent `a`: charging at the dock adds 2% of a full charge; otherwise running costs

@@ -148,6 +148,8 @@ def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None
         v = summary["milestones"][key]
         row(f"coverage {label} at", tu(v) + ("" if v is None else f"  ({v / lb:.2f}x LB)"), real(v), "")
     row("final coverage", f"{summary['coverage']:.2%}", "", "")
+    if summary.get("occluded_at_end") is not None:
+        row("under clutter at the end", f"{summary['occluded_at_end']:,} cells", area(summary["occluded_at_end"], world), "")
     total = sum(summary["time_by_state"].values()) or 1
     for state, v in summary["time_by_state"].items():
         row(f"  {state}", f"{v:,} ({v / total:.0%})", "", "")
@@ -161,6 +163,13 @@ def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None
     if bat:
         row("battery", f"{bat['charges']:,} charges, {bat['time_charging']:,} charging" + (", ran out" if bat["ran_out"] else ""),
             real(bat["time_charging"]) if bat["time_charging"] else "", "")
+    act = summary.get("actors")
+    if act:
+        mpu = scale(world)[0]
+        least = act["min_clearance"]
+        row("actor contacts", f"{act['contacts']:,}", "" if least is None else f"closest {least * mpu:.2f} m", "")
+        row("  time in their personal space", f"{act['time_personal']:,} ({act['time_intimate']:,} intimate)",
+            real(act["time_personal"]), "")
     for name, reg in (summary.get("regions") or {}).items():
         share = reg["clean_cells"] / reg["cleanable_cells"] if reg["cleanable_cells"] else 1.0
         done = f", clean at {reg['time_to_clean']:,}" if reg["time_to_clean"] is not None else ""

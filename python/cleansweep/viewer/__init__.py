@@ -16,7 +16,7 @@ import webbrowser
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
-from cleansweep.records import RunDirError, load_cleaning, load_run_dir
+from cleansweep.records import RunDirError, load_actors, load_battery, load_cleaning, load_run_dir
 
 
 def page_template() -> str:
@@ -84,6 +84,14 @@ def build_data(run_dir: Path) -> dict:
     }
     if vectors is not None:
         data["vectors"], data["vector_labels"] = vectors, labels
+    # the household: people and pets (actors.csv), the clutter with its times, each robot's battery
+    track = load_actors(Path(run_dir), rd.world)
+    if track is not None:
+        data["actors"] = {"list": rd.world["actors"], "x": _round(track[..., 0].ravel()), "y": _round(track[..., 1].ravel())}
+    data["clutter"] = rd.world.get("clutter", [])
+    battery = load_battery(Path(run_dir), data["agents"])
+    if battery is not None:
+        data["battery"] = _round(battery.ravel(), 3)
     return data
 
 
