@@ -66,10 +66,9 @@ pub fn write_actors<W: Write>(run: &Run, out: W) -> io::Result<()> {
     let mut out = BufWriter::with_capacity(1 << 16, out);
     writeln!(out, "t,actor,x,y")?;
     let n = run.household.actors.len();
-    if n > 0 {
-        for (k, p) in run.household.track.iter().enumerate() {
-            writeln!(out, "{},{},{},{}", k / n, k % n, p.x, p.y)?;
-        }
+    for (k, p) in run.household.track.iter().enumerate() {
+        // a track is empty without actors
+        writeln!(out, "{},{},{},{}", k / n, k % n, p.x, p.y)?;
     }
     out.flush()
 }

@@ -12,13 +12,13 @@
 //! 7. [`Sim::send`]: what each agent broadcast goes on the medium, from where it is now;
 //! 8. [`Sim::record`]: the recorders get the frame; the progress (coverage, milestones) is updated.
 
+use crate::actors::Household;
 use crate::config::{ConfigError, RunConfig};
 use crate::medium::Medium;
 use crate::metrics::{AgentTally, BatteryStats, Impacts, RegionTally, Summary};
 use crate::placement::place_agents;
 use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
-use crate::actors::Household;
 use crate::run::{HouseholdRecord, Run};
 use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::perceptual::known_map::KnownMap;

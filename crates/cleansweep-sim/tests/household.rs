@@ -82,7 +82,11 @@ fn robots_and_actors_never_overlap_and_actors_keep_their_speeds() {
         let n = h.actors.len();
         assert_eq!(n, 4);
         let steps = run.summary.steps as usize;
-        assert_eq!(h.track.len(), (steps + 1) * n, "one place per actor per time unit from 0");
+        assert_eq!(
+            h.track.len(),
+            (steps + 1) * n,
+            "one place per actor per time unit from 0"
+        );
         let rr = run.world.robot_radius();
         let mut contacts = 0;
         let mut least = f64::INFINITY;
@@ -92,8 +96,16 @@ fn robots_and_actors_never_overlap_and_actors_keep_their_speeds() {
             for (k, a) in h.actors.iter().enumerate() {
                 let p = h.track[t * n + k];
                 let clear = (p - q).norm() - a.radius - rr;
-                assert!(clear >= -1e-9, "seed {seed} t {t}: robot and {} overlap ({clear})", a.name);
-                assert!(run.world.fits(p, a.radius, 1e-9), "seed {seed} t {t}: {} in a solid", a.name);
+                assert!(
+                    clear >= -1e-9,
+                    "seed {seed} t {t}: robot and {} overlap ({clear})",
+                    a.name
+                );
+                assert!(
+                    run.world.fits(p, a.radius, 1e-9),
+                    "seed {seed} t {t}: {} in a solid",
+                    a.name
+                );
                 if t > 0 {
                     let step = (p - h.track[(t - 1) * n + k]).norm();
                     assert!(step <= a.max_speed + 1e-9, "{} stepped {step}", a.name);
@@ -110,11 +122,19 @@ fn robots_and_actors_never_overlap_and_actors_keep_their_speeds() {
                 let present = c.appear as usize <= t && c.remove.is_none_or(|r| t < r as usize);
                 if present {
                     let d = (Vec2::new(c.x, c.y) - q).norm() - c.r - rr;
-                    assert!(d >= -1e-9, "seed {seed} t {t}: the robot is on a {}", c.kind);
+                    assert!(
+                        d >= -1e-9,
+                        "seed {seed} t {t}: the robot is on a {}",
+                        c.kind
+                    );
                 }
             }
         }
-        let s = run.summary.actors.as_ref().expect("a world with people has actors figures");
+        let s = run
+            .summary
+            .actors
+            .as_ref()
+            .expect("a world with people has actors figures");
         assert_eq!(s.contacts, contacts);
         assert_eq!(s.min_clearance, Some(least));
         // people really walk: each covers ground
@@ -132,14 +152,19 @@ fn clutter_comes_and_goes_and_the_floor_under_it_waits() {
     let run = cleansweep_sim::run(&config(3, "vacuum_planned")).unwrap();
     let c = &run.household.clutter;
     assert!(!c.is_empty(), "clutter appeared");
-    assert!(c.iter().any(|p| p.kind == "shoe" && p.remove.is_some()), "{c:?}");
+    assert!(
+        c.iter().any(|p| p.kind == "shoe" && p.remove.is_some()),
+        "{c:?}"
+    );
     for p in c.iter().filter(|p| p.kind == "shoe") {
         assert!(p.x < 12.0, "shoes stay in the hall: {p:?}");
     }
     // toys stay: what lies under them at the end is occluded, and the run is still complete
     let s = &run.summary;
     assert!(s.completed, "{s:?}");
-    let under = s.occluded_at_end.expect("a world with clutter says what it hides");
+    let under = s
+        .occluded_at_end
+        .expect("a world with clutter says what it hides");
     assert!(under > 0);
     assert!(s.coverage < 1.0);
     // every cell not clean at the end lies under a piece present at the end
@@ -149,7 +174,9 @@ fn clutter_comes_and_goes_and_the_floor_under_it_waits() {
         if run.cleanable.is_cleanable(i, j) && t == u32::MAX {
             let centre = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
             assert!(
-                c.iter().any(|p| p.remove.is_none() && (Vec2::new(p.x, p.y) - centre).norm() < p.r + 0.05),
+                c.iter()
+                    .any(|p| p.remove.is_none()
+                        && (Vec2::new(p.x, p.y) - centre).norm() < p.r + 0.05),
                 "cell ({i}, {j}) is dirty and under nothing"
             );
         }
@@ -185,16 +212,42 @@ fn bad_casts_are_reported_where_they_are() {
     };
     let base = "format = 1\nwidth = 20\nheight = 10\n[[wall]]\npoints = [[10, 0], [10, 10]]\n";
     let e = codes(&format!("{base}[[person]]\nroute = [[2, 2], [18, 2]]\n"));
-    assert!(e.iter().any(|m| m.starts_with("W005") && m.contains("crosses or brushes the wall")), "{e:?}");
+    assert!(
+        e.iter()
+            .any(|m| m.starts_with("W005") && m.contains("crosses or brushes the wall")),
+        "{e:?}"
+    );
     let e = codes(&format!("{base}[[person]]\nname = \"x\"\n"));
-    assert!(e.iter().any(|m| m.starts_with("W004") && m.contains("needs `route`")), "{e:?}");
+    assert!(
+        e.iter()
+            .any(|m| m.starts_with("W004") && m.contains("needs `route`")),
+        "{e:?}"
+    );
     let e = codes(&format!("{base}[[pet]]\nkind = \"parrot\"\n"));
-    assert!(e.iter().any(|m| m.starts_with("W003") && m.contains("\"dog\" or \"cat\"")), "{e:?}");
+    assert!(
+        e.iter()
+            .any(|m| m.starts_with("W003") && m.contains("\"dog\" or \"cat\"")),
+        "{e:?}"
+    );
     let e = codes(&format!("{base}[[clutter]]\nregion = \"attic\"\n"));
-    assert!(e.iter().any(|m| m.starts_with("W005") && m.contains("no region is named `attic`")), "{e:?}");
-    let e = codes(&format!("{base}[[clutter]]\nappear = [50, 10]\ncount = 0\n"));
-    assert!(e.iter().any(|m| m.starts_with("W003") && m.contains("appear")), "{e:?}");
-    assert!(e.iter().any(|m| m.starts_with("W003") && m.contains("count")), "{e:?}");
+    assert!(
+        e.iter()
+            .any(|m| m.starts_with("W005") && m.contains("no region is named `attic`")),
+        "{e:?}"
+    );
+    let e = codes(&format!(
+        "{base}[[clutter]]\nappear = [50, 10]\ncount = 0\n"
+    ));
+    assert!(
+        e.iter()
+            .any(|m| m.starts_with("W003") && m.contains("appear")),
+        "{e:?}"
+    );
+    assert!(
+        e.iter()
+            .any(|m| m.starts_with("W003") && m.contains("count")),
+        "{e:?}"
+    );
     let e = codes(&format!("{base}[[person]]\nroute = [[10, 5]]\n"));
     assert!(e.iter().any(|m| m.contains("does not fit")), "{e:?}");
 }

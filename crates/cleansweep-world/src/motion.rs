@@ -94,7 +94,10 @@ pub fn advance_body(
     let me = body.robot;
     let rb = body.radius;
     let rr = world.robot_radius();
-    let (lo, hi) = (Vec2::new(rb, rb), Vec2::new(world.width() - rb, world.height() - rb));
+    let (lo, hi) = (
+        Vec2::new(rb, rb),
+        Vec2::new(world.width() - rb, world.height() - rb),
+    );
     let mut p = p;
     let mut rem = disp;
     let mut cut = false;

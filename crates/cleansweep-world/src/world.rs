@@ -1,9 +1,9 @@
 //! The room: a walled rectangle `[0, width] x [0, height]` with circular obstacles, and the robot
 //! body constants of `SIMULATION.md` (radius 0.5, swath 1.0, maximum speed 1.0 unit per time unit).
 
+use crate::actors::Cast;
 use crate::geometry::Vec2;
 use crate::shape::{Edge, Polygon, Region, Wall};
-use crate::actors::Cast;
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle.
@@ -526,9 +526,7 @@ impl World {
         } else {
             (0, 0)
         };
-        let listed = lists[a..b]
-            .iter()
-            .map(|&i| &self.edges[i as usize]);
+        let listed = lists[a..b].iter().map(|&i| &self.edges[i as usize]);
         let all = self.edges.iter().filter(move |e| {
             let g = reach + e.half;
             p.x >= e.a.x.min(e.b.x) - g

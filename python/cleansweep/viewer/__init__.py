@@ -89,7 +89,7 @@ def build_data(run_dir: Path) -> dict:
     if track is not None:
         data["actors"] = {"list": rd.world["actors"], "x": _round(track[..., 0].ravel()), "y": _round(track[..., 1].ravel())}
     data["clutter"] = rd.world.get("clutter", [])
-    battery = load_battery(Path(run_dir), data["agents"])
+    battery = load_battery(Path(run_dir), len(rd.world["start"]))
     if battery is not None:
         data["battery"] = _round(battery.ravel(), 3)
     return data

@@ -49,7 +49,12 @@ mod tests {
         let mut p = PerceptValue::default();
         let a = act(&[1.0, 0.3], &p);
         assert!(a.present && a.v == Vec2::ZERO && !a.vacuum);
-        p.obstacles.push(Obstacle { dir: Vec2::new(1.0, 0.0), dist: 1.5, grown_radius: 1.0, wall: false });
+        p.obstacles.push(Obstacle {
+            dir: Vec2::new(1.0, 0.0),
+            dist: 1.5,
+            grown_radius: 1.0,
+            wall: false,
+        });
         let a = act(&[1.0, 0.3], &p);
         assert!((a.v.x + 0.3).abs() < 1e-12 && a.v.y.abs() < 1e-12, "{a:?}");
         p.obstacles[0].dist = 2.5;

@@ -66,7 +66,13 @@ impl State {
 /// say so).
 fn all_dirt_ignored(s: &Sensors, st: &State) -> bool {
     let left = s.dirt.visible_dirty_cells();
-    left <= st.ignored.len() && st.ignored.iter().filter(|&&(c, _)| s.dirt.is_dirty(c)).count() == left
+    left <= st.ignored.len()
+        && st
+            .ignored
+            .iter()
+            .filter(|&&(c, _)| s.dirt.is_dirty(c))
+            .count()
+            == left
 }
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {

@@ -61,10 +61,26 @@ mod tests {
         let w = World::empty(20.0, 20.0).unwrap();
         let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
         let discs = [
-            Disc { c: Vec2::new(8.0, 5.0), r: 0.75, kind: DiscKind::Person },
-            Disc { c: Vec2::new(5.0, 9.0), r: 0.5, kind: DiscKind::Pet },
-            Disc { c: Vec2::new(6.0, 5.0), r: 0.4, kind: DiscKind::Clutter },
-            Disc { c: Vec2::new(15.0, 15.0), r: 0.75, kind: DiscKind::Person },
+            Disc {
+                c: Vec2::new(8.0, 5.0),
+                r: 0.75,
+                kind: DiscKind::Person,
+            },
+            Disc {
+                c: Vec2::new(5.0, 9.0),
+                r: 0.5,
+                kind: DiscKind::Pet,
+            },
+            Disc {
+                c: Vec2::new(6.0, 5.0),
+                r: 0.4,
+                kind: DiscKind::Clutter,
+            },
+            Disc {
+                c: Vec2::new(15.0, 15.0),
+                r: 0.75,
+                kind: DiscKind::Person,
+            },
         ];
         let s = Sensors {
             world: &w,

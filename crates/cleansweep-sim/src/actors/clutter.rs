@@ -72,17 +72,21 @@ impl Clutter {
             }
         }
         let (nx, ny) = dirt.size();
-        let floor = (0..nx * ny).filter(|&c| dirt.approach(c).is_some()).collect();
+        let floor = (0..nx * ny)
+            .filter(|&c| dirt.approach(c).is_some())
+            .collect();
         Clutter { pieces, floor }
     }
 
     /// Whether a piece is due to appear or to be taken away at `t`.
     pub fn anything_due(&self, t: u64) -> bool {
-        self.pieces.iter().any(|p| match (p.appeared, p.stay, p.removed) {
-            (None, _, _) => p.due <= t,
-            (Some(a), Some(stay), None) => t >= a + stay,
-            _ => false,
-        })
+        self.pieces
+            .iter()
+            .any(|p| match (p.appeared, p.stay, p.removed) {
+                (None, _, _) => p.due <= t,
+                (Some(a), Some(stay), None) => t >= a + stay,
+                _ => false,
+            })
     }
 
     /// At time `t`: take away the pieces whose stay is over, and put down the pieces that are due where

@@ -11,9 +11,9 @@ pub mod safety;
 pub mod social;
 
 use crate::config::ConfigError;
-use clutter::Clutter;
 use cleansweep_world::actors::{Cast, Disc, DiscKind};
 use cleansweep_world::{DirtGrid, Vec2, World};
+use clutter::Clutter;
 use people::Walker;
 use pets::Pet;
 use rand::{Rng, SeedableRng};
@@ -127,7 +127,9 @@ impl Household {
             people.push(Walker::new(spec.clone(), k));
         }
         let (nx, ny) = dirt.size();
-        let floor: Vec<usize> = (0..nx * ny).filter(|&c| dirt.approach(c).is_some()).collect();
+        let floor: Vec<usize> = (0..nx * ny)
+            .filter(|&c| dirt.approach(c).is_some())
+            .collect();
         let mut pets = Vec::new();
         for spec in &cast.pets {
             let at = (0..10_000).find_map(|_| {
@@ -253,11 +255,8 @@ impl Household {
         let rr = world.robot_radius();
         let n = self.movers.len();
         for &q in robots {
-            self.safety.robot(
-                self.discs[..n]
-                    .iter()
-                    .map(|d| (d.c - q).norm() - d.r - rr),
-            );
+            self.safety
+                .robot(self.discs[..n].iter().map(|d| (d.c - q).norm() - d.r - rr));
         }
     }
 

@@ -58,7 +58,11 @@ impl Walker {
         let dist = (self.waypoint() - at).norm();
         if dist <= ARRIVED {
             let [lo, hi] = self.spec.pause;
-            self.pause_left = if hi > lo { rng.random_range(lo..=hi) } else { lo };
+            self.pause_left = if hi > lo {
+                rng.random_range(lo..=hi)
+            } else {
+                lo
+            };
             self.next_leg();
             return None;
         }

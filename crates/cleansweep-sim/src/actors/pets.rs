@@ -112,7 +112,7 @@ impl Pet {
                     return None;
                 }
                 // out of sight: to where the person was last seen (a dog looks up every few time units)
-                if self.seen.is_none() || t % 4 == 0 && world.sweep_clear(at, there, 0.0) {
+                if self.seen.is_none() || t.is_multiple_of(4) && world.sweep_clear(at, there, 0.0) {
                     self.seen = Some(there);
                 }
                 let seen = self.seen.unwrap_or(there);

@@ -130,7 +130,14 @@ pub fn substep(
     }
     if !world.edges().is_empty() {
         for e in world.near_edges(p, reach) {
-            f += push(p, heading, e.nearest(p), e.half + m.radius, A_SOLIDS, B_SOLIDS);
+            f += push(
+                p,
+                heading,
+                e.nearest(p),
+                e.half + m.radius,
+                A_SOLIDS,
+                B_SOLIDS,
+            );
         }
     }
     let v = (relaxed + f * dt).clip(m.max_speed);

@@ -146,7 +146,7 @@ pub(super) fn read(
         );
         let kind = r.string(t, "kind", &what).unwrap_or_else(|| "toy".into());
         let count = match r.number(t, "count", &what) {
-            Some((v, _)) if v >= 1.0 && v <= 10_000.0 && v.fract() == 0.0 => v as u32,
+            Some((v, _)) if (1.0..=10_000.0).contains(&v) && v.fract() == 0.0 => v as u32,
             Some((v, span)) => {
                 r.err(
                     "W003",
