@@ -185,3 +185,30 @@ def test_the_busy_flat_preset_runs_and_verifies(tmp_path, run_cli):
     # people walk, and never faster than they can
     step = np.hypot(*np.diff(track, axis=0).transpose(2, 0, 1))
     assert step[:, 0].sum() > 20 and step.max() <= 3.8 + 1e-9
+
+
+def test_the_household_report_writes_its_tables_and_plots(tmp_path, run_cli):
+    out = tmp_path / "hh.md"
+    code, o, err = run_cli("household-report", "--seeds", "2", "--out", str(out), "--quiet")
+    assert code == 0, err
+    text = out.read_text()
+    for heading in ("## Operating modes on and off", "## People and pets on and off", "## Battery sizes"):
+        assert heading in text
+    assert "`flat_busy` | `household`" in text and "(one lower bound)" in text
+    for png in ("household-modes.png", "household-people.png", "household-battery.png"):
+        assert (tmp_path / "img" / png).stat().st_size > 5_000
+    code, o, err = run_cli("household-report", "--seeds", "2", "--out", str(out), "--quiet")
+    assert code != 0 and "--force" in err and "Traceback" not in err
+
+
+def test_a_sweep_takes_batteries(tmp_path, run_cli):
+    e = tmp_path / "bat.toml"
+    e.write_text('[experiment]\nname = "b"\nseeds = 2\nmax_steps = 5000\n[grid]\nbehavior = ["household"]\nworld = ["flat"]\nbattery = ["none", 400]\n')
+    code, o, err = run_cli("sweep", str(e), "--out", str(tmp_path / "s"))
+    assert code == 0, err
+    code, o, err = run_cli("report", str(tmp_path / "s"))
+    assert code == 0, err
+    assert "battery" in o, o
+    e.write_text('[experiment]\nname = "b"\nseeds = 2\n[grid]\nbattery = [-3]\n')
+    code, o, err = run_cli("sweep", str(e), "--out", str(tmp_path / "s2"))
+    assert code == 2 and "bat.toml:5:" in err and "`battery` entries" in err, err

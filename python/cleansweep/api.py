@@ -220,6 +220,7 @@ def run_batch(
     params: Mapping[str, float] | None = None,
     threads: int = 0,
     comm: Mapping[str, float] | None = None,
+    battery: float | None = None,
 ) -> list[dict]:
     """Run one seed each on every core (``threads=0``) and return the summaries, in seed order.
 
@@ -227,7 +228,7 @@ def run_batch(
     honoured between chunks.
     """
     # the world file is read (and the behavior compiled) once for the whole batch
-    args = run_args(world, agents, 0, max_steps, behavior, preset, params, None, comm, record_trace=False)
+    args = run_args(world, agents, 0, max_steps, behavior, preset, params, None, comm, record_trace=False, battery=battery)
     seeds = [_int("seed", s, 0, MAX_SEED) for s in seeds]
     out: list[dict] = []
     chunk = 64

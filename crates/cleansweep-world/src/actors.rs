@@ -3,8 +3,6 @@
 //! are while a run goes; how they move is the simulation's (`cleansweep_sim::actors`).
 
 use crate::geometry::Vec2;
-use crate::shape::edges_of;
-use crate::world::{World, WorldError};
 use serde::{Deserialize, Serialize};
 
 /// A person: walks `route` in order and again from the first waypoint, standing a time drawn from
@@ -86,74 +84,6 @@ impl Cast {
     pub fn actor_count(&self) -> usize {
         self.people.len() + self.pets.len()
     }
-
-    /// What is wrong with this cast in `world`, as `(which, why)`: a route's waypoint where the person does
-    /// not fit, a leg that crosses (or brushes) a wall, a clutter region that does not exist.
-    pub fn problems(&self, world: &World) -> Vec<(String, String)> {
-        let mut out = Vec::new();
-        let walls = edges_of(world.walls(), &[]);
-        for (k, p) in self.people.iter().enumerate() {
-            let who = format!("person {} (`{}`)", k + 1, p.name);
-            let at = |q: &[f64; 2]| Vec2::new(q[0], q[1]);
-            for (i, q) in p.route.iter().enumerate() {
-                if !world.fits(at(q), p.radius, 0.0) {
-                    out.push((
-                        who.clone(),
-                        format!(
-                            "waypoint {} ({}, {}) is where a person of radius {} does not fit",
-                            i + 1,
-                            q[0],
-                            q[1],
-                            p.radius
-                        ),
-                    ));
-                }
-            }
-            let n = p.route.len();
-            for i in 0..if n > 1 { n } else { 0 } {
-                let (a, b) = (at(&p.route[i]), at(&p.route[(i + 1) % n]));
-                if let Some(e) = walls.iter().find(|e| {
-                    let reach = e.half + p.radius;
-                    e.dist2_to_segment(a, b) < reach * reach
-                }) {
-                    out.push((
-                        who.clone(),
-                        format!(
-                            "the leg from waypoint {} to {} ({}, {}) -> ({}, {}) crosses or brushes the wall through ({}, {}); legs are walked straight, so route the person through the door with a waypoint on each side",
-                            i + 1,
-                            (i + 1) % n + 1,
-                            a.x,
-                            a.y,
-                            b.x,
-                            b.y,
-                            e.a.x,
-                            e.a.y
-                        ),
-                    ));
-                }
-            }
-        }
-        for (k, c) in self.clutter.iter().enumerate() {
-            if let Some(r) = &c.region {
-                if !world.regions().iter().any(|g| &g.name == r) {
-                    let names: Vec<&str> =
-                        world.regions().iter().map(|g| g.name.as_str()).collect();
-                    out.push((
-                        format!("clutter {}", k + 1),
-                        format!(
-                            "no region is named `{r}` (the world has {})",
-                            if names.is_empty() {
-                                "none".to_string()
-                            } else {
-                                names.join(", ")
-                            }
-                        ),
-                    ));
-                }
-            }
-        }
-        out
-    }
 }
 
 /// What a disc of the household is: a person, a pet, or a piece of clutter (a solid while present).
@@ -178,16 +108,5 @@ impl Disc {
     #[inline]
     pub fn is_actor(&self) -> bool {
         self.kind != DiscKind::Clutter
-    }
-}
-
-impl World {
-    /// The same world with its cast, checked against its walls and regions.
-    pub fn with_cast(mut self, cast: Cast) -> Result<World, WorldError> {
-        if let Some((who, why)) = cast.problems(&self).into_iter().next() {
-            return Err(WorldError::Other(format!("{who}: {why}")));
-        }
-        self.set_cast(cast);
-        Ok(self)
     }
 }

@@ -3,7 +3,7 @@
 
 use crate::actors::Cast;
 use crate::geometry::Vec2;
-use crate::shape::{Edge, Polygon, Region, Wall};
+use crate::shape::{edges_of, Edge, Polygon, Region, Wall};
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle.
@@ -443,6 +443,84 @@ impl World {
     #[inline]
     pub fn cast(&self) -> &Cast {
         &self.cast
+    }
+
+    /// The same world with its cast, checked against its walls and regions.
+    pub fn with_cast(mut self, cast: Cast) -> Result<World, WorldError> {
+        if let Some((who, why)) = self.cast_problems(&cast).into_iter().next() {
+            return Err(WorldError::Other(format!("{who}: {why}")));
+        }
+        self.set_cast(cast);
+        Ok(self)
+    }
+
+    /// What is wrong with `cast` in this world, as `(which, why)`: a route's waypoint where the person does
+    /// not fit, a leg that crosses (or brushes) a wall, a clutter region that does not exist.
+    pub fn cast_problems(&self, cast: &Cast) -> Vec<(String, String)> {
+        let world = self;
+        let mut out = Vec::new();
+        let walls = edges_of(world.walls(), &[]);
+        for (k, p) in cast.people.iter().enumerate() {
+            let who = format!("person {} (`{}`)", k + 1, p.name);
+            let at = |q: &[f64; 2]| Vec2::new(q[0], q[1]);
+            for (i, q) in p.route.iter().enumerate() {
+                if !world.fits(at(q), p.radius, 0.0) {
+                    out.push((
+                        who.clone(),
+                        format!(
+                            "waypoint {} ({}, {}) is where a person of radius {} does not fit",
+                            i + 1,
+                            q[0],
+                            q[1],
+                            p.radius
+                        ),
+                    ));
+                }
+            }
+            let n = p.route.len();
+            for i in 0..if n > 1 { n } else { 0 } {
+                let (a, b) = (at(&p.route[i]), at(&p.route[(i + 1) % n]));
+                if let Some(e) = walls.iter().find(|e| {
+                    let reach = e.half + p.radius;
+                    e.dist2_to_segment(a, b) < reach * reach
+                }) {
+                    out.push((
+                        who.clone(),
+                        format!(
+                            "the leg from waypoint {} to {} ({}, {}) -> ({}, {}) crosses or brushes the wall through ({}, {}); legs are walked straight, so route the person through the door with a waypoint on each side",
+                            i + 1,
+                            (i + 1) % n + 1,
+                            a.x,
+                            a.y,
+                            b.x,
+                            b.y,
+                            e.a.x,
+                            e.a.y
+                        ),
+                    ));
+                }
+            }
+        }
+        for (k, c) in cast.clutter.iter().enumerate() {
+            if let Some(r) = &c.region {
+                if !world.regions().iter().any(|g| &g.name == r) {
+                    let names: Vec<&str> =
+                        world.regions().iter().map(|g| g.name.as_str()).collect();
+                    out.push((
+                        format!("clutter {}", k + 1),
+                        format!(
+                            "no region is named `{r}` (the world has {})",
+                            if names.is_empty() {
+                                "none".to_string()
+                            } else {
+                                names.join(", ")
+                            }
+                        ),
+                    ));
+                }
+            }
+        }
+        out
     }
 
     pub(crate) fn set_cast(&mut self, cast: Cast) {

@@ -16,6 +16,7 @@ from cleansweep.cli import (
     check,
     figure,
     fmt,
+    household_report,
     params,
     report,
     reproduce,
@@ -31,7 +32,7 @@ from cleansweep.cli import (
 from cleansweep.cli.common import PROG, MissingExtra, UsageError, fail
 
 # the order `cleansweep --help` lists them in
-COMMANDS = (run, behaviors, check, show, fmt, worlds, world, schemas, params, sweep, report, reproduce, view, verify, figure)
+COMMANDS = (run, behaviors, check, show, fmt, worlds, world, schemas, params, sweep, report, reproduce, household_report, view, verify, figure)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -64,6 +64,8 @@ class Combination:
     # a world file's text ("" for the paper's room): the run reads the world from it, so a cluster's
     # workers need no copy of the file
     world_text: str = ""
+    # time units of running on a full charge (None: no battery)
+    battery: float | None = None
 
     def settings(self) -> dict:
         """What defines the combination (its id is a hash of this)."""
@@ -77,6 +79,8 @@ class Combination:
             "max_steps": self.max_steps,
             # only for world files, so that the ids of paper-room combinations stay what they were
             **({"world_sha": hashlib.sha256(self.world_text.encode()).hexdigest()[:16]} if self.world_text else {}),
+            # only with a battery, likewise
+            **({"battery": self.battery} if self.battery is not None else {}),
         }
 
     @property
@@ -154,8 +158,8 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
             fail(f"`{key}` must be a whole number in {lo}..={hi}, got {v!r}", key, "experiment")
     grid = doc.get("grid", {})
     for k in grid:
-        if k not in ("behavior", "world", "agents", "comm", "overrides"):
-            fail(f"unknown key `{k}` in [grid] (known: behavior, world, agents, comm, overrides)", k, "grid")
+        if k not in ("behavior", "world", "agents", "battery", "comm", "overrides"):
+            fail(f"unknown key `{k}` in [grid] (known: behavior, world, agents, battery, comm, overrides)", k, "grid")
 
     def as_list(key, default, table="grid", src=grid):
         v = src.get(key, default)
@@ -187,6 +191,14 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     for a in agents:
         if not isinstance(a, int) or isinstance(a, bool) or not 1 <= a <= MAX_AGENTS:
             fail(f"`agents` must be whole numbers in 1..={MAX_AGENTS}, got {a!r}", "agents", "grid")
+    batteries: list[float | None] = []
+    for b in as_list("battery", ["none"]):
+        if b == "none":
+            batteries.append(None)
+        elif isinstance(b, (int, float)) and not isinstance(b, bool) and 1 <= b <= 1e9:
+            batteries.append(float(b))
+        else:
+            fail(f"`battery` entries must be \"none\" or time units of running on a full charge (1 or more), got {b!r}", "battery", "grid")
     comm = grid.get("comm", {})
     if not isinstance(comm, dict):
         fail("[grid.comm] must be a table of medium parameters", "comm", "grid")
@@ -249,10 +261,12 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
                 d[k] = rng.randint(lo, hi) if isinstance(lo, int) and isinstance(hi, int) else round(rng.uniform(lo, hi), 4)
             samples.append(d)
     combos = []
-    for b, w, a, cm, ov, sm in itertools.product(behaviors, worlds, agents, itertools.product(*cm_lists), itertools.product(*ov_lists), samples):
+    for b, w, a, bat, cm, ov, sm in itertools.product(behaviors, worlds, agents, batteries, itertools.product(*cm_lists),
+                                                       itertools.product(*ov_lists), samples):
         overrides_all = dict(zip(ov_keys, ov))
         overrides_all.update(sm)
-        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps, world_text=world_texts[w]))
+        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps, world_text=world_texts[w],
+                                  battery=bat))
     ids = [c.id for c in combos]
     if len(set(ids)) != len(ids):
         fail("two combinations are identical (a value is listed twice)", line=1)

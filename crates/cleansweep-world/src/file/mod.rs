@@ -781,7 +781,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
                     }
                 }
                 let w = w.with_regions(file.regions.clone());
-                for (who, why) in file.cast.problems(&w) {
+                for (who, why) in w.cast_problems(&file.cast) {
                     // "person k (...)" or "clutter k": point at that table
                     let k: usize = who
                         .split_whitespace()
