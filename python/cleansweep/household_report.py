@@ -72,7 +72,7 @@ def people(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
             "|---|---|---|---|---|---|---|---|---|"]
     res: dict = {}
     for w in ("flat", "flat_busy"):
-        for b in ("vacuum_planned", "fast_everywhere", "household"):
+        for b in MODES:
             progress(f"people: {b} in {w}")
             out = _batch(seeds, threads, w, b)
             res[(w, b)] = out
@@ -135,8 +135,8 @@ def _plots(img_dir: Path, mres: dict, pres: dict, bres: dict) -> dict[str, Path]
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(6, 3.2))
-    names = [f"{b}\n{w}" for w in ("flat", "flat_busy") for b in ("vacuum_planned", "fast_everywhere", "household")]
-    data = [_ttc(pres[(w, b)]) for w in ("flat", "flat_busy") for b in ("vacuum_planned", "fast_everywhere", "household")]
+    names = [f"{b}\n{w}" for w in ("flat", "flat_busy") for b in MODES]
+    data = [_ttc(pres[(w, b)]) for w in ("flat", "flat_busy") for b in MODES]
     ax.boxplot([d[np.isfinite(d)] for d in data], tick_labels=names)
     ax.tick_params(labelsize=6)
     ax.set_ylabel("time to clean (time units)")

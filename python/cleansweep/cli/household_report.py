@@ -14,7 +14,7 @@ NAME = "household-report"
 def add_parser(sub) -> None:
     p = sub.add_parser("household-report", help="measure the household: operating modes, people and pets, battery sizes", description=(
         "Run fast_everywhere, careful_everywhere and household on the bundled flat and dining_room (operating modes on "
-        "and off), vacuum_planned, fast_everywhere and household on flat and flat_busy (people, pets and clutter off and "
+        "and off), the same three on flat and flat_busy (people, pets and clutter off and "
         "on), and household with batteries of several sizes, over --seeds seeds each; write a Markdown report with "
         "medians, 95% confidence intervals and plots. Needs the `report` extra (SciPy)."))
     p.add_argument("--seeds", type=nonneg_int("--seeds"), default=30, help="seeds per table row (default 30)")
