@@ -79,6 +79,7 @@ bench-worlds: $(BUILT)
 	cargo run --release -q -p cleansweep-bench --bin worlds -- --world target/office.toml --behavior behaviors/vacuum_planned.sweep --steps 100000 --seeds 3
 	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/flat.toml --behavior behaviors/vacuum_planned.sweep --steps 100000 --seeds 3
 	$(PY) benches/python/household_plans.py --seeds 30
+	$(PY) benches/python/household_cost.py --seeds 30
 
 fuzz:
 	cargo run --release -q -p cleansweep-lang --bin sweep-fuzz -- --iterations 1000000

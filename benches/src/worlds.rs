@@ -1,5 +1,7 @@
 //! `cargo run --release -p cleansweep-bench --bin worlds -- (--world FILE.toml | --boxes N)
-//! [--behavior FILE.sweep] [--steps N] [--seeds S]`
+//! [--behavior FILE.sweep] [--steps N] [--seeds S] [--without-cast]`
+//!
+//! `--without-cast`: the world file without its people, pets and clutter (the same run without them).
 //!
 //! `--boxes N`: instead of a file, N square boxes (sides 1 to 2 units) on a jittered lattice at the paper's
 //! density (about 15% of the area), every gap wider than the robot: a world of many solid polygons.
@@ -39,6 +41,8 @@ fn main() {
     let mut steps = 100_000u64;
     let mut seeds = 3u64;
     let mut boxes = None;
+    let without_cast = args.iter().any(|a| a == "--without-cast");
+    let args: Vec<String> = args.into_iter().filter(|a| a != "--without-cast").collect();
     let mut i = 0;
     while i + 1 < args.len() {
         match args[i].as_str() {
@@ -55,8 +59,11 @@ fn main() {
     let (path, spec) = match (world, boxes) {
         (Some(path), None) => {
             let src = std::fs::read_to_string(&path).expect("a readable world file");
-            let file =
+            let mut file =
                 cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
+            if without_cast {
+                file.cast = Default::default();
+            }
             let base = file.world().expect("a valid world");
             let spec = match &file.generate {
                 None => WorldSpec::Given {
@@ -84,7 +91,8 @@ fn main() {
             .graph
             .unwrap_or_else(|| panic!("{b} does not compile"))
     });
-    println!("world                {path} (read in {:.3} s)", read);
+    let cast = if without_cast { " without its cast" } else { "" };
+    println!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
     for seed in 0..seeds {
         let mut cfg = RunConfig::paper(seed);
