@@ -91,7 +91,11 @@ fn main() {
             .graph
             .unwrap_or_else(|| panic!("{b} does not compile"))
     });
-    let cast = if without_cast { " without its cast" } else { "" };
+    let cast = if without_cast {
+        " without its cast"
+    } else {
+        ""
+    };
     println!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
     for seed in 0..seeds {
