@@ -274,3 +274,50 @@ def test_the_page_draws_people_pets_clutter_and_the_battery(browser, tmp_path):
     ARTIFACTS.mkdir(exist_ok=True)
     page.screenshot(path=str(ARTIFACTS / "viewer-household.png"))
     page.close()
+
+
+def test_a_live_household_streams_its_people_clutter_and_battery(browser, tmp_path):
+    import re
+    import signal
+    import subprocess
+    import sys
+
+    out = tmp_path / "live-busy"
+    p = subprocess.Popen(
+        [sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", "--world", "flat_busy", "--behavior", "household",
+         "--battery", "700", "--max-steps", "600", "--seed", "2", "--out", str(out), "--quiet"],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    try:
+        line = p.stdout.readline()
+        m = re.search(r"http://127\.0\.0\.1:\d+/", line)
+        assert m, line + p.stderr.read()
+        page = browser.new_page(viewport={"width": 1100, "height": 820})
+        errors = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(m.group(0))
+        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=60_000)
+        assert not errors and not page.evaluate("document.body.dataset.error")
+        assert wait_until(lambda: (out / "actors.csv").exists() and (out / "summary.json").exists(), timeout=60)
+        world = json.loads((out / "world.json").read_text())
+        track = load_actors(out, world)
+        t = 500
+        page.evaluate(f"viewer.setTime({t})")
+        names = page.eval_on_selector_all("[data-actor]", "xs => xs.map(x => x.textContent)")
+        assert names == ["ann (person)", "bob (person)", "cleo (person)", "rex (dog)"], names
+        streamed = page.evaluate(f"[viewer.data.actors.x[{t} * 4], viewer.data.actors.y[{t} * 4]]")
+        assert abs(streamed[0] - track[t, 0, 0]) < 1e-3 and abs(streamed[1] - track[t, 0, 1]) < 1e-3, (streamed, track[t, 0])
+        present = sum(1 for c in world["clutter"] if c["appear"] <= t and (c["remove"] is None or t < c["remove"]))
+        text = page.text_content("#clutter-now")
+        assert (text == "none") == (present == 0), (text, present)
+        assert page.text_content('[data-agent-battery="0"]') == f"{round(100 * load_battery(out, 1)[t, 0])}%"
+        page.close()
+    finally:
+        p.send_signal(signal.SIGTERM)
+        try:
+            _, err = p.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out_, err = p.communicate()
+            raise AssertionError(f"the live run did not stop when asked; stderr: {err[-3000:]!r}") from None
+        assert p.returncode == 0, err

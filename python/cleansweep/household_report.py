@@ -19,6 +19,8 @@ from cleansweep.reproduce import median_ci
 
 MODES = ("fast_everywhere", "careful_everywhere", "household")
 MAX_STEPS = 200_000
+# the bundled houses keep the default scale (WORLDS.md: a unit is a 0.34 m robot)
+METRES_PER_UNIT = 0.34
 
 
 def _batch(seeds: int, threads: int, world: str, behavior: str, battery: float | None = None) -> list[dict]:
@@ -76,12 +78,12 @@ def people(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
             progress(f"people: {b} in {w}")
             out = _batch(seeds, threads, w, b)
             res[(w, b)] = out
-            act = [s.get("actors") for s in out]
-            if act[0] is None:
+            act = [s["actors"] for s in out if s.get("actors") is not None]
+            if not act:
                 people_cols = "- | - | - | -"
             else:
                 contacts = [a["contacts"] for a in act]
-                least = np.median([a["min_clearance"] for a in act]) * 0.34
+                least = np.median([a["min_clearance"] for a in act]) * METRES_PER_UNIT
                 way = np.median([s["time_by_state"].get("give_way", 0) for s in out])
                 people_cols = (f"{np.median(contacts):.0f}, {max(contacts)} | {least:.2f} | {_fmt_ci([a['time_personal'] for a in act])} | "
                                f"{way:.0f}" if b == "household" else
@@ -122,7 +124,7 @@ def _plots(img_dir: Path, mres: dict, pres: dict, bres: dict) -> dict[str, Path]
     figs = {}
     fig, axes = plt.subplots(1, 2, figsize=(9, 3.4))
     for ax, w in zip(axes, ("flat", "dining_room")):
-        for k, b in enumerate(MODES):
+        for b in MODES:
             out = mres[(w, b)]
             ax.scatter(_ttc(out), [s["impacts"]["fragile_energy"] for s in out], s=12, label=b, alpha=0.8)
         ax.set_title(w, fontsize=9)

@@ -14,6 +14,10 @@ struct RawFrame {
     states: Vec<u16>,
     vacuum: Vec<bool>,
     cleaned: Vec<u32>,
+    /// The people and pets, then the clutter present: `(x, y, r)`.
+    discs: Vec<(f64, f64, f64)>,
+    actors: usize,
+    battery: Vec<f64>,
 }
 
 impl RawFrame {
@@ -25,6 +29,9 @@ impl RawFrame {
             states: f.states.to_vec(),
             vacuum: f.vacuum.to_vec(),
             cleaned: f.cleaned.to_vec(),
+            discs: f.discs.iter().map(|d| (d.c.x, d.c.y, d.r)).collect(),
+            actors: f.actors,
+            battery: f.battery.to_vec(),
         }
     }
     fn json(&self) -> String {
@@ -39,7 +46,19 @@ impl RawFrame {
             .map(|v| (v.angle() * 1e4).round() / 1e4)
             .collect();
         let v: Vec<u8> = self.vacuum.iter().map(|&b| u8::from(b)).collect();
-        serde_json::json!({ "t": self.t, "p": p, "h": h, "s": self.states, "v": v, "c": self.cleaned }).to_string()
+        let r4 = |x: f64| (x * 1e4).round() / 1e4;
+        let (actors, clutter) = self.discs.split_at(self.actors.min(self.discs.len()));
+        let a: Vec<f64> = actors
+            .iter()
+            .flat_map(|&(x, y, _)| [r4(x), r4(y)])
+            .collect();
+        let k: Vec<[f64; 3]> = clutter.iter().map(|&(x, y, r)| [r4(x), r4(y), r]).collect();
+        let b: Vec<f64> = self
+            .battery
+            .iter()
+            .map(|&c| (c * 1e3).round() / 1e3)
+            .collect();
+        serde_json::json!({ "t": self.t, "p": p, "h": h, "s": self.states, "v": v, "c": self.cleaned, "a": a, "k": k, "b": b }).to_string()
     }
 }
 
@@ -55,7 +74,15 @@ struct LiveObserver(std::sync::Arc<std::sync::Mutex<LiveShared>>);
 
 impl cleansweep_sim::Recorder for LiveObserver {
     fn start(&mut self, run: &cleansweep_sim::RunInfo, first: &cleansweep_sim::Frame) {
-        let meta = serde_json::json!({ "states": run.state_names, "cleanable": run.cleanable.rows(), "agents": first.positions.len() }).to_string();
+        // the people and pets as world.json lists them (people first)
+        let cast = run.world.cast();
+        let actors: Vec<serde_json::Value> = cast
+            .people
+            .iter()
+            .map(|p| serde_json::json!({ "name": p.name, "kind": "person", "radius": p.radius, "max_speed": p.speed }))
+            .chain(cast.pets.iter().map(|p| serde_json::json!({ "name": p.name, "kind": "pet", "species": p.species.name(), "radius": p.radius, "max_speed": p.speed })))
+            .collect();
+        let meta = serde_json::json!({ "states": run.state_names, "cleanable": run.cleanable.rows(), "agents": first.positions.len(), "actors": actors }).to_string();
         let f = RawFrame::of(first);
         let mut s = self.0.lock().expect("the live buffer is never poisoned");
         s.meta = Some(meta);

@@ -36,6 +36,12 @@ pub struct Frame<'a> {
     pub vectors: &'a [(u32, u16, f64, f64)],
     /// With goal recording: `(agent, cell)` for each new dirt target chosen in this time unit.
     pub goals: &'a [(u32, u32)],
+    /// In a household: the people and pets (the first `actors` discs, in world.json's `actors` order),
+    /// then the clutter present now; empty otherwise.
+    pub discs: &'a [cleansweep_world::actors::Disc],
+    pub actors: usize,
+    /// With a battery: each agent's charge as a share of a full one.
+    pub battery: &'a [f64],
 }
 
 /// A sink for the run as it is computed. Calls must be cheap: the loop does not wait.

@@ -369,6 +369,9 @@ impl<'r> Sim<'r> {
             cleaned,
             vectors: &self.telemetry.vectors,
             goals: &self.telemetry.goals,
+            discs: self.household.as_ref().map_or(&[][..], |h| h.discs()),
+            actors: self.household.as_ref().map_or(0, |h| h.actor_count()),
+            battery: self.power.as_ref().map_or(&[][..], |p| p.now()),
         }
     }
 
@@ -738,6 +741,11 @@ impl Power {
 
     fn share(&self, a: usize) -> f64 {
         self.charge[a] / self.full
+    }
+
+    /// Every agent's charge now as a share of a full one (the last time unit recorded).
+    fn now(&self) -> &[f64] {
+        &self.track[self.track.len() - self.charge.len()..]
     }
 
     /// Every agent's charge now, for battery.csv.
