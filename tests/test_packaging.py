@@ -164,9 +164,16 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     a = run("cleansweep", "run", "--world", "map.yaml", "--seed", "4", "--max-steps", "2000", "--json", "--no-save")
     b = run("cleansweep", "run", "--world", "map.toml", "--seed", "4", "--max-steps", "2000", "--json", "--no-save")
     assert a[0] == b[0] == 0 and json.loads(a[1]) == json.loads(b[1]), a[2] + b[2]
+    # a lived-in house: people, a dog, clutter, a battery; recorded and replayed
+    code, out, err = run("cleansweep", "run", "--world", "flat_busy", "--behavior", "household", "--battery", "643",
+                         "--max-steps", "800", "--out", "busy")
+    assert code == 0 and "actor contacts" in out, err
+    assert {"actors.csv", "battery.csv", "figure.png"} <= {p.name for p in (empty / "busy").iterdir()}
+    code, out, err = run("cleansweep", "verify", "busy")
+    assert code == 0 and "people, pets and clutter" in out, err
     # nothing was written outside the folder's own outputs
     assert sorted(p.name for p in empty.iterdir()) == [
-        "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pr", "r0", "r0.html", "sw"]
+        "busy", "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pr", "r0", "r0.html", "sw"]
 
 
 def test_installed_reproduce_and_report_with_the_report_extra(installed, wheel):
