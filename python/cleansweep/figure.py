@@ -66,6 +66,12 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
         if len(x):
             ax.plot(x[0], y[0], "o", ms=5, mfc="white", mec=colour, mew=1.5)
             ax.plot(x[-1], y[-1], "o", ms=5, color=colour)
+            if regions:
+                # in a house: each robot's mode (its state) and room where the drawing ends
+                st = state_names[int(trace.state[sel][-1])] if len(state_names) else ""
+                room = _region_of(regions, float(x[-1]), float(y[-1]))
+                ax.annotate(f"{st}" + (f", {room}" if room else ""), (x[-1], y[-1]), xytext=(4, 4), textcoords="offset points",
+                            fontsize=6, color=colour)
     end = until if until is not None else summary["steps"]
     _draw_household(ax, world, actors, end, bool(regions))
     ax.set_xlim(-1, w + 1)
@@ -95,6 +101,19 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
 
 
 ACTOR_COLOURS = {"person": "#7d3c98", "pet": "#d35400"}
+
+
+def _region_of(regions: list[dict], x: float, y: float) -> str | None:
+    """The name of the first region listed that contains (x, y) (WORLDS.md), or None."""
+    for reg in regions:
+        pts, inside = reg["points"], False
+        for i in range(len(pts)):
+            (xi, yi), (xj, yj) = pts[i], pts[i - 1]
+            if (yi > y) != (yj > y) and x < (xj - xi) * (y - yi) / (yj - yi) + xi:
+                inside = not inside
+        if inside:
+            return reg["name"]
+    return None
 
 
 def _draw_household(ax, world: dict, actors: np.ndarray | None, end: int, legend: bool) -> None:
