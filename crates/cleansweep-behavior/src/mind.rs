@@ -20,6 +20,9 @@ use rand_chacha::ChaCha8Rng;
 enum NodeState {
     None,
     Noise(motor::noise::State),
+    Bounce(motor::bounce::State),
+    Spiral(motor::spiral::State),
+    WallFollow(motor::wall_follow::State),
     DetectDirt(perceptual::detect_dirt::State),
     PlanPath(perceptual::plan_path::State),
     Fsa { current: usize },
@@ -46,6 +49,9 @@ impl Mind {
             .map(|n| match n {
                 Node::Schema { spec, .. } => match spec.kind {
                     SchemaKind::Noise => NodeState::Noise(Default::default()),
+                    SchemaKind::Bounce => NodeState::Bounce(Default::default()),
+                    SchemaKind::Spiral => NodeState::Spiral(Default::default()),
+                    SchemaKind::WallFollow => NodeState::WallFollow(Default::default()),
                     SchemaKind::DetectDirt => NodeState::DetectDirt(Default::default()),
                     SchemaKind::PlanPath => NodeState::PlanPath(Default::default()),
                     _ => NodeState::None,
@@ -128,6 +134,7 @@ impl Mind {
             SchemaKind::FindObstacle => {
                 perceptual::find_obstacle::sense(params, s, &mut self.percepts[id])
             }
+            SchemaKind::Clock => perceptual::clock::sense(params, s, &mut self.percepts[id]),
             SchemaKind::FindPeople => {
                 perceptual::find_people::sense(params, s, &mut self.percepts[id])
             }
@@ -255,6 +262,24 @@ impl Mind {
                     unreachable!()
                 };
                 motor::noise::act(params, st, &mut self.rng)
+            }
+            SchemaKind::Bounce => {
+                let NodeState::Bounce(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
+                motor::bounce::act(params, &self.percepts[inputs[0]], st, &mut self.rng)
+            }
+            SchemaKind::Spiral => {
+                let NodeState::Spiral(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
+                motor::spiral::act(params, st, self.tick, &mut self.rng)
+            }
+            SchemaKind::WallFollow => {
+                let NodeState::WallFollow(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
+                motor::wall_follow::act(params, &self.percepts[inputs[0]], st, &mut self.rng)
             }
             _ => unreachable!("the builder lets only motor schemas act"),
         };

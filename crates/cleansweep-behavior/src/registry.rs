@@ -13,6 +13,7 @@ pub use crate::spec::*;
 pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::find_obstacle::SPEC,
     perceptual::find_people::SPEC,
+    perceptual::clock::SPEC,
     perceptual::detect_dirt::SPEC,
     perceptual::over_dirt::SPEC,
     perceptual::detect_current_heading::SPEC,
@@ -27,6 +28,9 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     motor::avoid_static_obstacle::SPEC,
     motor::avoid_people::SPEC,
     motor::wait::SPEC,
+    motor::bounce::SPEC,
+    motor::spiral::SPEC,
+    motor::wall_follow::SPEC,
     motor::noise::SPEC,
     motor::move_to_goal::SPEC,
     motor::probe::SPEC,

@@ -12,6 +12,7 @@ use serde::Serialize;
 pub enum SchemaKind {
     FindObstacle,
     FindPeople,
+    Clock,
     DetectDirt,
     PlanPath,
     OverDirt,
@@ -27,6 +28,9 @@ pub enum SchemaKind {
     AvoidStaticObstacle,
     AvoidPeople,
     Wait,
+    Bounce,
+    Spiral,
+    WallFollow,
     Noise,
     MoveToGoal,
     Probe,

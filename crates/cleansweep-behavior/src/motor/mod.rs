@@ -3,6 +3,7 @@
 
 pub mod avoid_people;
 pub mod avoid_static_obstacle;
+pub mod bounce;
 pub mod broadcast;
 pub mod charge;
 pub mod mop_floor;
@@ -10,8 +11,10 @@ pub mod move_to_goal;
 pub mod noise;
 pub mod null_motor;
 pub mod probe;
+pub mod spiral;
 pub mod vacuum_dirt;
 pub mod wait;
+pub mod wall_follow;
 
 use cleansweep_world::Vec2;
 

@@ -2,6 +2,7 @@
 //! Each reads only the read-only [`crate::percept::Sensors`] view.
 
 pub mod battery;
+pub mod clock;
 pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;

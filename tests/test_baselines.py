@@ -1,0 +1,48 @@
+"""The field's reactive baselines as bundled behaviors (issue 13): random_bounce, spiral, wall_follow, roomba."""
+
+import numpy as np
+import pytest
+
+import cleansweep
+
+BASELINES = ("random_bounce", "spiral", "wall_follow", "roomba")
+
+
+@pytest.mark.parametrize("name", BASELINES)
+def test_each_baseline_runs_by_name_with_the_vacuum_always_on(name):
+    for world in ("paper", "flat"):
+        r = cleansweep.run(world=world, behavior=name, seed=3, max_steps=1500)
+        assert r.summary["vacuum_fraction"] == 1.0
+        assert r.summary["coverage"] > 0.02
+        assert r.summary["path_length"] > 0.9 * r.summary["steps"], "they drive at full speed"
+
+
+def test_random_bounce_goes_straight_between_bumps():
+    r = cleansweep.run(behavior="random_bounce", seed=5, max_steps=400)
+    h = r.trace.heading
+    turns = int((np.abs(np.diff(np.unwrap(h))) > 1e-6).sum())
+    # a turn at each bump (and where a move slides along a surface), straight in between
+    assert 0 < turns < r.summary["steps"] / 3, (turns, r.summary["steps"])
+
+
+def test_spiral_starts_by_spiralling_out():
+    r = cleansweep.run(world="hallway", behavior="spiral", seed=1, max_steps=300)
+    tr = r.trace
+    # until the first bump, it turns every time unit and stays near where it began
+    states = [r.state_names[s] for s in tr.state]
+    first_bounce = states.index("bounce") if "bounce" in states else len(states)
+    assert first_bounce > 5
+    d = np.hypot(tr.x[:first_bounce] - tr.x[0], tr.y[:first_bounce] - tr.y[0])
+    assert d.max() < first_bounce  # a spiral, not a straight line
+
+
+def test_wall_follow_keeps_to_the_walls():
+    r = cleansweep.run(behavior="wall_follow", seed=2, max_steps=2000)
+    tr, w = r.trace, r.world
+    edge = np.minimum.reduce([tr.x, tr.y, w["width"] - tr.x, w["height"] - tr.y])
+    assert np.median(edge[500:]) < 1.0, "after finding a wall, it stays along the room's walls"
+
+
+def test_roomba_switches_between_its_modes():
+    r = cleansweep.run(world="flat", behavior="roomba", seed=4, max_steps=3000)
+    assert all(r.summary["time_by_state"][s] > 0 for s in ("spiral", "bounce", "follow")), r.summary["time_by_state"]
