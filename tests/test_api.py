@@ -85,7 +85,7 @@ def test_registry_lists_every_schema_and_operator():
     assert names == {
         "find_obstacle", "detect_dirt", "over_dirt", "detect_current_heading", "avoid_static_obstacle", "noise",
         "move_to_goal", "probe", "vacuum_dirt", "null_motor", "over_unmopped", "mop_floor", "hear_team",
-        "broadcast_state", "broadcast_goal", "plan_path", "in_region", "region_ahead", "battery_low", "at_dock", "find_people", "avoid_people", "wait", "clock", "bounce", "spiral", "wall_follow",
+        "broadcast_state", "broadcast_goal", "plan_path", "in_region", "region_ahead", "battery_low", "at_dock", "find_people", "avoid_people", "wait", "clock", "bounce", "spiral", "wall_follow", "coverage_path",
         "dock_goal", "charge",
     }
     assert {o["name"] for o in cleansweep.operators()} == {"sum", "priority", "max", "fsa"}

@@ -46,3 +46,18 @@ def test_wall_follow_keeps_to_the_walls():
 def test_roomba_switches_between_its_modes():
     r = cleansweep.run(world="flat", behavior="roomba", seed=4, max_steps=3000)
     assert all(r.summary["time_by_state"][s] > 0 for s in ("spiral", "bounce", "follow")), r.summary["time_by_state"]
+
+
+@pytest.mark.parametrize("name", ("boustrophedon", "spanning_tree"))
+def test_the_planned_baselines_finish_and_cover_first(name):
+    for world in ("paper", "flat"):
+        out = cleansweep.run_batch(range(3), world=world, behavior=cleansweep.load_behavior(name), max_steps=30_000)
+        assert all(s["completed"] for s in out), [s["coverage"] for s in out]
+        assert all(s["time_by_state"]["cover"] > 0 for s in out)
+
+
+def test_boustrophedon_in_the_paper_room_is_near_the_lower_bound():
+    out = cleansweep.run_batch(range(8), world="paper", behavior=cleansweep.load_behavior("boustrophedon"), max_steps=30_000)
+    r99 = np.median([s["milestones"]["0.99"] / s["lower_bound"] for s in out])
+    r100 = np.median([s["time_to_clean"] / s["lower_bound"] for s in out])
+    assert r99 <= 1.4 and r100 <= 1.5, (r99, r100)

@@ -25,6 +25,7 @@ enum NodeState {
     WallFollow(motor::wall_follow::State),
     DetectDirt(perceptual::detect_dirt::State),
     PlanPath(perceptual::plan_path::State),
+    CoveragePath(perceptual::coverage_path::State),
     Fsa { current: usize },
 }
 
@@ -54,6 +55,7 @@ impl Mind {
                     SchemaKind::WallFollow => NodeState::WallFollow(Default::default()),
                     SchemaKind::DetectDirt => NodeState::DetectDirt(Default::default()),
                     SchemaKind::PlanPath => NodeState::PlanPath(Default::default()),
+                    SchemaKind::CoveragePath => NodeState::CoveragePath(Default::default()),
                     _ => NodeState::None,
                 },
                 Node::Coordinator {
@@ -135,6 +137,12 @@ impl Mind {
                 perceptual::find_obstacle::sense(params, s, &mut self.percepts[id])
             }
             SchemaKind::Clock => perceptual::clock::sense(params, s, &mut self.percepts[id]),
+            SchemaKind::CoveragePath => {
+                let NodeState::CoveragePath(st) = &mut self.states[id] else {
+                    unreachable!()
+                };
+                perceptual::coverage_path::sense(params, s, st, &mut self.percepts[id])
+            }
             SchemaKind::FindPeople => {
                 perceptual::find_people::sense(params, s, &mut self.percepts[id])
             }

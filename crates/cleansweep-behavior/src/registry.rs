@@ -20,6 +20,7 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::over_unmopped::SPEC,
     perceptual::hear_team::SPEC,
     perceptual::plan_path::SPEC,
+    perceptual::coverage_path::SPEC,
     perceptual::in_region::SPEC,
     perceptual::in_region::AHEAD_SPEC,
     perceptual::battery::LOW_SPEC,

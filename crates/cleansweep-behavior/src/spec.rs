@@ -15,6 +15,7 @@ pub enum SchemaKind {
     Clock,
     DetectDirt,
     PlanPath,
+    CoveragePath,
     OverDirt,
     DetectCurrentHeading,
     OverUnmopped,

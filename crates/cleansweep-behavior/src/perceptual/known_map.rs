@@ -13,11 +13,13 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::sync::{Arc, Mutex};
 
-/// The run's known map: nav grids per spacing and their dirt indexes, made on first use.
+/// The run's known map: nav grids per spacing and their dirt indexes, and the coverage planners' paths,
+/// made on first use.
 #[derive(Debug, Default)]
 pub struct KnownMap {
     grids: Mutex<Vec<(u64, Arc<NavGrid>)>>,
     dirt: Mutex<Vec<(u64, Arc<DirtIndex>)>>,
+    coverage: Mutex<Vec<(u64, Arc<Vec<Vec2>>)>>,
 }
 
 impl KnownMap {
@@ -34,6 +36,28 @@ impl KnownMap {
         let grid = Arc::new(NavGrid::build(world, spacing));
         g.push((key, grid.clone()));
         grid
+    }
+
+    /// The coverage path of planner `kind` (see [`super::coverage`]) from `start`, planned on first use: one
+    /// path per run, which every robot that asks follows.
+    pub fn coverage(
+        &self,
+        world: &World,
+        kind: super::coverage::Planner,
+        start: Vec2,
+    ) -> Arc<Vec<Vec2>> {
+        let key = kind as u64;
+        let mut c = self
+            .coverage
+            .lock()
+            .expect("the known map's lock is never poisoned");
+        if let Some((_, p)) = c.iter().find(|(k, _)| *k == key) {
+            return p.clone();
+        }
+        let grid = self.grid(world, 0.5);
+        let path = Arc::new(super::coverage::plan(world, &grid, kind, start));
+        c.push((key, path.clone()));
+        path
     }
 
     /// Which grid cell each dirt cell is cleaned from, at `spacing`.
@@ -205,6 +229,24 @@ impl NavGrid {
     pub fn nearest_on_floor(&self, p: Vec2) -> Option<usize> {
         self.nearest_where(p, |k| self.part[k] == self.main)
             .or_else(|| self.nearest_free(p))
+    }
+
+    /// Whether `p` is on the floor every start reaches: a free cell of the largest part has its centre within
+    /// one spacing of it (a robot against a wall stands between cell centres).
+    pub fn on_floor(&self, p: Vec2) -> bool {
+        let (ci, cj) = self.cell(p);
+        (-1i64..=1).any(|dj| {
+            (-1i64..=1).any(|di| {
+                let (i, j) = (ci as i64 + di, cj as i64 + dj);
+                if i < 0 || j < 0 || i as usize >= self.nx || j as usize >= self.ny {
+                    return false;
+                }
+                let k = j as usize * self.nx + i as usize;
+                self.free[k]
+                    && self.part[k] == self.main
+                    && (Self::at(self.h, i as usize, j as usize) - p).norm2() <= self.h * self.h
+            })
+        })
     }
 
     pub fn at(h: f64, i: usize, j: usize) -> Vec2 {

@@ -3,6 +3,8 @@
 
 pub mod battery;
 pub mod clock;
+pub mod coverage;
+pub mod coverage_path;
 pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;
