@@ -61,3 +61,33 @@ def test_boustrophedon_in_the_paper_room_is_near_the_lower_bound():
     r99 = np.median([s["milestones"]["0.99"] / s["lower_bound"] for s in out])
     r100 = np.median([s["time_to_clean"] / s["lower_bound"] for s in out])
     assert r99 <= 1.4 and r100 <= 1.5, (r99, r100)
+
+
+def test_compare_ranks_behaviors_against_the_lower_bound(tmp_path, run_cli):
+    out = tmp_path / "cmp"
+    code, o, err = run_cli("compare", "random_bounce", "boustrophedon", "--world", "paper", "--world", "hallway", "--seeds", "3",
+                           "--max-steps", "40000", "--out", str(out), "--quiet")
+    assert code == 0, err
+    text = (out / "compare.md").read_text()
+    for heading in ("## `paper`", "## `hallway`"):
+        assert heading in text
+    assert "`boustrophedon` | 3/3" in text and "Koopman" in text and "Ranked by the median time to 99%: `boustrophedon`" in text
+    assert (out / "img" / "compare-paper.png").stat().st_size > 5_000
+    assert (out / "results.sqlite").exists()
+    # the same comparison again resumes (nothing to run); another one in the same folder needs --force
+    code, o, err = run_cli("compare", "random_bounce", "boustrophedon", "--world", "paper", "--world", "hallway", "--seeds", "3",
+                           "--max-steps", "40000", "--out", str(out), "--quiet")
+    assert code == 0, err
+    code, o, err = run_cli("compare", "roomba", "--seeds", "3", "--out", str(out), "--quiet")
+    assert code != 0 and "--force" in err and "Traceback" not in err
+    code, o, err = run_cli("compare", "no_such_behavior", "--seeds", "3", "--out", str(tmp_path / "x"), "--quiet")
+    assert code == 2 and "no_such_behavior" in err and "Traceback" not in err, err
+
+
+def test_the_planners_own_path_is_reported_beside():
+    from cleansweep.compare import plan_length
+
+    b = plan_length("paper", "boustrophedon", 0)
+    s = plan_length("paper", "spanning_tree", 0)
+    assert 0.9 < b < 1.3 and 0.3 < s < 1.0, (b, s)
+    assert plan_length("paper", "random_bounce", 0) is None

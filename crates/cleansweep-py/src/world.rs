@@ -231,3 +231,29 @@ pub fn world_from_json(src: &str, path: &str) -> (Option<PyWorld>, String, Strin
         }
     }
 }
+
+/// The length of coverage planner `kind`'s path (0: boustrophedon, 1: spanning tree) in the world of a
+/// world.json, from `(x, y)`: what a perfect follower of the plan drives (`cleansweep compare`'s limit).
+#[pyfunction]
+pub fn coverage_plan_length(
+    py: Python<'_>,
+    world_json: &str,
+    kind: u32,
+    x: f64,
+    y: f64,
+) -> PyResult<f64> {
+    use cleansweep_behavior::perceptual::coverage::{length, plan, Planner};
+    use cleansweep_behavior::perceptual::known_map::NavGrid;
+    let world: cleansweep_world::World = serde_json::from_str(world_json)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("not a world.json: {e}")))?;
+    let kind = if kind == 0 {
+        Planner::Boustrophedon
+    } else {
+        Planner::SpanningTree
+    };
+    let start = cleansweep_world::Vec2::new(x, y);
+    Ok(py.detach(|| {
+        let grid = NavGrid::build(&world, 0.5);
+        length(start, &plan(&world, &grid, kind, start))
+    }))
+}

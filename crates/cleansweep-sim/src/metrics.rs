@@ -7,6 +7,10 @@
 use cleansweep_world::World;
 use serde::Serialize;
 
+/// A change of heading by more than this many degrees within a time unit is a turn (`summary.json`'s extra
+/// `turns`; what coverage planners keep few of).
+pub const TURN_DEGREES: f64 = 15.0;
+
 /// The coverage milestones, in percent.
 pub const MILESTONES_PERCENT: [usize; 4] = [90, 95, 99, 100];
 
@@ -15,6 +19,8 @@ pub const MILESTONES_PERCENT: [usize; 4] = [90, 95, 99, 100];
 pub struct AgentTally {
     pub path_length: f64,
     pub collisions: u64,
+    /// Time units in which the heading turned by more than [`TURN_DEGREES`].
+    pub turns: u64,
     pub time_by_state: Vec<u64>,
     pub vacuum_on: u64,
     pub cells_cleaned: u64,
@@ -27,6 +33,7 @@ impl AgentTally {
         AgentTally {
             path_length: 0.0,
             collisions: 0,
+            turns: 0,
             time_by_state: vec![0; states],
             vacuum_on: 0,
             cells_cleaned: 0,
@@ -125,6 +132,8 @@ pub struct Summary {
     pub ratio_to_lower_bound: Option<f64>,
     pub path_length: f64,
     pub collisions: u64,
+    /// Extra: time units in which a robot's heading turned by more than 15 degrees, summed over the team.
+    pub turns: u64,
     /// WORLDS.md: the impacts with solids (every world; fragile ones apart).
     pub impacts: Impacts,
     /// Extra: per-agent figures.
@@ -221,6 +230,7 @@ impl Summary {
                 .map(|t| t as f64 / lower_bound),
             path_length: tally.iter().map(|a| a.path_length).sum(),
             collisions: tally.iter().map(|a| a.collisions).sum(),
+            turns: tally.iter().map(|a| a.turns).sum(),
             per_agent: tally
                 .iter()
                 .enumerate()

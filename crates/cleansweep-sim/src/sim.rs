@@ -492,7 +492,9 @@ impl<'r> Sim<'r> {
             let moved = motion::advance_among(&self.world, &ag.pos, a, discs, ag.pos[a], v);
             let delta = moved.end - ag.pos[a];
             if delta.norm2() > 1e-18 {
+                let was = ag.heading[a];
                 ag.heading[a] = delta.unit();
+                self.tallies[a].turns += u64::from(was.dot(ag.heading[a]) < turn_cos());
             }
             ag.prev[a] = ag.pos[a];
             ag.pos[a] = moved.end;
@@ -686,6 +688,12 @@ impl<'r> Sim<'r> {
             battery,
         }
     }
+}
+
+/// The cosine of [`crate::metrics::TURN_DEGREES`].
+#[inline]
+fn turn_cos() -> f64 {
+    libm::cos(crate::metrics::TURN_DEGREES.to_radians())
 }
 
 /// A look at a run in progress ([`Sim::observe`]).

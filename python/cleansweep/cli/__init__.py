@@ -14,6 +14,7 @@ from cleansweep._core import CleansweepError
 from cleansweep.cli import (
     behaviors,
     check,
+    compare,
     figure,
     fmt,
     household_report,
@@ -32,7 +33,7 @@ from cleansweep.cli import (
 from cleansweep.cli.common import PROG, MissingExtra, UsageError, fail
 
 # the order `cleansweep --help` lists them in
-COMMANDS = (run, behaviors, check, show, fmt, worlds, world, schemas, params, sweep, report, reproduce, household_report, view, verify, figure)
+COMMANDS = (run, behaviors, check, show, fmt, worlds, world, schemas, params, sweep, report, compare, reproduce, household_report, view, verify, figure)
 
 
 def build_parser() -> argparse.ArgumentParser:
