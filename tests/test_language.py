@@ -23,7 +23,8 @@ def test_every_behavior_file_checks_and_runs(path):
     b = cleansweep.load_behavior(path)
     agents = 3 if path.name.startswith("team_") else 1
     r = cleansweep.run(seed=2, behavior=b, max_steps=3000, agents=agents)
-    assert r.summary["coverage"] > 0.3
+    # the edge-cleaning baseline cleans the room's rim only (about 8% of it)
+    assert r.summary["coverage"] > (0.05 if path.name == "wall_follow.sweep" else 0.3)
 
 
 def test_diagnostics_are_structured_records():

@@ -40,8 +40,14 @@ fn every_behavior_file_runs_and_cleans() {
         cfg.behavior = BehaviorSpec::Graph(g);
         cfg.max_steps = 3000;
         let r = run(&cfg).unwrap();
+        // the edge-cleaning baseline cleans along the walls only: the room's rim, about 8% of it
+        let least = if name.starts_with("wall_follow") {
+            0.05
+        } else {
+            0.3
+        };
         assert!(
-            r.summary.coverage > 0.3,
+            r.summary.coverage > least,
             "{name}: coverage {}",
             r.summary.coverage
         );

@@ -130,28 +130,11 @@ fn boustrophedon(world: &World, grid: &NavGrid, start: Vec2) -> Vec<Vec2> {
         prev = next;
     }
     // a greedy tour: from where the robot is, the nearest corner of the nearest unvisited cell
+    let corners = Corners::new(&cells);
     let mut done = vec![false; cells.len()];
     let mut at = start;
     let mut path = Vec::new();
-    for _ in 0..cells.len() {
-        let mut best: Option<(f64, usize, bool, bool)> = None;
-        for (c, rows) in cells.iter().enumerate() {
-            if done[c] {
-                continue;
-            }
-            let (first, last) = (rows[0], rows[rows.len() - 1]);
-            for (up, row) in [(true, first), (false, last)] {
-                for (left, x) in [(true, row.1), (false, row.2)] {
-                    let d = (Vec2::new(x, row.0) - at).norm();
-                    if best.is_none_or(|b| d < b.0) {
-                        best = Some((d, c, up, left));
-                    }
-                }
-            }
-        }
-        let Some((_, c, up, mut left)) = best else {
-            break;
-        };
+    while let Some((c, up, mut left)) = corners.nearest(at, &done) {
         done[c] = true;
         let rows: Vec<(f64, f64, f64)> = if up {
             cells[c].clone()
@@ -167,6 +150,79 @@ fn boustrophedon(world: &World, grid: &NavGrid, start: Vec2) -> Vec<Vec2> {
         at = *path.last().expect("a cell has a row");
     }
     path
+}
+
+/// The four corners of every cell (first or last row, left or right end), bucketed on a coarse grid, for the
+/// tour's nearest-corner queries: a search costs the buckets near the robot, not the number of cells.
+struct Corners {
+    side: f64,
+    nx: usize,
+    ny: usize,
+    /// Per bucket: (corner, cell, start from the first row, start at the left end).
+    buckets: Vec<Vec<(Vec2, usize, bool, bool)>>,
+}
+
+impl Corners {
+    const SIDE: f64 = 8.0;
+
+    fn new(cells: &[Vec<(f64, f64, f64)>]) -> Corners {
+        let mut all = Vec::new();
+        for (c, rows) in cells.iter().enumerate() {
+            let (first, last) = (rows[0], rows[rows.len() - 1]);
+            for (up, row) in [(true, first), (false, last)] {
+                for (left, x) in [(true, row.1), (false, row.2)] {
+                    all.push((Vec2::new(x, row.0), c, up, left));
+                }
+            }
+        }
+        let w = all.iter().map(|a| a.0.x).fold(0.0, f64::max);
+        let h = all.iter().map(|a| a.0.y).fold(0.0, f64::max);
+        let (nx, ny) = ((w / Self::SIDE) as usize + 1, (h / Self::SIDE) as usize + 1);
+        let mut buckets = vec![Vec::new(); nx * ny];
+        for a in all {
+            let (i, j) = ((a.0.x / Self::SIDE) as usize, (a.0.y / Self::SIDE) as usize);
+            buckets[j.min(ny - 1) * nx + i.min(nx - 1)].push(a);
+        }
+        Corners {
+            side: Self::SIDE,
+            nx,
+            ny,
+            buckets,
+        }
+    }
+
+    /// The nearest corner of a cell not yet done (ties to the lower cell): its cell and how to start it.
+    fn nearest(&self, p: Vec2, done: &[bool]) -> Option<(usize, bool, bool)> {
+        let (ci, cj) = (
+            ((p.x / self.side).max(0.0) as usize).min(self.nx - 1),
+            ((p.y / self.side).max(0.0) as usize).min(self.ny - 1),
+        );
+        let mut best: Option<(f64, usize, usize, bool, bool)> = None;
+        let rings = self.nx.max(self.ny);
+        for r in 0..=rings {
+            // every corner in ring r is at least (r - 1) buckets away
+            if best.is_some_and(|b| b.0.sqrt() < (r as f64 - 1.0) * self.side) {
+                break;
+            }
+            for j in cj.saturating_sub(r)..=(cj + r).min(self.ny - 1) {
+                for i in ci.saturating_sub(r)..=(ci + r).min(self.nx - 1) {
+                    if i.abs_diff(ci) != r && j.abs_diff(cj) != r {
+                        continue;
+                    }
+                    for &(q, c, up, left) in &self.buckets[j * self.nx + i] {
+                        if done[c] {
+                            continue;
+                        }
+                        let d = (q - p).norm2();
+                        if best.is_none_or(|b| d < b.0 || (d == b.0 && c < b.1)) {
+                            best = Some((d, c, c, up, left));
+                        }
+                    }
+                }
+            }
+        }
+        best.map(|b| (b.2, b.3, b.4))
+    }
 }
 
 fn spanning_tree(world: &World, grid: &NavGrid, start: Vec2) -> Vec<Vec2> {
