@@ -91,3 +91,12 @@ def test_the_planners_own_path_is_reported_beside():
     s = plan_length("paper", "spanning_tree", 0)
     assert 0.9 < b < 1.3 and 0.3 < s < 1.0, (b, s)
     assert plan_length("paper", "random_bounce", 0) is None
+
+
+@pytest.mark.parametrize("name", BASELINES + ("boustrophedon", "spanning_tree"))
+def test_baseline_runs_replay_independently(name, tmp_path, run_cli):
+    d = tmp_path / name
+    code, out, err = run_cli("run", "--world", "flat", "--behavior", name, "--seed", "6", "--max-steps", "4000", "--out", str(d), "--no-figure")
+    assert code == 0, err
+    code, out, err = run_cli("verify", str(d))
+    assert code == 0, err
