@@ -61,9 +61,10 @@ fn simplify(p: Vec<Vec2>) -> Vec<Vec2> {
     out
 }
 
-/// Whether a robot centred at `p` fits and stands on the floor every start reaches.
+/// Whether a robot centred at `p` fits and stands on the floor every start reaches, and the planner's
+/// search from there starts on it too (so every waypoint is reachable by `plan_path`).
 fn floor(world: &World, grid: &NavGrid, p: Vec2) -> bool {
-    world.robot_fits(p, 0.0) && grid.on_floor(p)
+    world.robot_fits(p, 0.0) && grid.on_floor(p) && grid.nearest_is_floor(p)
 }
 
 /// Sampling step along a row (units).

@@ -249,6 +249,13 @@ impl NavGrid {
         })
     }
 
+    /// Whether the free cell nearest to `p` (the one a search from or to `p` starts at) is on the floor:
+    /// then a path joins `p` to every other such point.
+    pub fn nearest_is_floor(&self, p: Vec2) -> bool {
+        self.nearest_free(p)
+            .is_some_and(|k| self.part[k] == self.main)
+    }
+
     pub fn at(h: f64, i: usize, j: usize) -> Vec2 {
         Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h)
     }

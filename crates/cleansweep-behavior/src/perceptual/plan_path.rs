@@ -35,6 +35,10 @@ pub struct State {
     next: usize,
     planned_for: Option<Vec2>,
     planned_at: u64,
+    /// The last search that found no path, by its start and goal cells: it would fail again the same way,
+    /// so it is not repeated (a goal no path reaches would otherwise cost a search of the whole map every
+    /// cycle).
+    failed: Option<(usize, usize)>,
 }
 
 /// Whether a robot can drive straight from `a` to `b` without touching anything.
@@ -70,7 +74,11 @@ pub fn sense(
         || st.next >= st.path.len();
     if stale {
         st.path = match (grid.nearest_free(p), grid.nearest_free(target)) {
-            (Some(a), Some(b)) => grid.astar(&mut st.scratch, a, b).unwrap_or_default(),
+            (Some(a), Some(b)) if st.failed != Some((a, b)) => {
+                let found = grid.astar(&mut st.scratch, a, b);
+                st.failed = found.is_none().then_some((a, b));
+                found.unwrap_or_default()
+            }
             _ => Vec::new(),
         };
         st.path.push(target);
