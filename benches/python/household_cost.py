@@ -32,9 +32,9 @@ def main() -> None:
     print(f"flat_busy, one robot, seeds 0-{a.seeds - 1}, each run to the end (trace off)")
     print(f"{'behavior':<22}{'without cast':>16}{'with cast':>14}{'cost':>8}")
     for b in ("household", "vacuum_planned", "careful_everywhere"):
-        # twice each, the faster of two (the machine's noise is one-sided)
-        off = max(rate(b, a.seeds, True) for _ in range(2))
-        on = max(rate(b, a.seeds, False) for _ in range(2))
+        # three times each, the fastest (the machine's noise is one-sided)
+        off = max(rate(b, a.seeds, True) for _ in range(3))
+        on = max(rate(b, a.seeds, False) for _ in range(3))
         print(f"{b:<22}{off:>16,.0f}{on:>14,.0f}{off / on:>7.2f}x")
 
 
