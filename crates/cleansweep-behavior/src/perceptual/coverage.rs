@@ -251,30 +251,60 @@ fn spanning_tree(world: &World, grid: &NavGrid, start: Vec2) -> Vec<Vec2> {
         (a >= 0 && b >= 0 && (a as usize) < bx && (b as usize) < by)
             .then(|| b as usize * bx + a as usize)
     };
-    // the root: the free block nearest the start
-    let root = (0..bx * by).filter(|&k| free[k]).min_by(|&a, &b| {
-        let d = |k: usize| (corner(k % bx, k / bx, 0) + Vec2::new(0.5, 0.5) - start).norm2();
-        d(a).total_cmp(&d(b)).then(a.cmp(&b))
-    });
-    let Some(root) = root else { return Vec::new() };
-    // a spanning tree grown depth first from the root's block, with the moves between facing cells clear
-    let mut parent = vec![usize::MAX; bx * by];
-    let mut seen = vec![false; bx * by];
-    let mut stack = vec![root];
-    seen[root] = true;
-    while let Some(k) = stack.pop() {
-        let (i, j) = (k % bx, k / bx);
-        for s in [1usize, 2, 3, 0] {
-            if let Some(m) = across(i, j, s) {
-                if free[m] && !seen[m] && facing_clear(world, &corner, (i, j), (m % bx, m / bx), s)
-                {
-                    seen[m] = true;
-                    parent[m] = k;
-                    stack.push(m);
+    // a spanning tree grown depth first from a block, with the moves between facing cells clear; returns
+    // its blocks
+    let grow = |root: usize, parent: &mut Vec<usize>, seen: &mut Vec<bool>| -> Vec<usize> {
+        let mut stack = vec![root];
+        seen[root] = true;
+        let mut reached = Vec::new();
+        while let Some(k) = stack.pop() {
+            reached.push(k);
+            let (i, j) = (k % bx, k / bx);
+            for s in [1usize, 2, 3, 0] {
+                if let Some(m) = across(i, j, s) {
+                    if free[m]
+                        && !seen[m]
+                        && facing_clear(world, &corner, (i, j), (m % bx, m / bx), s)
+                    {
+                        seen[m] = true;
+                        parent[m] = k;
+                        stack.push(m);
+                    }
                 }
             }
         }
+        reached
+    };
+    // the root: in the largest group of joined free blocks (a start among isolated blocks would cover
+    // nothing), the block nearest the start
+    let mut group = vec![usize::MAX; bx * by];
+    let mut sizes = Vec::new();
+    {
+        let mut parent = vec![usize::MAX; bx * by];
+        let mut seen = vec![false; bx * by];
+        for k in 0..bx * by {
+            if free[k] && !seen[k] {
+                let reached = grow(k, &mut parent, &mut seen);
+                for &m in &reached {
+                    group[m] = sizes.len();
+                }
+                sizes.push(reached.len());
+            }
+        }
     }
+    let Some(best) = (0..sizes.len()).max_by_key(|&g| (sizes[g], std::cmp::Reverse(g))) else {
+        return Vec::new();
+    };
+    let root = (0..bx * by)
+        .filter(|&k| group[k] == best)
+        .min_by(|&a, &b| {
+            let d = |k: usize| (corner(k % bx, k / bx, 0) + Vec2::new(0.5, 0.5) - start).norm2();
+            d(a).total_cmp(&d(b)).then(a.cmp(&b))
+        })
+        .expect("a group has a block");
+    let mut parent = vec![usize::MAX; bx * by];
+    let mut seen = vec![false; bx * by];
+    grow(root, &mut parent, &mut seen);
     // circumnavigate: enter a block at quadrant q_in, visit its quadrants counterclockwise; after quadrant
     // q, the side q may lead to a child (entered at quadrant q + 3, left at q + 2)
     let mut path = Vec::new();

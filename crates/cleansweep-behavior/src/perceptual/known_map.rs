@@ -304,6 +304,12 @@ impl NavGrid {
     /// A shortest 8-connected path of free cells from `from` to `to` (diagonal steps only where both
     /// orthogonal neighbours are free), as cell centres; integer costs keep it the same on every machine.
     pub fn astar(&self, scratch: &mut Scratch, from: usize, to: usize) -> Option<Vec<Vec2>> {
+        // free cells of different parts (labelled by the same steps) have no path between them: say so
+        // without searching the whole part (the same answer, at once)
+        let (pa, pb) = (self.part[from], self.part[to]);
+        if pa != u32::MAX && pb != u32::MAX && pa != pb {
+            return None;
+        }
         let (tx, ty) = ((to % self.nx) as i64, (to / self.nx) as i64);
         let h = |k: usize| {
             let (dx, dy) = (
