@@ -434,4 +434,41 @@ mod tests {
         }
         assert!(covered(&w, &s) > 0.8, "{}", covered(&w, &s));
     }
+
+    #[test]
+    fn no_path_between_parts_is_answered_and_a_walled_off_start_still_covers_the_floor() {
+        // a closed pocket in the lower left corner (walls all round it), the rest of the room open
+        let w = World::with_solids(
+            16.0,
+            12.0,
+            vec![],
+            vec![Wall {
+                points: vec![[0.0, 3.0], [3.0, 3.0], [3.0, 0.0]],
+                thickness: 0.3,
+            }],
+            vec![],
+        )
+        .unwrap();
+        let g = NavGrid::build(&w, 0.5);
+        let mut scratch = crate::perceptual::known_map::Scratch::default();
+        let inside = g.nearest_free(Vec2::new(1.2, 1.2)).unwrap();
+        let outside = g.nearest_free(Vec2::new(10.0, 8.0)).unwrap();
+        assert!(g.astar(&mut scratch, inside, outside).is_none());
+        assert!(g
+            .astar(
+                &mut scratch,
+                outside,
+                g.nearest_free(Vec2::new(14.0, 2.0)).unwrap()
+            )
+            .is_some());
+        // a robot asking from inside the pocket gets the open room's coverage
+        let s = plan(&w, &g, Planner::SpanningTree, Vec2::new(1.2, 1.2));
+        assert!(
+            length(Vec2::new(1.2, 1.2), &s) > 100.0 && s.iter().all(|p| p.x > 3.0 || p.y > 3.0),
+            "{}",
+            s.len()
+        );
+        let b = plan(&w, &g, Planner::Boustrophedon, Vec2::new(1.2, 1.2));
+        assert!(b.iter().all(|p| p.x > 3.0 || p.y > 3.0));
+    }
 }
