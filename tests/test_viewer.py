@@ -1,7 +1,12 @@
 """The viewer, end to end in headless Chromium (Debian's package, driven by Playwright)."""
 
+import contextlib
 import json
+import re
 import shutil
+import signal
+import subprocess
+import sys
 import threading
 
 import pytest
@@ -40,6 +45,37 @@ def open_page(browser, url):
     page.wait_for_function("document.body.dataset.ready === '1' || document.body.dataset.error", timeout=30_000)
     assert not errors, errors
     return page
+
+
+@contextlib.contextmanager
+def live_page(browser, args: list[str], timeout_ms: int = 60_000):
+    """`cleansweep run --live ARGS` in a subprocess and a page on its URL, once the run has finished streaming;
+    on the way out the run is asked to stop (SIGTERM) and must exit cleanly."""
+    p = subprocess.Popen([sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", *args, "--quiet"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        line = p.stdout.readline()
+        m = re.search(r"http://127\.0\.0\.1:\d+/", line)
+        assert m, line + p.stderr.read()
+        page = browser.new_page(viewport={"width": 1100, "height": 820})
+        errors: list[str] = []
+        page.on("pageerror", lambda e: errors.append(str(e)))
+        page.goto(m.group(0))
+        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=timeout_ms)
+        assert not errors and not page.evaluate("document.body.dataset.error")
+        yield page
+        page.close()
+    finally:
+        # SIGTERM, not SIGINT: a shell that runs the tests in the background makes its children ignore SIGINT
+        p.send_signal(signal.SIGTERM)
+        # communicate() drains the pipes, so a chatty child cannot block on a full one
+        try:
+            _, err = p.communicate(timeout=30)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            out_, err = p.communicate()
+            raise AssertionError(f"the live run did not stop when asked; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
+        assert p.returncode == 0, err
 
 
 def pixel(page, x, y):
@@ -143,46 +179,15 @@ def test_bad_run_directories(run_cli, tmp_path, team_run):
 
 
 def test_live_run_streams_to_the_page(browser, tmp_path):
-    import re
-    import signal
-    import subprocess
-    import sys
-
     out = tmp_path / "live"
-    p = subprocess.Popen(
-        [sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", "--agents", "3", "--seed", "1", "--out", str(out), "--quiet"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )
-    try:
-        line = p.stdout.readline()
-        m = re.search(r"http://127\.0\.0\.1:\d+/", line)
-        assert m, line + p.stderr.read()
-        page = browser.new_page(viewport={"width": 1100, "height": 820})
-        errors = []
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.goto(m.group(0))
-        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=30_000)
-        assert not errors and not page.evaluate("document.body.dataset.error")
+    with live_page(browser, ["--agents", "3", "--seed", "1", "--out", str(out)], timeout_ms=30_000) as page:
         steps = cleansweep.run(seed=1, agents=3).summary["steps"]
         assert page.evaluate("viewer.limit") == steps
         assert page.inner_text("#tlabel").endswith(f"/ {steps}")
         assert "finished" in page.inner_text("#loading")
         page.screenshot(path=str(ARTIFACTS / "viewer-live.png"))
-        page.close()
         assert wait_until(lambda: (out / "summary.json").exists(), timeout=60), "the live run never saved its run directory"
         assert json.loads((out / "summary.json").read_text())["steps"] == steps
-    finally:
-        # SIGTERM, not SIGINT: a shell that runs the tests in the background makes its children ignore SIGINT
-        p.send_signal(signal.SIGTERM)
-        # communicate() drains the pipes, so a chatty child cannot block on a full one
-        try:
-            _, err = p.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            out_, err = p.communicate()
-            raise AssertionError(f"the live run did not stop when asked; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
-        assert p.returncode == 0, err
-
 
 def test_the_page_draws_the_walls_and_furniture_of_a_world_file(browser, tmp_path):
     d = tmp_path / "flat"
@@ -277,27 +282,9 @@ def test_the_page_draws_people_pets_clutter_and_the_battery(browser, tmp_path):
 
 
 def test_a_live_household_streams_its_people_clutter_and_battery(browser, tmp_path):
-    import re
-    import signal
-    import subprocess
-    import sys
-
     out = tmp_path / "live-busy"
-    p = subprocess.Popen(
-        [sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", "--world", "flat_busy", "--behavior", "household",
-         "--battery", "700", "--max-steps", "600", "--seed", "2", "--out", str(out), "--quiet"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )
-    try:
-        line = p.stdout.readline()
-        m = re.search(r"http://127\.0\.0\.1:\d+/", line)
-        assert m, line + p.stderr.read()
-        page = browser.new_page(viewport={"width": 1100, "height": 820})
-        errors = []
-        page.on("pageerror", lambda e: errors.append(str(e)))
-        page.goto(m.group(0))
-        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=60_000)
-        assert not errors and not page.evaluate("document.body.dataset.error")
+    args = ["--world", "flat_busy", "--behavior", "household", "--battery", "700", "--max-steps", "600", "--seed", "2", "--out", str(out)]
+    with live_page(browser, args) as page:
         assert wait_until(lambda: (out / "actors.csv").exists() and (out / "summary.json").exists(), timeout=60)
         world = json.loads((out / "world.json").read_text())
         track = load_actors(out, world)
@@ -311,13 +298,3 @@ def test_a_live_household_streams_its_people_clutter_and_battery(browser, tmp_pa
         text = page.text_content("#clutter-now")
         assert (text == "none") == (present == 0), (text, present)
         assert page.text_content('[data-agent-battery="0"]') == f"{round(100 * load_battery(out, 1)[t, 0])}%"
-        page.close()
-    finally:
-        p.send_signal(signal.SIGTERM)
-        try:
-            _, err = p.communicate(timeout=30)
-        except subprocess.TimeoutExpired:
-            p.kill()
-            out_, err = p.communicate()
-            raise AssertionError(f"the live run did not stop when asked; stderr: {err[-3000:]!r}") from None
-        assert p.returncode == 0, err
