@@ -82,6 +82,9 @@ def test_compare_ranks_behaviors_against_the_lower_bound(tmp_path, run_cli):
     assert code != 0 and "--force" in err and "Traceback" not in err
     code, o, err = run_cli("compare", "no_such_behavior", "--seeds", "3", "--out", str(tmp_path / "x"), "--quiet")
     assert code == 2 and "no_such_behavior" in err and "Traceback" not in err, err
+    code, o, err = run_cli("compare", "random_bounce", "--world", "flt", "--seeds", "3", "--out", str(tmp_path / "x"), "--quiet")
+    assert code == 2 and "--world flt" in err and "did you mean `flat`?" in err, err
+    assert not (tmp_path / "x").exists(), "nothing is written for a misspelt name"
 
 
 def test_the_planners_own_path_is_reported_beside():

@@ -6,7 +6,7 @@ import argparse
 import time
 from pathlib import Path
 
-from cleansweep.cli.common import nonneg_int, require
+from cleansweep.cli.common import UsageError, nonneg_int, require
 
 NAME = "compare"
 
@@ -32,10 +32,28 @@ def add_parser(sub) -> None:
     p.set_defaults(func=main)
 
 
+def _check(behaviors: list[str], worlds: list[str]) -> None:
+    """Every behavior and world is a file or a bundled name; say which is not, before anything is written."""
+    from cleansweep.api import WORLDS
+    from cleansweep.bundled import NotFound, bundled_worlds, resolve_behavior
+    from cleansweep.registry import suggest_name
+
+    for b in behaviors:
+        try:
+            resolve_behavior(b)
+        except NotFound as e:
+            raise UsageError(f"behavior `{b}`: no such file, nor a bundled behavior{e.hint} (bundled: {', '.join(e.bundled)})") from None
+    names = sorted(set(WORLDS) | set(bundled_worlds()))
+    for w in worlds:
+        if not Path(w).exists() and w not in names:
+            raise UsageError(f"--world {w}: no such world file or map, nor a bundled world{suggest_name(w, names)} (worlds: {', '.join(names)})")
+
+
 def main(a: argparse.Namespace) -> int:
     require("compare", "report", "scipy")
     from cleansweep.compare import compare
 
+    _check(a.behaviors, a.world or ["paper"])
     t0 = time.time()
     out = compare(a.behaviors, a.world or ["paper"], a.seeds, Path(a.out), max_steps=a.max_steps, force=a.force,
                   workers=a.workers, quiet=a.quiet, report=Path(a.report) if a.report else None,
