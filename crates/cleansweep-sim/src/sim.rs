@@ -161,6 +161,8 @@ pub struct Sim<'r> {
     power: Option<Power>,
     /// The people, pets and clutter, in a world with a cast.
     household: Option<Household>,
+    /// The cosine of [`crate::metrics::TURN_DEGREES`]: a move that turns the heading further is a turn.
+    turn_cos: f64,
     progress: Progress,
     t: u64,
     telemetry: Telemetries,
@@ -280,6 +282,7 @@ impl<'r> Sim<'r> {
             known_map: KnownMap::default(),
             power: cfg.battery.map(|full| Power::new(full, n)),
             household,
+            turn_cos: libm::cos(crate::metrics::TURN_DEGREES.to_radians()),
             telemetry: Telemetries {
                 last_goal: vec![Vec::new(); n],
                 ..Default::default()
@@ -494,7 +497,7 @@ impl<'r> Sim<'r> {
             if delta.norm2() > 1e-18 {
                 let was = ag.heading[a];
                 ag.heading[a] = delta.unit();
-                self.tallies[a].turns += u64::from(was.dot(ag.heading[a]) < turn_cos());
+                self.tallies[a].turns += u64::from(was.dot(ag.heading[a]) < self.turn_cos);
             }
             ag.prev[a] = ag.pos[a];
             ag.pos[a] = moved.end;
@@ -688,12 +691,6 @@ impl<'r> Sim<'r> {
             battery,
         }
     }
-}
-
-/// The cosine of [`crate::metrics::TURN_DEGREES`].
-#[inline]
-fn turn_cos() -> f64 {
-    libm::cos(crate::metrics::TURN_DEGREES.to_radians())
 }
 
 /// A look at a run in progress ([`Sim::observe`]).

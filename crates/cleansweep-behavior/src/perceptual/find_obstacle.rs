@@ -92,10 +92,32 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         }
     }
     // a household's people, pets and present clutter
-    for d in s.discs {
+    push_discs(p, rr, range, s.discs, &mut out.obstacles);
+}
+
+/// The discs (people, pets, clutter) whose surface is within `range` of a robot's at `p`, as obstacles
+/// (grown by the robot radius `rr`), in the order given: what find-obstacle and find-people sense of them.
+pub fn push_discs<'a>(
+    p: Vec2,
+    rr: f64,
+    range: f64,
+    discs: impl IntoIterator<Item = &'a cleansweep_world::actors::Disc>,
+    out: &mut Vec<Obstacle>,
+) {
+    for d in discs {
         let reach = range + rr + d.r;
-        if (d.c.x - p.x).abs() <= reach && (d.c.y - p.y).abs() <= reach {
-            push_circle(d.c, d.r + rr);
+        if (d.c.x - p.x).abs() > reach || (d.c.y - p.y).abs() > reach {
+            continue;
+        }
+        let v = d.c - p;
+        let dist = v.norm();
+        if dist - (d.r + rr) <= range {
+            out.push(Obstacle {
+                dir: v.unit(),
+                dist,
+                grown_radius: d.r + rr,
+                wall: false,
+            });
         }
     }
 }

@@ -2,7 +2,7 @@
 //! obstacles, so that a motor schema can keep a social distance from them (`avoid_people`) or a state can
 //! wait for them to pass (`wait`). Clutter is not among them: find-obstacle senses it like any solid.
 
-use crate::percept::{Obstacle, PerceptType, PerceptValue, Sensors};
+use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 
 pub const SPEC: SchemaSpec = SchemaSpec {
@@ -27,26 +27,15 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
-    let range = params[0];
-    let rr = s.world.robot_radius();
-    let p = s.position;
     out.obstacles.clear();
-    for d in s.discs.iter().filter(|d| d.is_actor()) {
-        let reach = range + rr + d.r;
-        if (d.c.x - p.x).abs() > reach || (d.c.y - p.y).abs() > reach {
-            continue;
-        }
-        let v = d.c - p;
-        let dist = v.norm();
-        if dist - (d.r + rr) <= range {
-            out.obstacles.push(Obstacle {
-                dir: v.unit(),
-                dist,
-                grown_radius: d.r + rr,
-                wall: false,
-            });
-        }
-    }
+    let people = s.discs.iter().filter(|d| d.is_actor());
+    super::find_obstacle::push_discs(
+        s.position,
+        s.world.robot_radius(),
+        params[0],
+        people,
+        &mut out.obstacles,
+    );
 }
 
 #[cfg(test)]
