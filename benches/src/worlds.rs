@@ -3,6 +3,10 @@
 //!
 //! `--without-cast`: the world file without its people, pets and clutter (the same run without them).
 //!
+//! `--cast-cost ROUNDS`: what the cast costs, measured so that the machine's drifting speed touches both
+//! sides alike: every seed is run with the cast and then without it, seed after seed, `ROUNDS` times
+//! over; prints both sides' agent-steps per second and their ratio, overall and the median of the rounds.
+//!
 //! `--boxes N`: instead of a file, N square boxes (sides 1 to 2 units) on a jittered lattice at the paper's
 //! density (about 15% of the area), every gap wider than the robot: a world of many solid polygons.
 //!
@@ -10,7 +14,7 @@
 //! the agent, the cleanable mask: what `Sim::new` does), and stepping (agent-steps per second, trace off).
 //! Without `--behavior` the run uses the paper's task.
 
-use cleansweep_behavior::TaskParams;
+use cleansweep_behavior::{Assemblage, TaskParams};
 use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
 use cleansweep_world::shape::Polygon;
 use cleansweep_world::World;
@@ -43,6 +47,7 @@ fn main() {
     let mut boxes = None;
     let without_cast = args.iter().any(|a| a == "--without-cast");
     let args: Vec<String> = args.into_iter().filter(|a| a != "--without-cast").collect();
+    let mut cast_cost = None;
     let mut i = 0;
     while i + 1 < args.len() {
         match args[i].as_str() {
@@ -51,29 +56,22 @@ fn main() {
             "--steps" => steps = args[i + 1].parse().expect("--steps N"),
             "--seeds" => seeds = args[i + 1].parse().expect("--seeds S"),
             "--boxes" => boxes = Some(args[i + 1].parse::<usize>().expect("--boxes N")),
+            "--cast-cost" => {
+                cast_cost = Some(args[i + 1].parse::<usize>().expect("--cast-cost ROUNDS"))
+            }
             other => panic!("unknown argument {other}"),
         }
         i += 2;
     }
+    if let Some(rounds) = cast_cost {
+        let path = world.expect("--cast-cost needs --world FILE.toml");
+        let graph = behavior.as_deref().map(compile);
+        return cast_cost_of(&path, graph, steps, seeds, rounds);
+    }
     let t0 = Instant::now();
     let (path, spec) = match (world, boxes) {
         (Some(path), None) => {
-            let src = std::fs::read_to_string(&path).expect("a readable world file");
-            let mut file =
-                cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
-            if without_cast {
-                file.cast = Default::default();
-            }
-            let base = file.world().expect("a valid world");
-            let spec = match &file.generate {
-                None => WorldSpec::Given {
-                    world: Box::new(base),
-                },
-                Some(g) => WorldSpec::Generated {
-                    base: Box::new(base),
-                    spec: g.clone(),
-                },
-            };
+            let spec = spec_of(&path, without_cast);
             (path, spec)
         }
         (None, Some(n)) => (
@@ -85,12 +83,7 @@ fn main() {
         _ => panic!("give --world FILE.toml or --boxes N"),
     };
     let read = t0.elapsed().as_secs_f64();
-    let graph = behavior.map(|b| {
-        let src = std::fs::read_to_string(&b).expect("a readable behavior file");
-        cleansweep_lang::compile(&src)
-            .graph
-            .unwrap_or_else(|| panic!("{b} does not compile"))
-    });
+    let graph = behavior.as_deref().map(compile);
     let cast = if without_cast {
         " without its cast"
     } else {
@@ -99,14 +92,7 @@ fn main() {
     println!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
     for seed in 0..seeds {
-        let mut cfg = RunConfig::paper(seed);
-        cfg.world = spec.clone();
-        cfg.max_steps = steps;
-        cfg.record_trace = false;
-        cfg.behavior = match &graph {
-            Some(g) => BehaviorSpec::Graph(g.clone()),
-            None => BehaviorSpec::Task(TaskParams::paper()),
-        };
+        let cfg = config(&spec, &graph, seed, steps);
         let t1 = Instant::now();
         let mut sim = Sim::new(&cfg).expect("a valid run");
         prepare.push(t1.elapsed().as_secs_f64());
@@ -131,4 +117,92 @@ fn main() {
         prepare[prepare.len() / 2]
     );
     println!("agent-steps/s        {:.0}", done as f64 / stepping);
+}
+
+fn compile(path: &str) -> Assemblage {
+    let src = std::fs::read_to_string(path).expect("a readable behavior file");
+    cleansweep_lang::compile(&src)
+        .graph
+        .unwrap_or_else(|| panic!("{path} does not compile"))
+}
+
+/// The world file at `path`, with or without its people, pets and clutter.
+fn spec_of(path: &str, without_cast: bool) -> WorldSpec {
+    let src = std::fs::read_to_string(path).expect("a readable world file");
+    let mut file = cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
+    if without_cast {
+        file.cast = Default::default();
+    }
+    let base = file.world().expect("a valid world");
+    match &file.generate {
+        None => WorldSpec::Given {
+            world: Box::new(base),
+        },
+        Some(g) => WorldSpec::Generated {
+            base: Box::new(base),
+            spec: g.clone(),
+        },
+    }
+}
+
+/// One run's configuration: trace off, the behavior graph or the paper's task.
+fn config(spec: &WorldSpec, graph: &Option<Assemblage>, seed: u64, steps: u64) -> RunConfig {
+    let mut cfg = RunConfig::paper(seed);
+    cfg.world = spec.clone();
+    cfg.max_steps = steps;
+    cfg.record_trace = false;
+    cfg.behavior = match graph {
+        Some(g) => BehaviorSpec::Graph(g.clone()),
+        None => BehaviorSpec::Task(TaskParams::paper()),
+    };
+    cfg
+}
+
+/// The stepping time and agent-steps of one run.
+fn stepping(cfg: &RunConfig) -> (f64, u64) {
+    let mut sim = Sim::new(cfg).expect("a valid run");
+    let t = Instant::now();
+    while sim.tick() {}
+    let secs = t.elapsed().as_secs_f64();
+    (secs, sim.finish().summary.steps)
+}
+
+fn cast_cost_of(path: &str, graph: Option<Assemblage>, steps: u64, seeds: u64, rounds: usize) {
+    let (with, without) = (spec_of(path, false), spec_of(path, true));
+    let mut total = [(0.0, 0u64); 2];
+    let mut ratios = Vec::new();
+    for _ in 0..rounds {
+        let mut round = [(0.0, 0u64); 2];
+        for seed in 0..seeds {
+            for (side, spec) in [&with, &without].into_iter().enumerate() {
+                let (secs, n) = stepping(&config(spec, &graph, seed, steps));
+                round[side].0 += secs;
+                round[side].1 += n;
+            }
+        }
+        let rate = |(secs, n): (f64, u64)| n as f64 / secs;
+        ratios.push(rate(round[1]) / rate(round[0]));
+        for side in 0..2 {
+            total[side].0 += round[side].0;
+            total[side].1 += round[side].1;
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let rate = |(secs, n): (f64, u64)| n as f64 / secs;
+    println!(
+        "world                {path}, seeds 0-{}, {rounds} rounds",
+        seeds - 1
+    );
+    println!("agent-steps/s with cast     {:.0}", rate(total[0]));
+    println!("agent-steps/s without cast  {:.0}", rate(total[1]));
+    println!(
+        "cost                 {:.3}",
+        rate(total[1]) / rate(total[0])
+    );
+    println!(
+        "cost per round       median {:.3} (range {:.3}-{:.3})",
+        ratios[ratios.len() / 2],
+        ratios[0],
+        ratios[ratios.len() - 1]
+    );
 }

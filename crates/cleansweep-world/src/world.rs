@@ -103,6 +103,10 @@ pub struct World {
     /// The same within [`WIDE_REACH`], built only for worlds with people or pets.
     wide_start: Vec<u32>,
     wide_local: Vec<u32>,
+    /// The obstacles' lists within [`WIDE_REACH`], as `local` (only for worlds with people or pets).
+    wide_circle_start: Vec<u32>,
+    wide_circles: Vec<Circle>,
+
     /// Per unit square, the polygons whose bounding box covers it (`poly_start[k]..poly_start[k + 1]`
     /// indexes `poly_local`).
     poly_start: Vec<u32>,
@@ -258,6 +262,38 @@ impl From<World> for WorldData {
     }
 }
 
+/// The edges [`World::near_edges`] yields: a square's short list, or every edge whose box grown by the
+/// reach holds the point.
+pub enum NearEdges<'a> {
+    Listed {
+        indices: std::slice::Iter<'a, u32>,
+        edges: &'a [Edge],
+    },
+    Scan {
+        edges: std::slice::Iter<'a, Edge>,
+        p: Vec2,
+        reach: f64,
+    },
+}
+
+impl<'a> Iterator for NearEdges<'a> {
+    type Item = &'a Edge;
+
+    #[inline]
+    fn next(&mut self) -> Option<&'a Edge> {
+        match self {
+            NearEdges::Listed { indices, edges } => indices.next().map(|&i| &edges[i as usize]),
+            NearEdges::Scan { edges, p, reach } => edges.find(|e| {
+                let g = *reach + e.half;
+                p.x >= e.a.x.min(e.b.x) - g
+                    && p.x <= e.a.x.max(e.b.x) + g
+                    && p.y >= e.a.y.min(e.b.y) - g
+                    && p.y <= e.a.y.max(e.b.y) + g
+            }),
+        }
+    }
+}
+
 /// The largest reach that [`World::near`] answers from its per-square lists.
 pub const LOCAL_REACH: f64 = 2.5;
 
@@ -322,6 +358,8 @@ impl World {
             edge_local: Vec::new(),
             wide_start: Vec::new(),
             wide_local: Vec::new(),
+            wide_circle_start: Vec::new(),
+            wide_circles: Vec::new(),
             poly_start: Vec::new(),
             poly_local: Vec::new(),
         };
@@ -527,7 +565,7 @@ impl World {
         let moving = cast.actor_count() > 0;
         self.cast = cast;
         if moving {
-            self.build_wide_edge_index();
+            self.build_wide_index();
         }
     }
 
@@ -590,37 +628,26 @@ impl World {
 
     /// The edges whose surface may lie within `reach` of `p`: the short list of `p`'s unit square
     /// for `reach <= EDGE_REACH`, else every edge whose box comes that near.
-    pub fn near_edges(&self, p: Vec2, reach: f64) -> impl Iterator<Item = &Edge> + '_ {
+    pub fn near_edges(&self, p: Vec2, reach: f64) -> NearEdges<'_> {
         let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
         let (start, lists) = if reach <= EDGE_REACH {
             (&self.edge_start, &self.edge_local)
         } else {
             (&self.wide_start, &self.wide_local)
         };
-        let local = inside && reach <= WIDE_REACH && !start.is_empty();
-        let (a, b) = if local {
+        if inside && reach <= WIDE_REACH && !start.is_empty() {
             let k = (p.y as usize) * (self.width as usize) + p.x as usize;
-            (start[k] as usize, start[k + 1] as usize)
+            NearEdges::Listed {
+                indices: lists[start[k] as usize..start[k + 1] as usize].iter(),
+                edges: &self.edges,
+            }
         } else {
-            (0, 0)
-        };
-        let listed = lists[a..b].iter().map(|&i| &self.edges[i as usize]);
-        let all = self.edges.iter().filter(move |e| {
-            let g = reach + e.half;
-            p.x >= e.a.x.min(e.b.x) - g
-                && p.x <= e.a.x.max(e.b.x) + g
-                && p.y >= e.a.y.min(e.b.y) - g
-                && p.y <= e.a.y.max(e.b.y) + g
-        });
-        let (listed, all) = if local {
-            (Some(listed), None)
-        } else {
-            (None, Some(all))
-        };
-        listed
-            .into_iter()
-            .flatten()
-            .chain(all.into_iter().flatten())
+            NearEdges::Scan {
+                edges: self.edges.iter(),
+                p,
+                reach,
+            }
+        }
     }
 
     /// Whether a robot's disc can sweep straight from `a` to `b` without touching a circle or a wall's or
@@ -814,12 +841,13 @@ impl World {
         (start, local)
     }
 
-    /// Build the wider per-square edge lists that people and pets use (they move farther per sub-step
-    /// than a robot per time unit: see [`WIDE_REACH`]). Only worlds with actors pay for them.
-    pub(crate) fn build_wide_edge_index(&mut self) {
+    /// Build the wider per-square edge and obstacle lists that people and pets use (they move farther
+    /// per sub-step than a robot per time unit: see [`WIDE_REACH`]). Only worlds with actors pay for them.
+    pub(crate) fn build_wide_index(&mut self) {
         if !self.edges.is_empty() {
             (self.wide_start, self.wide_local) = self.edge_lists(WIDE_REACH);
         }
+        (self.wide_circle_start, self.wide_circles) = self.circle_lists(WIDE_REACH);
     }
 
     fn validate(&self) -> Result<(), WorldError> {
@@ -888,10 +916,15 @@ impl World {
     }
 
     fn build_local(&mut self) {
+        (self.local_start, self.local) = self.circle_lists(LOCAL_REACH);
+    }
+
+    /// Per unit square, the obstacles whose disc grown by `reach` touches it (compressed rows).
+    fn circle_lists(&self, reach: f64) -> (Vec<u32>, Vec<Circle>) {
         let (nx, ny) = self.cells();
         let mut lists: Vec<Vec<Circle>> = vec![Vec::new(); nx * ny];
         for o in &self.by_x {
-            let grown = o.r + LOCAL_REACH;
+            let grown = o.r + reach;
             let i0 = ((o.x - grown).floor().max(0.0) as usize).min(nx);
             let i1 = ((o.x + grown).ceil().max(0.0) as usize).min(nx);
             let j0 = ((o.y - grown).floor().max(0.0) as usize).min(ny);
@@ -907,18 +940,20 @@ impl World {
                 }
             }
         }
-        self.local_start = Vec::with_capacity(nx * ny + 1);
-        self.local.clear();
+        let mut start = Vec::with_capacity(nx * ny + 1);
+        let mut local = Vec::new();
         for l in &lists {
-            self.local_start.push(self.local.len() as u32);
-            self.local.extend_from_slice(l);
+            start.push(local.len() as u32);
+            local.extend_from_slice(l);
         }
-        self.local_start.push(self.local.len() as u32);
+        start.push(local.len() as u32);
+        (start, local)
     }
 
     /// Every obstacle that could lie within `reach` of the point `p` (its surface nearer than `reach`),
-    /// in `x` order. For `reach <= LOCAL_REACH` this is the short list of `p`'s unit square; otherwise
-    /// the strip query [`World::near_x`].
+    /// in `x` order. For `reach <= LOCAL_REACH` this is the short list of `p`'s unit square; in a world
+    /// with people or pets, for `reach <= WIDE_REACH` the wider list of that square; otherwise the strip
+    /// query [`World::near_x`].
     #[inline]
     pub fn near(&self, p: Vec2, reach: f64) -> &[Circle] {
         if reach <= LOCAL_REACH
@@ -930,6 +965,16 @@ impl World {
         {
             let k = (p.y as usize) * (self.width as usize) + p.x as usize;
             &self.local[self.local_start[k] as usize..self.local_start[k + 1] as usize]
+        } else if reach <= WIDE_REACH
+            && p.x >= 0.0
+            && p.y >= 0.0
+            && p.x < self.width
+            && p.y < self.height
+            && !self.wide_circle_start.is_empty()
+        {
+            let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+            &self.wide_circles
+                [self.wide_circle_start[k] as usize..self.wide_circle_start[k + 1] as usize]
         } else {
             self.near_x(p.x - reach, p.x + reach)
         }
@@ -961,6 +1006,67 @@ impl World {
     /// Whether a robot centred at `p` overlaps no wall and no obstacle (with `slack` of tolerance).
     pub fn robot_fits(&self, p: Vec2, slack: f64) -> bool {
         self.fits(p, self.robot_radius, slack)
+    }
+
+    /// [`World::fits`] at the centre of every cell of a grid of spacing `h` (cell `(i, j)` centred at
+    /// `((i + 0.5) h, (j + 0.5) h)`, row-major over `floor(width / h)` x `floor(height / h)` cells): the
+    /// same answers, found by marking the cells each solid covers rather than asking every cell about
+    /// every solid near it.
+    pub fn fits_grid(&self, h: f64, r: f64, slack: f64) -> Vec<bool> {
+        let nx = (self.width / h).floor() as usize;
+        let ny = (self.height / h).floor() as usize;
+        let at = |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+        let (lo, hi) = (Vec2::new(r, r), Vec2::new(self.width - r, self.height - r));
+        let mut free = vec![false; nx * ny];
+        for j in 0..ny {
+            for i in 0..nx {
+                let p = at(i, j);
+                free[j * nx + i] = !(p.x < lo.x - slack
+                    || p.y < lo.y - slack
+                    || p.x > hi.x + slack
+                    || p.y > hi.y + slack);
+            }
+        }
+        // the cells whose centre may lie within `g` of the box [x0, x1] x [y0, y1]
+        let span = |a: f64, b: f64, g: f64, n: usize| {
+            let i0 = (((a - g) / h - 0.5).floor().max(0.0) as usize).min(n);
+            let i1 = ((((b + g) / h - 0.5).ceil() + 1.0).max(0.0) as usize).min(n);
+            i0..i1
+        };
+        for o in &self.obstacles {
+            let reach = o.r + r - slack;
+            for j in span(o.y, o.y, reach, ny) {
+                for i in span(o.x, o.x, reach, nx) {
+                    let k = j * nx + i;
+                    if free[k] && (at(i, j) - o.centre()).norm2() < reach * reach {
+                        free[k] = false;
+                    }
+                }
+            }
+        }
+        if self.edges.is_empty() {
+            return free;
+        }
+        for e in &self.edges {
+            let reach = e.half + r - slack;
+            for j in span(e.a.y.min(e.b.y), e.a.y.max(e.b.y), reach, ny) {
+                for i in span(e.a.x.min(e.b.x), e.a.x.max(e.b.x), reach, nx) {
+                    let k = j * nx + i;
+                    if free[k] && e.dist2(at(i, j)) < reach * reach {
+                        free[k] = false;
+                    }
+                }
+            }
+        }
+        for j in 0..ny {
+            for i in 0..nx {
+                let k = j * nx + i;
+                if free[k] && self.inside_polygon(at(i, j)) {
+                    free[k] = false;
+                }
+            }
+        }
+        free
     }
 
     /// Whether a disc of radius `r` centred at `p` overlaps no wall and no obstacle (with `slack` of

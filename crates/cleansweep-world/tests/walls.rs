@@ -161,3 +161,43 @@ mod short_lists_agree_with_the_reference {
         }
     }
 }
+
+/// The grid of where a disc fits, marked solid by solid, says at every cell what asking `fits` says:
+/// for the robot's radius and a person's, with and without slack, in the three rooms and in a room of
+/// many small circles (some at the room's edges).
+#[test]
+fn the_fit_grid_answers_as_fits_at_every_cell() {
+    let mut circles = Vec::new();
+    for k in 0..40 {
+        let t = k as f64;
+        circles.push(Circle {
+            x: (t * 7.3) % 19.0 + 0.5,
+            y: (t * 3.1) % 13.0 + 0.5,
+            r: 0.15 + (k % 5) as f64 * 0.2,
+        });
+    }
+    let dotted = World::new(20.0, 14.0, circles).unwrap();
+    for world in [flat(), dotted] {
+        for (h, r, slack) in [
+            (0.5, 0.5, -0.05),
+            (0.5, 0.6, -0.05),
+            (0.25, 0.5, 0.0),
+            (1.0, 0.8, 0.1),
+        ] {
+            let grid = world.fits_grid(h, r, slack);
+            let nx = (world.width() / h).floor() as usize;
+            let ny = (world.height() / h).floor() as usize;
+            assert_eq!(grid.len(), nx * ny);
+            for j in 0..ny {
+                for i in 0..nx {
+                    let p = Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+                    assert_eq!(
+                        grid[j * nx + i],
+                        world.fits(p, r, slack),
+                        "cell ({i}, {j}) at {p:?}, h {h}, r {r}, slack {slack}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -176,14 +176,14 @@ pub struct NavGrid {
 
 impl NavGrid {
     pub fn build(world: &World, h: f64) -> NavGrid {
+        Self::build_for(world, h, world.robot_radius())
+    }
+
+    /// The grid of the positions where a disc of radius `r` fits (people and pets plan on one).
+    pub fn build_for(world: &World, h: f64, r: f64) -> NavGrid {
         let nx = (world.width() / h).floor() as usize;
         let ny = (world.height() / h).floor() as usize;
-        let mut free = vec![false; nx * ny];
-        for j in 0..ny {
-            for i in 0..nx {
-                free[j * nx + i] = world.robot_fits(Self::at(h, i, j), -0.05);
-            }
-        }
+        let free = world.fits_grid(h, r, -0.05);
         let mut g = NavGrid {
             h,
             nx,
@@ -200,26 +200,43 @@ impl NavGrid {
     fn label_parts(&mut self) {
         let mut sizes = Vec::new();
         let mut stack = Vec::new();
+        let mut part = std::mem::take(&mut self.part);
         for start in 0..self.nx * self.ny {
-            if !self.free[start] || self.part[start] != u32::MAX {
+            if !self.free[start] || part[start] != u32::MAX {
                 continue;
             }
             let label = sizes.len() as u32;
             let mut size = 0usize;
-            self.part[start] = label;
+            part[start] = label;
             stack.push(start);
+            // a diagonal step needs both cells beside it free, so the parts are those of the four
+            // straight steps
+            let (nx, ny, free) = (self.nx, self.ny, &self.free);
             while let Some(k) = stack.pop() {
                 size += 1;
-                let next: Vec<usize> = self.steps(k).map(|(m, _)| m).collect();
-                for m in next {
-                    if self.part[m] == u32::MAX {
-                        self.part[m] = label;
+                let (i, j) = (k % nx, k / nx);
+                let mut visit = |m: usize| {
+                    if free[m] && part[m] == u32::MAX {
+                        part[m] = label;
                         stack.push(m);
                     }
+                };
+                if i + 1 < nx {
+                    visit(k + 1);
+                }
+                if i > 0 {
+                    visit(k - 1);
+                }
+                if j + 1 < ny {
+                    visit(k + nx);
+                }
+                if j > 0 {
+                    visit(k - nx);
                 }
             }
             sizes.push(size);
         }
+        self.part = part;
         self.main = (0..sizes.len())
             .max_by_key(|&l| (sizes[l], std::cmp::Reverse(l)))
             .unwrap_or(0) as u32;

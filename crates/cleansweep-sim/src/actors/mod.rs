@@ -14,7 +14,7 @@ use crate::config::ConfigError;
 use cleansweep_world::actors::{Cast, Disc, DiscKind};
 use cleansweep_world::{DirtGrid, Vec2, World};
 use clutter::Clutter;
-use people::Walker;
+use people::{Walker, Wayfinder};
 use pets::Pet;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -54,6 +54,7 @@ pub struct Household {
     discs: Vec<Disc>,
     movers: Vec<Mover>,
     people: Vec<Walker>,
+    wayfinder: Wayfinder,
     pets: Vec<Pet>,
     clutter: Clutter,
     actor_rng: ChaCha8Rng,
@@ -165,6 +166,13 @@ impl Household {
             track: movers.iter().map(|m| m.pos).collect(),
             discs,
             movers,
+            wayfinder: Wayfinder::new(
+                cast.people
+                    .iter()
+                    .map(|p| p.radius)
+                    .chain(cast.pets.iter().map(|p| p.radius))
+                    .fold(0.0, f64::max),
+            ),
             people,
             pets,
             actor_rng,
@@ -221,14 +229,27 @@ impl Household {
         let mut goals = std::mem::take(&mut self.goals);
         goals.clear();
         for (k, w) in self.people.iter_mut().enumerate() {
-            goals.push(w.goal(self.movers[k].pos, &mut self.actor_rng));
+            goals.push(w.goal(
+                world,
+                self.movers[k].pos,
+                &mut self.wayfinder,
+                &mut self.actor_rng,
+            ));
         }
         let mut people = std::mem::take(&mut self.people_at);
         people.clear();
         people.extend(self.movers[..np].iter().map(|m| (m.pos, m.radius)));
         for (k, p) in self.pets.iter_mut().enumerate() {
             let at = self.movers[np + k].pos;
-            goals.push(p.goal(world, t, at, &people, robots, &mut self.actor_rng));
+            goals.push(p.goal(
+                world,
+                t,
+                at,
+                &people,
+                robots,
+                &mut self.wayfinder,
+                &mut self.actor_rng,
+            ));
         }
         self.people_at = people;
         for (k, goal) in goals.iter().enumerate() {
@@ -240,9 +261,9 @@ impl Household {
                 continue;
             }
             let n = social::substeps(m, *goal);
-            let dt = 1.0 / n as f64;
+            let span = social::Span::of(n);
             for _ in 0..n {
-                substep(world, robots, &self.discs, k, m, *goal, dt);
+                substep(world, robots, &self.discs, k, m, *goal, span);
             }
             self.discs[k].c = m.pos;
         }

@@ -1,6 +1,7 @@
 //! Pets: a dog follows its person and now and then goes to investigate a robot; a cat wanders to places
 //! in plain view and naps.
 
+use super::people::{Course, Wayfinder};
 use super::social::Goal;
 use cleansweep_world::actors::{PetSpec, Species};
 use cleansweep_world::{Vec2, World};
@@ -23,8 +24,10 @@ pub enum Doing {
 /// Per time unit, the chance that a dog within [`CURIOUS_RANGE`] of a robot goes to investigate it.
 pub const CURIOSITY: f64 = 0.02;
 pub const CURIOUS_RANGE: f64 = 10.0;
-/// How close (clearance, units) a dog comes to its person, and to a robot it investigates.
-pub const HEEL: f64 = 1.0;
+/// How close (clearance, units) a dog comes to its person, and to a robot it investigates. At heel the
+/// person's push on a standing dog is weak (the social force at 2 units of gap is below 4% of its
+/// strength), so it stands rather than being shoved off and coming back.
+pub const HEEL: f64 = 2.0;
 pub const SNIFF: f64 = 0.6;
 
 #[derive(Clone, Debug)]
@@ -33,8 +36,8 @@ pub struct Pet {
     pub doing: Doing,
     /// A dog does not investigate again before this time.
     calm_until: u64,
-    /// Where a dog last saw its person (it walks there when the person is out of sight).
-    seen: Option<Vec2>,
+    /// A dog's way to its person.
+    course: Course,
 }
 
 impl Pet {
@@ -49,12 +52,12 @@ impl Pet {
             spec,
             doing,
             calm_until: 0,
-            seen: None,
+            course: Course::new(),
         }
     }
 
     /// This time unit's goal, from where the pet is (`at`), the people's places and radii, and the
-    /// robots' places.
+    /// robots' places; `way` finds a way round walls.
     #[allow(clippy::too_many_arguments)]
     pub fn goal(
         &mut self,
@@ -63,6 +66,7 @@ impl Pet {
         at: Vec2,
         people: &[(Vec2, f64)],
         robots: &[Vec2],
+        way: &mut Wayfinder,
         rng: &mut ChaCha8Rng,
     ) -> Option<Goal> {
         let rr = world.robot_radius();
@@ -108,19 +112,19 @@ impl Pet {
                 let dist = (there - at).norm();
                 // at heel: stand (the person's push would keep it shuffling otherwise)
                 if dist <= heel + 0.75 {
-                    self.seen = Some(there);
+                    self.course.reset();
                     return None;
                 }
-                // out of sight: to where the person was last seen (a dog looks up every few time units)
-                if self.seen.is_none() || t.is_multiple_of(4) && world.sweep_clear(at, there, 0.0) {
-                    self.seen = Some(there);
+                // out of sight behind a wall, it finds a way round to the person
+                let (heading, gave_up) = self.course.steer(world, at, there, way);
+                if gave_up {
+                    self.course.reset();
                 }
-                let seen = self.seen.unwrap_or(there);
                 let speed = if dist > 5.0 { full } else { 0.6 * full };
                 Some(Goal {
-                    target: seen,
+                    target: heading,
                     speed,
-                    stop_within: heel,
+                    stop_within: if heading == there { heel } else { 0.0 },
                 })
             }
             Doing::Nap { until } => {

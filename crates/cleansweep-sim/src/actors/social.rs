@@ -10,7 +10,7 @@
 
 use cleansweep_world::actors::Disc;
 use cleansweep_world::motion::{advance_body, Body};
-use cleansweep_world::world::{LOCAL_REACH, WIDE_REACH};
+use cleansweep_world::world::WIDE_REACH;
 use cleansweep_world::{Vec2, World};
 
 /// Relaxation time toward the desired velocity (time units).
@@ -82,15 +82,43 @@ fn push(p: Vec2, heading: Vec2, q: Vec2, reach: f64, a: f64, b: f64) -> Vec2 {
 pub const MAX_STEP: f64 = 2.0;
 
 /// How many sub-steps a body needs this time unit: each moves it at most [`MAX_STEP`], and little enough that
-/// the world's short lists of nearby solids answer the contact test (its radius plus the step within
-/// [`LOCAL_REACH`] and [`WIDE_REACH`]).
+/// the world's wide lists of nearby solids answer the contact test (its radius plus the step within
+/// [`WIDE_REACH`]).
 pub fn substeps(m: &Mover, goal: Option<Goal>) -> usize {
     let speed = m.vel.norm().max(goal.map_or(0.0, |g| g.speed));
-    let step = (LOCAL_REACH.min(WIDE_REACH) - m.radius - 0.05).clamp(0.25, MAX_STEP);
+    let step = (WIDE_REACH - m.radius - 0.05).clamp(0.25, MAX_STEP);
     ((speed / step).ceil() as usize).max(1)
 }
 
-/// One sub-step of `dt` time units for disc `me` of `discs` (its body `m`), toward `goal` (none: stand).
+/// A sub-step's length: `dt` time units, over which the relaxation decays by `exp(-dt / TAU)`.
+#[derive(Clone, Copy, Debug)]
+pub struct Span {
+    pub dt: f64,
+    decay: f64,
+}
+
+impl Span {
+    /// One of `n` equal sub-steps of a time unit.
+    pub fn of(n: usize) -> Span {
+        thread_local! {
+            static FEW: [Span; 3] = [Span::exact(1), Span::exact(2), Span::exact(3)];
+        }
+        match n {
+            1..=3 => FEW.with(|f| f[n - 1]),
+            _ => Span::exact(n),
+        }
+    }
+
+    fn exact(n: usize) -> Span {
+        let dt = 1.0 / n as f64;
+        Span {
+            dt,
+            decay: libm::exp(-dt / TAU),
+        }
+    }
+}
+
+/// One sub-step `span` for disc `me` of `discs` (its body `m`), toward `goal` (none: stand).
 pub fn substep(
     world: &World,
     robots: &[Vec2],
@@ -98,12 +126,13 @@ pub fn substep(
     me: usize,
     m: &mut Mover,
     goal: Option<Goal>,
-    dt: f64,
+    span: Span,
 ) {
+    let dt = span.dt;
     let desired = goal.map_or(Vec2::new(0.0, 0.0), |g| g.desired(m.pos));
     // the relaxation toward the desired velocity, integrated exactly over the sub-step (stable for any
     // dt); the pushes below are added as forces
-    let relaxed = desired + (m.vel - desired) * libm::exp(-dt / TAU);
+    let relaxed = desired + (m.vel - desired) * span.decay;
     let mut f = Vec2::ZERO;
     let heading = if m.vel.norm2() > 1e-12 {
         m.vel.unit()
