@@ -29,7 +29,7 @@ pub fn plan(world: &World, grid: &NavGrid, kind: Planner, start: Vec2) -> Vec<Ve
         Planner::Boustrophedon => boustrophedon(world, grid, start),
         Planner::SpanningTree => spanning_tree(world, grid, start),
     };
-    simplify(raw)
+    simplify(world, raw)
 }
 
 /// The length of a path through `waypoints` from `start` (what a perfect follower drives).
@@ -43,8 +43,11 @@ pub fn length(start: Vec2, waypoints: &[Vec2]) -> f64 {
     total
 }
 
-/// Drop the waypoints that lie on the straight line between their neighbours (and repeats).
-fn simplify(p: Vec<Vec2>) -> Vec<Vec2> {
+/// Drop the waypoints that lie on the straight line between their neighbours (and repeats), where that
+/// line is in plain view: a lane's end and the next cell's start on the same row, with an obstacle between
+/// them, stay apart (merged, the follower would plan round the obstacle from the lane's start and miss
+/// the lane).
+fn simplify(world: &World, p: Vec<Vec2>) -> Vec<Vec2> {
     let mut out: Vec<Vec2> = Vec::with_capacity(p.len());
     for q in p {
         if out.last().is_some_and(|&l| (l - q).norm2() < 1e-12) {
@@ -52,7 +55,10 @@ fn simplify(p: Vec<Vec2>) -> Vec<Vec2> {
         }
         if out.len() >= 2 {
             let (a, b) = (out[out.len() - 2], out[out.len() - 1]);
-            if (b - a).cross(q - b).abs() < 1e-9 && (b - a).dot(q - b) > 0.0 {
+            if (b - a).cross(q - b).abs() < 1e-9
+                && (b - a).dot(q - b) > 0.0
+                && world.sweep_clear(a, q, 0.0)
+            {
                 out.pop();
             }
         }
@@ -370,6 +376,46 @@ mod tests {
             }
         }
         hit as f64 / all as f64
+    }
+
+    /// Every lane of the decomposition is a stretch of the path in plain view, so the follower drives it
+    /// (a stretch out of view is planned round). A row with a circle in it is two cells' lanes: merged into
+    /// one segment through the circle, the follower would go round by another row and miss both.
+    #[test]
+    fn every_lane_is_a_stretch_of_the_path_in_plain_view() {
+        let circles = (0..12)
+            .map(|k| Circle {
+                x: 3.0 + (k % 4) as f64 * 4.5,
+                y: 3.0 + (k / 4) as f64 * 4.5,
+                r: 0.6 + (k % 3) as f64 * 0.3,
+            })
+            .collect();
+        let w = World::new(18.0, 14.0, circles).unwrap();
+        let g = NavGrid::build(&w, 0.5);
+        let path = plan(&w, &g, Planner::Boustrophedon, Vec2::new(1.0, 1.0));
+        let in_view: Vec<(f64, f64, f64)> = path
+            .windows(2)
+            .filter(|s| s[0].y == s[1].y && w.sweep_clear(s[0], s[1], 0.0))
+            .map(|s| (s[0].y, s[0].x.min(s[1].x), s[0].x.max(s[1].x)))
+            .collect();
+        let mut lanes = 0;
+        for j in 0..w.height() as usize {
+            let y = j as f64 + 0.5;
+            for (x0, x1) in row_intervals(&w, &g, y) {
+                lanes += 1;
+                // a lane of one point (a gap just as wide as the robot) is a waypoint
+                let point =
+                    x1 - x0 < 1e-9 && path.iter().any(|p| p.y == y && (p.x - x0).abs() < 1e-9);
+                assert!(
+                    point
+                        || in_view
+                            .iter()
+                            .any(|&(ly, a, b)| ly == y && a <= x0 + 1e-9 && b >= x1 - 1e-9),
+                    "the lane at y {y} from {x0} to {x1} is not driven in plain view"
+                );
+            }
+        }
+        assert!(lanes > 14, "{lanes} lanes");
     }
 
     #[test]
