@@ -956,27 +956,20 @@ impl World {
     /// query [`World::near_x`].
     #[inline]
     pub fn near(&self, p: Vec2, reach: f64) -> &[Circle] {
-        if reach <= LOCAL_REACH
-            && p.x >= 0.0
-            && p.y >= 0.0
-            && p.x < self.width
-            && p.y < self.height
-            && !self.local_start.is_empty()
-        {
-            let k = (p.y as usize) * (self.width as usize) + p.x as usize;
-            &self.local[self.local_start[k] as usize..self.local_start[k + 1] as usize]
-        } else if reach <= WIDE_REACH
-            && p.x >= 0.0
-            && p.y >= 0.0
-            && p.x < self.width
-            && p.y < self.height
-            && !self.wide_circle_start.is_empty()
-        {
-            let k = (p.y as usize) * (self.width as usize) + p.x as usize;
-            &self.wide_circles
-                [self.wide_circle_start[k] as usize..self.wide_circle_start[k + 1] as usize]
+        let lists = if reach <= LOCAL_REACH {
+            Some((&self.local_start, &self.local))
+        } else if reach <= WIDE_REACH {
+            Some((&self.wide_circle_start, &self.wide_circles))
         } else {
-            self.near_x(p.x - reach, p.x + reach)
+            None
+        };
+        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
+        match lists {
+            Some((start, list)) if inside && !start.is_empty() => {
+                let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+                &list[start[k] as usize..start[k + 1] as usize]
+            }
+            _ => self.near_x(p.x - reach, p.x + reach),
         }
     }
 

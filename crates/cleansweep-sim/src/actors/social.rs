@@ -100,16 +100,6 @@ pub struct Span {
 impl Span {
     /// One of `n` equal sub-steps of a time unit.
     pub fn of(n: usize) -> Span {
-        thread_local! {
-            static FEW: [Span; 3] = [Span::exact(1), Span::exact(2), Span::exact(3)];
-        }
-        match n {
-            1..=3 => FEW.with(|f| f[n - 1]),
-            _ => Span::exact(n),
-        }
-    }
-
-    fn exact(n: usize) -> Span {
         let dt = 1.0 / n as f64;
         Span {
             dt,
