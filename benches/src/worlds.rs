@@ -92,14 +92,10 @@ fn main() {
     println!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
     for seed in 0..seeds {
-        let cfg = config(&spec, &graph, seed, steps);
-        let t1 = Instant::now();
-        let mut sim = Sim::new(&cfg).expect("a valid run");
-        prepare.push(t1.elapsed().as_secs_f64());
-        let t2 = Instant::now();
-        while sim.tick() {}
-        stepping += t2.elapsed().as_secs_f64();
-        let run = sim.finish();
+        let timed = timed_run(&config(&spec, &graph, seed, steps));
+        prepare.push(timed.prepare);
+        stepping += timed.stepping;
+        let run = timed.run;
         done += run.summary.steps;
         println!(
             "seed {seed}: prepare {:.3} s, {} steps, coverage {:.4}, time_to_clean {:?}, collisions {}, states {:?}",
@@ -158,13 +154,25 @@ fn config(spec: &WorldSpec, graph: &Option<Assemblage>, seed: u64, steps: u64) -
     cfg
 }
 
-/// The stepping time and agent-steps of one run.
-fn stepping(cfg: &RunConfig) -> (f64, u64) {
+/// One run, with the time to build it (`Sim::new`) and to step it apart.
+struct Timed {
+    prepare: f64,
+    stepping: f64,
+    run: cleansweep_sim::Run,
+}
+
+fn timed_run(cfg: &RunConfig) -> Timed {
+    let t1 = Instant::now();
     let mut sim = Sim::new(cfg).expect("a valid run");
-    let t = Instant::now();
+    let prepare = t1.elapsed().as_secs_f64();
+    let t2 = Instant::now();
     while sim.tick() {}
-    let secs = t.elapsed().as_secs_f64();
-    (secs, sim.finish().summary.steps)
+    let stepping = t2.elapsed().as_secs_f64();
+    Timed {
+        prepare,
+        stepping,
+        run: sim.finish(),
+    }
 }
 
 fn cast_cost_of(path: &str, graph: Option<Assemblage>, steps: u64, seeds: u64, rounds: usize) {
@@ -175,7 +183,8 @@ fn cast_cost_of(path: &str, graph: Option<Assemblage>, steps: u64, seeds: u64, r
         let mut round = [(0.0, 0u64); 2];
         for seed in 0..seeds {
             for (side, spec) in [&with, &without].into_iter().enumerate() {
-                let (secs, n) = stepping(&config(spec, &graph, seed, steps));
+                let t = timed_run(&config(spec, &graph, seed, steps));
+                let (secs, n) = (t.stepping, t.run.summary.steps);
                 round[side].0 += secs;
                 round[side].1 += n;
             }
