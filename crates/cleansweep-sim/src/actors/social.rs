@@ -61,21 +61,32 @@ impl Goal {
     }
 }
 
-/// The repulsion on a body at `p` moving along `heading` from a disc at `q` whose surfaces are `reach`
-/// apart at contact.
-#[inline]
-fn push(p: Vec2, heading: Vec2, q: Vec2, reach: f64, a: f64, b: f64) -> Vec2 {
-    let d = p - q;
-    let dist = d.norm();
-    let gap = dist - reach;
-    if gap > CUTOFF * b || dist == 0.0 {
-        return Vec2::new(0.0, 0.0);
+/// What the surroundings of a body at `p` (moving along `heading`) do to it: the sum of their pushes, and
+/// its clearance, the gap to the nearest surface looked at.
+struct Surroundings {
+    p: Vec2,
+    heading: Vec2,
+    force: Vec2,
+    clearance: f64,
+}
+
+impl Surroundings {
+    /// The repulsion from a disc at `q` whose surfaces are `reach` apart from the body's at contact.
+    #[inline]
+    fn disc(&mut self, q: Vec2, reach: f64, a: f64, b: f64) {
+        let d = self.p - q;
+        let dist = d.norm();
+        let gap = dist - reach;
+        self.clearance = self.clearance.min(gap);
+        if gap > CUTOFF * b || dist == 0.0 {
+            return;
+        }
+        let n = d * (1.0 / dist);
+        // an obstacle ahead (n against the heading) counts fully; one behind by LAMBDA
+        let cos = -n.dot(self.heading);
+        let w = LAMBDA + (1.0 - LAMBDA) * (1.0 + cos) / 2.0;
+        self.force += n * (a * libm::exp(-gap / b) * w);
     }
-    let n = d * (1.0 / dist);
-    // an obstacle ahead (n against the heading) counts fully; one behind by LAMBDA
-    let cos = -n.dot(heading);
-    let w = LAMBDA + (1.0 - LAMBDA) * (1.0 + cos) / 2.0;
-    n * (a * libm::exp(-gap / b) * w)
 }
 
 /// The longest sub-step (units): a person at full speed (3.8) takes two.
@@ -123,45 +134,61 @@ pub fn substep(
     // the relaxation toward the desired velocity, integrated exactly over the sub-step (stable for any
     // dt); the pushes below are added as forces
     let relaxed = desired + (m.vel - desired) * span.decay;
-    let mut f = Vec2::ZERO;
-    let heading = if m.vel.norm2() > 1e-12 {
-        m.vel.unit()
-    } else {
-        desired.unit()
-    };
     let p = m.pos;
+    // what pushes it, and how far it may move before it could touch anything: people, pets and clutter
+    // outside the box below are more than `near - radius - robot radius` away; solids outside the list
+    // for `reach` are more than `reach - radius` away; then the room's box
     let near = CUTOFF * B_OTHERS + m.radius + 1.0;
     let rr = world.robot_radius();
+    let reach = (m.radius + (CUTOFF * B_SOLIDS).max(m.max_speed * dt)).min(WIDE_REACH);
+    let (lo, hi) = (
+        m.radius,
+        Vec2::new(world.width(), world.height()) - Vec2::new(m.radius, m.radius),
+    );
+    let mut s = Surroundings {
+        p,
+        heading: if m.vel.norm2() > 1e-12 {
+            m.vel.unit()
+        } else {
+            desired.unit()
+        },
+        force: Vec2::ZERO,
+        clearance: (near - m.radius - rr)
+            .min(reach - m.radius)
+            .min(p.x - lo)
+            .min(p.y - lo)
+            .min(hi.x - p.x)
+            .min(hi.y - p.y),
+    };
     for &q in robots {
         if (q.x - p.x).abs() < near && (q.y - p.y).abs() < near {
-            f += push(p, heading, q, rr + m.radius, A_OTHERS, B_OTHERS);
+            s.disc(q, rr + m.radius, A_OTHERS, B_OTHERS);
         }
     }
     for (k, d) in discs.iter().enumerate() {
         if k != me && (d.c.x - p.x).abs() < near + d.r && (d.c.y - p.y).abs() < near + d.r {
-            f += push(p, heading, d.c, d.r + m.radius, A_OTHERS, B_OTHERS);
+            s.disc(d.c, d.r + m.radius, A_OTHERS, B_OTHERS);
         }
     }
-    // the solids within the force's reach (the wide short lists answer it)
-    let reach = (m.radius + CUTOFF * B_SOLIDS).min(WIDE_REACH);
+    // the solids within the force's reach and the sub-step's (the wide short lists answer it)
     for o in world.near(p, reach) {
-        f += push(p, heading, o.centre(), o.r + m.radius, A_SOLIDS, B_SOLIDS);
+        s.disc(o.centre(), o.r + m.radius, A_SOLIDS, B_SOLIDS);
     }
     if !world.edges().is_empty() {
         for e in world.near_edges(p, reach) {
-            f += push(
-                p,
-                heading,
-                e.nearest(p),
-                e.half + m.radius,
-                A_SOLIDS,
-                B_SOLIDS,
-            );
+            s.disc(e.nearest(p), e.half + m.radius, A_SOLIDS, B_SOLIDS);
         }
     }
-    let v = (relaxed + f * dt).clip(m.max_speed);
+    let v = (relaxed + s.force * dt).clip(m.max_speed);
     if v.norm2() < 1e-18 {
         m.vel = v;
+        return;
+    }
+    let step = v * dt;
+    // clear of everything by more than the step: the move is free (what the contact move would give)
+    if step.norm() < s.clearance - 1e-9 {
+        m.pos = p + step;
+        m.vel = (m.pos - p) * (1.0 / dt);
         return;
     }
     let body = Body {
@@ -173,4 +200,59 @@ pub fn substep(
     // what it really did: stopped short, or slid along a surface
     m.vel = (moved.end - m.pos) * (1.0 / dt);
     m.pos = moved.end;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::actors::DiscKind;
+    use cleansweep_world::shape::Wall;
+    use cleansweep_world::world::Circle;
+    use proptest::prelude::*;
+
+    /// A room with a wall, a table-sized circle and, in the tests, a robot and a pet.
+    fn room() -> World {
+        World::with_solids(
+            12.0,
+            10.0,
+            vec![Circle {
+                x: 8.0,
+                y: 3.0,
+                r: 1.0,
+            }],
+            vec![Wall {
+                points: vec![[4.0, 0.0], [4.0, 6.0]],
+                thickness: 0.2,
+            }],
+            Vec::new(),
+        )
+        .unwrap()
+    }
+
+    proptest! {
+        /// Whether a sub-step's move is free (clear of everything by more than the step) or resolved with
+        /// contact, the person ends where it fits, apart from the robot and the pet.
+        #[test]
+        fn a_sub_step_never_ends_in_anything(
+            x in 0.6f64..11.4, y in 0.6f64..9.4, vx in -3.8f64..3.8, vy in -3.8f64..3.8,
+            tx in 0.0f64..12.0, ty in 0.0f64..10.0,
+        ) {
+            let w = room();
+            let robot = Vec2::new(6.0, 7.0);
+            let pet = Disc { c: Vec2::new(9.5, 6.5), r: 0.4, kind: DiscKind::Pet };
+            let p = Vec2::new(x, y);
+            let clear = |q: Vec2| w.fits(q, 0.6, 0.0)
+                && (q - robot).norm() >= 0.6 + w.robot_radius()
+                && (q - pet.c).norm() >= 0.6 + pet.r;
+            prop_assume!(clear(p));
+            let mut m = Mover { pos: p, vel: Vec2::new(vx, vy), radius: 0.6, max_speed: 3.8 };
+            let me = Disc { c: p, r: 0.6, kind: DiscKind::Person };
+            let goal = Goal { target: Vec2::new(tx, ty), speed: 3.8, stop_within: 0.3 };
+            let span = Span::of(substeps(&m, Some(goal)));
+            for _ in 0..2 {
+                substep(&w, &[robot], &[me, pet], 0, &mut m, Some(goal), span);
+                prop_assert!(clear(m.pos), "ended at {:?}", m.pos);
+            }
+        }
+    }
 }
