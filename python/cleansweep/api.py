@@ -23,6 +23,7 @@ WORLDS: tuple[str, ...] = tuple(LIMITS["worlds"])
 MAX_SEED: int = LIMITS["max_seed"]
 MAX_STEPS: int = LIMITS["max_steps"]
 MAX_AGENTS: int = LIMITS["max_agents"]
+MAX_THREADS: int = LIMITS["max_threads"]
 
 
 def _int(name: str, v, lo: int, hi: int) -> int:
@@ -147,6 +148,7 @@ def run(
     record_goals: bool = False,
     record_vectors: bool = False,
     battery: float | None = None,
+    threads: int = 0,
 ) -> Run:
     """Run the vacuuming task (or ``behavior``) in ``world`` and return the finished :class:`Run`.
 
@@ -156,9 +158,11 @@ def run(
     agents' start positions (default: drawn from the seed). ``comm`` sets the message medium: ``range``
     (units, default infinite), ``delay`` (time units, default 1) and ``loss`` (probability, default 0).
     ``battery`` gives the robots batteries of that many time units of running (docs/household.md).
+    ``threads`` is how many threads sense and decide for a large team (0: every core); the run is the same
+    bytes on any number.
     """
     args = run_args(world, agents, seed, max_steps, behavior, preset, params, starts, comm, record_trace, record_goals, record_vectors,
-                    battery)
+                    battery, threads)
     return Run(_core.run(args))
 
 
@@ -181,9 +185,11 @@ def run_args(
     record_goals: bool = False,
     record_vectors: bool = False,
     battery: float | None = None,
+    threads: int = 0,
 ) -> dict:
     """The engine's description of a run (``RunArgs`` in the binding), checked: one place for every entry point.
-    ``battery``: time units of running on a full charge (none: no battery; see docs/household.md)."""
+    ``battery``: time units of running on a full charge (none: no battery; see docs/household.md).
+    ``threads``: threads that sense and decide within the run (0: every core; the result does not depend on it)."""
     # the world first (its errors name the file), read once per call
     raw_world = _world(world)
     agents, seed, max_steps = _check(agents, seed, max_steps)
@@ -207,6 +213,7 @@ def run_args(
         "params": _dotted(params), "team": team, "starts": start_points, "comm": _comm(comm),
         "record_trace": record_trace, "record_goals": record_goals, "record_vectors": record_vectors,
         "battery": None if battery is None else float(battery),
+        "threads": _int("threads", threads, 0, MAX_THREADS),
     }
 
 

@@ -130,7 +130,7 @@ pub struct Sensors<'a> {
     /// [`Sensors::heading`], computed only when a schema asks for it.
     pub heading_dir: Vec2,
     /// The team's positions, this agent's included at index `me` (schemas skip it); empty when alone.
-    pub others: &'a [Vec2],
+    pub others: cleansweep_world::team::Teammates<'a>,
     /// This agent's id (its index in the team) and the latest message heard from each teammate.
     pub me: u32,
     pub inbox: &'a [Heard],

@@ -38,7 +38,7 @@ fn sensors(r: &Room) -> Sensors<'_> {
         dirt: &r.dirt,
         position: AT,
         heading_dir: Vec2::new(1.0, 0.0),
-        others: &[],
+        others: cleansweep_world::team::Teammates::none(),
         me: 0,
         inbox: &[],
         t: 1,

@@ -36,11 +36,12 @@ pub fn task_parameters() -> Vec<(String, String, f64, f64, bool, f64, Option<Str
 /// The engine's limits, for Python's own checks (one source: these constants).
 #[pyfunction]
 pub fn limits<'py>(py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-    use cleansweep_sim::config::{COMM_KEYS, MAX_AGENTS, MAX_STEPS_LIMIT, WORLDS};
+    use cleansweep_sim::config::{COMM_KEYS, MAX_AGENTS, MAX_STEPS_LIMIT, MAX_THREADS, WORLDS};
     let d = PyDict::new(py);
     d.set_item("max_agents", MAX_AGENTS)?;
     d.set_item("max_steps", MAX_STEPS_LIMIT)?;
     d.set_item("max_seed", u64::MAX)?;
+    d.set_item("max_threads", MAX_THREADS)?;
     d.set_item("comm_keys", COMM_KEYS.to_vec())?;
     d.set_item("worlds", WORLDS.to_vec())?;
     Ok(d)

@@ -34,6 +34,8 @@ pub struct RunArgs {
     pub world: Option<PyWorld>,
     /// Time units of running on a full charge (None: no battery).
     pub battery: Option<f64>,
+    /// Threads that sense and decide within the run (0: every core).
+    pub threads: usize,
 }
 
 impl RunArgs {
@@ -84,6 +86,7 @@ impl RunArgs {
             }
         }
         cfg.battery = self.battery;
+        cfg.threads = self.threads;
         cfg.record_trace = self.record_trace;
         cfg.record_goals = self.record_goals;
         cfg.record_vectors = self.record_vectors;

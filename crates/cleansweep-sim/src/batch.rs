@@ -27,6 +27,8 @@ pub fn run_many(configs: &[RunConfig], threads: usize) -> Vec<Result<Summary, Co
                 }
                 let mut cfg = configs[k].clone();
                 cfg.record_trace = false;
+                // the runs share the cores out; each runs on its own thread
+                cfg.threads = 1;
                 let r = run(&cfg).map(|r| r.summary);
                 results
                     .lock()

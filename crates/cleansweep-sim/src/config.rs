@@ -116,10 +116,15 @@ pub struct RunConfig {
     pub max_steps: u64,
     /// Keep the per-tick trace (off for batch runs that need only the summary).
     pub record_trace: bool,
+    /// Threads that sense and decide within the run (0: every core). The run does not depend on it: any
+    /// number gives the same bytes.
+    pub threads: usize,
 }
 
 /// Most steps a run may take.
 pub const MAX_STEPS_LIMIT: u64 = 100_000_000;
+/// Most threads one run may ask for.
+pub const MAX_THREADS: usize = 1024;
 /// Most agents in one run.
 pub const MAX_AGENTS: usize = 10_000;
 /// The message medium's parameters, by name ([`CommSpec::set`]).
@@ -151,6 +156,8 @@ pub enum ConfigError {
     Task(String),
     #[error("the household: {0}")]
     Actors(String),
+    #[error("--threads: {0}")]
+    Threads(String),
 }
 
 impl RunConfig {
@@ -170,6 +177,7 @@ impl RunConfig {
             seed,
             max_steps: 100_000,
             record_trace: true,
+            threads: 0,
         }
     }
 
@@ -180,6 +188,12 @@ impl RunConfig {
                     "--battery must be a number of time units in 1..=1e9, got {b}"
                 )));
             }
+        }
+        if self.threads > MAX_THREADS {
+            return Err(ConfigError::Threads(format!(
+                "at most {MAX_THREADS} threads, got {}",
+                self.threads
+            )));
         }
         if self.agents == 0 {
             return Err(ConfigError::NoAgents(0));

@@ -7,7 +7,7 @@
 
 use crate::config::CommSpec;
 use cleansweep_behavior::percept::Heard;
-use cleansweep_world::Vec2;
+use cleansweep_world::team::Teammates;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::collections::VecDeque;
@@ -71,29 +71,44 @@ impl Medium {
     }
 
     /// Deliver every message due at `t`, in the order they were sent, to the teammates in range.
-    pub fn deliver(&mut self, t: u64, positions: &[Vec2]) {
+    /// With a finite range, the receivers come from the team's lookup (a large team's buckets), in index
+    /// order as a scan gives them, so the losses draw the same numbers.
+    pub fn deliver(&mut self, t: u64, team: Teammates<'_>) {
         while self.in_flight.front().is_some_and(|m| m.deliver_at <= t) {
             let m = self.in_flight.pop_front().expect("checked");
             let mut heard = m.heard;
             heard.heard_at = t;
-            for (r, slot) in self.inbox.iter_mut().enumerate() {
-                if r as u32 == heard.sender {
-                    continue;
+            let Medium {
+                spec,
+                inbox,
+                rng,
+                stats,
+                ..
+            } = self;
+            let mut reached = 0u64;
+            let reach = if spec.range.is_finite() {
+                spec.range
+            } else {
+                f64::MAX
+            };
+            team.near(heard.position, reach, |r, q| {
+                if r as u32 == heard.sender || (q - heard.position).norm() > spec.range {
+                    return;
                 }
-                if (positions[r] - heard.position).norm() > self.spec.range {
-                    self.stats.out_of_range += 1;
-                    continue;
+                reached += 1;
+                if spec.loss > 0.0 && rng.random::<f64>() < spec.loss {
+                    stats.lost += 1;
+                    return;
                 }
-                if self.spec.loss > 0.0 && self.rng.random::<f64>() < self.spec.loss {
-                    self.stats.lost += 1;
-                    continue;
-                }
-                self.stats.delivered += 1;
+                stats.delivered += 1;
+                let slot = &mut inbox[r];
                 match slot.iter_mut().find(|h| h.sender == heard.sender) {
                     Some(h) => *h = heard,
                     None => slot.push(heard),
                 }
-            }
+            });
+            let receivers = inbox.len() as u64 - u64::from((heard.sender as usize) < inbox.len());
+            stats.out_of_range += receivers - reached;
         }
     }
 
@@ -105,6 +120,7 @@ impl Medium {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cleansweep_world::Vec2;
 
     fn msg(sender: u32, x: f64) -> Heard {
         Heard {
@@ -131,9 +147,9 @@ mod tests {
             Vec2::new(9.0, 0.0),
         ];
         m.send(1, msg(0, 0.0));
-        m.deliver(2, &pos);
+        m.deliver(2, Teammates::all(&pos));
         assert!(m.inbox(1).is_empty(), "not before t + delay");
-        m.deliver(3, &pos);
+        m.deliver(3, Teammates::all(&pos));
         assert_eq!(m.inbox(1).len(), 1);
         assert_eq!(m.inbox(1)[0].heard_at, 3);
         assert!(m.inbox(0).is_empty() && m.inbox(2).is_empty());
@@ -141,7 +157,7 @@ mod tests {
         assert_eq!((s.sent, s.delivered, s.out_of_range, s.lost), (1, 1, 1, 0));
         // a newer message from the same sender replaces the older one
         m.send(3, msg(0, 1.0));
-        m.deliver(5, &pos);
+        m.deliver(5, Teammates::all(&pos));
         assert_eq!(m.inbox(1).len(), 1);
         assert_eq!(m.inbox(1)[0].position.x, 1.0);
     }
@@ -158,7 +174,7 @@ mod tests {
             let mut m = Medium::new(&spec, seed, 2);
             for t in 0..4000 {
                 m.send(t, msg(0, 0.0));
-                m.deliver(t + 1, &pos);
+                m.deliver(t + 1, Teammates::all(&pos));
             }
             m.stats().lost
         };

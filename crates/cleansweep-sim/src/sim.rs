@@ -2,9 +2,12 @@
 //!
 //! One tick is the list of its phases, in this order (ARCHITECTURE.md, "One tick"):
 //!
+//! 0. [`Sim::index_team`]: a large team is sorted into the buckets that this tick's lookups of teammates use;
 //! 1. [`Sim::deliver_messages`]: the medium delivers what is due, before anyone senses;
 //! 2. [`Sim::clutter_comes_and_goes`]: in a household, toys and shoes due now appear, others are taken away;
-//! 3. [`Sim::sense_and_decide`]: every controller senses the same snapshot and decides;
+//! 3. [`Sim::sense_and_decide`]: every controller senses the same snapshot and decides (on the run's
+//!    threads: each controller reads only the snapshot and changes only itself, so the decisions do not
+//!    depend on how many threads make them);
 //! 4. [`Sim::actuate_and_move`]: agent by agent, the command is clipped to the maximum speed and the
 //!    motion integrated with contact against the others' current positions (and people, pets, clutter);
 //! 5. [`Sim::people_and_pets_move`]: in sub-steps, against the robots' new positions;
@@ -24,9 +27,11 @@ use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::perceptual::known_map::KnownMap;
 use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
 use cleansweep_world::cleanable::{Cleanable, Reach};
+use cleansweep_world::team::{TeamIndex, Teammates, GRID_FROM};
 use cleansweep_world::{motion, DirtGrid, Vec2, World};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use std::sync::Arc;
 
 /// The agents' state, laid out per phase (one array per quantity).
@@ -168,7 +173,16 @@ pub struct Sim<'r> {
     telemetry: Telemetries,
     recorders: Recorders<'r>,
     started: bool,
+    /// A large team's buckets (see [`cleansweep_world::team`]).
+    team_index: Option<TeamIndex>,
+    /// The threads that sense and decide, for a large team and `threads` other than 1.
+    pool: Option<rayon::ThreadPool>,
 }
+
+/// From this many agents, sensing and deciding are spread over the run's threads.
+pub const PARALLEL_FROM: usize = 32;
+/// The fewest agents one thread takes at a time.
+const CHUNK: usize = 8;
 
 /// The run's recorders: the built-in ones the config asks for, then any added.
 #[derive(Default)]
@@ -279,7 +293,9 @@ impl<'r> Sim<'r> {
                 .collect(),
             region_tally: vec![RegionTally::default(); world.regions().len()],
             impacts: Impacts::default(),
-            known_map: KnownMap::default(),
+            known_map: KnownMap::anchored(starts[0]),
+            team_index: (n >= GRID_FROM).then(|| TeamIndex::new(world.width(), world.height())),
+            pool: thread_pool(cfg.threads, n)?,
             power: cfg.battery.map(|full| Power::new(full, n)),
             household,
             turn_cos: libm::cos(crate::metrics::TURN_DEGREES.to_radians()),
@@ -332,6 +348,7 @@ impl<'r> Sim<'r> {
         }
         self.t += 1;
         self.dirt.now = self.t as u32;
+        self.index_team();
         self.deliver_messages();
         self.clutter_comes_and_goes();
         self.sense_and_decide();
@@ -414,10 +431,27 @@ impl<'r> Sim<'r> {
         }
     }
 
+    /// Phase 0: a large team is sorted into buckets from where it stands now; until the next tick a robot
+    /// moves at most the maximum speed from there, which the lookups allow for.
+    fn index_team(&mut self) {
+        if let Some(g) = &mut self.team_index {
+            g.rebuild(&self.agents.pos, self.world.max_speed() + 1e-9);
+        }
+    }
+
+    /// The team as the lookups see it: every centre, through the buckets when the team is large.
+    fn teammates<'a>(index: &'a Option<TeamIndex>, pos: &'a [Vec2]) -> Teammates<'a> {
+        match index {
+            Some(g) => Teammates::indexed(pos, g),
+            None => Teammates::all(pos),
+        }
+    }
+
     /// Phase 1: the medium delivers the messages due now, in the order they were sent.
     fn deliver_messages(&mut self) {
         if self.team.talking {
-            self.medium.deliver(self.t, &self.agents.pos);
+            let team = Sim::teammates(&self.team_index, &self.agents.pos);
+            self.medium.deliver(self.t, team);
         }
     }
 
@@ -429,26 +463,58 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// Phase 3: every controller senses the same snapshot and decides.
+    /// Phase 3: every controller senses the same snapshot and decides, on the run's threads for a large
+    /// team.
     fn sense_and_decide(&mut self) {
         let n = self.agents.pos.len();
-        let team: &[Vec2] = if n > 1 { &self.agents.pos } else { &[] };
+        let team = if n > 1 {
+            Sim::teammates(&self.team_index, &self.agents.pos)
+        } else {
+            Teammates::none()
+        };
         let discs = self.household.as_ref().map_or(&[][..], |h| h.discs());
-        for a in 0..n {
+        let (world, dirt, medium, map, power) = (
+            &self.world,
+            &self.dirt,
+            &self.medium,
+            &self.known_map,
+            &self.power,
+        );
+        let (pos, heading, t) = (&self.agents.pos, &self.agents.heading, self.t);
+        let decide = |(a, (c, act)): (usize, (&mut Box<dyn Controller>, &mut Action))| {
             let s = Sensors {
-                world: &self.world,
-                dirt: &self.dirt,
-                position: self.agents.pos[a],
-                heading_dir: self.agents.heading[a],
+                world,
+                dirt,
+                position: pos[a],
+                heading_dir: heading[a],
                 others: team,
                 me: a as u32,
-                inbox: self.medium.inbox(a),
-                t: self.t,
-                map: &self.known_map,
-                battery: self.power.as_ref().map(|p| p.share(a)),
+                inbox: medium.inbox(a),
+                t,
+                map,
+                battery: power.as_ref().map(|p| p.share(a)),
                 discs,
             };
-            self.agents.actions[a] = self.team.controllers[a].decide(&s);
+            *act = c.decide(&s);
+        };
+        let controllers = &mut self.team.controllers;
+        let actions = &mut self.agents.actions;
+        match &self.pool {
+            Some(pool) => pool.install(|| {
+                controllers
+                    .par_iter_mut()
+                    .zip(actions.par_iter_mut())
+                    .enumerate()
+                    .with_min_len(CHUNK)
+                    .for_each(decide)
+            }),
+            None => controllers
+                .iter_mut()
+                .zip(actions.iter_mut())
+                .enumerate()
+                .for_each(decide),
+        }
+        for a in 0..n {
             self.agents.state[a] = self.team.state(a);
         }
         self.gather_telemetry();
@@ -492,7 +558,8 @@ impl<'r> Sim<'r> {
             }
             let act = &ag.actions[a];
             let v = act.v.clip(self.world.max_speed());
-            let moved = motion::advance_among(&self.world, &ag.pos, a, discs, ag.pos[a], v);
+            let team = Sim::teammates(&self.team_index, &ag.pos);
+            let moved = motion::advance_among(&self.world, team, a, discs, ag.pos[a], v);
             let delta = moved.end - ag.pos[a];
             if delta.norm2() > 1e-18 {
                 let was = ag.heading[a];
@@ -783,4 +850,22 @@ impl Power {
         }
         self.charging[a] = docked;
     }
+}
+
+/// The pool that senses and decides for a team of `agents` on `threads` threads (0: every core); none when
+/// one thread is asked for or the team is too small to share out.
+fn thread_pool(threads: usize, agents: usize) -> Result<Option<rayon::ThreadPool>, ConfigError> {
+    let threads = if threads == 0 {
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    } else {
+        threads
+    };
+    if threads <= 1 || agents < PARALLEL_FROM {
+        return Ok(None);
+    }
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map(Some)
+        .map_err(|e| ConfigError::Threads(format!("could not start {threads} threads: {e}")))
 }

@@ -22,6 +22,7 @@ pub mod import;
 pub mod motion;
 pub mod shape;
 mod suggest;
+pub mod team;
 pub mod world;
 
 pub use dirt::DirtGrid;

@@ -10,6 +10,7 @@
 use crate::actors::{Disc, DiscKind};
 use crate::geometry::{ray_circle_entry, Vec2};
 use crate::shape::Edge;
+use crate::team::Teammates;
 use crate::world::World;
 
 /// How far from a surface a robot comes to rest after a contact.
@@ -50,14 +51,14 @@ pub fn advance(world: &World, others: &[Vec2], p: Vec2, disp: Vec2) -> Moved {
 
 /// [`advance`], where `robots` holds every robot's centre and `me` is this robot's index in it.
 pub fn advance_skipping(world: &World, robots: &[Vec2], me: usize, p: Vec2, disp: Vec2) -> Moved {
-    advance_among(world, robots, me, &[], p, disp)
+    advance_among(world, Teammates::all(robots), me, &[], p, disp)
 }
 
 /// [`advance_skipping`] in a household: the people, pets and present clutter (`discs`) stop the robot
 /// too; clutter is a solid (its impacts count), people and pets are not.
 pub fn advance_among(
     world: &World,
-    robots: &[Vec2],
+    robots: Teammates<'_>,
     me: usize,
     discs: &[Disc],
     p: Vec2,
@@ -84,7 +85,7 @@ pub struct Body {
 /// the robots (of the world's robot radius) and the household's discs.
 pub fn advance_body(
     world: &World,
-    robots: &[Vec2],
+    robots: Teammates<'_>,
     discs: &[Disc],
     body: Body,
     p: Vec2,
@@ -130,14 +131,14 @@ pub fn advance_body(
                 }
             }
         }
-        for (k, &q) in others.iter().enumerate() {
+        others.near(p, reach + rr, |k, q| {
             if k == me || (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
-                continue;
+                return;
             }
             if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
                 consider(s, Hit::Circle(q, rb + rr, None));
             }
-        }
+        });
         for (k, d) in discs.iter().enumerate() {
             let big_r = d.r + rb;
             if k == body.disc

@@ -26,6 +26,9 @@ def add_parser(sub) -> None:
         "give it once for all agents or once per agent"))
     r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
     r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
+    r.add_argument("--threads", type=nonneg_int("--threads"), default=0, metavar="N", help=(
+        "threads that sense and decide within the run, for a team of 32 or more (default 0: every core); "
+        "the run is the same bytes on any number"))
     r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
     r.add_argument("--port", type=nonneg_int("--port"), default=0, help="with --live: the port (default: a free one)")
     r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
@@ -86,7 +89,7 @@ def main(a: argparse.Namespace) -> int:
     if a.live:
         return _run_live(a, out, behavior, params, comm, starts)
     args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors,
-                    battery=a.battery)
+                    battery=a.battery, threads=a.threads)
     if a.no_save:
         r = Run(_core.run({**args, "record_trace": False}))
     else:
@@ -203,7 +206,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     # SIGINT for us; the live server must still stop when asked)
     signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
-    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, battery=a.battery)
+    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, battery=a.battery, threads=a.threads)
     live = _core.run_live(args)
     srv, url, state = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
     print(f"live: {url} (Ctrl-C to stop)", flush=True)

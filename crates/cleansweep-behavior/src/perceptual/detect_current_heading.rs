@@ -37,7 +37,7 @@ mod tests {
             dirt: &d,
             position: Vec2::new(2.0, 2.0),
             heading_dir: dir,
-            others: &[],
+            others: cleansweep_world::team::Teammates::none(),
             me: 0,
             inbox: &[],
             t: 0,

@@ -83,14 +83,12 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         }
     }
     let reach = range + 2.0 * rr;
-    for (k, &q) in s.others.iter().enumerate() {
-        if k as u32 == s.me {
-            continue; // the team's list holds this robot too
-        }
-        if (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach {
+    s.others.near(p, reach, |k, q| {
+        // the team's list holds this robot too
+        if k as u32 != s.me && (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach {
             push_circle(q, 2.0 * rr);
         }
-    }
+    });
     // a household's people, pets and present clutter
     push_discs(p, rr, range, s.discs, &mut out.obstacles);
 }
@@ -155,7 +153,7 @@ mod tests {
             dirt: &dirt,
             position: Vec2::new(5.0, 5.0),
             heading_dir: Vec2::from_angle(0.0),
-            others: &others,
+            others: cleansweep_world::team::Teammates::all(&others),
             me: 0,
             inbox: &[],
             t: 0,

@@ -76,7 +76,7 @@ mod tests {
             dirt: &dirt,
             position: Vec2::new(5.0, 5.0),
             heading_dir: Vec2::from_angle(0.0),
-            others: &[],
+            others: cleansweep_world::team::Teammates::none(),
             me: 0,
             inbox: &[],
             t: 0,

@@ -125,7 +125,7 @@ mod tests {
             dirt: &d,
             position: Vec2::new(x, 5.0),
             heading_dir: heading,
-            others: &[],
+            others: cleansweep_world::team::Teammates::none(),
             me: 0,
             inbox: &[],
             t: 0,

@@ -20,9 +20,20 @@ pub struct KnownMap {
     grids: Mutex<Vec<(u64, Arc<NavGrid>)>>,
     dirt: Mutex<Vec<(u64, Arc<DirtIndex>)>>,
     coverage: Mutex<Vec<(u64, Arc<Vec<Vec2>>)>>,
+    /// Where the coverage paths start: the first robot's start, so that the path does not depend on which
+    /// robot (or thread) asks first.
+    anchor: Option<Vec2>,
 }
 
 impl KnownMap {
+    /// A known map whose coverage paths are planned from `anchor` (a run's first start).
+    pub fn anchored(anchor: Vec2) -> KnownMap {
+        KnownMap {
+            anchor: Some(anchor),
+            ..KnownMap::default()
+        }
+    }
+
     /// The nav grid of `world` at `spacing`.
     pub fn grid(&self, world: &World, spacing: f64) -> Arc<NavGrid> {
         let key = spacing.to_bits();
@@ -38,8 +49,9 @@ impl KnownMap {
         grid
     }
 
-    /// The coverage path of planner `kind` (see [`super::coverage`]) from `start`, planned on first use: one
-    /// path per run, which every robot that asks follows.
+    /// The coverage path of planner `kind` (see [`super::coverage`]), planned on first use from the anchor
+    /// (without one, from `start`, the asker's place): one path per run, which every robot that asks
+    /// follows.
     pub fn coverage(
         &self,
         world: &World,
@@ -55,7 +67,8 @@ impl KnownMap {
             return p.clone();
         }
         let grid = self.grid(world, 0.5);
-        let path = Arc::new(super::coverage::plan(world, &grid, kind, start));
+        let from = self.anchor.unwrap_or(start);
+        let path = Arc::new(super::coverage::plan(world, &grid, kind, from));
         c.push((key, path.clone()));
         path
     }

@@ -123,7 +123,7 @@ mod tests {
             dirt: &dirt,
             position: Vec2::new(4.5, 5.5),
             heading_dir: Vec2::from_angle(0.0),
-            others: &[],
+            others: cleansweep_world::team::Teammates::none(),
             me: 0,
             inbox: &[],
             t: 0,

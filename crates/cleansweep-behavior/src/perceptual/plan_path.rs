@@ -145,7 +145,7 @@ mod tests {
                 dirt: &dirt,
                 position: p,
                 heading_dir: Vec2::new(1.0, 0.0),
-                others: &[],
+                others: cleansweep_world::team::Teammates::none(),
                 me: 0,
                 inbox: &[],
                 t,

@@ -230,6 +230,7 @@ mod tests {
     use super::*;
     use cleansweep_world::motion::{advance_body, Body};
     use cleansweep_world::shape::Wall;
+    use cleansweep_world::team::Teammates;
 
     /// Two rooms split by a wall from y = 0 to 14, with a door at its top (y 14 to 16).
     fn two_rooms() -> World {
@@ -266,7 +267,7 @@ mod tests {
             let step = d * (speed.min(d.norm()) / d.norm().max(1e-12));
             // two sub-steps, as people move
             for _ in 0..2 {
-                at = advance_body(world, &[], &[], body, at, step * 0.5).end;
+                at = advance_body(world, Teammates::none(), &[], body, at, step * 0.5).end;
             }
         }
         (at, ticks)

@@ -10,6 +10,7 @@
 
 use cleansweep_world::actors::Disc;
 use cleansweep_world::motion::{advance_body, Body};
+use cleansweep_world::team::Teammates;
 use cleansweep_world::world::WIDE_REACH;
 use cleansweep_world::{Vec2, World};
 
@@ -196,7 +197,7 @@ pub fn substep(
         robot: usize::MAX,
         disc: me,
     };
-    let moved = advance_body(world, robots, discs, body, m.pos, v * dt);
+    let moved = advance_body(world, Teammates::all(robots), discs, body, m.pos, v * dt);
     // what it really did: stopped short, or slid along a surface
     m.vel = (moved.end - m.pos) * (1.0 / dt);
     m.pos = moved.end;

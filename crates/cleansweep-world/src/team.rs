@@ -1,0 +1,198 @@
+//! The team's places, as motion and the senses look up teammates: every robot's centre and, for a large
+//! team, a bucket grid over the room, so that a query costs the robots near it, not the whole team.
+//!
+//! A query hands back the teammates that may lie within its reach, always in index order: the same
+//! order a scan of the whole team gives, so that sums over teammates (and so the trace) are the same bits
+//! with or without the grid, and on any number of threads.
+
+use crate::geometry::Vec2;
+use std::cell::RefCell;
+
+/// Below this many robots a query scans the team: cheaper than the grid.
+pub const GRID_FROM: usize = 48;
+/// The side of a bucket (units): a little more than what motion and find-obstacle look at (a radius, a
+/// move of one unit and a range of one).
+pub const BUCKET: f64 = 4.0;
+
+/// The bucket grid: the robots sorted by bucket (row-major), then by index. Rebuilding it sorts the team
+/// (no work per bucket, so a big room with a small team costs nothing extra).
+#[derive(Clone, Debug, Default)]
+pub struct TeamIndex {
+    nx: usize,
+    ny: usize,
+    /// `(bucket, robot)`, sorted.
+    keyed: Vec<(u32, u32)>,
+    /// How far a robot may have moved since the grid was built (queries reach this much further).
+    slack: f64,
+}
+
+impl TeamIndex {
+    /// An empty grid over a `width` x `height` room.
+    pub fn new(width: f64, height: f64) -> TeamIndex {
+        TeamIndex {
+            nx: ((width / BUCKET).ceil() as usize).max(1),
+            ny: ((height / BUCKET).ceil() as usize).max(1),
+            keyed: Vec::new(),
+            slack: 0.0,
+        }
+    }
+
+    #[inline]
+    fn column(&self, x: f64) -> usize {
+        ((x * (1.0 / BUCKET)).max(0.0) as usize).min(self.nx - 1)
+    }
+
+    #[inline]
+    fn row(&self, y: f64) -> usize {
+        ((y * (1.0 / BUCKET)).max(0.0) as usize).min(self.ny - 1)
+    }
+
+    /// Sort `pos` into the buckets. Until the next rebuild, robots may move up to `slack` from where they
+    /// were.
+    pub fn rebuild(&mut self, pos: &[Vec2], slack: f64) {
+        self.slack = slack;
+        let mut keyed = std::mem::take(&mut self.keyed);
+        keyed.clear();
+        keyed.extend(pos.iter().enumerate().map(|(k, p)| {
+            (
+                (self.row(p.y) * self.nx + self.column(p.x)) as u32,
+                k as u32,
+            )
+        }));
+        keyed.sort_unstable();
+        self.keyed = keyed;
+    }
+
+    /// The robots that may lie within `reach` of `p` (a box of that half-side, grown by the slack), in
+    /// index order, into `out`.
+    fn candidates(&self, p: Vec2, reach: f64, out: &mut Vec<u32>) {
+        out.clear();
+        let r = reach + self.slack;
+        let (i0, i1) = (self.column(p.x - r), self.column(p.x + r));
+        let (j0, j1) = (self.row(p.y - r), self.row(p.y + r));
+        for j in j0..=j1 {
+            let (a, b) = ((j * self.nx + i0) as u32, (j * self.nx + i1) as u32);
+            let from = self.keyed.partition_point(|&(k, _)| k < a);
+            out.extend(
+                self.keyed[from..]
+                    .iter()
+                    .take_while(|&&(k, _)| k <= b)
+                    .map(|&(_, robot)| robot),
+            );
+        }
+        out.sort_unstable();
+    }
+
+    /// The memory the grid holds (bytes).
+    pub fn bytes(&self) -> usize {
+        self.keyed.capacity() * std::mem::size_of::<(u32, u32)>()
+    }
+}
+
+thread_local! {
+    /// Each thread's buffer of query candidates.
+    static CANDIDATES: RefCell<Vec<u32>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The team as one robot sees it: every centre, and the grid when the team is large.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Teammates<'a> {
+    /// Every robot's centre, in index order.
+    pub pos: &'a [Vec2],
+    grid: Option<&'a TeamIndex>,
+}
+
+impl<'a> Teammates<'a> {
+    /// The team `pos`, looked through whole.
+    pub fn all(pos: &'a [Vec2]) -> Teammates<'a> {
+        Teammates { pos, grid: None }
+    }
+
+    /// The team `pos`, looked up through `grid` (built from these centres or their places a slack ago).
+    pub fn indexed(pos: &'a [Vec2], grid: &'a TeamIndex) -> Teammates<'a> {
+        Teammates {
+            pos,
+            grid: Some(grid),
+        }
+    }
+
+    /// No teammates.
+    pub fn none() -> Teammates<'static> {
+        Teammates {
+            pos: &[],
+            grid: None,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.pos.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.pos.is_empty()
+    }
+
+    /// Call `f(k, centre)` for every robot `k` whose centre may lie in the box of half-side `reach`
+    /// around `p` (and for others: `f` makes its own test), in index order.
+    #[inline]
+    pub fn near(&self, p: Vec2, reach: f64, mut f: impl FnMut(usize, Vec2)) {
+        match self.grid {
+            None => {
+                for (k, &q) in self.pos.iter().enumerate() {
+                    f(k, q);
+                }
+            }
+            Some(g) => CANDIDATES.with(|c| {
+                let mut c = c.borrow_mut();
+                g.candidates(p, reach, &mut c);
+                for &k in c.iter() {
+                    f(k as usize, self.pos[k as usize]);
+                }
+            }),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// A query through the grid finds every robot in the box, in index order, as the scan does.
+        #[test]
+        fn the_grid_finds_what_the_scan_finds(
+            pts in proptest::collection::vec((0.0f64..100.0, 0.0f64..60.0), 1..300),
+            qx in -5.0f64..105.0, qy in -5.0f64..65.0, reach in 0.0f64..9.0,
+        ) {
+            let pos: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let mut g = TeamIndex::new(100.0, 60.0);
+            g.rebuild(&pos, 0.0);
+            let p = Vec2::new(qx, qy);
+            let inside = |q: Vec2| (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach;
+            let mut scan = Vec::new();
+            Teammates::all(&pos).near(p, reach, |k, q| if inside(q) { scan.push(k) });
+            let mut grid = Vec::new();
+            Teammates::indexed(&pos, &g).near(p, reach, |k, q| if inside(q) { grid.push(k) });
+            prop_assert_eq!(scan, grid);
+        }
+
+        /// Robots that moved up to the slack since the build are still found.
+        #[test]
+        fn robots_that_moved_within_the_slack_are_found(
+            pts in proptest::collection::vec((1.0f64..99.0, 1.0f64..59.0, -1.0f64..1.0, -1.0f64..1.0), 1..200),
+            qx in 0.0f64..100.0, qy in 0.0f64..60.0,
+        ) {
+            let before: Vec<Vec2> = pts.iter().map(|&(x, y, _, _)| Vec2::new(x, y)).collect();
+            let after: Vec<Vec2> = pts.iter().map(|&(x, y, dx, dy)| Vec2::new(x + dx * 0.7, y + dy * 0.7)).collect();
+            let mut g = TeamIndex::new(100.0, 60.0);
+            g.rebuild(&before, 1.0);
+            let p = Vec2::new(qx, qy);
+            let inside = |q: Vec2| (q - p).norm() <= 2.0;
+            let want: Vec<usize> = (0..after.len()).filter(|&k| inside(after[k])).collect();
+            let mut got = Vec::new();
+            Teammates::indexed(&after, &g).near(p, 2.0, |k, q| if inside(q) { got.push(k) });
+            prop_assert_eq!(want, got);
+        }
+    }
+}
