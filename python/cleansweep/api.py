@@ -245,15 +245,20 @@ def run_batch(
     return out
 
 
-def run_into_dir(args: dict, out: str | Path, force: bool = False, figure: bool = True) -> Run:
-    """Run ``args`` (see :func:`run_args`) straight into a run directory: the engine streams trace.csv as it
-    goes, so the run's memory does not grow with its trace. Returns the run (its ``summary`` and
+def run_into_dir(args: dict, out: str | Path, force: bool = False, figure: bool = True, trace: str = "csv") -> Run:
+    """Run ``args`` (see :func:`run_args`) straight into a run directory: the engine streams the trace as it
+    goes (``trace``: ``"csv"`` for trace.csv, ``"parquet"`` for trace.parquet, ``"none"`` for no trace and no
+    figure), so the run's memory does not grow with its trace. Returns the run (its ``summary`` and
     ``world``; its ``trace`` is read back from the file when asked for)."""
     from cleansweep.rundir import atomic_dir
 
+    files = {"csv": "trace.csv", "parquet": "trace.parquet", "none": None}
+    if trace not in files:
+        raise ConfigError(f"trace must be one of csv, parquet, none; got {trace!r}")
+    name = files[trace]
     with atomic_dir(Path(out), force) as tmp:
-        r = Run(_core.run_to_dir(args, str(tmp)), trace_file=Path(out) / "trace.csv")
-        if figure:
+        r = Run(_core.run_to_dir(args, str(tmp), trace), trace_file=None if name is None else Path(out) / name)
+        if figure and name is not None:
             from cleansweep.figure import draw_run_dir
 
             draw_run_dir(tmp)

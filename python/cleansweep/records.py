@@ -1,5 +1,5 @@
 """The run directory's records as Python reads them: the trace type, the reading of world.json,
-trace.csv, summary.json and cleaning.json, and the error they raise. A leaf module: the API, the
+trace.csv (or trace.parquet), summary.json and cleaning.json, and the error they raise. A leaf module: the API, the
 writer, the figure, the verifier and the viewer all import it, and it imports none of them.
 """
 
@@ -15,6 +15,8 @@ import numpy as np
 from cleansweep._core import CleansweepError
 
 RECORD_FILES = ("world.json", "trace.csv", "summary.json", "cleaning.json")
+#: the trace files a run directory may hold (`cleansweep run --trace csv|parquet`), the first one found is read
+TRACE_FILES = ("trace.csv", "trace.parquet")
 
 
 class RunDirError(CleansweepError):
@@ -62,8 +64,19 @@ def read_json(path: Path) -> dict:
         raise RunDirError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
 
 
+def trace_file(d: Path) -> Path:
+    """The run directory's trace: trace.csv or trace.parquet. A directory written with ``--trace none`` has
+    neither, and the error says so."""
+    for name in TRACE_FILES:
+        if (d / name).exists():
+            return d / name
+    raise RunDirError(f"{d}: no trace.csv or trace.parquet (written with --trace none?); this needs a run with a trace")
+
+
 def load_trace(path: Path, states: list[str] | None = None) -> tuple[Trace, list[str]]:
-    """Read trace.csv; errors name the file and line."""
+    """Read trace.csv or trace.parquet (by the file's suffix); errors name the file and line."""
+    if path.suffix == ".parquet":
+        return _load_parquet(path, states)
     names: list[str] = list(states or [])
     cols: dict[str, list] = {k: [] for k in TRACE_HEADER}
     try:
@@ -100,6 +113,20 @@ def load_trace(path: Path, states: list[str] | None = None) -> tuple[Trace, list
     return tr, names
 
 
+def _load_parquet(path: Path, states: list[str] | None) -> tuple[Trace, list[str]]:
+    """Read trace.parquet through the engine's reader (no Python Parquet library needed)."""
+    from cleansweep._core import read_trace_parquet
+
+    if not path.exists():
+        raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)")
+    try:
+        c = read_trace_parquet(str(path), list(states or []))
+    except ValueError as e:
+        raise RunDirError(str(e)) from None
+    names = c.pop("state_names")
+    return Trace(**c), names
+
+
 def load_run_dir(d: Path) -> RunDir:
     d = Path(d)
     if not d.is_dir():
@@ -109,7 +136,7 @@ def load_run_dir(d: Path) -> RunDir:
         if key not in world:
             raise RunDirError(f"{d / 'world.json'}: missing field `{key}`")
     summary = read_json(d / "summary.json")
-    trace, names = load_trace(d / "trace.csv", world.get("states"))
+    trace, names = load_trace(trace_file(d), world.get("states"))
     return RunDir(world, trace, names, summary)
 
 

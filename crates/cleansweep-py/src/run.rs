@@ -184,18 +184,47 @@ pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
     Ok(PyRun { run: r })
 }
 
-/// One run streamed into the existing folder `dir` (trace.csv written as it goes, then the other
-/// record files); the returned run holds no trace.
+/// One run streamed into the existing folder `dir` (the trace written as it goes: `trace` is `csv`,
+/// `parquet` or `none`; then the other record files); the returned run holds no trace.
 #[pyfunction]
-pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf) -> PyResult<PyRun> {
+#[pyo3(signature = (args, dir, trace = "csv"))]
+pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf, trace: &str) -> PyResult<PyRun> {
     let cfg = args.config()?;
+    let format = record::TraceFile::named(trace).ok_or_else(|| {
+        ConfigError::new_err(format!(
+            "trace format `{trace}`: expected csv, parquet or none"
+        ))
+    })?;
     let r = py
-        .detach(|| record::run_to_dir(&cfg, &dir))
+        .detach(|| record::run_to_dir(&cfg, &dir, format))
         .map_err(|e| match e {
             record::RunToDirError::Config(c) => config_err(c),
             record::RunToDirError::Io(io) => pyo3::exceptions::PyOSError::new_err(io.to_string()),
         })?;
     Ok(PyRun { run: r })
+}
+
+/// `trace.parquet` read back: a dict of numpy columns (t, agent, x, y, heading, state as indices, vacuum)
+/// and `state_names` (`known` first). A file that cannot be read raises ValueError naming it.
+#[pyfunction]
+pub fn read_trace_parquet<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    known: Vec<String>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let c = py
+        .detach(|| cleansweep_sim::parquet_trace::read(&path, &known))
+        .map_err(pyo3::exceptions::PyValueError::new_err)?;
+    let d = PyDict::new(py);
+    d.set_item("t", c.t.into_pyarray(py))?;
+    d.set_item("agent", c.agent.into_pyarray(py))?;
+    d.set_item("x", c.x.into_pyarray(py))?;
+    d.set_item("y", c.y.into_pyarray(py))?;
+    d.set_item("heading", c.heading.into_pyarray(py))?;
+    d.set_item("state", c.state.into_pyarray(py))?;
+    d.set_item("vacuum", c.vacuum.into_pyarray(py))?;
+    d.set_item("state_names", c.state_names)?;
+    Ok(d)
 }
 
 /// The run `args` for each seed on `threads` threads (0: every core); summary JSON strings in seed order.

@@ -11,9 +11,9 @@
 //! - [`medium`]: the message medium (in-flight queue, delivery with range, delay and loss, counts).
 //! - [`placement`]: start positions and headings; [`progress`]: clean counts, milestones, time to clean.
 //! - [`recorder`]: the sinks a run writes to as it goes (trace in memory or streamed as CSV, goals,
-//!   vectors, the live viewer).
+//!   vectors, the live viewer); [`parquet_trace`]: the trace streamed as Parquet, and read back.
 //! - [`metrics`]: the per-run figures of `SIMULATION.md` (time to clean, milestones, time by state, ...).
-//! - [`record`]: the run directory (`world.json`, `trace.csv`, `summary.json`).
+//! - [`record`]: the run directory (`world.json`, `trace.csv` or `trace.parquet`, `summary.json`).
 //! - [`batch`]: many runs at once on all cores, each still a function of its own seed.
 //!
 //! Seeding: the world generator draws from ChaCha8 stream 0 of the run's seed, start positions from
@@ -26,6 +26,7 @@ pub mod config;
 pub mod engine;
 pub mod medium;
 pub mod metrics;
+pub mod parquet_trace;
 pub mod placement;
 pub mod progress;
 pub mod record;
@@ -36,6 +37,7 @@ pub mod sim;
 pub use config::{BehaviorSpec, CommSpec, ConfigError, RunConfig, WorldSpec};
 pub use engine::run;
 pub use metrics::Summary;
+pub use parquet_trace::ParquetTrace;
 pub use recorder::{CsvTrace, Frame, Recorder, RunInfo};
 pub use run::{Run, TraceRow};
 pub use sim::{Observation, Sim};

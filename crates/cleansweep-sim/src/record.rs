@@ -84,17 +84,60 @@ pub fn write_trace<W: Write>(run: &Run, out: W) -> io::Result<()> {
     out.flush()
 }
 
-/// Run `cfg` into the run directory `dir` (an existing folder): the trace is streamed to `trace.csv`
-/// as the run goes (the run keeps none in memory), then the other record files are written.
-pub fn run_to_dir(cfg: &crate::RunConfig, dir: &Path) -> Result<Run, RunToDirError> {
+/// Which trace file a run directory gets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TraceFile {
+    /// `trace.csv` (SIMULATION.md; the default).
+    Csv,
+    /// `trace.parquet`: the same columns as Parquet (see [`crate::parquet_trace`]).
+    Parquet,
+    /// No trace: only the summary and the other records.
+    None,
+}
+
+impl TraceFile {
+    /// The format named `name` (`csv`, `parquet`, `none`).
+    pub fn named(name: &str) -> Option<TraceFile> {
+        match name {
+            "csv" => Some(TraceFile::Csv),
+            "parquet" => Some(TraceFile::Parquet),
+            "none" => Some(TraceFile::None),
+            _ => None,
+        }
+    }
+}
+
+/// Run `cfg` into the run directory `dir` (an existing folder): the trace is streamed to `trace.csv` or
+/// `trace.parquet` as the run goes (the run keeps none in memory), then the other record files are
+/// written.
+pub fn run_to_dir(cfg: &crate::RunConfig, dir: &Path, trace: TraceFile) -> Result<Run, RunToDirError> {
     let mut cfg = cfg.clone();
     cfg.record_trace = false;
-    let mut csv = crate::CsvTrace::new(fs::File::create(dir.join("trace.csv"))?);
-    let mut sim = crate::Sim::new(&cfg)?;
-    sim.add_recorder(Box::new(&mut csv));
-    while sim.tick() {}
-    let run = sim.finish();
-    csv.finish()?;
+    // the run, with `sink` (if any) getting every frame
+    let run_with = |sink: Option<&mut dyn crate::Recorder>| -> Result<Run, RunToDirError> {
+        let mut sim = crate::Sim::new(&cfg)?;
+        if let Some(s) = sink {
+            sim.add_recorder(Box::new(s));
+        }
+        while sim.tick() {}
+        Ok(sim.finish())
+    };
+    let run = match trace {
+        TraceFile::Csv => {
+            let mut csv = crate::CsvTrace::new(fs::File::create(dir.join("trace.csv"))?);
+            let run = run_with(Some(&mut csv))?;
+            csv.finish()?;
+            run
+        }
+        TraceFile::Parquet => {
+            let file = fs::File::create(dir.join("trace.parquet"))?;
+            let mut pq = crate::ParquetTrace::new(BufWriter::with_capacity(1 << 16, file))?;
+            let run = run_with(Some(&mut pq))?;
+            pq.finish()?.flush()?;
+            run
+        }
+        TraceFile::None => run_with(None)?,
+    };
     write_dir_but_trace(&run, dir)?;
     Ok(run)
 }

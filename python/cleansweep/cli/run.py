@@ -16,7 +16,7 @@ NAME = "run"
 def add_parser(sub) -> None:
     r = sub.add_parser("run", help="run the paper's vacuuming task and write a run directory", description=(
         "Run the paper's vacuuming task A_vt in the paper's room (64 x 64, 15% obstacles, generated from the seed) "
-        "and write world.json, trace.csv, summary.json and figure.png into the run directory."))
+        "and write world.json, trace.csv (or trace.parquet: --trace), summary.json and figure.png into the run directory."))
     r.add_argument("--seed", type=nonneg_int("--seed"), default=0, help="the run's seed: the room and every random draw (default 0)")
     r.add_argument("--agents", type=nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
     r.add_argument("--max-steps", type=nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
@@ -43,6 +43,9 @@ def add_parser(sub) -> None:
         "for the paper's task, by its name (avoid.gain: `cleansweep params`); repeatable"))
     r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
     r.add_argument("--force", action="store_true", help="replace the run directory if it exists")
+    r.add_argument("--trace", choices=("csv", "parquet", "none"), default="csv", help=(
+        "the trace file: trace.csv (default), trace.parquet (the same columns, compressed and streamed in row "
+        "groups: for large teams and long runs) or none (no trace and no figure)"))
     r.add_argument("--no-figure", action="store_true", help="do not draw figure.png")
     r.add_argument("--no-save", action="store_true", help="write nothing; only print the summary")
     r.add_argument("--json", action="store_true", help="print summary.json instead of the table")
@@ -78,6 +81,10 @@ def main(a: argparse.Namespace) -> int:
     from cleansweep.api import Run, run_args, run_into_dir
 
     params = parse_set(a.set)
+    if a.trace == "none" and a.snapshot is not None:
+        raise UsageError("--snapshot draws the trace up to a time: it needs --trace csv or parquet, not none")
+    if a.trace != "csv" and a.live:
+        raise UsageError("--live streams the run to the viewer and writes trace.csv; drop --trace")
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
     if out.exists() and not a.force and not a.no_save:
         return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
@@ -94,7 +101,7 @@ def main(a: argparse.Namespace) -> int:
         r = Run(_core.run({**args, "record_trace": False}))
     else:
         # straight into the run directory: the engine streams trace.csv as it goes
-        r = run_into_dir(args, out, force=a.force, figure=not a.no_figure)
+        r = run_into_dir(args, out, force=a.force, figure=not a.no_figure, trace=a.trace)
     if a.snapshot is not None and a.snapshot > r.summary["steps"]:
         kept = "" if a.no_save else f"; {out} is written, without figure-t{a.snapshot}.png"
         raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']}){kept}")
