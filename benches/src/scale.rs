@@ -62,8 +62,10 @@ fn main() {
     cfg.record_trace = false;
     let before = status_kib("VmRSS:");
     let t0 = Instant::now();
-    let file = std::env::temp_dir().join(format!("cleansweep-scale-{}.{trace}", std::process::id()));
-    let open = || std::io::BufWriter::new(std::fs::File::create(&file).expect("a writable temp folder"));
+    let file =
+        std::env::temp_dir().join(format!("cleansweep-scale-{}.{trace}", std::process::id()));
+    let open =
+        || std::io::BufWriter::new(std::fs::File::create(&file).expect("a writable temp folder"));
     let mut csv = (trace == "csv").then(|| CsvTrace::new(open()));
     let mut pq = (trace == "parquet").then(|| ParquetTrace::new(open()).expect("a Parquet writer"));
     let mut sim = Sim::new(&cfg).expect("a valid run");
@@ -73,7 +75,10 @@ fn main() {
     if let Some(p) = pq.as_mut() {
         sim.add_recorder(Box::new(p));
     }
-    assert!(matches!(trace.as_str(), "none" | "csv" | "parquet"), "--trace none|csv|parquet");
+    assert!(
+        matches!(trace.as_str(), "none" | "csv" | "parquet"),
+        "--trace none|csv|parquet"
+    );
     let build = t0.elapsed().as_secs_f64();
     let built = status_kib("VmRSS:");
     let t1 = Instant::now();

@@ -16,25 +16,76 @@ use crate::perceptual;
 use crate::registry::SchemaKind;
 use rand_chacha::ChaCha8Rng;
 
+/// Values for some of a graph's nodes, indexed by node: only the nodes that have one get a slot, so a
+/// mind's memory grows with its perceptual and stateful schemas, not with its whole graph (a swarm has
+/// thousands of minds).
+#[derive(Clone, Debug)]
+struct ByNode<T> {
+    slot: Vec<u32>,
+    values: Vec<T>,
+}
+
+impl<T> ByNode<T> {
+    /// A value for each node that `of` gives one, in node order.
+    fn new(graph: &Assemblage, mut of: impl FnMut(&Node) -> Option<T>) -> ByNode<T> {
+        let mut values = Vec::new();
+        let slot = graph
+            .nodes
+            .iter()
+            .map(|n| match of(n) {
+                Some(v) => {
+                    values.push(v);
+                    (values.len() - 1) as u32
+                }
+                None => u32::MAX,
+            })
+            .collect();
+        ByNode { slot, values }
+    }
+
+    /// Node `id`'s value, if it has one.
+    #[inline]
+    fn get(&self, id: NodeId) -> Option<&T> {
+        self.values.get(self.slot[id] as usize)
+    }
+}
+
+impl<T> std::ops::Index<NodeId> for ByNode<T> {
+    type Output = T;
+    #[inline]
+    fn index(&self, id: NodeId) -> &T {
+        &self.values[self.slot[id] as usize]
+    }
+}
+
+impl<T> std::ops::IndexMut<NodeId> for ByNode<T> {
+    #[inline]
+    fn index_mut(&mut self, id: NodeId) -> &mut T {
+        &mut self.values[self.slot[id] as usize]
+    }
+}
+
 #[derive(Clone, Debug)]
 enum NodeState {
-    None,
     Noise(motor::noise::State),
     Bounce(motor::bounce::State),
     Spiral(motor::spiral::State),
     WallFollow(motor::wall_follow::State),
-    DetectDirt(perceptual::detect_dirt::State),
-    PlanPath(perceptual::plan_path::State),
-    CoveragePath(perceptual::coverage_path::State),
+    // the large memories are boxed, so that a mind costs little per node (a swarm has thousands)
+    DetectDirt(Box<perceptual::detect_dirt::State>),
+    PlanPath(Box<perceptual::plan_path::State>),
+    CoveragePath(Box<perceptual::coverage_path::State>),
     Fsa { current: usize },
 }
 
 /// The running state of one agent's assemblage.
 #[derive(Clone, Debug)]
 pub struct Mind {
-    states: Vec<NodeState>,
-    percepts: Vec<PerceptValue>,
-    stamp: Vec<u64>,
+    /// The memories of the schemas and coordinators that keep one.
+    states: ByNode<NodeState>,
+    /// The percepts of the perceptual schemas, and the cycle each was last computed in.
+    percepts: ByNode<PerceptValue>,
+    stamp: ByNode<u64>,
     tick: u64,
     rng: ChaCha8Rng,
     /// When on, the output vector of every motor schema that ran this cycle, by node (for the viewer).
@@ -44,32 +95,28 @@ pub struct Mind {
 impl Mind {
     /// A fresh mind for `graph`; every random draw comes from `rng`.
     pub fn new(graph: &Assemblage, rng: ChaCha8Rng) -> Mind {
-        let states = graph
-            .nodes
-            .iter()
-            .map(|n| match n {
-                Node::Schema { spec, .. } => match spec.kind {
-                    SchemaKind::Noise => NodeState::Noise(Default::default()),
-                    SchemaKind::Bounce => NodeState::Bounce(Default::default()),
-                    SchemaKind::Spiral => NodeState::Spiral(Default::default()),
-                    SchemaKind::WallFollow => NodeState::WallFollow(Default::default()),
-                    SchemaKind::DetectDirt => NodeState::DetectDirt(Default::default()),
-                    SchemaKind::PlanPath => NodeState::PlanPath(Default::default()),
-                    SchemaKind::CoveragePath => NodeState::CoveragePath(Default::default()),
-                    _ => NodeState::None,
-                },
-                Node::Coordinator {
-                    op: Operator::Fsa(f),
-                    ..
-                } => NodeState::Fsa { current: f.start },
-                Node::Coordinator { .. } => NodeState::None,
-            })
-            .collect();
-        let n = graph.nodes.len();
+        let states = ByNode::new(graph, |n| match n {
+            Node::Schema { spec, .. } => match spec.kind {
+                SchemaKind::Noise => Some(NodeState::Noise(Default::default())),
+                SchemaKind::Bounce => Some(NodeState::Bounce(Default::default())),
+                SchemaKind::Spiral => Some(NodeState::Spiral(Default::default())),
+                SchemaKind::WallFollow => Some(NodeState::WallFollow(Default::default())),
+                SchemaKind::DetectDirt => Some(NodeState::DetectDirt(Default::default())),
+                SchemaKind::PlanPath => Some(NodeState::PlanPath(Default::default())),
+                SchemaKind::CoveragePath => Some(NodeState::CoveragePath(Default::default())),
+                _ => None,
+            },
+            Node::Coordinator {
+                op: Operator::Fsa(f),
+                ..
+            } => Some(NodeState::Fsa { current: f.start }),
+            Node::Coordinator { .. } => None,
+        });
+        let perceives = |n: &Node| matches!(n, Node::Schema { spec, .. } if spec.output.is_some());
         Mind {
             states,
-            percepts: vec![PerceptValue::default(); n],
-            stamp: vec![0; n],
+            percepts: ByNode::new(graph, |n| perceives(n).then(PerceptValue::default)),
+            stamp: ByNode::new(graph, |n| perceives(n).then_some(0)),
             tick: 0,
             rng,
             recorder: None,
@@ -97,15 +144,15 @@ impl Mind {
 
     /// The top-level coordinator's state index (into [`Assemblage::top_states`]); 0 if it is no FSA.
     pub fn top_state(&self, g: &Assemblage) -> usize {
-        match self.states[g.root] {
-            NodeState::Fsa { current } => current,
+        match self.states.get(g.root) {
+            Some(NodeState::Fsa { current }) => *current,
             _ => 0,
         }
     }
 
     /// The target of each detect-dirt module, in node order (for logging what agents chose).
     pub fn detect_dirt_targets(&self) -> impl Iterator<Item = Option<usize>> + '_ {
-        self.states.iter().filter_map(|s| match s {
+        self.states.values.iter().filter_map(|s| match s {
             NodeState::DetectDirt(d) => Some(d.target()),
             _ => None,
         })
@@ -113,7 +160,7 @@ impl Mind {
 
     /// The percept a perceptual node produced this cycle, if it ran.
     pub fn percept(&self, id: NodeId) -> Option<&PerceptValue> {
-        (self.stamp[id] == self.tick && self.tick > 0).then(|| &self.percepts[id])
+        (self.stamp.get(id) == Some(&self.tick) && self.tick > 0).then(|| &self.percepts[id])
     }
 
     fn sense(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) {

@@ -9,7 +9,9 @@
 
 use crate::recorder::{Frame, Recorder, RunInfo};
 use crate::run::TraceRow;
-use arrow_array::{Array, ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt32Array};
+use arrow_array::{
+    Array, ArrayRef, BooleanArray, Float64Array, RecordBatch, StringArray, UInt32Array,
+};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::ArrowWriter;
@@ -115,7 +117,10 @@ impl<W: Write + Send> ParquetTrace<W> {
             return Ok(());
         }
         let batch = self.rows.take_batch(&self.state_names).map_err(io_err)?;
-        let w = self.writer.as_mut().ok_or_else(|| io_err("already closed"))?;
+        let w = self
+            .writer
+            .as_mut()
+            .ok_or_else(|| io_err("already closed"))?;
         w.write(&batch).map_err(io_err)
     }
 
@@ -186,10 +191,14 @@ pub fn read(path: &Path, known: &[String]) -> Result<TraceColumns, String> {
     Ok(out)
 }
 
-fn column<'a, T: Array + 'static>(b: &'a RecordBatch, name: &str, ty: &str) -> Result<&'a T, String> {
-    let c = b
-        .column_by_name(name)
-        .ok_or_else(|| format!("missing column `{name}` (expected t, agent, x, y, heading, state, vacuum)"))?;
+fn column<'a, T: Array + 'static>(
+    b: &'a RecordBatch,
+    name: &str,
+    ty: &str,
+) -> Result<&'a T, String> {
+    let c = b.column_by_name(name).ok_or_else(|| {
+        format!("missing column `{name}` (expected t, agent, x, y, heading, state, vacuum)")
+    })?;
     if c.null_count() > 0 {
         return Err(format!("column `{name}` has empty values"));
     }
@@ -199,14 +208,20 @@ fn column<'a, T: Array + 'static>(b: &'a RecordBatch, name: &str, ty: &str) -> R
 }
 
 fn read_batch(b: &RecordBatch, out: &mut TraceColumns) -> Result<(), String> {
-    out.t.extend(column::<UInt32Array>(b, "t", "uint32")?.values());
+    out.t
+        .extend(column::<UInt32Array>(b, "t", "uint32")?.values());
     out.agent
         .extend(column::<UInt32Array>(b, "agent", "uint32")?.values());
-    out.x.extend(column::<Float64Array>(b, "x", "float64")?.values());
-    out.y.extend(column::<Float64Array>(b, "y", "float64")?.values());
+    out.x
+        .extend(column::<Float64Array>(b, "x", "float64")?.values());
+    out.y
+        .extend(column::<Float64Array>(b, "y", "float64")?.values());
     out.heading
         .extend(column::<Float64Array>(b, "heading", "float64")?.values());
-    for s in column::<StringArray>(b, "state", "a string")?.iter().flatten() {
+    for s in column::<StringArray>(b, "state", "a string")?
+        .iter()
+        .flatten()
+    {
         let k = match out.state_names.iter().position(|n| n == s) {
             Some(k) => k,
             None => {

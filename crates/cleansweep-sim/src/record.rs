@@ -110,7 +110,11 @@ impl TraceFile {
 /// Run `cfg` into the run directory `dir` (an existing folder): the trace is streamed to `trace.csv` or
 /// `trace.parquet` as the run goes (the run keeps none in memory), then the other record files are
 /// written.
-pub fn run_to_dir(cfg: &crate::RunConfig, dir: &Path, trace: TraceFile) -> Result<Run, RunToDirError> {
+pub fn run_to_dir(
+    cfg: &crate::RunConfig,
+    dir: &Path,
+    trace: TraceFile,
+) -> Result<Run, RunToDirError> {
     let mut cfg = cfg.clone();
     cfg.record_trace = false;
     // the run, with `sink` (if any) getting every frame
