@@ -4,6 +4,7 @@
 #   make test     build, then every Rust and Python test
 #   make bench    the engine benchmark (agent-steps/s, time per run, peak memory) and criterion
 #   make bench-worlds   worlds: generation, import, stepping in big and walled worlds, houses (part of bench)
+#   make bench-scale    thousands of robots: agents x threads, room size, trace formats, memory (about 5 minutes)
 #   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
 #   make lint     clippy, rustfmt --check, ruff and mypy (CI runs it too)
 #   make wheel    build the wheel into dist/ (what `pip install .` builds)
@@ -18,7 +19,7 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python chromium develop wheel bench bench-worlds fuzz lint fmt reproduce preset-search preset-doc clean
+.PHONY: demo test test-rust test-python chromium develop wheel bench bench-worlds bench-scale fuzz lint fmt reproduce preset-search preset-doc clean
 
 # the dependencies come from pyproject.toml's extras (every one: maturin develop does not follow an extra that names
 # other extras); Ray is pinned to the tested release
@@ -64,8 +65,14 @@ bench: $(BUILT) chromium
 	cargo bench -p cleansweep-bench
 	$(PY) benches/python/viewer_fps.py
 	$(MAKE) bench-worlds
+	$(MAKE) bench-scale
 
 # worlds: the 1024 x 1024 paper room, 10,000 boxes, the imported 100 m office, houses (docs/worlds.md, Speed)
+# issue 14's figures: agent-steps/s against agents (1 to 10,000) and threads (1, 2), room size (64 to 1024), the
+# trace off / CSV / Parquet, peak memory; the 10,000-agent, 5,000-step run (about 5 minutes in all)
+bench-scale: $(BUILT)
+	$(PY) benches/python/scale.py --out docs/data/scale.md --plot docs/img/scale.png
+
 bench-worlds: $(BUILT)
 	$(PY) benches/python/import_office.py --run 3 --write target/office.toml
 	cargo run --release -q -p cleansweep-bench --bin worlds -- --world python/cleansweep/worlds/paper_room.toml --steps 100000 --seeds 3

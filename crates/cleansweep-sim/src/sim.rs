@@ -499,8 +499,13 @@ impl<'r> Sim<'r> {
         };
         let controllers = &mut self.team.controllers;
         let actions = &mut self.agents.actions;
-        match &self.pool {
-            Some(pool) => pool.install(|| {
+        match (&self.team_index, &self.pool) {
+            (None, None) => controllers
+                .iter_mut()
+                .zip(actions.iter_mut())
+                .enumerate()
+                .for_each(decide),
+            (None, Some(pool)) => pool.install(|| {
                 controllers
                     .par_iter_mut()
                     .zip(actions.par_iter_mut())
@@ -508,11 +513,23 @@ impl<'r> Sim<'r> {
                     .with_min_len(CHUNK)
                     .for_each(decide)
             }),
-            None => controllers
-                .iter_mut()
-                .zip(actions.iter_mut())
-                .enumerate()
-                .for_each(decide),
+            (Some(g), pool) => {
+                // a large team decides in bucket order: neighbours one after another read the same
+                // squares' lists and dirt blocks, which stay in the caches (each decision is its own, so the
+                // order changes nothing else)
+                let mut work: Vec<_> = controllers
+                    .iter_mut()
+                    .zip(actions.iter_mut())
+                    .enumerate()
+                    .collect();
+                work.sort_unstable_by_key(|(a, _)| g.rank(*a));
+                match pool {
+                    Some(pool) => {
+                        pool.install(|| work.into_par_iter().with_min_len(CHUNK).for_each(decide))
+                    }
+                    None => work.into_iter().for_each(decide),
+                }
+            }
         }
         for a in 0..n {
             self.agents.state[a] = self.team.state(a);

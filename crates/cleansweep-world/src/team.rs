@@ -22,6 +22,8 @@ pub struct TeamIndex {
     ny: usize,
     /// `(bucket, robot)`, sorted.
     keyed: Vec<(u32, u32)>,
+    /// Each robot's place in `keyed` (robots of a bucket, then of the next: neighbours come together).
+    rank: Vec<u32>,
     /// How far a robot may have moved since the grid was built (queries reach this much further).
     slack: f64,
 }
@@ -33,6 +35,7 @@ impl TeamIndex {
             nx: ((width / BUCKET).ceil() as usize).max(1),
             ny: ((height / BUCKET).ceil() as usize).max(1),
             keyed: Vec::new(),
+            rank: Vec::new(),
             slack: 0.0,
         }
     }
@@ -60,6 +63,10 @@ impl TeamIndex {
             )
         }));
         keyed.sort_unstable();
+        self.rank.resize(pos.len(), 0);
+        for (place, &(_, robot)) in keyed.iter().enumerate() {
+            self.rank[robot as usize] = place as u32;
+        }
         self.keyed = keyed;
     }
 
@@ -83,9 +90,15 @@ impl TeamIndex {
         out.sort_unstable();
     }
 
+    /// Robot `k`'s place in bucket order: sorting by it brings neighbours together.
+    #[inline]
+    pub fn rank(&self, k: usize) -> u32 {
+        self.rank[k]
+    }
+
     /// The memory the grid holds (bytes).
     pub fn bytes(&self) -> usize {
-        self.keyed.capacity() * std::mem::size_of::<(u32, u32)>()
+        self.keyed.capacity() * std::mem::size_of::<(u32, u32)>() + self.rank.capacity() * 4
     }
 }
 

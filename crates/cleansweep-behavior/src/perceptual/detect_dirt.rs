@@ -134,36 +134,55 @@ fn search(
         }
         let (x0, x1) = (cx.saturating_sub(r), (cx + r).min(nbx - 1));
         let (y0, y1) = (cy.saturating_sub(r), (cy + r).min(nby - 1));
-        for by in y0..=y1 {
-            for bx in x0..=x1 {
-                let on_ring = bx + r == cx || bx == cx + r || by + r == cy || by == cy + r;
-                if !on_ring || !s.dirt.block_has_dirt(bx, by) {
+        let mut visit = |bx: usize, by: usize| {
+            if !s.dirt.block_has_dirt(bx, by) {
+                return;
+            }
+            // lower bound of the squared distance to the block's cell centres
+            let dx = ((bx as f64 * bsz + 0.5) - p.x)
+                .max(0.0)
+                .max(p.x - ((bx + 1) as f64 * bsz - 0.5));
+            let dy = ((by as f64 * bsz + 0.5) - p.y)
+                .max(0.0)
+                .max(p.y - ((by + 1) as f64 * bsz - 0.5));
+            let lb2 = dx * dx + dy * dy;
+            if lb2 > range2 || (!visible_only && best.is_some_and(|b| lb2 > b.0)) {
+                return;
+            }
+            for cell in s.dirt.dirty_in_block(by * nbx + bx) {
+                let d2 = (s.dirt.centre(cell) - p).norm2();
+                if d2 > range2
+                    || st.ignored.iter().any(|&(c, _)| c == cell)
+                    || left_to_team(params, s, team, cell)
+                {
                     continue;
                 }
-                // lower bound of the squared distance to the block's cell centres
-                let dx = ((bx as f64 * bsz + 0.5) - p.x)
-                    .max(0.0)
-                    .max(p.x - ((bx + 1) as f64 * bsz - 0.5));
-                let dy = ((by as f64 * bsz + 0.5) - p.y)
-                    .max(0.0)
-                    .max(p.y - ((by + 1) as f64 * bsz - 0.5));
-                let lb2 = dx * dx + dy * dy;
-                if lb2 > range2 || (!visible_only && best.is_some_and(|b| lb2 > b.0)) {
-                    continue;
+                if visible_only {
+                    st.cands.push((d2, cell));
+                } else if better((d2, cell), best) {
+                    best = Some((d2, cell));
                 }
-                for cell in s.dirt.dirty_in_block(by * nbx + bx) {
-                    let d2 = (s.dirt.centre(cell) - p).norm2();
-                    if d2 > range2
-                        || st.ignored.iter().any(|&(c, _)| c == cell)
-                        || left_to_team(params, s, team, cell)
-                    {
-                        continue;
-                    }
-                    if visible_only {
-                        st.cands.push((d2, cell));
-                    } else if better((d2, cell), best) {
-                        best = Some((d2, cell));
-                    }
+            }
+        };
+        // the blocks of ring `r` (the square's border, clipped to the grid), each once: the choice is the
+        // nearest (then lowest-index) cell, whatever the order the blocks are looked at in
+        if r == 0 {
+            visit(cx, cy);
+        } else {
+            let (top, bottom) = (cy >= r, cy + r < nby);
+            if top {
+                (x0..=x1).for_each(|bx| visit(bx, cy - r));
+            }
+            if bottom {
+                (x0..=x1).for_each(|bx| visit(bx, cy + r));
+            }
+            let (ya, yb) = (y0 + usize::from(top), y1 - usize::from(bottom));
+            if ya <= yb {
+                if cx >= r {
+                    (ya..=yb).for_each(|by| visit(cx - r, by));
+                }
+                if cx + r < nbx {
+                    (ya..=yb).for_each(|by| visit(cx + r, by));
                 }
             }
         }

@@ -28,6 +28,9 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 
 /// Most circles in a ray's x-strip for the strip to be the cheaper way to find those it can meet.
 const STRIP_MOST: usize = 24;
+/// Most circles in a world for its strips to be worth a look: in a bigger one a strip crosses the room
+/// (thousands of circles) and even finding its ends costs two searches through a long list.
+const STRIP_WORLD_MOST: usize = 512;
 
 /// How far the robot can go from `p` along the unit vector `u` before touching a surface (at most `len`).
 pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
@@ -39,7 +42,11 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     // circles: the x-strip of the ray when it holds few (a room of the paper's size), else the short lists
     // of the squares along the ray (a big room, where a strip crosses thousands); both see every circle
     // the ray can meet
-    let strip = w.near_x(p.x.min(end.x) - rr, p.x.max(end.x) + rr);
+    let strip = if w.obstacles().len() <= STRIP_WORLD_MOST {
+        w.near_x(p.x.min(end.x) - rr, p.x.max(end.x) + rr)
+    } else {
+        &[]
+    };
     let (ylo, yhi) = (p.y.min(end.y) - rr, p.y.max(end.y) + rr);
     let mut by_circle = 1.0f64;
     let mut circle = |o: &cleansweep_world::Circle| {
@@ -50,7 +57,7 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
         }
         true
     };
-    let few = strip.len() <= STRIP_MOST;
+    let few = w.obstacles().len() <= STRIP_WORLD_MOST && strip.len() <= STRIP_MOST;
     if few {
         strip.iter().for_each(|o| {
             circle(o);
