@@ -44,6 +44,7 @@ def steps_for(agents: int, quick: bool) -> int:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--repeat", type=int, default=3, help="rounds of the agents table (the best of each is kept)")
     ap.add_argument("--out", type=Path)
     ap.add_argument("--plot", type=Path)
     a = ap.parse_args()
@@ -58,8 +59,17 @@ def main() -> None:
         print("\n".join(lines[-len(rows) - 3:]), flush=True)
 
     teams = [1, 10, 100, 1000, 10000]
-    by_team = [measure(1024, n, steps_for(n, a.quick), t) for n in teams for t in (1, 2)]
-    table("Agents (1024 x 1024, paper density, trace off)", by_team, [
+    # 1 and 2 threads back to back, best of `--repeat` rounds: the machine's speed drifts, and only the best
+    # pass is free of the other load (a team below 32 robots takes the same one-thread path either way)
+    best: dict[tuple[int, int], dict] = {}
+    for _ in range(a.repeat):
+        for n in teams:
+            for t in (1, 2):
+                r = measure(1024, n, steps_for(n, a.quick), t)
+                if (n, t) not in best or r["rate"] > best[n, t]["rate"]:
+                    best[n, t] = r
+    by_team = [best[n, t] for n in teams for t in (1, 2)]
+    table(f"Agents (1024 x 1024, paper density, trace off; best of {a.repeat})", by_team, [
         ("agents", "{agents:,}"), ("threads", "{threads}"), ("time units", "{steps:,}"), ("agent-steps/s", "{rate:,.0f}"),
         ("peak memory (MB)", "{peak:.0f}")])
     sizes = [64, 128, 256, 512, 1024]
