@@ -8,6 +8,9 @@ use crate::geometry::{segment_dist2, Vec2};
 
 /// Side of an index block, in cells.
 pub const BLOCK: usize = 8;
+/// Side of a super-block, in blocks: a count of the dirty cells of each lets a search step over eight
+/// clean blocks at once.
+pub const SUPER: usize = 8;
 
 #[derive(Clone, Debug)]
 pub struct DirtGrid {
@@ -25,6 +28,9 @@ pub struct DirtGrid {
     /// over a row become a few word operations instead of a branch per cell.
     row_bits: Vec<u64>,
     words: usize,
+    /// Dirty cells (not under clutter) per super-block of `SUPER x SUPER` blocks, row-major.
+    super_dirty: Vec<u32>,
+    sbx: usize,
     /// Cells mopped after they were vacuumed (the mop-floor state, beyond the paper).
     mopped: Vec<bool>,
     mopped_count: usize,
@@ -69,6 +75,8 @@ impl DirtGrid {
             block_bits: vec![0; bx * by],
             row_bits: vec![0; ny * nx.div_ceil(64)],
             words: nx.div_ceil(64),
+            super_dirty: vec![0; bx.div_ceil(SUPER) * by.div_ceil(SUPER)],
+            sbx: bx.div_ceil(SUPER),
             mopped: vec![false; nx * ny],
             mopped_count: 0,
             clean_time: vec![u32::MAX; nx * ny],
@@ -82,6 +90,8 @@ impl DirtGrid {
                 if g.dirty[j * nx + i] {
                     g.block_bits[(j / BLOCK) * bx + i / BLOCK] |= Self::bit(i, j);
                     g.row_bits[j * g.words + i / 64] |= 1 << (i % 64);
+                    let sb = g.super_of(i, j);
+                    g.super_dirty[sb] += 1;
                 }
             }
         }
@@ -130,9 +140,24 @@ impl DirtGrid {
         self.cleanable - self.cleaned - self.occluded
     }
 
+    /// The super-block of cell `(i, j)`.
+    #[inline]
+    fn super_of(&self, i: usize, j: usize) -> usize {
+        (j / (BLOCK * SUPER)) * self.sbx + i / (BLOCK * SUPER)
+    }
+
     fn set_bits(&mut self, cell: usize, on: bool) {
         let (i, j) = (cell % self.nx, cell / self.nx);
+        let sb = self.super_of(i, j);
         let b = &mut self.block_bits[(j / BLOCK) * self.bx + i / BLOCK];
+        let was = *b & Self::bit(i, j) != 0;
+        if was != on {
+            if on {
+                self.super_dirty[sb] += 1;
+            } else {
+                self.super_dirty[sb] -= 1;
+            }
+        }
         let r = &mut self.row_bits[j * self.words + i / 64];
         if on {
             *b |= Self::bit(i, j);
@@ -206,6 +231,8 @@ impl DirtGrid {
                         }
                         self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
                         self.row_bits[j * self.words + w] &= !(1 << (i % 64));
+                        let sb = self.super_of(i, j);
+                        self.super_dirty[sb] -= 1;
                         n += 1;
                     }
                 }
@@ -285,6 +312,13 @@ impl DirtGrid {
     /// Number of index blocks along x and y.
     pub fn blocks(&self) -> (usize, usize) {
         (self.bx, self.by)
+    }
+
+    /// Whether the super-block holding index block `(bx, by)` holds dirt (if not, neither does any of its
+    /// `SUPER x SUPER` blocks).
+    #[inline]
+    pub fn super_has_dirt(&self, bx: usize, by: usize) -> bool {
+        self.super_dirty[(by / SUPER) * self.sbx + bx / SUPER] != 0
     }
 
     /// Whether index block `(bx, by)` holds dirt.
@@ -477,5 +511,41 @@ mod tests {
         assert_eq!(blocks.len(), 3);
         assert_eq!(g.dirty_in_block(0).count(), 0);
         assert_eq!(g.dirty_in_block(1).count(), 16);
+    }
+
+    #[test]
+    fn super_blocks_say_whether_any_of_their_blocks_holds_dirt() {
+        use rand::{Rng, SeedableRng};
+        let w = World::empty(150.0, 90.0).unwrap();
+        let mut g = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let (nbx, nby) = g.blocks();
+        let agree = |g: &DirtGrid| {
+            for by in 0..nby {
+                for bx in 0..nbx {
+                    let sx = bx / SUPER * SUPER;
+                    let sy = by / SUPER * SUPER;
+                    let any = (sy..(sy + SUPER).min(nby))
+                        .any(|y| (sx..(sx + SUPER).min(nbx)).any(|x| g.block_has_dirt(x, y)));
+                    assert_eq!(g.super_has_dirt(bx, by), any, "block ({bx}, {by})");
+                }
+            }
+        };
+        agree(&g);
+        for k in 0..400 {
+            let a = Vec2::new(rng.random_range(0.0..150.0), rng.random_range(0.0..90.0));
+            let b = a + Vec2::new(rng.random_range(-9.0..9.0), rng.random_range(-9.0..9.0));
+            g.clean_segment(a, b, 3.0);
+            let cell = rng.random_range(0..150 * 90);
+            if k % 3 == 0 {
+                g.cover(cell);
+            } else if k % 3 == 1 && !g.covered.is_empty() && g.covered[cell] > 0 {
+                g.uncover(cell);
+            }
+            if k % 40 == 0 {
+                agree(&g);
+            }
+        }
+        agree(&g);
     }
 }

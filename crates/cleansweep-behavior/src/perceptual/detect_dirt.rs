@@ -19,7 +19,7 @@
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
-use cleansweep_world::dirt::BLOCK;
+use cleansweep_world::dirt::{BLOCK, SUPER};
 use cleansweep_world::Vec2;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
@@ -166,23 +166,42 @@ fn search(
         };
         // the blocks of ring `r` (the square's border, clipped to the grid), each once: the choice is the
         // nearest (then lowest-index) cell, whatever the order the blocks are looked at in
+        // (a run of blocks steps over a clean super-block at once: eight blocks for one look)
+        let dirt = s.dirt;
+        let mut row = |x0: usize, x1: usize, by: usize| {
+            let mut bx = x0;
+            while bx <= x1 {
+                if dirt.super_has_dirt(bx, by) {
+                    visit(bx, by);
+                    bx += 1;
+                } else {
+                    bx = (bx / SUPER + 1) * SUPER;
+                }
+            }
+        };
         if r == 0 {
-            visit(cx, cy);
+            row(cx, cx, cy);
         } else {
             let (top, bottom) = (cy >= r, cy + r < nby);
             if top {
-                (x0..=x1).for_each(|bx| visit(bx, cy - r));
+                row(x0, x1, cy - r);
             }
             if bottom {
-                (x0..=x1).for_each(|bx| visit(bx, cy + r));
+                row(x0, x1, cy + r);
             }
             let (ya, yb) = (y0 + usize::from(top), y1 - usize::from(bottom));
-            if ya <= yb {
-                if cx >= r {
-                    (ya..=yb).for_each(|by| visit(cx - r, by));
-                }
-                if cx + r < nbx {
-                    (ya..=yb).for_each(|by| visit(cx + r, by));
+            for bx in [cx.checked_sub(r), Some(cx + r).filter(|&b| b < nbx)]
+                .into_iter()
+                .flatten()
+            {
+                let mut by = ya;
+                while by <= yb {
+                    if dirt.super_has_dirt(bx, by) {
+                        row(bx, bx, by);
+                        by += 1;
+                    } else {
+                        by = (by / SUPER + 1) * SUPER;
+                    }
                 }
             }
         }
