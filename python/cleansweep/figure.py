@@ -51,10 +51,13 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     if world.get("dock"):
         ax.plot([world["dock"]["x"]], [world["dock"]["y"]], marker="s", ms=7, color="#1e8449", label="dock" if regions else None)
     agents = int(trace.agent.max()) + 1 if len(trace) else 0
+    # each agent's rows, in time order, found once (a stable sort by agent), not by a pass over the trace per agent
+    order = np.argsort(trace.agent, kind="stable")
+    if until is not None:
+        order = order[trace.t[order] <= until]
+    bounds = np.searchsorted(trace.agent[order], np.arange(agents + 1))
     for a in range(agents):
-        sel = trace.agent == a
-        if until is not None:
-            sel &= trace.t <= until
+        sel = order[bounds[a]:bounds[a + 1]]
         x, y, vac = trace.x[sel], trace.y[sel], trace.vacuum[sel]
         colour = AGENT_COLOURS[a % len(AGENT_COLOURS)]
         # segment k goes from point k to point k + 1; its style is the vacuum flag of point k + 1

@@ -29,6 +29,52 @@ def _edges(world: dict) -> list[tuple[tuple[float, float], tuple[float, float], 
     return out
 
 
+def _kd_tree():
+    """SciPy's k-d tree (the `report` extra) if installed; without it, the direct tests (slower for big runs)."""
+    try:
+        from scipy.spatial import cKDTree
+    except ImportError:
+        return None
+    return cKDTree
+
+
+def _obstacle_overlaps(X: np.ndarray, Y: np.ndarray, obstacles: list[dict], r: float, tol: float) -> int:
+    """Positions (of every agent at every time unit) that overlap a circle. Many circles (a big room): a k-d tree
+    (SciPy's) proposes the circles near each position and the same test as the direct one decides; few: the direct
+    test against each circle."""
+    cKDTree = _kd_tree()
+    if len(obstacles) <= 64 or X.size == 0 or cKDTree is None:
+        return sum(int((np.hypot(X - o["x"], Y - o["y"]) < o["r"] + r - tol).sum()) for o in obstacles)
+
+    cx = np.array([o["x"] for o in obstacles], dtype=float)
+    cy = np.array([o["y"] for o in obstacles], dtype=float)
+    cr = np.array([o["r"] for o in obstacles], dtype=float)
+    px, py = X.ravel(), Y.ravel()
+    near = cKDTree(np.column_stack([cx, cy])).query_ball_point(np.column_stack([px, py]), float(cr.max()) + r)
+    counts = np.fromiter((len(c) for c in near), dtype=np.int64, count=len(near))
+    pos = np.repeat(np.arange(len(near)), counts)
+    circ = np.fromiter((k for c in near for k in c), dtype=np.int64, count=int(counts.sum()))
+    return int((np.hypot(px[pos] - cx[circ], py[pos] - cy[circ]) < cr[circ] + r - tol).sum())
+
+
+def _robot_overlaps(X: np.ndarray, Y: np.ndarray, r: float, tol: float) -> int:
+    """Pairs of robots that overlap, summed over the time units. A big team: per time unit, a k-d tree proposes
+    the pairs within reach and the same test as the direct one decides; a small team: every pair directly."""
+    agents = X.shape[1] if X.ndim == 2 else 0
+    cKDTree = _kd_tree()
+    if agents <= 32 or cKDTree is None:
+        return sum(int((np.hypot(X[:, a] - X[:, b], Y[:, a] - Y[:, b]) < 2 * r - tol).sum())
+                   for a in range(agents) for b in range(a + 1, agents))
+
+    total = 0
+    for t in range(X.shape[0]):
+        pairs = cKDTree(np.column_stack([X[t], Y[t]])).query_pairs(2 * r, output_type="ndarray")
+        if len(pairs):
+            a, b = pairs[:, 0], pairs[:, 1]
+            total += int((np.hypot(X[t, a] - X[t, b], Y[t, a] - Y[t, b]) < 2 * r - tol).sum())
+    return total
+
+
 def _segment_dist(X: np.ndarray, Y: np.ndarray, a, b) -> np.ndarray:
     """Distance from every (X, Y) to the segment a-b."""
     dx, dy = b[0] - a[0], b[1] - a[1]
@@ -118,16 +164,13 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     overlaps = 0
     tol = 1e-9
     overlaps += int(((X < r - tol) | (Y < r - tol) | (X > W - r + tol) | (Y > H - r + tol)).sum())
-    for o in world["obstacles"]:
-        overlaps += int((np.hypot(X - o["x"], Y - o["y"]) < o["r"] + r - tol).sum())
+    overlaps += _obstacle_overlaps(X, Y, world["obstacles"], r, tol)
     # walls (polylines with a thickness) and solid polygons (WORLDS.md), as edges grown by the robot radius
     for ea, eb, half in _edges(world):
         overlaps += int((_segment_dist(X, Y, ea, eb) < half + r - tol).sum())
     for poly in world.get("polygons", []):
         overlaps += int(_inside(X, Y, poly["points"]).sum())
-    for a in range(agents):
-        for b in range(a + 1, agents):
-            overlaps += int((np.hypot(X[:, a] - X[:, b], Y[:, a] - Y[:, b]) < 2 * r - tol).sum())
+    overlaps += _robot_overlaps(X, Y, r, tol)
     return {
         "agents": agents,
         "steps": steps,
