@@ -89,6 +89,14 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     assert hashlib.sha256((empty / "r0" / "trace.csv").read_bytes()).hexdigest() == GOLDEN_SEED0
     code, out, err = run("cleansweep", "verify", "r0")
     assert code == 0 and "ok" in out, err
+    # a team on two threads with trace.parquet: the engine writes it and reads it back, with no Python Parquet
+    # library installed
+    code, out, err = run("cleansweep", "run", "--agents", "40", "--max-steps", "200", "--threads", "2", "--trace", "parquet",
+                         "--out", "pq", "--no-figure", "--quiet")
+    assert code == 0, err
+    assert (empty / "pq" / "trace.parquet").exists() and not (empty / "pq" / "trace.csv").exists()
+    code, out, err = run("cleansweep", "verify", "pq")
+    assert code == 0 and "ok" in out, err
     # bundled behaviors by name, and the list of them
     code, out, err = run("cleansweep", "behaviors")
     assert code == 0, err
@@ -173,7 +181,7 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     assert code == 0 and "people, pets and clutter" in out, err
     # nothing was written outside the folder's own outputs
     assert sorted(p.name for p in empty.iterdir()) == [
-        "busy", "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pr", "r0", "r0.html", "sw"]
+        "busy", "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pq", "pr", "r0", "r0.html", "sw"]
 
 
 def test_installed_reproduce_and_report_with_the_report_extra(installed, wheel):
