@@ -95,11 +95,6 @@ impl TeamIndex {
     pub fn rank(&self, k: usize) -> u32 {
         self.rank[k]
     }
-
-    /// The memory the grid holds (bytes).
-    pub fn bytes(&self) -> usize {
-        self.keyed.capacity() * std::mem::size_of::<(u32, u32)>() + self.rank.capacity() * 4
-    }
 }
 
 thread_local! {
