@@ -10,6 +10,9 @@
 #   make wheel    build the wheel into dist/ (what `pip install .` builds)
 #   make fmt      format the Rust code
 #   make reproduce    re-run the paper's experiments over 30 seeds and rewrite docs/reproduction.md
+#   make bench-learn  the learning environments' env-steps/s (single and vector; part of bench)
+#   make activation   @activation beside the FSA, 30 seeds (docs/data/activation.md)
+#   make learn-example   the CEM example on the `select` action (about a minute)
 #   make preset-search / preset-doc   regenerate the paper preset's search and its docs page
 
 PYTHON ?= python3
@@ -19,7 +22,7 @@ STAMP  := $(VENV)/.cleansweep-deps
 BUILT  := $(VENV)/.cleansweep-built
 SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml pyproject.toml
 
-.PHONY: demo test test-rust test-python chromium develop wheel bench bench-worlds bench-scale fuzz lint fmt reproduce preset-search preset-doc clean
+.PHONY: bench-learn activation learn-example demo test test-rust test-python chromium develop wheel bench bench-worlds bench-scale fuzz lint fmt reproduce preset-search preset-doc clean
 
 # the dependencies come from pyproject.toml's extras (every one: maturin develop does not follow an extra that names
 # other extras); Ray is pinned to the tested release
@@ -66,6 +69,17 @@ bench: $(BUILT) chromium
 	$(PY) benches/python/viewer_fps.py
 	$(MAKE) bench-worlds
 	$(MAKE) bench-scale
+	$(MAKE) bench-learn
+
+bench-learn: $(BUILT)
+	$(PY) benches/python/learn_env.py --out docs/data/learn.md
+
+activation: $(BUILT)
+	$(VENV)/bin/cleansweep compare vacuum activation_vacuum --seeds 30 --out target/activation --force --quiet \
+		--report docs/data/activation.md --img-dir docs/img
+
+learn-example: $(BUILT)
+	$(PY) examples/learn_select.py
 
 # worlds: the 1024 x 1024 paper room, 10,000 boxes, the imported 100 m office, houses (docs/worlds.md, Speed)
 # issue 14's figures: agent-steps/s against agents (1 to 10,000) and threads (1, 2), room size (64 to 1024), the

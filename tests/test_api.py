@@ -88,7 +88,7 @@ def test_registry_lists_every_schema_and_operator():
         "broadcast_state", "broadcast_goal", "plan_path", "in_region", "region_ahead", "battery_low", "at_dock", "find_people", "avoid_people", "wait", "clock", "bounce", "spiral", "wall_follow", "coverage_path",
         "dock_goal", "charge",
     }
-    assert {o["name"] for o in cleansweep.operators()} == {"sum", "priority", "max", "fsa"}
+    assert {o["name"] for o in cleansweep.operators()} == {"sum", "priority", "max", "fsa", "activation"}
     for s in cleansweep.schemas():
         assert s["doc"] and s["source"]
         for p in s["params"]:

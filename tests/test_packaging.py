@@ -202,6 +202,37 @@ def test_installed_reproduce_and_report_with_the_report_extra(installed, wheel):
     assert code == 0 and (empty / "sw2" / "report.md").exists(), err
 
 
+LEARN = """
+import importlib.metadata, warnings
+warnings.simplefilter("ignore")
+import gymnasium
+import cleansweep.gym
+from gymnasium.utils.env_checker import check_env
+from cleansweep.pettingzoo import parallel_env
+from pettingzoo.test import parallel_api_test
+eps = [e.value for e in importlib.metadata.entry_points(group="gymnasium.envs") if e.name == "cleansweep"]
+env = gymnasium.make("cleansweep/Vacuum-v0", behavior="activation_vacuum", render_mode="rgb_array")
+check_env(env.unwrapped)
+env.reset(seed=0)
+vec = gymnasium.make_vec("cleansweep/Vacuum-v0", num_envs=4, world="flat", action="gains")
+obs, _ = vec.reset(seed=0)
+obs, r, te, tr, _ = vec.step(vec.action_space.sample())
+parallel_api_test(parallel_env(agents=2), num_cycles=50)
+print(eps, env.render().shape, obs["dirt"].shape)
+"""
+
+
+def test_installed_learning_environments_with_the_learn_extra(installed, wheel):
+    run, empty, bin_ = installed
+    code, out, err = run("python", "-c", "import cleansweep.gym")
+    assert code == 1 and "pip install 'cleansweep[learn]'" in err
+    code, out, err = run("python", "-m", "pip", "install", "--quiet", "--disable-pip-version-check", f"{wheel}[learn]")
+    assert code == 0, out + err
+    code, out, err = run("python", "-c", LEARN)
+    assert code == 0, err
+    assert "['cleansweep.gym:register_envs'] (384, 384, 3) (4, 11, 11)" in out, out
+
+
 def test_editors_and_mypy_see_the_installed_types(installed, tmp_path):
     run, empty, bin_ = installed
     mypy = Path(sys.executable).with_name("mypy")

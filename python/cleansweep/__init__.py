@@ -19,6 +19,11 @@ from cleansweep.worlds import World, WorldFileError, check_world, import_map, lo
 
 __version__ = "0.1.0"
 
+# the learning environments register with Gymnasium when it is already loaded (importing it here would
+# cost every command half a second); otherwise `import cleansweep.gym` registers them
+if "gymnasium" in __import__("sys").modules:
+    import cleansweep.gym  # noqa: F401
+
 __all__ = [
     "Behavior",
     "BehaviorError",

@@ -162,6 +162,41 @@ class Builder:
             ts.append((t[0], t[1], t[2].tree))
         return self._named(self._raw.fsa(ms, st, start, ts), name)
 
+    def activation(
+        self,
+        members: Iterable[Node],
+        modules: Mapping[str, tuple],
+        goals: Iterable[Cond | str],
+        name: str | None = None,
+        state: float = 20.0,
+        goal: float = 70.0,
+        mean: float = 20.0,
+    ) -> Node:
+        """``[@activation members...]``: spreading activation (Maes 1989) among modules.
+
+        ``modules`` maps each module's name to ``(member, preconditions, effects)``: the member it runs, the
+        conditions that must all hold for it to run, and what it makes true (conditions, or goal names).
+        ``goals`` are conditions or names of goals no percept reports (``"clean"``); ``state``, ``goal`` and
+        ``mean`` are the energies phi, gamma and pi.
+        """
+
+        def prop(p: Cond | str):
+            if isinstance(p, str):
+                return p
+            if isinstance(p, Cond):
+                return p.tree
+            raise BehaviorError(f"a proposition is a condition (b.when(node)) or a goal's name, got {p!r}")
+
+        ms = [self._own(m) for m in members]
+        mods = []
+        for mname, spec in modules.items():
+            if not isinstance(spec, tuple) or len(spec) != 3:
+                raise BehaviorError(f"module {mname!r}: give (member, preconditions, effects)")
+            member, pre, adds = spec
+            mods.append((mname, self._own(member), [prop(p) for p in pre], [prop(p) for p in adds]))
+        energies = (_number("@activation", "state", state), _number("@activation", "goal", goal), _number("@activation", "mean", mean))
+        return self._named(self._raw.activation(ms, mods, [prop(g) for g in goals], energies), name)
+
     def finish(self, root: Node) -> Behavior:
         """The finished, checked behavior with ``root`` as the robot's top-level assemblage."""
         return self._raw.finish(self._own(root))

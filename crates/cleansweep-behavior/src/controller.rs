@@ -68,6 +68,16 @@ impl AssemblageController {
     pub fn graph(&self) -> &Assemblage {
         &self.graph
     }
+
+    /// The graph, shared.
+    pub fn shared_graph(&self) -> Arc<Assemblage> {
+        self.graph.clone()
+    }
+
+    /// The agent's running state of the graph (a policy steers it through [`Mind::steer`]).
+    pub fn mind_mut(&mut self) -> &mut Mind {
+        &mut self.mind
+    }
 }
 
 impl Controller for AssemblageController {

@@ -8,7 +8,9 @@
 
 pub use crate::motor::Action;
 
-use crate::assemblage::{Assemblage, Condition, Fsa, Member, Node, NodeId, Operator};
+use crate::assemblage::{
+    Activation, Assemblage, Condition, Fsa, Member, Node, NodeId, Operator, Proposition,
+};
 use crate::coordination;
 use crate::motor;
 use crate::percept::{PerceptValue, Sensors};
@@ -76,6 +78,16 @@ enum NodeState {
     PlanPath(Box<perceptual::plan_path::State>),
     CoveragePath(Box<perceptual::coverage_path::State>),
     Fsa { current: usize },
+    Activation(Box<Levels>),
+}
+
+/// An activation network's running state: each module's activation, scratch for one cycle's
+/// increments, and the module that acted last (the first before any has).
+#[derive(Clone, Debug)]
+struct Levels {
+    levels: Vec<f64>,
+    inc: Vec<f64>,
+    current: usize,
 }
 
 /// The running state of one agent's assemblage.
@@ -90,6 +102,80 @@ pub struct Mind {
     rng: ChaCha8Rng,
     /// When on, the output vector of every motor schema that ran this cycle, by node (for the viewer).
     recorder: Option<Vec<(NodeId, cleansweep_world::Vec2)>>,
+    /// What a learned policy sets from outside (none in a plain run).
+    steering: Option<Box<Steering>>,
+}
+
+/// What a policy sets in a mind each cycle, besides the mind's own workings
+/// ([`Mind::steer`]): the gains of the cooperative sums, or which member the root's competitive
+/// operator runs.
+#[derive(Clone, Debug, Default)]
+pub struct Steering {
+    /// Per node, its slot in `gains` when it is a member of a `@sum` (`u32::MAX` otherwise).
+    slot: Vec<u32>,
+    /// A multiplier on each sum member's own gain (1: as written).
+    pub gains: Vec<f64>,
+    /// The root's choice: an FSA's state, an activation network's module, a `@priority` or `@max`
+    /// member; `None`: the root chooses for itself.
+    pub select: Option<usize>,
+}
+
+impl Steering {
+    /// The members of the graph's cooperative sums, once each, in node order: what [`Steering::gains`]
+    /// scales, one multiplier each.
+    pub fn gain_members(g: &Assemblage) -> Vec<NodeId> {
+        let mut out: Vec<NodeId> = Vec::new();
+        for n in &g.nodes {
+            if let Node::Coordinator {
+                op: Operator::Sum,
+                members,
+            } = n
+            {
+                for m in members {
+                    if !out.contains(&m.node) {
+                        out.push(m.node);
+                    }
+                }
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// How many choices the root's competitive operator has (`None`: the root is not competitive).
+    pub fn choices(g: &Assemblage) -> Option<usize> {
+        match &g.nodes[g.root] {
+            Node::Coordinator { op, members } => match op {
+                Operator::Fsa(f) => Some(f.states.len()),
+                Operator::Activation(n) => Some(n.modules.len()),
+                Operator::Priority | Operator::Max => Some(members.len()),
+                Operator::Sum | Operator::Trivial => None,
+            },
+            Node::Schema { .. } => None,
+        }
+    }
+
+    /// Steering for `g` that changes nothing: every gain 1, no choice made.
+    pub fn neutral(g: &Assemblage) -> Steering {
+        let members = Steering::gain_members(g);
+        let mut slot = vec![u32::MAX; g.nodes.len()];
+        for (k, &m) in members.iter().enumerate() {
+            slot[m] = k as u32;
+        }
+        Steering {
+            slot,
+            gains: vec![1.0; members.len()],
+            select: None,
+        }
+    }
+
+    #[inline]
+    fn gain(&self, node: NodeId) -> f64 {
+        self.gains
+            .get(self.slot[node] as usize)
+            .copied()
+            .unwrap_or(1.0)
+    }
 }
 
 impl Mind {
@@ -110,6 +196,14 @@ impl Mind {
                 op: Operator::Fsa(f),
                 ..
             } => Some(NodeState::Fsa { current: f.start }),
+            Node::Coordinator {
+                op: Operator::Activation(n),
+                ..
+            } => Some(NodeState::Activation(Box::new(Levels {
+                levels: vec![0.0; n.modules.len()],
+                inc: vec![0.0; n.modules.len()],
+                current: 0,
+            }))),
             Node::Coordinator { .. } => None,
         });
         let perceives = |n: &Node| matches!(n, Node::Schema { spec, .. } if spec.output.is_some());
@@ -120,6 +214,35 @@ impl Mind {
             tick: 0,
             rng,
             recorder: None,
+            steering: None,
+        }
+    }
+
+    /// Steer this mind from outside from now on (a learned policy); [`Mind::steering`] changes it.
+    pub fn steer(&mut self, s: Steering) {
+        self.steering = Some(Box::new(s));
+    }
+
+    /// The steering set with [`Mind::steer`], to change between cycles.
+    pub fn steering(&mut self) -> Option<&mut Steering> {
+        self.steering.as_deref_mut()
+    }
+
+    /// Each perceptual schema's number as last sensed, in node order, into `out`: obstacles and teammates
+    /// as counts, a goal as its distance (-1 when there is none), a flag as 0 or 1, a heading in radians.
+    /// Nothing is sensed for it (a schema the behavior did not consult this cycle keeps its last value; 0
+    /// before it is first sensed), so observing a mind never changes what it does.
+    pub fn percept_numbers(&self, g: &Assemblage, out: &mut Vec<f64>) {
+        out.clear();
+        for id in 0..g.nodes.len() {
+            if let Some(t) = g.percept_type(id) {
+                let v = if self.stamp[id] == 0 {
+                    0.0
+                } else {
+                    self.percepts[id].number(t)
+                };
+                out.push(if v.is_finite() { v } else { -1.0 });
+            }
         }
     }
 
@@ -146,6 +269,7 @@ impl Mind {
     pub fn top_state(&self, g: &Assemblage) -> usize {
         match self.states.get(g.root) {
             Some(NodeState::Fsa { current }) => *current,
+            Some(NodeState::Activation(l)) => l.current,
             _ => 0,
         }
     }
@@ -268,12 +392,13 @@ impl Mind {
                 inputs,
             } => self.motor(id, spec.kind, params, inputs, g, s),
             Node::Coordinator { op, members } => {
-                let mut a = match op {
-                    Operator::Trivial => self.action(g, members[0].node, s),
-                    Operator::Sum => self.sum(g, members, s),
-                    Operator::Max => self.max(g, members, s),
-                    Operator::Priority => self.priority(g, members, s),
-                    Operator::Fsa(f) => self.fsa(g, id, f, members, s),
+                let chosen = match &self.steering {
+                    Some(st) if id == g.root => st.select,
+                    _ => None,
+                };
+                let mut a = match (chosen, op) {
+                    (Some(k), _) => self.chosen(g, id, op, members, k, s),
+                    (None, op) => self.coordinate(g, id, op, members, s),
                 };
                 // an operating state's speed cap (`@sum(max_speed: 0.3)`)
                 if let Some(cap) = g.caps.get(id).copied().flatten() {
@@ -281,6 +406,60 @@ impl Mind {
                 }
                 a
             }
+        }
+    }
+
+    /// A coordinator's own choice among (or combination of) its members.
+    fn coordinate(
+        &mut self,
+        g: &Assemblage,
+        id: NodeId,
+        op: &Operator,
+        members: &[Member],
+        s: &Sensors,
+    ) -> Action {
+        match op {
+            Operator::Trivial => self.action(g, members[0].node, s),
+            Operator::Sum => self.sum(g, members, s),
+            Operator::Max => self.max(g, members, s),
+            Operator::Priority => self.priority(g, members, s),
+            Operator::Fsa(f) => self.fsa(g, id, f, members, s),
+            Operator::Activation(n) => self.activation(g, id, n, members, s),
+        }
+    }
+
+    /// The member a policy chose for the root runs (an FSA's state `k`, an activation network's module
+    /// `k`, member `k` of `@priority` or `@max`); the operator's own logic is skipped, and its state
+    /// follows the choice.
+    fn chosen(
+        &mut self,
+        g: &Assemblage,
+        id: NodeId,
+        op: &Operator,
+        members: &[Member],
+        k: usize,
+        s: &Sensors,
+    ) -> Action {
+        let member = match op {
+            Operator::Fsa(f) => {
+                let k = k.min(f.states.len() - 1);
+                self.states[id] = NodeState::Fsa { current: k };
+                f.states[k].member
+            }
+            Operator::Activation(n) => {
+                let k = k.min(n.modules.len() - 1);
+                if let NodeState::Activation(l) = &mut self.states[id] {
+                    l.current = k;
+                }
+                n.modules[k].member
+            }
+            _ => k.min(members.len() - 1),
+        };
+        let m = &members[member];
+        let a = self.action(g, m.node, s);
+        Action {
+            v: a.v * m.gain,
+            ..a
         }
     }
 
@@ -351,7 +530,11 @@ impl Mind {
         let mut acc = Action::NONE;
         for m in members {
             let a = self.action(g, m.node, s);
-            coordination::sum_into(&mut acc, m.gain, a);
+            let gain = match &self.steering {
+                Some(st) => m.gain * st.gain(m.node),
+                None => m.gain,
+            };
+            coordination::sum_into(&mut acc, gain, a);
         }
         acc
     }
@@ -375,6 +558,44 @@ impl Mind {
             }
         }
         Action::NONE
+    }
+
+    /// `@activation`: sense every proposition, spread activation for one cycle, and run the member of
+    /// the most active executable module (none runs when no module is executable).
+    fn activation(
+        &mut self,
+        g: &Assemblage,
+        id: NodeId,
+        n: &Activation,
+        members: &[Member],
+        s: &Sensors,
+    ) -> Action {
+        let mut truth = 0u64;
+        for (k, p) in n.propositions.iter().enumerate() {
+            if let Proposition::Sensed(c) = p {
+                if self.condition(g, c, s) {
+                    truth |= 1 << k;
+                }
+            }
+        }
+        let NodeState::Activation(l) = &mut self.states[id] else {
+            unreachable!()
+        };
+        let Levels {
+            levels,
+            inc,
+            current,
+        } = l.as_mut();
+        let Some(chosen) = crate::coordination::spread(n, truth, levels, inc) else {
+            return Action::NONE;
+        };
+        *current = chosen;
+        let m = &members[n.modules[chosen].member];
+        let a = self.action(g, m.node, s);
+        Action {
+            v: a.v * m.gain,
+            ..a
+        }
     }
 
     /// `@fsa`: follow the transitions first (chaining within the cycle, never revisiting a state),

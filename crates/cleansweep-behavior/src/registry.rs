@@ -73,6 +73,13 @@ pub static OPERATORS: &[OperatorSpec] = &[
         doc: "A finite state automaton: each state runs one member; transitions fire on perceptual triggers of other members. Transitions chain within one cycle (without revisiting a state).",
         source: "paper @4 (the vacuuming task's forage/acquire/vacuum FSA)",
     },
+    OperatorSpec {
+        name: "activation",
+        kind: OperatorKind::Activation,
+        class: "competitive",
+        doc: "Spreading activation: each module runs one member and has preconditions (percepts) and effects. Every cycle true preconditions and goals inject energy, executable modules spread it forward to the modules they enable, the others backward to the modules that would enable them, decay keeps the mean level constant, and the most active executable module acts. Options: state (phi), goal (gamma), mean (pi).",
+        source: "paper section III: activation networks; Maes (1989), How to do the right thing",
+    },
 ];
 
 pub fn schema(name: &str) -> Option<&'static SchemaSpec> {

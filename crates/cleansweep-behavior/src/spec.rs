@@ -202,6 +202,7 @@ pub enum OperatorKind {
     Priority,
     Max,
     Fsa,
+    Activation,
 }
 
 #[derive(Clone, Copy, Debug, Serialize)]

@@ -117,12 +117,25 @@ pub enum FsaItem {
         when: Cond,
         span: Span,
     },
+    /// `module NAME = MEMBER [when CONDITION] [adds P, Q]` (an `@activation` body)
+    Module {
+        name: Ident,
+        member: Ident,
+        when: Option<Cond>,
+        adds: Vec<Cond>,
+        span: Span,
+    },
+    /// `goal P` (an `@activation` body)
+    Goal { goal: Cond, span: Span },
 }
 
 impl FsaItem {
     pub fn span(&self) -> Span {
         match self {
-            FsaItem::State { span, .. } | FsaItem::Transition { span, .. } => span.clone(),
+            FsaItem::State { span, .. }
+            | FsaItem::Transition { span, .. }
+            | FsaItem::Module { span, .. }
+            | FsaItem::Goal { span, .. } => span.clone(),
         }
     }
 }

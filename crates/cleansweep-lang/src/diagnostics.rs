@@ -95,9 +95,20 @@ pub const CODES: &[(&str, &str)] = &[
     ("E408", "a state defined twice"),
     (
         "E409",
-        "a state and transition body on an operator other than @fsa",
+        "a body on an operator other than @fsa or @activation",
     ),
     ("E410", "an FSA with too many states"),
+    ("E411", "an activation network without modules"),
+    (
+        "E412",
+        "a state in an @activation, or a module or goal in an @fsa",
+    ),
+    ("E413", "`or` in a module's precondition"),
+    ("E414", "an effect that is neither a percept nor a goal"),
+    (
+        "E415",
+        "an activation network without a goal, or a goal no module achieves",
+    ),
     ("E501", "a file with nothing to run"),
 ];
 

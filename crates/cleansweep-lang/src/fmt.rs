@@ -283,6 +283,28 @@ impl Printer<'_> {
                         .push_str(&format!("{} -> {} when ", from.name, to.name));
                     self.cond(when);
                 }
+                FsaItem::Module {
+                    name,
+                    member,
+                    when,
+                    adds,
+                    ..
+                } => {
+                    self.out
+                        .push_str(&format!("module {} = {}", name.name, member.name));
+                    if let Some(w) = when {
+                        self.out.push_str(" when ");
+                        self.cond(w);
+                    }
+                    for (k, a) in adds.iter().enumerate() {
+                        self.out.push_str(if k == 0 { " adds " } else { ", " });
+                        self.cond(a);
+                    }
+                }
+                FsaItem::Goal { goal, .. } => {
+                    self.out.push_str("goal ");
+                    self.cond(goal);
+                }
             }
             if let Some(c) = self.take_trailing(span.end) {
                 self.out.push_str("  ");

@@ -593,7 +593,17 @@ impl<'a> Parser<'a> {
     }
 
     fn fsa_item(&mut self) -> PResult<FsaItem> {
-        let first = self.ident("`state NAME = MEMBER` or `FROM -> TO when CONDITION`")?;
+        let first = self.ident(
+            "`state NAME = MEMBER`, `FROM -> TO when CONDITION`, `module NAME = MEMBER` or `goal P`",
+        )?;
+        if first.name == "module" && matches!(self.peek_tok(), Tok::Ident(_)) {
+            return self.module_item(first);
+        }
+        if first.name == "goal" && !self.at(&Tok::Arrow) {
+            let goal = self.cond_unary()?;
+            let span = first.span.start..cond_span(&goal).end;
+            return Ok(FsaItem::Goal { goal, span });
+        }
         if first.name == "state" && matches!(self.peek_tok(), Tok::Ident(_)) {
             let name = self.ident("a state name")?;
             self.expect(
@@ -645,6 +655,45 @@ impl<'a> Parser<'a> {
         })
     }
 
+    /// `module NAME = MEMBER [when CONDITION] [adds P, Q, ...]`, after the word `module`.
+    fn module_item(&mut self, first: Ident) -> PResult<FsaItem> {
+        let name = self.ident("a module name")?;
+        self.expect(
+            Tok::Eq,
+            "`=` after the module's name",
+            Some("a module is declared `module forage = A_f when not A_dd adds A_dd`"),
+        )?;
+        let member = self.ident("the member the module runs")?;
+        let mut end = member.span.end;
+        let mut when = None;
+        if matches!(self.peek_tok(), Tok::Ident(ref w) if w == "when") {
+            self.bump();
+            let c = self.cond()?;
+            end = cond_span(&c).end;
+            when = Some(c);
+        }
+        let mut adds = Vec::new();
+        if matches!(self.peek_tok(), Tok::Ident(ref w) if w == "adds") {
+            self.bump();
+            loop {
+                let c = self.cond_unary()?;
+                end = cond_span(&c).end;
+                adds.push(c);
+                if !self.at(&Tok::Comma) {
+                    break;
+                }
+                self.bump();
+            }
+        }
+        Ok(FsaItem::Module {
+            span: first.span.start..end,
+            name,
+            member,
+            when,
+            adds,
+        })
+    }
+
     fn cond(&mut self) -> PResult<Cond> {
         let mut left = self.cond_and()?;
         while matches!(self.peek_tok(), Tok::Ident(ref w) if w == "or") {
@@ -685,7 +734,7 @@ impl<'a> Parser<'a> {
             ));
         }
         let name = match self.peek_tok() {
-            Tok::Ident(w) if !matches!(w.as_str(), "and" | "or" | "not" | "when") => {
+            Tok::Ident(w) if !matches!(w.as_str(), "and" | "or" | "not" | "when" | "adds") => {
                 self.ident("a name")?
             }
             _ => {

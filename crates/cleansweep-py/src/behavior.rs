@@ -206,6 +206,38 @@ impl PyBuilder {
         self.b()?.fsa(&members, &st, start, ts).map_err(build_err)
     }
 
+    /// `[@activation members...]`: modules `(name, member, preconditions, effects)`, goals and the
+    /// energies `(state, goal, mean)`; a proposition is a condition tree, or a goal's name (a string).
+    fn activation(
+        &mut self,
+        members: Vec<NodeId>,
+        modules: Vec<PyModuleSpec<'_>>,
+        goals: Vec<Bound<'_, PyAny>>,
+        energies: (f64, f64, f64),
+    ) -> PyResult<NodeId> {
+        use cleansweep_behavior::assemblage::{Energies, ModuleSpec, Proposition};
+        let prop = |c: &Bound<'_, PyAny>| -> PyResult<Proposition> {
+            match c.extract::<String>() {
+                Ok(goal) => Ok(Proposition::Goal(goal)),
+                Err(_) => condition(c).map(Proposition::Sensed),
+            }
+        };
+        let mut specs = Vec::new();
+        for (name, node, pre, adds) in &modules {
+            specs.push(ModuleSpec {
+                name,
+                node: *node,
+                pre: pre.iter().map(prop).collect::<PyResult<_>>()?,
+                adds: adds.iter().map(prop).collect::<PyResult<_>>()?,
+            });
+        }
+        let goals = goals.iter().map(prop).collect::<PyResult<_>>()?;
+        let (state, goal, mean) = energies;
+        self.b()?
+            .activation(&members, specs, goals, Energies { state, goal, mean })
+            .map_err(build_err)
+    }
+
     fn name(&mut self, id: NodeId, name: &str) -> PyResult<()> {
         self.b()?.name(id, name).map_err(build_err)
     }
@@ -224,6 +256,14 @@ impl PyBuilder {
         })
     }
 }
+
+/// A module of an activation network as Python gives it: name, member, preconditions, effects.
+type PyModuleSpec<'py> = (
+    String,
+    NodeId,
+    Vec<Bound<'py, PyAny>>,
+    Vec<Bound<'py, PyAny>>,
+);
 
 /// The paper's vacuuming task with a preset and overrides, as a behavior.
 #[pyfunction]

@@ -10,8 +10,10 @@
 //! - [`live`]: a run in a background thread, watched as it goes.
 //! - [`registry`]: the registry, the task's parameters, the limits, the one "did you mean".
 //! - [`world`]: world files, read with compiler-style diagnostics.
+//! - [`env`]: the learning environments' engine side (one episode, many at once).
 
 mod behavior;
+mod env;
 mod errors;
 mod live;
 mod registry;
@@ -31,6 +33,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<behavior::PyBuilder>()?;
     m.add_class::<run::PyRun>()?;
     m.add_class::<live::PyLive>()?;
+    m.add_class::<env::PyEnv>()?;
+    m.add_class::<env::PyVecEnv>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(world::import_map, m)?)?;
     m.add_function(wrap_pyfunction!(world::world_from_json, m)?)?;

@@ -45,7 +45,7 @@ pub struct Frame<'a> {
 }
 
 /// A sink for the run as it is computed. Calls must be cheap: the loop does not wait.
-pub trait Recorder {
+pub trait Recorder: Send {
     /// Before the first time unit, with the start as frame `t = 0`.
     fn start(&mut self, _run: &RunInfo, _first: &Frame) {}
     /// After each time unit.
@@ -158,7 +158,7 @@ impl<W: Write> CsvTrace<W> {
     }
 }
 
-impl<W: Write> Recorder for CsvTrace<W> {
+impl<W: Write + Send> Recorder for CsvTrace<W> {
     fn start(&mut self, run: &RunInfo, first: &Frame) {
         self.state_names = run.state_names.to_vec();
         if let Err(e) = writeln!(self.out, "{TRACE_HEADER}") {

@@ -221,18 +221,26 @@ impl<'r> Sim<'r> {
     /// A run of `cfg` at `t = 0`: the world built, the agents placed, each running its configured
     /// behavior as an assemblage controller.
     pub fn new(cfg: &RunConfig) -> Result<Sim<'r>, ConfigError> {
+        let controllers = Sim::behavior_controllers(cfg)?
+            .into_iter()
+            .map(|c| Box::new(c) as Box<dyn Controller>)
+            .collect();
+        Sim::with_controllers(cfg, controllers)
+    }
+
+    /// Each agent's assemblage controller for `cfg`'s behaviors, agent `i`'s schemas drawing from
+    /// stream `i + 1` of the seed (what [`Sim::new`] runs; a policy wraps them).
+    pub fn behavior_controllers(cfg: &RunConfig) -> Result<Vec<AssemblageController>, ConfigError> {
         cfg.check()?;
         let (graphs, which) = cfg.build_team()?;
         let graphs: Vec<Arc<_>> = graphs.into_iter().map(Arc::new).collect();
-        let controllers = (0..cfg.agents)
+        Ok((0..cfg.agents)
             .map(|i| {
                 let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
                 rng.set_stream(i as u64 + 1);
-                Box::new(AssemblageController::new(graphs[which[i]].clone(), rng))
-                    as Box<dyn Controller>
+                AssemblageController::new(graphs[which[i]].clone(), rng)
             })
-            .collect();
-        Sim::with_controllers(cfg, controllers)
+            .collect())
     }
 
     /// A run of `cfg` whose agents are driven by the given controllers, one per agent (a baseline, a
@@ -361,6 +369,28 @@ impl<'r> Sim<'r> {
         self.send();
         self.record();
         !self.done()
+    }
+
+    /// Whether every cleanable cell not under clutter is clean.
+    pub fn is_clean(&self) -> bool {
+        self.progress.time_to_clean().is_some()
+    }
+
+    /// Whether every robot's battery has run out (never, without a battery).
+    pub fn all_ran_out(&self) -> bool {
+        self.power
+            .as_ref()
+            .is_some_and(|p| p.ran_out.iter().all(|&r| r))
+    }
+
+    /// The cells agent `a` has vacuumed so far.
+    pub fn cells_cleaned(&self, a: usize) -> u64 {
+        self.tallies[a].cells_cleaned
+    }
+
+    /// Which cells can be cleaned at all (those a robot can reach, not under solids).
+    pub fn cleanable(&self) -> &Cleanable {
+        &self.cleanable
     }
 
     /// The run as it stands.

@@ -52,6 +52,8 @@ pub enum BuildError {
     NoPercept { what: String },
     #[error("FSA: {0}")]
     Fsa(String),
+    #[error("activation network: {0}")]
+    Activation(String),
     #[error("no node {0} in this graph")]
     UnknownNode(NodeId),
 }
@@ -60,6 +62,18 @@ fn hint(s: &Option<String>) -> String {
     s.as_ref()
         .map(|s| format!(" (did you mean `{s}`?)"))
         .unwrap_or_default()
+}
+
+/// One module of an activation network, as [`Builder::activation`] takes it.
+#[derive(Clone, Debug)]
+pub struct ModuleSpec<'a> {
+    pub name: &'a str,
+    /// The member it runs.
+    pub node: NodeId,
+    /// Its preconditions: sensed propositions, all of which must hold for it to run.
+    pub pre: Vec<Proposition>,
+    /// What it makes true (sensed propositions, or goals).
+    pub adds: Vec<Proposition>,
 }
 
 /// Builds an [`Assemblage`], checking each step against the registry.
@@ -277,6 +291,12 @@ impl Builder {
                     needed: "states and transitions: build it with Builder::fsa".into(),
                 })
             }
+            Some(OperatorKind::Activation) => {
+                return Err(BuildError::BadMembers {
+                    op: "activation".into(),
+                    needed: "modules and goals: build it with Builder::activation".into(),
+                })
+            }
             None => {
                 return Err(BuildError::UnknownOperator {
                     name: op.into(),
@@ -455,6 +475,163 @@ impl Builder {
                 start,
                 transitions: ts,
                 outgoing,
+            }),
+            members,
+        }))
+    }
+
+    /// An activation network over `members` (Maes 1989): each module runs one member, is executable when
+    /// its preconditions (sensed propositions) hold, and makes its effects true; `goals` inject energy into
+    /// the modules that achieve them.
+    pub fn activation(
+        &mut self,
+        members: &[NodeId],
+        modules: Vec<ModuleSpec<'_>>,
+        goals: Vec<Proposition>,
+        energies: Energies,
+    ) -> Result<NodeId, BuildError> {
+        let bad = |m: String| Err(BuildError::Activation(m));
+        for &m in members {
+            self.check_id(m)?;
+        }
+        if modules.is_empty() {
+            return bad("it has no modules".into());
+        }
+        if modules.len() > MAX_MODULES {
+            return bad(format!(
+                "it has {} modules; at most {MAX_MODULES} are allowed",
+                modules.len()
+            ));
+        }
+        if goals.is_empty() {
+            return bad("it has no goal: name one, e.g. `goal clean`".into());
+        }
+        for (what, v) in [
+            ("state", energies.state),
+            ("goal", energies.goal),
+            ("mean", energies.mean),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(format!("`{what}` must be a positive number, got {v}"));
+            }
+        }
+        let mut propositions: Vec<Proposition> = Vec::new();
+        let mut intern = |b: &Builder, p: Proposition| -> Result<usize, BuildError> {
+            let p = match p {
+                Proposition::Sensed(c) => Proposition::Sensed(b.resolve_condition(c)?),
+                g => g,
+            };
+            Ok(match propositions.iter().position(|q| *q == p) {
+                Some(k) => k,
+                None => {
+                    propositions.push(p);
+                    propositions.len() - 1
+                }
+            })
+        };
+        let mut out: Vec<Module> = Vec::new();
+        for m in modules {
+            if out.iter().any(|o| o.name == m.name) {
+                return bad(format!("module `{}` is defined twice", m.name));
+            }
+            let Some(member) = members.iter().position(|&x| x == m.node) else {
+                return bad(format!(
+                    "module `{}` runs {}, which is not a member",
+                    m.name,
+                    self.describe(m.node)
+                ));
+            };
+            if let Node::Schema { spec, .. } = &self.nodes[m.node] {
+                if spec.class == SchemaClass::Perceptual {
+                    return Err(BuildError::NotMotor {
+                        what: self.describe(m.node),
+                    });
+                }
+            }
+            let mut pre = Vec::new();
+            for p in m.pre {
+                if let Proposition::Goal(g) = &p {
+                    return bad(format!(
+                        "module `{}` needs `{g}`, which no percept reports: a precondition must be sensed",
+                        m.name
+                    ));
+                }
+                let k = intern(self, p)?;
+                if !pre.contains(&k) {
+                    pre.push(k);
+                }
+            }
+            let mut adds = Vec::new();
+            for p in m.adds {
+                let k = intern(self, p)?;
+                if !adds.contains(&k) {
+                    adds.push(k);
+                }
+            }
+            out.push(Module {
+                name: m.name.to_string(),
+                member,
+                pre,
+                adds,
+            });
+        }
+        let mut goal_ids = Vec::new();
+        for g in goals {
+            let k = intern(self, g)?;
+            if !goal_ids.contains(&k) {
+                goal_ids.push(k);
+            }
+        }
+        if propositions.len() > 64 {
+            return bad(format!(
+                "it names {} propositions; at most 64 are allowed",
+                propositions.len()
+            ));
+        }
+        for (k, p) in propositions.iter().enumerate() {
+            if let Proposition::Goal(g) = p {
+                if !goal_ids.contains(&k) {
+                    return bad(format!(
+                        "`{g}` is neither a percept nor a goal of this network"
+                    ));
+                }
+            }
+        }
+        for &g in &goal_ids {
+            if !out.iter().any(|m| m.adds.contains(&g)) {
+                let name = match &propositions[g] {
+                    Proposition::Goal(n) => n.clone(),
+                    Proposition::Sensed(c) => format!("{c:?}"),
+                };
+                return bad(format!("no module achieves the goal `{name}`"));
+            }
+        }
+        let needed_by = (0..propositions.len())
+            .map(|p| {
+                (0..out.len())
+                    .filter(|&m| out[m].pre.contains(&p))
+                    .collect()
+            })
+            .collect();
+        let achieved_by = (0..propositions.len())
+            .map(|p| {
+                (0..out.len())
+                    .filter(|&m| out[m].adds.contains(&p))
+                    .collect()
+            })
+            .collect();
+        let members = members
+            .iter()
+            .map(|&node| Member { node, gain: 1.0 })
+            .collect();
+        Ok(self.push(Node::Coordinator {
+            op: Operator::Activation(Activation {
+                modules: out,
+                propositions,
+                goals: goal_ids,
+                energies,
+                needed_by,
+                achieved_by,
             }),
             members,
         }))

@@ -13,7 +13,7 @@
 mod builder;
 mod render;
 
-pub use builder::{BuildError, Builder};
+pub use builder::{BuildError, Builder, ModuleSpec};
 
 use crate::percept::PerceptType;
 use crate::registry::{OperatorKind, SchemaSpec};
@@ -113,6 +113,68 @@ pub struct Fsa {
 /// Most states one FSA may have (the per-cycle chain keeps its visited set in one machine word).
 pub const MAX_FSA_STATES: usize = 64;
 
+/// A proposition of an activation network: a condition on percepts, sensed each cycle, or a goal
+/// that no percept reports (`clean`: it is never seen to hold, so its energy never stops).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Proposition {
+    Sensed(Condition),
+    Goal(String),
+}
+
+/// One competence module of an activation network (Maes 1989): the member it runs, the
+/// propositions that must hold for it to be executable, and those it makes true.
+#[derive(Clone, Debug)]
+pub struct Module {
+    pub name: String,
+    /// Index into the coordinator's members.
+    pub member: usize,
+    /// Indices into [`Activation::propositions`].
+    pub pre: Vec<usize>,
+    pub adds: Vec<usize>,
+}
+
+/// The energies of an activation network, in Maes's (1989) names: φ, γ and π.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Energies {
+    /// φ: the energy a true precondition injects into the modules that need it, per cycle.
+    pub state: f64,
+    /// γ: the energy a goal injects into the modules that achieve it, per cycle.
+    pub goal: f64,
+    /// π: the mean activation that decay keeps the network at.
+    pub mean: f64,
+}
+
+impl Default for Energies {
+    /// Maes's (1989) values for her blocks-world and robot examples.
+    fn default() -> Energies {
+        Energies {
+            state: 20.0,
+            goal: 70.0,
+            mean: 20.0,
+        }
+    }
+}
+
+/// Most modules one activation network may have (its propositions' truth is one machine word too).
+pub const MAX_MODULES: usize = 64;
+
+/// Spreading activation as a competitive operator (`@activation`): each cycle, energy comes in from
+/// the true preconditions and the goals, spreads forward from executable modules to the modules their
+/// effects enable and backward from the others to the modules that would enable them, decays back
+/// to a mean, and the most active executable module runs its member.
+#[derive(Clone, Debug)]
+pub struct Activation {
+    pub modules: Vec<Module>,
+    /// Every proposition a module or goal names, once each.
+    pub propositions: Vec<Proposition>,
+    /// Indices into `propositions`.
+    pub goals: Vec<usize>,
+    pub energies: Energies,
+    /// Per proposition: the modules that need it, and those that achieve it.
+    pub needed_by: Vec<Vec<usize>>,
+    pub achieved_by: Vec<Vec<usize>>,
+}
+
 #[derive(Clone, Debug)]
 pub enum Operator {
     /// `[b]`: one member, passed through.
@@ -121,6 +183,7 @@ pub enum Operator {
     Priority,
     Max,
     Fsa(Fsa),
+    Activation(Activation),
 }
 
 impl Operator {
@@ -131,6 +194,7 @@ impl Operator {
             Operator::Priority => "priority",
             Operator::Max => "max",
             Operator::Fsa(_) => "fsa",
+            Operator::Activation(_) => "activation",
         }
     }
 }
@@ -175,13 +239,18 @@ impl Assemblage {
         }
     }
 
-    /// The states of the top-level coordinator: the root FSA's state names, else the root's name.
+    /// The states of the top-level coordinator: the root FSA's state names (an activation network's
+    /// module names), else the root's name.
     pub fn top_states(&self) -> Vec<String> {
         match &self.nodes[self.root] {
             Node::Coordinator {
                 op: Operator::Fsa(f),
                 ..
             } => f.states.iter().map(|s| s.name.clone()).collect(),
+            Node::Coordinator {
+                op: Operator::Activation(n),
+                ..
+            } => n.modules.iter().map(|m| m.name.clone()).collect(),
             _ => vec![self.names[self.root]
                 .clone()
                 .unwrap_or_else(|| "main".to_string())],

@@ -69,10 +69,28 @@ impl Assemblage {
                             );
                         }
                     }
+                    if let Operator::Activation(n) = op {
+                        let names: Vec<&str> = n
+                            .modules
+                            .iter()
+                            .filter(|s| s.member == k)
+                            .map(|s| s.name.as_str())
+                            .collect();
+                        if !names.is_empty() {
+                            p = format!("[module {}] ", names.join(", "));
+                        }
+                    }
                     if m.gain != 1.0 {
                         p.push_str(&format!("{}* ", m.gain));
                     }
                     self.tree_into(m.node, depth + 1, &p, out);
+                }
+                if let Operator::Activation(n) = op {
+                    for line in self.activation_lines(n) {
+                        out.push_str(&"  ".repeat(depth + 1));
+                        out.push_str(&line);
+                        out.push('\n');
+                    }
                 }
                 if let Operator::Fsa(f) = op {
                     for t in &f.transitions {
@@ -163,6 +181,22 @@ impl Assemblage {
                         out.push_str(&format!("  n{id} -> n{}{gain};\n", m.node));
                         stack.push(m.node);
                     }
+                    if let Operator::Activation(n) = op {
+                        out.push_str(&format!("  subgraph cluster_{id} {{\n    label=\"{} modules\";\n    style=dotted;\n", esc(&name.clone().unwrap_or_else(|| "activation".into()))));
+                        for (k, line) in self.activation_lines(n).iter().enumerate() {
+                            out.push_str(&format!(
+                                "    m{id}_{k} [label=\"{}\", shape=note];\n",
+                                esc(line)
+                            ));
+                        }
+                        out.push_str("  }\n");
+                        for (k, md) in n.modules.iter().enumerate() {
+                            out.push_str(&format!(
+                                "  m{id}_{k} -> n{} [style=dotted, arrowhead=none];\n",
+                                members[md.member].node
+                            ));
+                        }
+                    }
                     if let Operator::Fsa(f) = op {
                         out.push_str(&format!("  subgraph cluster_{id} {{\n    label=\"{} states\";\n    style=dotted;\n", esc(&name.clone().unwrap_or_else(|| "fsa".into()))));
                         for (k, st) in f.states.iter().enumerate() {
@@ -197,6 +231,38 @@ impl Assemblage {
         }
         out.push_str("}\n");
         out
+    }
+
+    /// An activation network's modules and goals, one line each, as the language writes them.
+    fn activation_lines(&self, n: &Activation) -> Vec<String> {
+        let show = |k: &usize| self.show_proposition(&n.propositions[*k]);
+        let mut lines: Vec<String> = n
+            .modules
+            .iter()
+            .map(|m| {
+                let mut l = format!("module {}", m.name);
+                if !m.pre.is_empty() {
+                    let pre: Vec<String> = m.pre.iter().map(show).collect();
+                    l.push_str(&format!(" when {}", pre.join(" and ")));
+                }
+                if !m.adds.is_empty() {
+                    let adds: Vec<String> = m.adds.iter().map(show).collect();
+                    l.push_str(&format!(" adds {}", adds.join(", ")));
+                }
+                l
+            })
+            .collect();
+        for g in &n.goals {
+            lines.push(format!("goal {}", show(g)));
+        }
+        lines
+    }
+
+    pub fn show_proposition(&self, p: &Proposition) -> String {
+        match p {
+            Proposition::Sensed(c) => self.show_cond(c),
+            Proposition::Goal(g) => g.clone(),
+        }
     }
 
     pub fn show_cond(&self, c: &Condition) -> String {

@@ -2,34 +2,43 @@
 
 use super::{diag, Checker, Class, Lowered};
 use crate::ast::*;
+use cleansweep_behavior::assemblage::Energies;
 use cleansweep_behavior::registry::{self, OperatorKind};
 
 /// The options every coordination operator takes: `@sum(max_speed: 0.3)`.
 const OPTIONS: &[&str] = &["max_speed"];
+/// The options only `@activation` takes: its energies φ, γ and π (Maes 1989).
+const ENERGIES: &[&str] = &["state", "goal", "mean"];
 
 impl Checker<'_> {
     pub(super) fn assemblage(&mut self, a: &Assemblage) -> Option<Lowered> {
-        let cap = self.operator_options(a);
-        let lowered = self.assemblage_members(a)?;
-        match cap {
-            Some(Some(v)) => {
-                self.builder.cap_speed(lowered.node, v).ok()?;
-                Some(lowered)
-            }
-            Some(None) => None,
-            None => Some(lowered),
+        let mut energies = Energies::default();
+        let Ok(cap) = self.operator_options(a, &mut energies) else {
+            // the options were wrong (reported); the members are still checked
+            self.assemblage_members(a, energies);
+            return None;
+        };
+        let lowered = self.assemblage_members(a, energies)?;
+        if let Some(v) = cap {
+            self.builder.cap_speed(lowered.node, v).ok()?;
         }
+        Some(lowered)
     }
 
-    /// The operator's options, checked: `None` when there are none, `Some(None)` when one is wrong
-    /// (reported), `Some(Some(max_speed))` otherwise.
-    fn operator_options(&mut self, a: &Assemblage) -> Option<Option<f64>> {
+    /// The operator's options, checked: `Ok(Some(max_speed))`, `Ok(None)` without a cap, `Err(())` when
+    /// one is wrong (reported). `@activation`'s energies go into `energies`.
+    fn operator_options(
+        &mut self,
+        a: &Assemblage,
+        energies: &mut Energies,
+    ) -> Result<Option<f64>, ()> {
         if a.options.is_empty() {
-            return None;
+            return Ok(None);
         }
         let what =
             a.op.as_ref()
                 .map_or("the assemblage".to_string(), |o| format!("@{}", o.name));
+        let activation = a.op.as_ref().is_some_and(|o| o.name == "activation");
         let mut cap = None;
         let mut ok = true;
         let mut seen: Vec<&Ident> = Vec::new();
@@ -40,14 +49,48 @@ impl Checker<'_> {
                 continue;
             }
             seen.push(&p.key);
-            if !OPTIONS.contains(&p.key.name.as_str()) {
-                let hint = registry::suggest(&p.key.name, OPTIONS.iter().copied())
+            let energy = activation && ENERGIES.contains(&p.key.name.as_str());
+            if !OPTIONS.contains(&p.key.name.as_str()) && !energy {
+                let known: Vec<&str> = if activation {
+                    OPTIONS.iter().chain(ENERGIES).copied().collect()
+                } else {
+                    OPTIONS.to_vec()
+                };
+                let hint = registry::suggest(&p.key.name, known.iter().copied())
                     .map(|o| format!("did you mean `{o}`?"))
                     .unwrap_or_else(|| {
-                        "an operator takes `max_speed` (units per time unit, at most 1)".into()
+                        if activation {
+                            "`@activation` takes `max_speed`, and its energies `state`, `goal` and `mean`".into()
+                        } else if ENERGIES.contains(&p.key.name.as_str()) {
+                            format!("`{}` is an energy of `@activation` networks; this operator takes `max_speed` (units per time unit, at most 1)", p.key.name)
+                        } else {
+                            "an operator takes `max_speed` (units per time unit, at most 1)".into()
+                        }
                     });
                 self.err(diag::e202_unknown_parameter(&what, &p.key, hint));
                 ok = false;
+                continue;
+            }
+            if energy {
+                match &p.value {
+                    Value::Number(v, _, _) if v.is_finite() && *v > 0.0 && *v <= 1e6 => {
+                        match p.key.name.as_str() {
+                            "state" => energies.state = *v,
+                            "goal" => energies.goal = *v,
+                            _ => energies.mean = *v,
+                        }
+                    }
+                    other => {
+                        self.err(diag::e205_out_of_range(
+                            &what,
+                            &p.key.name,
+                            "must be a positive number, at most 1000000",
+                            other.span(),
+                            "Maes's values: `@activation(state: 20, goal: 70, mean: 20)`".into(),
+                        ));
+                        ok = false;
+                    }
+                }
                 continue;
             }
             match &p.value {
@@ -80,10 +123,14 @@ impl Checker<'_> {
                 }
             }
         }
-        Some(if ok { cap } else { None })
+        if ok {
+            Ok(cap)
+        } else {
+            Err(())
+        }
     }
 
-    fn assemblage_members(&mut self, a: &Assemblage) -> Option<Lowered> {
+    fn assemblage_members(&mut self, a: &Assemblage, energies: Energies) -> Option<Lowered> {
         let op = match &a.op {
             None => None,
             Some(id) => match registry::operator(&id.name) {
@@ -93,7 +140,9 @@ impl Checker<'_> {
                         id,
                         registry::suggest(&id.name, registry::OPERATORS.iter().map(|o| o.name))
                             .map(|o| format!("did you mean `@{o}`?"))
-                            .unwrap_or_else(|| "operators: @sum, @priority, @max, @fsa".into()),
+                            .unwrap_or_else(|| {
+                                "operators: @sum, @priority, @max, @fsa, @activation".into()
+                            }),
                     ));
                     for m in &a.members {
                         self.expr(&m.expr);
@@ -107,7 +156,7 @@ impl Checker<'_> {
             self.err(diag::e307_empty(a.span.clone()));
             return None;
         }
-        if op != Some(OperatorKind::Fsa) {
+        if !matches!(op, Some(OperatorKind::Fsa | OperatorKind::Activation)) {
             if let Some(body) = &a.body {
                 self.err(diag::e409_body_without_fsa(
                     body.span.clone(),
@@ -164,7 +213,36 @@ impl Checker<'_> {
                         ok = false;
                     }
                 }
+                for item in &body.items {
+                    if let FsaItem::Module { span, .. } | FsaItem::Goal { span, .. } = item {
+                        self.err(diag::e412_wrong_item(
+                            "modules and goals belong to an `@activation`; an `@fsa` has states and transitions",
+                            span.clone(),
+                            "declare `state forage = A_f start` and `forage -> acquire when A_dd`, or write `[@activation ...]`",
+                        ));
+                        ok = false;
+                    }
+                }
                 self.fsa(a, body, &members, ok)
+            }
+            Some(OperatorKind::Activation) => {
+                let Some(body) = &a.body else {
+                    self.err(diag::e411_no_modules(a.span.clone()));
+                    return None;
+                };
+                for m in &a.members {
+                    if let Some(g) = &m.gain {
+                        self.err(diag::e002_not_allowed(
+                            "the members of an `@activation` take no gain",
+                            g.2.clone(),
+                            Some(
+                                "a network runs one member at a time; put gains inside that member",
+                            ),
+                        ));
+                        ok = false;
+                    }
+                }
+                self.activation(a, body, &members, energies, ok)
             }
             Some(kind) => {
                 let mut list = Vec::new();

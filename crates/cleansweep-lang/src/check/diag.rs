@@ -299,25 +299,36 @@ pub(super) fn e406_no_percept(id: &Ident, what: &str) -> Diagnostic {
         .with_hint("conditions test percepts: a perceptual schema, or a `null_motor(...)` assemblage such as `A_dd = [null_motor(detect_dirt())]`")
 }
 
-/// E407: a state running something that is not a member of its FSA.
-pub(super) fn e407_not_a_member(state: &str, member: &Ident, hint: String) -> Diagnostic {
+/// E407: a state or module running something that is not a member of its operator (`@fsa`, `@activation`).
+pub(super) fn e407_not_a_member_of(
+    kind: &str,
+    name: &str,
+    op: &str,
+    member: &Ident,
+    hint: String,
+) -> Diagnostic {
     Diagnostic::error(
         "E407",
         format!(
-            "state `{state}` runs `{}`, which is not a member of this `@fsa`",
+            "{kind} `{name}` runs `{}`, which is not a member of this `{op}`",
             member.name
         ),
         member.span.clone(),
     )
-    .with_label("not among the members in `[@fsa ...]`")
+    .with_label(format!("not among the members in `[{op} ...]`"))
     .with_hint(hint)
 }
 
 /// E408: a state defined twice.
 pub(super) fn e408_state_twice(name: &Ident, first: Span) -> Diagnostic {
+    e408_twice("state", name, first)
+}
+
+/// E408: a state or module defined twice.
+pub(super) fn e408_twice(kind: &str, name: &Ident, first: Span) -> Diagnostic {
     Diagnostic::error(
         "E408",
-        format!("state `{}` is defined twice", name.name),
+        format!("{kind} `{}` is defined twice", name.name),
         name.span.clone(),
     )
     .with_label("defined again here")
@@ -328,10 +339,10 @@ pub(super) fn e408_state_twice(name: &Ident, first: Span) -> Diagnostic {
 pub(super) fn e409_body_without_fsa(span: Span, hint: Option<String>) -> Diagnostic {
     Diagnostic::error(
         "E409",
-        "only an `@fsa` assemblage has a body of states and transitions",
+        "only an `@fsa` or `@activation` assemblage has a body",
         span,
     )
-    .with_label("a state and transition body")
+    .with_label("a body of states or modules")
     .with_hint_opt(hint)
 }
 
@@ -344,6 +355,52 @@ pub(super) fn e410_too_many_states(states: usize, max: usize, span: Span) -> Dia
     )
     .with_label(format!("state number {}", max + 1))
     .with_hint("split the behavior into nested FSAs: a state may run an `@fsa` of its own")
+}
+
+/// E411: an `@activation` without modules (no body, or a body without `module` lines).
+pub(super) fn e411_no_modules(span: Span) -> Diagnostic {
+    Diagnostic::error("E411", "this `@activation` declares no modules", span)
+        .with_label("no `module NAME = MEMBER` lines")
+        .with_hint("declare each module with its preconditions and effects: `module acquire = A_a when A_dd adds A_od`")
+}
+
+/// E412: an item that belongs to the other kind of body (a state in an `@activation`, a module in an `@fsa`).
+pub(super) fn e412_wrong_item(message: &str, span: Span, hint: &str) -> Diagnostic {
+    Diagnostic::error("E412", message, span)
+        .with_label("not part of this kind of body")
+        .with_hint(hint)
+}
+
+/// E413: `or` in a module's precondition.
+pub(super) fn e413_or_in_precondition(span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E413",
+        "a module's precondition cannot use `or`",
+        span,
+    )
+    .with_label("an `or` here")
+    .with_hint("preconditions are a list joined by `and`; for either-or, declare two modules that run the same member")
+}
+
+/// E414: an effect naming neither a percept nor a goal.
+pub(super) fn e414_no_such_proposition(id: &Ident, hint: String) -> Diagnostic {
+    Diagnostic::error(
+        "E414",
+        format!(
+            "`{}` is neither a percept nor a goal of this network",
+            id.name
+        ),
+        id.span.clone(),
+    )
+    .with_label("not defined, and not a `goal`")
+    .with_hint(hint)
+}
+
+/// E415: an activation network without a goal, or with a goal no module achieves.
+pub(super) fn e415_goal(message: &str, span: Span, hint: &str) -> Diagnostic {
+    Diagnostic::error("E415", message, span)
+        .with_label("goal energy has nowhere to go")
+        .with_hint(hint)
 }
 
 /// E501: a file with nothing to run.

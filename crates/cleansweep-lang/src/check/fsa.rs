@@ -7,6 +7,17 @@ use cleansweep_behavior::assemblage::{Cmp, Condition};
 use cleansweep_behavior::NodeId;
 use std::collections::HashMap;
 
+/// Each member's name, if it is written as a name (only named members can be states or modules).
+pub(super) fn named_members(a: &Assemblage) -> Vec<Option<&str>> {
+    a.members
+        .iter()
+        .map(|m| match &m.expr {
+            Expr::Name(n) => Some(n.name.as_str()),
+            _ => None,
+        })
+        .collect()
+}
+
 impl Checker<'_> {
     pub(super) fn fsa(
         &mut self,
@@ -16,17 +27,7 @@ impl Checker<'_> {
         mut ok: bool,
     ) -> Option<Lowered> {
         // members by name (only named members can be states)
-        let member_names: Vec<Option<&str>> = a
-            .members
-            .iter()
-            .map(|m| {
-                if let Expr::Name(n) = &m.expr {
-                    Some(n.name.as_str())
-                } else {
-                    None
-                }
-            })
-            .collect();
+        let member_names = named_members(a);
         let mut states: Vec<(String, NodeId, Span)> = Vec::new();
         let mut starts: Vec<(String, Span)> = Vec::new();
         let mut state_spans: HashMap<String, Span> = HashMap::new();
@@ -46,14 +47,8 @@ impl Checker<'_> {
                 continue;
             }
             state_spans.insert(name.name.clone(), span.clone());
-            let Some(k) = member_names
-                .iter()
-                .position(|n| *n == Some(member.name.as_str()))
+            let Some(k) = self.member_index(&member_names, ("state", &name.name, "@fsa"), member)
             else {
-                let named: Vec<&str> = member_names.iter().flatten().copied().collect();
-                let hint = suggest(&member.name, named.iter().copied())
-                    .unwrap_or_else(|| format!("the FSA's members: {}", named.join(", ")));
-                self.err(diag::e407_not_a_member(&name.name, member, hint));
                 ok = false;
                 continue;
             };
@@ -215,6 +210,25 @@ impl Checker<'_> {
                 Some(Condition::or(x?, y?))
             }
         }
+    }
+
+    /// Which of the members `member` names (by the names in `names`), or `None` after reporting E407
+    /// for the state or module `who` = (`"state"`, its name, `"@fsa"`) that runs it.
+    pub(super) fn member_index(
+        &mut self,
+        names: &[Option<&str>],
+        who: (&str, &str, &str),
+        member: &Ident,
+    ) -> Option<usize> {
+        let k = names.iter().position(|n| *n == Some(member.name.as_str()));
+        if k.is_none() {
+            let named: Vec<&str> = names.iter().flatten().copied().collect();
+            let hint = suggest(&member.name, named.iter().copied())
+                .unwrap_or_else(|| format!("the members: {}", named.join(", ")));
+            let (kind, name, op) = who;
+            self.err(diag::e407_not_a_member_of(kind, name, op, member, hint));
+        }
+        k
     }
 
     pub(super) fn percept_ref(&mut self, id: &Ident) -> Option<NodeId> {

@@ -6,8 +6,10 @@
 //! mistake gives one diagnostic. All statements are checked, used or not, and every error is kept.
 //!
 //! The checks live beside what they check: [`schema`] (a schema call and its parameters),
-//! [`assemblage`] (a coordinated group and its members), [`fsa`] (states, transitions, conditions).
+//! [`assemblage`] (a coordinated group and its members), [`fsa`] (states, transitions, conditions),
+//! [`activation`] (an activation network's modules and goals).
 
+mod activation;
 mod assemblage;
 mod diag;
 mod fsa;
