@@ -36,6 +36,22 @@ def test_gymnasium_checker_passes_on_the_registered_env(action, flatten):
     assert frame.dtype == np.uint8 and frame.shape == (64 * 6, 64 * 6, 3)
 
 
+def test_make_time_limit_is_the_episode_length():
+    env = gymnasium.make("cleansweep/Vacuum-v0", max_episode_steps=2300)
+    env.reset(seed=0)
+    n = 0
+    while True:
+        _, _, term, trunc, _ = env.step(0)
+        n += 1
+        if term or trunc:
+            break
+    assert (n, trunc) == (2300, True)
+    assert gymnasium.make("cleansweep/Vacuum-v0").spec.max_episode_steps == 2000
+    direct = VacuumEnv(max_episode_steps=7)
+    direct.reset(seed=0)
+    assert [direct.step(0)[3] for _ in range(7)] == [False] * 6 + [True]
+
+
 def test_select_space_is_the_fsa_states_and_observation_names_the_percepts():
     env = VacuumEnv(action="select")
     assert env.action_space == gymnasium.spaces.Discrete(3)

@@ -21,7 +21,8 @@ each a research question:
 Observations: the dirt and obstacle patches around the robot (``patch`` x ``patch`` cells, world-aligned,
 row index growing with y), the heading ``(cos, sin)`` and every percept of the behavior (``percept_names``)
 as a ``Dict``, or one flat ``Box`` with ``flatten=True``. Reward: cells newly cleaned minus ``time_cost``;
-``terminated`` when the room is clean, ``truncated`` after ``max_episode_steps``.
+``terminated`` when the room is clean, ``truncated`` after ``max_episode_steps`` (``gymnasium.make``'s time limit,
+2000 as registered).
 
 ``gymnasium.make_vec("cleansweep/Vacuum-v0", num_envs=N)`` steps all N environments in Rust in one call,
 with the GIL released, and resets an ended episode on the next step (``AutoresetMode.NEXT_STEP``).
@@ -50,6 +51,10 @@ from cleansweep._core import ConfigError
 ENV_ID = "cleansweep/Vacuum-v0"
 ACTIONS = ("velocity", "gains", "select")
 _SEED_SPAN = 2**62
+# the engine's step limit (exclusive): an episode without max_episode_steps runs until the room is clean
+_NO_LIMIT = 100_000_000
+# gymnasium.make's time limit for cleansweep/Vacuum-v0, and make_vec's
+DEFAULT_EPISODE_STEPS = 2000
 
 
 def _args(world: Any, behavior: Any, agents: int, battery: float | None, comm: dict | None) -> dict:
@@ -61,15 +66,16 @@ def _args(world: Any, behavior: Any, agents: int, battery: float | None, comm: d
                     threads=1)
 
 
-def _check(action: str, patch: int, time_cost: float, max_episode_steps: int) -> None:
+def _check(action: str, patch: int, time_cost: float, max_episode_steps: int | None) -> None:
     if action not in ACTIONS:
         from cleansweep.registry import suggest_name
 
         raise ConfigError(f"unknown action {action!r}{suggest_name(str(action), ACTIONS)}: choose one of {', '.join(ACTIONS)}")
     if not isinstance(patch, int) or isinstance(patch, bool) or patch < 1 or patch % 2 == 0 or patch > 63:
         raise ConfigError(f"patch must be an odd number of cells from 1 to 63, got {patch!r}")
-    if not isinstance(max_episode_steps, int) or isinstance(max_episode_steps, bool) or max_episode_steps < 1:
-        raise ConfigError(f"max_episode_steps must be a whole number at least 1, got {max_episode_steps!r}")
+    if max_episode_steps is not None and (not isinstance(max_episode_steps, int) or isinstance(max_episode_steps, bool)
+                                          or not 1 <= max_episode_steps < _NO_LIMIT):
+        raise ConfigError(f"max_episode_steps must be a whole number from 1 to {_NO_LIMIT - 1}, got {max_episode_steps!r}")
     try:
         ok = float(time_cost) >= 0 and np.isfinite(float(time_cost))
     except (TypeError, ValueError):
@@ -129,9 +135,13 @@ class VacuumEnv(gym.Env):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
     def __init__(self, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select", patch: int = 11,
-                 time_cost: float = 0.1, max_episode_steps: int = 2000, flatten: bool = False, render_mode: str | None = None,
+                 time_cost: float = 0.1, max_episode_steps: int | None = None, flatten: bool = False, render_mode: str | None = None,
                  render_scale: int = 6, battery: float | None = None):
+        # gymnasium.make keeps max_episode_steps for its TimeLimit wrapper (2000 as registered): the environment itself
+        # truncates only when constructed with one
         _check(action, patch, time_cost, max_episode_steps)
+        if max_episode_steps is None:
+            max_episode_steps = _NO_LIMIT - 1
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ConfigError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
         self._core = _core.Env(_args(world, behavior, 1, battery, None), action, patch, float(time_cost), max_episode_steps, False)
@@ -175,7 +185,7 @@ class VacuumVectorEnv(VectorEnv):
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30, "autoreset_mode": AutoresetMode.NEXT_STEP}
 
     def __init__(self, num_envs: int = 1, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select",
-                 patch: int = 11, time_cost: float = 0.1, max_episode_steps: int = 2000, flatten: bool = False,
+                 patch: int = 11, time_cost: float = 0.1, max_episode_steps: int = DEFAULT_EPISODE_STEPS, flatten: bool = False,
                  render_mode: str | None = None, render_scale: int = 6, threads: int = 0, battery: float | None = None):
         _check(action, patch, time_cost, max_episode_steps)
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
@@ -225,7 +235,7 @@ def register_envs() -> None:
     """Register ``cleansweep/Vacuum-v0`` (and its vector entry point) with Gymnasium; done on import."""
     if ENV_ID not in gym.registry:
         gym.register(id=ENV_ID, entry_point="cleansweep.gym:VacuumEnv", vector_entry_point="cleansweep.gym:VacuumVectorEnv",
-                     disable_env_checker=False)
+                     max_episode_steps=DEFAULT_EPISODE_STEPS, disable_env_checker=False)
 
 
 register_envs()
