@@ -61,6 +61,10 @@ const TOKENS: &[&str] = &[
     "@priority",
     "@max",
     "@fsa",
+    "@activation",
+    "module",
+    "goal",
+    "adds",
     "0",
     "1.5",
     "-2",
@@ -211,7 +215,35 @@ pub fn generate(rng: &mut ChaCha8Rng) -> String {
                     format!("@{op} ")
                 };
                 let mut s = format!("[{head}{}]", members.join(", "));
-                if op == "fsa" || rng.random_bool(0.05) {
+                if op == "activation" || rng.random_bool(0.03) {
+                    // modules with preconditions and effects, and goals (some never achieved)
+                    s.push_str(" {\n");
+                    for i in 0..rng.random_range(0..4) {
+                        let m = if names.is_empty() {
+                            "zz".to_string()
+                        } else {
+                            pick(rng, &names).clone()
+                        };
+                        let mut line = format!("  module m{i} = {m}");
+                        if rng.random_bool(0.7) {
+                            line.push_str(&format!(" when {}", gen_cond(rng, &names, 0)));
+                        }
+                        if rng.random_bool(0.7) {
+                            let effect = if rng.random_bool(0.5) || names.is_empty() {
+                                "clean".to_string()
+                            } else {
+                                pick(rng, &names).clone()
+                            };
+                            line.push_str(&format!(" adds {}", typo(rng, &effect)));
+                        }
+                        s.push_str(&line);
+                        s.push('\n');
+                    }
+                    if rng.random_bool(0.8) {
+                        s.push_str("  goal clean\n");
+                    }
+                    s.push('}');
+                } else if op == "fsa" || rng.random_bool(0.05) {
                     let states: Vec<String> = (0..rng.random_range(0..4))
                         .map(|i| format!("s{i}"))
                         .collect();
