@@ -3,8 +3,9 @@
 //! Per cycle: the root is evaluated top-down. Percepts are computed lazily, at most once per cycle per
 //! perceptual node, from the [`Sensors`] snapshot taken before anyone moves. An FSA first follows its
 //! transitions (chaining within the cycle, never revisiting a state; SCHEMAS.md pitfall 5), then runs
-//! the member of the state it ends in. Only the members actually run advance their memories (noise's
-//! held direction, detect-dirt's target).
+//! the member of the state it ends in; an activation network senses its propositions, spreads activation
+//! once ([`crate::coordination::spread`]) and runs the most active executable module's member. Only the
+//! members actually run advance their memories (noise's held direction, detect-dirt's target).
 
 pub use crate::motor::Action;
 
