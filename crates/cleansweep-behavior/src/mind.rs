@@ -263,6 +263,13 @@ impl Mind {
         if let Some(r) = &mut self.recorder {
             r.clear();
         }
+        // a policy's choice for the root (checked once a cycle, not at every coordinator)
+        if let Some(k) = self.steering.as_ref().and_then(|st| st.select) {
+            if let Node::Coordinator { op, members } = &g.nodes[g.root] {
+                let a = self.chosen(g, g.root, op, members, k, s);
+                return Mind::capped(g, g.root, a);
+            }
+        }
         self.action(g, g.root, s)
     }
 
@@ -393,21 +400,19 @@ impl Mind {
                 inputs,
             } => self.motor(id, spec.kind, params, inputs, g, s),
             Node::Coordinator { op, members } => {
-                let chosen = match &self.steering {
-                    Some(st) if id == g.root => st.select,
-                    _ => None,
-                };
-                let mut a = match (chosen, op) {
-                    (Some(k), _) => self.chosen(g, id, op, members, k, s),
-                    (None, op) => self.coordinate(g, id, op, members, s),
-                };
-                // an operating state's speed cap (`@sum(max_speed: 0.3)`)
-                if let Some(cap) = g.caps.get(id).copied().flatten() {
-                    a.v = a.v.clip(cap);
-                }
-                a
+                let a = self.coordinate(g, id, op, members, s);
+                Mind::capped(g, id, a)
             }
         }
+    }
+
+    /// An operating state's speed cap (`@sum(max_speed: 0.3)`) applied to node `id`'s action.
+    #[inline]
+    fn capped(g: &Assemblage, id: NodeId, mut a: Action) -> Action {
+        if let Some(cap) = g.caps.get(id).copied().flatten() {
+            a.v = a.v.clip(cap);
+        }
+        a
     }
 
     /// A coordinator's own choice among (or combination of) its members.

@@ -606,20 +606,18 @@ impl Builder {
                 return bad(format!("no module achieves the goal `{name}`"));
             }
         }
-        let needed_by = (0..propositions.len())
-            .map(|p| {
-                (0..out.len())
-                    .filter(|&m| out[m].pre.contains(&p))
-                    .collect()
-            })
-            .collect();
-        let achieved_by = (0..propositions.len())
-            .map(|p| {
-                (0..out.len())
-                    .filter(|&m| out[m].adds.contains(&p))
-                    .collect()
-            })
-            .collect();
+        // per proposition, the modules whose preconditions (or effects) name it
+        let modules_naming = |list: fn(&Module) -> &Vec<usize>| -> Vec<Vec<usize>> {
+            (0..propositions.len())
+                .map(|p| {
+                    (0..out.len())
+                        .filter(|&m| list(&out[m]).contains(&p))
+                        .collect()
+                })
+                .collect()
+        };
+        let needed_by = modules_naming(|m| &m.pre);
+        let achieved_by = modules_naming(|m| &m.adds);
         let members = members
             .iter()
             .map(|&node| Member { node, gain: 1.0 })
