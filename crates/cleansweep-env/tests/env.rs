@@ -72,7 +72,11 @@ fn bad_specs_say_what_is_wrong() {
     let mut s = spec(ActionKind::Select, 10);
     s.messages = true;
     s.cfg.agents = 2;
-    assert!(s.check().unwrap_err().to_string().contains("does not broadcast"));
+    assert!(s
+        .check()
+        .unwrap_err()
+        .to_string()
+        .contains("does not broadcast"));
     assert!(VecEnv::new(spec(ActionKind::Velocity, 10), 0, 1)
         .err()
         .unwrap()
