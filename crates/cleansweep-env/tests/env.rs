@@ -36,7 +36,10 @@ fn neutral_gains_are_the_behavior_step_for_step() {
     }
 }
 
-fn roll(threads: usize) -> Vec<(Vec<f32>, Vec<f32>, Vec<bool>, Vec<bool>)> {
+/// One vector step's outputs: observations, rewards, terminated, truncated.
+type Outputs = (Vec<f32>, Vec<f32>, Vec<bool>, Vec<bool>);
+
+fn roll(threads: usize) -> Vec<Outputs> {
     let mut v = VecEnv::new(spec(ActionKind::Select, 30), 5, threads).unwrap();
     let d = v.info().layout.len();
     let mut obs = vec![0.0; 5 * d];
