@@ -169,6 +169,7 @@ def test_pettingzoo_messages_are_what_the_medium_delivered():
         ({"max_episode_steps": 0}, "max_episode_steps"),
         ({"behavior": "random_wander", "action": "select"}, "competitive operator"),
         ({"world": "no_such_world"}, "no_such_world"),
+        ({"render_mode": "human"}, "render_mode must be"),
     ],
 )
 def test_bad_arguments_say_what_is_wrong(kwargs, message):

@@ -66,7 +66,10 @@ def _args(world: Any, behavior: Any, agents: int, battery: float | None, comm: d
                     threads=1)
 
 
-def _check(action: str, patch: int, time_cost: float, max_episode_steps: int | None) -> None:
+def _check(action: str, patch: int, time_cost: float, max_episode_steps: int | None, render_mode: str | None = None) -> None:
+    """Every argument the environments share, checked with a message that says which is wrong and why."""
+    if render_mode is not None and render_mode != "rgb_array":
+        raise ConfigError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
     if action not in ACTIONS:
         from cleansweep.registry import suggest_name
 
@@ -139,11 +142,9 @@ class VacuumEnv(gym.Env):
                  render_scale: int = 6, battery: float | None = None):
         # gymnasium.make keeps max_episode_steps for its TimeLimit wrapper (2000 as registered): the environment itself
         # truncates only when constructed with one
-        _check(action, patch, time_cost, max_episode_steps)
+        _check(action, patch, time_cost, max_episode_steps, render_mode)
         if max_episode_steps is None:
             max_episode_steps = _NO_LIMIT - 1
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ConfigError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
         self._core = _core.Env(_args(world, behavior, 1, battery, None), action, patch, float(time_cost), max_episode_steps, False)
         self.spec_info: dict = dict(self._core.info())
         self.percept_names: list[str] = list(self.spec_info["percept_names"])
@@ -187,11 +188,9 @@ class VacuumVectorEnv(VectorEnv):
     def __init__(self, num_envs: int = 1, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select",
                  patch: int = 11, time_cost: float = 0.1, max_episode_steps: int = DEFAULT_EPISODE_STEPS, flatten: bool = False,
                  render_mode: str | None = None, render_scale: int = 6, threads: int = 0, battery: float | None = None):
-        _check(action, patch, time_cost, max_episode_steps)
+        _check(action, patch, time_cost, max_episode_steps, render_mode)
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
             raise ConfigError(f"num_envs must be a whole number at least 1, got {num_envs!r}")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ConfigError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
         self._core = _core.VecEnv(_args(world, behavior, 1, battery, None), action, patch, float(time_cost), max_episode_steps,
                                   num_envs, int(threads))
         self.spec_info: dict = dict(self._core.info())

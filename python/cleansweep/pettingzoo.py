@@ -42,13 +42,11 @@ class VacuumParallelEnv(ParallelEnv):
     def __init__(self, agents: int = 3, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select",
                  patch: int = 11, time_cost: float = 0.1, max_cycles: int = 2000, messages: bool = False, comm: dict | None = None,
                  flatten: bool = False, render_mode: str | None = None, render_scale: int = 6, battery: float | None = None):
-        _check(action, patch, time_cost, max_cycles)
+        _check(action, patch, time_cost, max_cycles, render_mode)
         if not isinstance(agents, int) or isinstance(agents, bool) or agents < 1:
             raise ConfigError(f"agents must be a whole number at least 1, got {agents!r}")
         if messages and agents < 2:
             raise ConfigError("messages=True needs teammates: agents=2 or more")
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ConfigError(f"render_mode must be 'rgb_array' or None, got {render_mode!r}")
         self._core = _core.Env(_args(world, behavior, agents, battery, comm), action, patch, float(time_cost), max_cycles, bool(messages))
         self.spec_info: dict = dict(self._core.info())
         self.percept_names = list(self.spec_info["percept_names"])

@@ -69,9 +69,9 @@ impl AssemblageController {
         &self.graph
     }
 
-    /// The graph, shared.
-    pub fn shared_graph(&self) -> Arc<Assemblage> {
-        self.graph.clone()
+    /// Each perceptual schema's number as last sensed ([`Mind::percept_numbers`]).
+    pub fn percept_numbers(&self, out: &mut Vec<f64>) {
+        self.mind.percept_numbers(&self.graph, out);
     }
 
     /// The agent's running state of the graph (a policy steers it through [`Mind::steer`]).

@@ -2,7 +2,7 @@
 
 use cleansweep_behavior::mind::Steering;
 use cleansweep_behavior::percept::{Heard, Sensors};
-use cleansweep_behavior::{Action, Assemblage, AssemblageController, Controller, Telemetry};
+use cleansweep_behavior::{Action, AssemblageController, Controller, Telemetry};
 use cleansweep_world::Vec2;
 use std::sync::{Arc, Mutex};
 
@@ -53,7 +53,6 @@ pub struct Exchange {
 /// The behavior's controller, steered by a policy through a shared [`Exchange`].
 pub struct PolicyController {
     inner: AssemblageController,
-    graph: Arc<Assemblage>,
     kind: ActionKind,
     exchange: Arc<Mutex<Exchange>>,
 }
@@ -64,13 +63,12 @@ impl PolicyController {
         kind: ActionKind,
         exchange: Arc<Mutex<Exchange>>,
     ) -> PolicyController {
-        let graph = inner.shared_graph();
         if kind != ActionKind::Velocity {
-            inner.mind_mut().steer(Steering::neutral(&graph));
+            let neutral = Steering::neutral(inner.graph());
+            inner.mind_mut().steer(neutral);
         }
         PolicyController {
             inner,
-            graph,
             kind,
             exchange,
         }
@@ -112,9 +110,7 @@ impl Controller for PolicyController {
         }
         let a = self.inner.decide(s);
         let ex = &mut *ex;
-        self.inner
-            .mind_mut()
-            .percept_numbers(&self.graph, &mut ex.percepts);
+        self.inner.percept_numbers(&mut ex.percepts);
         ex.heard.clear();
         ex.heard.extend_from_slice(s.inbox);
         match self.kind {

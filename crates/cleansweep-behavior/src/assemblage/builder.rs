@@ -58,6 +58,13 @@ pub enum BuildError {
     UnknownNode(NodeId),
 }
 
+/// Add `k` to `list` unless it is there already.
+fn push_once(list: &mut Vec<usize>, k: usize) {
+    if !list.contains(&k) {
+        list.push(k);
+    }
+}
+
 fn hint(s: &Option<String>) -> String {
     s.as_ref()
         .map(|s| format!(" (did you mean `{s}`?)"))
@@ -94,6 +101,18 @@ impl Builder {
             (Some(n), _) => format!("`{n}`"),
             (None, Node::Schema { spec, .. }) => format!("`{}(...)`", spec.name),
             (None, Node::Coordinator { op, .. }) => format!("an `@{}` assemblage", op.name()),
+        }
+    }
+
+    /// A coordinator's member, a state or a module must produce motor output, not be a perceptual schema.
+    fn check_motor(&self, id: NodeId) -> Result<(), BuildError> {
+        match &self.nodes[id] {
+            Node::Schema { spec, .. } if spec.class == SchemaClass::Perceptual => {
+                Err(BuildError::NotMotor {
+                    what: self.describe(id),
+                })
+            }
+            _ => Ok(()),
         }
     }
 
@@ -262,13 +281,7 @@ impl Builder {
                 if !gain.is_finite() {
                     return Err(BuildError::BadGain { gain });
                 }
-                if let Node::Schema { spec, .. } = &self.nodes[node] {
-                    if spec.class == SchemaClass::Perceptual {
-                        return Err(BuildError::NotMotor {
-                            what: self.describe(node),
-                        });
-                    }
-                }
+                self.check_motor(node)?;
                 Ok(Member { node, gain })
             })
             .collect()
@@ -412,13 +425,7 @@ impl Builder {
                     self.describe(node)
                 )));
             };
-            if let Node::Schema { spec, .. } = &self.nodes[node] {
-                if spec.class == SchemaClass::Perceptual {
-                    return Err(BuildError::NotMotor {
-                        what: self.describe(node),
-                    });
-                }
-            }
+            self.check_motor(node)?;
             fsa_states.push(FsaState {
                 name: name.to_string(),
                 member,
@@ -541,13 +548,7 @@ impl Builder {
                     self.describe(m.node)
                 ));
             };
-            if let Node::Schema { spec, .. } = &self.nodes[m.node] {
-                if spec.class == SchemaClass::Perceptual {
-                    return Err(BuildError::NotMotor {
-                        what: self.describe(m.node),
-                    });
-                }
-            }
+            self.check_motor(m.node)?;
             let mut pre = Vec::new();
             for p in m.pre {
                 if let Proposition::Goal(g) = &p {
@@ -556,17 +557,11 @@ impl Builder {
                         m.name
                     ));
                 }
-                let k = intern(self, p)?;
-                if !pre.contains(&k) {
-                    pre.push(k);
-                }
+                push_once(&mut pre, intern(self, p)?);
             }
             let mut adds = Vec::new();
             for p in m.adds {
-                let k = intern(self, p)?;
-                if !adds.contains(&k) {
-                    adds.push(k);
-                }
+                push_once(&mut adds, intern(self, p)?);
             }
             out.push(Module {
                 name: m.name.to_string(),
@@ -577,10 +572,7 @@ impl Builder {
         }
         let mut goal_ids = Vec::new();
         for g in goals {
-            let k = intern(self, g)?;
-            if !goal_ids.contains(&k) {
-                goal_ids.push(k);
-            }
+            push_once(&mut goal_ids, intern(self, g)?);
         }
         if propositions.len() > 64 {
             return bad(format!(
