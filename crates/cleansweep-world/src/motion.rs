@@ -91,53 +91,27 @@ pub fn advance_body(
     p: Vec2,
     disp: Vec2,
 ) -> Moved {
-    let others = robots;
     let me = body.robot;
     let rb = body.radius;
     let rr = world.robot_radius();
-    let (lo, hi) = (
-        Vec2::new(rb, rb),
-        Vec2::new(world.width() - rb, world.height() - rb),
-    );
-    let mut p = p;
-    let mut rem = disp;
-    let mut cut = false;
-    let mut impact = None;
-    for _ in 0..MAX_CONTACTS {
-        if rem.norm2() < 1e-24 {
-            break;
-        }
-        let mut first: Option<(f64, Hit)> = None;
-        let mut consider = |s: f64, h: Hit| {
-            if first.as_ref().is_none_or(|(fs, _)| s < *fs) {
-                first = Some((s, h));
-            }
-        };
+    slide(world, rb, p, disp, |p, rem, contacts| {
         let reach = rb + rem.norm();
         for o in world.near(p, reach) {
             if (o.y - p.y).abs() > o.r + reach {
                 continue;
             }
-            let c = o.centre();
-            let big_r = o.r + rb;
-            if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
-                consider(s, Hit::Circle(c, big_r, Some(world.is_fragile(o))));
-            }
+            contacts.circle(p, rem, o.centre(), o.r + rb, Some(world.is_fragile(o)));
         }
         if !world.edges().is_empty() {
             for e in world.near_edges(p, reach) {
-                if let Some((s, n)) = e.entry(p, rem, rb) {
-                    consider(s, Hit::Edge(*e, n));
-                }
+                contacts.edge(p, rem, e, rb);
             }
         }
-        others.near(p, reach + rr, |k, q| {
+        robots.near(p, reach + rr, |k, q| {
             if k == me || (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
                 return;
             }
-            if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
-                consider(s, Hit::Circle(q, rb + rr, None));
-            }
+            contacts.circle(p, rem, q, rb + rr, None);
         });
         for (k, d) in discs.iter().enumerate() {
             let big_r = d.r + rb;
@@ -147,38 +121,105 @@ pub fn advance_body(
             {
                 continue;
             }
-            if let Some(s) = ray_circle_entry(p, rem, d.c, big_r) {
-                // clutter is a solid (never fragile); people and pets are not
-                let solid = (d.kind == DiscKind::Clutter).then_some(false);
-                consider(s, Hit::Circle(d.c, big_r, solid));
-            }
+            // clutter is a solid (never fragile); people and pets are not
+            contacts.circle(
+                p,
+                rem,
+                d.c,
+                big_r,
+                (d.kind == DiscKind::Clutter).then_some(false),
+            );
         }
+    })
+}
+
+/// The first contact of a move among the surfaces a scene offers (see [`slide`]).
+pub struct Contacts {
+    first: Option<(f64, Hit)>,
+}
+
+impl Contacts {
+    #[inline]
+    fn consider(&mut self, s: f64, h: Hit) {
+        if self.first.as_ref().is_none_or(|(fs, _)| s < *fs) {
+            self.first = Some((s, h));
+        }
+    }
+
+    /// A circle at `c` that the moving centre touches at distance `big_r` (the radii summed); `solid`:
+    /// whether it is a solid, and then whether fragile (`None`: a robot, a person, a pet).
+    #[inline]
+    pub fn circle(&mut self, p: Vec2, rem: Vec2, c: Vec2, big_r: f64, solid: Option<bool>) {
+        if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
+            self.consider(s, Hit::Circle(c, big_r, solid));
+        }
+    }
+
+    /// An edge of a wall or polygon, touched by a body of radius `rb`.
+    #[inline]
+    pub fn edge(&mut self, p: Vec2, rem: Vec2, e: &Edge, rb: f64) {
+        if let Some((s, n)) = e.entry(p, rem, rb) {
+            self.consider(s, Hit::Edge(*e, n));
+        }
+    }
+}
+
+/// The box that the centre of a disc of radius `rb` stays in: the room's walls.
+pub fn centre_box(world: &World, rb: f64) -> (Vec2, Vec2) {
+    (
+        Vec2::new(rb, rb),
+        Vec2::new(world.width() - rb, world.height() - rb),
+    )
+}
+
+/// Move a disc of radius `rb` centred at `p` by `disp`, with contact: `scene(p, rem, contacts)` offers every
+/// surface that the move from `p` by `rem` may touch (of contacts at the same point of the move, the one
+/// offered first is taken); the room's walls are added here. Cut short at the first contact, the rest
+/// of the move slides along the surface, for at most [`MAX_CONTACTS`] contacts.
+pub fn slide(
+    world: &World,
+    rb: f64,
+    p: Vec2,
+    disp: Vec2,
+    mut scene: impl FnMut(Vec2, Vec2, &mut Contacts),
+) -> Moved {
+    let (lo, hi) = centre_box(world, rb);
+    let mut p = p;
+    let mut rem = disp;
+    let mut cut = false;
+    let mut impact = None;
+    for _ in 0..MAX_CONTACTS {
+        if rem.norm2() < 1e-24 {
+            break;
+        }
+        let mut contacts = Contacts { first: None };
+        scene(p, rem, &mut contacts);
         // walls: the centre box
         if rem.x > 0.0 && p.x + rem.x > hi.x {
-            consider(
+            contacts.consider(
                 ((hi.x - p.x) / rem.x).max(0.0),
                 Hit::Wall(Vec2::new(-1.0, 0.0)),
             );
         }
         if rem.x < 0.0 && p.x + rem.x < lo.x {
-            consider(
+            contacts.consider(
                 ((lo.x - p.x) / rem.x).max(0.0),
                 Hit::Wall(Vec2::new(1.0, 0.0)),
             );
         }
         if rem.y > 0.0 && p.y + rem.y > hi.y {
-            consider(
+            contacts.consider(
                 ((hi.y - p.y) / rem.y).max(0.0),
                 Hit::Wall(Vec2::new(0.0, -1.0)),
             );
         }
         if rem.y < 0.0 && p.y + rem.y < lo.y {
-            consider(
+            contacts.consider(
                 ((lo.y - p.y) / rem.y).max(0.0),
                 Hit::Wall(Vec2::new(0.0, 1.0)),
             );
         }
-        let Some((s, hit)) = first else {
+        let Some((s, hit)) = contacts.first else {
             p += rem;
             break;
         };

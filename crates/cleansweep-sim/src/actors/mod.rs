@@ -65,6 +65,8 @@ pub struct Household {
     /// Working memory of [`Household::move_actors`], kept between ticks.
     goals: Vec<Option<social::Goal>>,
     people_at: Vec<(Vec2, f64)>,
+    /// The sub-steps' spans, by their number less one (each costs an `exp`).
+    spans: Vec<social::Span>,
 }
 
 impl Household {
@@ -180,6 +182,7 @@ impl Household {
             safety: Safety::new(world.metres_per_unit()),
             goals: Vec::new(),
             people_at: Vec::new(),
+            spans: Vec::new(),
         };
         h.come_and_go(0, world, robots, dirt);
         Ok(Some(h))
@@ -261,7 +264,11 @@ impl Household {
                 continue;
             }
             let n = social::substeps(m, *goal);
-            let span = social::Span::of(n);
+            if self.spans.len() < n {
+                self.spans
+                    .extend((self.spans.len() + 1..=n).map(social::Span::of));
+            }
+            let span = self.spans[n - 1];
             for _ in 0..n {
                 substep(world, robots, &self.discs, k, m, *goal, span);
             }

@@ -9,7 +9,8 @@
 //! longer (`A` 12, `B` 0.6 units), and weighted by what lies ahead (`LAMBDA`).
 
 use cleansweep_world::actors::Disc;
-use cleansweep_world::motion::{advance_body, Body};
+use cleansweep_world::motion::{advance_body, centre_box, slide, Body};
+use cleansweep_world::shape::Edge;
 use cleansweep_world::team::Teammates;
 use cleansweep_world::world::WIDE_REACH;
 use cleansweep_world::{Vec2, World};
@@ -64,29 +65,137 @@ impl Goal {
 
 /// What the surroundings of a body at `p` (moving along `heading`) do to it: the sum of their pushes, and
 /// its clearance, the gap to the nearest surface looked at.
-struct Surroundings {
+struct Surroundings<'w> {
     p: Vec2,
     heading: Vec2,
     force: Vec2,
     clearance: f64,
+    /// The sub-step's longest move: surfaces nearer than this are kept in `close`, for the test of the
+    /// move actually made.
+    watch: f64,
+    close: Close<'w>,
 }
 
-impl Surroundings {
-    /// The repulsion from a disc at `q` whose surfaces are `reach` apart from the body's at contact.
+/// The surfaces within a sub-step's longest move of a body: what its move might touch, in the order the
+/// contact move looks at them (solids' circles, edges, then robots and other discs).
+struct Close<'w> {
+    solids: Kept<(Vec2, f64)>,
+    edges: Kept<&'w Edge>,
+    others: Kept<(Vec2, f64)>,
+}
+
+/// Up to [`CLOSE`] items; more overflow, and the move is resolved against the world's lists.
+struct Kept<T: Copy> {
+    items: [Option<T>; CLOSE],
+    n: usize,
+    overflow: bool,
+}
+
+impl<T: Copy> Kept<T> {
+    fn new() -> Self {
+        Kept {
+            items: [None; CLOSE],
+            n: 0,
+            overflow: false,
+        }
+    }
+
     #[inline]
-    fn disc(&mut self, q: Vec2, reach: f64, a: f64, b: f64) {
+    fn keep(&mut self, item: T) {
+        if self.n == CLOSE {
+            self.overflow = true;
+        } else {
+            self.items[self.n] = Some(item);
+            self.n += 1;
+        }
+    }
+
+    fn iter(&self) -> impl Iterator<Item = &T> {
+        self.items[..self.n].iter().flatten()
+    }
+}
+
+/// How many close surfaces of each kind a sub-step keeps.
+const CLOSE: usize = 8;
+
+/// A margin on the free-move test (units): the contact gap, far beyond rounding.
+const FREE_MARGIN: f64 = 1e-9;
+
+impl Close<'_> {
+    fn new() -> Self {
+        Close {
+            solids: Kept::new(),
+            edges: Kept::new(),
+            others: Kept::new(),
+        }
+    }
+
+    /// Whether every surface the move could touch is kept.
+    fn complete(&self) -> bool {
+        !(self.solids.overflow || self.edges.overflow || self.others.overflow)
+    }
+
+    /// The contact move among the close surfaces (what [`advance_body`] finds among the world's lists,
+    /// since every surface the move can reach is kept).
+    fn slide(&self, world: &World, rb: f64, p: Vec2, step: Vec2) -> Vec2 {
+        let moved = slide(world, rb, p, step, |p, rem, contacts| {
+            for &(c, big_r) in self.solids.iter() {
+                contacts.circle(p, rem, c, big_r, None);
+            }
+            for &e in self.edges.iter() {
+                contacts.edge(p, rem, e, rb);
+            }
+            for &(c, big_r) in self.others.iter() {
+                contacts.circle(p, rem, c, big_r, None);
+            }
+        });
+        moved.end
+    }
+}
+
+impl<'w> Surroundings<'w> {
+    /// The repulsion from a robot or another actor or clutter at `q`, whose surface is `reach` apart from
+    /// the body's centre at contact.
+    #[inline]
+    fn other(&mut self, q: Vec2, reach: f64) {
+        if self.push(q, reach, A_OTHERS, B_OTHERS) < self.watch {
+            self.close.others.keep((q, reach));
+        }
+    }
+
+    /// The repulsion from a solid's circle.
+    #[inline]
+    fn solid(&mut self, q: Vec2, reach: f64) {
+        if self.push(q, reach, A_SOLIDS, B_SOLIDS) < self.watch {
+            self.close.solids.keep((q, reach));
+        }
+    }
+
+    /// The repulsion from a solid's edge, whose surface is `grow` apart from the body's centre at contact.
+    #[inline]
+    fn edge(&mut self, e: &'w Edge, grow: f64) {
+        let gap = self.push(e.nearest(self.p), e.half + grow, A_SOLIDS, B_SOLIDS);
+        if gap < self.watch {
+            self.close.edges.keep(e);
+        }
+    }
+
+    /// The push of a surface `reach` from the point `q` (added to the force), and its gap.
+    #[inline]
+    fn push(&mut self, q: Vec2, reach: f64, a: f64, b: f64) -> f64 {
         let d = self.p - q;
         let dist = d.norm();
         let gap = dist - reach;
         self.clearance = self.clearance.min(gap);
         if gap > CUTOFF * b || dist == 0.0 {
-            return;
+            return gap;
         }
         let n = d * (1.0 / dist);
         // an obstacle ahead (n against the heading) counts fully; one behind by LAMBDA
         let cos = -n.dot(self.heading);
         let w = LAMBDA + (1.0 - LAMBDA) * (1.0 + cos) / 2.0;
         self.force += n * (a * libm::exp(-gap / b) * w);
+        gap
     }
 }
 
@@ -120,7 +229,8 @@ impl Span {
     }
 }
 
-/// One sub-step `span` for disc `me` of `discs` (its body `m`), toward `goal` (none: stand).
+/// One sub-step `span` for disc `me` of `discs` (its body `m`), toward `goal` (none: stand): the pushes
+/// of its surroundings, then the move.
 pub fn substep(
     world: &World,
     robots: &[Vec2],
@@ -133,74 +243,112 @@ pub fn substep(
     let dt = span.dt;
     let desired = goal.map_or(Vec2::new(0.0, 0.0), |g| g.desired(m.pos));
     // the relaxation toward the desired velocity, integrated exactly over the sub-step (stable for any
-    // dt); the pushes below are added as forces
+    // dt); the pushes are added as forces
     let relaxed = desired + (m.vel - desired) * span.decay;
-    let p = m.pos;
-    // what pushes it, and how far it may move before it could touch anything: people, pets and clutter
-    // outside the box below are more than `near - radius - robot radius` away; solids outside the list
-    // for `reach` are more than `reach - radius` away; then the room's box
-    let near = CUTOFF * B_OTHERS + m.radius + 1.0;
-    let rr = world.robot_radius();
-    let reach = (m.radius + (CUTOFF * B_SOLIDS).max(m.max_speed * dt)).min(WIDE_REACH);
-    let (lo, hi) = (
-        m.radius,
-        Vec2::new(world.width(), world.height()) - Vec2::new(m.radius, m.radius),
-    );
-    let mut s = Surroundings {
-        p,
-        heading: if m.vel.norm2() > 1e-12 {
-            m.vel.unit()
-        } else {
-            desired.unit()
-        },
-        force: Vec2::ZERO,
-        clearance: (near - m.radius - rr)
-            .min(reach - m.radius)
-            .min(p.x - lo)
-            .min(p.y - lo)
-            .min(hi.x - p.x)
-            .min(hi.y - p.y),
+    let heading = if m.vel.norm2() > 1e-12 {
+        m.vel.unit()
+    } else {
+        desired.unit()
     };
-    for &q in robots {
-        if (q.x - p.x).abs() < near && (q.y - p.y).abs() < near {
-            s.disc(q, rr + m.radius, A_OTHERS, B_OTHERS);
-        }
-    }
-    for (k, d) in discs.iter().enumerate() {
-        if k != me && (d.c.x - p.x).abs() < near + d.r && (d.c.y - p.y).abs() < near + d.r {
-            s.disc(d.c, d.r + m.radius, A_OTHERS, B_OTHERS);
-        }
-    }
-    // the solids within the force's reach and the sub-step's (the wide short lists answer it)
-    for o in world.near(p, reach) {
-        s.disc(o.centre(), o.r + m.radius, A_SOLIDS, B_SOLIDS);
-    }
-    if !world.edges().is_empty() {
-        for e in world.near_edges(p, reach) {
-            s.disc(e.nearest(p), e.half + m.radius, A_SOLIDS, B_SOLIDS);
-        }
-    }
+    let s = Surroundings::of(world, robots, discs, me, m, heading, dt);
     let v = (relaxed + s.force * dt).clip(m.max_speed);
     if v.norm2() < 1e-18 {
         m.vel = v;
         return;
     }
-    let step = v * dt;
-    // clear of everything by more than the step: the move is free (what the contact move would give)
-    if step.norm() < s.clearance - 1e-9 {
-        m.pos = p + step;
-        m.vel = (m.pos - p) * (1.0 / dt);
-        return;
+    let p = m.pos;
+    m.pos = s.moved(world, robots, discs, me, m.radius, v * dt);
+    // what it really did: moved freely, stopped short, or slid along a surface
+    m.vel = (m.pos - p) * (1.0 / dt);
+}
+
+impl<'w> Surroundings<'w> {
+    /// What pushes a body `m` (disc `me` of `discs`) heading along `heading`, and how far it may move
+    /// before it could touch anything: people, pets and clutter outside the box `near` are more than
+    /// `near - radius - robot radius` away; solids outside the list for `reach` are more than `reach -
+    /// radius` away; then the room's box. The surfaces within the sub-step's longest move are kept.
+    #[inline(always)]
+    fn of(
+        world: &'w World,
+        robots: &[Vec2],
+        discs: &[Disc],
+        me: usize,
+        m: &Mover,
+        heading: Vec2,
+        dt: f64,
+    ) -> Surroundings<'w> {
+        let p = m.pos;
+        let near = CUTOFF * B_OTHERS + m.radius + 1.0;
+        let rr = world.robot_radius();
+        // the wide lists' whole reach: the solids beyond the force's cutoff push nothing (and are summed
+        // in the same order), but their gaps make the clearance as long as the lists can vouch for, so
+        // that a sub-step at full speed is usually free
+        let reach = WIDE_REACH;
+        let vouched = (near - m.radius - rr).min(reach - m.radius);
+        let (lo, hi) = centre_box(world, m.radius);
+        let mut s = Surroundings {
+            p,
+            heading,
+            force: Vec2::ZERO,
+            clearance: vouched
+                .min(p.x - lo.x)
+                .min(p.y - lo.y)
+                .min(hi.x - p.x)
+                .min(hi.y - p.y),
+            // the longest move of the sub-step (its speed is clipped to the body's), within what the lists
+            // and boxes vouch for
+            watch: (m.max_speed * dt + 1e-6).min(vouched),
+            close: Close::new(),
+        };
+        for &q in robots {
+            if (q.x - p.x).abs() < near && (q.y - p.y).abs() < near {
+                s.other(q, rr + m.radius);
+            }
+        }
+        for (k, d) in discs.iter().enumerate() {
+            if k != me && (d.c.x - p.x).abs() < near + d.r && (d.c.y - p.y).abs() < near + d.r {
+                s.other(d.c, d.r + m.radius);
+            }
+        }
+        for o in world.near(p, reach) {
+            s.solid(o.centre(), o.r + m.radius);
+        }
+        if !world.edges().is_empty() {
+            for e in world.near_edges(p, reach) {
+                s.edge(e, m.radius);
+            }
+        }
+        s
     }
-    let body = Body {
-        radius: m.radius,
-        robot: usize::MAX,
-        disc: me,
-    };
-    let moved = advance_body(world, Teammates::all(robots), discs, body, m.pos, v * dt);
-    // what it really did: stopped short, or slid along a surface
-    m.vel = (moved.end - m.pos) * (1.0 / dt);
-    m.pos = moved.end;
+
+    /// Where the body (radius `rb`, disc `me`) ends, moved by `step` from where the surroundings were
+    /// taken, with contact: free when it is clear of everything by more than the step; the contact move
+    /// among the kept surfaces when every surface it can reach is kept; otherwise the contact move
+    /// against the world's lists. All three give what [`advance_body`] gives.
+    fn moved(
+        &self,
+        world: &World,
+        robots: &[Vec2],
+        discs: &[Disc],
+        me: usize,
+        rb: f64,
+        step: Vec2,
+    ) -> Vec2 {
+        let p = self.p;
+        let length = step.norm();
+        if length < self.clearance - FREE_MARGIN {
+            return p + step;
+        }
+        if length + 1e-6 <= self.watch && self.close.complete() {
+            return self.close.slide(world, rb, p, step);
+        }
+        let body = Body {
+            radius: rb,
+            robot: usize::MAX,
+            disc: me,
+        };
+        advance_body(world, Teammates::all(robots), discs, body, p, step).end
+    }
 }
 
 #[cfg(test)]
@@ -231,6 +379,31 @@ mod tests {
     }
 
     proptest! {
+        /// However a sub-step's move is resolved (free, among the kept surfaces, or against the world's
+        /// lists), it ends exactly where the contact move against the world's lists ends.
+        #[test]
+        fn every_way_of_moving_gives_the_contact_move(
+            x in 0.6f64..11.4, y in 0.6f64..9.4, dx in -1.0f64..1.0, dy in -1.0f64..1.0,
+            len in 0.0f64..2.5, dt in prop::sample::select(vec![1.0, 0.5, 1.0 / 3.0]),
+        ) {
+            let w = room();
+            let robots = [Vec2::new(6.0, 7.0)];
+            let pet = Disc { c: Vec2::new(9.5, 6.5), r: 0.4, kind: DiscKind::Pet };
+            let p = Vec2::new(x, y);
+            prop_assume!(w.fits(p, 0.6, 0.0)
+                && (p - robots[0]).norm() >= 0.6 + w.robot_radius()
+                && (p - pet.c).norm() >= 0.6 + pet.r);
+            let me = Disc { c: p, r: 0.6, kind: DiscKind::Person };
+            let discs = [me, pet];
+            let m = Mover { pos: p, vel: Vec2::ZERO, radius: 0.6, max_speed: 3.8 };
+            let step = Vec2::new(dx, dy).unit() * len;
+            let s = Surroundings::of(&w, &robots, &discs, 0, &m, Vec2::new(1.0, 0.0), dt);
+            let body = Body { radius: 0.6, robot: usize::MAX, disc: 0 };
+            let expected = advance_body(&w, Teammates::all(&robots), &discs, body, p, step).end;
+            let got = s.moved(&w, &robots, &discs, 0, 0.6, step);
+            prop_assert_eq!(got, expected);
+        }
+
         /// Whether a sub-step's move is free (clear of everything by more than the step) or resolved with
         /// contact, the person ends where it fits, apart from the robot and the pet.
         #[test]
