@@ -65,7 +65,7 @@ impl Goal {
 
 /// What the surroundings of a body at `p` (moving along `heading`) do to it: the sum of their pushes, and
 /// its clearance, the gap to the nearest surface looked at.
-struct Surroundings<'w> {
+struct Surroundings<'c, 'w> {
     p: Vec2,
     heading: Vec2,
     force: Vec2,
@@ -73,28 +73,29 @@ struct Surroundings<'w> {
     /// The sub-step's longest move: surfaces nearer than this are kept in `close`, for the test of the
     /// move actually made.
     watch: f64,
-    close: Close<'w>,
+    /// (The caller's: a few hundred bytes, set up once and never moved.)
+    close: &'c mut Close<'w>,
 }
 
 /// The surfaces within a sub-step's longest move of a body: what its move might touch, in the order the
 /// contact move looks at them (solids' circles, edges, then robots and other discs).
 struct Close<'w> {
     solids: Kept<(Vec2, f64)>,
-    edges: Kept<&'w Edge>,
+    edges: Kept<Option<&'w Edge>>,
     others: Kept<(Vec2, f64)>,
 }
 
 /// Up to [`CLOSE`] items; more overflow, and the move is resolved against the world's lists.
-struct Kept<T: Copy> {
-    items: [Option<T>; CLOSE],
+struct Kept<T: Copy + Default> {
+    items: [T; CLOSE],
     n: usize,
     overflow: bool,
 }
 
-impl<T: Copy> Kept<T> {
+impl<T: Copy + Default> Kept<T> {
     fn new() -> Self {
         Kept {
-            items: [None; CLOSE],
+            items: [T::default(); CLOSE],
             n: 0,
             overflow: false,
         }
@@ -105,18 +106,18 @@ impl<T: Copy> Kept<T> {
         if self.n == CLOSE {
             self.overflow = true;
         } else {
-            self.items[self.n] = Some(item);
+            self.items[self.n] = item;
             self.n += 1;
         }
     }
 
     fn iter(&self) -> impl Iterator<Item = &T> {
-        self.items[..self.n].iter().flatten()
+        self.items[..self.n].iter()
     }
 }
 
 /// How many close surfaces of each kind a sub-step keeps.
-const CLOSE: usize = 8;
+const CLOSE: usize = 6;
 
 /// A margin on the free-move test (units): the contact gap, far beyond rounding.
 const FREE_MARGIN: f64 = 1e-9;
@@ -142,7 +143,7 @@ impl Close<'_> {
             for &(c, big_r) in self.solids.iter() {
                 contacts.circle(p, rem, c, big_r, None);
             }
-            for &e in self.edges.iter() {
+            for &e in self.edges.iter().flatten() {
                 contacts.edge(p, rem, e, rb);
             }
             for &(c, big_r) in self.others.iter() {
@@ -153,7 +154,7 @@ impl Close<'_> {
     }
 }
 
-impl<'w> Surroundings<'w> {
+impl<'c, 'w> Surroundings<'c, 'w> {
     /// The repulsion from a robot or another actor or clutter at `q`, whose surface is `reach` apart from
     /// the body's centre at contact.
     #[inline]
@@ -176,7 +177,7 @@ impl<'w> Surroundings<'w> {
     fn edge(&mut self, e: &'w Edge, grow: f64) {
         let gap = self.push(e.nearest(self.p), e.half + grow, A_SOLIDS, B_SOLIDS);
         if gap < self.watch {
-            self.close.edges.keep(e);
+            self.close.edges.keep(Some(e));
         }
     }
 
@@ -229,6 +230,14 @@ impl Span {
     }
 }
 
+/// Who else is about: the robots, and the household's discs, of which the moving body is `me`.
+#[derive(Clone, Copy)]
+struct Around<'a> {
+    robots: &'a [Vec2],
+    discs: &'a [Disc],
+    me: usize,
+}
+
 /// One sub-step `span` for disc `me` of `discs` (its body `m`), toward `goal` (none: stand): the pushes
 /// of its surroundings, then the move.
 pub fn substep(
@@ -250,33 +259,35 @@ pub fn substep(
     } else {
         desired.unit()
     };
-    let s = Surroundings::of(world, robots, discs, me, m, heading, dt);
+    let mut close = Close::new();
+    let around = Around { robots, discs, me };
+    let s = Surroundings::of(world, around, m, heading, dt, &mut close);
     let v = (relaxed + s.force * dt).clip(m.max_speed);
     if v.norm2() < 1e-18 {
         m.vel = v;
         return;
     }
     let p = m.pos;
-    m.pos = s.moved(world, robots, discs, me, m.radius, v * dt);
+    m.pos = s.moved(world, around, m.radius, v * dt);
     // what it really did: moved freely, stopped short, or slid along a surface
     m.vel = (m.pos - p) * (1.0 / dt);
 }
 
-impl<'w> Surroundings<'w> {
-    /// What pushes a body `m` (disc `me` of `discs`) heading along `heading`, and how far it may move
+impl<'c, 'w> Surroundings<'c, 'w> {
+    /// What pushes a body `m` (disc `around.me`) heading along `heading`, and how far it may move
     /// before it could touch anything: people, pets and clutter outside the box `near` are more than
     /// `near - radius - robot radius` away; solids outside the list for `reach` are more than `reach -
     /// radius` away; then the room's box. The surfaces within the sub-step's longest move are kept.
     #[inline(always)]
     fn of(
         world: &'w World,
-        robots: &[Vec2],
-        discs: &[Disc],
-        me: usize,
+        around: Around<'_>,
         m: &Mover,
         heading: Vec2,
         dt: f64,
-    ) -> Surroundings<'w> {
+        close: &'c mut Close<'w>,
+    ) -> Surroundings<'c, 'w> {
+        let Around { robots, discs, me } = around;
         let p = m.pos;
         let near = CUTOFF * B_OTHERS + m.radius + 1.0;
         let rr = world.robot_radius();
@@ -298,7 +309,7 @@ impl<'w> Surroundings<'w> {
             // the longest move of the sub-step (its speed is clipped to the body's), within what the lists
             // and boxes vouch for
             watch: (m.max_speed * dt + 1e-6).min(vouched),
-            close: Close::new(),
+            close,
         };
         for &q in robots {
             if (q.x - p.x).abs() < near && (q.y - p.y).abs() < near {
@@ -321,19 +332,11 @@ impl<'w> Surroundings<'w> {
         s
     }
 
-    /// Where the body (radius `rb`, disc `me`) ends, moved by `step` from where the surroundings were
+    /// Where the body (radius `rb`, disc `around.me`) ends, moved by `step` from where the surroundings were
     /// taken, with contact: free when it is clear of everything by more than the step; the contact move
     /// among the kept surfaces when every surface it can reach is kept; otherwise the contact move
     /// against the world's lists. All three give what [`advance_body`] gives.
-    fn moved(
-        &self,
-        world: &World,
-        robots: &[Vec2],
-        discs: &[Disc],
-        me: usize,
-        rb: f64,
-        step: Vec2,
-    ) -> Vec2 {
+    fn moved(&self, world: &World, around: Around<'_>, rb: f64, step: Vec2) -> Vec2 {
         let p = self.p;
         let length = step.norm();
         if length < self.clearance - FREE_MARGIN {
@@ -345,9 +348,17 @@ impl<'w> Surroundings<'w> {
         let body = Body {
             radius: rb,
             robot: usize::MAX,
-            disc: me,
+            disc: around.me,
         };
-        advance_body(world, Teammates::all(robots), discs, body, p, step).end
+        advance_body(
+            world,
+            Teammates::all(around.robots),
+            around.discs,
+            body,
+            p,
+            step,
+        )
+        .end
     }
 }
 
@@ -397,10 +408,12 @@ mod tests {
             let discs = [me, pet];
             let m = Mover { pos: p, vel: Vec2::ZERO, radius: 0.6, max_speed: 3.8 };
             let step = Vec2::new(dx, dy).unit() * len;
-            let s = Surroundings::of(&w, &robots, &discs, 0, &m, Vec2::new(1.0, 0.0), dt);
+            let mut close = Close::new();
+            let around = Around { robots: &robots, discs: &discs, me: 0 };
+            let s = Surroundings::of(&w, around, &m, Vec2::new(1.0, 0.0), dt, &mut close);
             let body = Body { radius: 0.6, robot: usize::MAX, disc: 0 };
             let expected = advance_body(&w, Teammates::all(&robots), &discs, body, p, step).end;
-            let got = s.moved(&w, &robots, &discs, 0, 0.6, step);
+            let got = s.moved(&w, around, 0.6, step);
             prop_assert_eq!(got, expected);
         }
 
