@@ -107,12 +107,22 @@ pub fn advance_body(
                 contacts.edge(p, rem, e, rb);
             }
         }
-        robots.near(p, reach + rr, |k, q| {
+        // the first robot met (of those met at once, the lowest index: what a look in index order
+        // finds), looked for in any order
+        let mut first: Option<(f64, usize, Vec2)> = None;
+        robots.near_in_any_order(p, reach + rr, |k, q| {
             if k == me || (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
                 return;
             }
-            contacts.circle(p, rem, q, rb + rr, None);
+            if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
+                if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
+                    first = Some((s, k, q));
+                }
+            }
         });
+        if let Some((s, _, q)) = first {
+            contacts.consider(s, Hit::Circle(q, rb + rr, None));
+        }
         for (k, d) in discs.iter().enumerate() {
             let big_r = d.r + rb;
             if k == body.disc

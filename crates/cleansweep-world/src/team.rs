@@ -70,8 +70,8 @@ impl TeamIndex {
         self.keyed = keyed;
     }
 
-    /// The robots that may lie within `reach` of `p` (a box of that half-side, grown by the slack), in
-    /// index order, into `out`.
+    /// The robots that may lie within `reach` of `p` (a box of that half-side, grown by the slack), bucket
+    /// by bucket (not in index order), into `out`.
     fn candidates(&self, p: Vec2, reach: f64, out: &mut Vec<u32>) {
         out.clear();
         let r = reach + self.slack;
@@ -87,7 +87,6 @@ impl TeamIndex {
                     .map(|&(_, robot)| robot),
             );
         }
-        out.sort_unstable();
     }
 
     /// Robot `k`'s place in bucket order: sorting by it brings neighbours together.
@@ -143,7 +142,44 @@ impl<'a> Teammates<'a> {
     /// Call `f(k, centre)` for every robot `k` whose centre may lie in the box of half-side `reach`
     /// around `p` (and for others: `f` makes its own test), in index order.
     #[inline]
-    pub fn near(&self, p: Vec2, reach: f64, mut f: impl FnMut(usize, Vec2)) {
+    pub fn near(&self, p: Vec2, reach: f64, f: impl FnMut(usize, Vec2)) {
+        self.near_where(p, reach, |_, _| true, f)
+    }
+
+    /// [`Teammates::near`] for the robots that `keep` keeps, in index order: only those kept are
+    /// ordered, so a query whose box holds a crowd and keeps a few costs little more than the crowd.
+    #[inline]
+    pub fn near_where(
+        &self,
+        p: Vec2,
+        reach: f64,
+        mut keep: impl FnMut(usize, Vec2) -> bool,
+        mut f: impl FnMut(usize, Vec2),
+    ) {
+        match self.grid {
+            None => {
+                for (k, &q) in self.pos.iter().enumerate() {
+                    if keep(k, q) {
+                        f(k, q);
+                    }
+                }
+            }
+            Some(g) => CANDIDATES.with(|c| {
+                let mut c = c.borrow_mut();
+                g.candidates(p, reach, &mut c);
+                c.retain(|&k| keep(k as usize, self.pos[k as usize]));
+                c.sort_unstable();
+                for &k in c.iter() {
+                    f(k as usize, self.pos[k as usize]);
+                }
+            }),
+        }
+    }
+
+    /// Call `f(k, centre)` for every robot that may lie in the box, in no set order: for a caller whose
+    /// result does not depend on the order (it breaks ties by index itself).
+    #[inline]
+    pub fn near_in_any_order(&self, p: Vec2, reach: f64, mut f: impl FnMut(usize, Vec2)) {
         match self.grid {
             None => {
                 for (k, &q) in self.pos.iter().enumerate() {

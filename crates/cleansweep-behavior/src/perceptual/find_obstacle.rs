@@ -83,12 +83,19 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         }
     }
     let reach = range + 2.0 * rr;
-    s.others.near(p, reach, |k, q| {
-        // the team's list holds this robot too
-        if k as u32 != s.me && (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach {
-            push_circle(q, 2.0 * rr);
-        }
-    });
+    // the team's list holds this robot too; only teammates in range are kept (and put in index order)
+    let grown = 2.0 * rr;
+    s.others.near_where(
+        p,
+        reach,
+        |k, q| {
+            k as u32 != s.me
+                && (q.x - p.x).abs() <= reach
+                && (q.y - p.y).abs() <= reach
+                && (q - p).norm() - grown <= range
+        },
+        |_, q| push_circle(q, grown),
+    );
     // a household's people, pets and present clutter
     push_discs(p, rr, range, s.discs, &mut out.obstacles);
 }
