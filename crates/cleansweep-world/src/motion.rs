@@ -12,6 +12,7 @@ use crate::geometry::{ray_circle_entry, Vec2};
 use crate::shape::Edge;
 use crate::team::Teammates;
 use crate::world::World;
+use std::cell::RefCell;
 
 /// How far from a surface a robot comes to rest after a contact.
 pub const CONTACT_GAP: f64 = 1e-9;
@@ -94,53 +95,74 @@ pub fn advance_body(
     let me = body.robot;
     let rb = body.radius;
     let rr = world.robot_radius();
-    slide(world, rb, p, disp, |p, rem, contacts| {
-        let reach = rb + rem.norm();
-        for o in world.near(p, reach) {
-            if (o.y - p.y).abs() > o.r + reach {
-                continue;
-            }
-            contacts.circle(p, rem, o.centre(), o.r + rb, Some(world.is_fragile(o)));
-        }
-        if !world.edges().is_empty() {
-            for e in world.near_edges(p, reach) {
-                contacts.edge(p, rem, e, rb);
-            }
-        }
-        // the first robot met (of those met at once, the lowest index: what a look in index order
-        // finds), looked for in any order
-        let mut first: Option<(f64, usize, Vec2)> = None;
-        robots.near_in_any_order(p, reach + rr, |k, q| {
-            if k == me || (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
-                return;
-            }
-            if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
-                if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
-                    first = Some((s, k, q));
-                }
+    // the robots the whole move could meet, gathered once: each contact's look (from where the move has
+    // come, for what is left of it) lies inside this box
+    let reach0 = rb + disp.norm() + rr + GATHER_MARGIN;
+    MET.with(|met| {
+        let mut met = met.borrow_mut();
+        met.clear();
+        robots.near_in_any_order(p, reach0, |k, q| {
+            if k != me && (q.x - p.x).abs() <= reach0 && (q.y - p.y).abs() <= reach0 {
+                met.push((k, q));
             }
         });
-        if let Some((s, _, q)) = first {
-            contacts.consider(s, Hit::Circle(q, rb + rr, None));
-        }
-        for (k, d) in discs.iter().enumerate() {
-            let big_r = d.r + rb;
-            if k == body.disc
-                || (d.c.x - p.x).abs() > rem.norm() + big_r
-                || (d.c.y - p.y).abs() > rem.norm() + big_r
-            {
-                continue;
+        slide(world, rb, p, disp, |p, rem, contacts| {
+            let reach = rb + rem.norm();
+            for o in world.near(p, reach) {
+                if (o.y - p.y).abs() > o.r + reach {
+                    continue;
+                }
+                contacts.circle(p, rem, o.centre(), o.r + rb, Some(world.is_fragile(o)));
             }
-            // clutter is a solid (never fragile); people and pets are not
-            contacts.circle(
-                p,
-                rem,
-                d.c,
-                big_r,
-                (d.kind == DiscKind::Clutter).then_some(false),
-            );
-        }
+            if !world.edges().is_empty() {
+                for e in world.near_edges(p, reach) {
+                    contacts.edge(p, rem, e, rb);
+                }
+            }
+            // the first robot met (of those met at once, the lowest index: what a look in index order
+            // finds)
+            let mut first: Option<(f64, usize, Vec2)> = None;
+            for &(k, q) in met.iter() {
+                if (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
+                    continue;
+                }
+                if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
+                    if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
+                        first = Some((s, k, q));
+                    }
+                }
+            }
+            if let Some((s, _, q)) = first {
+                contacts.consider(s, Hit::Circle(q, rb + rr, None));
+            }
+            for (k, d) in discs.iter().enumerate() {
+                let big_r = d.r + rb;
+                if k == body.disc
+                    || (d.c.x - p.x).abs() > rem.norm() + big_r
+                    || (d.c.y - p.y).abs() > rem.norm() + big_r
+                {
+                    continue;
+                }
+                // clutter is a solid (never fragile); people and pets are not
+                contacts.circle(
+                    p,
+                    rem,
+                    d.c,
+                    big_r,
+                    (d.kind == DiscKind::Clutter).then_some(false),
+                );
+            }
+        })
     })
+}
+
+/// How much further than the move the robots gathered for it reach (units): the resting places after a
+/// contact keep a hair off the surface, so a move never strays further than its length by more than this.
+const GATHER_MARGIN: f64 = 0.01;
+
+thread_local! {
+    /// Each thread's robots gathered for a move.
+    static MET: RefCell<Vec<(usize, Vec2)>> = const { RefCell::new(Vec::new()) };
 }
 
 /// The first contact of a move among the surfaces a scene offers (see [`slide`]).
