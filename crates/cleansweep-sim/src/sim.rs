@@ -477,10 +477,18 @@ impl<'r> Sim<'r> {
         }
     }
 
+    /// The team as it stood when it was sorted into buckets (phase 0), before anyone has moved.
+    fn teammates_still<'a>(index: &'a Option<TeamIndex>, pos: &'a [Vec2]) -> Teammates<'a> {
+        match index {
+            Some(g) => Teammates::indexed_still(pos, g),
+            None => Teammates::all(pos),
+        }
+    }
+
     /// Phase 1: the medium delivers the messages due now, in the order they were sent.
     fn deliver_messages(&mut self) {
         if self.team.talking {
-            let team = Sim::teammates(&self.team_index, &self.agents.pos);
+            let team = Sim::teammates_still(&self.team_index, &self.agents.pos);
             self.medium.deliver(self.t, team);
         }
     }
@@ -498,7 +506,7 @@ impl<'r> Sim<'r> {
     fn sense_and_decide(&mut self) {
         let n = self.agents.pos.len();
         let team = if n > 1 {
-            Sim::teammates(&self.team_index, &self.agents.pos)
+            Sim::teammates_still(&self.team_index, &self.agents.pos)
         } else {
             Teammates::none()
         };

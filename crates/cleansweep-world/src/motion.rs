@@ -93,11 +93,20 @@ pub fn advance_body(
     disp: Vec2,
 ) -> Moved {
     let me = body.robot;
-    let rb = body.radius;
-    let rr = world.robot_radius();
-    // the robots the whole move could meet, gathered once: each contact's look (from where the move has
-    // come, for what is left of it) lies inside this box
-    let reach0 = rb + disp.norm() + rr + GATHER_MARGIN;
+    if !robots.is_indexed() {
+        // a small team: every robot, at every contact
+        return advance_meeting(world, discs, body, p, disp, || {
+            robots
+                .pos
+                .iter()
+                .copied()
+                .enumerate()
+                .filter(move |&(k, _)| k != me)
+        });
+    }
+    // a large team: the robots the whole move could meet, gathered once (each contact's look, from
+    // where the move has come, for what is left of it, lies inside this box)
+    let reach0 = body.radius + disp.norm() + world.robot_radius() + GATHER_MARGIN;
     MET.with(|met| {
         let mut met = met.borrow_mut();
         met.clear();
@@ -106,53 +115,67 @@ pub fn advance_body(
                 met.push((k, q));
             }
         });
-        slide(world, rb, p, disp, |p, rem, contacts| {
-            let reach = rb + rem.norm();
-            for o in world.near(p, reach) {
-                if (o.y - p.y).abs() > o.r + reach {
-                    continue;
-                }
-                contacts.circle(p, rem, o.centre(), o.r + rb, Some(world.is_fragile(o)));
+        advance_meeting(world, discs, body, p, disp, || met.iter().copied())
+    })
+}
+
+/// [`advance_body`], where `met()` lists the robots (index, centre) the move may meet.
+#[inline(always)]
+fn advance_meeting<I: Iterator<Item = (usize, Vec2)>>(
+    world: &World,
+    discs: &[Disc],
+    body: Body,
+    p: Vec2,
+    disp: Vec2,
+    met: impl Fn() -> I,
+) -> Moved {
+    let rb = body.radius;
+    let rr = world.robot_radius();
+    slide(world, rb, p, disp, |p, rem, contacts| {
+        let reach = rb + rem.norm();
+        for o in world.near(p, reach) {
+            if (o.y - p.y).abs() > o.r + reach {
+                continue;
             }
-            if !world.edges().is_empty() {
-                for e in world.near_edges(p, reach) {
-                    contacts.edge(p, rem, e, rb);
+            contacts.circle(p, rem, o.centre(), o.r + rb, Some(world.is_fragile(o)));
+        }
+        if !world.edges().is_empty() {
+            for e in world.near_edges(p, reach) {
+                contacts.edge(p, rem, e, rb);
+            }
+        }
+        // the first robot met (of those met at once, the lowest index: what a look in index order finds)
+        let mut first: Option<(f64, usize, Vec2)> = None;
+        for (k, q) in met() {
+            if (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
+                continue;
+            }
+            if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
+                if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
+                    first = Some((s, k, q));
                 }
             }
-            // the first robot met (of those met at once, the lowest index: what a look in index order
-            // finds)
-            let mut first: Option<(f64, usize, Vec2)> = None;
-            for &(k, q) in met.iter() {
-                if (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
-                    continue;
-                }
-                if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
-                    if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
-                        first = Some((s, k, q));
-                    }
-                }
+        }
+        if let Some((s, _, q)) = first {
+            contacts.consider(s, Hit::Circle(q, rb + rr, None));
+        }
+        for (k, d) in discs.iter().enumerate() {
+            let big_r = d.r + rb;
+            if k == body.disc
+                || (d.c.x - p.x).abs() > rem.norm() + big_r
+                || (d.c.y - p.y).abs() > rem.norm() + big_r
+            {
+                continue;
             }
-            if let Some((s, _, q)) = first {
-                contacts.consider(s, Hit::Circle(q, rb + rr, None));
-            }
-            for (k, d) in discs.iter().enumerate() {
-                let big_r = d.r + rb;
-                if k == body.disc
-                    || (d.c.x - p.x).abs() > rem.norm() + big_r
-                    || (d.c.y - p.y).abs() > rem.norm() + big_r
-                {
-                    continue;
-                }
-                // clutter is a solid (never fragile); people and pets are not
-                contacts.circle(
-                    p,
-                    rem,
-                    d.c,
-                    big_r,
-                    (d.kind == DiscKind::Clutter).then_some(false),
-                );
-            }
-        })
+            // clutter is a solid (never fragile); people and pets are not
+            contacts.circle(
+                p,
+                rem,
+                d.c,
+                big_r,
+                (d.kind == DiscKind::Clutter).then_some(false),
+            );
+        }
     })
 }
 

@@ -73,8 +73,12 @@ impl TeamIndex {
     /// The robots that may lie within `reach` of `p` (a box of that half-side, grown by the slack), bucket
     /// by bucket (not in index order), into `out`.
     fn candidates(&self, p: Vec2, reach: f64, out: &mut Vec<u32>) {
+        self.candidates_within(p, reach + self.slack, out)
+    }
+
+    /// The robots in the buckets that the box of half-side `r` around `p` touches.
+    fn candidates_within(&self, p: Vec2, r: f64, out: &mut Vec<u32>) {
         out.clear();
-        let r = reach + self.slack;
         let (i0, i1) = (self.column(p.x - r), self.column(p.x + r));
         let (j0, j1) = (self.row(p.y - r), self.row(p.y + r));
         for j in j0..=j1 {
@@ -107,12 +111,19 @@ pub struct Teammates<'a> {
     /// Every robot's centre, in index order.
     pub pos: &'a [Vec2],
     grid: Option<&'a TeamIndex>,
+    /// Whether `pos` are the very centres the grid was built from (no robot has moved since: a query
+    /// needs no slack).
+    still: bool,
 }
 
 impl<'a> Teammates<'a> {
     /// The team `pos`, looked through whole.
     pub fn all(pos: &'a [Vec2]) -> Teammates<'a> {
-        Teammates { pos, grid: None }
+        Teammates {
+            pos,
+            grid: None,
+            still: false,
+        }
     }
 
     /// The team `pos`, looked up through `grid` (built from these centres or their places a slack ago).
@@ -120,6 +131,17 @@ impl<'a> Teammates<'a> {
         Teammates {
             pos,
             grid: Some(grid),
+            still: false,
+        }
+    }
+
+    /// The team `pos` through `grid`, built from exactly these centres: lookups look no further than
+    /// asked (between the grid's build and the first move of a tick: the senses, the medium).
+    pub fn indexed_still(pos: &'a [Vec2], grid: &'a TeamIndex) -> Teammates<'a> {
+        Teammates {
+            pos,
+            grid: Some(grid),
+            still: true,
         }
     }
 
@@ -128,6 +150,7 @@ impl<'a> Teammates<'a> {
         Teammates {
             pos: &[],
             grid: None,
+            still: false,
         }
     }
 
@@ -135,8 +158,24 @@ impl<'a> Teammates<'a> {
         self.pos.len()
     }
 
+    /// Whether lookups go through the bucket grid (a large team).
+    pub fn is_indexed(&self) -> bool {
+        self.grid.is_some()
+    }
+
     pub fn is_empty(&self) -> bool {
         self.pos.is_empty()
+    }
+
+    /// The grid's candidates for the box of half-side `reach` around `p`, with the slack if robots may
+    /// have moved since the build.
+    #[inline]
+    fn candidates(&self, g: &TeamIndex, p: Vec2, reach: f64, out: &mut Vec<u32>) {
+        if self.still {
+            g.candidates_within(p, reach, out)
+        } else {
+            g.candidates(p, reach, out)
+        }
     }
 
     /// Call `f(k, centre)` for every robot `k` whose centre may lie in the box of half-side `reach`
@@ -166,7 +205,7 @@ impl<'a> Teammates<'a> {
             }
             Some(g) => CANDIDATES.with(|c| {
                 let mut c = c.borrow_mut();
-                g.candidates(p, reach, &mut c);
+                self.candidates(g, p, reach, &mut c);
                 c.retain(|&k| keep(k as usize, self.pos[k as usize]));
                 c.sort_unstable();
                 for &k in c.iter() {
@@ -188,7 +227,7 @@ impl<'a> Teammates<'a> {
             }
             Some(g) => CANDIDATES.with(|c| {
                 let mut c = c.borrow_mut();
-                g.candidates(p, reach, &mut c);
+                self.candidates(g, p, reach, &mut c);
                 for &k in c.iter() {
                     f(k as usize, self.pos[k as usize]);
                 }
