@@ -277,5 +277,30 @@ mod tests {
             Teammates::indexed(&after, &g).near(p, 2.0, |k, q| if inside(q) { got.push(k) });
             prop_assert_eq!(want, got);
         }
+
+        /// Looked up as sorted (no slack), filtered before ordering, or in any order, the grid finds the
+        /// robots the scan finds: in index order for `near_where`, the same set for `near_in_any_order`.
+        #[test]
+        fn every_lookup_finds_what_the_scan_finds(
+            pts in proptest::collection::vec((0.0f64..100.0, 0.0f64..60.0), 1..300),
+            qx in -5.0f64..105.0, qy in -5.0f64..65.0, reach in 0.0f64..9.0, slack in 0.0f64..2.0,
+        ) {
+            let pos: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let mut g = TeamIndex::new(100.0, 60.0);
+            g.rebuild(&pos, slack);
+            let p = Vec2::new(qx, qy);
+            let inside = |q: Vec2| (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach;
+            let keep = |k: usize, q: Vec2| inside(q) && k % 3 != 0;
+            let want: Vec<usize> = (0..pos.len()).filter(|&k| keep(k, pos[k])).collect();
+            for team in [Teammates::indexed(&pos, &g), Teammates::indexed_still(&pos, &g)] {
+                let mut kept = Vec::new();
+                team.near_where(p, reach, keep, |k, _| kept.push(k));
+                prop_assert_eq!(&want, &kept);
+                let mut any = Vec::new();
+                team.near_in_any_order(p, reach, |k, q| if keep(k, q) { any.push(k) });
+                any.sort_unstable();
+                prop_assert_eq!(&want, &any);
+            }
+        }
     }
 }
