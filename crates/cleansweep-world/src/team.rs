@@ -290,7 +290,7 @@ mod tests {
             g.rebuild(&pos, slack);
             let p = Vec2::new(qx, qy);
             let inside = |q: Vec2| (q.x - p.x).abs() <= reach && (q.y - p.y).abs() <= reach;
-            let keep = |k: usize, q: Vec2| inside(q) && k % 3 != 0;
+            let keep = |k: usize, q: Vec2| inside(q) && !k.is_multiple_of(3);
             let want: Vec<usize> = (0..pos.len()).filter(|&k| keep(k, pos[k])).collect();
             for team in [Teammates::indexed(&pos, &g), Teammates::indexed_still(&pos, &g)] {
                 let mut kept = Vec::new();
