@@ -469,18 +469,12 @@ impl<'r> Sim<'r> {
         }
     }
 
-    /// The team as the lookups see it: every centre, through the buckets when the team is large.
-    fn teammates<'a>(index: &'a Option<TeamIndex>, pos: &'a [Vec2]) -> Teammates<'a> {
+    /// The team as the lookups see it: every centre, through the buckets when the team is large; `still`:
+    /// as it stood when it was sorted into buckets (phase 0), before anyone has moved.
+    fn teammates<'a>(index: &'a Option<TeamIndex>, pos: &'a [Vec2], still: bool) -> Teammates<'a> {
         match index {
+            Some(g) if still => Teammates::indexed_still(pos, g),
             Some(g) => Teammates::indexed(pos, g),
-            None => Teammates::all(pos),
-        }
-    }
-
-    /// The team as it stood when it was sorted into buckets (phase 0), before anyone has moved.
-    fn teammates_still<'a>(index: &'a Option<TeamIndex>, pos: &'a [Vec2]) -> Teammates<'a> {
-        match index {
-            Some(g) => Teammates::indexed_still(pos, g),
             None => Teammates::all(pos),
         }
     }
@@ -488,7 +482,7 @@ impl<'r> Sim<'r> {
     /// Phase 1: the medium delivers the messages due now, in the order they were sent.
     fn deliver_messages(&mut self) {
         if self.team.talking {
-            let team = Sim::teammates_still(&self.team_index, &self.agents.pos);
+            let team = Sim::teammates(&self.team_index, &self.agents.pos, true);
             self.medium.deliver(self.t, team);
         }
     }
@@ -506,7 +500,7 @@ impl<'r> Sim<'r> {
     fn sense_and_decide(&mut self) {
         let n = self.agents.pos.len();
         let team = if n > 1 {
-            Sim::teammates_still(&self.team_index, &self.agents.pos)
+            Sim::teammates(&self.team_index, &self.agents.pos, true)
         } else {
             Teammates::none()
         };
@@ -613,7 +607,7 @@ impl<'r> Sim<'r> {
             }
             let act = &ag.actions[a];
             let v = act.v.clip(self.world.max_speed());
-            let team = Sim::teammates(&self.team_index, &ag.pos);
+            let team = Sim::teammates(&self.team_index, &ag.pos, false);
             let moved = motion::advance_among(&self.world, team, a, discs, ag.pos[a], v);
             let delta = moved.end - ag.pos[a];
             if delta.norm2() > 1e-18 {
