@@ -264,6 +264,51 @@ impl DirtGrid {
         false
     }
 
+    /// How far along the look from `p` in the unit direction `u` (at most `len`) some dirty cell's centre
+    /// comes within `half` of the look: `Some(0.0)` for one within `half` of `p`; `None` exactly when no
+    /// dirty cell lies within `half` of the whole look. The rows and the cells of a row are taken in the
+    /// look's direction and the first cell that comes near answers, so the answer is the first dirt along
+    /// the look or not far beyond it.
+    pub fn first_dirty_along(&self, p: Vec2, u: Vec2, len: f64, half: f64) -> Option<f64> {
+        let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, p, p + u * len, half);
+        if i0 >= i1 {
+            return None;
+        }
+        let h2 = half * half;
+        let (w0, w1) = (i0 / 64, i1.div_ceil(64));
+        for row in 0..j1 - j0 {
+            let j = if u.y >= 0.0 { j0 + row } else { j1 - 1 - row };
+            for step in 0..w1 - w0 {
+                let w = if u.x >= 0.0 { w0 + step } else { w1 - 1 - step };
+                let mut bits = self.row_word(j, w, i0, i1);
+                while bits != 0 {
+                    let b = if u.x >= 0.0 {
+                        bits.trailing_zeros()
+                    } else {
+                        63 - bits.leading_zeros()
+                    };
+                    bits &= !(1u64 << b);
+                    let off = self.centre(j * self.nx + w * 64 + b as usize) - p;
+                    let d2 = off.norm2();
+                    if d2 <= h2 {
+                        return Some(0.0);
+                    }
+                    // how far along the look comes within `half` of the centre (never, if it passes
+                    // wider or the centre is behind)
+                    let along = off.dot(u);
+                    let perp2 = d2 - along * along;
+                    if along > 0.0 && perp2 <= h2 {
+                        let t = along - (h2 - perp2).sqrt();
+                        if t <= len {
+                            return Some(t);
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+
     /// Mop every clean, cleanable, not yet mopped cell whose centre lies within `half` of `a`-`b`.
     pub fn mop_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
         let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
@@ -547,5 +592,30 @@ mod tests {
             }
         }
         agree(&g);
+    }
+
+    proptest::proptest! {
+        /// The first dirt along a look is found exactly when some dirty cell lies within half a swath
+        /// of the look, and a cell is within half a swath of the look cut just beyond it.
+        #[test]
+        fn the_first_dirt_along_a_look_is_on_the_look(
+            cleaned in proptest::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0.0f64..6.3, 0.0f64..6.0), 0..12),
+            x in 0.0f64..10.0, y in 0.0f64..10.0, angle in 0.0f64..6.3, len in 0.0f64..8.0,
+            half in proptest::sample::select(vec![0.5, 0.75, 1.0]),
+        ) {
+            use proptest::prelude::*;
+            let mut g = grid();
+            for (cx, cy, ca, cl) in cleaned {
+                let a = Vec2::new(cx, cy);
+                g.clean_segment(a, a + Vec2::from_angle(ca) * cl, 1.0);
+            }
+            let (p, u) = (Vec2::new(x, y), Vec2::from_angle(angle));
+            let first = g.first_dirty_along(p, u, len, half);
+            prop_assert_eq!(first.is_some(), g.any_dirty_near_segment(p, p + u * len, half));
+            if let Some(t) = first {
+                prop_assert!((0.0..=len).contains(&t));
+                prop_assert!(g.any_dirty_near_segment(p, p + u * (t + 1e-9), half));
+            }
+        }
     }
 }

@@ -34,10 +34,17 @@ const STRIP_WORLD_MOST: usize = 512;
 
 /// How far the robot can go from `p` along the unit vector `u` before touching a surface (at most `len`).
 pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
+    clear_distance_within(s, p, u, len, len)
+}
+
+/// [`clear_distance`], exact when it is less than `within` (at most `len`): only the surfaces that the
+/// first `within` of the way can meet are looked at; beyond, the answer is `within` or more.
+fn clear_distance_within(s: &Sensors, p: Vec2, u: Vec2, len: f64, within: f64) -> f64 {
     let w = s.world;
     let d = u * len;
     let mut frac: f64 = 1.0;
-    let end = p + d;
+    // the stretch whose surfaces are looked at (the fractions are of the whole way, `d`)
+    let end = p + u * within;
     let rr = w.robot_radius();
     // circles: the x-strip of the ray when it holds few (a room of the paper's size), else the short lists
     // of the squares along the ray (a big room, where a strip crosses thousands); both see every circle
@@ -90,17 +97,37 @@ pub fn clear_distance(s: &Sensors, p: Vec2, u: Vec2, len: f64) -> f64 {
     frac * len
 }
 
+/// How far beyond the first dirt along the look a surface must lie for that dirt to count as in view
+/// without looking again (units): far above rounding.
+const DIRT_MARGIN: f64 = 1e-6;
+
+/// The look runs from the robot's centre to the first surface along its heading, at most `ahead` away,
+/// and finds dirt within half a swath of it. In a big world finding that surface is the costly part, so
+/// the first dirt along the whole look is found first: with none there is none on a look cut short, and
+/// only the surfaces before that dirt are looked for; when one is there, the look is cut at it as
+/// always.
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let ahead = params[0];
     let p = s.position;
     let half = s.world.swath_width() / 2.0;
-    let end = if ahead > 0.0 {
-        let u = s.heading_dir;
-        p + u * clear_distance(s, p, u, ahead)
-    } else {
-        p
+    if ahead <= 0.0 {
+        out.flag = s.dirt.any_dirty_near_segment(p, p, half);
+        return;
+    }
+    let u = s.heading_dir;
+    if s.world.obstacles().len() <= STRIP_WORLD_MOST {
+        // a room of the paper's size: its surfaces are few and quickly looked at
+        let clear = clear_distance(s, p, u, ahead);
+        out.flag = s.dirt.any_dirty_near_segment(p, p + u * clear, half);
+        return;
+    }
+    let Some(first) = s.dirt.first_dirty_along(p, u, ahead, half) else {
+        out.flag = false;
+        return;
     };
-    out.flag = s.dirt.any_dirty_near_segment(p, end, half);
+    let within = (first + DIRT_MARGIN).min(ahead);
+    let clear = clear_distance_within(s, p, u, ahead, within);
+    out.flag = clear >= within || s.dirt.any_dirty_near_segment(p, p + u * clear, half);
 }
 
 #[cfg(test)]
@@ -157,6 +184,69 @@ mod tests {
         // ahead of the obstacle: the clear stretch ends at x = 8.5
         assert!(
             (clear_distance(&s, Vec2::new(4.5, 5.5), Vec2::new(1.0, 0.0), 10.0) - 4.0).abs() < 1e-9
+        );
+    }
+
+    /// In a world of more than [`STRIP_WORLD_MOST`] circles the look finds the first dirt before it
+    /// looks for surfaces; its answer is the plain look's (cut at the first surface, then searched for
+    /// dirt) at every place and heading tried, on a floor of patches of dirt.
+    #[test]
+    fn the_look_that_finds_dirt_first_answers_as_the_plain_look() {
+        use rand::{Rng, SeedableRng};
+        let mut circles = Vec::new();
+        for i in 0..26 {
+            for j in 0..26 {
+                circles.push(Circle {
+                    x: 1.6 + i as f64 * 2.4,
+                    y: 1.6 + j as f64 * 2.4,
+                    r: 0.3 + 0.02 * ((i * 7 + j * 3) % 10) as f64,
+                });
+            }
+        }
+        assert!(circles.len() > STRIP_WORLD_MOST);
+        let w = World::new(64.0, 64.0, circles).unwrap();
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.8, 2.8)]));
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..300 {
+            let a = Vec2::new(rng.random_range(0.0..64.0), rng.random_range(0.0..64.0));
+            let b = a + Vec2::from_angle(rng.random_range(0.0..6.3)) * rng.random_range(0.0..12.0);
+            dirt.clean_segment(a, b, 1.5);
+        }
+        let (mut seen, mut dirty) = (0, 0);
+        for _ in 0..20_000 {
+            let p = Vec2::new(rng.random_range(0.5..63.5), rng.random_range(0.5..63.5));
+            if !w.fits(p, w.robot_radius(), 0.0) {
+                continue;
+            }
+            let s = Sensors {
+                world: &w,
+                dirt: &dirt,
+                position: p,
+                heading_dir: Vec2::from_angle(rng.random_range(0.0..6.3)),
+                others: cleansweep_world::team::Teammates::none(),
+                me: 0,
+                inbox: &[],
+                t: 0,
+                map: &Default::default(),
+                battery: None,
+                discs: &[],
+            };
+            let ahead = [1.0, 3.0, 6.0, 20.0][seen % 4];
+            let u = s.heading_dir;
+            let plain = dirt.any_dirty_near_segment(
+                p,
+                p + u * clear_distance(&s, p, u, ahead),
+                w.swath_width() / 2.0,
+            );
+            let mut out = PerceptValue::default();
+            sense(&[ahead], &s, &mut out);
+            assert_eq!(out.flag, plain, "at {p:?} heading {u:?}, ahead {ahead}");
+            seen += 1;
+            dirty += plain as usize;
+        }
+        assert!(
+            seen > 10_000 && dirty > seen / 10 && dirty < seen * 9 / 10,
+            "{seen} {dirty}"
         );
     }
 }
