@@ -7,6 +7,8 @@
 //!   list of its phases: deliver messages, sense and decide (each agent's [`cleansweep_behavior::Controller`]),
 //!   actuate and move with contact, clean, send, record.
 //! - [`engine`]: a whole run ([`run()`]) as a loop over a [`Sim`]; [`run`](mod@run): the finished [`Run`].
+//! - [`waves`]: a large team's moves on the run's threads, in waves of robots that cannot meet, with the
+//!   bytes of moving one after another.
 //! - [`actors`]: the household's people and pets (the social force) and clutter, during a run.
 //! - [`medium`]: the message medium (in-flight queue, delivery with range, delay and loss, counts).
 //! - [`placement`]: start positions and headings; [`progress`]: clean counts, milestones, time to clean.
@@ -33,6 +35,7 @@ pub mod record;
 pub mod recorder;
 pub mod run;
 pub mod sim;
+pub mod waves;
 
 pub use config::{BehaviorSpec, CommSpec, ConfigError, RunConfig, WorldSpec};
 pub use engine::run;

@@ -23,6 +23,7 @@ use crate::placement::place_agents;
 use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
 use crate::run::{HouseholdRecord, Run};
+use crate::waves::{Scene, Waves};
 use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::perceptual::known_map::KnownMap;
 use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
@@ -175,8 +176,12 @@ pub struct Sim<'r> {
     started: bool,
     /// A large team's buckets (see [`cleansweep_world::team`]).
     team_index: Option<TeamIndex>,
-    /// The threads that sense and decide, for a large team and `threads` other than 1.
+    /// The threads that sense and decide, and move in waves, for a large team and `threads` other than 1.
     pool: Option<rayon::ThreadPool>,
+    /// Phase 4's working lists: each robot's clipped command and its move, and the waves.
+    disp: Vec<Vec2>,
+    moved: Vec<motion::Moved>,
+    waves: Waves,
 }
 
 /// From this many agents, sensing and deciding are spread over the run's threads.
@@ -304,6 +309,9 @@ impl<'r> Sim<'r> {
             known_map: KnownMap::anchored(starts[0]),
             team_index: (n >= GRID_FROM).then(|| TeamIndex::new(world.width(), world.height())),
             pool: thread_pool(cfg.threads, n)?,
+            disp: Vec::with_capacity(n),
+            moved: Vec::with_capacity(n),
+            waves: Waves::default(),
             power: cfg.battery.map(|full| Power::new(full, n)),
             household,
             turn_cos: libm::cos(crate::metrics::TURN_DEGREES.to_radians()),
@@ -596,42 +604,75 @@ impl<'r> Sim<'r> {
 
     /// Phase 4: agent by agent, clip the command and move with contact against the others' current
     /// positions (and the household's people, pets and clutter); a cut move is a collision, the heading
-    /// follows any non-zero motion.
+    /// follows any non-zero motion. A large team on several threads moves in waves, to the same bytes
+    /// (see [`crate::waves`]).
     fn actuate_and_move(&mut self) {
         let ag = &mut self.agents;
-        let discs = self.household.as_ref().map_or(&[][..], |h| h.discs());
-        for a in 0..ag.pos.len() {
-            // a robot whose battery ran out stays where it is, vacuum off
-            if self.power.as_ref().is_some_and(|p| p.ran_out[a]) {
+        let n = ag.pos.len();
+        // a robot whose battery ran out stays where it is, vacuum off
+        if let Some(p) = &self.power {
+            for a in (0..n).filter(|&a| p.ran_out[a]) {
                 ag.actions[a] = Action::NONE;
             }
-            let act = &ag.actions[a];
-            let v = act.v.clip(self.world.max_speed());
-            let team = Sim::teammates(&self.team_index, &ag.pos, false);
-            let moved = motion::advance_among(&self.world, team, a, discs, ag.pos[a], v);
-            let delta = moved.end - ag.pos[a];
-            if delta.norm2() > 1e-18 {
-                let was = ag.heading[a];
-                ag.heading[a] = delta.unit();
-                self.tallies[a].turns += u64::from(was.dot(ag.heading[a]) < self.turn_cos);
+        }
+        let top = self.world.max_speed();
+        self.disp.clear();
+        self.disp
+            .extend(ag.actions.iter().map(|act| act.v.clip(top)));
+        self.moved.resize(n, motion::Moved::default());
+        let discs = self.household.as_ref().map_or(&[][..], |h| h.discs());
+        match (&self.team_index, &self.pool) {
+            (Some(index), Some(pool)) => {
+                let scene = Scene {
+                    world: &self.world,
+                    index,
+                    discs,
+                    disp: &self.disp,
+                };
+                self.waves
+                    .move_all(&scene, pool, &mut ag.pos, &mut ag.prev, &mut self.moved)
             }
-            ag.prev[a] = ag.pos[a];
-            ag.pos[a] = moved.end;
-            ag.vacuum[a] = act.vacuum;
-            self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
-            if let Some(p) = &mut self.power {
-                p.spend(a, act, ag.pos[a], self.world.dock());
-            }
-            if let Some(i) = &moved.impact {
-                self.impacts.add(i);
-            }
-            if !self.region_tally.is_empty() {
-                if let Some(r) = self.world.region_at(ag.pos[a]) {
-                    let t = &mut self.region_tally[r];
-                    t.agent_time += 1;
-                    t.collisions += u64::from(moved.cut);
-                    t.impact_energy += moved.impact.map_or(0.0, |i| i.speed * i.speed);
+            _ => {
+                for a in 0..n {
+                    let team = Sim::teammates(&self.team_index, &ag.pos, false);
+                    let m =
+                        motion::advance_among(&self.world, team, a, discs, ag.pos[a], self.disp[a]);
+                    ag.prev[a] = ag.pos[a];
+                    ag.pos[a] = m.end;
+                    self.moved[a] = m;
                 }
+            }
+        }
+        for a in 0..n {
+            self.settle(a);
+        }
+    }
+
+    /// What robot `a`'s move did: its heading, its tallies, its battery, the impacts and the regions'.
+    fn settle(&mut self, a: usize) {
+        let ag = &mut self.agents;
+        let moved = self.moved[a];
+        let act = &ag.actions[a];
+        let delta = ag.pos[a] - ag.prev[a];
+        if delta.norm2() > 1e-18 {
+            let was = ag.heading[a];
+            ag.heading[a] = delta.unit();
+            self.tallies[a].turns += u64::from(was.dot(ag.heading[a]) < self.turn_cos);
+        }
+        ag.vacuum[a] = act.vacuum;
+        self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
+        if let Some(p) = &mut self.power {
+            p.spend(a, act, ag.pos[a], self.world.dock());
+        }
+        if let Some(i) = &moved.impact {
+            self.impacts.add(i);
+        }
+        if !self.region_tally.is_empty() {
+            if let Some(r) = self.world.region_at(ag.pos[a]) {
+                let t = &mut self.region_tally[r];
+                t.agent_time += 1;
+                t.collisions += u64::from(moved.cut);
+                t.impact_energy += moved.impact.map_or(0.0, |i| i.speed * i.speed);
             }
         }
     }

@@ -20,7 +20,7 @@ pub const CONTACT_GAP: f64 = 1e-9;
 pub const MAX_CONTACTS: usize = 4;
 
 /// Where a move ended, whether it was cut short at a contact (one collision), and its impact.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Moved {
     pub end: Vec2,
     pub cut: bool,
@@ -181,7 +181,7 @@ fn advance_meeting<I: Iterator<Item = (usize, Vec2)>>(
 
 /// How much further than the move the robots gathered for it reach (units): the resting places after a
 /// contact keep a hair off the surface, so a move never strays further than its length by more than this.
-const GATHER_MARGIN: f64 = 0.01;
+pub const GATHER_MARGIN: f64 = 0.01;
 
 thread_local! {
     /// Each thread's robots gathered for a move.
