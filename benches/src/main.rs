@@ -30,39 +30,46 @@ fn median(v: &mut [f64]) -> f64 {
     }
 }
 
+/// The engine's throughput on the paper's task: agent-steps per second, the median wall time of one whole
+/// run (world generation included), the peak memory, and the medians of the run figures.
+#[derive(clap::Parser)]
+#[command(name = "throughput")]
+struct Args {
+    /// Run seeds 0..N (one thread).
+    #[arg(long, default_value_t = 30)]
+    seeds: u64,
+    /// Agents per run.
+    #[arg(long, default_value_t = 1)]
+    agents: usize,
+    /// Record the per-tick trace as `cleansweep run` does.
+    #[arg(long)]
+    trace: bool,
+    /// Run the seeds R times and report the best pass (other load only ever slows a pass down).
+    #[arg(long, default_value_t = 1)]
+    repeat: usize,
+    /// Set a task parameter, `name=value` (repeatable).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    set: Vec<String>,
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut seeds = 30u64;
-    let mut agents = 1usize;
-    let mut trace = false;
-    let mut repeat = 1usize;
+    let args = <Args as clap::Parser>::parse();
+    let (seeds, agents, trace, repeat) = (args.seeds, args.agents, args.trace, args.repeat);
     let mut params = TaskParams::paper();
-    let mut i = 0;
-    while i < args.len() {
-        match args[i].as_str() {
-            "--seeds" => {
-                seeds = args[i + 1].parse().expect("--seeds N");
-                i += 1;
-            }
-            "--agents" => {
-                agents = args[i + 1].parse().expect("--agents A");
-                i += 1;
-            }
-            "--trace" => trace = true,
-            "--repeat" => {
-                repeat = args[i + 1].parse().expect("--repeat R");
-                i += 1;
-            }
-            "--set" => {
-                let (k, v) = args[i + 1].split_once('=').expect("--set name=value");
-                params
-                    .set(k, v.parse().expect("a number"))
-                    .unwrap_or_else(|e| panic!("{e}"));
-                i += 1;
-            }
-            other => panic!("unknown argument {other}"),
+    for kv in &args.set {
+        let set = kv
+            .split_once('=')
+            .ok_or_else(|| format!("--set {kv}: give name=value"))
+            .and_then(|(k, v)| {
+                let v = v
+                    .parse()
+                    .map_err(|_| format!("--set {kv}: {v} is not a number"))?;
+                params.set(k, v).map_err(|e| format!("--set {kv}: {e}"))
+            });
+        if let Err(e) = set {
+            eprintln!("error: {e}");
+            std::process::exit(2);
         }
-        i += 1;
     }
     let mut times = Vec::new();
     let mut ttc = Vec::new();

@@ -27,25 +27,40 @@ fn status_kib(key: &str) -> u64 {
         .unwrap_or(0)
 }
 
+/// The engine at scale: N robots running the paper's task in an S x S room at the paper's density, for T
+/// time units on K threads; prints the build time, agent-steps per second and the peak memory.
+#[derive(clap::Parser)]
+#[command(name = "scale")]
+struct Args {
+    /// The room's side (units).
+    #[arg(long, default_value_t = 1024.0)]
+    size: f64,
+    /// Robots.
+    #[arg(long, default_value_t = 1000)]
+    agents: usize,
+    /// Time units.
+    #[arg(long, default_value_t = 5000)]
+    steps: u64,
+    /// Threads (0: every core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+    /// The run's seed.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The trace: streamed to a temporary file and timed, or not kept.
+    #[arg(long, default_value = "none", value_parser = ["none", "csv", "parquet"])]
+    trace: String,
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let (mut size, mut agents, mut steps, mut threads, mut seed) =
-        (1024.0, 1000usize, 5000u64, 0usize, 0u64);
-    let mut trace = "none".to_string();
-    let mut i = 0;
-    while i + 1 < args.len() {
-        let v = &args[i + 1];
-        match args[i].as_str() {
-            "--size" => size = v.parse().expect("--size S"),
-            "--agents" => agents = v.parse().expect("--agents N"),
-            "--steps" => steps = v.parse().expect("--steps T"),
-            "--threads" => threads = v.parse().expect("--threads K"),
-            "--seed" => seed = v.parse().expect("--seed X"),
-            "--trace" => trace = v.clone(),
-            other => panic!("unknown argument {other}"),
-        }
-        i += 2;
-    }
+    let Args {
+        size,
+        agents,
+        steps,
+        threads,
+        seed,
+        trace,
+    } = <Args as clap::Parser>::parse();
     let spec = RoomSpec {
         width: size,
         height: size,
@@ -53,7 +68,10 @@ fn main() {
     };
     let mut cfg = RunConfig::paper(seed);
     cfg.world = WorldSpec::Generated {
-        base: Box::new(World::new(size, size, Vec::new()).expect("a valid room")),
+        base: Box::new(World::new(size, size, Vec::new()).unwrap_or_else(|e| {
+            eprintln!("error: --size {size}: {e}");
+            std::process::exit(2)
+        })),
         spec,
     };
     cfg.agents = agents;
@@ -68,17 +86,16 @@ fn main() {
         || std::io::BufWriter::new(std::fs::File::create(&file).expect("a writable temp folder"));
     let mut csv = (trace == "csv").then(|| CsvTrace::new(open()));
     let mut pq = (trace == "parquet").then(|| ParquetTrace::new(open()).expect("a Parquet writer"));
-    let mut sim = Sim::new(&cfg).expect("a valid run");
+    let mut sim = Sim::new(&cfg).unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(2)
+    });
     if let Some(c) = csv.as_mut() {
         sim.add_recorder(Box::new(c));
     }
     if let Some(p) = pq.as_mut() {
         sim.add_recorder(Box::new(p));
     }
-    assert!(
-        matches!(trace.as_str(), "none" | "csv" | "parquet"),
-        "--trace none|csv|parquet"
-    );
     let build = t0.elapsed().as_secs_f64();
     let built = status_kib("VmRSS:");
     let t1 = Instant::now();

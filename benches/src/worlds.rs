@@ -38,35 +38,58 @@ fn box_world(n: usize) -> World {
     World::with_solids(size, size, Vec::new(), Vec::new(), polys).expect("a valid box world")
 }
 
+/// A world file's costs, apart: reading it, building the run, and stepping (agent-steps per second,
+/// trace off); or, with `--cast-cost`, what its people, pets and clutter cost.
+#[derive(clap::Parser)]
+#[command(name = "worlds")]
+#[command(group(clap::ArgGroup::new("source").required(true).args(["world", "boxes"])))]
+struct Args {
+    /// The world file.
+    #[arg(long, value_name = "FILE.toml")]
+    world: Option<String>,
+    /// Instead of a file, N square boxes at the paper's density (a world of many solid polygons).
+    #[arg(long, value_name = "N")]
+    boxes: Option<usize>,
+    /// The behavior (default: the paper's task).
+    #[arg(long, value_name = "FILE.sweep")]
+    behavior: Option<String>,
+    /// The most time units of a run.
+    #[arg(long, default_value_t = 100_000)]
+    steps: u64,
+    /// Run seeds 0..S.
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// The world file without its people, pets and clutter.
+    #[arg(long)]
+    without_cast: bool,
+    /// What the cast costs: every seed with the cast and then without, ROUNDS times over.
+    #[arg(long, value_name = "ROUNDS", requires = "world", value_parser = clap::value_parser!(u64).range(1..))]
+    cast_cost: Option<u64>,
+}
+
+/// A bad file or argument: said on stderr, exit status 2.
+fn fail(message: impl std::fmt::Display) -> ! {
+    eprintln!("error: {message}");
+    std::process::exit(2)
+}
+
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let mut world = None;
-    let mut behavior = None;
-    let mut steps = 100_000u64;
-    let mut seeds = 3u64;
-    let mut boxes = None;
-    let without_cast = args.iter().any(|a| a == "--without-cast");
-    let args: Vec<String> = args.into_iter().filter(|a| a != "--without-cast").collect();
-    let mut cast_cost = None;
-    let mut i = 0;
-    while i + 1 < args.len() {
-        match args[i].as_str() {
-            "--world" => world = Some(args[i + 1].clone()),
-            "--behavior" => behavior = Some(args[i + 1].clone()),
-            "--steps" => steps = args[i + 1].parse().expect("--steps N"),
-            "--seeds" => seeds = args[i + 1].parse().expect("--seeds S"),
-            "--boxes" => boxes = Some(args[i + 1].parse::<usize>().expect("--boxes N")),
-            "--cast-cost" => {
-                cast_cost = Some(args[i + 1].parse::<usize>().expect("--cast-cost ROUNDS"))
-            }
-            other => panic!("unknown argument {other}"),
-        }
-        i += 2;
+    let args = <Args as clap::Parser>::parse();
+    let (world, boxes, behavior, steps, seeds) = (
+        args.world,
+        args.boxes,
+        args.behavior,
+        args.steps,
+        args.seeds,
+    );
+    let without_cast = args.without_cast;
+    if seeds == 0 {
+        fail("--seeds: give at least 1");
     }
-    if let Some(rounds) = cast_cost {
-        let path = world.expect("--cast-cost needs --world FILE.toml");
+    if let Some(rounds) = args.cast_cost {
+        let path = world.expect("clap requires --world with --cast-cost");
         let graph = behavior.as_deref().map(compile);
-        return cast_cost_of(&path, graph, steps, seeds, rounds);
+        return cast_cost_of(&path, graph, steps, seeds, rounds as usize);
     }
     let t0 = Instant::now();
     let (path, spec) = match (world, boxes) {
@@ -80,7 +103,7 @@ fn main() {
                 world: Box::new(box_world(n)),
             },
         ),
-        _ => panic!("give --world FILE.toml or --boxes N"),
+        _ => fail("give one of --world FILE.toml and --boxes N"),
     };
     let read = t0.elapsed().as_secs_f64();
     let graph = behavior.as_deref().map(compile);
@@ -116,20 +139,33 @@ fn main() {
 }
 
 fn compile(path: &str) -> Assemblage {
-    let src = std::fs::read_to_string(path).expect("a readable behavior file");
-    cleansweep_lang::compile(&src)
-        .graph
-        .unwrap_or_else(|| panic!("{path} does not compile"))
+    let src = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
+    cleansweep_lang::compile(&src).graph.unwrap_or_else(|| {
+        fail(format!(
+            "{path} does not compile (`cleansweep check {path}` says why)"
+        ))
+    })
 }
 
 /// The world file at `path`, with or without its people, pets and clutter.
 fn spec_of(path: &str, without_cast: bool) -> WorldSpec {
-    let src = std::fs::read_to_string(path).expect("a readable world file");
-    let mut file = cleansweep_world::file::parse(&src).unwrap_or_else(|e| panic!("{path}: {e:?}"));
+    let src = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
+    let mut file = cleansweep_world::file::parse(&src).unwrap_or_else(|errors| {
+        let e = &errors[0];
+        let before = &src[..e.span.start.min(src.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.len() - before.rfind('\n').map_or(0, |k| k + 1) + 1;
+        fail(format!(
+            "{path}:{line}:{column}: {} [{}] (`cleansweep world check {path}` lists every error)",
+            e.message, e.code
+        ))
+    });
     if without_cast {
         file.cast = Default::default();
     }
-    let base = file.world().expect("a valid world");
+    let base = file
+        .world()
+        .unwrap_or_else(|e| fail(format!("{path}: {e}")));
     match &file.generate {
         None => WorldSpec::Given {
             world: Box::new(base),
@@ -163,7 +199,7 @@ struct Timed {
 
 fn timed_run(cfg: &RunConfig) -> Timed {
     let t1 = Instant::now();
-    let mut sim = Sim::new(cfg).expect("a valid run");
+    let mut sim = Sim::new(cfg).unwrap_or_else(|e| fail(e));
     let prepare = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
     while sim.tick() {}
