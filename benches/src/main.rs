@@ -7,7 +7,7 @@
 //! slows a pass down); `--trace` records the per-tick trace as `cleansweep run` does.
 
 use cleansweep_behavior::TaskParams;
-use cleansweep_sim::{run, BehaviorSpec, RunConfig};
+use cleansweep_sim::{BehaviorSpec, Run, RunConfig, Sim};
 use std::time::Instant;
 
 fn peak_rss_kib() -> Option<u64> {
@@ -52,6 +52,16 @@ struct Args {
     set: Vec<String>,
 }
 
+/// One run as `cleansweep_sim::run` makes it, timed: the whole run and its stepping apart (the time units
+/// after the world is generated, the team placed and the cleanable mask found).
+fn timed(cfg: &RunConfig) -> (Run, f64) {
+    let mut sim = Sim::new(cfg).expect("the paper config is valid");
+    let t0 = Instant::now();
+    while sim.tick() {}
+    let stepping = t0.elapsed().as_secs_f64();
+    (sim.finish(), stepping)
+}
+
 fn main() {
     let args = <Args as clap::Parser>::parse();
     let (seeds, agents, trace, repeat) = (args.seeds, args.agents, args.trace, args.repeat);
@@ -78,6 +88,7 @@ fn main() {
     let mut ratio = Vec::new();
     let mut agent_steps = 0u64;
     let mut incomplete = 0;
+    let mut stepping = 0.0;
     let start = Instant::now();
     for seed in 0..seeds {
         let mut cfg = RunConfig::paper(seed);
@@ -88,8 +99,9 @@ fn main() {
         cfg.record_trace = trace;
         cfg.behavior = BehaviorSpec::Task(params.clone());
         let t0 = Instant::now();
-        let r = run(&cfg).expect("the paper config is valid");
+        let (r, steps_secs) = timed(&cfg);
         times.push(t0.elapsed().as_secs_f64());
+        stepping += steps_secs;
         let s = &r.summary;
         agent_steps += s.steps * agents as u64;
         match s.time_to_clean {
@@ -118,14 +130,18 @@ fn main() {
     // further passes over the same seeds: the best pass is the least disturbed by other load
     for _ in 1..repeat {
         let t0 = Instant::now();
+        let mut pass_stepping = 0.0;
         for seed in 0..seeds {
             let mut cfg = RunConfig::paper(seed);
             cfg.agents = agents;
             cfg.record_trace = trace;
             cfg.behavior = BehaviorSpec::Task(params.clone());
-            std::hint::black_box(run(&cfg).expect("valid"));
+            let (r, steps_secs) = timed(&cfg);
+            std::hint::black_box(r);
+            pass_stepping += steps_secs;
         }
         wall = wall.min(t0.elapsed().as_secs_f64());
+        stepping = f64::min(stepping, pass_stepping);
     }
     println!(
         "runs                 {seeds} (agents {agents}, trace {})",
@@ -134,6 +150,10 @@ fn main() {
     println!(
         "agent-steps/s        {:.0}  (best of {repeat} passes, world generation included)",
         agent_steps as f64 / wall
+    );
+    println!(
+        "stepping only        {:.0}  agent-steps/s (best of {repeat} passes, the time units alone)",
+        agent_steps as f64 / stepping
     );
     println!(
         "mean run time        {:.2} ms  (best pass)",
