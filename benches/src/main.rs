@@ -6,6 +6,8 @@
 //! `--repeat R` runs the seeds R times and reports the best pass (the machine's other load only ever
 //! slows a pass down); `--trace` records the per-tick trace as `cleansweep run` does.
 
+mod cli;
+
 use cleansweep_behavior::TaskParams;
 use cleansweep_sim::{BehaviorSpec, Run, RunConfig, Sim};
 use std::time::Instant;
@@ -36,16 +38,16 @@ fn median(v: &mut [f64]) -> f64 {
 #[command(name = "throughput")]
 struct Args {
     /// Run seeds 0..N (one thread).
-    #[arg(long, default_value_t = 30)]
+    #[arg(long, default_value_t = 30, value_parser = cli::at_least_one::<u64>)]
     seeds: u64,
     /// Agents per run.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = cli::at_least_one::<usize>)]
     agents: usize,
     /// Record the per-tick trace as `cleansweep run` does.
     #[arg(long)]
     trace: bool,
     /// Run the seeds R times and report the best pass (other load only ever slows a pass down).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = cli::at_least_one::<usize>)]
     repeat: usize,
     /// Set a task parameter, `name=value` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]

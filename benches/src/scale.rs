@@ -8,6 +8,8 @@
 //! cleanable mask), the stepping throughput in agent-steps per second, and the process's peak resident
 //! memory, with the memory of the run beyond its world per agent.
 
+mod cli;
+
 use cleansweep_sim::{CsvTrace, ParquetTrace, RunConfig, Sim, WorldSpec};
 use cleansweep_world::generate::RoomSpec;
 use cleansweep_world::World;
@@ -36,10 +38,10 @@ struct Args {
     #[arg(long, default_value_t = 1024.0)]
     size: f64,
     /// Robots.
-    #[arg(long, default_value_t = 1000)]
+    #[arg(long, default_value_t = 1000, value_parser = cli::at_least_one::<usize>)]
     agents: usize,
     /// Time units.
-    #[arg(long, default_value_t = 5000)]
+    #[arg(long, default_value_t = 5000, value_parser = cli::at_least_one::<u64>)]
     steps: u64,
     /// Threads (0: every core).
     #[arg(long, default_value_t = 0)]

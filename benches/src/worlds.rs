@@ -14,6 +14,8 @@
 //! the agent, the cleanable mask: what `Sim::new` does), and stepping (agent-steps per second, trace off).
 //! Without `--behavior` the run uses the paper's task.
 
+mod cli;
+
 use cleansweep_behavior::{Assemblage, TaskParams};
 use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
 use cleansweep_world::shape::Polygon;
@@ -54,16 +56,16 @@ struct Args {
     #[arg(long, value_name = "FILE.sweep")]
     behavior: Option<String>,
     /// The most time units of a run.
-    #[arg(long, default_value_t = 100_000)]
+    #[arg(long, default_value_t = 100_000, value_parser = cli::at_least_one::<u64>)]
     steps: u64,
     /// Run seeds 0..S.
-    #[arg(long, default_value_t = 3)]
+    #[arg(long, default_value_t = 3, value_parser = cli::at_least_one::<u64>)]
     seeds: u64,
     /// The world file without its people, pets and clutter.
     #[arg(long)]
     without_cast: bool,
     /// What the cast costs: every seed with the cast and then without, ROUNDS times over.
-    #[arg(long, value_name = "ROUNDS", requires = "world", value_parser = clap::value_parser!(u64).range(1..))]
+    #[arg(long, value_name = "ROUNDS", requires = "world", value_parser = cli::at_least_one::<u64>)]
     cast_cost: Option<u64>,
 }
 
@@ -83,9 +85,6 @@ fn main() {
         args.seeds,
     );
     let without_cast = args.without_cast;
-    if seeds == 0 {
-        fail("--seeds: give at least 1");
-    }
     if let Some(rounds) = args.cast_cost {
         let path = world.expect("clap requires --world with --cast-cost");
         let graph = behavior.as_deref().map(compile);
