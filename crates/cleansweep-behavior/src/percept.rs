@@ -145,6 +145,33 @@ pub struct Sensors<'a> {
     pub map: &'a crate::perceptual::known_map::KnownMap,
 }
 
+#[cfg(test)]
+impl<'a> Sensors<'a> {
+    /// A lone robot's view at time 0: no teammates, no messages, no battery, nobody about (what the
+    /// schemas' tests start from).
+    pub(crate) fn alone(
+        world: &'a World,
+        dirt: &'a DirtGrid,
+        map: &'a crate::perceptual::known_map::KnownMap,
+        position: Vec2,
+        heading_dir: Vec2,
+    ) -> Sensors<'a> {
+        Sensors {
+            world,
+            dirt,
+            position,
+            heading_dir,
+            others: cleansweep_world::team::Teammates::none(),
+            me: 0,
+            inbox: &[],
+            t: 0,
+            battery: None,
+            discs: &[],
+            map,
+        }
+    }
+}
+
 impl Sensors<'_> {
     /// The heading in radians, in `(-pi, pi]`.
     #[inline]

@@ -24,6 +24,7 @@ pub fn sense(s: &Sensors, out: &mut PerceptValue) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::perceptual::known_map::KnownMap;
     use cleansweep_world::cleanable::Cleanable;
     use cleansweep_world::{DirtGrid, Vec2, World};
 
@@ -32,19 +33,8 @@ mod tests {
         let w = World::empty(4.0, 4.0).unwrap();
         let d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.0, 2.0)]));
         let dir = Vec2::new(-0.6, 0.8);
-        let s = Sensors {
-            world: &w,
-            dirt: &d,
-            position: Vec2::new(2.0, 2.0),
-            heading_dir: dir,
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
-        };
+        let map = KnownMap::default();
+        let s = Sensors::alone(&w, &d, &map, Vec2::new(2.0, 2.0), dir);
         let mut out = PerceptValue::default();
         sense(&s, &mut out);
         assert!((out.heading - libm::atan2(0.8, -0.6)).abs() < 1e-15);

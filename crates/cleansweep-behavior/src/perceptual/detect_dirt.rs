@@ -331,6 +331,7 @@ pub fn sense(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::perceptual::known_map::KnownMap;
     use cleansweep_world::cleanable::Cleanable;
     use cleansweep_world::{Circle, DirtGrid, World};
 
@@ -417,19 +418,8 @@ mod tests {
 
     /// Brute force reference: the nearest dirty visible cell, ties to the lowest index.
     fn brute(w: &World, d: &DirtGrid, p: Vec2, range: f64, visible_only: bool) -> Option<usize> {
-        let s = Sensors {
-            world: w,
-            dirt: d,
-            position: p,
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
-        };
+        let map = KnownMap::default();
+        let s = Sensors::alone(w, d, &map, p, Vec2::from_angle(0.0));
         (0..32 * 32)
             .filter(|&c| d.is_dirty(c))
             .map(|c| ((d.centre(c) - p).norm2(), c))
@@ -448,19 +438,8 @@ mod tests {
         let mut st = State::default();
         let mut out = PerceptValue::default();
         let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0];
-        let s = Sensors {
-            world: &w,
-            dirt: &d,
-            position: Vec2::new(8.0, 3.5),
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
-        };
+        let map = KnownMap::default();
+        let s = Sensors::alone(&w, &d, &map, Vec2::new(8.0, 3.5), Vec2::from_angle(0.0));
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(3 * 32 + 10));
         assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
@@ -483,19 +462,8 @@ mod tests {
             r: 2.0,
         }]);
         clean_all_but(&mut d, &[(13, 10), (2, 20)]);
-        let s = Sensors {
-            world: &w,
-            dirt: &d,
-            position: Vec2::new(6.0, 10.5),
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
-        };
+        let map = KnownMap::default();
+        let s = Sensors::alone(&w, &d, &map, Vec2::new(6.0, 10.5), Vec2::from_angle(0.0));
         let mut out = PerceptValue::default();
         sense(
             &[30.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
@@ -530,19 +498,8 @@ mod tests {
         let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0, 0.0];
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let mut s = Sensors {
-            world: &w,
-            dirt: &d,
-            position: Vec2::new(4.5, 5.5),
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
-        };
+        let map = KnownMap::default();
+        let mut s = Sensors::alone(&w, &d, &map, Vec2::new(4.5, 5.5), Vec2::from_angle(0.0));
         sense(&params, &s, &mut st, None, &mut out);
         assert_eq!(out.goal_cell, Some(5 * 32 + 5));
         // the robot moves nearer to the other cell: the target is held
@@ -589,19 +546,8 @@ mod tests {
         {
             let p = Vec2::new(p.0, p.1);
             for range in [3.0, 7.5, 100.0] {
-                let s = Sensors {
-                    world: &w,
-                    dirt: &d,
-                    position: p,
-                    heading_dir: Vec2::from_angle(0.0),
-                    others: cleansweep_world::team::Teammates::none(),
-                    me: 0,
-                    inbox: &[],
-                    t: 0,
-                    map: &Default::default(),
-                    battery: None,
-                    discs: &[],
-                };
+                let map = KnownMap::default();
+                let s = Sensors::alone(&w, &d, &map, p, Vec2::from_angle(0.0));
                 let mut out = PerceptValue::default();
                 sense(
                     &[range, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],

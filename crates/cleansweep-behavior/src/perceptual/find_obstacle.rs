@@ -130,6 +130,7 @@ pub fn push_discs<'a>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::perceptual::known_map::KnownMap;
     use cleansweep_world::cleanable::Cleanable;
     use cleansweep_world::{Circle, DirtGrid, World};
 
@@ -155,18 +156,10 @@ mod tests {
         let dirt = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
         // the team: this robot (index `me`) and one other
         let others = [Vec2::new(5.0, 5.0), Vec2::new(5.0, 8.0)];
+        let map = KnownMap::default();
         let s = Sensors {
-            world: &w,
-            dirt: &dirt,
-            position: Vec2::new(5.0, 5.0),
-            heading_dir: Vec2::from_angle(0.0),
             others: cleansweep_world::team::Teammates::all(&others),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
+            ..Sensors::alone(&w, &dirt, &map, Vec2::new(5.0, 5.0), Vec2::from_angle(0.0))
         };
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);

@@ -41,6 +41,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::perceptual::known_map::KnownMap;
     use cleansweep_world::actors::{Disc, DiscKind};
     use cleansweep_world::cleanable::Cleanable;
     use cleansweep_world::{DirtGrid, Vec2, World};
@@ -71,18 +72,10 @@ mod tests {
                 kind: DiscKind::Person,
             },
         ];
+        let map = KnownMap::default();
         let s = Sensors {
-            world: &w,
-            dirt: &dirt,
-            position: Vec2::new(5.0, 5.0),
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
             discs: &discs,
+            ..Sensors::alone(&w, &dirt, &map, Vec2::new(5.0, 5.0), Vec2::from_angle(0.0))
         };
         let mut out = PerceptValue::default();
         sense(&[3.0], &s, &mut out);

@@ -133,6 +133,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::perceptual::known_map::KnownMap;
     use cleansweep_world::cleanable::Cleanable;
     use cleansweep_world::{Circle, DirtGrid, World};
 
@@ -152,19 +153,8 @@ mod tests {
         // clean the row y in [5, 6) up to x = 8
         dirt.clean_segment(Vec2::new(0.5, 5.5), Vec2::new(7.5, 5.5), 0.5);
         // leave only cells well beyond the obstacle dirty in that row
-        let mut s = Sensors {
-            world: &w,
-            dirt: &dirt,
-            position: Vec2::new(4.5, 5.5),
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &Default::default(),
-            battery: None,
-            discs: &[],
-        };
+        let map = KnownMap::default();
+        let mut s = Sensors::alone(&w, &dirt, &map, Vec2::new(4.5, 5.5), Vec2::from_angle(0.0));
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);
         assert!(!out.flag, "clean under the robot");
@@ -218,19 +208,14 @@ mod tests {
             if !w.fits(p, w.robot_radius(), 0.0) {
                 continue;
             }
-            let s = Sensors {
-                world: &w,
-                dirt: &dirt,
-                position: p,
-                heading_dir: Vec2::from_angle(rng.random_range(0.0..6.3)),
-                others: cleansweep_world::team::Teammates::none(),
-                me: 0,
-                inbox: &[],
-                t: 0,
-                map: &Default::default(),
-                battery: None,
-                discs: &[],
-            };
+            let map = KnownMap::default();
+            let s = Sensors::alone(
+                &w,
+                &dirt,
+                &map,
+                p,
+                Vec2::from_angle(rng.random_range(0.0..6.3)),
+            );
             let ahead = [1.0, 3.0, 6.0, 20.0][seen % 4];
             let u = s.heading_dir;
             let plain = dirt.any_dirty_near_segment(
