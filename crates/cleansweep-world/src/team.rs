@@ -13,19 +13,32 @@ pub const GRID_FROM: usize = 48;
 /// The side of a bucket (units): a little more than what motion and find-obstacle look at (a radius, a
 /// move of one unit and a range of one).
 pub const BUCKET: f64 = 4.0;
+/// A team with at least one robot per this many buckets is sorted by counting, keeping where each bucket
+/// starts; a sparser one is sorted by comparison (no work per bucket, so a big room with a small team
+/// costs nothing extra), keeping where each row starts.
+pub const DENSE_BUCKETS: usize = 16;
 
-/// The bucket grid: the robots sorted by bucket (row-major), then by index. Rebuilding it sorts the team
-/// (no work per bucket, so a big room with a small team costs nothing extra).
+/// The bucket grid: the robots sorted by bucket (row-major), then by index, and where each bucket (a dense
+/// team) or row of buckets (a sparse one) starts.
 #[derive(Clone, Debug, Default)]
 pub struct TeamIndex {
     nx: usize,
     ny: usize,
     /// `(bucket, robot)`, sorted.
     keyed: Vec<(u32, u32)>,
+    /// Where the robots of each bucket (a team dense in its room, [`DENSE_BUCKETS`]) or of each row of
+    /// buckets (a sparse one) start in `keyed`, with one more entry for the end: a query finds a dense
+    /// team's buckets at once, and searches a sparse team's rows among their robots only.
+    starts: Vec<u32>,
+    /// Whether `starts` are per bucket.
+    dense: bool,
     /// Each robot's place in `keyed` (robots of a bucket, then of the next: neighbours come together).
     rank: Vec<u32>,
     /// How far a robot may have moved since the grid was built (queries reach this much further).
     slack: f64,
+    /// Working memory of the counting sort, kept between rebuilds.
+    unsorted: Vec<(u32, u32)>,
+    fill: Vec<u32>,
 }
 
 impl TeamIndex {
@@ -35,8 +48,12 @@ impl TeamIndex {
             nx: ((width / BUCKET).ceil() as usize).max(1),
             ny: ((height / BUCKET).ceil() as usize).max(1),
             keyed: Vec::new(),
+            starts: Vec::new(),
+            dense: false,
             rank: Vec::new(),
             slack: 0.0,
+            unsorted: Vec::new(),
+            fill: Vec::new(),
         }
     }
 
@@ -53,21 +70,80 @@ impl TeamIndex {
     /// Sort `pos` into the buckets. Until the next rebuild, robots may move up to `slack` from where they
     /// were.
     pub fn rebuild(&mut self, pos: &[Vec2], slack: f64) {
+        let dense = self.nx * self.ny <= DENSE_BUCKETS * pos.len();
+        self.rebuild_as(pos, slack, dense)
+    }
+
+    /// [`TeamIndex::rebuild`], with `starts` per bucket (a counting sort) or per row (a sort).
+    fn rebuild_as(&mut self, pos: &[Vec2], slack: f64, dense: bool) {
         self.slack = slack;
+        self.dense = dense;
         let mut keyed = std::mem::take(&mut self.keyed);
-        keyed.clear();
-        keyed.extend(pos.iter().enumerate().map(|(k, p)| {
+        let mut unsorted = std::mem::take(&mut self.unsorted);
+        unsorted.clear();
+        unsorted.extend(pos.iter().enumerate().map(|(k, p)| {
             (
                 (self.row(p.y) * self.nx + self.column(p.x)) as u32,
                 k as u32,
             )
         }));
-        keyed.sort_unstable();
+        let buckets = self.nx * self.ny;
+        self.starts.clear();
+        if dense {
+            // robots come in index order, so each bucket's stay in that order
+            self.starts.resize(buckets + 1, 0);
+            for &(b, _) in &unsorted {
+                self.starts[b as usize + 1] += 1;
+            }
+            for b in 0..buckets {
+                self.starts[b + 1] += self.starts[b];
+            }
+            keyed.clear();
+            keyed.resize(unsorted.len(), (0, 0));
+            let mut fill = std::mem::take(&mut self.fill);
+            fill.clear();
+            fill.extend_from_slice(&self.starts[..buckets]);
+            for &(b, robot) in &unsorted {
+                let at = &mut fill[b as usize];
+                keyed[*at as usize] = (b, robot);
+                *at += 1;
+            }
+            self.fill = fill;
+            self.unsorted = unsorted;
+        } else {
+            unsorted.sort_unstable();
+            self.unsorted = keyed;
+            keyed = unsorted;
+            for (place, &(b, _)) in keyed.iter().enumerate() {
+                let row = b as usize / self.nx;
+                while self.starts.len() <= row {
+                    self.starts.push(place as u32);
+                }
+            }
+            self.starts.resize(self.ny + 1, keyed.len() as u32);
+        }
         self.rank.resize(pos.len(), 0);
         for (place, &(_, robot)) in keyed.iter().enumerate() {
             self.rank[robot as usize] = place as u32;
         }
         self.keyed = keyed;
+    }
+
+    /// The robots of buckets `i0..=i1` of row `j`, bucket by bucket.
+    #[inline(always)]
+    fn in_row(&self, j: usize, i0: usize, i1: usize) -> &[(u32, u32)] {
+        let (a, b) = (j * self.nx + i0, j * self.nx + i1);
+        if self.dense {
+            return &self.keyed[self.starts[a] as usize..self.starts[b + 1] as usize];
+        }
+        let row = &self.keyed[self.starts[j] as usize..self.starts[j + 1] as usize];
+        let from = row.partition_point(|&(k, _)| (k as usize) < a);
+        let to = from
+            + row[from..]
+                .iter()
+                .take_while(|&&(k, _)| k as usize <= b)
+                .count();
+        &row[from..to]
     }
 
     /// The robots that may lie within `reach` of `p` (a box of that half-side, grown by the slack), bucket
@@ -82,14 +158,7 @@ impl TeamIndex {
         let (i0, i1) = (self.column(p.x - r), self.column(p.x + r));
         let (j0, j1) = (self.row(p.y - r), self.row(p.y + r));
         for j in j0..=j1 {
-            let (a, b) = ((j * self.nx + i0) as u32, (j * self.nx + i1) as u32);
-            let from = self.keyed.partition_point(|&(k, _)| k < a);
-            out.extend(
-                self.keyed[from..]
-                    .iter()
-                    .take_while(|&&(k, _)| k <= b)
-                    .map(|&(_, robot)| robot),
-            );
+            out.extend(self.in_row(j, i0, i1).iter().map(|&(_, robot)| robot));
         }
     }
 
@@ -242,6 +311,25 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        /// Sorted by counting (where each bucket starts) or by comparison (where each row starts), the
+        /// grid orders the team the same way and hands back the same candidates.
+        #[test]
+        fn dense_and_sparse_grids_agree(
+            pts in proptest::collection::vec((0.0f64..100.0, 0.0f64..60.0), 1..120),
+            qx in -5.0f64..105.0, qy in -5.0f64..65.0, reach in 0.0f64..9.0,
+        ) {
+            let pos: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let (mut dense, mut sparse) = (TeamIndex::new(100.0, 60.0), TeamIndex::new(100.0, 60.0));
+            dense.rebuild_as(&pos, 0.5, true);
+            sparse.rebuild_as(&pos, 0.5, false);
+            prop_assert_eq!(&dense.keyed, &sparse.keyed);
+            prop_assert_eq!(&dense.rank, &sparse.rank);
+            let (mut a, mut b) = (Vec::new(), Vec::new());
+            dense.candidates(Vec2::new(qx, qy), reach, &mut a);
+            sparse.candidates(Vec2::new(qx, qy), reach, &mut b);
+            prop_assert_eq!(a, b);
+        }
+
         /// A query through the grid finds every robot in the box, in index order, as the scan does.
         #[test]
         fn the_grid_finds_what_the_scan_finds(
