@@ -297,6 +297,26 @@ impl<'a> Iterator for NearEdges<'a> {
 /// The largest reach that [`World::near`] answers from its per-square lists.
 pub const LOCAL_REACH: f64 = 2.5;
 
+/// Call `f(k)` for each unit square `k` (row-major over `nx` x `ny`) that circle `o` grown by `reach`
+/// touches.
+fn squares_touched(o: &Circle, reach: f64, nx: usize, ny: usize, mut f: impl FnMut(usize)) {
+    let grown = o.r + reach;
+    let i0 = ((o.x - grown).floor().max(0.0) as usize).min(nx);
+    let i1 = ((o.x + grown).ceil().max(0.0) as usize).min(nx);
+    let j0 = ((o.y - grown).floor().max(0.0) as usize).min(ny);
+    let j1 = ((o.y + grown).ceil().max(0.0) as usize).min(ny);
+    for j in j0..j1 {
+        for i in i0..i1 {
+            // distance from the centre to the unit square [i, i+1] x [j, j+1]
+            let dx = (i as f64 - o.x).max(0.0).max(o.x - (i + 1) as f64);
+            let dy = (j as f64 - o.y).max(0.0).max(o.y - (j + 1) as f64);
+            if dx * dx + dy * dy <= grown * grown {
+                f(j * nx + i);
+            }
+        }
+    }
+}
+
 /// The largest reach that [`World::near_edges`] answers from its per-square lists: what motion (a radius
 /// and a move of at most 1, which rounding may make a hair longer) and find-obstacle (range 1) need. Shorter than [`LOCAL_REACH`] because an edge
 /// test costs more than a circle test and a polygon has many edges.
@@ -922,31 +942,27 @@ impl World {
     /// Per unit square, the obstacles whose disc grown by `reach` touches it (compressed rows).
     fn circle_lists(&self, reach: f64) -> (Vec<u32>, Vec<Circle>) {
         let (nx, ny) = self.cells();
-        let mut lists: Vec<Vec<Circle>> = vec![Vec::new(); nx * ny];
+        // counted, then filled in place: no list per square (a big room has a million squares)
+        let mut start = vec![0u32; nx * ny + 1];
         for o in &self.by_x {
-            let grown = o.r + reach;
-            let i0 = ((o.x - grown).floor().max(0.0) as usize).min(nx);
-            let i1 = ((o.x + grown).ceil().max(0.0) as usize).min(nx);
-            let j0 = ((o.y - grown).floor().max(0.0) as usize).min(ny);
-            let j1 = ((o.y + grown).ceil().max(0.0) as usize).min(ny);
-            for j in j0..j1 {
-                for i in i0..i1 {
-                    // distance from the centre to the unit square [i, i+1] x [j, j+1]
-                    let dx = (i as f64 - o.x).max(0.0).max(o.x - (i + 1) as f64);
-                    let dy = (j as f64 - o.y).max(0.0).max(o.y - (j + 1) as f64);
-                    if dx * dx + dy * dy <= grown * grown {
-                        lists[j * nx + i].push(*o);
-                    }
-                }
-            }
+            squares_touched(o, reach, nx, ny, |k| start[k + 1] += 1);
         }
-        let mut start = Vec::with_capacity(nx * ny + 1);
-        let mut local = Vec::new();
-        for l in &lists {
-            start.push(local.len() as u32);
-            local.extend_from_slice(l);
+        for k in 0..nx * ny {
+            start[k + 1] += start[k];
         }
-        start.push(local.len() as u32);
+        let mut next = start[..nx * ny].to_vec();
+        let none = Circle {
+            x: 0.0,
+            y: 0.0,
+            r: 0.0,
+        };
+        let mut local = vec![none; start[nx * ny] as usize];
+        for o in &self.by_x {
+            squares_touched(o, reach, nx, ny, |k| {
+                local[next[k] as usize] = *o;
+                next[k] += 1;
+            });
+        }
         (start, local)
     }
 
