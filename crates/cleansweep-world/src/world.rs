@@ -7,7 +7,7 @@ use crate::shape::{edges_of, Edge, Polygon, Region, Wall};
 use serde::{Deserialize, Serialize};
 
 /// A circular obstacle.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Circle {
     pub x: f64,
     pub y: f64,
@@ -296,6 +296,28 @@ impl<'a> Iterator for NearEdges<'a> {
 
 /// The largest reach that [`World::near`] answers from its per-square lists.
 pub const LOCAL_REACH: f64 = 2.5;
+
+/// Lists per unit square, as compressed rows (where each square's list starts, one more for the end, and
+/// the lists one after another): `visit(put)` calls `put(square, item)` for every item of every square,
+/// in the order the lists keep. It is called twice, to count and then to fill in place, so that no square
+/// gets a list of its own while they are built (a big room has a million squares).
+fn square_lists<T: Copy + Default>(
+    squares: usize,
+    visit: impl Fn(&mut dyn FnMut(usize, T)),
+) -> (Vec<u32>, Vec<T>) {
+    let mut start = vec![0u32; squares + 1];
+    visit(&mut |k, _| start[k + 1] += 1);
+    for k in 0..squares {
+        start[k + 1] += start[k];
+    }
+    let mut next = start[..squares].to_vec();
+    let mut lists = vec![T::default(); start[squares] as usize];
+    visit(&mut |k, item| {
+        lists[next[k] as usize] = item;
+        next[k] += 1;
+    });
+    (start, lists)
+}
 
 /// Call `f(k)` for each unit square `k` (row-major over `nx` x `ny`) that circle `o` grown by `reach`
 /// touches.
@@ -833,32 +855,25 @@ impl World {
     /// Per unit square, the edges within `reach` of it, as compressed rows (`start`, `local`).
     fn edge_lists(&self, reach: f64) -> (Vec<u32>, Vec<u32>) {
         let (nx, ny) = self.cells();
-        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); nx * ny];
-        for (k, e) in self.edges.iter().enumerate() {
-            let g = e.half + reach;
-            let i0 = ((e.a.x.min(e.b.x) - g).floor().max(0.0) as usize).min(nx);
-            let i1 = ((e.a.x.max(e.b.x) + g).ceil().max(0.0) as usize).min(nx);
-            let j0 = ((e.a.y.min(e.b.y) - g).floor().max(0.0) as usize).min(ny);
-            let j1 = ((e.a.y.max(e.b.y) + g).ceil().max(0.0) as usize).min(ny);
-            for j in j0..j1 {
-                for i in i0..i1 {
-                    // the square's centre within g + half its diagonal of the segment
-                    let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                    let reach = g + std::f64::consts::FRAC_1_SQRT_2;
-                    if e.dist2(c) <= reach * reach {
-                        lists[j * nx + i].push(k as u32);
+        square_lists(nx * ny, |put| {
+            for (k, e) in self.edges.iter().enumerate() {
+                let g = e.half + reach;
+                let i0 = ((e.a.x.min(e.b.x) - g).floor().max(0.0) as usize).min(nx);
+                let i1 = ((e.a.x.max(e.b.x) + g).ceil().max(0.0) as usize).min(nx);
+                let j0 = ((e.a.y.min(e.b.y) - g).floor().max(0.0) as usize).min(ny);
+                let j1 = ((e.a.y.max(e.b.y) + g).ceil().max(0.0) as usize).min(ny);
+                for j in j0..j1 {
+                    for i in i0..i1 {
+                        // the square's centre within g + half its diagonal of the segment
+                        let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
+                        let reach = g + std::f64::consts::FRAC_1_SQRT_2;
+                        if e.dist2(c) <= reach * reach {
+                            put(j * nx + i, k as u32);
+                        }
                     }
                 }
             }
-        }
-        let mut start = Vec::with_capacity(nx * ny + 1);
-        let mut local = Vec::new();
-        for l in &lists {
-            start.push(local.len() as u32);
-            local.extend_from_slice(l);
-        }
-        start.push(local.len() as u32);
-        (start, local)
+        })
     }
 
     /// Build the wider per-square edge and obstacle lists that people and pets use (they move farther
@@ -942,28 +957,11 @@ impl World {
     /// Per unit square, the obstacles whose disc grown by `reach` touches it (compressed rows).
     fn circle_lists(&self, reach: f64) -> (Vec<u32>, Vec<Circle>) {
         let (nx, ny) = self.cells();
-        // counted, then filled in place: no list per square (a big room has a million squares)
-        let mut start = vec![0u32; nx * ny + 1];
-        for o in &self.by_x {
-            squares_touched(o, reach, nx, ny, |k| start[k + 1] += 1);
-        }
-        for k in 0..nx * ny {
-            start[k + 1] += start[k];
-        }
-        let mut next = start[..nx * ny].to_vec();
-        let none = Circle {
-            x: 0.0,
-            y: 0.0,
-            r: 0.0,
-        };
-        let mut local = vec![none; start[nx * ny] as usize];
-        for o in &self.by_x {
-            squares_touched(o, reach, nx, ny, |k| {
-                local[next[k] as usize] = *o;
-                next[k] += 1;
-            });
-        }
-        (start, local)
+        square_lists(nx * ny, |put| {
+            for o in &self.by_x {
+                squares_touched(o, reach, nx, ny, |k| put(k, *o));
+            }
+        })
     }
 
     /// Every obstacle that could lie within `reach` of the point `p` (its surface nearer than `reach`),
@@ -1203,6 +1201,38 @@ mod tests {
                 for o in &obs {
                     if (p - o.centre()).norm() <= o.r + reach {
                         assert!(got.contains(o), "{o:?} missing near {p:?} within {reach}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn near_edges_finds_every_edge_within_reach() {
+        use crate::shape::{Polygon, Wall};
+        let mut w = World::with_solids(
+            32.0,
+            20.0,
+            scattered(),
+            vec![Wall {
+                points: vec![[10.0, 0.0], [10.0, 8.0], [22.5, 8.0], [22.5, 14.0]],
+                thickness: 0.3,
+            }],
+            vec![Polygon {
+                points: vec![[3.0, 13.0], [7.5, 14.2], [5.0, 18.0]],
+                kind: None,
+                fragile: false,
+            }],
+        )
+        .unwrap();
+        w.build_wide_index();
+        for k in 0..700 {
+            let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
+            for reach in [0.3, 1.0, EDGE_REACH, 2.0, WIDE_REACH, 4.0] {
+                let got: Vec<Edge> = w.near_edges(p, reach).copied().collect();
+                for e in w.edges() {
+                    if e.dist2(p).sqrt() - e.half <= reach {
+                        assert!(got.contains(e), "{e:?} missing near {p:?} within {reach}");
                     }
                 }
             }
