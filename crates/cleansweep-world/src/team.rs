@@ -6,6 +6,7 @@
 //! with or without the grid, and on any number of threads.
 
 use crate::geometry::Vec2;
+use crate::world::square_lists;
 use std::cell::RefCell;
 
 /// Below this many robots a query scans the team: cheaper than the grid.
@@ -36,9 +37,6 @@ pub struct TeamIndex {
     rank: Vec<u32>,
     /// How far a robot may have moved since the grid was built (queries reach this much further).
     slack: f64,
-    /// Working memory of the counting sort, kept between rebuilds.
-    unsorted: Vec<(u32, u32)>,
-    fill: Vec<u32>,
 }
 
 impl TeamIndex {
@@ -52,8 +50,6 @@ impl TeamIndex {
             dense: false,
             rank: Vec::new(),
             slack: 0.0,
-            unsorted: Vec::new(),
-            fill: Vec::new(),
         }
     }
 
@@ -67,6 +63,12 @@ impl TeamIndex {
         ((y * (1.0 / BUCKET)).max(0.0) as usize).min(self.ny - 1)
     }
 
+    /// The bucket of the point `p` (row-major).
+    #[inline]
+    fn bucket(&self, p: Vec2) -> usize {
+        self.row(p.y) * self.nx + self.column(p.x)
+    }
+
     /// Sort `pos` into the buckets. Until the next rebuild, robots may move up to `slack` from where they
     /// were.
     pub fn rebuild(&mut self, pos: &[Vec2], slack: f64) {
@@ -78,42 +80,25 @@ impl TeamIndex {
     fn rebuild_as(&mut self, pos: &[Vec2], slack: f64, dense: bool) {
         self.slack = slack;
         self.dense = dense;
-        let mut keyed = std::mem::take(&mut self.keyed);
-        let mut unsorted = std::mem::take(&mut self.unsorted);
-        unsorted.clear();
-        unsorted.extend(pos.iter().enumerate().map(|(k, p)| {
-            (
-                (self.row(p.y) * self.nx + self.column(p.x)) as u32,
-                k as u32,
-            )
-        }));
-        let buckets = self.nx * self.ny;
-        self.starts.clear();
         if dense {
             // robots come in index order, so each bucket's stay in that order
-            self.starts.resize(buckets + 1, 0);
-            for &(b, _) in &unsorted {
-                self.starts[b as usize + 1] += 1;
-            }
-            for b in 0..buckets {
-                self.starts[b + 1] += self.starts[b];
-            }
-            keyed.clear();
-            keyed.resize(unsorted.len(), (0, 0));
-            let mut fill = std::mem::take(&mut self.fill);
-            fill.clear();
-            fill.extend_from_slice(&self.starts[..buckets]);
-            for &(b, robot) in &unsorted {
-                let at = &mut fill[b as usize];
-                keyed[*at as usize] = (b, robot);
-                *at += 1;
-            }
-            self.fill = fill;
-            self.unsorted = unsorted;
+            let (starts, keyed) = square_lists(self.nx * self.ny, |put| {
+                for (k, &p) in pos.iter().enumerate() {
+                    let b = self.bucket(p);
+                    put(b, (b as u32, k as u32));
+                }
+            });
+            (self.starts, self.keyed) = (starts, keyed);
         } else {
-            unsorted.sort_unstable();
-            self.unsorted = keyed;
-            keyed = unsorted;
+            let mut keyed = std::mem::take(&mut self.keyed);
+            keyed.clear();
+            keyed.extend(
+                pos.iter()
+                    .enumerate()
+                    .map(|(k, &p)| (self.bucket(p) as u32, k as u32)),
+            );
+            keyed.sort_unstable();
+            self.starts.clear();
             for (place, &(b, _)) in keyed.iter().enumerate() {
                 let row = b as usize / self.nx;
                 while self.starts.len() <= row {
@@ -121,12 +106,12 @@ impl TeamIndex {
                 }
             }
             self.starts.resize(self.ny + 1, keyed.len() as u32);
+            self.keyed = keyed;
         }
         self.rank.resize(pos.len(), 0);
-        for (place, &(_, robot)) in keyed.iter().enumerate() {
+        for (place, &(_, robot)) in self.keyed.iter().enumerate() {
             self.rank[robot as usize] = place as u32;
         }
-        self.keyed = keyed;
     }
 
     /// The robots of buckets `i0..=i1` of row `j`, bucket by bucket.

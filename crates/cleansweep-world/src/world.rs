@@ -297,11 +297,11 @@ impl<'a> Iterator for NearEdges<'a> {
 /// The largest reach that [`World::near`] answers from its per-square lists.
 pub const LOCAL_REACH: f64 = 2.5;
 
-/// Lists per unit square, as compressed rows (where each square's list starts, one more for the end, and
+/// Lists per square (a unit square of the world, a bucket of the team's grid), as compressed rows (where each square's list starts, one more for the end, and
 /// the lists one after another): `visit(put)` calls `put(square, item)` for every item of every square,
 /// in the order the lists keep. It is called twice, to count and then to fill in place, so that no square
 /// gets a list of its own while they are built (a big room has a million squares).
-fn square_lists<T: Copy + Default>(
+pub(crate) fn square_lists<T: Copy + Default>(
     squares: usize,
     visit: impl Fn(&mut dyn FnMut(usize, T)),
 ) -> (Vec<u32>, Vec<T>) {
