@@ -1,6 +1,8 @@
 //! A run's bytes do not depend on its threads: a team large enough to be shared out over threads and
-//! looked up through buckets gives the same trace on 1, 2 and 8 threads, and the same trace as the
-//! single-threaded scan of the whole team that came before the buckets (the digests below).
+//! looked up through buckets gives the same trace on 1, 2 and 8 threads (the digests below). They were
+//! first the digests of the single-threaded scan of the whole team that came before the buckets, and were
+//! renewed when a cut move that would end a hair inside a surface came to stay where it started
+//! (2026-12-18; a build that scans the whole team gave the new digests too).
 
 use cleansweep_sim::{record, run, BehaviorSpec, RunConfig, WorldSpec};
 use cleansweep_world::generate::RoomSpec;
@@ -8,12 +10,12 @@ use sha2::{Digest, Sha256};
 
 /// 64 agents in the paper's room, seed 5, 400 time units: the paper's task, and a team that talks
 /// (`team_goal`) on a medium of range 12 that loses a fifth of its messages.
-const PAPER_64: &str = "0964ecae20890f28e70c0d598bdfb9f437ee70aa8526dd7cd852be759c3942de";
-const TALKING_64: &str = "83abd2c05635aa749ffd497a9c81c09f134a7e7ffe1ec65456086d0d900ef772";
+const PAPER_64: &str = "0238ea8f22ee9253ef84ed78f7577c5480db627e481e98073f2f31fdabe87ed6";
+const TALKING_64: &str = "d2f0c45ee84c228e4c61a8b7dcae210f06261a75044d597d58b1b69a0fa3d9bd";
 /// 120 agents in a 256 x 256 room at the paper's density, seed 7, 1,500 time units: the room ends almost clean,
 /// so detect-dirt's search walks wide rings over sparse dirt (the buckets, the ring borders and the
 /// super-blocks all at work), on the digest of the code before any of them.
-const ROOM_256: &str = "1c1dedf75017aa02855747fbd969b2a13751594c7dfe015ce1feb01c19b569b8";
+const ROOM_256: &str = "afb85a73c710a4e33f3424cb6f58cb4654f1dfdc7e020b7cdf16e0055acf9eb6";
 
 fn digest(talk: bool, threads: usize) -> (String, String) {
     let mut cfg = RunConfig::paper(5);

@@ -4,8 +4,9 @@
 //! obstacle grown by the robot radius, a wall of the centre box, or another robot grown to twice the
 //! radius). There the move is cut short, and what is left of it slides along the surface: its component
 //! into the surface is removed. A move is resolved in at most [`MAX_CONTACTS`] contacts; a robot wedged
-//! between surfaces simply stops. Resting positions keep [`CONTACT_GAP`] away from every surface, so the
-//! robot never overlaps anything (the pitfall list of `SCHEMAS.md`: stopping without sliding froze robots).
+//! between surfaces simply stops. Each contact rests [`CONTACT_GAP`] off the surface met (the pitfall list
+//! of `SCHEMAS.md`: stopping without sliding froze robots), and a move that still ends inside a surface
+//! (wedged between surfaces closer than that gap) stays where it started: the robot never overlaps anything.
 
 use crate::actors::{Disc, DiscKind};
 use crate::geometry::{ray_circle_entry, Vec2};
@@ -144,20 +145,27 @@ fn advance_meeting<I: Iterator<Item = (usize, Vec2)>>(
                 contacts.edge(p, rem, e, rb);
             }
         }
-        // the first robot met (of those met at once, the lowest index: what a look in index order finds)
-        let mut first: Option<(f64, usize, Vec2)> = None;
-        for (k, q) in met() {
-            if (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
-                continue;
+        if contacts.probing() {
+            for (_, q) in met() {
+                contacts.circle(p, rem, q, rb + rr, None);
             }
-            if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
-                if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
-                    first = Some((s, k, q));
+        } else {
+            // the first robot met (of those met at once, the lowest index: what a look in index order
+            // finds)
+            let mut first: Option<(f64, usize, Vec2)> = None;
+            for (k, q) in met() {
+                if (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
+                    continue;
+                }
+                if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
+                    if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
+                        first = Some((s, k, q));
+                    }
                 }
             }
-        }
-        if let Some((s, _, q)) = first {
-            contacts.consider(s, Hit::Circle(q, rb + rr, None));
+            if let Some((s, _, q)) = first {
+                contacts.consider(s, Hit::Circle(q, rb + rr, None));
+            }
         }
         for (k, d) in discs.iter().enumerate() {
             let big_r = d.r + rb;
@@ -188,12 +196,29 @@ thread_local! {
     static MET: RefCell<Vec<(usize, Vec2)>> = const { RefCell::new(Vec::new()) };
 }
 
-/// The first contact of a move among the surfaces a scene offers (see [`slide`]).
+/// The first contact of a move among the surfaces a scene offers (see [`slide`]); or, when probing a
+/// resting place, the deepest overlap with any of them.
 pub struct Contacts {
     first: Option<(f64, Hit)>,
+    probe: bool,
+    depth: f64,
 }
 
 impl Contacts {
+    fn new(probe: bool) -> Contacts {
+        Contacts {
+            first: None,
+            probe,
+            depth: 0.0,
+        }
+    }
+
+    /// Whether the scene is asked for overlaps at a place rather than for the first contact of a move.
+    #[inline]
+    pub fn probing(&self) -> bool {
+        self.probe
+    }
+
     #[inline]
     fn consider(&mut self, s: f64, h: Hit) {
         if self.first.as_ref().is_none_or(|(fs, _)| s < *fs) {
@@ -201,11 +226,49 @@ impl Contacts {
         }
     }
 
+    /// The room's walls: the box `lo`-`hi` that the centre stays in.
+    #[inline]
+    fn walls(&mut self, p: Vec2, rem: Vec2, lo: Vec2, hi: Vec2) {
+        if rem.x > 0.0 && p.x + rem.x > hi.x {
+            self.consider(
+                ((hi.x - p.x) / rem.x).max(0.0),
+                Hit::Wall(Vec2::new(-1.0, 0.0)),
+            );
+        }
+        if rem.x < 0.0 && p.x + rem.x < lo.x {
+            self.consider(
+                ((lo.x - p.x) / rem.x).max(0.0),
+                Hit::Wall(Vec2::new(1.0, 0.0)),
+            );
+        }
+        if rem.y > 0.0 && p.y + rem.y > hi.y {
+            self.consider(
+                ((hi.y - p.y) / rem.y).max(0.0),
+                Hit::Wall(Vec2::new(0.0, -1.0)),
+            );
+        }
+        if rem.y < 0.0 && p.y + rem.y < lo.y {
+            self.consider(
+                ((lo.y - p.y) / rem.y).max(0.0),
+                Hit::Wall(Vec2::new(0.0, 1.0)),
+            );
+        }
+    }
+
+    #[inline]
+    fn overlap(&mut self, dist2: f64, reach: f64) {
+        if dist2 < reach * reach {
+            self.depth = self.depth.max(reach - dist2.sqrt());
+        }
+    }
+
     /// A circle at `c` that the moving centre touches at distance `big_r` (the radii summed); `solid`:
     /// whether it is a solid, and then whether fragile (`None`: a robot, a person, a pet).
     #[inline]
     pub fn circle(&mut self, p: Vec2, rem: Vec2, c: Vec2, big_r: f64, solid: Option<bool>) {
-        if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
+        if self.probe {
+            self.overlap((p - c).norm2(), big_r);
+        } else if let Some(s) = ray_circle_entry(p, rem, c, big_r) {
             self.consider(s, Hit::Circle(c, big_r, solid));
         }
     }
@@ -213,7 +276,9 @@ impl Contacts {
     /// An edge of a wall or polygon, touched by a body of radius `rb`.
     #[inline]
     pub fn edge(&mut self, p: Vec2, rem: Vec2, e: &Edge, rb: f64) {
-        if let Some((s, n)) = e.entry(p, rem, rb) {
+        if self.probe {
+            self.overlap(e.dist2(p), e.half + rb);
+        } else if let Some((s, n)) = e.entry(p, rem, rb) {
             self.consider(s, Hit::Edge(*e, n));
         }
     }
@@ -239,70 +304,57 @@ pub fn slide(
     mut scene: impl FnMut(Vec2, Vec2, &mut Contacts),
 ) -> Moved {
     let (lo, hi) = centre_box(world, rb);
+    let start = p;
     let mut p = p;
     let mut rem = disp;
     let mut cut = false;
     let mut impact = None;
-    for _ in 0..MAX_CONTACTS {
-        if rem.norm2() < 1e-24 {
-            break;
+    let mut contacts_left = MAX_CONTACTS;
+    // The scene is asked in this one place (so that it is inlined here): first for the next contact of
+    // what is left of the move; then, once a cut move is resolved, whether it ends inside a surface
+    // (see `Look`) and, if it does, how deep its start lies.
+    let mut look = Look::Move;
+    loop {
+        if look == Look::Move && (contacts_left == 0 || rem.norm2() < 1e-24) {
+            // A robot that ended a resolved move against a wall it started on may sit a hair outside
+            // the box after sliding along a circle: clamp (a no-op in all other cases).
+            p = Vec2::new(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y));
+            if !cut {
+                break;
+            }
+            look = Look::End;
         }
-        let mut contacts = Contacts { first: None };
-        scene(p, rem, &mut contacts);
-        // walls: the centre box
-        if rem.x > 0.0 && p.x + rem.x > hi.x {
-            contacts.consider(
-                ((hi.x - p.x) / rem.x).max(0.0),
-                Hit::Wall(Vec2::new(-1.0, 0.0)),
-            );
+        let mut contacts = Contacts::new(look != Look::Move);
+        let (at, along) = match look {
+            Look::Move => (p, rem),
+            Look::End => (p, Vec2::ZERO),
+            Look::Start(_) => (start, Vec2::ZERO),
+        };
+        scene(at, along, &mut contacts);
+        match look {
+            Look::Move => {}
+            Look::End if contacts.depth > 0.0 => {
+                look = Look::Start(contacts.depth);
+                continue;
+            }
+            Look::End => break,
+            Look::Start(end_depth) => {
+                if contacts.depth < end_depth {
+                    p = start;
+                }
+                break;
+            }
         }
-        if rem.x < 0.0 && p.x + rem.x < lo.x {
-            contacts.consider(
-                ((lo.x - p.x) / rem.x).max(0.0),
-                Hit::Wall(Vec2::new(1.0, 0.0)),
-            );
-        }
-        if rem.y > 0.0 && p.y + rem.y > hi.y {
-            contacts.consider(
-                ((hi.y - p.y) / rem.y).max(0.0),
-                Hit::Wall(Vec2::new(0.0, -1.0)),
-            );
-        }
-        if rem.y < 0.0 && p.y + rem.y < lo.y {
-            contacts.consider(
-                ((lo.y - p.y) / rem.y).max(0.0),
-                Hit::Wall(Vec2::new(0.0, 1.0)),
-            );
-        }
+        contacts_left -= 1;
+        contacts.walls(p, rem, lo, hi);
         let Some((s, hit)) = contacts.first else {
             p += rem;
-            break;
+            rem = Vec2::ZERO;
+            continue;
         };
         cut = true;
-        let touch = p + rem * s;
-        let (normal, fragile) = match hit {
-            Hit::Circle(c, big_r, fragile) => {
-                let n = (touch - c).unit();
-                // rest just outside the surface
-                p = c + n * (big_r + CONTACT_GAP);
-                (n, fragile)
-            }
-            Hit::Edge(e, n0) => {
-                // rest just outside the edge's capsule, on the normal through the contact
-                let q = e.nearest(touch);
-                let off = touch - q;
-                let n = if off.norm2() > 0.0 { off.unit() } else { n0 };
-                p = q + n * (e.half + rb + CONTACT_GAP);
-                (n, Some(e.fragile))
-            }
-            Hit::Wall(n) => {
-                p = Vec2::new(
-                    touch.x.clamp(lo.x + CONTACT_GAP, hi.x - CONTACT_GAP),
-                    touch.y.clamp(lo.y + CONTACT_GAP, hi.y - CONTACT_GAP),
-                );
-                (n, Some(false))
-            }
-        };
+        let (rest, normal, fragile) = rest_at(p + rem * s, hit, rb, lo, hi);
+        p = rest;
         // the first contact with a solid: the speed toward it is the move's (one time unit long)
         // component into the surface
         if let (None, Some(fragile)) = (impact, fragile) {
@@ -319,13 +371,49 @@ pub fn slide(
             left
         };
     }
-    // A robot that ended a resolved move against a wall it started on may sit a hair outside the box
-    // after sliding along a circle: clamp (a no-op in all other cases).
-    p = Vec2::new(p.x.clamp(lo.x, hi.x), p.y.clamp(lo.y, hi.y));
     Moved {
         end: p,
         cut,
         impact,
+    }
+}
+
+/// What [`slide`] asks its scene. Each contact rests the body a hair off the surface it met, along that
+/// surface's normal; wedged between surfaces closer than that hair (a crowd, a tight corner), the last
+/// rest can lie a hair inside a surface met before. Such a move ends where it started, unless that is
+/// deeper in.
+#[derive(Clone, Copy, PartialEq)]
+enum Look {
+    /// The first contact of what is left of the move.
+    Move,
+    /// Whether the resolved move ends inside a surface.
+    End,
+    /// How deep the start lies, the end lying this deep.
+    Start(f64),
+}
+
+/// Where a body of radius `rb` rests after touching `hit` at `touch` (a hair outside the surface, on
+/// its normal through the contact), the normal, and whether the surface is a solid and then fragile.
+#[inline]
+fn rest_at(touch: Vec2, hit: Hit, rb: f64, lo: Vec2, hi: Vec2) -> (Vec2, Vec2, Option<bool>) {
+    match hit {
+        Hit::Circle(c, big_r, fragile) => {
+            let n = (touch - c).unit();
+            (c + n * (big_r + CONTACT_GAP), n, fragile)
+        }
+        Hit::Edge(e, n0) => {
+            let q = e.nearest(touch);
+            let off = touch - q;
+            let n = if off.norm2() > 0.0 { off.unit() } else { n0 };
+            (q + n * (e.half + rb + CONTACT_GAP), n, Some(e.fragile))
+        }
+        Hit::Wall(n) => {
+            let rest = Vec2::new(
+                touch.x.clamp(lo.x + CONTACT_GAP, hi.x - CONTACT_GAP),
+                touch.y.clamp(lo.y + CONTACT_GAP, hi.y - CONTACT_GAP),
+            );
+            (rest, n, Some(false))
+        }
     }
 }
 
@@ -510,6 +598,38 @@ mod tests {
                 }
                 prop_assert!((m.end - p).norm() <= dir.norm() + 1e-9);
                 p = m.end;
+            }
+        }
+    }
+
+    proptest! {
+        /// A crowd pushing into the slot between two circles (narrower than a robot), every robot moving
+        /// against the others' new places: no robot ever overlaps a circle or another robot, not even by a
+        /// hair (a rest off one surface used to leave a wedged robot a hair inside another).
+        #[test]
+        fn a_wedged_crowd_never_overlaps(dx in -0.3f64..0.3, dy in -0.3f64..0.3, turn in 0.0f64..6.3) {
+            let w = World::new(12.0, 12.0, vec![
+                Circle { x: 5.0, y: 6.0, r: 1.0 },
+                Circle { x: 7.2, y: 6.0, r: 1.0 },
+            ]).unwrap();
+            let mut team: Vec<Vec2> = (0..12)
+                .map(|k| Vec2::new(2.0 + (k % 6) as f64 * 1.6 + dx, 2.0 + (k / 6) as f64 * 1.3 + dy))
+                .collect();
+            let target = Vec2::new(6.1, 6.0);
+            for t in 0..80 {
+                for me in 0..team.len() {
+                    let p = team[me];
+                    let wobble = Vec2::from_angle(turn + (t * 7 + me * 3) as f64 * 0.9) * 0.3;
+                    let disp = ((target - p).unit() + wobble).clip(1.0);
+                    let m = advance_skipping(&w, &team, me, p, disp);
+                    for c in w.obstacles() {
+                        prop_assert!((m.end - c.centre()).norm() >= c.r + 0.5, "robot {me} inside a circle at {:?} (t {t})", m.end);
+                    }
+                    for (k, q) in team.iter().enumerate() {
+                        prop_assert!(k == me || (m.end - *q).norm() >= 1.0, "robots {me} and {k} overlap at t {t}");
+                    }
+                    team[me] = m.end;
+                }
             }
         }
     }
