@@ -56,6 +56,42 @@ fn agents_never_overlap() {
     }
 }
 
+/// A crowd: 300 robots in the paper's room jam round the last dirt, wedged against circles and each other
+/// for hundreds of time units, on two threads. Not one position overlaps a circle, a wall or another robot,
+/// not even by a hair (a rest a hair off one surface used to leave a wedged robot a hair inside another).
+#[test]
+fn a_jammed_crowd_never_overlaps_even_by_a_hair() {
+    let mut cfg = RunConfig::paper(1);
+    cfg.agents = 300;
+    cfg.max_steps = 600;
+    cfg.threads = 2;
+    let r = run(&cfg).unwrap();
+    let n = cfg.agents;
+    let two_r = 2.0 * r.world.robot_radius();
+    let mut collisions = 0;
+    for frame in r.trace.chunks(n) {
+        for a in 0..n {
+            let p = Vec2::new(frame[a].x, frame[a].y);
+            assert!(
+                r.world.robot_fits(p, 0.0),
+                "agent {a} overlaps the room at t {}: {p:?}",
+                frame[a].t
+            );
+            for b in a + 1..n {
+                let d = (p - Vec2::new(frame[b].x, frame[b].y)).norm();
+                collisions += usize::from(d < two_r + 1e-6);
+                assert!(
+                    d >= two_r,
+                    "{a} and {b} overlap at t {} by {:e}",
+                    frame[a].t,
+                    two_r - d
+                );
+            }
+        }
+    }
+    assert!(collisions > 10_000, "a crowd in contact: {collisions}");
+}
+
 #[test]
 fn the_map_is_shared() {
     // an agent never chooses dirt that a teammate (or it) has already cleaned
