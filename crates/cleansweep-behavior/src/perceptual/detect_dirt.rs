@@ -17,10 +17,12 @@
 //! unvisited block can hold a nearer candidate, so its cost follows the dirt left near the robot rather
 //! than the room's size (pitfall 8).
 
+use super::known_map::with_scratch;
 use crate::percept::{PerceptType, PerceptValue, Sensors};
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::dirt::{BLOCK, SUPER};
 use cleansweep_world::Vec2;
+use std::cell::RefCell;
 
 pub const SPEC: SchemaSpec = SchemaSpec {
     name: "detect_dirt",
@@ -49,9 +51,11 @@ pub struct State {
     target: Option<usize>,
     pursued: u64,
     ignored: Vec<(usize, u64)>,
-    cands: Vec<(f64, usize)>,
-    /// The search by path's working memory.
-    scratch: super::known_map::Scratch,
+}
+
+thread_local! {
+    /// Each thread's candidates of a search (one search at a time on a thread; each starts with none).
+    static CANDIDATES: RefCell<Vec<(f64, usize)>> = const { RefCell::new(Vec::new()) };
 }
 
 impl State {
@@ -105,6 +109,21 @@ fn search(
     st: &mut State,
     team: Option<&PerceptValue>,
 ) -> Option<usize> {
+    CANDIDATES.with(|cands| {
+        let mut cands = cands.borrow_mut();
+        cands.clear();
+        search_among(params, s, st, team, &mut cands)
+    })
+}
+
+/// [`search`], with `cands` (empty) to keep the candidates that still need a look at their visibility.
+fn search_among(
+    params: &[f64],
+    s: &Sensors,
+    st: &mut State,
+    team: Option<&PerceptValue>,
+    cands: &mut Vec<(f64, usize)>,
+) -> Option<usize> {
     let range2 = params[0] * params[0];
     let visible_only = params[1] != 0.0;
     let p = s.position;
@@ -113,7 +132,6 @@ fn search(
     if all_dirt_ignored(s, st) {
         return None;
     }
-    st.cands.clear();
     let (nbx, nby) = s.dirt.blocks();
     let bsz = BLOCK as f64;
     let cx = ((p.x / bsz) as usize).min(nbx - 1);
@@ -158,7 +176,7 @@ fn search(
                     continue;
                 }
                 if visible_only {
-                    st.cands.push((d2, cell));
+                    cands.push((d2, cell));
                 } else if better((d2, cell), best) {
                     best = Some((d2, cell));
                 }
@@ -211,7 +229,7 @@ fn search(
         let bound = r as f64 * bsz + 0.5;
         // settle every candidate nearer than anything in the rings not yet visited
         loop {
-            let nearest = st.cands.iter().enumerate().fold(
+            let nearest = cands.iter().enumerate().fold(
                 None,
                 |acc: Option<(usize, (f64, usize))>, (k, &c)| {
                     if better(c, acc.map(|a| a.1)) {
@@ -231,7 +249,7 @@ fn search(
             if visible(s, p, approach) {
                 return Some(cell);
             }
-            st.cands.swap_remove(k);
+            cands.swap_remove(k);
         }
     }
     best.map(|(_, cell)| cell)
@@ -268,13 +286,15 @@ fn search_by_path(
             && !left_to_team(params, s, team, cell)
     };
     let mut chosen = None;
-    let (_, cut) = grid.nearest_by_path(&mut st.scratch, from, params[0], |k| {
-        chosen = index
-            .cells(k)
-            .iter()
-            .map(|&c| c as usize)
-            .find(|&c| wanted(c));
-        chosen.is_some()
+    let (_, cut) = with_scratch(&grid, |scratch| {
+        grid.nearest_by_path(scratch, from, params[0], |k| {
+            chosen = index
+                .cells(k)
+                .iter()
+                .map(|&c| c as usize)
+                .find(|&c| wanted(c));
+            chosen.is_some()
+        })
     });
     // dirt that no path of the known map reaches at all (a sliver the grid's sampling cut off, a robot in
     // another part of the map): the straight-distance search still finds it

@@ -9,6 +9,7 @@
 //!   search over the grid finds dirt by the length of the path to it.
 
 use cleansweep_world::{DirtGrid, Vec2, World};
+use std::cell::RefCell;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::sync::{Arc, Mutex};
@@ -95,15 +96,37 @@ impl KnownMap {
     }
 }
 
-/// Working memory of the searches over a [`NavGrid`], kept by the schema that searches so that a search
-/// costs what it visits, not the grid's size: a cell's cost and parent are valid only when its stamp is
-/// the current search's.
+/// Working memory of the searches over a [`NavGrid`], so that a search costs what it visits, not the
+/// grid's size: a cell's cost and parent are valid only when its stamp is the current search's. What a
+/// search finds never depends on what an earlier one left, so the robots of a thread share one per grid
+/// size ([`with_scratch`]) rather than each keeping a grid's worth.
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
     g: Vec<u64>,
     came: Vec<u32>,
     stamp: Vec<u32>,
     now: u32,
+}
+
+thread_local! {
+    /// Each thread's scratches, by the number of cells of the grid they search.
+    static SCRATCH: RefCell<Vec<(usize, Scratch)>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Run `f` with this thread's scratch for searches of `grid` (one search at a time on a thread).
+pub fn with_scratch<R>(grid: &NavGrid, f: impl FnOnce(&mut Scratch) -> R) -> R {
+    let n = grid.nx * grid.ny;
+    SCRATCH.with(|all| {
+        let mut all = all.borrow_mut();
+        let k = match all.iter().position(|(m, _)| *m == n) {
+            Some(k) => k,
+            None => {
+                all.push((n, Scratch::default()));
+                all.len() - 1
+            }
+        };
+        f(&mut all[k].1)
+    })
 }
 
 impl Scratch {

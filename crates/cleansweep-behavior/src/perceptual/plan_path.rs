@@ -8,6 +8,7 @@
 //! percept is the farthest waypoint in plain view, or the goal itself when the goal is in plain view.
 
 use crate::percept::{PerceptType, PerceptValue, Sensors};
+use crate::perceptual::known_map::with_scratch;
 use crate::spec::{InputSpec, ParamKind, ParamSpec, SchemaClass, SchemaKind, SchemaSpec};
 use cleansweep_world::{Vec2, World};
 
@@ -30,7 +31,6 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 /// The schema's memory: the grid, the path being followed and the goal it leads to.
 #[derive(Clone, Debug, Default)]
 pub struct State {
-    scratch: crate::perceptual::known_map::Scratch,
     path: Vec<Vec2>,
     next: usize,
     planned_for: Option<Vec2>,
@@ -75,7 +75,7 @@ pub fn sense(
     if stale {
         st.path = match (grid.nearest_free(p), grid.nearest_free(target)) {
             (Some(a), Some(b)) if st.failed != Some((a, b)) => {
-                let found = grid.astar(&mut st.scratch, a, b);
+                let found = with_scratch(&grid, |scratch| grid.astar(scratch, a, b));
                 st.failed = found.is_none().then_some((a, b));
                 found.unwrap_or_default()
             }
