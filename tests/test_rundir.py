@@ -97,7 +97,11 @@ def test_tampering_is_detected(tmp_path, seed0_dir):
     lines[500] = ",".join(f)
     (d / "trace.csv").write_text("\n".join(lines) + "\n")
     rd = load_run_dir(d)
-    assert recompute(rd.world, rd.trace, rd.state_names)["overlaps"] >= 1
+    rec = recompute(rd.world, rd.trace, rd.state_names)
+    assert rec["overlaps"] >= 1
+    # the message says where: the agent, the time unit, what it overlaps and how deep
+    assert "the first: agent 0 at t 499 overlaps obstacle 0 at" in rec["first_overlap"], rec["first_overlap"]
+    assert f"by {o['r'] + rd.world['robot_radius']:.3g} units" in rec["first_overlap"]
 
 
 def test_existing_directory_is_not_overwritten(tmp_path):

@@ -38,13 +38,49 @@ def _kd_tree():
     return cKDTree
 
 
-def _obstacle_overlaps(X: np.ndarray, Y: np.ndarray, obstacles: list[dict], r: float, tol: float) -> int:
-    """Positions (of every agent at every time unit) that overlap a circle. Many circles (a big room): a k-d tree
-    (SciPy's) proposes the circles near each position and the same test as the direct one decides; few: the direct
-    test against each circle."""
+class Overlaps:
+    """Agent positions that overlap something: how many, and the first (the earliest time unit, then the lowest
+    agent) as `(t, agent, what it overlaps, by how much)`."""
+
+    def __init__(self) -> None:
+        self.count = 0
+        self.first: tuple[int, int, str, float | None] | None = None
+
+    def add(self, mask: np.ndarray, depth: np.ndarray | None, what: str) -> None:
+        """The positions of `mask` (time units x agents) overlap `what`, each by `depth` units (if known)."""
+        n = int(mask.sum())
+        if not n:
+            return
+        self.count += n
+        t, a = (int(v) for v in np.argwhere(mask)[0])
+        self.note(t, a, what, None if depth is None else float(depth[t, a]))
+
+    def note(self, t: int, a: int, what: str, depth: float | None) -> None:
+        """One overlapping position: kept if it is the first so far."""
+        if self.first is None or (t, a) < self.first[:2]:
+            self.first = (t, a, what, depth)
+
+    def describe(self) -> str:
+        msg = f"{self.count} agent positions overlap a wall, an obstacle or another agent"
+        if self.first is not None:
+            t, a, what, depth = self.first
+            by = "" if depth is None else f" by {depth:.3g} units"
+            msg += f"; the first: agent {a} at t {t} overlaps {what}{by}"
+        return msg
+
+
+def _obstacle_overlaps(X: np.ndarray, Y: np.ndarray, obstacles: list[dict], r: float, tol: float, found: Overlaps | None = None) -> int:
+    """Positions (of every agent at every time unit) that overlap a circle, added to `found` with the first.
+    Many circles (a big room): a k-d tree (SciPy's) proposes the circles near each position and the same test
+    as the direct one decides; few: the direct test against each circle."""
+    found = Overlaps() if found is None else found
+    before = found.count
     cKDTree = _kd_tree()
     if len(obstacles) <= 64 or X.size == 0 or cKDTree is None:
-        return sum(int((np.hypot(X - o["x"], Y - o["y"]) < o["r"] + r - tol).sum()) for o in obstacles)
+        for k, o in enumerate(obstacles):
+            gap = np.hypot(X - o["x"], Y - o["y"]) - o["r"] - r
+            found.add(gap < -tol, -gap, f"obstacle {k} at ({o['x']:g}, {o['y']:g})")
+        return found.count - before
 
     cx = np.array([o["x"] for o in obstacles], dtype=float)
     cy = np.array([o["y"] for o in obstacles], dtype=float)
@@ -54,25 +90,47 @@ def _obstacle_overlaps(X: np.ndarray, Y: np.ndarray, obstacles: list[dict], r: f
     counts = np.fromiter((len(c) for c in near), dtype=np.int64, count=len(near))
     pos = np.repeat(np.arange(len(near)), counts)
     circ = np.fromiter((k for c in near for k in c), dtype=np.int64, count=int(counts.sum()))
-    return int((np.hypot(px[pos] - cx[circ], py[pos] - cy[circ]) < cr[circ] + r - tol).sum())
+    gap = np.hypot(px[pos] - cx[circ], py[pos] - cy[circ]) - cr[circ] - r
+    hit = np.flatnonzero(gap < -tol)
+    if len(hit):
+        found.count += len(hit)
+        j = hit[np.argmin(pos[hit])]  # positions run time-major: the lowest is the first
+        t, a = divmod(int(pos[j]), X.shape[1])
+        k = int(circ[j])
+        found.note(t, a, f"obstacle {k} at ({cx[k]:g}, {cy[k]:g})", float(-gap[j]))
+    return found.count - before
 
 
-def _robot_overlaps(X: np.ndarray, Y: np.ndarray, r: float, tol: float) -> int:
-    """Pairs of robots that overlap, summed over the time units. A big team: per time unit, a k-d tree proposes
-    the pairs within reach and the same test as the direct one decides; a small team: every pair directly."""
+def _robot_overlaps(X: np.ndarray, Y: np.ndarray, r: float, tol: float, found: Overlaps | None = None) -> int:
+    """Pairs of robots that overlap, summed over the time units, added to `found` with the first. A big team:
+    per time unit, a k-d tree proposes the pairs within reach and the same test as the direct one decides; a
+    small team: every pair directly."""
+    found = Overlaps() if found is None else found
+    before = found.count
     agents = X.shape[1] if X.ndim == 2 else 0
     cKDTree = _kd_tree()
     if agents <= 32 or cKDTree is None:
-        return sum(int((np.hypot(X[:, a] - X[:, b], Y[:, a] - Y[:, b]) < 2 * r - tol).sum())
-                   for a in range(agents) for b in range(a + 1, agents))
+        for a in range(agents):
+            for b in range(a + 1, agents):
+                gap = np.hypot(X[:, a] - X[:, b], Y[:, a] - Y[:, b]) - 2 * r
+                hit = np.flatnonzero(gap < -tol)
+                if len(hit):
+                    found.count += len(hit)
+                    found.note(int(hit[0]), a, f"agent {b}", float(-gap[hit[0]]))
+        return found.count - before
 
-    total = 0
     for t in range(X.shape[0]):
         pairs = cKDTree(np.column_stack([X[t], Y[t]])).query_pairs(2 * r, output_type="ndarray")
         if len(pairs):
-            a, b = pairs[:, 0], pairs[:, 1]
-            total += int((np.hypot(X[t, a] - X[t, b], Y[t, a] - Y[t, b]) < 2 * r - tol).sum())
-    return total
+            pairs = np.sort(pairs, axis=1)
+            lo, hi = pairs[:, 0], pairs[:, 1]
+            gap = np.hypot(X[t, lo] - X[t, hi], Y[t, lo] - Y[t, hi]) - 2 * r
+            hit = np.flatnonzero(gap < -tol)
+            if len(hit):
+                found.count += len(hit)
+                j = hit[np.lexsort((hi[hit], lo[hit]))[0]]
+                found.note(t, int(lo[j]), f"agent {int(hi[j])}", float(-gap[j]))
+    return found.count - before
 
 
 def _segment_dist(X: np.ndarray, Y: np.ndarray, a, b) -> np.ndarray:
@@ -161,16 +219,18 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     step_len = np.sqrt(dx * dx + dy * dy)
     # no overlap with walls, obstacles or other robots at any time unit
     r = world["robot_radius"]
-    overlaps = 0
+    found = Overlaps()
     tol = 1e-9
-    overlaps += int(((X < r - tol) | (Y < r - tol) | (X > W - r + tol) | (Y > H - r + tol)).sum())
-    overlaps += _obstacle_overlaps(X, Y, world["obstacles"], r, tol)
+    out = np.maximum.reduce([r - X, r - Y, X - (W - r), Y - (H - r)])
+    found.add(out > tol, out, "the room's wall")
+    _obstacle_overlaps(X, Y, world["obstacles"], r, tol, found)
     # walls (polylines with a thickness) and solid polygons (WORLDS.md), as edges grown by the robot radius
     for ea, eb, half in _edges(world):
-        overlaps += int((_segment_dist(X, Y, ea, eb) < half + r - tol).sum())
-    for poly in world.get("polygons", []):
-        overlaps += int(_inside(X, Y, poly["points"]).sum())
-    overlaps += _robot_overlaps(X, Y, r, tol)
+        gap = _segment_dist(X, Y, ea, eb) - half - r
+        found.add(gap < -tol, -gap, f"the edge ({ea[0]:g}, {ea[1]:g})-({eb[0]:g}, {eb[1]:g})")
+    for k, poly in enumerate(world.get("polygons", [])):
+        found.add(_inside(X, Y, poly["points"]), None, f"the inside of polygon {k}")
+    _robot_overlaps(X, Y, r, tol, found)
     return {
         "agents": agents,
         "steps": steps,
@@ -183,7 +243,8 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
         "vacuum_fraction": vac_frac,
         "path_length": float(step_len.sum()),
         "max_step": float(step_len.max()) if step_len.size else 0.0,
-        "overlaps": overlaps,
+        "overlaps": found.count,
+        "first_overlap": found.describe() if found.count else None,
         "clean_counts": counts_arr,
         "clean_time": [c for row in clean_time for c in row],
     }
@@ -199,7 +260,7 @@ def compare(summary: dict, rec: dict, max_speed: float) -> list[str]:
         if not math.isclose(summary.get(k, float("nan")), rec[k], rel_tol=1e-9, abs_tol=1e-9):
             bad.append(f"{k}: summary.json says {summary.get(k)!r}, the trace gives {rec[k]!r}")
     if rec["overlaps"]:
-        bad.append(f"{rec['overlaps']} agent positions overlap a wall, an obstacle or another agent")
+        bad.append(rec["first_overlap"])
     if rec["max_step"] > max_speed + 1e-9:
         bad.append(f"a step of {rec['max_step']} units exceeds the maximum speed {max_speed}")
     return bad
