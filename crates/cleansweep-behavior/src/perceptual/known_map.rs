@@ -109,23 +109,33 @@ pub struct Scratch {
 }
 
 thread_local! {
-    /// Each thread's scratches, by the number of cells of the grid they search.
+    /// Each thread's scratches, by the number of cells of the grid they search, the latest used last.
     static SCRATCH: RefCell<Vec<(usize, Scratch)>> = const { RefCell::new(Vec::new()) };
 }
+
+/// How many grid sizes a thread keeps a scratch for (a run searches one or two; a process running many
+/// worlds one after another keeps only the latest).
+const SCRATCH_SIZES: usize = 3;
 
 /// Run `f` with this thread's scratch for searches of `grid` (one search at a time on a thread).
 pub fn with_scratch<R>(grid: &NavGrid, f: impl FnOnce(&mut Scratch) -> R) -> R {
     let n = grid.nx * grid.ny;
     SCRATCH.with(|all| {
         let mut all = all.borrow_mut();
-        let k = match all.iter().position(|(m, _)| *m == n) {
-            Some(k) => k,
-            None => {
-                all.push((n, Scratch::default()));
-                all.len() - 1
-            }
-        };
-        f(&mut all[k].1)
+        if all.last().is_none_or(|(m, _)| *m != n) {
+            let kept = match all.iter().position(|(m, _)| *m == n) {
+                Some(k) => all.remove(k),
+                None => {
+                    if all.len() == SCRATCH_SIZES {
+                        all.remove(0);
+                    }
+                    (n, Scratch::default())
+                }
+            };
+            all.push(kept);
+        }
+        let (_, scratch) = all.last_mut().expect("just kept");
+        f(scratch)
     })
 }
 
@@ -469,5 +479,38 @@ impl NavGrid {
                     && self.free[b as usize * self.nx + i as usize]);
             (self.free[m] && !diagonal_blocked).then_some((m, cost))
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A thread keeps the scratches of its latest few grid sizes, not one for every world it ever ran, and a
+    /// search through a kept scratch finds what a fresh one finds.
+    #[test]
+    fn a_thread_keeps_the_scratches_of_its_latest_grids() {
+        let grids: Vec<NavGrid> = [8.0, 10.0, 12.0, 14.0]
+            .iter()
+            .map(|&side| NavGrid::build(&World::new(side, side, Vec::new()).unwrap(), 0.5))
+            .collect();
+        let path = |g: &NavGrid, scratch: &mut Scratch| {
+            let (a, b) = (
+                g.nearest_free(Vec2::new(1.0, 1.0)).unwrap(),
+                g.nearest_free(Vec2::new(6.0, 5.0)).unwrap(),
+            );
+            g.astar(scratch, a, b)
+        };
+        for g in grids.iter().chain(grids.iter().take(2)) {
+            let fresh = path(g, &mut Scratch::default());
+            assert!(fresh.is_some());
+            assert_eq!(with_scratch(g, |s| path(g, s)), fresh);
+        }
+        SCRATCH.with(|all| {
+            let sizes: Vec<usize> = all.borrow().iter().map(|(n, _)| *n).collect();
+            let n = |g: &NavGrid| g.nx * g.ny;
+            // the three used last: the fourth grid, then the first and the second again (latest last)
+            assert_eq!(sizes, vec![n(&grids[3]), n(&grids[0]), n(&grids[1])]);
+        });
     }
 }
