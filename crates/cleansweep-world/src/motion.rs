@@ -145,28 +145,7 @@ fn advance_meeting<I: Iterator<Item = (usize, Vec2)>>(
                 contacts.edge(p, rem, e, rb);
             }
         }
-        if contacts.probing() {
-            for (_, q) in met() {
-                contacts.circle(p, rem, q, rb + rr, None);
-            }
-        } else {
-            // the first robot met (of those met at once, the lowest index: what a look in index order
-            // finds)
-            let mut first: Option<(f64, usize, Vec2)> = None;
-            for (k, q) in met() {
-                if (q.x - p.x).abs() > reach + rr || (q.y - p.y).abs() > reach + rr {
-                    continue;
-                }
-                if let Some(s) = ray_circle_entry(p, rem, q, rb + rr) {
-                    if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
-                        first = Some((s, k, q));
-                    }
-                }
-            }
-            if let Some((s, _, q)) = first {
-                contacts.consider(s, Hit::Circle(q, rb + rr, None));
-            }
-        }
+        contacts.robots(p, rem, rb, rr, met());
         for (k, d) in discs.iter().enumerate() {
             let big_r = d.r + rb;
             if k == body.disc
@@ -273,6 +252,42 @@ impl Contacts {
         }
     }
 
+    /// The robots `met` (index, centre) of radius `rr`, touched by a body of radius `rb`: only the first met
+    /// counts, and of those met at once the lowest index (what a look in index order finds, in whatever
+    /// order they come).
+    #[inline]
+    pub fn robots(
+        &mut self,
+        p: Vec2,
+        rem: Vec2,
+        rb: f64,
+        rr: f64,
+        met: impl Iterator<Item = (usize, Vec2)>,
+    ) {
+        let big_r = rb + rr;
+        if self.probe {
+            for (_, q) in met {
+                self.overlap((p - q).norm2(), big_r);
+            }
+            return;
+        }
+        let reach = rb + rem.norm() + rr;
+        let mut first: Option<(f64, usize, Vec2)> = None;
+        for (k, q) in met {
+            if (q.x - p.x).abs() > reach || (q.y - p.y).abs() > reach {
+                continue;
+            }
+            if let Some(s) = ray_circle_entry(p, rem, q, big_r) {
+                if first.is_none_or(|(fs, fk, _)| s < fs || s == fs && k < fk) {
+                    first = Some((s, k, q));
+                }
+            }
+        }
+        if let Some((s, _, q)) = first {
+            self.consider(s, Hit::Circle(q, big_r, None));
+        }
+    }
+
     /// An edge of a wall or polygon, touched by a body of radius `rb`.
     #[inline]
     pub fn edge(&mut self, p: Vec2, rem: Vec2, e: &Edge, rb: f64) {
@@ -295,7 +310,9 @@ pub fn centre_box(world: &World, rb: f64) -> (Vec2, Vec2) {
 /// Move a disc of radius `rb` centred at `p` by `disp`, with contact: `scene(p, rem, contacts)` offers every
 /// surface that the move from `p` by `rem` may touch (of contacts at the same point of the move, the one
 /// offered first is taken); the room's walls are added here. Cut short at the first contact, the rest
-/// of the move slides along the surface, for at most [`MAX_CONTACTS`] contacts.
+/// of the move slides along the surface, for at most [`MAX_CONTACTS`] contacts. A move cut short is then
+/// checked where it ends: the scene is asked again with `rem` zero and `contacts` probing, and offers the
+/// same surfaces through [`Contacts`]' methods, which then measure overlaps (see `Look`).
 pub fn slide(
     world: &World,
     rb: f64,
