@@ -987,6 +987,27 @@ impl World {
         }
     }
 
+    /// The wide lists of `p`'s unit square, which people's and pets' sub-steps read: the obstacles, and
+    /// the edges as indices into [`World::edges`], that may lie within [`WIDE_REACH`] of it (what
+    /// [`World::near`] and [`World::near_edges`] give for that reach, in the same order). `None` outside
+    /// the room, or in a world without people or pets (no wide lists).
+    #[inline]
+    pub fn wide_lists(&self, p: Vec2) -> Option<(&[Circle], &[u32])> {
+        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
+        if !inside || self.wide_circle_start.is_empty() {
+            return None;
+        }
+        let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+        let circles = &self.wide_circles
+            [self.wide_circle_start[k] as usize..self.wide_circle_start[k + 1] as usize];
+        let edges = if self.wide_start.is_empty() {
+            &[][..]
+        } else {
+            &self.wide_local[self.wide_start[k] as usize..self.wide_start[k + 1] as usize]
+        };
+        Some((circles, edges))
+    }
+
     /// The obstacles that may reach into the strip `lo <= x <= hi` (their centre lies within the largest
     /// radius of it), in `x` order. Every geometric query of the engine goes through this: a query
     /// about a short stretch looks at a few obstacles, not all of them.

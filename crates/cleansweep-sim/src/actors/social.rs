@@ -157,7 +157,7 @@ impl Close<'_> {
 impl<'c, 'w> Surroundings<'c, 'w> {
     /// The repulsion from a robot or another actor or clutter at `q`, whose surface is `reach` apart from
     /// the body's centre at contact.
-    #[inline]
+    #[inline(always)]
     fn other(&mut self, q: Vec2, reach: f64) {
         if self.push(q, reach, A_OTHERS, B_OTHERS) < self.watch {
             self.close.others.keep((q, reach));
@@ -165,7 +165,7 @@ impl<'c, 'w> Surroundings<'c, 'w> {
     }
 
     /// The repulsion from a solid's circle.
-    #[inline]
+    #[inline(always)]
     fn solid(&mut self, q: Vec2, reach: f64) {
         if self.push(q, reach, A_SOLIDS, B_SOLIDS) < self.watch {
             self.close.solids.keep((q, reach));
@@ -173,7 +173,7 @@ impl<'c, 'w> Surroundings<'c, 'w> {
     }
 
     /// The repulsion from a solid's edge, whose surface is `grow` apart from the body's centre at contact.
-    #[inline]
+    #[inline(always)]
     fn edge(&mut self, e: &'w Edge, grow: f64) {
         let gap = self.push(e.nearest(self.p), e.half + grow, A_SOLIDS, B_SOLIDS);
         if gap < self.watch {
@@ -182,7 +182,9 @@ impl<'c, 'w> Surroundings<'c, 'w> {
     }
 
     /// The push of a surface `reach` from the point `q` (added to the force), and its gap.
-    #[inline]
+    // one copy, called from every kind of surface: the sub-step's code stays small enough to stay in the
+    // instruction cache between time units (the robots' code runs in between)
+    #[inline(never)]
     fn push(&mut self, q: Vec2, reach: f64, a: f64, b: f64) -> f64 {
         let d = self.p - q;
         let dist = d.norm();
@@ -195,10 +197,72 @@ impl<'c, 'w> Surroundings<'c, 'w> {
         // an obstacle ahead (n against the heading) counts fully; one behind by LAMBDA
         let cos = -n.dot(self.heading);
         let w = LAMBDA + (1.0 - LAMBDA) * (1.0 + cos) / 2.0;
-        self.force += n * (a * libm::exp(-gap / b) * w);
+        self.force += n * (a * decay(gap * (-1.0 / b)) * w);
         gap
     }
 }
+
+/// `e^x` for the force's decays (`x` from `-CUTOFF` to a little above 0), within 7e-16 of `libm::exp`
+/// (relative): `x = (32 m + j) ln 2 / 32 + r` with `|r| <= ln 2 / 64`, so `e^x = 2^m 2^(j/32) e^r`,
+/// with `e^r` from its Taylor polynomial of degree 6 (in Estrin's order: a short chain of dependent
+/// operations). Plain arithmetic in a fixed order, so every machine computes the same bits; without
+/// `libm::exp`'s branches and range checks, and 1.5 times as fast in a chain of dependent calls. `x` is
+/// clamped to `[-700, 700]`.
+#[inline]
+fn decay(x: f64) -> f64 {
+    // ln 2 / 32 in two parts, the first with enough trailing zero bits that `n` times it is exact
+    const LN2_32_HI: f64 = 6.931_471_803_691_238e-1 / 32.0;
+    const LN2_32_LO: f64 = 1.908_214_929_270_587_7e-10 / 32.0;
+    let x = x.clamp(-700.0, 700.0);
+    // the nearest integer (ties to even) by adding and taking away 1.5 * 2^52: plain arithmetic, where
+    // `f64::round` would be a call on CPUs without SSE4.1's rounding instruction
+    const ROUND: f64 = 6_755_399_441_055_744.0;
+    let n = (x * (32.0 * std::f64::consts::LOG2_E) + ROUND) - ROUND;
+    let r = (x - n * LN2_32_HI) - n * LN2_32_LO;
+    let r2 = r * r;
+    let e_r = (1.0 + r)
+        + r2 * (0.5 + r * (1.0 / 6.0))
+        + (r2 * r2) * ((1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0));
+    let n = n as i64;
+    let (m, j) = (n.div_euclid(32), n.rem_euclid(32) as usize);
+    e_r * f64::from_bits(TWO_TO_THE_J_32[j]) * f64::from_bits(((m + 1023) as u64) << 52)
+}
+
+/// `2^(j / 32)` for `j` in `0..32`, correctly rounded (the bits of the doubles).
+const TWO_TO_THE_J_32: [u64; 32] = [
+    0x3ff0000000000000,
+    0x3ff059b0d3158574,
+    0x3ff0b5586cf9890f,
+    0x3ff11301d0125b51,
+    0x3ff172b83c7d517b,
+    0x3ff1d4873168b9aa,
+    0x3ff2387a6e756238,
+    0x3ff29e9df51fdee1,
+    0x3ff306fe0a31b715,
+    0x3ff371a7373aa9cb,
+    0x3ff3dea64c123422,
+    0x3ff44e086061892d,
+    0x3ff4bfdad5362a27,
+    0x3ff5342b569d4f82,
+    0x3ff5ab07dd485429,
+    0x3ff6247eb03a5585,
+    0x3ff6a09e667f3bcd,
+    0x3ff71f75e8ec5f74,
+    0x3ff7a11473eb0187,
+    0x3ff82589994cce13,
+    0x3ff8ace5422aa0db,
+    0x3ff93737b0cdc5e5,
+    0x3ff9c49182a3f090,
+    0x3ffa5503b23e255d,
+    0x3ffae89f995ad3ad,
+    0x3ffb7f76f2fb5e47,
+    0x3ffc199bdd85529c,
+    0x3ffcb720dcef9069,
+    0x3ffd5818dcfba487,
+    0x3ffdfc97337b9b5f,
+    0x3ffea4afa2a490da,
+    0x3fff50765b6e4540,
+];
 
 /// The longest sub-step (units): a person at full speed (3.8) takes two.
 pub const MAX_STEP: f64 = 2.0;
@@ -209,7 +273,10 @@ pub const MAX_STEP: f64 = 2.0;
 pub fn substeps(m: &Mover, goal: Option<Goal>) -> usize {
     let speed = m.vel.norm().max(goal.map_or(0.0, |g| g.speed));
     let step = (WIDE_REACH - m.radius - 0.05).clamp(0.25, MAX_STEP);
-    ((speed / step).ceil() as usize).max(1)
+    // `ceil` without a call (speeds are small and never negative)
+    let q = speed / step;
+    let n = q as usize;
+    (n + usize::from((n as f64) < q)).max(1)
 }
 
 /// A sub-step's length: `dt` time units, over which the relaxation decays by `exp(-dt / TAU)`.
@@ -311,25 +378,43 @@ impl<'c, 'w> Surroundings<'c, 'w> {
             watch: (m.max_speed * dt + 1e-6).min(vouched),
             close,
         };
+        // (the tests are combined without short cuts: one branch per robot or disc, not three)
         for &q in robots {
-            if (q.x - p.x).abs() < near && (q.y - p.y).abs() < near {
+            if ((q.x - p.x).abs() < near) & ((q.y - p.y).abs() < near) {
                 s.other(q, rr + m.radius);
             }
         }
         for (k, d) in discs.iter().enumerate() {
-            if k != me && (d.c.x - p.x).abs() < near + d.r && (d.c.y - p.y).abs() < near + d.r {
+            let reach = near + d.r;
+            if (k != me) & ((d.c.x - p.x).abs() < reach) & ((d.c.y - p.y).abs() < reach) {
                 s.other(d.c, d.r + m.radius);
             }
         }
-        for o in world.near(p, reach) {
-            s.solid(o.centre(), o.r + m.radius);
-        }
-        if !world.edges().is_empty() {
-            for e in world.near_edges(p, reach) {
-                s.edge(e, m.radius);
+        if let Some((circles, edges)) = world.wide_lists(p) {
+            for o in circles {
+                s.solid(o.centre(), o.r + m.radius);
             }
+            let all = world.edges();
+            for &k in edges {
+                s.edge(&all[k as usize], m.radius);
+            }
+        } else {
+            s.beyond_the_lists(world, reach, m.radius);
         }
         s
+    }
+
+    /// The solids near a body outside the room's squares (or in a world without wide lists): through
+    /// the world's general queries (rare, and kept out of the sub-step's hot code).
+    #[cold]
+    #[inline(never)]
+    fn beyond_the_lists(&mut self, world: &'w World, reach: f64, radius: f64) {
+        for o in world.near(self.p, reach) {
+            self.solid(o.centre(), o.r + radius);
+        }
+        for e in world.near_edges(self.p, reach) {
+            self.edge(e, radius);
+        }
     }
 
     /// Where the body (radius `rb`, disc `around.me`) ends, moved by `step` from where the surroundings were
@@ -387,6 +472,35 @@ mod tests {
             Vec::new(),
         )
         .unwrap()
+    }
+
+    /// The force's `e^x` is `libm::exp` to a few ulps over its range and beyond, and its table is
+    /// `2^(j / 32)`.
+    #[test]
+    fn the_decay_is_the_exponential() {
+        for (j, &bits) in TWO_TO_THE_J_32.iter().enumerate() {
+            let want = libm::exp2(j as f64 / 32.0);
+            assert!(
+                (f64::from_bits(bits) - want).abs() <= f64::EPSILON * want,
+                "2^({j}/32)"
+            );
+        }
+        for k in 0..=2_000_000 {
+            let x = -5.0 + k as f64 * 3.0e-6;
+            let (got, want) = (decay(x), libm::exp(x));
+            assert!(
+                ((got - want) / want).abs() < 7e-16,
+                "e^{x}: {got} against {want}"
+            );
+        }
+        for x in [-700.0, -100.0, -20.0, 20.0, 700.0] {
+            let (got, want) = (decay(x), libm::exp(x));
+            assert!(
+                ((got - want) / want).abs() < 1e-14,
+                "e^{x}: {got} against {want}"
+            );
+        }
+        assert_eq!(decay(0.0), 1.0);
     }
 
     proptest! {
