@@ -678,7 +678,7 @@ impl World {
             (&self.wide_start, &self.wide_local)
         };
         if inside && reach <= WIDE_REACH && !start.is_empty() {
-            let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+            let k = self.square(p);
             NearEdges::Listed {
                 indices: lists[start[k] as usize..start[k + 1] as usize].iter(),
                 edges: &self.edges,
@@ -741,8 +741,8 @@ impl World {
         let mut last = usize::MAX;
         for k in 0..=steps {
             let q = a + (b - a) * (k as f64 / steps as f64);
-            let sq =
-                ((q.y as usize).min(self.height as usize - 1)) * nx + (q.x as usize).min(nx - 1);
+            let sq = ((q.y as u32 as usize).min(self.height as usize - 1)) * nx
+                + (q.x as u32 as usize).min(nx - 1);
             if sq == last {
                 continue;
             }
@@ -786,7 +786,7 @@ impl World {
         if !in_room || self.poly_start.is_empty() {
             return self.polygons.iter().any(|poly| poly.contains(p));
         }
-        let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+        let k = self.square(p);
         self.poly_local[self.poly_start[k] as usize..self.poly_start[k + 1] as usize]
             .iter()
             .any(|&i| self.polygons[i as usize].contains(p))
@@ -980,7 +980,7 @@ impl World {
         let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
         match lists {
             Some((start, list)) if inside && !start.is_empty() => {
-                let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+                let k = self.square(p);
                 &list[start[k] as usize..start[k + 1] as usize]
             }
             _ => self.near_x(p.x - reach, p.x + reach),
@@ -997,7 +997,7 @@ impl World {
         if !inside || self.wide_circle_start.is_empty() {
             return None;
         }
-        let k = (p.y as usize) * (self.width as usize) + p.x as usize;
+        let k = self.square(p);
         let circles = &self.wide_circles
             [self.wide_circle_start[k] as usize..self.wide_circle_start[k + 1] as usize];
         let edges = if self.wide_start.is_empty() {
@@ -1016,6 +1016,14 @@ impl World {
         let a = self.by_x.partition_point(|o| o.x < lo - self.r_max);
         let b = self.by_x.partition_point(|o| o.x <= hi + self.r_max);
         &self.by_x[a..b.max(a)]
+    }
+
+    /// The index of the unit square of `p`, a point inside the room (row by row from the origin).
+    // (a float to `u32` is three instructions, to `usize` eleven: widths are whole and at most 4096, so
+    // the two agree on every point of the room)
+    #[inline(always)]
+    fn square(&self, p: Vec2) -> usize {
+        (p.y as u32 as usize) * (self.width as u32 as usize) + p.x as u32 as usize
     }
 
     /// Number of dirt cells along x and y.
@@ -1177,6 +1185,27 @@ mod tests {
             }]
         )
         .is_ok());
+    }
+
+    #[test]
+    fn a_points_square_is_its_row_and_column() {
+        let w = World::empty(37.0, 23.0).unwrap();
+        let (xs, ys) = (
+            [0.0, 1e-12, 0.5, 1.0, 17.999, 36.0, 37.0 - 1e-9],
+            [0.0, 0.3, 1.0, 22.5, 23.0 - 1e-9],
+        );
+        for &x in &xs {
+            for &y in &ys {
+                let k = w.square(Vec2::new(x, y));
+                assert_eq!(
+                    k,
+                    (y.floor() as usize) * 37 + x.floor() as usize,
+                    "({x}, {y})"
+                );
+            }
+        }
+        let last = w.square(Vec2::new(37.0 - 1e-9, 23.0 - 1e-9));
+        assert_eq!(last, 37 * 23 - 1, "the last square of the room");
     }
 
     #[test]
