@@ -7,6 +7,7 @@
 //! slows a pass down); `--trace` records the per-tick trace as `cleansweep run` does.
 
 mod cli;
+use cli::say;
 
 use cleansweep_behavior::TaskParams;
 use cleansweep_sim::{BehaviorSpec, Run, RunConfig, Sim};
@@ -115,7 +116,7 @@ fn main() {
         }
         vac.push(s.vacuum_fraction);
         if std::env::var("VERBOSE").is_ok() {
-            println!(
+            say!(
                 "seed {seed}: steps {} ttc {:?} p99 {:?} states {:?} collisions {} cleanable {}",
                 s.steps,
                 s.time_to_clean,
@@ -145,32 +146,32 @@ fn main() {
         wall = wall.min(t0.elapsed().as_secs_f64());
         stepping = f64::min(stepping, pass_stepping);
     }
-    println!(
+    say!(
         "runs                 {seeds} (agents {agents}, trace {})",
         if trace { "on" } else { "off" }
     );
-    println!(
+    say!(
         "agent-steps/s        {:.0}  (best of {repeat} passes, world generation included)",
         agent_steps as f64 / wall
     );
-    println!(
+    say!(
         "stepping only        {:.0}  agent-steps/s (best of {repeat} passes, the time units alone)",
         agent_steps as f64 / stepping
     );
-    println!(
+    say!(
         "mean run time        {:.2} ms  (best pass)",
         wall / seeds as f64 * 1e3
     );
-    println!("median run time      {:.2} ms", median(&mut times) * 1e3);
-    println!(
+    say!("median run time      {:.2} ms", median(&mut times) * 1e3);
+    say!(
         "peak memory (VmHWM)  {} KiB",
         peak_rss_kib().map_or("?".into(), |k| k.to_string())
     );
-    println!(
+    say!(
         "median time_to_clean {:.0}  (incomplete {incomplete})",
         median(&mut ttc)
     );
-    println!("median vacuum share  {:.3}", median(&mut vac));
-    println!("median ratio to LB   {:.3}", median(&mut ratio));
-    println!("median 99% / LB      {:.3}", median(&mut p99));
+    say!("median vacuum share  {:.3}", median(&mut vac));
+    say!("median ratio to LB   {:.3}", median(&mut ratio));
+    say!("median 99% / LB      {:.3}", median(&mut p99));
 }

@@ -9,6 +9,7 @@
 //! memory, with the memory of the run beyond its world per agent.
 
 mod cli;
+use cli::say;
 
 use cleansweep_sim::{CsvTrace, ParquetTrace, RunConfig, Sim, WorldSpec};
 use cleansweep_world::generate::RoomSpec;
@@ -119,25 +120,25 @@ fn main() {
         let _ = std::fs::remove_file(&file);
         mb
     });
-    println!(
+    say!(
         "room {size} x {size}, {agents} agents, {} time units, threads {threads}, trace {trace}{}",
         run.summary.steps,
         size_mb.map_or(String::new(), |mb| format!(" ({mb:.1} MB)"))
     );
-    println!("build                {build:.2} s");
-    println!("stepping             {stepping:.2} s");
-    println!(
+    say!("build                {build:.2} s");
+    say!("stepping             {stepping:.2} s");
+    say!(
         "agent-steps/s        {:.0}",
         (n * agents as u64) as f64 / stepping
     );
-    println!("coverage             {:.4}", run.summary.coverage);
-    println!("peak memory          {:.1} MB", peak as f64 / 1024.0);
-    println!(
+    say!("coverage             {:.4}", run.summary.coverage);
+    say!("peak memory          {:.1} MB", peak as f64 / 1024.0);
+    say!(
         "memory after build   {:.1} MB (before: {:.1} MB)",
         built as f64 / 1024.0,
         before as f64 / 1024.0
     );
-    println!(
+    say!(
         "growth while stepping per agent  {:.0} bytes",
         (peak.saturating_sub(built) * 1024) as f64 / agents as f64
     );

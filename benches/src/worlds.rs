@@ -15,6 +15,7 @@
 //! Without `--behavior` the run uses the paper's task.
 
 mod cli;
+use cli::say;
 
 use cleansweep_behavior::{Assemblage, TaskParams};
 use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
@@ -111,7 +112,7 @@ fn main() {
     } else {
         ""
     };
-    println!("world                {path}{cast} (read in {:.3} s)", read);
+    say!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
     for seed in 0..seeds {
         let timed = timed_run(&config(&spec, &graph, seed, steps));
@@ -119,7 +120,7 @@ fn main() {
         stepping += timed.stepping;
         let run = timed.run;
         done += run.summary.steps;
-        println!(
+        say!(
             "seed {seed}: prepare {:.3} s, {} steps, coverage {:.4}, time_to_clean {:?}, collisions {}, states {:?}",
             prepare[prepare.len() - 1],
             run.summary.steps,
@@ -130,11 +131,11 @@ fn main() {
         );
     }
     prepare.sort_by(f64::total_cmp);
-    println!(
+    say!(
         "prepare (generate + place + mask)  median {:.3} s",
         prepare[prepare.len() / 2]
     );
-    println!("agent-steps/s        {:.0}", done as f64 / stepping);
+    say!("agent-steps/s        {:.0}", done as f64 / stepping);
 }
 
 fn compile(path: &str) -> Assemblage {
@@ -233,17 +234,17 @@ fn cast_cost_of(path: &str, graph: Option<Assemblage>, steps: u64, seeds: u64, r
     }
     ratios.sort_by(f64::total_cmp);
     let rate = |(secs, n): (f64, u64)| n as f64 / secs;
-    println!(
+    say!(
         "world                {path}, seeds 0-{}, {rounds} rounds",
         seeds - 1
     );
-    println!("agent-steps/s with cast     {:.0}", rate(total[0]));
-    println!("agent-steps/s without cast  {:.0}", rate(total[1]));
-    println!(
+    say!("agent-steps/s with cast     {:.0}", rate(total[0]));
+    say!("agent-steps/s without cast  {:.0}", rate(total[1]));
+    say!(
         "cost                 {:.3}",
         rate(total[1]) / rate(total[0])
     );
-    println!(
+    say!(
         "cost per round       median {:.3} (range {:.3}-{:.3})",
         ratios[ratios.len() / 2],
         ratios[0],
