@@ -49,7 +49,13 @@ impl<T> ByNode<T> {
     /// Node `id`'s value, if it has one.
     #[inline]
     fn get(&self, id: NodeId) -> Option<&T> {
-        self.values.get(self.slot[id] as usize)
+        self.values.get(self.slot(id))
+    }
+
+    /// Where node `id`'s value lies in `values` (`u32::MAX as usize` for a node without one).
+    #[inline]
+    fn slot(&self, id: NodeId) -> usize {
+        self.slot[id] as usize
     }
 }
 
@@ -96,9 +102,10 @@ struct Levels {
 pub struct Mind {
     /// The memories of the schemas and coordinators that keep one.
     states: ByNode<NodeState>,
-    /// The percepts of the perceptual schemas, and the cycle each was last computed in.
+    /// The percepts of the perceptual schemas, and (by the same slots: one table of them, not two) the
+    /// cycle each was last computed in.
     percepts: ByNode<PerceptValue>,
-    stamp: ByNode<u64>,
+    stamps: Vec<u64>,
     tick: u64,
     rng: ChaCha8Rng,
     /// When on, the output vector of every motor schema that ran this cycle, by node (for the viewer).
@@ -208,10 +215,11 @@ impl Mind {
             Node::Coordinator { .. } => None,
         });
         let perceives = |n: &Node| matches!(n, Node::Schema { spec, .. } if spec.output.is_some());
+        let percepts = ByNode::new(graph, |n| perceives(n).then(PerceptValue::default));
         Mind {
             states,
-            percepts: ByNode::new(graph, |n| perceives(n).then(PerceptValue::default)),
-            stamp: ByNode::new(graph, |n| perceives(n).then_some(0)),
+            stamps: vec![0; percepts.values.len()],
+            percepts,
             tick: 0,
             rng,
             recorder: None,
@@ -237,7 +245,7 @@ impl Mind {
         out.clear();
         for id in 0..g.nodes.len() {
             if let Some(t) = g.percept_type(id) {
-                let v = if self.stamp[id] == 0 {
+                let v = if self.stamps[self.percepts.slot(id)] == 0 {
                     0.0
                 } else {
                     self.percepts[id].number(t)
@@ -292,14 +300,16 @@ impl Mind {
 
     /// The percept a perceptual node produced this cycle, if it ran.
     pub fn percept(&self, id: NodeId) -> Option<&PerceptValue> {
-        (self.stamp.get(id) == Some(&self.tick) && self.tick > 0).then(|| &self.percepts[id])
+        let stamp = self.stamps.get(self.percepts.slot(id));
+        (stamp == Some(&self.tick) && self.tick > 0).then(|| &self.percepts[id])
     }
 
     fn sense(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) {
-        if self.stamp[id] == self.tick {
+        let stamp = &mut self.stamps[self.percepts.slot(id)];
+        if *stamp == self.tick {
             return;
         }
-        self.stamp[id] = self.tick;
+        *stamp = self.tick;
         let Node::Schema {
             spec,
             params,
