@@ -18,31 +18,54 @@ use crate::percept::{PerceptValue, Sensors};
 use crate::perceptual;
 use crate::registry::SchemaKind;
 use rand_chacha::ChaCha8Rng;
+use std::sync::{Arc, OnceLock};
 
 /// Values for some of a graph's nodes, indexed by node: only the nodes that have one get a slot, so a
 /// mind's memory grows with its perceptual and stateful schemas, not with its whole graph (a swarm has
 /// thousands of minds).
 #[derive(Clone, Debug)]
 struct ByNode<T> {
-    slot: Vec<u32>,
+    /// Per node, its index in `values` (`u32::MAX`: none); shared by every mind of the graph.
+    slot: Arc<[u32]>,
     values: Vec<T>,
 }
 
+/// A graph's tables of where each node's values lie in its minds ([`Assemblage::mind_slots`]): the
+/// schemas' and coordinators' states, and the percepts (with their stamps). Made by the first mind.
+#[derive(Clone, Debug, Default)]
+pub struct Slots {
+    states: OnceLock<Arc<[u32]>>,
+    percepts: OnceLock<Arc<[u32]>>,
+}
+
 impl<T> ByNode<T> {
-    /// A value for each node that `of` gives one, in node order.
-    fn new(graph: &Assemblage, mut of: impl FnMut(&Node) -> Option<T>) -> ByNode<T> {
+    /// A value for each node that `of` gives one, in node order; the table of slots is `shared`'s, or
+    /// made now (the first mind of a graph) and kept there.
+    fn new(
+        graph: &Assemblage,
+        shared: &OnceLock<Arc<[u32]>>,
+        mut of: impl FnMut(&Node) -> Option<T>,
+    ) -> ByNode<T> {
+        let known = shared.get().cloned();
         let mut values = Vec::new();
-        let slot = graph
-            .nodes
-            .iter()
-            .map(|n| match of(n) {
-                Some(v) => {
-                    values.push(v);
-                    (values.len() - 1) as u32
-                }
-                None => u32::MAX,
-            })
-            .collect();
+        let mut slot = Vec::new();
+        for n in &graph.nodes {
+            let v = of(n);
+            if known.is_none() {
+                slot.push(if v.is_some() {
+                    values.len() as u32
+                } else {
+                    u32::MAX
+                });
+            }
+            values.extend(v);
+        }
+        let slot = known.unwrap_or_else(|| shared.get_or_init(|| slot.into()).clone());
+        debug_assert_eq!(
+            slot.iter().filter(|&&k| k != u32::MAX).count(),
+            values.len(),
+            "every mind of a graph has the same slots"
+        );
         ByNode { slot, values }
     }
 
@@ -189,7 +212,7 @@ impl Steering {
 impl Mind {
     /// A fresh mind for `graph`; every random draw comes from `rng`.
     pub fn new(graph: &Assemblage, rng: ChaCha8Rng) -> Mind {
-        let states = ByNode::new(graph, |n| match n {
+        let states = ByNode::new(graph, &graph.mind_slots.states, |n| match n {
             Node::Schema { spec, .. } => match spec.kind {
                 SchemaKind::Noise => Some(NodeState::Noise(Default::default())),
                 SchemaKind::Bounce => Some(NodeState::Bounce(Default::default())),
@@ -215,7 +238,9 @@ impl Mind {
             Node::Coordinator { .. } => None,
         });
         let perceives = |n: &Node| matches!(n, Node::Schema { spec, .. } if spec.output.is_some());
-        let percepts = ByNode::new(graph, |n| perceives(n).then(PerceptValue::default));
+        let percepts = ByNode::new(graph, &graph.mind_slots.percepts, |n| {
+            perceives(n).then(PerceptValue::default)
+        });
         Mind {
             states,
             stamps: vec![0; percepts.values.len()],
@@ -650,5 +675,55 @@ impl Mind {
             v: a.v * m.gain,
             ..a
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Builder;
+    use rand::SeedableRng;
+
+    /// detect-dirt steering move-to-goal, with noise, summed; and with `extra`, an over-dirt before them.
+    fn graph(extra: bool) -> Assemblage {
+        let mut b = Builder::new();
+        if extra {
+            let od = b.schema("over_dirt", &[], &[]).unwrap();
+            b.schema("null_motor", &[od], &[]).unwrap();
+        }
+        let dd = b.schema("detect_dirt", &[], &[]).unwrap();
+        let go = b.schema("move_to_goal", &[dd], &[]).unwrap();
+        let noise = b.schema("noise", &[], &[]).unwrap();
+        let root = b.coordinate("sum", &[(go, 1.0), (noise, 0.2)]).unwrap();
+        b.finish(root).unwrap()
+    }
+
+    #[test]
+    fn the_minds_of_a_graph_share_its_tables_of_slots() {
+        let (g, other) = (graph(false), graph(true));
+        let rng = |s| ChaCha8Rng::seed_from_u64(s);
+        let (a, b, c) = (
+            Mind::new(&g, rng(1)),
+            Mind::new(&g, rng(2)),
+            Mind::new(&other, rng(1)),
+        );
+        assert!(Arc::ptr_eq(&a.states.slot, &b.states.slot));
+        assert!(Arc::ptr_eq(&a.percepts.slot, &b.percepts.slot));
+        assert!(!Arc::ptr_eq(&a.percepts.slot, &c.percepts.slot));
+        // each table says where this graph's values lie: detect-dirt perceives, noise and detect-dirt
+        // keep a state; the other graph's over-dirt comes first
+        let of = |m: &Mind, g: &Assemblage| -> Vec<Option<usize>> {
+            (0..g.nodes.len())
+                .map(|id| m.percepts.get(id).map(|_| m.percepts.slot(id)))
+                .collect()
+        };
+        assert_eq!(of(&a, &g).iter().flatten().count(), 1);
+        assert_eq!(
+            of(&c, &other).iter().flatten().copied().collect::<Vec<_>>(),
+            vec![0, 1]
+        );
+        assert_eq!(a.stamps.len(), 1);
+        assert_eq!(c.stamps.len(), 2);
+        assert_eq!(a.states.values.len(), 2);
     }
 }

@@ -646,6 +646,7 @@ impl Builder {
             caps: self.caps,
             root,
             sources,
+            mind_slots: Default::default(),
         })
     }
 }

@@ -222,6 +222,9 @@ pub struct Assemblage {
     pub root: NodeId,
     /// For each node, the perceptual node whose percept it yields (see [`Builder`]).
     pub sources: Vec<Option<NodeId>>,
+    /// Where each node's values lie in a mind of this graph: the same for every mind, so kept once here
+    /// (a swarm has thousands of minds) and made by the first.
+    pub mind_slots: crate::mind::Slots,
 }
 
 impl Assemblage {
