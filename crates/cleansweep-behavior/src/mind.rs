@@ -30,14 +30,6 @@ struct ByNode<T> {
     values: Vec<T>,
 }
 
-/// A graph's tables of where each node's values lie in its minds ([`Assemblage::mind_slots`]): the
-/// schemas' and coordinators' states, and the percepts (with their stamps). Made by the first mind.
-#[derive(Clone, Debug, Default)]
-pub struct Slots {
-    states: OnceLock<Arc<[u32]>>,
-    percepts: OnceLock<Arc<[u32]>>,
-}
-
 impl<T> ByNode<T> {
     /// A value for each node that `of` gives one, in node order; the table of slots is `shared`'s, or
     /// made now (the first mind of a graph) and kept there.

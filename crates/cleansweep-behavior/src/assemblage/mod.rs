@@ -224,7 +224,16 @@ pub struct Assemblage {
     pub sources: Vec<Option<NodeId>>,
     /// Where each node's values lie in a mind of this graph: the same for every mind, so kept once here
     /// (a swarm has thousands of minds) and made by the first.
-    pub mind_slots: crate::mind::Slots,
+    pub mind_slots: MindSlots,
+}
+
+/// A graph's tables of where each node's values lie in its minds ([`Assemblage::mind_slots`]): the
+/// schemas' and coordinators' states, and the percepts (with their stamps). Made by the first mind
+/// ([`crate::Mind::new`]).
+#[derive(Clone, Debug, Default)]
+pub struct MindSlots {
+    pub(crate) states: std::sync::OnceLock<std::sync::Arc<[u32]>>,
+    pub(crate) percepts: std::sync::OnceLock<std::sync::Arc<[u32]>>,
 }
 
 impl Assemblage {
