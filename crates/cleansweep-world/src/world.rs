@@ -321,6 +321,12 @@ pub(crate) fn square_lists<T: Copy + Default>(
 
 /// Call `f(k)` for each unit square `k` (row-major over `nx` x `ny`) that circle `o` grown by `reach`
 /// touches.
+/// Square `k`'s list in compressed rows: `start[k]..start[k + 1]` indexes `list`.
+#[inline(always)]
+fn row<'a, T>(start: &[u32], list: &'a [T], k: usize) -> &'a [T] {
+    &list[start[k] as usize..start[k + 1] as usize]
+}
+
 fn squares_touched(o: &Circle, reach: f64, nx: usize, ny: usize, mut f: impl FnMut(usize)) {
     let grown = o.r + reach;
     let i0 = ((o.x - grown).floor().max(0.0) as usize).min(nx);
@@ -671,16 +677,17 @@ impl World {
     /// The edges whose surface may lie within `reach` of `p`: the short list of `p`'s unit square
     /// for `reach <= EDGE_REACH`, else every edge whose box comes that near.
     pub fn near_edges(&self, p: Vec2, reach: f64) -> NearEdges<'_> {
-        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
         let (start, lists) = if reach <= EDGE_REACH {
             (&self.edge_start, &self.edge_local)
         } else {
             (&self.wide_start, &self.wide_local)
         };
-        if inside && reach <= WIDE_REACH && !start.is_empty() {
-            let k = self.square(p);
+        let listed = self
+            .square(p)
+            .filter(|_| reach <= WIDE_REACH && !start.is_empty());
+        if let Some(k) = listed {
             NearEdges::Listed {
-                indices: lists[start[k] as usize..start[k + 1] as usize].iter(),
+                indices: row(start, lists, k).iter(),
                 edges: &self.edges,
             }
         } else {
@@ -727,8 +734,7 @@ impl World {
         mut circle: impl FnMut(&Circle) -> bool,
         mut edge: impl FnMut(&Edge) -> bool,
     ) -> bool {
-        let inside = |p: Vec2| p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
-        if !(inside(a) && inside(b)) || self.local_start.is_empty() {
+        if self.square(a).is_none() || self.square(b).is_none() || self.local_start.is_empty() {
             let rr = self.robot_radius;
             return self
                 .near_x(a.x.min(b.x) - rr, a.x.max(b.x) + rr)
@@ -747,14 +753,14 @@ impl World {
                 continue;
             }
             last = sq;
-            let circles =
-                &self.local[self.local_start[sq] as usize..self.local_start[sq + 1] as usize];
-            if !circles.iter().all(&mut circle) {
+            if !row(&self.local_start, &self.local, sq)
+                .iter()
+                .all(&mut circle)
+            {
                 return false;
             }
             if !self.edge_start.is_empty() {
-                let listed = &self.edge_local
-                    [self.edge_start[sq] as usize..self.edge_start[sq + 1] as usize];
+                let listed = row(&self.edge_start, &self.edge_local, sq);
                 if !listed.iter().all(|&i| edge(&self.edges[i as usize])) {
                     return false;
                 }
@@ -782,12 +788,10 @@ impl World {
     /// Whether `p` is inside a solid polygon (looking only at the polygons whose box covers `p`'s unit
     /// square).
     pub fn inside_polygon(&self, p: Vec2) -> bool {
-        let in_room = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
-        if !in_room || self.poly_start.is_empty() {
+        let Some(k) = self.square(p).filter(|_| !self.poly_start.is_empty()) else {
             return self.polygons.iter().any(|poly| poly.contains(p));
-        }
-        let k = self.square(p);
-        self.poly_local[self.poly_start[k] as usize..self.poly_start[k + 1] as usize]
+        };
+        row(&self.poly_start, &self.poly_local, k)
             .iter()
             .any(|&i| self.polygons[i as usize].contains(p))
     }
@@ -977,12 +981,8 @@ impl World {
         } else {
             None
         };
-        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
-        match lists {
-            Some((start, list)) if inside && !start.is_empty() => {
-                let k = self.square(p);
-                &list[start[k] as usize..start[k + 1] as usize]
-            }
+        match (lists, self.square(p)) {
+            (Some((start, list)), Some(k)) if !start.is_empty() => row(start, list, k),
             _ => self.near_x(p.x - reach, p.x + reach),
         }
     }
@@ -993,17 +993,14 @@ impl World {
     /// the room, or in a world without people or pets (no wide lists).
     #[inline]
     pub fn wide_lists(&self, p: Vec2) -> Option<(&[Circle], &[u32])> {
-        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
-        if !inside || self.wide_circle_start.is_empty() {
-            return None;
-        }
-        let k = self.square(p);
-        let circles = &self.wide_circles
-            [self.wide_circle_start[k] as usize..self.wide_circle_start[k + 1] as usize];
+        let k = self
+            .square(p)
+            .filter(|_| !self.wide_circle_start.is_empty())?;
+        let circles = row(&self.wide_circle_start, &self.wide_circles, k);
         let edges = if self.wide_start.is_empty() {
             &[][..]
         } else {
-            &self.wide_local[self.wide_start[k] as usize..self.wide_start[k + 1] as usize]
+            row(&self.wide_start, &self.wide_local, k)
         };
         Some((circles, edges))
     }
@@ -1018,12 +1015,14 @@ impl World {
         &self.by_x[a..b.max(a)]
     }
 
-    /// The index of the unit square of `p`, a point inside the room (row by row from the origin).
+    /// The index of the unit square of `p` (row by row from the origin), or `None` for a point outside
+    /// the room.
     // (a float to `u32` is three instructions, to `usize` eleven: widths are whole and at most 4096, so
     // the two agree on every point of the room)
     #[inline(always)]
-    fn square(&self, p: Vec2) -> usize {
-        (p.y as u32 as usize) * (self.width as u32 as usize) + p.x as u32 as usize
+    fn square(&self, p: Vec2) -> Option<usize> {
+        let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
+        inside.then(|| (p.y as u32 as usize) * (self.width as u32 as usize) + p.x as u32 as usize)
     }
 
     /// Number of dirt cells along x and y.
@@ -1199,13 +1198,13 @@ mod tests {
                 let k = w.square(Vec2::new(x, y));
                 assert_eq!(
                     k,
-                    (y.floor() as usize) * 37 + x.floor() as usize,
+                    Some((y.floor() as usize) * 37 + x.floor() as usize),
                     "({x}, {y})"
                 );
             }
         }
         let last = w.square(Vec2::new(37.0 - 1e-9, 23.0 - 1e-9));
-        assert_eq!(last, 37 * 23 - 1, "the last square of the room");
+        assert_eq!(last, Some(37 * 23 - 1), "the last square of the room");
     }
 
     #[test]
