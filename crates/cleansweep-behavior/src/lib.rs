@@ -24,6 +24,7 @@ pub mod mind;
 pub mod motor;
 pub mod percept;
 pub mod perceptual;
+pub mod random;
 pub mod registry;
 pub mod spec;
 pub mod task;

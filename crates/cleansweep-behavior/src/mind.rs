@@ -16,6 +16,7 @@ use crate::coordination;
 use crate::motor;
 use crate::percept::{PerceptValue, Sensors};
 use crate::perceptual;
+use crate::random::RandomStream;
 use crate::registry::SchemaKind;
 use rand_chacha::ChaCha8Rng;
 use std::sync::{Arc, OnceLock};
@@ -122,9 +123,11 @@ pub struct Mind {
     percepts: ByNode<PerceptValue>,
     stamps: Vec<u64>,
     tick: u64,
-    rng: ChaCha8Rng,
+    rng: RandomStream,
     /// When on, the output vector of every motor schema that ran this cycle, by node (for the viewer).
-    recorder: Option<Vec<(NodeId, cleansweep_world::Vec2)>>,
+    /// (Boxed: a swarm's minds do not record, and keep a pointer, not a list.)
+    #[allow(clippy::box_collection)]
+    recorder: Option<Box<Vec<(NodeId, cleansweep_world::Vec2)>>>,
     /// What a learned policy sets from outside (none in a plain run).
     steering: Option<Box<Steering>>,
 }
@@ -238,7 +241,7 @@ impl Mind {
             stamps: vec![0; percepts.values.len()],
             percepts,
             tick: 0,
-            rng,
+            rng: RandomStream::new(&rng),
             recorder: None,
             steering: None,
         }
@@ -274,12 +277,12 @@ impl Mind {
 
     /// Record every motor schema's output vector from now on (see [`Mind::recorded`]).
     pub fn record_vectors(&mut self) {
-        self.recorder = Some(Vec::new());
+        self.recorder = Some(Box::default());
     }
 
     /// The motor schemas' outputs of the last cycle, as `(node, vector)`, in evaluation order.
     pub fn recorded(&self) -> &[(NodeId, cleansweep_world::Vec2)] {
-        self.recorder.as_deref().unwrap_or(&[])
+        self.recorder.as_deref().map_or(&[], |r| r.as_slice())
     }
 
     /// Run one control cycle and return the assemblage's action (not yet clipped to the maximum speed).
@@ -288,6 +291,15 @@ impl Mind {
         if let Some(r) = &mut self.recorder {
             r.clear();
         }
+        let a = self.decide(g, s);
+        for p in &mut self.percepts.values {
+            p.give_back();
+        }
+        a
+    }
+
+    /// The cycle's action: the root's, or the member a policy chose for it.
+    fn decide(&mut self, g: &Assemblage, s: &Sensors) -> Action {
         // a policy's choice for the root (checked once a cycle, not at every coordinator)
         if let Some(k) = self.steering.as_ref().and_then(|st| st.select) {
             if let Node::Coordinator { op, members } = &g.nodes[g.root] {
@@ -315,7 +327,8 @@ impl Mind {
         })
     }
 
-    /// The percept a perceptual node produced this cycle, if it ran.
+    /// The percept a perceptual node produced this cycle, if it ran (an obstacle percept as its count:
+    /// its list went back to the thread at the end of the cycle, [`PerceptValue::give_back`]).
     pub fn percept(&self, id: NodeId) -> Option<&PerceptValue> {
         let stamp = self.stamps.get(self.percepts.slot(id));
         (stamp == Some(&self.tick) && self.tick > 0).then(|| &self.percepts[id])

@@ -62,21 +62,50 @@ impl Obstacle {
     }
 }
 
-/// A percept value. Which fields mean something depends on the producing schema's [`PerceptType`];
-/// one struct (not an enum) so that a cache slot keeps its obstacle buffer between ticks.
+/// A percept value: what one perceptual schema last sensed, in the form of its [`PerceptType`]. A
+/// schema's slot keeps its one form from cycle to cycle (so an obstacle list keeps its buffer), and only
+/// that form's memory: a mind has a slot per perceptual schema, and a swarm has thousands of minds.
 #[derive(Clone, Debug, Default)]
-pub struct PerceptValue {
-    pub obstacles: Vec<Obstacle>,
+pub enum PerceptValue {
+    /// Not sensed yet: every reading is empty (no obstacles, no goal, false, heading 0).
+    #[default]
+    Unsensed,
+    /// The obstacles sensed, in the percept's own list (at most [`KEPT_OBSTACLES`] long between cycles).
+    Obstacles(Vec<Obstacle>),
+    /// The obstacles sensed, in a list the thread lends for one cycle ([`PerceptValue::give_back`]).
+    LentObstacles(Vec<Obstacle>),
+    /// How many obstacles were sensed, once the cycle is over and its list is gone.
+    ObstaclesSeen(usize),
+    Goal(GoalPercept),
+    Flag(bool),
+    Heading {
+        /// Radians.
+        angle: f64,
+        /// The unit vector along it.
+        dir: Vec2,
+    },
+    /// Messages heard from teammates (hear-team).
+    Team(Vec<Heard>),
+}
+
+/// The longest obstacle list a percept keeps between cycles (the capacity of a list's first allocation).
+pub const KEPT_OBSTACLES: usize = 4;
+/// The long obstacle lists a thread keeps to lend.
+pub const SPARE_LISTS: usize = 4;
+
+thread_local! {
+    /// Each thread's spare obstacle lists, lent to the obstacle percepts of the minds it runs for a cycle.
+    static OBSTACLE_LISTS: std::cell::RefCell<Vec<Vec<Obstacle>>> =
+        const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// A goal percept: where to go, relative to the robot, and the dirt cell it stands for.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GoalPercept {
     /// Relative vector from the robot to the goal (detect-dirt: the approach point of the target cell).
     pub goal: Option<Vec2>,
     /// The goal's dirt cell, for records and claims.
     pub goal_cell: Option<usize>,
-    pub flag: bool,
-    pub heading: f64,
-    /// The unit vector along `heading`.
-    pub heading_dir: Vec2,
-    /// Messages heard from teammates (hear-team).
-    pub team: Vec<Heard>,
 }
 
 /// A teammate's message as heard by this agent.
@@ -96,25 +125,178 @@ pub struct Heard {
 }
 
 impl PerceptValue {
+    /// A goal percept.
+    pub fn goal_at(goal: Option<Vec2>, goal_cell: Option<usize>) -> PerceptValue {
+        PerceptValue::Goal(GoalPercept { goal, goal_cell })
+    }
+
+    /// The obstacles sensed (none for another form).
+    #[inline]
+    pub fn obstacles(&self) -> &[Obstacle] {
+        match self {
+            PerceptValue::Obstacles(o) | PerceptValue::LentObstacles(o) => o,
+            _ => &[],
+        }
+    }
+
+    /// The obstacle list to fill: the percept's own, or, after a cycle that sensed more than
+    /// [`KEPT_OBSTACLES`] (in a crowd), one the thread lends until [`PerceptValue::give_back`].
+    #[inline]
+    pub fn obstacles_mut(&mut self) -> &mut Vec<Obstacle> {
+        match self {
+            PerceptValue::Obstacles(_) | PerceptValue::LentObstacles(_) => {}
+            PerceptValue::ObstaclesSeen(n) if *n > KEPT_OBSTACLES => {
+                let lent = OBSTACLE_LISTS.with(|l| l.borrow_mut().pop());
+                *self = PerceptValue::LentObstacles(lent.unwrap_or_default());
+            }
+            _ => *self = PerceptValue::Obstacles(Vec::new()),
+        }
+        match self {
+            PerceptValue::Obstacles(o) | PerceptValue::LentObstacles(o) => o,
+            _ => unreachable!("an obstacle list just above"),
+        }
+    }
+
+    /// At the end of a cycle: an obstacle list longer than [`KEPT_OBSTACLES`] goes to the thread (emptied;
+    /// it keeps a few, [`SPARE_LISTS`], and lends them to the next crowded cycles), and the percept keeps
+    /// the count. So a swarm's minds keep short lists only, and the long lists of crowds are the threads'
+    /// (a list is lent and given back within one mind's cycle). Before, every robot kept the longest list
+    /// it had ever needed, and thousands of lists growing one after another, each at its own time,
+    /// fragmented the heap: the resident memory of 10,000 robots grew by about 750 bytes a robot over
+    /// 1,000 time units.
+    #[inline]
+    pub fn give_back(&mut self) {
+        let list = match self {
+            PerceptValue::LentObstacles(list) => list,
+            PerceptValue::Obstacles(list) if list.capacity() > KEPT_OBSTACLES => list,
+            _ => return,
+        };
+        let seen = list.len();
+        let mut list = std::mem::take(list);
+        list.clear();
+        OBSTACLE_LISTS.with(|l| {
+            let mut spare = l.borrow_mut();
+            if spare.len() < SPARE_LISTS {
+                spare.push(list);
+            }
+        });
+        *self = PerceptValue::ObstaclesSeen(seen);
+    }
+
+    /// How many obstacles were sensed (0 for another form).
+    #[inline]
+    pub fn obstacle_count(&self) -> usize {
+        match self {
+            PerceptValue::Obstacles(o) | PerceptValue::LentObstacles(o) => o.len(),
+            PerceptValue::ObstaclesSeen(n) => *n,
+            _ => 0,
+        }
+    }
+
+    /// The goal, relative to the robot (none for another form).
+    #[inline]
+    pub fn goal(&self) -> Option<Vec2> {
+        match self {
+            PerceptValue::Goal(g) => g.goal,
+            _ => None,
+        }
+    }
+
+    /// The goal's dirt cell (none for another form).
+    #[inline]
+    pub fn goal_cell(&self) -> Option<usize> {
+        match self {
+            PerceptValue::Goal(g) => g.goal_cell,
+            _ => None,
+        }
+    }
+
+    /// The goal percept to set (made empty the first time).
+    #[inline]
+    pub fn goal_mut(&mut self) -> &mut GoalPercept {
+        if !matches!(self, PerceptValue::Goal(_)) {
+            *self = PerceptValue::Goal(GoalPercept::default());
+        }
+        match self {
+            PerceptValue::Goal(g) => g,
+            _ => unreachable!("made a goal just above"),
+        }
+    }
+
+    /// The flag (false for another form).
+    #[inline]
+    pub fn flag(&self) -> bool {
+        matches!(self, PerceptValue::Flag(true))
+    }
+
+    #[inline]
+    pub fn set_flag(&mut self, on: bool) {
+        *self = PerceptValue::Flag(on);
+    }
+
+    /// The heading in radians (0 for another form).
+    #[inline]
+    pub fn heading(&self) -> f64 {
+        match self {
+            PerceptValue::Heading { angle, .. } => *angle,
+            _ => 0.0,
+        }
+    }
+
+    /// The unit vector along the heading (zero for another form).
+    #[inline]
+    pub fn heading_dir(&self) -> Vec2 {
+        match self {
+            PerceptValue::Heading { dir, .. } => *dir,
+            _ => Vec2::ZERO,
+        }
+    }
+
+    #[inline]
+    pub fn set_heading(&mut self, angle: f64, dir: Vec2) {
+        *self = PerceptValue::Heading { angle, dir };
+    }
+
+    /// The messages heard (none for another form).
+    #[inline]
+    pub fn team(&self) -> &[Heard] {
+        match self {
+            PerceptValue::Team(t) => t,
+            _ => &[],
+        }
+    }
+
+    /// The list of messages heard to fill, kept from the last cycle (made the first time).
+    #[inline]
+    pub fn team_mut(&mut self) -> &mut Vec<Heard> {
+        if !matches!(self, PerceptValue::Team(_)) {
+            *self = PerceptValue::Team(Vec::new());
+        }
+        match self {
+            PerceptValue::Team(t) => t,
+            _ => unreachable!("made a list just above"),
+        }
+    }
+
     /// The percept as a trigger: dirt found, over dirt, any obstacle.
     pub fn truth(&self, t: PerceptType) -> bool {
         match t {
-            PerceptType::Obstacles => !self.obstacles.is_empty(),
-            PerceptType::Goal => self.goal.is_some(),
-            PerceptType::Flag => self.flag,
+            PerceptType::Obstacles => self.obstacle_count() > 0,
+            PerceptType::Goal => self.goal().is_some(),
+            PerceptType::Flag => self.flag(),
             PerceptType::Heading => true,
-            PerceptType::Team => !self.team.is_empty(),
+            PerceptType::Team => !self.team().is_empty(),
         }
     }
     /// The percept as a number: the obstacle count, the distance to the goal (infinite when none),
     /// 0/1 for a flag, radians for a heading.
     pub fn number(&self, t: PerceptType) -> f64 {
         match t {
-            PerceptType::Obstacles => self.obstacles.len() as f64,
-            PerceptType::Goal => self.goal.map_or(f64::INFINITY, |g| g.norm()),
-            PerceptType::Flag => f64::from(u8::from(self.flag)),
-            PerceptType::Heading => self.heading,
-            PerceptType::Team => self.team.len() as f64,
+            PerceptType::Obstacles => self.obstacle_count() as f64,
+            PerceptType::Goal => self.goal().map_or(f64::INFINITY, |g| g.norm()),
+            PerceptType::Flag => f64::from(u8::from(self.flag())),
+            PerceptType::Heading => self.heading(),
+            PerceptType::Team => self.team().len() as f64,
         }
     }
 }
@@ -177,5 +359,45 @@ impl Sensors<'_> {
     #[inline]
     pub fn heading(&self) -> f64 {
         self.heading_dir.angle()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A long obstacle list goes back to the thread at the end of the cycle (the count stays, and the next
+    /// crowded cycle borrows it, grown); a short one stays the percept's own.
+    #[test]
+    fn a_long_obstacle_list_is_the_threads_and_a_short_one_the_percepts() {
+        let o = Obstacle {
+            dir: Vec2::new(1.0, 0.0),
+            dist: 2.0,
+            grown_radius: 0.5,
+            wall: false,
+        };
+        let mut p = PerceptValue::default();
+        p.obstacles_mut().extend([o; KEPT_OBSTACLES + 2]);
+        p.give_back();
+        assert!(matches!(p, PerceptValue::ObstaclesSeen(6)), "{p:?}");
+        assert_eq!(p.number(PerceptType::Obstacles), 6.0);
+        assert!(p.truth(PerceptType::Obstacles) && p.obstacles().is_empty());
+        let lent = p.obstacles_mut();
+        assert!(
+            lent.is_empty() && lent.capacity() > KEPT_OBSTACLES,
+            "the list given back"
+        );
+        lent.push(o);
+        assert_eq!(p.obstacles(), &[o]);
+        p.give_back();
+        assert!(matches!(p, PerceptValue::ObstaclesSeen(1)), "{p:?}");
+        let own = p.obstacles_mut();
+        assert_eq!(own.capacity(), 0, "after a short cycle, a list of its own");
+        own.push(o);
+        p.give_back();
+        assert!(
+            matches!(&p, PerceptValue::Obstacles(l) if l.len() == 1),
+            "{p:?}"
+        );
     }
 }

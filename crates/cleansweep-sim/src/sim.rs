@@ -50,11 +50,13 @@ struct Agents {
 /// The team's controllers and how their own state and label indices map into the run's.
 struct Team {
     controllers: Vec<Box<dyn Controller>>,
-    /// One list of state names for the whole team; `state_map[a][k]` is controller `a`'s state `k`.
+    /// One list of state names for the whole team, and one of vector labels.
     state_names: Vec<String>,
-    state_map: Vec<Vec<u16>>,
     vector_labels: Vec<String>,
-    label_map: Vec<Vec<u16>>,
+    /// The team's distinct maps into them, `(states, labels)`: `maps[kind[a]].0[k]` is controller `a`'s
+    /// state `k`. A team of one behavior keeps one pair, not one per robot (a swarm has thousands).
+    maps: Vec<(Vec<u16>, Vec<u16>)>,
+    kind: Vec<u32>,
     talking: bool,
 }
 
@@ -62,28 +64,41 @@ impl Team {
     fn new(controllers: Vec<Box<dyn Controller>>) -> Team {
         let mut state_names = Vec::new();
         let mut vector_labels = vec!["sum".to_string()];
-        let state_map = controllers
+        let mut maps = Vec::new();
+        let mut known = std::collections::HashMap::new();
+        let kind = controllers
             .iter()
-            .map(|c| intern_all(&mut state_names, c.state_names()))
-            .collect();
-        let label_map = controllers
-            .iter()
-            .map(|c| intern_all(&mut vector_labels, c.motor_labels()))
+            .map(|c| {
+                let pair = (
+                    intern_all(&mut state_names, c.state_names()),
+                    intern_all(&mut vector_labels, c.motor_labels()),
+                );
+                *known.entry(pair).or_insert_with_key(|pair| {
+                    maps.push(pair.clone());
+                    (maps.len() - 1) as u32
+                })
+            })
             .collect();
         let talking = controllers.iter().any(|c| c.talks().is_some());
         Team {
             controllers,
             state_names,
-            state_map,
             vector_labels,
-            label_map,
+            maps,
+            kind,
             talking,
         }
     }
 
     #[inline]
     fn state(&self, a: usize) -> u16 {
-        self.state_map[a][self.controllers[a].state()]
+        self.maps[self.kind[a] as usize].0[self.controllers[a].state()]
+    }
+
+    /// Controller `a`'s vector labels, as indices into `vector_labels`.
+    #[inline]
+    fn labels(&self, a: usize) -> &[u16] {
+        &self.maps[self.kind[a] as usize].1
     }
 }
 
@@ -316,7 +331,12 @@ impl<'r> Sim<'r> {
             household,
             turn_cos: libm::cos(crate::metrics::TURN_DEGREES.to_radians()),
             telemetry: Telemetries {
-                last_goal: vec![Vec::new(); n],
+                // (only a run that logs goals keeps each agent's last targets)
+                last_goal: if cfg.record_goals {
+                    vec![Vec::new(); n]
+                } else {
+                    Vec::new()
+                },
                 ..Default::default()
             },
             recorders: Recorders {
@@ -590,9 +610,9 @@ impl<'r> Sim<'r> {
         for a in 0..self.agents.pos.len() {
             let mut v = Visit {
                 agent: a as u32,
-                labels: &self.team.label_map[a],
+                labels: self.team.labels(a),
                 vectors: want_vectors.then_some(&mut tel.vectors),
-                goals: want_goals.then_some((&mut tel.goals, &mut tel.last_goal[a])),
+                goals: want_goals.then(|| (&mut tel.goals, &mut tel.last_goal[a])),
             };
             self.team.controllers[a].visit(&mut v);
             if want_vectors {
@@ -783,9 +803,23 @@ impl<'r> Sim<'r> {
             .collect()
     }
 
+    /// At the close, the minds and the moves' working lists are done with: they go before the summary's
+    /// per-agent figures are built, so that a swarm's close does not hold both at once (its peak of
+    /// memory would be there).
+    fn let_go_of_the_minds(&mut self) {
+        self.team.controllers = Vec::new();
+        self.team_index = None;
+        self.pool = None;
+        self.disp = Vec::new();
+        self.moved = Vec::new();
+        self.waves = Waves::default();
+        self.telemetry = Telemetries::default();
+    }
+
     /// Close the run: its summary and records.
     pub fn finish(mut self) -> Run {
         self.start_recorders();
+        self.let_go_of_the_minds();
         let total = self.dirt.cleanable_cells();
         let mut summary = Summary::new(
             self.cfg.seed,

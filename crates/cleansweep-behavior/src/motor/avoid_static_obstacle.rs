@@ -49,7 +49,7 @@ pub fn act(params: &[f64], obstacles: &PerceptValue) -> Action {
     let (gain, sphere, safety, largest) = (params[0], params[1], params[2], params[3] != 0.0);
     let mut sum = Vec2::ZERO;
     let mut biggest: f64 = 0.0;
-    for o in &obstacles.obstacles {
+    for o in obstacles.obstacles() {
         let m = magnitude(gain, sphere, safety, o.gap());
         if m > 0.0 {
             sum += -o.dir * m;
@@ -92,24 +92,18 @@ mod tests {
 
     #[test]
     fn sums_and_caps() {
-        let p = PerceptValue {
-            obstacles: vec![
-                obstacle(Vec2::new(1.0, 0.0), 0.75),
-                obstacle(Vec2::new(0.0, 1.0), 0.75),
-                obstacle(Vec2::new(0.0, -1.0), 5.0),
-            ],
-            ..Default::default()
-        };
+        let p = PerceptValue::Obstacles(vec![
+            obstacle(Vec2::new(1.0, 0.0), 0.75),
+            obstacle(Vec2::new(0.0, 1.0), 0.75),
+            obstacle(Vec2::new(0.0, -1.0), 5.0),
+        ]);
         let a = act(&[1.0, 1.5, 0.0, 0.0], &p);
         assert!(a.present);
         assert!((a.v.x + 0.5).abs() < 1e-12 && (a.v.y + 0.5).abs() < 1e-12);
-        let p2 = PerceptValue {
-            obstacles: vec![
-                obstacle(Vec2::new(1.0, 0.0), 1e-9),
-                obstacle(Vec2::new(0.0, 1.0), 1e-9),
-            ],
-            ..Default::default()
-        };
+        let p2 = PerceptValue::Obstacles(vec![
+            obstacle(Vec2::new(1.0, 0.0), 1e-9),
+            obstacle(Vec2::new(0.0, 1.0), 1e-9),
+        ]);
         let summed = act(&[1.0, 1.5, 0.0, 0.0], &p2);
         assert!(
             (summed.v.norm() - 2f64.sqrt()).abs() < 1e-9,
@@ -120,18 +114,12 @@ mod tests {
             (capped.v.norm() - 1.0).abs() < 1e-6,
             "largest: capped at the largest single magnitude"
         );
-        let inside = PerceptValue {
-            obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 0.0)],
-            ..Default::default()
-        };
+        let inside = PerceptValue::Obstacles(vec![obstacle(Vec2::new(1.0, 0.0), 0.0)]);
         assert_eq!(
             act(&[1.0, 1.5, 0.0, 0.0], &inside).v,
             Vec2::new(-CONTACT_MAGNITUDE, 0.0)
         );
-        let far = PerceptValue {
-            obstacles: vec![obstacle(Vec2::new(1.0, 0.0), 9.0)],
-            ..Default::default()
-        };
+        let far = PerceptValue::Obstacles(vec![obstacle(Vec2::new(1.0, 0.0), 9.0)]);
         assert_eq!(act(&[1.0, 1.5, 0.0, 0.0], &far), Action::NONE);
     }
 }

@@ -34,7 +34,7 @@ pub struct State {
 pub fn way_out(obstacles: &PerceptValue, dir: Vec2, contact: f64) -> Option<Vec2> {
     let mut out = Vec2::ZERO;
     let mut bumped = false;
-    for o in &obstacles.obstacles {
+    for o in obstacles.obstacles() {
         if o.gap() <= contact && (dir == Vec2::ZERO || o.dir.dot(dir) > 0.0) {
             out += -o.dir;
             bumped = true;
@@ -83,7 +83,7 @@ mod tests {
             "straight on"
         );
         // a wall just ahead
-        p.obstacles.push(Obstacle {
+        p.obstacles_mut().push(Obstacle {
             dir: a.v.unit(),
             dist: 0.52,
             grown_radius: 0.5,
@@ -99,7 +99,7 @@ mod tests {
             );
         }
         // an obstacle behind is no bump
-        p.obstacles[0].dir = -a.v.unit();
+        p.obstacles_mut()[0].dir = -a.v.unit();
         st.dir = a.v.unit();
         assert_eq!(act(&[1.0, 0.05, 90.0], &p, &mut st, &mut rng).v, a.v);
     }

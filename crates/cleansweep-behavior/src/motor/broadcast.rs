@@ -47,7 +47,7 @@ pub fn act_state() -> Action {
 pub fn act_goal(goal: &PerceptValue) -> Action {
     Action {
         broadcast: true,
-        claim: goal.goal_cell.map(|c| c as u32),
+        claim: goal.goal_cell().map(|c| c as u32),
         present: true,
         ..Action::NONE
     }
@@ -61,10 +61,7 @@ mod tests {
     fn broadcasts_without_moving() {
         let a = act_state();
         assert!(a.broadcast && a.claim.is_none() && a.v == cleansweep_world::Vec2::ZERO);
-        let g = PerceptValue {
-            goal_cell: Some(77),
-            ..Default::default()
-        };
+        let g = PerceptValue::goal_at(None, Some(77));
         assert_eq!(act_goal(&g).claim, Some(77));
         assert_eq!(act_goal(&PerceptValue::default()).claim, None);
     }

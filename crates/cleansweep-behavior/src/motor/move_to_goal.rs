@@ -25,7 +25,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 
 pub fn act(params: &[f64], goal: &PerceptValue) -> Action {
     let (gain, success) = (params[0], params[1]);
-    match goal.goal {
+    match goal.goal() {
         Some(g) if g.norm() > success && g.norm() > 0.0 => Action::vector(g.unit() * gain),
         _ => Action::NONE,
     }
@@ -38,10 +38,7 @@ mod tests {
 
     #[test]
     fn constant_pull() {
-        let p = PerceptValue {
-            goal: Some(Vec2::new(3.0, 4.0)),
-            ..Default::default()
-        };
+        let p = PerceptValue::goal_at(Some(Vec2::new(3.0, 4.0)), None);
         let a = act(&[2.0, 0.0], &p);
         assert!((a.v.x - 1.2).abs() < 1e-12 && (a.v.y - 1.6).abs() < 1e-12 && a.present);
         assert_eq!(act(&[2.0, 5.0], &p), Action::NONE);

@@ -48,7 +48,7 @@ fn wrap(a: f64) -> f64 {
 /// Bitmask of blocked sectors (bit `k` for the sector centred on `heading + k * 30deg`).
 pub fn blocked_sectors(heading: f64, obstacles: &PerceptValue, sphere: f64, safety: f64) -> u16 {
     let mut mask = 0u16;
-    for o in &obstacles.obstacles {
+    for o in obstacles.obstacles() {
         let clearance = o.gap() - safety;
         if clearance > sphere {
             continue;
@@ -77,7 +77,7 @@ pub fn blocked_sectors(heading: f64, obstacles: &PerceptValue, sphere: f64, safe
 
 pub fn act(params: &[f64], heading: &PerceptValue, obstacles: Option<&PerceptValue>) -> Action {
     let (gain, sphere, safety) = (params[0], params[1], params[2]);
-    let h = heading.heading;
+    let h = heading.heading();
     let mask = obstacles.map_or(0, |o| blocked_sectors(h, o, sphere, safety));
     for i in 0..=6i32 {
         for side in [1i32, -1] {
@@ -88,8 +88,8 @@ pub fn act(params: &[f64], heading: &PerceptValue, obstacles: Option<&PerceptVal
             let k = (side * i).rem_euclid(12) as u16;
             if mask & (1 << k) == 0 {
                 let m = gain * (1.0 - f64::from(i) / 6.0);
-                let dir = if i == 0 && heading.heading_dir != Vec2::ZERO {
-                    heading.heading_dir
+                let dir = if i == 0 && heading.heading_dir() != Vec2::ZERO {
+                    heading.heading_dir()
                 } else {
                     Vec2::from_angle(h + f64::from(side * i) * SECTOR)
                 };
@@ -110,9 +110,9 @@ mod tests {
     use crate::percept::Obstacle;
 
     fn heading(h: f64) -> PerceptValue {
-        PerceptValue {
-            heading: h,
-            ..Default::default()
+        PerceptValue::Heading {
+            angle: h,
+            dir: Vec2::ZERO,
         }
     }
 
@@ -125,15 +125,12 @@ mod tests {
     #[test]
     fn turns_past_a_blocking_obstacle() {
         // an obstacle dead ahead, 0.5 away, grown radius 1.5 at distance 2: half-width asin(0.75) = 48.6 deg
-        let obs = PerceptValue {
-            obstacles: vec![Obstacle {
-                dir: Vec2::new(1.0, 0.0),
-                dist: 2.0,
-                grown_radius: 1.5,
-                wall: false,
-            }],
-            ..Default::default()
-        };
+        let obs = PerceptValue::Obstacles(vec![Obstacle {
+            dir: Vec2::new(1.0, 0.0),
+            dist: 2.0,
+            grown_radius: 1.5,
+            wall: false,
+        }]);
         let mask = blocked_sectors(0.0, &obs, 1.0, 0.0);
         // sectors 0, +1, -1 (= 11), +2, -2 (= 10) are within 15 + 48.6 deg
         assert_eq!(mask, 0b1100_0000_0111);
@@ -146,33 +143,27 @@ mod tests {
     #[test]
     fn a_wall_ahead_blocks_by_its_angle() {
         // wall straight ahead with clearance 0.5 within a sphere of 1: half-width acos(0.5) = 60 deg
-        let obs = PerceptValue {
-            obstacles: vec![Obstacle {
-                dir: Vec2::new(0.0, 1.0),
-                dist: 1.0,
-                grown_radius: 0.5,
-                wall: true,
-            }],
-            ..Default::default()
-        };
+        let obs = PerceptValue::Obstacles(vec![Obstacle {
+            dir: Vec2::new(0.0, 1.0),
+            dist: 1.0,
+            grown_radius: 0.5,
+            wall: true,
+        }]);
         let mask = blocked_sectors(FRAC_PI_2, &obs, 1.0, 0.0);
         assert_eq!(mask, 0b1100_0000_0111);
-        let far = PerceptValue {
-            obstacles: vec![Obstacle {
-                dir: Vec2::new(0.0, 1.0),
-                dist: 3.0,
-                grown_radius: 0.5,
-                wall: true,
-            }],
-            ..Default::default()
-        };
+        let far = PerceptValue::Obstacles(vec![Obstacle {
+            dir: Vec2::new(0.0, 1.0),
+            dist: 3.0,
+            grown_radius: 0.5,
+            wall: true,
+        }]);
         assert_eq!(blocked_sectors(FRAC_PI_2, &far, 1.0, 0.0), 0);
     }
 
     #[test]
     fn boxed_in_gives_nothing() {
-        let obs = PerceptValue {
-            obstacles: (0..4)
+        let obs = PerceptValue::Obstacles(
+            (0..4)
                 .map(|k| Obstacle {
                     dir: Vec2::from_angle(f64::from(k) * FRAC_PI_2),
                     dist: 0.5,
@@ -180,8 +171,7 @@ mod tests {
                     wall: true,
                 })
                 .collect(),
-            ..Default::default()
-        };
+        );
         assert_eq!(
             act(&[1.0, 1.0, 0.0], &heading(0.0), Some(&obs)),
             Action::NONE

@@ -26,7 +26,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 pub fn act(params: &[f64], people: &PerceptValue) -> Action {
     let (clearance, back_off) = (params[0], params[1]);
     let mut away = Vec2::ZERO;
-    for o in &people.obstacles {
+    for o in people.obstacles() {
         if o.gap() < clearance {
             away += -o.dir * (clearance - o.gap());
         }
@@ -49,7 +49,7 @@ mod tests {
         let mut p = PerceptValue::default();
         let a = act(&[1.0, 0.3], &p);
         assert!(a.present && a.v == Vec2::ZERO && !a.vacuum);
-        p.obstacles.push(Obstacle {
+        p.obstacles_mut().push(Obstacle {
             dir: Vec2::new(1.0, 0.0),
             dist: 1.5,
             grown_radius: 1.0,
@@ -57,7 +57,7 @@ mod tests {
         });
         let a = act(&[1.0, 0.3], &p);
         assert!((a.v.x + 0.3).abs() < 1e-12 && a.v.y.abs() < 1e-12, "{a:?}");
-        p.obstacles[0].dist = 2.5;
+        p.obstacles_mut()[0].dist = 2.5;
         assert_eq!(act(&[1.0, 0.3], &p).v, Vec2::ZERO);
     }
 }

@@ -40,7 +40,7 @@ pub fn act<R: Rng>(
 ) -> Action {
     let (offset, left, speed, steer) = (params[0], params[1] != 0.0, params[2], params[3]);
     let nearest = obstacles
-        .obstacles
+        .obstacles()
         .iter()
         .filter(|o| o.wall)
         .min_by(|a, b| a.gap().total_cmp(&b.gap()));
@@ -70,7 +70,7 @@ mod tests {
         let mut st = State::default();
         let mut p = PerceptValue::default();
         // a wall to the east (x grows), at the offset: drive north, wall on the right
-        p.obstacles.push(Obstacle {
+        p.obstacles_mut().push(Obstacle {
             dir: Vec2::new(1.0, 0.0),
             dist: 0.7,
             grown_radius: 0.5,
@@ -81,9 +81,9 @@ mod tests {
         let l = act(&[0.2, 1.0, 1.0, 1.0], &p, &mut st, &mut rng);
         assert!(l.v.y < -0.99, "left keeps it on the left: south {:?}", l.v);
         // too far: steer toward it; too near: away
-        p.obstacles[0].dist = 1.5;
+        p.obstacles_mut()[0].dist = 1.5;
         assert!(act(&[0.2, 0.0, 1.0, 1.0], &p, &mut st, &mut rng).v.x > 0.1);
-        p.obstacles[0].dist = 0.55;
+        p.obstacles_mut()[0].dist = 0.55;
         assert!(act(&[0.2, 0.0, 1.0, 1.0], &p, &mut st, &mut rng).v.x < -0.1);
     }
 }

@@ -54,17 +54,17 @@ pub const DOCK_GOAL_SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn sense_low(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
-    out.flag = s.battery.is_some_and(|b| b < params[0]);
+    out.set_flag(s.battery.is_some_and(|b| b < params[0]));
 }
 
 pub fn sense_at_dock(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
-    out.flag = s
-        .world
-        .dock()
-        .is_some_and(|d| (d - s.position).norm() <= params[0]);
+    out.set_flag(
+        s.world
+            .dock()
+            .is_some_and(|d| (d - s.position).norm() <= params[0]),
+    );
 }
 
 pub fn sense_dock_goal(s: &Sensors, out: &mut PerceptValue) {
-    out.goal = s.world.dock().map(|d| d - s.position);
-    out.goal_cell = None;
+    *out = PerceptValue::goal_at(s.world.dock().map(|d| d - s.position), None);
 }

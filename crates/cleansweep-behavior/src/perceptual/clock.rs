@@ -38,5 +38,5 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let (every, on) = (params[0] as u64, params[1] as u64);
-    out.flag = s.t % every.max(1) < on;
+    out.set_flag(s.t % every.max(1) < on);
 }

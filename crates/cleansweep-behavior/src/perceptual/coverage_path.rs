@@ -51,11 +51,11 @@ pub fn sense(params: &[f64], s: &Sensors, st: &mut State, out: &mut PerceptValue
         .path
         .get_or_insert_with(|| s.map.coverage(s.world, kind, s.position))
         .clone();
-    out.goal_cell = None;
+    out.goal_mut().goal_cell = None;
     let from = st.last.replace(s.position).unwrap_or(s.position);
     loop {
         let Some(&w) = path.get(st.next) else {
-            out.goal = None;
+            out.goal_mut().goal = None;
             return;
         };
         let d = (w - s.position).norm();
@@ -72,7 +72,7 @@ pub fn sense(params: &[f64], s: &Sensors, st: &mut State, out: &mut PerceptValue
         } else {
             st.since += 1;
         }
-        out.goal = Some(w - s.position);
+        out.goal_mut().goal = Some(w - s.position);
         return;
     }
 }

@@ -17,8 +17,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn sense(s: &Sensors, out: &mut PerceptValue) {
-    out.heading = s.heading();
-    out.heading_dir = s.heading_dir;
+    out.set_heading(s.heading(), s.heading_dir);
 }
 
 #[cfg(test)]
@@ -37,7 +36,7 @@ mod tests {
         let s = Sensors::alone(&w, &d, &map, Vec2::new(2.0, 2.0), dir);
         let mut out = PerceptValue::default();
         sense(&s, &mut out);
-        assert!((out.heading - libm::atan2(0.8, -0.6)).abs() < 1e-15);
-        assert_eq!(out.heading_dir, dir);
+        assert!((out.heading() - libm::atan2(0.8, -0.6)).abs() < 1e-15);
+        assert_eq!(out.heading_dir(), dir);
     }
 }

@@ -94,7 +94,7 @@ fn left_to_team(params: &[f64], s: &Sensors, team: Option<&PerceptValue>, cell: 
     let Some(team) = team else { return false };
     let (claim_r, mate_r) = (params[4], params[5]);
     let c = s.dirt.centre(cell);
-    team.team.iter().any(|h| {
+    team.team().iter().any(|h| {
         let near_claim = h
             .claim
             .is_some_and(|k| (s.dirt.centre(k as usize) - c).norm2() <= claim_r * claim_r);
@@ -317,7 +317,7 @@ pub fn sense(
         // a teammate with a lower id claiming the same area keeps it (two that chose at once settle)
         let yield_to_team = team.is_some_and(|t| {
             let c = s.dirt.centre(cell);
-            t.team.iter().any(|h| {
+            t.team().iter().any(|h| {
                 h.sender < s.me
                     && h.claim.is_some_and(|k| {
                         (s.dirt.centre(k as usize) - c).norm2() <= params[4] * params[4]
@@ -342,10 +342,10 @@ pub fn sense(
         st.pursued = 0;
     }
     st.pursued += 1;
-    out.goal_cell = st.target;
-    out.goal = st
+    let goal = st
         .target
         .map(|c| s.dirt.approach(c).expect("dirty cells are cleanable") - s.position);
+    *out = PerceptValue::goal_at(goal, st.target);
 }
 
 #[cfg(test)]
@@ -403,7 +403,7 @@ mod tests {
                 None,
                 &mut out,
             );
-            out.goal_cell
+            out.goal_cell()
         };
         assert_eq!(
             pick(0.0),
@@ -421,7 +421,7 @@ mod tests {
             None,
             &mut out,
         );
-        assert_eq!(out.goal_cell, None);
+        assert_eq!(out.goal_cell(), None);
     }
 
     fn clean_all_but(d: &mut DirtGrid, keep: &[(usize, usize)]) {
@@ -461,8 +461,8 @@ mod tests {
         let map = KnownMap::default();
         let s = Sensors::alone(&w, &d, &map, Vec2::new(8.0, 3.5), Vec2::from_angle(0.0));
         sense(&params, &s, &mut st, None, &mut out);
-        assert_eq!(out.goal_cell, Some(3 * 32 + 10));
-        assert_eq!(out.goal, Some(Vec2::new(2.5, 0.0)));
+        assert_eq!(out.goal_cell(), Some(3 * 32 + 10));
+        assert_eq!(out.goal(), Some(Vec2::new(2.5, 0.0)));
         let mut st = State::default();
         sense(
             &[2.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
@@ -471,7 +471,7 @@ mod tests {
             None,
             &mut out,
         );
-        assert_eq!(out.goal, None, "2.5 away is out of a range of 2");
+        assert_eq!(out.goal(), None, "2.5 away is out of a range of 2");
     }
 
     #[test]
@@ -493,7 +493,7 @@ mod tests {
             &mut out,
         );
         assert_eq!(
-            out.goal_cell,
+            out.goal_cell(),
             Some(20 * 32 + 2),
             "the nearer cell at (13, 10) is hidden"
         );
@@ -505,7 +505,7 @@ mod tests {
             &mut out,
         );
         assert_eq!(
-            out.goal_cell,
+            out.goal_cell(),
             Some(10 * 32 + 13),
             "without visibility it is taken"
         );
@@ -521,17 +521,17 @@ mod tests {
         let map = KnownMap::default();
         let mut s = Sensors::alone(&w, &d, &map, Vec2::new(4.5, 5.5), Vec2::from_angle(0.0));
         sense(&params, &s, &mut st, None, &mut out);
-        assert_eq!(out.goal_cell, Some(5 * 32 + 5));
+        assert_eq!(out.goal_cell(), Some(5 * 32 + 5));
         // the robot moves nearer to the other cell: the target is held
         s.position = Vec2::new(9.0, 5.5);
         s.t = 1;
         sense(&params, &s, &mut st, None, &mut out);
-        assert_eq!(out.goal_cell, Some(5 * 32 + 5));
+        assert_eq!(out.goal_cell(), Some(5 * 32 + 5));
         s.t = 2;
         sense(&params, &s, &mut st, None, &mut out);
         s.t = 3;
         sense(&params, &s, &mut st, None, &mut out);
-        assert_eq!(out.goal_cell, Some(5 * 32 + 9), "given up after 3 cycles");
+        assert_eq!(out.goal_cell(), Some(5 * 32 + 9), "given up after 3 cycles");
     }
 
     #[test]
@@ -577,7 +577,7 @@ mod tests {
                     &mut out,
                 );
                 assert_eq!(
-                    out.goal_cell,
+                    out.goal_cell(),
                     brute(&w, &d, p, range, true),
                     "case {k}, range {range}"
                 );
@@ -589,7 +589,7 @@ mod tests {
                     &mut out,
                 );
                 assert_eq!(
-                    out.goal_cell,
+                    out.goal_cell(),
                     brute(&w, &d, p, range, false),
                     "case {k}, range {range}, all"
                 );

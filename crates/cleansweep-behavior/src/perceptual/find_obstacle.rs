@@ -31,7 +31,8 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let w = s.world;
     let rr = w.robot_radius();
     let p = s.position;
-    out.obstacles.clear();
+    let out = out.obstacles_mut();
+    out.clear();
     let walls = [
         (p.x, Vec2::new(-1.0, 0.0)),
         (w.width() - p.x, Vec2::new(1.0, 0.0)),
@@ -40,7 +41,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     ];
     for (dist, dir) in walls {
         if dist - rr <= range {
-            out.obstacles.push(Obstacle {
+            out.push(Obstacle {
                 dir,
                 dist,
                 grown_radius: rr,
@@ -56,7 +57,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
             let dist = d.norm();
             let grown = e.half + rr;
             if dist - grown <= range && dist > 0.0 {
-                out.obstacles.push(Obstacle {
+                out.push(Obstacle {
                     dir: d.unit(),
                     dist,
                     grown_radius: grown,
@@ -69,7 +70,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         let d = c - p;
         let dist = d.norm();
         if dist - grown <= range {
-            out.obstacles.push(Obstacle {
+            out.push(Obstacle {
                 dir: d.unit(),
                 dist,
                 grown_radius: grown,
@@ -97,7 +98,7 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         |_, q| push_circle(q, grown),
     );
     // a household's people, pets and present clutter
-    push_discs(p, rr, range, s.discs, &mut out.obstacles);
+    push_discs(p, rr, range, s.discs, out);
 }
 
 /// The discs (people, pets, clutter) whose surface is within `range` of a robot's at `p`, as obstacles
@@ -164,13 +165,13 @@ mod tests {
         let mut out = PerceptValue::default();
         sense(&[4.0], &s, &mut out);
         // left wall (gap 4.5) and bottom wall (gap 4.5) are out; the circle at x=10 (gap 3.5) and the robot (gap 2) in
-        assert_eq!(out.obstacles.len(), 2);
-        let c = out.obstacles[0];
+        assert_eq!(out.obstacles().len(), 2);
+        let c = out.obstacles()[0];
         assert!(!c.wall && (c.gap() - 3.5).abs() < 1e-12 && c.dir == Vec2::new(1.0, 0.0));
-        let r = out.obstacles[1];
+        let r = out.obstacles()[1];
         assert!((r.gap() - 2.0).abs() < 1e-12 && r.grown_radius == 1.0);
         sense(&[4.5], &s, &mut out);
-        assert_eq!(out.obstacles.len(), 4);
-        assert!(out.obstacles[0].wall && out.obstacles[0].gap() == 4.5);
+        assert_eq!(out.obstacles().len(), 4);
+        assert!(out.obstacles()[0].wall && out.obstacles()[0].gap() == 4.5);
     }
 }

@@ -27,15 +27,10 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 };
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
-    out.obstacles.clear();
+    let out = out.obstacles_mut();
+    out.clear();
     let people = s.discs.iter().filter(|d| d.is_actor());
-    super::find_obstacle::push_discs(
-        s.position,
-        s.world.robot_radius(),
-        params[0],
-        people,
-        &mut out.obstacles,
-    );
+    super::find_obstacle::push_discs(s.position, s.world.robot_radius(), params[0], people, out);
 }
 
 #[cfg(test)]
@@ -80,10 +75,10 @@ mod tests {
         let mut out = PerceptValue::default();
         sense(&[3.0], &s, &mut out);
         // the person at gap 3 - 1.25 = 1.75 and the dog at 4 - 1 = 3; not the toy, not the far person
-        assert_eq!(out.obstacles.len(), 2);
-        assert!((out.obstacles[0].gap() - 1.75).abs() < 1e-12);
-        assert!((out.obstacles[1].gap() - 3.0).abs() < 1e-12);
+        assert_eq!(out.obstacles().len(), 2);
+        assert!((out.obstacles()[0].gap() - 1.75).abs() < 1e-12);
+        assert!((out.obstacles()[1].gap() - 3.0).abs() < 1e-12);
         sense(&[2.0], &s, &mut out);
-        assert_eq!(out.obstacles.len(), 1);
+        assert_eq!(out.obstacles().len(), 1);
     }
 }

@@ -18,8 +18,9 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let memory = params[0] as u64;
-    out.team.clear();
-    out.team.extend(
+    let team = out.team_mut();
+    team.clear();
+    team.extend(
         s.inbox
             .iter()
             .filter(|m| s.t.saturating_sub(m.heard_at) < memory)

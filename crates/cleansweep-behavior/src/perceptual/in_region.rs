@@ -74,7 +74,7 @@ fn kind_at<'a>(s: &Sensors<'a>, p: cleansweep_world::Vec2) -> Option<&'a str> {
 /// in-region: whether the robot's centre is in a region of kind `params[0]`.
 pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let kind = KINDS[params[0] as usize];
-    out.flag = !s.world.regions().is_empty() && kind_at(s, s.position) == Some(kind);
+    out.set_flag(!s.world.regions().is_empty() && kind_at(s, s.position) == Some(kind));
 }
 
 /// region-ahead: whether the robot's centre, or a point up to `params[1]` units ahead, is in a region of
@@ -83,18 +83,18 @@ pub fn sense_ahead(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let kind = KINDS[params[0] as usize];
     let ahead = params[1];
     if s.world.regions().is_empty() {
-        out.flag = false;
+        out.set_flag(false);
         return;
     }
     let steps = (ahead / 0.5).ceil() as usize;
-    out.flag = (0..=steps).any(|k| {
+    out.set_flag((0..=steps).any(|k| {
         let d = if steps == 0 {
             0.0
         } else {
             ahead * k as f64 / steps as f64
         };
         kind_at(s, s.position + s.heading_dir * d) == Some(kind)
-    });
+    }));
 }
 
 #[cfg(test)]
@@ -136,12 +136,12 @@ mod tests {
         let dining = KINDS.iter().position(|k| *k == "dining_room").unwrap() as f64;
         let mut out = PerceptValue::default();
         sense(&[dining], &at(8.5, Vec2::new(1.0, 0.0)), &mut out);
-        assert!(!out.flag, "in the hall");
+        assert!(!out.flag(), "in the hall");
         sense_ahead(&[dining, 2.0], &at(8.5, Vec2::new(1.0, 0.0)), &mut out);
-        assert!(out.flag, "the dining room is 1.5 ahead");
+        assert!(out.flag(), "the dining room is 1.5 ahead");
         sense_ahead(&[dining, 2.0], &at(8.5, Vec2::new(-1.0, 0.0)), &mut out);
-        assert!(!out.flag, "heading away from it");
+        assert!(!out.flag(), "heading away from it");
         sense(&[dining], &at(12.0, Vec2::new(1.0, 0.0)), &mut out);
-        assert!(out.flag, "in the dining room");
+        assert!(out.flag(), "in the dining room");
     }
 }

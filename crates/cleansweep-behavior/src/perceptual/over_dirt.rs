@@ -111,23 +111,23 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     let p = s.position;
     let half = s.world.swath_width() / 2.0;
     if ahead <= 0.0 {
-        out.flag = s.dirt.any_dirty_near_segment(p, p, half);
+        out.set_flag(s.dirt.any_dirty_near_segment(p, p, half));
         return;
     }
     let u = s.heading_dir;
     if s.world.obstacles().len() <= STRIP_WORLD_MOST {
         // a room of the paper's size: its surfaces are few and quickly looked at
         let clear = clear_distance(s, p, u, ahead);
-        out.flag = s.dirt.any_dirty_near_segment(p, p + u * clear, half);
+        out.set_flag(s.dirt.any_dirty_near_segment(p, p + u * clear, half));
         return;
     }
     let Some(first) = s.dirt.first_dirty_along(p, u, ahead, half) else {
-        out.flag = false;
+        out.set_flag(false);
         return;
     };
     let within = (first + DIRT_MARGIN).min(ahead);
     let clear = clear_distance_within(s, p, u, ahead, within);
-    out.flag = clear >= within || s.dirt.any_dirty_near_segment(p, p + u * clear, half);
+    out.set_flag(clear >= within || s.dirt.any_dirty_near_segment(p, p + u * clear, half));
 }
 
 #[cfg(test)]
@@ -157,20 +157,20 @@ mod tests {
         let mut s = Sensors::alone(&w, &dirt, &map, Vec2::new(4.5, 5.5), Vec2::from_angle(0.0));
         let mut out = PerceptValue::default();
         sense(&[0.0], &s, &mut out);
-        assert!(!out.flag, "clean under the robot");
+        assert!(!out.flag(), "clean under the robot");
         sense(&[3.0], &s, &mut out);
         assert!(
-            !out.flag,
+            !out.flag(),
             "cell 8's centre is 1.0 beyond the end of a 3-unit look"
         );
         sense(&[3.6], &s, &mut out);
         assert!(
-            out.flag,
+            out.flag(),
             "cell 8's centre is 0.4 beyond the end of a 3.6-unit look"
         );
         s.heading_dir = Vec2::from_angle(std::f64::consts::PI);
         sense(&[3.6], &s, &mut out);
-        assert!(!out.flag, "behind is clean");
+        assert!(!out.flag(), "behind is clean");
         // ahead of the obstacle: the clear stretch ends at x = 8.5
         assert!(
             (clear_distance(&s, Vec2::new(4.5, 5.5), Vec2::new(1.0, 0.0), 10.0) - 4.0).abs() < 1e-9
@@ -225,7 +225,7 @@ mod tests {
             );
             let mut out = PerceptValue::default();
             sense(&[ahead], &s, &mut out);
-            assert_eq!(out.flag, plain, "at {p:?} heading {u:?}, ahead {ahead}");
+            assert_eq!(out.flag(), plain, "at {p:?} heading {u:?}, ahead {ahead}");
             seen += 1;
             dirty += plain as usize;
         }

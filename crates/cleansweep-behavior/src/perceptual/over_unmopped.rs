@@ -26,7 +26,8 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
     } else {
         p
     };
-    out.flag = s
-        .dirt
-        .any_unmopped_near_segment(p, end, s.world.swath_width() / 2.0);
+    out.set_flag(
+        s.dirt
+            .any_unmopped_near_segment(p, end, s.world.swath_width() / 2.0),
+    );
 }

@@ -56,16 +56,16 @@ pub fn sense(
     out: &mut PerceptValue,
 ) {
     let (spacing, replan) = (params[0], params[1] as u64);
-    out.goal_cell = goal.goal_cell;
-    let Some(rel) = goal.goal else {
-        out.goal = None;
+    out.goal_mut().goal_cell = goal.goal_cell();
+    let Some(rel) = goal.goal() else {
+        out.goal_mut().goal = None;
         st.planned_for = None;
         return;
     };
     let p = s.position;
     let target = p + rel;
     if in_plain_view(s.world, p, target) {
-        out.goal = Some(rel);
+        out.goal_mut().goal = Some(rel);
         return;
     }
     let grid = s.map.grid(s.world, spacing);
@@ -98,11 +98,11 @@ pub fn sense(
     match aim {
         Some(k) => {
             st.next = k;
-            out.goal = Some(st.path[k] - p);
+            out.goal_mut().goal = Some(st.path[k] - p);
         }
         // off the path (pushed aside): the nearest waypoint ahead, and a fresh plan next cycle
         None => {
-            out.goal = Some(st.path[st.next] - p);
+            out.goal_mut().goal = Some(st.path[st.next] - p);
             st.planned_for = None;
         }
     }
@@ -153,12 +153,9 @@ mod tests {
                 battery: None,
                 discs: &[],
             };
-            let goal = PerceptValue {
-                goal: Some(goal_at - p),
-                ..Default::default()
-            };
+            let goal = PerceptValue::goal_at(Some(goal_at - p), None);
             sense(&[0.5, 100.0], &s, &mut st, &goal, &mut out);
-            let v = out.goal.expect("a waypoint");
+            let v = out.goal().expect("a waypoint");
             let step = v.clip(1.0);
             let m = cleansweep_world::motion::advance(&w, &[], p, step);
             p = m.end;
