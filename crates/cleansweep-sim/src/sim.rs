@@ -64,8 +64,7 @@ impl Team {
     fn new(controllers: Vec<Box<dyn Controller>>) -> Team {
         let mut state_names = Vec::new();
         let mut vector_labels = vec!["sum".to_string()];
-        let mut maps = Vec::new();
-        let mut known = std::collections::HashMap::new();
+        let mut maps: Vec<(Vec<u16>, Vec<u16>)> = Vec::new();
         let kind = controllers
             .iter()
             .map(|c| {
@@ -73,10 +72,12 @@ impl Team {
                     intern_all(&mut state_names, c.state_names()),
                     intern_all(&mut vector_labels, c.motor_labels()),
                 );
-                *known.entry(pair).or_insert_with_key(|pair| {
-                    maps.push(pair.clone());
-                    (maps.len() - 1) as u32
-                })
+                // a team has a behavior or a few: a look along the distinct maps finds it
+                let k = maps.iter().position(|m| *m == pair).unwrap_or_else(|| {
+                    maps.push(pair);
+                    maps.len() - 1
+                });
+                k as u32
             })
             .collect();
         let talking = controllers.iter().any(|c| c.talks().is_some());
