@@ -70,11 +70,10 @@ pub enum PerceptValue {
     /// Not sensed yet: every reading is empty (no obstacles, no goal, false, heading 0).
     #[default]
     Unsensed,
-    /// The obstacles sensed, in the percept's own list (at most [`KEPT_OBSTACLES`] long between cycles).
+    /// The obstacles sensed this cycle, in a list the thread lends for the cycle
+    /// ([`PerceptValue::obstacles_mut`], [`PerceptValue::give_back`]).
     Obstacles(Vec<Obstacle>),
-    /// The obstacles sensed, in a list the thread lends for one cycle ([`PerceptValue::give_back`]).
-    LentObstacles(Vec<Obstacle>),
-    /// How many obstacles were sensed, once the cycle is over and its list is gone.
+    /// How many obstacles were sensed, once the cycle is over and its list has gone back.
     ObstaclesSeen(usize),
     Goal(GoalPercept),
     Flag(bool),
@@ -88,9 +87,7 @@ pub enum PerceptValue {
     Team(Vec<Heard>),
 }
 
-/// The longest obstacle list a percept keeps between cycles (the capacity of a list's first allocation).
-pub const KEPT_OBSTACLES: usize = 4;
-/// The long obstacle lists a thread keeps to lend.
+/// The obstacle lists a thread keeps to lend (a mind's cycle borrows one per obstacle percept).
 pub const SPARE_LISTS: usize = 4;
 
 thread_local! {
@@ -134,42 +131,35 @@ impl PerceptValue {
     #[inline]
     pub fn obstacles(&self) -> &[Obstacle] {
         match self {
-            PerceptValue::Obstacles(o) | PerceptValue::LentObstacles(o) => o,
+            PerceptValue::Obstacles(o) => o,
             _ => &[],
         }
     }
 
-    /// The obstacle list to fill: the percept's own, or, after a cycle that sensed more than
-    /// [`KEPT_OBSTACLES`] (in a crowd), one the thread lends until [`PerceptValue::give_back`].
+    /// The obstacle list to fill: one the thread lends until [`PerceptValue::give_back`] (emptied), or
+    /// the one already lent this cycle.
     #[inline]
     pub fn obstacles_mut(&mut self) -> &mut Vec<Obstacle> {
-        match self {
-            PerceptValue::Obstacles(_) | PerceptValue::LentObstacles(_) => {}
-            PerceptValue::ObstaclesSeen(n) if *n > KEPT_OBSTACLES => {
-                let lent = OBSTACLE_LISTS.with(|l| l.borrow_mut().pop());
-                *self = PerceptValue::LentObstacles(lent.unwrap_or_default());
-            }
-            _ => *self = PerceptValue::Obstacles(Vec::new()),
+        if !matches!(self, PerceptValue::Obstacles(_)) {
+            let lent = OBSTACLE_LISTS.with(|l| l.borrow_mut().pop());
+            *self = PerceptValue::Obstacles(lent.unwrap_or_default());
         }
         match self {
-            PerceptValue::Obstacles(o) | PerceptValue::LentObstacles(o) => o,
+            PerceptValue::Obstacles(o) => o,
             _ => unreachable!("an obstacle list just above"),
         }
     }
 
-    /// At the end of a cycle: an obstacle list longer than [`KEPT_OBSTACLES`] goes to the thread (emptied;
-    /// it keeps a few, [`SPARE_LISTS`], and lends them to the next crowded cycles), and the percept keeps
-    /// the count. So a swarm's minds keep short lists only, and the long lists of crowds are the threads'
-    /// (a list is lent and given back within one mind's cycle). Before, every robot kept the longest list
-    /// it had ever needed, and thousands of lists growing one after another, each at its own time,
-    /// fragmented the heap: the resident memory of 10,000 robots grew by about 750 bytes a robot over
-    /// 1,000 time units.
+    /// At the end of a cycle: an obstacle list goes back to the thread (emptied; it keeps a few,
+    /// [`SPARE_LISTS`], and lends them to the next cycles), and the percept keeps the count. So a swarm's
+    /// minds keep no lists between cycles (a list of four obstacles was 160 bytes a robot), and the lists,
+    /// long in a crowd, are the threads'. Before, every robot kept the longest list it had ever needed, and
+    /// thousands of lists growing one after another, each at its own time, fragmented the heap: the
+    /// resident memory of 10,000 robots grew by about 750 bytes a robot over 1,000 time units.
     #[inline]
     pub fn give_back(&mut self) {
-        let list = match self {
-            PerceptValue::LentObstacles(list) => list,
-            PerceptValue::Obstacles(list) if list.capacity() > KEPT_OBSTACLES => list,
-            _ => return,
+        let PerceptValue::Obstacles(list) = self else {
+            return;
         };
         let seen = list.len();
         let mut list = std::mem::take(list);
@@ -187,7 +177,7 @@ impl PerceptValue {
     #[inline]
     pub fn obstacle_count(&self) -> usize {
         match self {
-            PerceptValue::Obstacles(o) | PerceptValue::LentObstacles(o) => o.len(),
+            PerceptValue::Obstacles(o) => o.len(),
             PerceptValue::ObstaclesSeen(n) => *n,
             _ => 0,
         }
@@ -366,10 +356,10 @@ impl Sensors<'_> {
 mod tests {
     use super::*;
 
-    /// A long obstacle list goes back to the thread at the end of the cycle (the count stays, and the next
-    /// crowded cycle borrows it, grown); a short one stays the percept's own.
+    /// An obstacle list goes back to the thread at the end of the cycle (the count stays), and the next
+    /// cycle borrows it, emptied, with the room it grew to: between cycles a percept keeps no list.
     #[test]
-    fn a_long_obstacle_list_is_the_threads_and_a_short_one_the_percepts() {
+    fn an_obstacle_list_is_the_threads_between_cycles() {
         let o = Obstacle {
             dir: Vec2::new(1.0, 0.0),
             dist: 2.0,
@@ -377,27 +367,27 @@ mod tests {
             wall: false,
         };
         let mut p = PerceptValue::default();
-        p.obstacles_mut().extend([o; KEPT_OBSTACLES + 2]);
+        p.obstacles_mut().extend([o; 6]);
+        let grown = p.obstacles_mut().capacity();
         p.give_back();
         assert!(matches!(p, PerceptValue::ObstaclesSeen(6)), "{p:?}");
         assert_eq!(p.number(PerceptType::Obstacles), 6.0);
         assert!(p.truth(PerceptType::Obstacles) && p.obstacles().is_empty());
         let lent = p.obstacles_mut();
         assert!(
-            lent.is_empty() && lent.capacity() > KEPT_OBSTACLES,
+            lent.is_empty() && lent.capacity() == grown,
             "the list given back"
         );
         lent.push(o);
         assert_eq!(p.obstacles(), &[o]);
+        // the same list again, lent within the cycle: no second borrowing
+        assert_eq!(p.obstacles_mut().len(), 1);
         p.give_back();
         assert!(matches!(p, PerceptValue::ObstaclesSeen(1)), "{p:?}");
-        let own = p.obstacles_mut();
-        assert_eq!(own.capacity(), 0, "after a short cycle, a list of its own");
-        own.push(o);
+        // a cycle that senses nothing gives its empty list back too
+        p.obstacles_mut();
         p.give_back();
-        assert!(
-            matches!(&p, PerceptValue::Obstacles(l) if l.len() == 1),
-            "{p:?}"
-        );
+        assert!(matches!(p, PerceptValue::ObstaclesSeen(0)), "{p:?}");
+        assert_eq!(p.number(PerceptType::Obstacles), 0.0);
     }
 }

@@ -43,6 +43,8 @@ pub struct Medium {
 }
 
 impl Medium {
+    /// The medium of a team, with an inbox for each of its first `agents` (a team that does not talk
+    /// needs none).
     pub fn new(spec: &CommSpec, seed: u64, agents: usize) -> Medium {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         rng.set_stream(MEDIUM_STREAM);
@@ -58,7 +60,8 @@ impl Medium {
     /// What agent `a` has heard so far (the latest message from each teammate).
     #[inline]
     pub fn inbox(&self, a: usize) -> &[Heard] {
-        &self.inbox[a]
+        // (a team that does not talk has no inboxes)
+        self.inbox.get(a).map_or(&[], |heard| heard)
     }
 
     /// Put a message on the medium in time unit `t`; it is heard from `t + delay`.

@@ -63,6 +63,7 @@ fn draw_the_rest(
     agents: usize,
     rng: &mut ChaCha8Rng,
 ) -> Result<Vec<Vec2>, ConfigError> {
+    s.reserve_exact(agents.saturating_sub(s.len()));
     for _ in s.len()..agents {
         match random_free_point(world, &s, 0.1, rng) {
             Some(p) => s.push(p),

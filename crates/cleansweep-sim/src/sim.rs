@@ -285,6 +285,9 @@ impl<'r> Sim<'r> {
                 )));
             }
         }
+        // (a list collected in place from larger items, such as boxed controllers from controllers, keeps
+        // the larger items' room: 240 bytes a robot)
+        controllers.shrink_to_fit();
         let world = cfg.build_world()?;
         let (starts, headings) = place_agents(cfg, &world)?;
         // The generator's rooms are connected by construction (see cleansweep_world::generate).
@@ -316,7 +319,8 @@ impl<'r> Sim<'r> {
             dirt.occluded_cells(),
         );
         Ok(Sim {
-            medium: Medium::new(&cfg.comm, cfg.seed, n),
+            // (a team that does not talk keeps no inboxes: 24 bytes a robot)
+            medium: Medium::new(&cfg.comm, cfg.seed, if team.talking { n } else { 0 }),
             tallies: (0..n)
                 .map(|_| AgentTally::new(team.state_names.len()))
                 .collect(),
