@@ -32,7 +32,8 @@ def measure(size: int, agents: int, steps: int, threads: int, trace: str = "none
     mb = re.search(r"trace \w+ \(([\d.]+) MB\)", out)
     return {"size": size, "agents": agents, "steps": steps, "threads": threads, "trace": trace,
             "rate": num("agent-steps/s"), "peak": num("peak memory"), "built": num("memory after build"),
-            "stepping": num("stepping"), "build": num("build"), "trace_mb": float(mb.group(1)) if mb else None}
+            "stepping": num("stepping"), "build": num("build"), "trace_mb": float(mb.group(1)) if mb else None,
+            "heap": num("heap peak stepping")}
 
 
 def steps_for(agents: int, quick: bool) -> int:
@@ -90,8 +91,9 @@ def main() -> None:
         table("The figures of issue 14 (2 threads, 5,000 time units)", [small, big], [
             ("agents", "{agents:,}"), ("stepping (s)", "{stepping:.1f}"), ("agent-steps/s", "{rate:,.0f}"),
             ("peak memory (MB)", "{peak:.0f}")])
+        heap_per_agent = (big["heap"] - small["heap"]) / 9000
         lines.append(f"Memory per agent beyond the world (peak at 10,000 agents less peak at 1,000, over 9,000): "
-                     f"{per_agent:,.0f} bytes.\n")
+                     f"{per_agent:,.0f} bytes resident, {heap_per_agent:,.0f} bytes of heap.\n")
         print(lines[-1])
     if a.out:
         a.out.parent.mkdir(parents=True, exist_ok=True)

@@ -6,10 +6,76 @@
 //! threads (0: every core), the trace streamed to a file in the system's temporary folder (`csv`,
 //! `parquet`) or not kept (`none`, the default). Prints the time to build the run (generating the room, placing the team, the
 //! cleanable mask), the stepping throughput in agent-steps per second, and the process's peak resident
-//! memory, with the memory of the run beyond its world per agent.
+//! memory, with the memory of the run beyond its world per agent. It also counts the heap itself (every
+//! allocation goes through a counter): the bytes live after the build and at most while stepping, which
+//! do not move with the kernel's accounting of resident pages or the allocator's free lists, so the
+//! difference between two team sizes is the memory per robot to the byte.
 
 mod cli;
 use cli::say;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The system's allocator, counting the bytes live and the most live since [`Counted::mark`].
+struct Counted;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static MOST: AtomicUsize = AtomicUsize::new(0);
+
+impl Counted {
+    /// Start a new peak from what is live now; returns it.
+    fn mark() -> usize {
+        let now = LIVE.load(Ordering::Relaxed);
+        MOST.store(now, Ordering::Relaxed);
+        now
+    }
+
+    fn most() -> usize {
+        MOST.load(Ordering::Relaxed)
+    }
+
+    fn grew(by: usize) {
+        let now = LIVE.fetch_add(by, Ordering::Relaxed) + by;
+        MOST.fetch_max(now, Ordering::Relaxed);
+    }
+}
+
+// SAFETY: every call goes to the system allocator unchanged; the counters only add and take away sizes.
+unsafe impl GlobalAlloc for Counted {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = System.alloc(layout);
+        if !p.is_null() {
+            Counted::grew(layout.size());
+        }
+        p
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        let p = System.alloc_zeroed(layout);
+        if !p.is_null() {
+            Counted::grew(layout.size());
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        System.dealloc(ptr, layout);
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let p = System.realloc(ptr, layout, new_size);
+        if !p.is_null() {
+            if new_size >= layout.size() {
+                Counted::grew(new_size - layout.size());
+            } else {
+                LIVE.fetch_sub(layout.size() - new_size, Ordering::Relaxed);
+            }
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counted = Counted;
 
 use cleansweep_sim::{CsvTrace, ParquetTrace, RunConfig, Sim, WorldSpec};
 use cleansweep_world::generate::RoomSpec;
@@ -101,6 +167,7 @@ fn main() {
     }
     let build = t0.elapsed().as_secs_f64();
     let built = status_kib("VmRSS:");
+    let heap_built = Counted::mark();
     let t1 = Instant::now();
     let mut n = 0u64;
     while sim.tick() {
@@ -108,6 +175,7 @@ fn main() {
     }
     let stepping = t1.elapsed().as_secs_f64();
     let peak = status_kib("VmHWM:");
+    let heap_most = Counted::most();
     let run = sim.finish();
     let written = match (csv, pq) {
         (Some(c), _) => Some(c.finish().map(|_| ())),
@@ -132,9 +200,12 @@ fn main() {
         (n * agents as u64) as f64 / stepping
     );
     say!("coverage             {:.4}", run.summary.coverage);
-    say!("peak memory          {:.1} MB", peak as f64 / 1024.0);
     say!(
-        "memory after build   {:.1} MB (before: {:.1} MB)",
+        "peak memory          {:.1} MiB ({peak} KiB)",
+        peak as f64 / 1024.0
+    );
+    say!(
+        "memory after build   {:.1} MiB ({built} KiB; before: {:.1} MiB)",
         built as f64 / 1024.0,
         before as f64 / 1024.0
     );
@@ -142,4 +213,6 @@ fn main() {
         "growth while stepping per agent  {:.0} bytes",
         (peak.saturating_sub(built) * 1024) as f64 / agents as f64
     );
+    say!("heap after build     {heap_built} bytes");
+    say!("heap peak stepping   {heap_most} bytes");
 }

@@ -102,7 +102,8 @@ pub struct GoalPercept {
     /// Relative vector from the robot to the goal (detect-dirt: the approach point of the target cell).
     pub goal: Option<Vec2>,
     /// The goal's dirt cell, for records and claims.
-    pub goal_cell: Option<usize>,
+    /// (A `u32`: a world's cells fit, and the percept is 32 bytes instead of 40.)
+    pub goal_cell: Option<u32>,
 }
 
 /// A teammate's message as heard by this agent.
@@ -124,7 +125,10 @@ pub struct Heard {
 impl PerceptValue {
     /// A goal percept.
     pub fn goal_at(goal: Option<Vec2>, goal_cell: Option<usize>) -> PerceptValue {
-        PerceptValue::Goal(GoalPercept { goal, goal_cell })
+        PerceptValue::Goal(GoalPercept {
+            goal,
+            goal_cell: goal_cell.map(|c| c as u32),
+        })
     }
 
     /// The obstacles sensed (none for another form).
@@ -196,7 +200,7 @@ impl PerceptValue {
     #[inline]
     pub fn goal_cell(&self) -> Option<usize> {
         match self {
-            PerceptValue::Goal(g) => g.goal_cell,
+            PerceptValue::Goal(g) => g.goal_cell.map(|c| c as usize),
             _ => None,
         }
     }
@@ -355,6 +359,12 @@ impl Sensors<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A percept is 32 bytes (a mind has one per perceptual schema, a swarm thousands of minds).
+    #[test]
+    fn a_percept_is_32_bytes() {
+        assert_eq!(std::mem::size_of::<PerceptValue>(), 32);
+    }
 
     /// An obstacle list goes back to the thread at the end of the cycle (the count stays), and the next
     /// cycle borrows it, emptied, with the room it grew to: between cycles a percept keeps no list.

@@ -1,27 +1,29 @@
 //! A robot's random stream: ChaCha8's words (rand_chacha's [`ChaCha8Rng`], the run's generator), one
-//! after another, kept one block at a time.
+//! after another, kept four at a time.
 //!
 //! `ChaCha8Rng` computes four 64-byte blocks at once and keeps them, 320 bytes in all. A mind draws
-//! seldom (noise picks a new heading every few cycles; the paper's robot takes a new block every few
-//! hundred), and a swarm has thousands of minds, so a mind keeps the key, its place in the stream and
-//! the one block it is reading: 120 bytes. Each block is computed by `ChaCha8Rng` itself, set to that
-//! place, so the words are its words, bit for bit, whatever mix of 32- and 64-bit draws reads them.
+//! seldom (noise picks a new heading every few cycles; the paper's robot reads a block's sixteen words
+//! over a few hundred), and a swarm has thousands of minds, so a mind keeps the key, its place in the
+//! stream and the next four words: 72 bytes. Each piece of four is computed by `ChaCha8Rng` itself, set
+//! to that place, so the words are its words, bit for bit, whatever mix of 32- and 64-bit draws reads
+//! them. (A refill computes `ChaCha8Rng`'s four blocks and keeps four words of them: over the paper's
+//! room, seeds 0-9, 0.23 M instructions more than keeping a whole block, 0.05%, about three a time unit.)
 
 use rand::{RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-/// Words in a ChaCha block.
-const BLOCK_WORDS: usize = 16;
+/// The words a stream keeps: a quarter of a ChaCha block.
+const HELD: usize = 4;
 
-/// ChaCha8's stream for one seed and stream number, read a block at a time (see the module's text).
+/// ChaCha8's stream for one seed and stream number, read four words at a time (see the module's text).
 #[derive(Clone, Debug)]
 pub struct RandomStream {
     seed: [u8; 32],
     stream: u64,
-    /// The block the next refill reads.
-    block: u64,
-    /// The block being read, and the next word of it (`BLOCK_WORDS`: all read).
-    words: [u32; BLOCK_WORDS],
+    /// The piece of [`HELD`] words the next refill reads (its first word is `piece * HELD`).
+    piece: u64,
+    /// The piece being read, and the next word of it (`HELD`: all read).
+    words: [u32; HELD],
     next: u8,
 }
 
@@ -32,29 +34,29 @@ impl RandomStream {
         let mut s = RandomStream {
             seed: rng.get_seed(),
             stream: rng.get_stream(),
-            block: (at / BLOCK_WORDS as u128) as u64,
-            words: [0; BLOCK_WORDS],
-            next: BLOCK_WORDS as u8,
+            piece: (at / HELD as u128) as u64,
+            words: [0; HELD],
+            next: HELD as u8,
         };
-        let into_block = (at % BLOCK_WORDS as u128) as u8;
-        if into_block > 0 {
+        let into_piece = (at % HELD as u128) as u8;
+        if into_piece > 0 {
             s.refill();
-            s.next = into_block;
+            s.next = into_piece;
         }
         s
     }
 
-    /// Read the next block: `ChaCha8Rng` set to its first word.
+    /// Read the next piece: `ChaCha8Rng` set to its first word.
     #[cold]
     #[inline(never)]
     fn refill(&mut self) {
         let mut r = ChaCha8Rng::from_seed(self.seed);
         r.set_stream(self.stream);
-        r.set_word_pos(u128::from(self.block) * BLOCK_WORDS as u128);
+        r.set_word_pos(u128::from(self.piece) * HELD as u128);
         for w in &mut self.words {
             *w = r.next_u32();
         }
-        self.block += 1;
+        self.piece += 1;
         self.next = 0;
     }
 }
@@ -62,7 +64,7 @@ impl RandomStream {
 impl RngCore for RandomStream {
     #[inline]
     fn next_u32(&mut self) -> u32 {
-        if self.next as usize == BLOCK_WORDS {
+        if self.next as usize == HELD {
             self.refill();
         }
         let w = self.words[self.next as usize];
@@ -96,7 +98,7 @@ mod tests {
 
     proptest! {
         /// Any mix of draws reads the same words as `ChaCha8Rng`, from a fresh generator or one that has
-        /// already been drawn from, across the blocks' and the four-block buffers' edges.
+        /// already been drawn from, across the pieces', the blocks' and the four-block buffers' edges.
         #[test]
         fn the_stream_is_chacha8s(
             seed in any::<u64>(), stream in any::<u64>(), skip in 0usize..200,
@@ -126,7 +128,7 @@ mod tests {
     }
 
     #[test]
-    fn a_stream_keeps_one_block() {
-        assert_eq!(std::mem::size_of::<RandomStream>(), 120);
+    fn a_stream_keeps_four_words() {
+        assert_eq!(std::mem::size_of::<RandomStream>(), 72);
     }
 }

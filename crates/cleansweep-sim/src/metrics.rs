@@ -14,18 +14,20 @@ pub const TURN_DEGREES: f64 = 15.0;
 /// The coverage milestones, in percent.
 pub const MILESTONES_PERCENT: [usize; 4] = [90, 95, 99, 100];
 
-/// Running totals for one agent.
+/// Running totals for one agent. The counts are `u32`s (a swarm keeps one tally a robot): each counts
+/// at most one a time unit, of which a run has at most [`crate::config::MAX_STEPS_LIMIT`] (10^8), or cells,
+/// of which a world has fewer than 2^32.
 #[derive(Clone, Debug)]
 pub struct AgentTally {
     pub path_length: f64,
-    pub collisions: u64,
+    pub collisions: u32,
     /// Time units in which the heading turned by more than [`TURN_DEGREES`].
-    pub turns: u64,
-    pub time_by_state: Vec<u64>,
-    pub vacuum_on: u64,
-    pub cells_cleaned: u64,
-    pub mop_on: u64,
-    pub cells_mopped: u64,
+    pub turns: u32,
+    pub time_by_state: Box<[u32]>,
+    pub vacuum_on: u32,
+    pub cells_cleaned: u32,
+    pub mop_on: u32,
+    pub cells_mopped: u32,
 }
 
 impl AgentTally {
@@ -34,7 +36,7 @@ impl AgentTally {
             path_length: 0.0,
             collisions: 0,
             turns: 0,
-            time_by_state: vec![0; states],
+            time_by_state: vec![0; states].into_boxed_slice(),
             vacuum_on: 0,
             cells_cleaned: 0,
             mop_on: 0,
@@ -44,9 +46,14 @@ impl AgentTally {
     #[inline]
     pub fn moved(&mut self, dist: f64, cut: bool, state: usize, vacuum: bool) {
         self.path_length += dist;
-        self.collisions += u64::from(cut);
+        self.collisions += u32::from(cut);
         self.time_by_state[state] += 1;
-        self.vacuum_on += u64::from(vacuum);
+        self.vacuum_on += u32::from(vacuum);
+    }
+
+    /// The time units in each state, as the summary counts them.
+    fn states(&self) -> Vec<u64> {
+        self.time_by_state.iter().map(|&n| u64::from(n)).collect()
     }
 }
 
@@ -184,12 +191,12 @@ impl Summary {
         let agents = tally.len();
         let mut by_state = vec![0u64; state_names.len()];
         for a in tally {
-            for (k, v) in a.time_by_state.iter().enumerate() {
-                by_state[k] += v;
+            for (k, &v) in a.time_by_state.iter().enumerate() {
+                by_state[k] += u64::from(v);
             }
         }
         let total: u64 = by_state.iter().sum();
-        let vacuum_on: u64 = tally.iter().map(|a| a.vacuum_on).sum();
+        let vacuum_on: u64 = tally.iter().map(|a| u64::from(a.vacuum_on)).sum();
         let frac = |x: u64| {
             if total == 0 {
                 0.0
@@ -229,18 +236,18 @@ impl Summary {
                 .filter(|_| lower_bound > 0.0)
                 .map(|t| t as f64 / lower_bound),
             path_length: tally.iter().map(|a| a.path_length).sum(),
-            collisions: tally.iter().map(|a| a.collisions).sum(),
-            turns: tally.iter().map(|a| a.turns).sum(),
+            collisions: tally.iter().map(|a| u64::from(a.collisions)).sum(),
+            turns: tally.iter().map(|a| u64::from(a.turns)).sum(),
             per_agent: tally
                 .iter()
                 .enumerate()
                 .map(|(agent, a)| AgentSummary {
                     agent,
                     path_length: a.path_length,
-                    collisions: a.collisions,
-                    time_by_state: state_map(state_names, &a.time_by_state),
-                    vacuum_on: a.vacuum_on,
-                    cells_cleaned: a.cells_cleaned,
+                    collisions: u64::from(a.collisions),
+                    time_by_state: state_map(state_names, &a.states()),
+                    vacuum_on: u64::from(a.vacuum_on),
+                    cells_cleaned: u64::from(a.cells_cleaned),
                 })
                 .collect(),
             impacts: Impacts::default(),

@@ -418,7 +418,7 @@ impl<'r> Sim<'r> {
 
     /// The cells agent `a` has vacuumed so far.
     pub fn cells_cleaned(&self, a: usize) -> u64 {
-        self.tallies[a].cells_cleaned
+        u64::from(self.tallies[a].cells_cleaned)
     }
 
     /// Which cells can be cleaned at all (those a robot can reach, not under solids).
@@ -682,7 +682,7 @@ impl<'r> Sim<'r> {
         if delta.norm2() > 1e-18 {
             let was = ag.heading[a];
             ag.heading[a] = delta.unit();
-            self.tallies[a].turns += u64::from(was.dot(ag.heading[a]) < self.turn_cos);
+            self.tallies[a].turns += u32::from(was.dot(ag.heading[a]) < self.turn_cos);
         }
         ag.vacuum[a] = act.vacuum;
         self.tallies[a].moved(delta.norm(), moved.cut, ag.state[a] as usize, act.vacuum);
@@ -717,14 +717,15 @@ impl<'r> Sim<'r> {
         let ag = &self.agents;
         for a in 0..ag.pos.len() {
             if ag.actions[a].vacuum {
+                // (a segment cleans a few cells; an agent's total is below the world's cell count)
                 self.tallies[a].cells_cleaned +=
-                    self.dirt.clean_segment(ag.prev[a], ag.pos[a], half) as u64;
+                    self.dirt.clean_segment(ag.prev[a], ag.pos[a], half) as u32;
             }
         }
         for a in 0..ag.pos.len() {
             if ag.actions[a].mop {
                 self.tallies[a].cells_mopped +=
-                    self.dirt.mop_segment(ag.prev[a], ag.pos[a], half) as u64;
+                    self.dirt.mop_segment(ag.prev[a], ag.pos[a], half) as u32;
                 self.tallies[a].mop_on += 1;
             }
         }

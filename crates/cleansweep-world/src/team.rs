@@ -6,7 +6,7 @@
 //! with or without the grid, and on any number of threads.
 
 use crate::geometry::Vec2;
-use crate::world::square_lists;
+use crate::world::square_lists_into;
 use std::cell::RefCell;
 
 /// Below this many robots a query scans the team: cheaper than the grid.
@@ -82,12 +82,22 @@ impl TeamIndex {
         self.dense = dense;
         if dense {
             // robots come in index order, so each bucket's stay in that order
-            let (starts, keyed) = square_lists(self.nx * self.ny, |put| {
-                for (k, &p) in pos.iter().enumerate() {
-                    let b = self.bucket(p);
-                    put(b, (b as u32, k as u32));
-                }
-            });
+            // (into the last tick's lists: a swarm's grid is rebuilt every tick)
+            let (mut starts, mut keyed) = (
+                std::mem::take(&mut self.starts),
+                std::mem::take(&mut self.keyed),
+            );
+            square_lists_into(
+                self.nx * self.ny,
+                |put| {
+                    for (k, &p) in pos.iter().enumerate() {
+                        let b = self.bucket(p);
+                        put(b, (b as u32, k as u32));
+                    }
+                },
+                &mut starts,
+                &mut keyed,
+            );
             (self.starts, self.keyed) = (starts, keyed);
         } else {
             let mut keyed = std::mem::take(&mut self.keyed);

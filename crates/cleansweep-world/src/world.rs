@@ -305,18 +305,35 @@ pub(crate) fn square_lists<T: Copy + Default>(
     squares: usize,
     visit: impl Fn(&mut dyn FnMut(usize, T)),
 ) -> (Vec<u32>, Vec<T>) {
-    let mut start = vec![0u32; squares + 1];
+    let (mut start, mut lists) = (Vec::new(), Vec::new());
+    square_lists_into(squares, visit, &mut start, &mut lists);
+    (start, lists)
+}
+
+/// [`square_lists`] into `start` and `lists`, whose memory is reused (the team's grid rebuilds them every
+/// tick). Each square's start serves as its cursor while the lists are filled, and is then moved back
+/// one square: no other list is made.
+pub(crate) fn square_lists_into<T: Copy + Default>(
+    squares: usize,
+    visit: impl Fn(&mut dyn FnMut(usize, T)),
+    start: &mut Vec<u32>,
+    lists: &mut Vec<T>,
+) {
+    start.clear();
+    start.resize(squares + 1, 0);
     visit(&mut |k, _| start[k + 1] += 1);
     for k in 0..squares {
         start[k + 1] += start[k];
     }
-    let mut next = start[..squares].to_vec();
-    let mut lists = vec![T::default(); start[squares] as usize];
+    lists.clear();
+    lists.resize(start[squares] as usize, T::default());
+    // start[k] runs through square k's places; when all are filled it stands at square k + 1's start
     visit(&mut |k, item| {
-        lists[next[k] as usize] = item;
-        next[k] += 1;
+        lists[start[k] as usize] = item;
+        start[k] += 1;
     });
-    (start, lists)
+    start.copy_within(..squares, 1);
+    start[0] = 0;
 }
 
 /// Call `f(k)` for each unit square `k` (row-major over `nx` x `ny`) that circle `o` grown by `reach`

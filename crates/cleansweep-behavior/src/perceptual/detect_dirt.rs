@@ -50,7 +50,10 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 pub struct State {
     target: Option<usize>,
     pursued: u64,
-    ignored: Vec<(usize, u64)>,
+    /// The cells given up on, each with the time until which it is ignored (as `u32`s: a run's cells and
+    /// times fit, the engine's most time units being 10^8 and `ignore_for` at most 10^9; in a swarm's
+    /// last crowd every robot gives up on a few cells, 8 bytes each instead of 16).
+    ignored: Vec<(u32, u32)>,
 }
 
 thread_local! {
@@ -74,7 +77,7 @@ fn all_dirt_ignored(s: &Sensors, st: &State) -> bool {
         && st
             .ignored
             .iter()
-            .filter(|&&(c, _)| s.dirt.is_dirty(c))
+            .filter(|&&(c, _)| s.dirt.is_dirty(c as usize))
             .count()
             == left
 }
@@ -128,7 +131,7 @@ fn search_among(
     let visible_only = params[1] != 0.0;
     let p = s.position;
     let t = s.t;
-    st.ignored.retain(|&(_, until)| until > t);
+    st.ignored.retain(|&(_, until)| u64::from(until) > t);
     if all_dirt_ignored(s, st) {
         return None;
     }
@@ -170,7 +173,7 @@ fn search_among(
             for cell in s.dirt.dirty_in_block(by * nbx + bx) {
                 let d2 = (s.dirt.centre(cell) - p).norm2();
                 if d2 > range2
-                    || st.ignored.iter().any(|&(c, _)| c == cell)
+                    || st.ignored.iter().any(|&(c, _)| c as usize == cell)
                     || left_to_team(params, s, team, cell)
                 {
                     continue;
@@ -271,7 +274,7 @@ fn search_by_path(
         return None;
     }
     let t = s.t;
-    st.ignored.retain(|&(_, until)| until > t);
+    st.ignored.retain(|&(_, until)| u64::from(until) > t);
     if all_dirt_ignored(s, st) {
         return None;
     }
@@ -282,7 +285,7 @@ fn search_by_path(
     };
     let wanted = |cell: usize| {
         s.dirt.is_dirty(cell)
-            && !st.ignored.iter().any(|&(c, _)| c == cell)
+            && !st.ignored.iter().any(|&(c, _)| c as usize == cell)
             && !left_to_team(params, s, team, cell)
     };
     let mut chosen = None;
@@ -329,7 +332,8 @@ pub fn sense(
         } else if st.pursued >= give_up {
             st.target = None;
             if ignore_for > 0 {
-                st.ignored.push((cell, s.t + ignore_for));
+                let until = (s.t + ignore_for).min(u64::from(u32::MAX));
+                st.ignored.push((cell as u32, until as u32));
             }
         }
     }

@@ -56,7 +56,7 @@ pub fn sense(
     out: &mut PerceptValue,
 ) {
     let (spacing, replan) = (params[0], params[1] as u64);
-    out.goal_mut().goal_cell = goal.goal_cell();
+    out.goal_mut().goal_cell = goal.goal_cell().map(|c| c as u32);
     let Some(rel) = goal.goal() else {
         out.goal_mut().goal = None;
         st.planned_for = None;
