@@ -66,6 +66,16 @@ impl State {
     pub fn target(&self) -> Option<usize> {
         self.target
     }
+
+    /// Whether `cell` is one given up on for now.
+    fn ignores(&self, cell: usize) -> bool {
+        self.ignored.iter().any(|&(c, _)| c as usize == cell)
+    }
+
+    /// Forget the cells whose time to be ignored is over at time `t`.
+    fn forget_ignored_before(&mut self, t: u64) {
+        self.ignored.retain(|&(_, until)| u64::from(until) > t);
+    }
 }
 
 /// Whether every dirty cell in sight of the searches (not under clutter) is one this robot gave up on for
@@ -131,7 +141,7 @@ fn search_among(
     let visible_only = params[1] != 0.0;
     let p = s.position;
     let t = s.t;
-    st.ignored.retain(|&(_, until)| u64::from(until) > t);
+    st.forget_ignored_before(t);
     if all_dirt_ignored(s, st) {
         return None;
     }
@@ -172,10 +182,7 @@ fn search_among(
             }
             for cell in s.dirt.dirty_in_block(by * nbx + bx) {
                 let d2 = (s.dirt.centre(cell) - p).norm2();
-                if d2 > range2
-                    || st.ignored.iter().any(|&(c, _)| c as usize == cell)
-                    || left_to_team(params, s, team, cell)
-                {
+                if d2 > range2 || st.ignores(cell) || left_to_team(params, s, team, cell) {
                     continue;
                 }
                 if visible_only {
@@ -274,7 +281,7 @@ fn search_by_path(
         return None;
     }
     let t = s.t;
-    st.ignored.retain(|&(_, until)| u64::from(until) > t);
+    st.forget_ignored_before(t);
     if all_dirt_ignored(s, st) {
         return None;
     }
@@ -284,9 +291,7 @@ fn search_by_path(
         return search(params, s, st, team);
     };
     let wanted = |cell: usize| {
-        s.dirt.is_dirty(cell)
-            && !st.ignored.iter().any(|&(c, _)| c as usize == cell)
-            && !left_to_team(params, s, team, cell)
+        s.dirt.is_dirty(cell) && !st.ignores(cell) && !left_to_team(params, s, team, cell)
     };
     let mut chosen = None;
     let (_, cut) = with_scratch(&grid, |scratch| {
