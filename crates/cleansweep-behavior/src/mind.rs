@@ -28,7 +28,8 @@ use std::sync::{Arc, OnceLock};
 struct ByNode<T> {
     /// Per node, its index in `values` (`u32::MAX`: none); shared by every mind of the graph.
     slot: Arc<[u32]>,
-    values: Vec<T>,
+    /// (A boxed slice: as long as the graph's nodes that keep one, with no room to grow.)
+    values: Box<[T]>,
 }
 
 impl<T> ByNode<T> {
@@ -59,7 +60,10 @@ impl<T> ByNode<T> {
             values.len(),
             "every mind of a graph has the same slots"
         );
-        ByNode { slot, values }
+        ByNode {
+            slot,
+            values: values.into_boxed_slice(),
+        }
     }
 
     /// Node `id`'s value, if it has one.
@@ -121,7 +125,7 @@ pub struct Mind {
     /// The percepts of the perceptual schemas, and (by the same slots: one table of them, not two) the
     /// cycle each was last computed in.
     percepts: ByNode<PerceptValue>,
-    stamps: Vec<u64>,
+    stamps: Box<[u64]>,
     tick: u64,
     rng: RandomStream,
     /// When on, the output vector of every motor schema that ran this cycle, by node (for the viewer).
@@ -238,7 +242,7 @@ impl Mind {
         });
         Mind {
             states,
-            stamps: vec![0; percepts.values.len()],
+            stamps: vec![0; percepts.values.len()].into_boxed_slice(),
             percepts,
             tick: 0,
             rng: RandomStream::new(&rng),

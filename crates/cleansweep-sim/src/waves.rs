@@ -20,6 +20,14 @@ const SHARED_FROM: usize = 64;
 const CHUNK: usize = 16;
 /// How many robots' lists of whom they could meet one thread makes at a time.
 const LISTED: usize = 256;
+/// The most moves made before they are written back: a wave of more is moved a block at a time (its
+/// robots never meet, so the blocks' order changes nothing), and the moves' list stays this short
+/// however large the team.
+const BLOCK: usize = 2048;
+/// How many stretches' lists are made before they are read into the waves and their room reused: the
+/// lists of a crowd's robots are long (a dozen teammates each), and the team's whole set of them would
+/// be tens of bytes a robot.
+const STRETCHES_AT_ONCE: usize = 8;
 
 /// The waves' working lists, kept from tick to tick.
 #[derive(Default)]
@@ -29,7 +37,10 @@ pub struct Waves {
     order: Vec<u32>,
     /// Where each wave starts in `order`.
     starts: Vec<usize>,
-    done: Vec<(u32, Moved)>,
+    done: Vec<Moved>,
+    /// Per stretch being read: the robots before each robot that it could meet, one list after another,
+    /// and where each robot's list ends.
+    stretches: Vec<(Vec<u32>, Vec<u32>)>,
 }
 
 /// What the moves are made in and of: the world, the team's buckets (sorted at the start of the tick)
@@ -54,31 +65,30 @@ impl Waves {
     ) {
         self.sort_into_waves(scene, pool, pos);
         for w in 0..self.starts.len() - 1 {
-            let members = &self.order[self.starts[w]..self.starts[w + 1]];
-            let team = Teammates::indexed(pos, scene.index);
-            let one = |&a: &u32| {
-                let a = a as usize;
-                let m =
-                    motion::advance_among(scene.world, team, a, scene.discs, pos[a], scene.disp[a]);
-                (a as u32, m)
-            };
-            self.done.clear();
-            if members.len() >= SHARED_FROM {
-                pool.install(|| {
-                    members
-                        .par_iter()
-                        .with_min_len(CHUNK)
-                        .map(one)
-                        .collect_into_vec(&mut self.done)
-                });
-            } else {
-                self.done.extend(members.iter().map(one));
-            }
-            for &(a, m) in &self.done {
-                let a = a as usize;
-                prev[a] = pos[a];
-                pos[a] = m.end;
-                moved[a] = m;
+            for block in self.order[self.starts[w]..self.starts[w + 1]].chunks(BLOCK) {
+                let team = Teammates::indexed(pos, scene.index);
+                let one = |&a: &u32| {
+                    let a = a as usize;
+                    motion::advance_among(scene.world, team, a, scene.discs, pos[a], scene.disp[a])
+                };
+                self.done.clear();
+                if block.len() >= SHARED_FROM {
+                    pool.install(|| {
+                        block
+                            .par_iter()
+                            .with_min_len(CHUNK)
+                            .map(one)
+                            .collect_into_vec(&mut self.done)
+                    });
+                } else {
+                    self.done.extend(block.iter().map(one));
+                }
+                for (&a, &m) in block.iter().zip(&self.done) {
+                    let a = a as usize;
+                    prev[a] = pos[a];
+                    pos[a] = m.end;
+                    moved[a] = m;
+                }
             }
         }
     }
@@ -94,9 +104,9 @@ impl Waves {
         let still = Teammates::indexed_still(pos, scene.index);
         let disp = scene.disp;
         // per stretch of robots: the robots before each that it could meet, one list after another
-        let list = |range: std::ops::Range<usize>| {
-            let mut met = Vec::new();
-            let mut ends = Vec::with_capacity(range.len());
+        let list = |range: std::ops::Range<usize>, (met, ends): &mut (Vec<u32>, Vec<u32>)| {
+            met.clear();
+            ends.clear();
             for a in range {
                 let da = disp[a].norm();
                 if da > 0.0 {
@@ -113,27 +123,32 @@ impl Waves {
                 }
                 ends.push(met.len() as u32);
             }
-            (met, ends)
         };
-        let stretches: Vec<(Vec<u32>, Vec<u32>)> = pool.install(|| {
-            (0..n.div_ceil(LISTED))
-                .into_par_iter()
-                .map(|k| list(k * LISTED..((k + 1) * LISTED).min(n)))
-                .collect()
-        });
         self.wave.clear();
         let mut waves = 1;
-        for (met, ends) in &stretches {
-            let mut from = 0;
-            for &end in ends {
-                let wave = met[from..end as usize]
-                    .iter()
-                    .map(|&b| self.wave[b as usize] + 1)
-                    .max()
-                    .unwrap_or(0);
-                from = end as usize;
-                self.wave.push(wave);
-                waves = waves.max(wave as usize + 1);
+        let stretches = n.div_ceil(LISTED);
+        self.stretches
+            .resize_with(STRETCHES_AT_ONCE.min(stretches), Default::default);
+        for first in (0..stretches).step_by(STRETCHES_AT_ONCE) {
+            let batch = &mut self.stretches[..STRETCHES_AT_ONCE.min(stretches - first)];
+            pool.install(|| {
+                batch.par_iter_mut().enumerate().for_each(|(i, lists)| {
+                    let k = first + i;
+                    list(k * LISTED..((k + 1) * LISTED).min(n), lists)
+                })
+            });
+            for (met, ends) in batch.iter() {
+                let mut from = 0;
+                for &end in ends {
+                    let wave = met[from..end as usize]
+                        .iter()
+                        .map(|&b| self.wave[b as usize] + 1)
+                        .max()
+                        .unwrap_or(0);
+                    from = end as usize;
+                    self.wave.push(wave);
+                    waves = waves.max(wave as usize + 1);
+                }
             }
         }
         // a counting sort: the robots of each wave, in index order
@@ -151,6 +166,80 @@ impl Waves {
         for (a, &w) in self.wave.iter().enumerate() {
             self.order[next[w as usize]] = a as u32;
             next[w as usize] += 1;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// A team larger than a block of moves and than the stretches listed at once, with crowds (so that
+    /// there are many waves) and open floor (so that the first wave is longer than a block), moves to
+    /// the same places and with the same contacts as robot after robot in index order.
+    #[test]
+    fn waves_in_blocks_move_as_one_robot_after_another() {
+        let (side, n) = (400.0, 6000);
+        let world = World::new(side, side, Vec::new()).unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut pos: Vec<Vec2> = Vec::with_capacity(n);
+        for a in 0..n {
+            // a third of the team packed in a corner, the rest spread out
+            let span = if a % 3 == 0 { 30.0 } else { side - 2.0 };
+            pos.push(Vec2::new(
+                rng.random_range(1.0..1.0 + span),
+                rng.random_range(1.0..1.0 + span),
+            ));
+        }
+        let disp: Vec<Vec2> = (0..n)
+            .map(|a| {
+                let v = Vec2::from_angle(rng.random_range(0.0..6.3)) * world.max_speed();
+                if a % 7 == 0 {
+                    Vec2::new(0.0, 0.0)
+                } else {
+                    v
+                }
+            })
+            .collect();
+        let mut index = TeamIndex::new(side, side);
+        index.rebuild(&pos, world.max_speed() + 1e-9);
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(2)
+            .build()
+            .unwrap();
+        let scene = Scene {
+            world: &world,
+            index: &index,
+            discs: &[],
+            disp: &disp,
+        };
+        let mut waves = Waves::default();
+        let (mut wpos, mut wprev) = (pos.clone(), pos.clone());
+        let mut wmoved = vec![Moved::default(); n];
+        waves.move_all(&scene, &pool, &mut wpos, &mut wprev, &mut wmoved);
+
+        let sizes: Vec<usize> = waves.starts.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(
+            n > STRETCHES_AT_ONCE * LISTED,
+            "more stretches than are listed at once"
+        );
+        assert!(sizes[0] > BLOCK, "a wave of more than a block: {sizes:?}");
+        assert!(sizes.len() > 2, "several waves: {sizes:?}");
+        assert!(waves.done.len() <= BLOCK && waves.stretches.len() <= STRETCHES_AT_ONCE);
+
+        let (mut spos, mut smoved) = (pos.clone(), vec![Moved::default(); n]);
+        for a in 0..n {
+            let team = Teammates::indexed(&spos, &index);
+            smoved[a] = motion::advance_among(&world, team, a, &[], spos[a], disp[a]);
+            spos[a] = smoved[a].end;
+        }
+        assert!(smoved.iter().filter(|m| m.cut).count() > 100, "robots met");
+        for a in 0..n {
+            assert_eq!(wmoved[a], smoved[a], "robot {a}");
+            assert_eq!(wpos[a].x.to_bits(), spos[a].x.to_bits(), "robot {a}");
+            assert_eq!(wpos[a].y.to_bits(), spos[a].y.to_bits(), "robot {a}");
+            assert_eq!(wprev[a], pos[a], "robot {a}");
         }
     }
 }
