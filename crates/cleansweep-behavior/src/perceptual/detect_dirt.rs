@@ -48,8 +48,10 @@ pub const SPEC: SchemaSpec = SchemaSpec {
 /// The schema's memory.
 #[derive(Clone, Debug, Default)]
 pub struct State {
-    target: Option<usize>,
-    pursued: u64,
+    /// The cell being pursued, and for how many cycles (as `u32`s: a world has fewer than 2^32 cells, and
+    /// a run at most 10^8 cycles; the state is 40 bytes, a 48-byte block of the heap instead of 64).
+    target: Option<u32>,
+    pursued: u32,
     /// The cells given up on, each with the time until which it is ignored (as `u32`s: a run's cells and
     /// times fit, the engine's most time units being 10^8 and `ignore_for` at most 10^9; in a swarm's
     /// last crowd every robot gives up on a few cells, 8 bytes each instead of 16).
@@ -64,7 +66,7 @@ thread_local! {
 impl State {
     /// The cell being pursued, if any.
     pub fn target(&self) -> Option<usize> {
-        self.target
+        self.target.map(|c| c as usize)
     }
 
     /// Whether `cell` is one given up on for now.
@@ -321,7 +323,7 @@ pub fn sense(
 ) {
     let give_up = params[2] as u64;
     let ignore_for = params[3] as u64;
-    if let Some(cell) = st.target {
+    if let Some(cell) = st.target() {
         // a teammate with a lower id claiming the same area keeps it (two that chose at once settle)
         let yield_to_team = team.is_some_and(|t| {
             let c = s.dirt.centre(cell);
@@ -334,7 +336,7 @@ pub fn sense(
         });
         if !s.dirt.is_dirty(cell) || yield_to_team {
             st.target = None;
-        } else if st.pursued >= give_up {
+        } else if u64::from(st.pursued) >= give_up {
             st.target = None;
             if ignore_for > 0 {
                 let until = (s.t + ignore_for).min(u64::from(u32::MAX));
@@ -347,19 +349,26 @@ pub fn sense(
             search_by_path(params, s, st, team)
         } else {
             search(params, s, st, team)
-        };
+        }
+        .map(|c| c as u32);
         st.pursued = 0;
     }
-    st.pursued += 1;
+    st.pursued = st.pursued.saturating_add(1);
     let goal = st
-        .target
+        .target()
         .map(|c| s.dirt.approach(c).expect("dirty cells are cleanable") - s.position);
-    *out = PerceptValue::goal_at(goal, st.target);
+    *out = PerceptValue::goal_at(goal, st.target());
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A swarm keeps one of these a robot: the pursued cell and its count in `u32`s keep it at 40 bytes.
+    #[test]
+    fn the_search_state_is_small() {
+        assert_eq!(std::mem::size_of::<State>(), 40);
+    }
     use crate::perceptual::known_map::KnownMap;
     use cleansweep_world::cleanable::Cleanable;
     use cleansweep_world::{Circle, DirtGrid, World};
