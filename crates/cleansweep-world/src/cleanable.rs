@@ -13,6 +13,7 @@
 
 use crate::geometry::{circle_axis_line, circle_circle, Vec2};
 use crate::world::World;
+use std::sync::Arc;
 
 /// Tolerance of the cleanable test (`SIMULATION.md`): `swath_width / 2 - CLEANABLE_TOLERANCE`.
 pub const CLEANABLE_TOLERANCE: f64 = 0.05;
@@ -253,13 +254,89 @@ pub fn local_obstacles(world: &World, p: Vec2, within: f64) -> Vec<(Vec2, f64)> 
         .collect()
 }
 
+/// Where a robot's centre should go to clean the cell centred at `c` (the centre itself when it can stand
+/// there; else the nearest reachable place within half a swath), or `None`: the cell is under a solid or
+/// cannot be cleaned. `cands` is scratch room for the candidate places.
+fn approach_point(world: &World, reach: &Reach, c: Vec2, cands: &mut Vec<Vec2>) -> Option<Vec2> {
+    let limit = world.swath_width() / 2.0 - CLEANABLE_TOLERANCE;
+    let (lo, hi) = world.centre_box();
+    if world
+        .near_x(c.x, c.x)
+        .iter()
+        .any(|o| (c - o.centre()).norm2() <= o.r * o.r)
+        || inside_wall_or_polygon(world, c)
+    {
+        return None;
+    }
+    // most cells: the robot can stand on the centre itself
+    let local_c = if reach.everywhere {
+        Vec::new()
+    } else {
+        local_obstacles(world, c, 0.5)
+    };
+    if reach.reaches(world, &local_c, c) {
+        return Some(c);
+    }
+    cands.clear();
+    cands.push(c);
+    cands.push(Vec2::new(c.x.clamp(lo.x, hi.x), c.y.clamp(lo.y, hi.y)));
+    for corner in [lo, hi, Vec2::new(lo.x, hi.y), Vec2::new(hi.x, lo.y)] {
+        cands.push(corner);
+    }
+    let near = local_obstacles(world, c, limit + 0.5);
+    for (k, &(oc, big_r)) in near.iter().enumerate() {
+        let d = c - oc;
+        if d.norm2() > 0.0 {
+            cands.push(oc + d.unit() * big_r);
+        }
+        for (v, vertical) in [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)] {
+            cands.extend(circle_axis_line(oc, big_r, v, vertical));
+        }
+        for &(oc2, r2) in &near[k + 1..] {
+            cands.extend(circle_circle(oc, big_r, oc2, r2));
+        }
+    }
+    // walls' and polygons' edges: the nearest point of each grown edge, its grown ends'
+    // crossings with the box lines, and (their boundary pieces being lines too) the free
+    // samples of the reachability grid near the cell
+    if !world.edges().is_empty() {
+        let rr = world.robot_radius();
+        for e in world.near_edges(c, limit + rr) {
+            let q = e.nearest(c);
+            let d = c - q;
+            if d.norm2() > 0.0 {
+                cands.push(q + d.unit() * (e.half + rr));
+            }
+            for end in [e.a, e.b] {
+                for (v, vertical) in [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)] {
+                    cands.extend(circle_axis_line(end, e.half + rr, v, vertical));
+                }
+            }
+        }
+        cands.extend(reach.samples_near(c, limit));
+    }
+    // nearest first; ties keep the earlier candidate, so the choice is deterministic
+    let mut order: Vec<(f64, usize)> = cands
+        .iter()
+        .enumerate()
+        .map(|(k, p)| ((*p - c).norm(), k))
+        .filter(|(d, _)| *d <= limit)
+        .collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    order
+        .iter()
+        .map(|&(_, k)| cands[k])
+        .find(|&p| reach.reaches(world, &near, p))
+}
+
 /// The cleanable cells of a world for a robot starting at `starts`, with each cell's approach point.
 #[derive(Clone, Debug)]
 pub struct Cleanable {
     pub nx: usize,
     pub ny: usize,
     /// `approach[j * nx + i]`: where the robot's centre should go to clean cell `(i, j)`; `None` if not cleanable.
-    pub approach: Vec<Option<Vec2>>,
+    /// (Shared with the run's dirt grid, which reads it too: 24 bytes a cell, 25 MB in a 1024 x 1024 room.)
+    pub approach: Arc<[Option<Vec2>]>,
 }
 
 impl Cleanable {
@@ -271,86 +348,14 @@ impl Cleanable {
     /// Cleanable cells given a reachability.
     pub fn compute_with(world: &World, reach: &Reach) -> Cleanable {
         let (nx, ny) = world.cells();
-        let limit = world.swath_width() / 2.0 - CLEANABLE_TOLERANCE;
-        let (lo, hi) = world.centre_box();
-        let mut approach = vec![None; nx * ny];
         let mut cands: Vec<Vec2> = Vec::new();
-        for j in 0..ny {
-            for i in 0..nx {
-                let c = Vec2::new(i as f64 + 0.5, j as f64 + 0.5);
-                if world
-                    .near_x(c.x, c.x)
-                    .iter()
-                    .any(|o| (c - o.centre()).norm2() <= o.r * o.r)
-                    || inside_wall_or_polygon(world, c)
-                {
-                    continue;
-                }
-                // most cells: the robot can stand on the centre itself
-                let local_c = if reach.everywhere {
-                    Vec::new()
-                } else {
-                    local_obstacles(world, c, 0.5)
-                };
-                if reach.reaches(world, &local_c, c) {
-                    approach[j * nx + i] = Some(c);
-                    continue;
-                }
-                cands.clear();
-                cands.push(c);
-                cands.push(Vec2::new(c.x.clamp(lo.x, hi.x), c.y.clamp(lo.y, hi.y)));
-                for corner in [lo, hi, Vec2::new(lo.x, hi.y), Vec2::new(hi.x, lo.y)] {
-                    cands.push(corner);
-                }
-                let near = local_obstacles(world, c, limit + 0.5);
-                for (k, &(oc, big_r)) in near.iter().enumerate() {
-                    let d = c - oc;
-                    if d.norm2() > 0.0 {
-                        cands.push(oc + d.unit() * big_r);
-                    }
-                    for (v, vertical) in [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)]
-                    {
-                        cands.extend(circle_axis_line(oc, big_r, v, vertical));
-                    }
-                    for &(oc2, r2) in &near[k + 1..] {
-                        cands.extend(circle_circle(oc, big_r, oc2, r2));
-                    }
-                }
-                // walls' and polygons' edges: the nearest point of each grown edge, its grown ends'
-                // crossings with the box lines, and (their boundary pieces being lines too) the free
-                // samples of the reachability grid near the cell
-                if !world.edges().is_empty() {
-                    let rr = world.robot_radius();
-                    for e in world.near_edges(c, limit + rr) {
-                        let q = e.nearest(c);
-                        let d = c - q;
-                        if d.norm2() > 0.0 {
-                            cands.push(q + d.unit() * (e.half + rr));
-                        }
-                        for end in [e.a, e.b] {
-                            for (v, vertical) in
-                                [(lo.x, true), (hi.x, true), (lo.y, false), (hi.y, false)]
-                            {
-                                cands.extend(circle_axis_line(end, e.half + rr, v, vertical));
-                            }
-                        }
-                    }
-                    cands.extend(reach.samples_near(c, limit));
-                }
-                // nearest first; ties keep the earlier candidate, so the choice is deterministic
-                let mut order: Vec<(f64, usize)> = cands
-                    .iter()
-                    .enumerate()
-                    .map(|(k, p)| ((*p - c).norm(), k))
-                    .filter(|(d, _)| *d <= limit)
-                    .collect();
-                order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                approach[j * nx + i] = order
-                    .iter()
-                    .map(|&(_, k)| cands[k])
-                    .find(|&p| reach.reaches(world, &near, p));
-            }
-        }
+        // collected straight into the shared list (one allocation, no copy of 24 bytes a cell)
+        let approach = (0..nx * ny)
+            .map(|k| {
+                let c = Vec2::new((k % nx) as f64 + 0.5, (k / nx) as f64 + 0.5);
+                approach_point(world, reach, c, &mut cands)
+            })
+            .collect();
         Cleanable { nx, ny, approach }
     }
 

@@ -5,6 +5,7 @@
 
 use crate::cleanable::Cleanable;
 use crate::geometry::{segment_dist2, Vec2};
+use std::sync::Arc;
 
 /// Side of an index block, in cells.
 pub const BLOCK: usize = 8;
@@ -17,7 +18,8 @@ pub struct DirtGrid {
     pub nx: usize,
     pub ny: usize,
     dirty: Vec<bool>,
-    approach: Vec<Option<Vec2>>,
+    /// The cleanable mask's approach points, shared with it.
+    approach: Arc<[Option<Vec2>]>,
     cleanable: usize,
     cleaned: usize,
     bx: usize,
@@ -67,7 +69,7 @@ impl DirtGrid {
             nx,
             ny,
             dirty: cleanable.approach.iter().map(|a| a.is_some()).collect(),
-            approach: cleanable.approach.clone(),
+            approach: Arc::clone(&cleanable.approach),
             cleanable: cleanable.count(),
             cleaned: 0,
             bx,
