@@ -180,7 +180,13 @@ impl DirtGrid {
     }
     #[inline]
     pub fn centre(&self, cell: usize) -> Vec2 {
-        Vec2::new((cell % self.nx) as f64 + 0.5, (cell / self.nx) as f64 + 0.5)
+        Self::centre_of(cell % self.nx, cell / self.nx)
+    }
+    /// The centre of the cell in column `i` and row `j`: for loops that know both, so that they need
+    /// no division (a 64-bit one takes a dozen cycles or more, and they test many cells a cycle).
+    #[inline(always)]
+    pub fn centre_of(i: usize, j: usize) -> Vec2 {
+        Vec2::new(i as f64 + 0.5, j as f64 + 0.5)
     }
     pub fn cleanable_cells(&self) -> usize {
         self.cleanable
@@ -225,7 +231,7 @@ impl DirtGrid {
                     let i = w * 64 + bits.trailing_zeros() as usize;
                     bits &= bits - 1;
                     let k = j * self.nx + i;
-                    if segment_dist2(a, b, self.centre(k)) <= h2 {
+                    if segment_dist2(a, b, Self::centre_of(i, j)) <= h2 {
                         self.dirty[k] = false;
                         self.clean_time[k] = self.now;
                         if let Some(log) = &mut self.cleaned_log {
@@ -257,7 +263,7 @@ impl DirtGrid {
                 while bits != 0 {
                     let i = w * 64 + bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    if segment_dist2(a, b, self.centre(j * self.nx + i)) <= h2 {
+                    if segment_dist2(a, b, Self::centre_of(i, j)) <= h2 {
                         return true;
                     }
                 }
@@ -290,7 +296,7 @@ impl DirtGrid {
                         63 - bits.leading_zeros()
                     };
                     bits &= !(1u64 << b);
-                    let off = self.centre(j * self.nx + w * 64 + b as usize) - p;
+                    let off = Self::centre_of(w * 64 + b as usize, j) - p;
                     let d2 = off.norm2();
                     if d2 <= h2 {
                         return Some(0.0);
@@ -321,7 +327,7 @@ impl DirtGrid {
                 if self.approach[k].is_some()
                     && !self.dirty[k]
                     && !self.mopped[k]
-                    && segment_dist2(a, b, self.centre(k)) <= half * half
+                    && segment_dist2(a, b, Self::centre_of(i, j)) <= half * half
                 {
                     self.mopped[k] = true;
                     n += 1;
@@ -341,7 +347,7 @@ impl DirtGrid {
                 self.approach[k].is_some()
                     && !self.dirty[k]
                     && !self.mopped[k]
-                    && segment_dist2(a, b, self.centre(k)) <= half * half
+                    && segment_dist2(a, b, Self::centre_of(i, j)) <= half * half
             })
         })
     }
@@ -396,17 +402,19 @@ impl DirtGrid {
         }
     }
 
-    /// The dirty cells of index block `b`, in index order (visits only the set bits).
-    pub fn dirty_in_block(&self, b: usize) -> impl Iterator<Item = usize> + '_ {
-        let (i0, j0) = ((b % self.bx) * BLOCK, (b / self.bx) * BLOCK);
-        let mut bits = self.block_bits[b];
+    /// The dirty cells of index block `(bx, by)`, in index order, each with its centre (visits only the
+    /// set bits).
+    pub fn dirty_in_block(&self, bx: usize, by: usize) -> impl Iterator<Item = (usize, Vec2)> + '_ {
+        let (i0, j0) = (bx * BLOCK, by * BLOCK);
+        let mut bits = self.block_bits[by * self.bx + bx];
         std::iter::from_fn(move || {
             if bits == 0 {
                 return None;
             }
             let k = bits.trailing_zeros() as usize;
             bits &= bits - 1;
-            Some((j0 + k / BLOCK) * self.nx + i0 + k % BLOCK)
+            let (i, j) = (i0 + k % BLOCK, j0 + k / BLOCK);
+            Some((j * self.nx + i, Self::centre_of(i, j)))
         })
     }
 
@@ -556,8 +564,15 @@ mod tests {
         }
         g.dirty_blocks(Vec2::new(0.0, 0.0), &mut blocks);
         assert_eq!(blocks.len(), 3);
-        assert_eq!(g.dirty_in_block(0).count(), 0);
-        assert_eq!(g.dirty_in_block(1).count(), 16);
+        assert_eq!(g.dirty_in_block(0, 0).count(), 0);
+        assert_eq!(g.dirty_in_block(1, 0).count(), 16);
+        // every cell comes with its own centre
+        for (bx, by) in [(1, 0), (0, 1), (1, 1)] {
+            for (k, c) in g.dirty_in_block(bx, by) {
+                assert!(g.is_dirty(k));
+                assert_eq!(c, g.centre(k));
+            }
+        }
     }
 
     #[test]

@@ -98,17 +98,11 @@ fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     s.world.sweep_clear(from, to, 1e-6)
 }
 
-/// The nearest dirty, not ignored (and, if asked, visible) cell within range, by squared centre
-/// distance; ties go to the lower cell index, so the choice is deterministic.
-///
-/// The search visits the dirt grid's 8 x 8 blocks in rings around the robot's block. Every cell of ring
-/// `r + 1` lies at least `8 r + 0.5` away, so candidates nearer than that are final once ring `r` is in;
-/// blocks (and rings) that cannot beat the best candidate so far are skipped.
-/// Whether `cell` is left to a teammate: near a claim of one, or near one that is vacuuming.
-fn left_to_team(params: &[f64], s: &Sensors, team: Option<&PerceptValue>, cell: usize) -> bool {
+/// Whether the cell centred at `c` is left to a teammate: near a claim of one, or near one that is
+/// vacuuming.
+fn left_to_team(params: &[f64], s: &Sensors, team: Option<&PerceptValue>, c: Vec2) -> bool {
     let Some(team) = team else { return false };
     let (claim_r, mate_r) = (params[4], params[5]);
-    let c = s.dirt.centre(cell);
     team.team().iter().any(|h| {
         let near_claim = h
             .claim
@@ -118,6 +112,12 @@ fn left_to_team(params: &[f64], s: &Sensors, team: Option<&PerceptValue>, cell: 
     })
 }
 
+/// The nearest dirty, not ignored (and, if asked, visible) cell within range, by squared centre
+/// distance; ties go to the lower cell index, so the choice is deterministic.
+///
+/// The search visits the dirt grid's 8 x 8 blocks in rings around the robot's block. Every cell of ring
+/// `r + 1` lies at least `8 r + 0.5` away, so candidates nearer than that are final once ring `r` is in;
+/// blocks (and rings) that cannot beat the best candidate so far are skipped.
 fn search(
     params: &[f64],
     s: &Sensors,
@@ -182,9 +182,9 @@ fn search_among(
             if lb2 > range2 || (!visible_only && best.is_some_and(|b| lb2 > b.0)) {
                 return;
             }
-            for cell in s.dirt.dirty_in_block(by * nbx + bx) {
-                let d2 = (s.dirt.centre(cell) - p).norm2();
-                if d2 > range2 || st.ignores(cell) || left_to_team(params, s, team, cell) {
+            for (cell, centre) in s.dirt.dirty_in_block(bx, by) {
+                let d2 = (centre - p).norm2();
+                if d2 > range2 || st.ignores(cell) || left_to_team(params, s, team, centre) {
                     continue;
                 }
                 if visible_only {
@@ -293,7 +293,9 @@ fn search_by_path(
         return search(params, s, st, team);
     };
     let wanted = |cell: usize| {
-        s.dirt.is_dirty(cell) && !st.ignores(cell) && !left_to_team(params, s, team, cell)
+        s.dirt.is_dirty(cell)
+            && !st.ignores(cell)
+            && !left_to_team(params, s, team, s.dirt.centre(cell))
     };
     let mut chosen = None;
     let (_, cut) = with_scratch(&grid, |scratch| {
