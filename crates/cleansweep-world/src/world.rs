@@ -65,6 +65,36 @@ pub enum WorldError {
     Other(String),
 }
 
+/// The obstacles that [`World::near`] gives, in `x` order: a unit square's short list (indices into
+/// the obstacles sorted by `x`), or a run of those sorted obstacles (a wide list, or a strip).
+#[derive(Clone, Debug)]
+pub enum Near<'a> {
+    Listed(std::slice::Iter<'a, u32>, &'a [Circle]),
+    Strip(std::slice::Iter<'a, Circle>),
+}
+
+impl<'a> Iterator for Near<'a> {
+    type Item = &'a Circle;
+
+    #[inline]
+    fn next(&mut self) -> Option<&'a Circle> {
+        match self {
+            Near::Listed(listed, by_x) => listed.next().map(|&k| &by_x[k as usize]),
+            Near::Strip(strip) => strip.next(),
+        }
+    }
+
+    #[inline]
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        match self {
+            Near::Listed(listed, _) => listed.size_hint(),
+            Near::Strip(strip) => strip.size_hint(),
+        }
+    }
+}
+
+impl ExactSizeIterator for Near<'_> {}
+
 /// A room with obstacles. Immutable during a run; the dirt lives in [`crate::DirtGrid`].
 ///
 /// The fields are private and there is one way in, [`World::new`] (serde's `Deserialize` goes through it
@@ -114,10 +144,12 @@ pub struct World {
     /// The obstacles sorted by centre `x`, for range queries ([`World::near_x`]).
     by_x: Vec<Circle>,
     r_max: f64,
-    /// Per unit square of the room, the obstacles whose disc grown by [`LOCAL_REACH`] touches it
-    /// (compressed rows: `local_start[k]..local_start[k + 1]` indexes `local`). See [`World::near`].
+    /// Per unit square of the room, the obstacles whose disc grown by [`LOCAL_REACH`] touches it, as
+    /// indices into `by_x` (compressed rows: `local_start[k]..local_start[k + 1]` indexes `local`). See
+    /// [`World::near`]. (Indices, not copies: in a big room a square lists one or two circles, and
+    /// their copies made the lists six times as big and the queries' memory traffic with them.)
     local_start: Vec<u32>,
-    local: Vec<Circle>,
+    local: Vec<u32>,
 }
 
 /// A world's defining data, as it is serialized: what [`World::new`] takes. Deserializing a [`World`]
@@ -772,7 +804,7 @@ impl World {
             last = sq;
             if !row(&self.local_start, &self.local, sq)
                 .iter()
-                .all(&mut circle)
+                .all(|&k| circle(&self.by_x[k as usize]))
             {
                 return false;
             }
@@ -972,7 +1004,12 @@ impl World {
     }
 
     fn build_local(&mut self) {
-        (self.local_start, self.local) = self.circle_lists(LOCAL_REACH);
+        let (nx, ny) = self.cells();
+        (self.local_start, self.local) = square_lists(nx * ny, |put| {
+            for (k, o) in self.by_x.iter().enumerate() {
+                squares_touched(o, LOCAL_REACH, nx, ny, |sq| put(sq, k as u32));
+            }
+        });
     }
 
     /// Per unit square, the obstacles whose disc grown by `reach` touches it (compressed rows).
@@ -990,17 +1027,19 @@ impl World {
     /// with people or pets, for `reach <= WIDE_REACH` the wider list of that square; otherwise the strip
     /// query [`World::near_x`].
     #[inline]
-    pub fn near(&self, p: Vec2, reach: f64) -> &[Circle] {
-        let lists = if reach <= LOCAL_REACH {
-            Some((&self.local_start, &self.local))
-        } else if reach <= WIDE_REACH {
-            Some((&self.wide_circle_start, &self.wide_circles))
-        } else {
-            None
-        };
-        match (lists, self.square(p)) {
-            (Some((start, list)), Some(k)) if !start.is_empty() => row(start, list, k),
-            _ => self.near_x(p.x - reach, p.x + reach),
+    pub fn near(&self, p: Vec2, reach: f64) -> Near<'_> {
+        match self.square(p) {
+            Some(k) if reach <= LOCAL_REACH && !self.local_start.is_empty() => {
+                Near::Listed(row(&self.local_start, &self.local, k).iter(), &self.by_x)
+            }
+            Some(k)
+                if reach > LOCAL_REACH
+                    && reach <= WIDE_REACH
+                    && !self.wide_circle_start.is_empty() =>
+            {
+                Near::Strip(row(&self.wide_circle_start, &self.wide_circles, k).iter())
+            }
+            _ => Near::Strip(self.near_x(p.x - reach, p.x + reach).iter()),
         }
     }
 
@@ -1128,7 +1167,7 @@ impl World {
         if p.x < lo.x - slack || p.y < lo.y - slack || p.x > hi.x + slack || p.y > hi.y + slack {
             return false;
         }
-        self.near(p, r).iter().all(|o| {
+        self.near(p, r).all(|o| {
             let reach = o.r + r - slack;
             (p - o.centre()).norm2() >= reach * reach
         }) && (self.edges.is_empty()
@@ -1263,10 +1302,10 @@ mod tests {
         for k in 0..500 {
             let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
             for reach in [0.5, 1.5, 2.5, 4.0] {
-                let got = w.near(p, reach);
+                let got: Vec<&Circle> = w.near(p, reach).collect();
                 for o in &obs {
                     if (p - o.centre()).norm() <= o.r + reach {
-                        assert!(got.contains(o), "{o:?} missing near {p:?} within {reach}");
+                        assert!(got.contains(&o), "{o:?} missing near {p:?} within {reach}");
                     }
                 }
             }
@@ -1314,7 +1353,7 @@ mod tests {
         for k in 0..2000 {
             let p = Vec2::new((k * 37 % 320) as f64 / 10.0, (k * 53 % 200) as f64 / 10.0);
             assert_eq!(back.robot_fits(p, 0.0), w.robot_fits(p, 0.0), "at {p:?}");
-            assert_eq!(back.near(p, 1.0), w.near(p, 1.0));
+            assert!(back.near(p, 1.0).eq(w.near(p, 1.0)));
         }
         // a blocked point stays blocked after the round trip
         let o = w.obstacles()[0];
