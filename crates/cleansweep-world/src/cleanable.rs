@@ -260,9 +260,9 @@ pub fn local_obstacles(world: &World, p: Vec2, within: f64) -> Vec<(Vec2, f64)> 
 fn approach_point(world: &World, reach: &Reach, c: Vec2, cands: &mut Vec<Vec2>) -> Option<Vec2> {
     let limit = world.swath_width() / 2.0 - CLEANABLE_TOLERANCE;
     let (lo, hi) = world.centre_box();
+    // (the short list of the cell's unit square holds every circle over its centre)
     if world
-        .near_x(c.x, c.x)
-        .iter()
+        .near(c, 0.0)
         .any(|o| (c - o.centre()).norm2() <= o.r * o.r)
         || inside_wall_or_polygon(world, c)
     {
