@@ -183,7 +183,7 @@ impl DirtGrid {
         Self::centre_of(cell % self.nx, cell / self.nx)
     }
     /// The centre of the cell in column `i` and row `j`: for loops that know both, so that they need
-    /// no division (a 64-bit one takes a dozen cycles or more, and they test many cells a cycle).
+    /// no division (a 64-bit one takes a dozen cycles or more, and they test many cells a tick).
     #[inline(always)]
     pub fn centre_of(i: usize, j: usize) -> Vec2 {
         Vec2::new(i as f64 + 0.5, j as f64 + 0.5)

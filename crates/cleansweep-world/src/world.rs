@@ -147,7 +147,7 @@ pub struct World {
     /// Per unit square of the room, the obstacles whose disc grown by [`LOCAL_REACH`] touches it, as
     /// indices into `by_x` (compressed rows: `local_start[k]..local_start[k + 1]` indexes `local`). See
     /// [`World::near`]. (Indices, not copies: in a big room a square lists one or two circles, and
-    /// their copies made the lists six times as big and the queries' memory traffic with them.)
+    /// 24-byte copies made the lists six times as big: 29 MB at 1024 x 1024.)
     local_start: Vec<u32>,
     local: Vec<u32>,
 }
@@ -935,7 +935,7 @@ impl World {
         if !self.edges.is_empty() {
             (self.wide_start, self.wide_local) = self.edge_lists(WIDE_REACH);
         }
-        (self.wide_circle_start, self.wide_circles) = self.circle_lists(WIDE_REACH);
+        (self.wide_circle_start, self.wide_circles) = self.circle_lists(WIDE_REACH, |_, o| *o);
     }
 
     fn validate(&self) -> Result<(), WorldError> {
@@ -1004,20 +1004,20 @@ impl World {
     }
 
     fn build_local(&mut self) {
-        let (nx, ny) = self.cells();
-        (self.local_start, self.local) = square_lists(nx * ny, |put| {
-            for (k, o) in self.by_x.iter().enumerate() {
-                squares_touched(o, LOCAL_REACH, nx, ny, |sq| put(sq, k as u32));
-            }
-        });
+        (self.local_start, self.local) = self.circle_lists(LOCAL_REACH, |k, _| k);
     }
 
-    /// Per unit square, the obstacles whose disc grown by `reach` touches it (compressed rows).
-    fn circle_lists(&self, reach: f64) -> (Vec<u32>, Vec<Circle>) {
+    /// Per unit square, `item(k, circle)` for each obstacle (`by_x[k]`, in `x` order) whose disc grown
+    /// by `reach` touches it (compressed rows).
+    fn circle_lists<T: Copy + Default>(
+        &self,
+        reach: f64,
+        item: impl Fn(u32, &Circle) -> T,
+    ) -> (Vec<u32>, Vec<T>) {
         let (nx, ny) = self.cells();
         square_lists(nx * ny, |put| {
-            for o in &self.by_x {
-                squares_touched(o, reach, nx, ny, |k| put(k, *o));
+            for (k, o) in self.by_x.iter().enumerate() {
+                squares_touched(o, reach, nx, ny, |sq| put(sq, item(k as u32, o)));
             }
         })
     }
