@@ -246,9 +246,10 @@ pub fn inside_wall_or_polygon(world: &World, p: Vec2) -> bool {
 /// The obstacles grown by the robot radius, as `(centre, grown radius)`, whose surface is within `within` of `p`.
 pub fn local_obstacles(world: &World, p: Vec2, within: f64) -> Vec<(Vec2, f64)> {
     let rr = world.robot_radius();
+    // (the short list of `p`'s unit square, when the reach is short enough for it: the same circles, in
+    // the same order, as the room's x-strip gives after the test)
     world
-        .near_x(p.x - rr - within, p.x + rr + within)
-        .iter()
+        .near(p, rr + within)
         .filter(|o| (p - o.centre()).norm() < o.r + rr + within)
         .map(|o| (o.centre(), o.r + rr))
         .collect()
