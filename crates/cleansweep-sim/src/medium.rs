@@ -94,8 +94,8 @@ impl Medium {
             } else {
                 f64::MAX
             };
-            team.near(heard.position, reach, |r, q| {
-                if r as u32 == heard.sender || (q - heard.position).norm() > spec.range {
+            team.near(heard.sender as usize, heard.position, reach, |r, q| {
+                if (q - heard.position).norm() > spec.range {
                     return;
                 }
                 reached += 1;

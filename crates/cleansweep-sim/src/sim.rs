@@ -582,12 +582,13 @@ impl<'r> Sim<'r> {
                 // a large team decides in bucket order: neighbours one after another read the same
                 // squares' lists and dirt blocks, which stay in the caches (each decision is its own, so the
                 // order changes nothing else)
-                let mut work: Vec<_> = controllers
-                    .iter_mut()
-                    .zip(actions.iter_mut())
-                    .enumerate()
-                    .collect();
-                work.sort_unstable_by_key(|(a, _)| g.rank(*a));
+                // (each robot put at its rank, which the buckets' sort gave it: no sort of our own)
+                let mut work: Vec<Option<_>> = std::iter::repeat_with(|| None).take(n).collect();
+                for item in controllers.iter_mut().zip(actions.iter_mut()).enumerate() {
+                    let place = g.rank(item.0) as usize;
+                    work[place] = Some(item);
+                }
+                let decide = |item: Option<_>| decide(item.expect("every rank is a robot's"));
                 match pool {
                     Some(pool) => {
                         pool.install(|| work.into_par_iter().with_min_len(CHUNK).for_each(decide))

@@ -112,7 +112,7 @@ impl Waves {
                 if da > 0.0 {
                     // a robot that does not move meets nobody, and nobody's order depends on it
                     let reach = 2.0 * rr + da + top + 2.0 * GATHER_MARGIN;
-                    still.near_in_any_order(pos[a], reach, |b, q| {
+                    still.near_in_any_order(a, pos[a], reach, |b, q| {
                         let db = if b < a { disp[b].norm() } else { 0.0 };
                         if db > 0.0
                             && (q - pos[a]).norm() <= 2.0 * rr + da + db + 2.0 * GATHER_MARGIN

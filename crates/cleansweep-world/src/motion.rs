@@ -111,8 +111,8 @@ pub fn advance_body(
     MET.with(|met| {
         let mut met = met.borrow_mut();
         met.clear();
-        robots.near_in_any_order(p, reach0, |k, q| {
-            if k != me && (q.x - p.x).abs() <= reach0 && (q.y - p.y).abs() <= reach0 {
+        robots.near_in_any_order(me, p, reach0, |k, q| {
+            if (q.x - p.x).abs() <= reach0 && (q.y - p.y).abs() <= reach0 {
                 met.push((k, q));
             }
         });

@@ -84,14 +84,14 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         }
     }
     let reach = range + 2.0 * rr;
-    // the team's list holds this robot too; only teammates in range are kept (and put in index order)
+    // only teammates in range are kept (and put in index order)
     let grown = 2.0 * rr;
     s.others.near_where(
+        s.me as usize,
         p,
         reach,
-        |k, q| {
-            k as u32 != s.me
-                && (q.x - p.x).abs() <= reach
+        |_, q| {
+            (q.x - p.x).abs() <= reach
                 && (q.y - p.y).abs() <= reach
                 && (q - p).norm() - grown <= range
         },
