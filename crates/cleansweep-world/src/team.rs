@@ -50,8 +50,8 @@ impl TeamIndex {
     /// An empty grid over a `width` x `height` room.
     pub fn new(width: f64, height: f64) -> TeamIndex {
         TeamIndex {
-            nx: ((width / BUCKET).ceil() as usize).max(1),
-            ny: ((height / BUCKET).ceil() as usize).max(1),
+            nx: ((width / BUCKET).ceil() as usize).clamp(1, i32::MAX as usize),
+            ny: ((height / BUCKET).ceil() as usize).clamp(1, i32::MAX as usize),
             keyed: Vec::new(),
             starts: Vec::new(),
             dense: false,
@@ -61,14 +61,16 @@ impl TeamIndex {
         }
     }
 
+    // (through `i32`, whose conversion from a float is a few instructions where `usize`'s is about ten;
+    // the same bucket for every float, NaN and the infinities included)
     #[inline]
     fn column(&self, x: f64) -> usize {
-        ((x * (1.0 / BUCKET)).max(0.0) as usize).min(self.nx - 1)
+        ((x * (1.0 / BUCKET)) as i32).clamp(0, self.nx as i32 - 1) as usize
     }
 
     #[inline]
     fn row(&self, y: f64) -> usize {
-        ((y * (1.0 / BUCKET)).max(0.0) as usize).min(self.ny - 1)
+        ((y * (1.0 / BUCKET)) as i32).clamp(0, self.ny as i32 - 1) as usize
     }
 
     /// The bucket of the point `p` (row-major).
@@ -417,6 +419,34 @@ impl<'a> Teammates<'a> {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// A bucket's column and row are the point's coordinate over the bucket's side, cut to a whole
+    /// number and held inside the grid, for every float.
+    #[test]
+    fn columns_and_rows_hold_every_float_inside_the_grid() {
+        let g = TeamIndex::new(100.0, 60.0);
+        let reference = |v: f64, n: usize| ((v / BUCKET).max(0.0) as usize).min(n - 1);
+        for v in [
+            f64::NAN,
+            f64::NEG_INFINITY,
+            -1e300,
+            -4.0,
+            -0.5,
+            -0.0,
+            0.0,
+            3.999,
+            4.0,
+            59.9,
+            60.0,
+            99.99,
+            100.0,
+            1e12,
+            f64::INFINITY,
+        ] {
+            assert_eq!(g.column(v), reference(v, g.nx), "column of {v}");
+            assert_eq!(g.row(v), reference(v, g.ny), "row of {v}");
+        }
+    }
 
     proptest! {
         /// Sorted by counting (where each bucket starts) or by comparison (where each row starts), the

@@ -150,6 +150,9 @@ pub struct World {
     /// 24-byte copies made the lists six times as big: 29 MB at 1024 x 1024.)
     local_start: Vec<u32>,
     local: Vec<u32>,
+    /// The unit squares (and dirt cells) along `x` and `y`: the width and height as whole numbers, kept
+    /// because a float's conversion to `usize` costs about ten instructions and the lookups ask often.
+    squares: (usize, usize),
 }
 
 /// A world's defining data, as it is serialized: what [`World::new`] takes. Deserializing a [`World`]
@@ -440,6 +443,7 @@ impl World {
             r_max: 0.0,
             local_start: Vec::new(),
             local: Vec::new(),
+            squares: (width as usize, height as usize),
             obstacles,
             circle_info: Vec::new(),
             fragile_circles: Vec::new(),
@@ -792,12 +796,11 @@ impl World {
                 && self.edges.iter().all(&mut edge);
         }
         let steps = ((b - a).norm() / SIGHT_STEP).ceil().max(1.0) as usize;
-        let nx = self.width as usize;
+        let (nx, ny) = self.squares;
         let mut last = usize::MAX;
         for k in 0..=steps {
             let q = a + (b - a) * (k as f64 / steps as f64);
-            let sq = ((q.y as u32 as usize).min(self.height as usize - 1)) * nx
-                + (q.x as u32 as usize).min(nx - 1);
+            let sq = ((q.y as u32 as usize).min(ny - 1)) * nx + (q.x as u32 as usize).min(nx - 1);
             if sq == last {
                 continue;
             }
@@ -1078,13 +1081,13 @@ impl World {
     #[inline(always)]
     fn square(&self, p: Vec2) -> Option<usize> {
         let inside = p.x >= 0.0 && p.y >= 0.0 && p.x < self.width && p.y < self.height;
-        inside.then(|| (p.y as u32 as usize) * (self.width as u32 as usize) + p.x as u32 as usize)
+        inside.then(|| (p.y as u32 as usize) * self.squares.0 + p.x as u32 as usize)
     }
 
     /// Number of dirt cells along x and y.
     #[inline]
     pub fn cells(&self) -> (usize, usize) {
-        (self.width as usize, self.height as usize)
+        self.squares
     }
 
     /// The box that the robot's centre may occupy.
