@@ -184,9 +184,12 @@ impl DirtGrid {
     }
     /// The centre of the cell in column `i` and row `j`: for loops that know both, so that they need
     /// no division (a 64-bit one takes a dozen cycles or more, and they test many cells a tick).
+    // (through `u32`: a grid is at most 4096 cells a side, and a `u32` becomes a float in one
+    // instruction where a `usize` takes several)
     #[inline(always)]
     pub fn centre_of(i: usize, j: usize) -> Vec2 {
-        Vec2::new(i as f64 + 0.5, j as f64 + 0.5)
+        debug_assert!(i <= u32::MAX as usize && j <= u32::MAX as usize);
+        Vec2::new(f64::from(i as u32) + 0.5, f64::from(j as u32) + 0.5)
     }
     pub fn cleanable_cells(&self) -> usize {
         self.cleanable
