@@ -198,12 +198,17 @@ pub struct Sim<'r> {
     disp: Vec<Vec2>,
     moved: Vec<motion::Moved>,
     waves: Waves,
+    /// Phase 6's working lists for a team on several threads: per stretch of robots, the cells each
+    /// would vacuum, one list after another, and where each robot's list ends.
+    to_clean: Vec<(Vec<u32>, Vec<u32>)>,
 }
 
 /// From this many agents, sensing and deciding are spread over the run's threads.
 pub const PARALLEL_FROM: usize = 32;
 /// The fewest agents one thread takes at a time.
 const CHUNK: usize = 8;
+/// The robots whose cells to vacuum one thread finds at a time (phase 6).
+const CLEAN_STRETCH: usize = 256;
 
 /// The run's recorders: the built-in ones the config asks for, then any added.
 #[derive(Default)]
@@ -331,6 +336,7 @@ impl<'r> Sim<'r> {
             pool: thread_pool(cfg.threads, n)?,
             disp: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
+            to_clean: Vec::new(),
             waves: Waves::default(),
             power: cfg.battery.map(|full| Power::new(full, n)),
             household,
@@ -716,18 +722,68 @@ impl<'r> Sim<'r> {
     fn clean(&mut self) {
         let half = self.world.swath_width() / 2.0;
         let ag = &self.agents;
-        for a in 0..ag.pos.len() {
-            if ag.actions[a].vacuum {
-                // (a segment cleans a few cells; an agent's total is below the world's cell count)
-                self.tallies[a].cells_cleaned +=
-                    self.dirt.clean_segment(ag.prev[a], ag.pos[a], half) as u32;
+        match self.pool.take() {
+            Some(pool) if ag.pos.len() >= PARALLEL_FROM => {
+                self.clean_on(&pool, half);
+                self.pool = Some(pool);
+            }
+            pool => {
+                self.pool = pool;
+                let ag = &self.agents;
+                for a in 0..ag.pos.len() {
+                    if ag.actions[a].vacuum {
+                        // (a segment cleans a few cells; an agent's total is below the world's cell
+                        // count)
+                        self.tallies[a].cells_cleaned +=
+                            self.dirt.clean_segment(ag.prev[a], ag.pos[a], half) as u32;
+                    }
+                }
             }
         }
+        let ag = &self.agents;
         for a in 0..ag.pos.len() {
             if ag.actions[a].mop {
                 self.tallies[a].cells_mopped +=
                     self.dirt.mop_segment(ag.prev[a], ag.pos[a], half) as u32;
                 self.tallies[a].mop_on += 1;
+            }
+        }
+    }
+
+    /// Phase 6 for a team on `pool`'s threads: every vacuuming robot's cells are found at once, from
+    /// the dirt as the moves left it, stretch by stretch on the threads; then the robots clean them in
+    /// index order, each the cells that earlier robots have not. That is what cleaning one robot after
+    /// another cleans, cell for cell and in the same order (a robot cleans the dirty cells near its
+    /// path, and cleaning only takes dirt away), so the trace does not change.
+    fn clean_on(&mut self, pool: &rayon::ThreadPool, half: f64) {
+        let ag = &self.agents;
+        let n = ag.pos.len();
+        let stretches = n.div_ceil(CLEAN_STRETCH);
+        self.to_clean.resize_with(stretches, Default::default);
+        let dirt = &self.dirt;
+        pool.install(|| {
+            self.to_clean
+                .par_iter_mut()
+                .enumerate()
+                .for_each(|(k, (cells, ends))| {
+                    cells.clear();
+                    ends.clear();
+                    for a in k * CLEAN_STRETCH..((k + 1) * CLEAN_STRETCH).min(n) {
+                        if ag.actions[a].vacuum {
+                            dirt.dirty_near_segment_into(ag.prev[a], ag.pos[a], half, cells);
+                        }
+                        ends.push(cells.len() as u32);
+                    }
+                })
+        });
+        for (k, (cells, ends)) in self.to_clean.iter().enumerate() {
+            let mut from = 0;
+            for (a, &end) in (k * CLEAN_STRETCH..).zip(ends) {
+                let mine = &cells[from..end as usize];
+                from = end as usize;
+                if !mine.is_empty() {
+                    self.tallies[a].cells_cleaned += self.dirt.clean_listed(mine) as u32;
+                }
             }
         }
     }

@@ -220,6 +220,8 @@ impl DirtGrid {
 
     /// Clean every dirty cell whose centre lies within `half` of the segment `a`-`b`; returns how many.
     pub fn clean_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
+        // the walk of `visit_dirty_near_segment`, cleaning as it goes (it could not borrow the grid
+        // to clean while walking it)
         let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
         if i0 >= i1 {
             return 0;
@@ -228,36 +230,62 @@ impl DirtGrid {
         let mut n = 0;
         for j in j0..j1 {
             for w in i0 / 64..i1.div_ceil(64) {
-                // a copy of the word's bits: clearing cells below does not disturb the walk
+                // a copy of the word's bits: cleaning cells below does not disturb the walk
                 let mut bits = self.row_word(j, w, i0, i1);
                 while bits != 0 {
                     let i = w * 64 + bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    let k = j * self.nx + i;
                     if segment_dist2(a, b, Self::centre_of(i, j)) <= h2 {
-                        self.dirty[k] = false;
-                        self.clean_time[k] = self.now;
-                        if let Some(log) = &mut self.cleaned_log {
-                            log.push(k as u32);
-                        }
-                        self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
-                        self.row_bits[j * self.words + w] &= !(1 << (i % 64));
-                        let sb = self.super_of(i, j);
-                        self.super_dirty[sb] -= 1;
+                        self.clean_cell(i, j);
                         n += 1;
                     }
                 }
             }
         }
-        self.cleaned += n;
         n
     }
 
-    /// Whether any dirty cell's centre lies within `half` of the segment `a`-`b`.
-    pub fn any_dirty_near_segment(&self, a: Vec2, b: Vec2, half: f64) -> bool {
+    /// The dirty cells whose centres lie within `half` of the segment `a`-`b`, pushed onto `out` in
+    /// the order [`DirtGrid::clean_segment`] cleans them: what it would clean now, found without
+    /// cleaning (a team's robots look on several threads, then clean one after another, [`DirtGrid::
+    /// clean_listed`]).
+    pub fn dirty_near_segment_into(&self, a: Vec2, b: Vec2, half: f64, out: &mut Vec<u32>) {
+        let nx = self.nx;
+        self.visit_dirty_near_segment(a, b, half, |i, j| {
+            out.push((j * nx + i) as u32);
+            true
+        });
+    }
+
+    /// Clean those of `cells` (from [`DirtGrid::dirty_near_segment_into`]) that are still dirty, in
+    /// order; returns how many. Listed from the dirt as it was before some earlier robots cleaned,
+    /// this cleans exactly what [`DirtGrid::clean_segment`] would clean now, since cleaning only ever
+    /// takes dirt away.
+    pub fn clean_listed(&mut self, cells: &[u32]) -> usize {
+        let mut n = 0;
+        for &k in cells {
+            let k = k as usize;
+            if self.dirty[k] {
+                self.clean_cell(k % self.nx, k / self.nx);
+                n += 1;
+            }
+        }
+        n
+    }
+
+    /// Call `found(i, j)` for each dirty cell whose centre lies within `half` of the segment `a`-`b`
+    /// (rows up, words and bits left to right), while it returns true.
+    #[inline(always)]
+    fn visit_dirty_near_segment(
+        &self,
+        a: Vec2,
+        b: Vec2,
+        half: f64,
+        mut found: impl FnMut(usize, usize) -> bool,
+    ) {
         let (i0, i1, j0, j1) = cell_range(self.nx, self.ny, a, b, half);
         if i0 >= i1 {
-            return false;
+            return;
         }
         let h2 = half * half;
         for j in j0..j1 {
@@ -266,13 +294,38 @@ impl DirtGrid {
                 while bits != 0 {
                     let i = w * 64 + bits.trailing_zeros() as usize;
                     bits &= bits - 1;
-                    if segment_dist2(a, b, Self::centre_of(i, j)) <= h2 {
-                        return true;
+                    if segment_dist2(a, b, Self::centre_of(i, j)) <= h2 && !found(i, j) {
+                        return;
                     }
                 }
             }
         }
-        false
+    }
+
+    /// Clean the dirty cell `(i, j)`.
+    #[inline(always)]
+    fn clean_cell(&mut self, i: usize, j: usize) {
+        let k = j * self.nx + i;
+        self.dirty[k] = false;
+        self.clean_time[k] = self.now;
+        if let Some(log) = &mut self.cleaned_log {
+            log.push(k as u32);
+        }
+        self.block_bits[(j / BLOCK) * self.bx + i / BLOCK] &= !Self::bit(i, j);
+        self.row_bits[j * self.words + i / 64] &= !(1 << (i % 64));
+        let sb = self.super_of(i, j);
+        self.super_dirty[sb] -= 1;
+        self.cleaned += 1;
+    }
+
+    /// Whether any dirty cell's centre lies within `half` of the segment `a`-`b`.
+    pub fn any_dirty_near_segment(&self, a: Vec2, b: Vec2, half: f64) -> bool {
+        let mut any = false;
+        self.visit_dirty_near_segment(a, b, half, |_, _| {
+            any = true;
+            false
+        });
+        any
     }
 
     /// How far along the look from `p` in the unit direction `u` (at most `len`) some dirty cell's centre
@@ -636,6 +689,54 @@ mod tests {
                 prop_assert!((0.0..=len).contains(&t));
                 prop_assert!(g.any_dirty_near_segment(p, p + u * (t + 1e-9), half));
             }
+        }
+
+        /// Robots that list their cells first, from the dirt before any of them cleans, and then
+        /// clean what is still dirty of their lists one after another, clean what cleaning one robot
+        /// after another cleans: the same cells, by the same robots, in the same order, at the same
+        /// times, leaving the same dirt (a team's phase 6 on several threads).
+        #[test]
+        fn cells_listed_then_cleaned_are_the_cells_cleaned_in_turn(
+            before in proptest::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0.0f64..6.3, 0.0f64..4.0), 0..6),
+            paths in proptest::collection::vec((0.0f64..10.0, 0.0f64..10.0, 0.0f64..6.3, 0.0f64..2.0), 1..16),
+            half in proptest::sample::select(vec![0.5, 0.75, 1.0]),
+        ) {
+            use proptest::prelude::*;
+            let mut g = grid();
+            for (cx, cy, ca, cl) in before {
+                let a = Vec2::new(cx, cy);
+                g.clean_segment(a, a + Vec2::from_angle(ca) * cl, half);
+            }
+            g.now = 7;
+            g.cleaned_log = Some(Vec::new());
+            let segments: Vec<(Vec2, Vec2)> = paths
+                .iter()
+                .map(|&(x, y, a, l)| (Vec2::new(x, y), Vec2::new(x, y) + Vec2::from_angle(a) * l))
+                .collect();
+            let (mut in_turn, mut listed) = (g.clone(), g);
+            let counts: Vec<usize> = segments.iter().map(|&(a, b)| in_turn.clean_segment(a, b, half)).collect();
+            let lists: Vec<Vec<u32>> = segments
+                .iter()
+                .map(|&(a, b)| {
+                    let mut cells = Vec::new();
+                    listed.dirty_near_segment_into(a, b, half, &mut cells);
+                    cells
+                })
+                .collect();
+            let got: Vec<usize> = lists.iter().map(|cells| listed.clean_listed(cells)).collect();
+            prop_assert_eq!(counts, got);
+            prop_assert_eq!(&in_turn.cleaned_log, &listed.cleaned_log);
+            prop_assert_eq!(in_turn.clean_times(), listed.clean_times());
+            prop_assert_eq!(in_turn.clean_cells(), listed.clean_cells());
+            for (bx, by) in (0..2).flat_map(|x| (0..2).map(move |y| (x, y))) {
+                prop_assert_eq!(in_turn.block_has_dirt(bx, by), listed.block_has_dirt(bx, by));
+                prop_assert_eq!(in_turn.super_has_dirt(bx, by), listed.super_has_dirt(bx, by));
+            }
+            let every = (Vec2::new(0.0, 0.0), Vec2::new(10.0, 10.0));
+            prop_assert_eq!(
+                in_turn.any_dirty_near_segment(every.0, every.1, 20.0),
+                listed.any_dirty_near_segment(every.0, every.1, 20.0)
+            );
         }
     }
 }
