@@ -86,7 +86,8 @@ impl TeamIndex {
         self.rebuild_as(pos, slack, dense)
     }
 
-    /// [`TeamIndex::rebuild`], with `starts` per bucket (a counting sort) or per row (a sort).
+    /// [`TeamIndex::rebuild`], with `starts` per bucket (a counting sort) or per row (a sparse team's
+    /// order, brought up to date from the last build's, or sorted afresh).
     fn rebuild_as(&mut self, pos: &[Vec2], slack: f64, dense: bool) {
         let was_sparse = !self.dense && self.keyed.len() == pos.len() && !self.count.is_empty();
         self.slack = slack;
