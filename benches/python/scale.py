@@ -61,7 +61,8 @@ def main() -> None:
 
     teams = [1, 10, 100, 1000, 10000]
     # 1 and 2 threads back to back, best of `--repeat` rounds: the machine's speed drifts, and only the best
-    # pass is free of the other load (a team below 32 robots takes the same one-thread path either way)
+    # pass is free of the other load (a team not shared out, `sim::shared_out`, takes the one-thread path
+    # either way)
     best: dict[tuple[int, int], dict] = {}
     for _ in range(a.repeat):
         for n in teams:

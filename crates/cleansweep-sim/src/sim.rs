@@ -203,8 +203,22 @@ pub struct Sim<'r> {
     to_clean: Vec<(Vec<u32>, Vec<u32>)>,
 }
 
-/// From this many agents, sensing and deciding are spread over the run's threads.
-pub const PARALLEL_FROM: usize = 32;
+/// From this many agents, a tick is shared out over the run's threads (sensing and deciding, the moves in
+/// waves, finding the cells to clean), when the room gives each of them [`ROOM_PER_AGENT`] or more...
+pub const PARALLEL_FROM: usize = 150;
+/// ... square units of room (a crowded room splits the moves into many small waves, and a tick of few robots
+/// holds too little work for its four parallel regions: on two cores either ran up to twice as slowly as on
+/// one, docs/scale.md, "Where two threads go");
+pub const ROOM_PER_AGENT: f64 = 1000.0;
+/// ... and from this many agents in any room.
+pub const PARALLEL_ALWAYS_FROM: usize = 1000;
+
+/// Whether a team of `agents` in a room of `area` square units is shared out over the run's threads (the
+/// bytes are the same either way; only the speed differs).
+pub fn shared_out(agents: usize, area: f64) -> bool {
+    agents >= PARALLEL_ALWAYS_FROM
+        || (agents >= PARALLEL_FROM && area >= agents as f64 * ROOM_PER_AGENT)
+}
 /// The fewest agents one thread takes at a time.
 const CHUNK: usize = 8;
 /// The robots whose cells to vacuum one thread finds at a time (phase 6).
@@ -333,7 +347,7 @@ impl<'r> Sim<'r> {
             impacts: Impacts::default(),
             known_map: KnownMap::anchored(starts[0]),
             team_index: (n >= GRID_FROM).then(|| TeamIndex::new(world.width(), world.height())),
-            pool: thread_pool(cfg.threads, n)?,
+            pool: thread_pool(cfg.threads, shared_out(n, world.width() * world.height()))?,
             disp: Vec::with_capacity(n),
             moved: Vec::with_capacity(n),
             to_clean: Vec::new(),
@@ -721,9 +735,8 @@ impl<'r> Sim<'r> {
     /// Phase 6: clean the swept swaths, then mop (mopping counts only floor that is already clean).
     fn clean(&mut self) {
         let half = self.world.swath_width() / 2.0;
-        let ag = &self.agents;
         match self.pool.take() {
-            Some(pool) if ag.pos.len() >= PARALLEL_FROM => {
+            Some(pool) => {
                 self.clean_on(&pool, half);
                 self.pool = Some(pool);
             }
@@ -1039,15 +1052,15 @@ impl Power {
     }
 }
 
-/// The pool that senses and decides for a team of `agents` on `threads` threads (0: every core); none when
-/// one thread is asked for or the team is too small to share out.
-fn thread_pool(threads: usize, agents: usize) -> Result<Option<rayon::ThreadPool>, ConfigError> {
+/// The pool that shares out the ticks on `threads` threads (0: every core); none when one thread is asked for
+/// or the team is not to be shared out ([`shared_out`]).
+fn thread_pool(threads: usize, shared: bool) -> Result<Option<rayon::ThreadPool>, ConfigError> {
     let threads = if threads == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {
         threads
     };
-    if threads <= 1 || agents < PARALLEL_FROM {
+    if threads <= 1 || !shared {
         return Ok(None);
     }
     rayon::ThreadPoolBuilder::new()

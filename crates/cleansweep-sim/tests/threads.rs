@@ -1,8 +1,10 @@
-//! A run's bytes do not depend on its threads: a team large enough to be shared out over threads and
-//! looked up through buckets gives the same trace on 1, 2 and 8 threads (the digests below). They were
-//! first the digests of the single-threaded scan of the whole team that came before the buckets, and were
-//! renewed when a cut move that would end a hair inside a surface came to stay where it started
-//! (2026-12-18; a build that scans the whole team gave the new digests too).
+//! A run's bytes do not depend on its threads: a team shared out over threads (and looked up through
+//! buckets) gives the same trace on 1, 2 and 8 threads. The digests below were first the digests of the
+//! single-threaded scan of the whole team that came before the buckets, and were renewed when a cut move
+//! that would end a hair inside a surface came to stay where it started (2026-12-18; a build that scans the
+//! whole team gave the new digests too). Their teams were shared out over the threads until 2026-12-22,
+//! when crowded rooms and teams below 150 robots came to run on one thread (faster there, `sim::shared_out`);
+//! they still pin the buckets' lookups, and the team of 200 in a big room is the one shared out.
 
 use cleansweep_sim::{record, run, BehaviorSpec, RunConfig, WorldSpec};
 use cleansweep_world::generate::RoomSpec;
@@ -17,17 +19,21 @@ const TALKING_64: &str = "d2f0c45ee84c228e4c61a8b7dcae210f06261a75044d597d58b1b6
 /// super-blocks all at work), on the digest of the code before any of them.
 const ROOM_256: &str = "afb85a73c710a4e33f3424cb6f58cb4654f1dfdc7e020b7cdf16e0055acf9eb6";
 
-fn digest(talk: bool, threads: usize) -> (String, String) {
-    let mut cfg = RunConfig::paper(5);
-    cfg.agents = 64;
-    cfg.max_steps = 400;
-    cfg.threads = threads;
-    if talk {
-        let src = include_str!("../../../python/cleansweep/behaviors/team_goal.sweep");
-        cfg.behavior = BehaviorSpec::Graph(cleansweep_lang::compile(src).graph.unwrap());
-        cfg.comm.range = 12.0;
-        cfg.comm.loss = 0.2;
+/// A generated room of `side` x `side` at the paper's density.
+fn room(side: f64) -> WorldSpec {
+    WorldSpec::Generated {
+        base: Box::new(cleansweep_world::World::new(side, side, Vec::new()).unwrap()),
+        spec: RoomSpec {
+            width: side,
+            height: side,
+            ..RoomSpec::paper()
+        },
     }
+}
+
+/// The trace's digest and the summary of `cfg` on `threads` threads.
+fn digest_of(mut cfg: RunConfig, threads: usize) -> (String, String) {
+    cfg.threads = threads;
     let r = run(&cfg).unwrap();
     let mut buf = Vec::new();
     record::write_trace(&r, &mut buf).unwrap();
@@ -36,6 +42,44 @@ fn digest(talk: bool, threads: usize) -> (String, String) {
         d.iter().map(|b| format!("{b:02x}")).collect(),
         r.summary.to_json(),
     )
+}
+
+/// The paper's task, or a team that talks (`team_goal`) on a medium of range 12 that loses a fifth of its
+/// messages.
+fn task(mut cfg: RunConfig, talk: bool) -> RunConfig {
+    if talk {
+        let src = include_str!("../../../python/cleansweep/behaviors/team_goal.sweep");
+        cfg.behavior = BehaviorSpec::Graph(cleansweep_lang::compile(src).graph.unwrap());
+        cfg.comm.range = 12.0;
+        cfg.comm.loss = 0.2;
+    }
+    cfg
+}
+
+/// 200 robots in a 512 x 512 room, for 300 time units: a team shared out over the threads (sensing and
+/// deciding, the moves in waves, the cells to clean), whose trace and summary are the same on 1, 2 and 8.
+#[test]
+fn a_team_shared_out_over_threads_gives_the_same_trace_on_any_number() {
+    assert!(cleansweep_sim::sim::shared_out(200, 512.0 * 512.0));
+    for talk in [false, true] {
+        let mut cfg = task(RunConfig::paper(11), talk);
+        cfg.world = room(512.0);
+        cfg.agents = 200;
+        cfg.max_steps = 300;
+        let (one, summary) = digest_of(cfg.clone(), 1);
+        for threads in [2, 8] {
+            let (d, s) = digest_of(cfg.clone(), threads);
+            assert_eq!(d, one, "talk {talk}: {threads} threads");
+            assert_eq!(s, summary, "talk {talk}: summary on {threads} threads");
+        }
+    }
+}
+
+fn digest(talk: bool, threads: usize) -> (String, String) {
+    let mut cfg = task(RunConfig::paper(5), talk);
+    cfg.agents = 64;
+    cfg.max_steps = 400;
+    digest_of(cfg, threads)
 }
 
 #[test]
@@ -55,25 +99,9 @@ fn a_large_team_gives_the_same_trace_on_any_number_of_threads() {
 fn a_big_room_gives_the_same_trace_as_before_on_any_number_of_threads() {
     for threads in [1, 2] {
         let mut cfg = RunConfig::paper(7);
-        let spec = RoomSpec {
-            width: 256.0,
-            height: 256.0,
-            ..RoomSpec::paper()
-        };
-        cfg.world = WorldSpec::Generated {
-            base: Box::new(cleansweep_world::World::new(256.0, 256.0, Vec::new()).unwrap()),
-            spec,
-        };
+        cfg.world = room(256.0);
         cfg.agents = 120;
         cfg.max_steps = 1500;
-        cfg.threads = threads;
-        let r = run(&cfg).unwrap();
-        let mut buf = Vec::new();
-        record::write_trace(&r, &mut buf).unwrap();
-        let d: String = Sha256::digest(&buf)
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect();
-        assert_eq!(d, ROOM_256, "{threads} threads");
+        assert_eq!(digest_of(cfg, threads).0, ROOM_256, "{threads} threads");
     }
 }

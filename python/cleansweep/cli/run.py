@@ -27,8 +27,8 @@ def add_parser(sub) -> None:
     r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
     r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
     r.add_argument("--threads", type=nonneg_int("--threads"), default=0, metavar="N", help=(
-        "threads that sense and decide within the run, for a team of 32 or more (default 0: every core); "
-        "the run is the same bytes on any number"))
+        "threads that share out each time unit of the run, for a team of 150 or more with 1,000 square units "
+        "of room each, or of 1,000 or more (default 0: every core); the run is the same bytes on any number"))
     r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
     r.add_argument("--port", type=nonneg_int("--port"), default=0, help="with --live: the port (default: a free one)")
     r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
