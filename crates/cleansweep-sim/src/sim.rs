@@ -219,6 +219,10 @@ pub fn shared_out(agents: usize, area: f64) -> bool {
     agents >= PARALLEL_ALWAYS_FROM
         || (agents >= PARALLEL_FROM && area >= agents as f64 * ROOM_PER_AGENT)
 }
+
+// a team shared out is large enough for the buckets, which the threads' phases look it up through
+const _: () = assert!(PARALLEL_FROM >= GRID_FROM && PARALLEL_ALWAYS_FROM >= GRID_FROM);
+
 /// The fewest agents one thread takes at a time.
 const CHUNK: usize = 8;
 /// The robots whose cells to vacuum one thread finds at a time (phase 6).
@@ -585,19 +589,12 @@ impl<'r> Sim<'r> {
         let controllers = &mut self.team.controllers;
         let actions = &mut self.agents.actions;
         match (&self.team_index, &self.pool) {
-            (None, None) => controllers
+            // (a team shared out over the threads is always in buckets: see `shared_out`)
+            (None, _) => controllers
                 .iter_mut()
                 .zip(actions.iter_mut())
                 .enumerate()
                 .for_each(decide),
-            (None, Some(pool)) => pool.install(|| {
-                controllers
-                    .par_iter_mut()
-                    .zip(actions.par_iter_mut())
-                    .enumerate()
-                    .with_min_len(CHUNK)
-                    .for_each(decide)
-            }),
             (Some(g), pool) => {
                 // a large team decides in bucket order: neighbours one after another read the same
                 // squares' lists and dirt blocks, which stay in the caches (each decision is its own, so the
