@@ -65,6 +65,8 @@ pub struct Household {
     /// Working memory of [`Household::move_actors`], kept between ticks.
     goals: Vec<Option<social::Goal>>,
     people_at: Vec<(Vec2, f64)>,
+    /// Whether each person and pet walks this time unit (has a goal it has not reached).
+    walking: Vec<bool>,
     /// The sub-steps' spans, by their number less one (each costs an `exp`).
     spans: Vec<social::Span>,
 }
@@ -182,6 +184,7 @@ impl Household {
             safety: Safety::new(world.metres_per_unit()),
             goals: Vec::new(),
             people_at: Vec::new(),
+            walking: Vec::new(),
             spans: Vec::new(),
         };
         h.come_and_go(0, world, robots, dirt);
@@ -255,11 +258,22 @@ impl Household {
             ));
         }
         self.people_at = people;
+        let mut walking = std::mem::take(&mut self.walking);
+        walking.clear();
+        walking.extend(
+            goals
+                .iter()
+                .zip(&self.movers)
+                .map(|(g, m)| g.is_some_and(|g| !g.arrived(m.pos))),
+        );
         for (k, goal) in goals.iter().enumerate() {
             let m = &mut self.movers[k];
             // standing still (or arrived) and unpushed: nothing to integrate
-            let standing = goal.is_none_or(|g| g.arrived(m.pos));
-            if standing && m.vel.norm2() < 0.0025 && !crowded(robots, m, rr) {
+            if !walking[k]
+                && m.vel.norm2() < 0.0025
+                && !crowded(robots, m, rr)
+                && !walked_into(&self.discs, &walking, k, m)
+            {
                 m.vel = Vec2::ZERO;
                 continue;
             }
@@ -275,6 +289,7 @@ impl Household {
             self.discs[k].c = m.pos;
         }
         self.goals = goals;
+        self.walking = walking;
         self.track.extend(self.movers.iter().map(|m| m.pos));
     }
 
@@ -343,8 +358,76 @@ impl Household {
 }
 
 /// Whether a robot comes near enough to push a standing mover (people and pets standing side by side
-/// stay as they are; one who walks steps round the others).
+/// stay as they are; one who walks steps round the others, or, see [`walked_into`], pushes them aside).
 fn crowded(robots: &[Vec2], m: &Mover, rr: f64) -> bool {
     let reach = m.radius + rr + 2.0 * social::B_OTHERS;
     robots.iter().any(|q| (*q - m.pos).norm2() < reach * reach)
+}
+
+/// Whether another person or pet that walks this time unit (`walking`, by index of `discs`) comes as
+/// near to a standing mover `me` (its body `m`) as a robot that pushes it: then the standing one is
+/// pushed too and gives way. Without it a person paused in a narrow door blocks it for the whole pause,
+/// and a dog at heel on its person's next waypoint in a hallway too narrow to step round stands in the
+/// way for good: the person pressing on, giving the waypoint up and coming back to it, for the rest of
+/// the run (the dog at heel never moves while its person stays near).
+fn walked_into(discs: &[Disc], walking: &[bool], me: usize, m: &Mover) -> bool {
+    discs.iter().zip(walking).enumerate().any(|(k, (d, &w))| {
+        let reach = m.radius + d.r + 2.0 * social::B_OTHERS;
+        w && k != me && (d.c - m.pos).norm2() < reach * reach
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::cleanable::Cleanable;
+    use cleansweep_world::file;
+    use pets::Doing;
+
+    /// A hallway under a wall with a door (x 5 to 6.6) too narrow for two: `flat`'s first door.
+    const HALLWAY: &str = r#"
+format = 1
+width = 30
+height = 10
+[[wall]]
+points = [[0, 5], [5, 5]]
+[[wall]]
+points = [[6.6, 5], [30, 5]]
+[[person]]
+name = "ann"
+radius = 0.6
+route = [[3, 2.5], [5.8, 3.2], [5.8, 7], [5.8, 3.2]]
+pause = [0, 0]
+[[pet]]
+name = "rex"
+kind = "dog"
+"#;
+
+    #[test]
+    fn a_dog_at_heel_in_the_way_is_pushed_aside_and_its_person_walks_on() {
+        let world = file::parse(HALLWAY).unwrap().world().unwrap();
+        // (the robot beyond the dog's curiosity)
+        let robots = [Vec2::new(28.0, 1.0)];
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
+        let mut h = Household::new(&world, &mut dirt, &robots, 0)
+            .unwrap()
+            .unwrap();
+        // the dog at heel, standing on the person's next waypoint before the door (where a run of
+        // `flat_busy` found it): the person can neither reach the waypoint nor pass it to the door
+        let at = Vec2::new(5.99, 3.24);
+        h.movers[1].pos = at;
+        h.movers[1].vel = Vec2::ZERO;
+        h.discs[1].c = at;
+        h.pets[0].doing = Doing::Follow(0);
+        let through = (1..=400).find(|&t| {
+            h.move_actors(t, &world, &robots);
+            h.movers[0].pos.y > 6.0
+        });
+        assert!(
+            through.is_some(),
+            "the person is held up at {:?}, the dog at {:?}",
+            h.movers[0].pos,
+            h.movers[1].pos
+        );
+    }
 }
