@@ -57,8 +57,9 @@ fn agents_never_overlap() {
 }
 
 /// A crowd: 300 robots in the paper's room jam round the last dirt, wedged against circles and each other
-/// for hundreds of time units, asked for two threads (so crowded a room runs on one, to the same bytes). Not one position overlaps a circle, a wall or another robot,
-/// not even by a hair (a rest a hair off one surface used to leave a wedged robot a hair inside another).
+/// for hundreds of time units, asked for two threads (so crowded a room runs on one, to the same bytes).
+/// Not one position overlaps a circle, a wall or another robot, not even by a hair (a rest a hair off one
+/// surface used to leave a wedged robot a hair inside another).
 #[test]
 fn a_jammed_crowd_never_overlaps_even_by_a_hair() {
     let mut cfg = RunConfig::paper(1);

@@ -360,8 +360,14 @@ impl Household {
 /// Whether a robot comes near enough to push a standing mover (people and pets standing side by side
 /// stay as they are; one who walks steps round the others, or, see [`walked_into`], pushes them aside).
 fn crowded(robots: &[Vec2], m: &Mover, rr: f64) -> bool {
-    let reach = m.radius + rr + 2.0 * social::B_OTHERS;
-    robots.iter().any(|q| (*q - m.pos).norm2() < reach * reach)
+    robots.iter().any(|&q| within_push(m, q, rr))
+}
+
+/// Whether a disc of radius `r` at `c` is near enough to push a standing mover `m` off where it stands:
+/// within two of the force's ranges of its surface.
+fn within_push(m: &Mover, c: Vec2, r: f64) -> bool {
+    let reach = m.radius + r + 2.0 * social::B_OTHERS;
+    (c - m.pos).norm2() < reach * reach
 }
 
 /// Whether another person or pet that walks this time unit (`walking`, by index of `discs`) comes as
@@ -371,10 +377,11 @@ fn crowded(robots: &[Vec2], m: &Mover, rr: f64) -> bool {
 /// way for good: the person pressing on, giving the waypoint up and coming back to it, for the rest of
 /// the run (the dog at heel never moves while its person stays near).
 fn walked_into(discs: &[Disc], walking: &[bool], me: usize, m: &Mover) -> bool {
-    discs.iter().zip(walking).enumerate().any(|(k, (d, &w))| {
-        let reach = m.radius + d.r + 2.0 * social::B_OTHERS;
-        w && k != me && (d.c - m.pos).norm2() < reach * reach
-    })
+    discs
+        .iter()
+        .zip(walking)
+        .enumerate()
+        .any(|(k, (d, &w))| w && k != me && within_push(m, d.c, d.r))
 }
 
 #[cfg(test)]
