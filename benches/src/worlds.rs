@@ -19,6 +19,7 @@ use cli::say;
 
 use cleansweep_behavior::{Assemblage, TaskParams};
 use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
+use cleansweep_world::file::Start;
 use cleansweep_world::shape::Polygon;
 use cleansweep_world::World;
 use rand::{Rng, SeedableRng};
@@ -92,15 +93,18 @@ fn main() {
         return cast_cost_of(&path, graph, steps, seeds, rounds as usize);
     }
     let t0 = Instant::now();
-    let (path, spec) = match (world, boxes) {
+    let (path, room) = match (world, boxes) {
         (Some(path), None) => {
-            let spec = spec_of(&path, without_cast);
-            (path, spec)
+            let room = room_of(&path, without_cast);
+            (path, room)
         }
         (None, Some(n)) => (
             format!("{n} boxes"),
-            WorldSpec::Given {
-                world: Box::new(box_world(n)),
+            Room {
+                spec: WorldSpec::Given {
+                    world: Box::new(box_world(n)),
+                },
+                starts: Vec::new(),
             },
         ),
         _ => fail("give one of --world FILE.toml and --boxes N"),
@@ -115,7 +119,7 @@ fn main() {
     say!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
     for seed in 0..seeds {
-        let timed = timed_run(&config(&spec, &graph, seed, steps));
+        let timed = timed_run(&config(&room, &graph, seed, steps));
         prepare.push(timed.prepare);
         stepping += timed.stepping;
         let run = timed.run;
@@ -147,8 +151,14 @@ fn compile(path: &str) -> Assemblage {
     })
 }
 
-/// The world file at `path`, with or without its people, pets and clutter.
-fn spec_of(path: &str, without_cast: bool) -> WorldSpec {
+/// A world to run in, and the robot's place in it when the world file gives one.
+struct Room {
+    spec: WorldSpec,
+    starts: Vec<Start>,
+}
+
+/// The world file at `path`, with or without its people, pets and clutter, and its `[[start]]`s.
+fn room_of(path: &str, without_cast: bool) -> Room {
     let src = std::fs::read_to_string(path).unwrap_or_else(|e| fail(format!("{path}: {e}")));
     let mut file = cleansweep_world::file::parse(&src).unwrap_or_else(|errors| {
         let e = &errors[0];
@@ -166,7 +176,7 @@ fn spec_of(path: &str, without_cast: bool) -> WorldSpec {
     let base = file
         .world()
         .unwrap_or_else(|e| fail(format!("{path}: {e}")));
-    match &file.generate {
+    let spec = match &file.generate {
         None => WorldSpec::Given {
             world: Box::new(base),
         },
@@ -174,13 +184,22 @@ fn spec_of(path: &str, without_cast: bool) -> WorldSpec {
             base: Box::new(base),
             spec: g.clone(),
         },
+    };
+    Room {
+        spec,
+        starts: file.starts,
     }
 }
 
-/// One run's configuration: trace off, the behavior graph or the paper's task.
-fn config(spec: &WorldSpec, graph: &Option<Assemblage>, seed: u64, steps: u64) -> RunConfig {
+/// One run's configuration: trace off, the behavior graph or the paper's task, the robot at the world
+/// file's first start when it gives one (as `cleansweep run` places it), else drawn from the seed.
+fn config(room: &Room, graph: &Option<Assemblage>, seed: u64, steps: u64) -> RunConfig {
     let mut cfg = RunConfig::paper(seed);
-    cfg.world = spec.clone();
+    cfg.world = room.spec.clone();
+    if let Some(first) = room.starts.first() {
+        cfg.starts = Some(vec![first.at]);
+        cfg.start_headings = vec![first.heading];
+    }
     cfg.max_steps = steps;
     cfg.record_trace = false;
     cfg.behavior = match graph {
@@ -212,7 +231,7 @@ fn timed_run(cfg: &RunConfig) -> Timed {
 }
 
 fn cast_cost_of(path: &str, graph: Option<Assemblage>, steps: u64, seeds: u64, rounds: usize) {
-    let (with, without) = (spec_of(path, false), spec_of(path, true));
+    let (with, without) = (room_of(path, false), room_of(path, true));
     let mut total = [(0.0, 0u64); 2];
     let mut ratios = Vec::new();
     for _ in 0..rounds {
