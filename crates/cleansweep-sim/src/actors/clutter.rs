@@ -16,8 +16,13 @@ pub const DOCK_ROOM: f64 = 1.5;
 /// A cell is under a piece when its centre is within the piece's radius and this of its centre: a robot
 /// (its centre at least `r + 0.5` away) cleans at most half a unit from its centre.
 pub const UNDER: f64 = 0.05;
-/// Places tried per time unit for a piece that is due; one that finds none tries again the next.
+/// Places tried at a time for a piece that is due.
 const TRIES: usize = 200;
+/// A piece that found no place looks again this many time units later, or as soon as a piece is taken
+/// away (which may leave room): in a region too small for its pieces, those left over would otherwise
+/// try every time unit for the rest of the run (a `count` of 40 in a 3 x 2.5 nook made a run thirty
+/// times as slow).
+pub const WAIT_FOR_ROOM: u64 = 10;
 
 /// One piece: when it is due, how long it stays, where it is and when it came and went.
 #[derive(Clone, Debug)]
@@ -25,8 +30,11 @@ pub struct Piece {
     pub kind: String,
     pub r: f64,
     pub due: u64,
+    /// When a due piece looks for a place next (its due time, until a look finds none).
+    look_at: u64,
     pub stay: Option<u64>,
-    region: Option<String>,
+    /// Its `[[clutter]]` table, by index.
+    spec: usize,
     pub at: Option<Vec2>,
     pub appeared: Option<u64>,
     pub removed: Option<u64>,
@@ -46,13 +54,22 @@ pub struct Clutter {
     pub pieces: Vec<Piece>,
     /// The cleanable cells, where pieces may appear (their centres).
     floor: Vec<usize>,
+    /// Per `[[clutter]]` table, by place in `floor`: whether its pieces may ever appear there (in its
+    /// region, with room to the solids, off the dock), and whether they may anywhere. What is left to
+    /// ask at a time (room to the robots, the actors and the pieces present) is asked then.
+    roomy: Vec<(Vec<bool>, bool)>,
 }
 
 impl Clutter {
     /// The pieces of `specs`, each with its due time and stay drawn (in the order of the file).
-    pub fn new(specs: &[ClutterSpec], dirt: &DirtGrid, rng: &mut ChaCha8Rng) -> Clutter {
+    pub fn new(
+        specs: &[ClutterSpec],
+        world: &World,
+        dirt: &DirtGrid,
+        rng: &mut ChaCha8Rng,
+    ) -> Clutter {
         let mut pieces = Vec::new();
-        for s in specs {
+        for (spec, s) in specs.iter().enumerate() {
             for _ in 0..s.count {
                 let due = rng.random_range(s.appear[0]..=s.appear[1]).floor() as u64;
                 let stay = s
@@ -62,8 +79,9 @@ impl Clutter {
                     kind: s.kind.clone(),
                     r: s.radius,
                     due,
+                    look_at: due,
                     stay,
-                    region: s.region.clone(),
+                    spec,
                     at: None,
                     appeared: None,
                     removed: None,
@@ -72,10 +90,36 @@ impl Clutter {
             }
         }
         let (nx, ny) = dirt.size();
-        let floor = (0..nx * ny)
+        let floor: Vec<usize> = (0..nx * ny)
             .filter(|&c| dirt.approach(c).is_some())
             .collect();
-        Clutter { pieces, floor }
+        let roomy = specs
+            .iter()
+            .map(|s| {
+                let region = s
+                    .region
+                    .as_ref()
+                    .and_then(|name| world.regions().iter().position(|g| &g.name == name));
+                let places: Vec<bool> = floor
+                    .iter()
+                    .map(|&c| {
+                        let at = DirtGrid::centre_of(c % nx, c / nx);
+                        (region.is_none() || world.region_at(at) == region)
+                            && world.fits(at, s.radius + PASSAGE, 0.0)
+                            && world
+                                .dock()
+                                .is_none_or(|d| (d - at).norm() >= s.radius + DOCK_ROOM)
+                    })
+                    .collect();
+                let any = places.contains(&true);
+                (places, any)
+            })
+            .collect();
+        Clutter {
+            pieces,
+            floor,
+            roomy,
+        }
     }
 
     /// Whether a piece is due to appear or to be taken away at `t`.
@@ -83,7 +127,7 @@ impl Clutter {
         self.pieces
             .iter()
             .any(|p| match (p.appeared, p.stay, p.removed) {
-                (None, _, _) => p.due <= t,
+                (None, _, _) => p.look_at <= t,
                 (Some(a), Some(stay), None) => t >= a + stay,
                 _ => false,
             })
@@ -112,20 +156,25 @@ impl Clutter {
                 }
             }
         }
+        // a piece taken away may leave room for one that is waiting
+        let freed = changed;
         for k in 0..self.pieces.len() {
-            if self.pieces[k].appeared.is_some() || self.pieces[k].due > t {
+            let p = &self.pieces[k];
+            if p.appeared.is_some() || p.due > t || (p.look_at > t && !freed) {
                 continue;
             }
-            if let Some(at) = self.find_place(k, world, movers, rng) {
-                let p = &mut self.pieces[k];
-                p.at = Some(at);
-                p.appeared = Some(t);
-                p.cells = cells_under(dirt, at, p.r);
-                for &c in &p.cells {
-                    dirt.cover(c);
-                }
-                changed = true;
+            let Some(at) = self.find_place(k, world, movers, rng) else {
+                self.pieces[k].look_at = t + WAIT_FOR_ROOM;
+                continue;
+            };
+            let p = &mut self.pieces[k];
+            p.at = Some(at);
+            p.appeared = Some(t);
+            p.cells = cells_under(dirt, at, p.r);
+            for &c in &p.cells {
+                dirt.cover(c);
             }
+            changed = true;
         }
         changed
     }
@@ -138,31 +187,26 @@ impl Clutter {
         rng: &mut ChaCha8Rng,
     ) -> Option<Vec2> {
         let piece = &self.pieces[k];
-        let region = piece
-            .region
-            .as_ref()
-            .and_then(|name| world.regions().iter().position(|g| &g.name == name));
-        if self.floor.is_empty() {
+        let (roomy, anywhere) = &self.roomy[piece.spec];
+        // (a piece with no place at all never appears, and draws nothing)
+        if !anywhere {
             return None;
         }
         let nx = world.cells().0;
         for _ in 0..TRIES {
-            let c = self.floor[rng.random_range(0..self.floor.len())];
-            let at = Vec2::new((c % nx) as f64 + 0.5, (c / nx) as f64 + 0.5);
-            if region.is_some() && world.region_at(at) != region {
+            let place = rng.random_range(0..self.floor.len());
+            if !roomy[place] {
                 continue;
             }
-            let fits = world.fits(at, piece.r + PASSAGE, 0.0);
+            let c = self.floor[place];
+            let at = DirtGrid::centre_of(c % nx, c / nx);
             let apart = movers
                 .iter()
                 .all(|m| (m.c - at).norm() >= m.r + piece.r + APART);
             let spaced = self.pieces.iter().filter(|q| q.present()).all(|q| {
                 q.at.is_none_or(|b| (b - at).norm() >= q.r + piece.r + PASSAGE)
             });
-            let off_dock = world
-                .dock()
-                .is_none_or(|d| (d - at).norm() >= piece.r + DOCK_ROOM);
-            if fits && apart && spaced && off_dock {
+            if apart && spaced {
                 return Some(at);
             }
         }
@@ -210,4 +254,82 @@ pub fn cells_under(dirt: &DirtGrid, at: Vec2, r: f64) -> Vec<usize> {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cleansweep_world::cleanable::Cleanable;
+    use rand::SeedableRng;
+
+    /// Three pieces due at once in a nook with room for one, each staying five time units: the first
+    /// appears at once; the others, finding no room, look again only when a piece is taken away (and
+    /// then at once) or ten time units later, not at every time unit.
+    #[test]
+    fn a_piece_without_room_waits_for_a_piece_to_go() {
+        let src = r#"
+format = 1
+width = 12
+height = 8
+[[region]]
+name = "nook"
+kind = "bedroom"
+box = [9, 5, 12, 8]
+[[clutter]]
+kind = "toy"
+count = 3
+radius = 0.4
+appear = [0, 0]
+stay = [5, 5]
+region = "nook"
+"#;
+        let file = cleansweep_world::file::parse(src).expect("the world file parses");
+        let world = file.world().expect("the world builds");
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]));
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut clutter = Clutter::new(&file.cast.clutter, &world, &dirt, &mut rng);
+        let present = |c: &Clutter| c.pieces.iter().filter(|p| p.present()).count();
+        let mut appeared_at = Vec::new();
+        for t in 0..16 {
+            clutter.come_and_go(t, &world, &[], &mut dirt, &mut rng);
+            assert!(
+                present(&clutter) <= 1,
+                "the nook holds one piece at a time (t = {t})"
+            );
+            for p in &clutter.pieces {
+                if p.appeared == Some(t) {
+                    appeared_at.push(t);
+                }
+            }
+            if t == 1 {
+                let waiting: Vec<u64> = clutter
+                    .pieces
+                    .iter()
+                    .filter(|p| p.appeared.is_none())
+                    .map(|p| p.look_at)
+                    .collect();
+                assert_eq!(waiting, vec![WAIT_FOR_ROOM; 2], "the two left over wait");
+                assert!(!clutter.anything_due(t), "nothing to do while they wait");
+            }
+        }
+        // each piece goes after five time units, and the next takes its place at that time unit
+        assert_eq!(appeared_at, vec![0, 5, 10]);
+
+        // a robot (a disc, as the household hands robots over) standing in the nook until t = 3: the piece due at 0 looks again at 10, and appears then
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]));
+        let mut clutter = Clutter::new(&file.cast.clutter[..1], &world, &dirt, &mut rng);
+        clutter.pieces.truncate(1);
+        let robot = [Disc {
+            c: Vec2::new(10.0, 6.0),
+            r: 0.5,
+            kind: DiscKind::Person,
+        }];
+        let mut appeared = None;
+        for t in 0..12 {
+            let movers: &[Disc] = if t < 3 { &robot } else { &[] };
+            clutter.come_and_go(t, &world, movers, &mut dirt, &mut rng);
+            appeared = appeared.or(clutter.pieces[0].appeared);
+        }
+        assert_eq!(appeared, Some(WAIT_FOR_ROOM));
+    }
 }

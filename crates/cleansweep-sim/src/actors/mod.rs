@@ -166,7 +166,7 @@ impl Household {
             pets.push(Pet::new(spec.clone(), people.len(), &mut actor_rng));
         }
         let mut h = Household {
-            clutter: Clutter::new(&cast.clutter, dirt, &mut clutter_rng),
+            clutter: Clutter::new(&cast.clutter, world, dirt, &mut clutter_rng),
             track: movers.iter().map(|m| m.pos).collect(),
             discs,
             movers,
