@@ -229,3 +229,21 @@ def test_the_builder_makes_the_same_network_as_the_language():
         b2_ = cleansweep.Builder()
         n = b2_.sum(b2_.schema("noise"))
         b2_.activation([n], {"m": (n, [], [])}, ["clean"])
+
+
+def test_a_select_action_outside_its_choices_is_refused():
+    # a Discrete(3) action of 99, 1.5 or -1 is a policy's mistake: refused with the choices named, not clipped
+    env = VacuumEnv(action="select")
+    env.reset(seed=0)
+    for bad in (99, 1.5, -1, float("nan")):
+        with pytest.raises(cleansweep.ConfigError, match=r"not one of the 3 choices: a whole number in 0..=2 \(forage, acquire, vacuum\)"):
+            env.step(bad)
+    env.step(np.int64(2))  # every choice in the space is taken
+    vec = VacuumVectorEnv(num_envs=3, action="select")
+    vec.reset(seed=0)
+    with pytest.raises(cleansweep.ConfigError, match=r"action 7 \(of environment 1\)"):
+        vec.step(np.array([0, 7, 1]))
+    team = parallel_env(agents=2, action="select")
+    team.reset(seed=0)
+    with pytest.raises(cleansweep.ConfigError, match=r"action 3 \(of agent 1\)"):
+        team.step({"robot_0": 1, "robot_1": 3})

@@ -58,14 +58,40 @@ fn info_dict<'py>(py: Python<'py>, i: &EnvInfo, kind: ActionKind) -> PyResult<Bo
     Ok(d)
 }
 
-/// An action array as one flat row of `f32`s, checked for its length.
-fn actions(a: &PyReadonlyArrayDyn<'_, f32>, want: usize) -> PyResult<Vec<f32>> {
+/// An action array as one flat row of `f32`s for `rows` agents or environments (`noun`), checked for its length
+/// and, for `select`, that every choice is one of the operator's (a `Discrete(K)` action outside
+/// `0..K` is a policy's mistake, refused rather than clipped; `velocity` and `gains` are clipped to
+/// their boxes, as docs/learning.md says).
+fn actions(
+    a: &PyReadonlyArrayDyn<'_, f32>,
+    kind: ActionKind,
+    info: &EnvInfo,
+    rows: usize,
+    noun: &str,
+) -> PyResult<Vec<f32>> {
+    let want = rows * info.action_width;
     let v: Vec<f32> = a.as_array().iter().copied().collect();
     if v.len() != want {
         return Err(ConfigError::new_err(format!(
             "the actions have {} numbers; {want} were expected",
             v.len()
         )));
+    }
+    if kind == ActionKind::Select {
+        let k = info.choices.unwrap_or(1);
+        let chosen = |x: f32| x >= 0.0 && x.fract() == 0.0 && (x as usize) < k;
+        if let Some((row, &x)) = v.iter().enumerate().find(|&(_, &x)| !chosen(x)) {
+            let which = if rows > 1 {
+                format!(" (of {noun} {row})")
+            } else {
+                String::new()
+            };
+            return Err(ConfigError::new_err(format!(
+                "`select` action {x}{which} is not one of the {k} choices: a whole number in 0..={} ({})",
+                k - 1,
+                info.action_names.join(", ")
+            )));
+        }
     }
     Ok(v)
 }
@@ -133,7 +159,7 @@ impl PyEnv {
         let mut env = self.env();
         let n = env.agents();
         let w = self.info.action_width;
-        let act = actions(&actions_, n * w)?;
+        let act = actions(&actions_, self.spec.kind, &self.info, n, "agent")?;
         let e: &mut Env = &mut env;
         let s = py.detach(|| {
             for a in 0..n {
@@ -275,7 +301,7 @@ impl PyVecEnv {
     )> {
         let mut envs = self.envs.lock().unwrap_or_else(|e| e.into_inner());
         let (n, d) = (envs.len(), self.info.layout.len());
-        let act = actions(&actions_, n * self.info.action_width)?;
+        let act = actions(&actions_, self.kind, &self.info, n, "environment")?;
         let e: &mut VecEnv = &mut envs;
         let (obs, rew, term, trunc) = py
             .detach(|| {
