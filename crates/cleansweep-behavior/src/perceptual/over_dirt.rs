@@ -120,6 +120,11 @@ pub fn sense(params: &[f64], s: &Sensors, out: &mut PerceptValue) {
         out.set_flag(false);
         return;
     };
+    if first == 0.0 {
+        // dirt within half a swath of the centre: over dirt, whatever lies ahead (no surface to find)
+        out.set_flag(true);
+        return;
+    }
     let within = (first + DIRT_MARGIN).min(ahead);
     let clear = clear_distance_within(s, p, u, ahead, within);
     out.set_flag(clear >= within || s.dirt.any_dirty_near_segment(p, p + u * clear, half));
