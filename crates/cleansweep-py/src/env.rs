@@ -58,10 +58,10 @@ fn info_dict<'py>(py: Python<'py>, i: &EnvInfo, kind: ActionKind) -> PyResult<Bo
     Ok(d)
 }
 
-/// An action array as one flat row of `f32`s for `rows` agents or environments (`noun`), checked for its length
-/// and, for `select`, that every choice is one of the operator's (a `Discrete(K)` action outside
-/// `0..K` is a policy's mistake, refused rather than clipped; `velocity` and `gains` are clipped to
-/// their boxes, as docs/learning.md says).
+/// An action array as one flat row of `f32`s for `rows` agents or environments (`noun`), checked for
+/// its length and, for `select`, that every choice is one of the operator's (a `Discrete(K)` action
+/// outside `0..K` is a policy's mistake, refused rather than clipped; `velocity` and `gains` are
+/// clipped to their boxes, as docs/learning.md says).
 fn actions(
     a: &PyReadonlyArrayDyn<'_, f32>,
     kind: ActionKind,

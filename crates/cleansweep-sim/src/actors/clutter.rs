@@ -20,8 +20,8 @@ pub const UNDER: f64 = 0.05;
 const TRIES: usize = 200;
 /// A piece that found no place looks again this many time units later, or as soon as a piece is taken
 /// away (which may leave room): in a region too small for its pieces, those left over would otherwise
-/// try every time unit for the rest of the run (a `count` of 40 in a 3 x 2.5 nook made a run thirty
-/// times as slow).
+/// try every time unit for the rest of the run (40 toys due in a 3 x 2.5 nook made the paper's robot
+/// run 170 times as slowly in a small flat: docs/household.md, Clutter).
 pub const WAIT_FOR_ROOM: u64 = 10;
 
 /// One piece: when it is due, how long it stays, where it is and when it came and went.
