@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import cleansweep
+import cleansweep.bundled
 from cleansweep import sweep
 from conftest import ROOT, assert_clean_error, wait_until
 
@@ -181,6 +182,31 @@ def test_bad_experiment_files_name_file_and_line(tmp_path, run_cli, body, needle
     exp = write_exp(tmp_path, body)
     code, out, err = run_cli("sweep", exp, "--out", tmp_path / "o")
     assert_clean_error(code, out, err, *needles)
+    assert not (tmp_path / "o").exists(), "nothing runs, nothing is written, before the file is sound"
+
+
+def test_every_mistake_in_an_experiment_file_is_reported_at_once(tmp_path, run_cli):
+    exp = write_exp(
+        tmp_path,
+        '[experiment]\nseeds = 0\n[grid]\nbehavior = ["nope.sweep", "vacuum"]\nagents = [1, "x"]\nworld = ["nowhere"]\n'
+        '[grid.comm]\nlag = [1]\n[grid.overrides]\n"b1.gian" = [1]\n',
+    )
+    code, out, err = run_cli("sweep", exp, "--out", tmp_path / "o")
+    assert code == 2 and "Traceback" not in err, err
+    said = [line.removeprefix("cleansweep: error: ").removeprefix(str(exp)) for line in err.strip().splitlines()]
+    assert said == [
+        ":2: `seeds` must be a whole number in 1..=1000000, got 0",
+        f":4: behavior file `nope.sweep` not found (looked for {tmp_path / 'nope.sweep'}), nor a bundled behavior (bundled: "
+        + ", ".join(sorted(cleansweep.bundled.bundled_behaviors()))
+        + ")",
+        ":5: `agents` must be whole numbers in 1..=10000, got 'x'",
+        f":6: unknown world `nowhere`: no such world file (looked for {tmp_path / 'nowhere'}), nor a bundled world (worlds: paper, "
+        + ", ".join(cleansweep.bundled.bundled_worlds())
+        + ")",
+        ":8: unknown communication parameter `lag` (the medium has range, delay, loss)",
+        ":10: override path `b1.gian` matches nothing in vacuum (did you mean `b1.gain`?) (paths are STATEMENT.param or ASSEMBLAGE.MEMBER.gain)",
+        ": 6 errors",
+    ], err
     assert not (tmp_path / "o").exists(), "nothing runs, nothing is written, before the file is sound"
 
 

@@ -40,6 +40,7 @@ import re
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NoReturn
 
 from cleansweep._core import CleansweepError
 from cleansweep.api import LIMITS, MAX_AGENTS, MAX_STEPS, WORLDS
@@ -131,16 +132,27 @@ def load(path: str | Path) -> Experiment:
     return parse(src.text, Path(src.path))
 
 
+class _Refused(Exception):
+    """A check that cannot go on (a world file's), said by its message."""
+
+
+def _refuse(msg: str) -> NoReturn:
+    raise _Refused(msg)
+
+
 def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
-    def fail(msg: str, key: str | None = None, table: str | None = None, line: int | None = None):
+    """The experiment in `text`; every mistake in it is reported at once, each with its line."""
+    errors: list[tuple[int, str]] = []
+
+    def fail(msg: str, key: str | None = None, table: str | None = None, line: int | None = None) -> None:
         ln = line if line is not None else (_line_of(text, key, table) if key else 1)
-        raise ExperimentError(f"{path}:{ln}: {msg}")
+        errors.append((ln, f"{path}:{ln}: {msg}"))
 
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"line (\d+)", str(e))
-        fail(f"not valid TOML: {e}", line=int(m.group(1)) if m else 1)
+        raise ExperimentError(f"{path}:{int(m.group(1)) if m else 1}: not valid TOML: {e}") from None
     known_top = {"experiment", "grid", "search"}
     for k in doc:
         if k not in known_top:
@@ -172,6 +184,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     for b in behaviors:
         if not isinstance(b, str):
             fail(f"`behavior` entries must be bundled names or file paths, got {b!r}", "behavior", "grid")
+            continue
         try:
             texts[b] = resolve_behavior(b, base=path.parent).text
         except NotFound as e:
@@ -183,10 +196,14 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     for w in worlds:
         if not isinstance(w, str):
             fail(f"`world` entries must be `paper`, bundled world names or world files' paths, got {w!r}", "world", "grid")
+            continue
         if w in WORLDS:
             world_texts[w] = ""
             continue
-        world_texts[w] = _world_text(w, path, lambda msg: fail(msg, "world", "grid"))
+        try:
+            world_texts[w] = _world_text(w, path, _refuse)
+        except _Refused as e:
+            fail(str(e), "world", "grid")
     agents = as_list("agents", [1])
     for a in agents:
         if not isinstance(a, int) or isinstance(a, bool) or not 1 <= a <= MAX_AGENTS:
@@ -202,15 +219,18 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     comm = grid.get("comm", {})
     if not isinstance(comm, dict):
         fail("[grid.comm] must be a table of medium parameters", "comm", "grid")
+        comm = {}
     for k, v in comm.items():
         if k not in COMM_KEYS:
             fail(f"unknown communication parameter `{k}` (the medium has {', '.join(COMM_KEYS)})", k, "grid.comm")
+            continue
         for x in v if isinstance(v, list) else [v]:
             if not isinstance(x, (int, float)) or isinstance(x, bool):
                 fail(f"`{k}` values must be numbers, got {x!r}", k, "grid.comm")
     overrides = grid.get("overrides", {})
     if not isinstance(overrides, dict):
         fail("[grid.overrides] must be a table of parameter paths", "overrides", "grid")
+        overrides = {}
     search = doc.get("search")
     search_params = {}
     trials, sseed = 0, 1
@@ -224,6 +244,9 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
         if not isinstance(trials, int) or not 1 <= trials <= 100_000:
             fail(f"`trials` must be a whole number in 1..=100000, got {trials!r}", "trials", "search")
         search_params = search.get("params", {})
+        if not isinstance(search_params, dict):
+            fail("[search.params] must be a table of parameter paths and ranges", "params", "search")
+            search_params = {}
         for k, r in search_params.items():
             if not (isinstance(r, list) and len(r) == 2 and all(isinstance(x, (int, float)) and not isinstance(x, bool) for x in r) and r[0] <= r[1]):
                 fail(f"search range for `{k}` must be [low, high] numbers, got {r!r}", k, "search.params")
@@ -246,6 +269,11 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
 
                     hint = suggest_name(k, paths)
                     fail(f"override path `{k}` matches nothing in {b}{hint} (paths are STATEMENT.param or ASSEMBLAGE.MEMBER.gain)", k, table)
+    if errors:
+        # in the file's order, as a compiler lists them (the sort keeps a line's errors in the checks' order)
+        said = [e for _, e in sorted(errors, key=lambda e: e[0])]
+        count = f"\n{path}: {len(errors)} errors" if len(errors) > 1 else ""
+        raise ExperimentError("\n".join(said) + count)
     # the grid
     ov_keys = list(overrides)
     ov_lists = [v if isinstance(v, list) else [v] for v in overrides.values()]
@@ -269,7 +297,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
                                   battery=bat))
     ids = [c.id for c in combos]
     if len(set(ids)) != len(ids):
-        fail("two combinations are identical (a value is listed twice)", line=1)
+        raise ExperimentError(f"{path}:1: two combinations are identical (a value is listed twice)")
     return Experiment(path, text, name, list(range(start, start + seeds)), combos)
 
 
