@@ -24,6 +24,9 @@ use social::{substep, Mover};
 /// The RNG streams of the people and pets, and of the clutter.
 pub const ACTOR_STREAM: u64 = (1 << 32) + 1;
 pub const CLUTTER_STREAM: u64 = (1 << 32) + 2;
+/// A person whose every waypoint is taken at the start starts at the first free place along the legs,
+/// looked for this far apart (units).
+const LEG_STEP: f64 = 0.25;
 
 /// One actor as world.json lists it.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -105,17 +108,31 @@ impl Household {
         let mut discs = Vec::new();
         let mut people = Vec::new();
         for spec in &cast.people {
-            let start = (0..spec.route.len()).find(|&k| {
-                let w = spec.route[k];
-                apart(&taken, Vec2::new(w[0], w[1]), spec.radius)
-            });
-            let Some(k) = start else {
+            let point = |k: usize| Vec2::new(spec.route[k][0], spec.route[k][1]);
+            // the first free waypoint; else the first free place along the legs, in the route's order
+            // (a crowd may hold every waypoint), walking on to the leg's end
+            let n = spec.route.len();
+            let start = (0..n)
+                .map(|k| (k, point(k)))
+                .find(|&(_, w)| apart(&taken, w, spec.radius))
+                .or_else(|| {
+                    (0..n).find_map(|k| {
+                        let (a, b) = (point(k), point((k + 1) % n));
+                        let steps = ((b - a).norm() / LEG_STEP).ceil() as usize;
+                        (1..steps)
+                            .map(|i| a + (b - a) * (i as f64 / steps as f64))
+                            .find(|&p| {
+                                world.fits(p, spec.radius, 0.0) && apart(&taken, p, spec.radius)
+                            })
+                            .map(|p| (k, p))
+                    })
+                });
+            let Some((k, at)) = start else {
                 return Err(ConfigError::Actors(format!(
-                    "person `{}`: every waypoint of the route is taken by a robot or another actor at the start",
+                    "person `{}`: every waypoint and every place along the route is taken by a robot or another actor at the start",
                     spec.name
                 )));
             };
-            let at = Vec2::new(spec.route[k][0], spec.route[k][1]);
             let d = Disc {
                 c: at,
                 r: spec.radius,
@@ -435,6 +452,47 @@ kind = "dog"
             "the person is held up at {:?}, the dog at {:?}",
             h.movers[0].pos,
             h.movers[1].pos
+        );
+    }
+
+    /// Robots on both of a person's waypoints: the person starts at the first free place along the first
+    /// leg (it used to refuse the run), clear of the robots, and walks on toward the leg's end.
+    #[test]
+    fn a_person_whose_waypoints_are_taken_starts_along_the_route() {
+        let src = r#"
+format = 1
+width = 20
+height = 6
+[[person]]
+name = "ann"
+radius = 0.5
+route = [[3, 3], [15, 3]]
+pause = [0, 0]
+"#;
+        let world = file::parse(src).unwrap().world().unwrap();
+        let robots = [Vec2::new(3.0, 3.0), Vec2::new(15.0, 3.0)];
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
+        let mut h = Household::new(&world, &mut dirt, &robots, 0)
+            .expect("the person finds a place")
+            .unwrap();
+        let at = h.movers[0].pos;
+        assert!(
+            at.y == 3.0 && at.x > 3.0 && at.x < 15.0,
+            "on the first leg: {at:?}"
+        );
+        // the first place along the leg clear of the robot (0.5 + 0.5 + 0.1 from it), a quarter unit apart
+        assert_eq!(at.x, 3.0 + 12.0 * 5.0 / 48.0);
+        for r in robots {
+            assert!((at - r).norm() >= world.robot_radius() + 0.5 + 0.1);
+        }
+        let start = at.x;
+        for t in 1..=5 {
+            h.move_actors(t, &world, &robots);
+        }
+        assert!(
+            h.movers[0].pos.x > start + 1.0,
+            "walking on to (15, 3): {:?}",
+            h.movers[0].pos
         );
     }
 }
