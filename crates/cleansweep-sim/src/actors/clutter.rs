@@ -103,7 +103,7 @@ impl Clutter {
                 let places: Vec<bool> = floor
                     .iter()
                     .map(|&c| {
-                        let at = DirtGrid::centre_of(c % nx, c / nx);
+                        let at = dirt.centre(c);
                         (region.is_none() || world.region_at(at) == region)
                             && world.fits(at, s.radius + PASSAGE, 0.0)
                             && world
