@@ -88,6 +88,21 @@ def test_a_ros_map_imports_cropped_to_its_floor_and_runs(tmp_path):
     assert s["cleanable_cells"] < 35 * 11
 
 
+def test_a_turned_ros_map_says_where_its_world_lies(tmp_path):
+    """map_server turns the image by the origin's yaw about its lower-left pixel: the header places the
+    kept pixels' corner in the map's frame turned the same way, and says the world's axes are the image's."""
+    write_pgm(tmp_path / "map.pgm", two_rooms())
+    w = cleansweep.import_map(ros(tmp_path, "map.pgm", origin="[-3.2, 10.5, 1.5707963267948966]"))
+    assert w.text is not None
+    # the crop starts 11 columns right of and 19 rows above the image's corner: (0.55, 0.95) m, turned a
+    # quarter turn counter-clockwise, is (-0.95, 0.55)
+    assert "the map's (-4.15, 11.05) m" in w.text, w.text[:400]
+    assert "the world's x axis (along the image's rows) is the map's turned by 1.570796 rad" in w.text
+    # an unturned map says nothing of axes
+    plain = cleansweep.import_map(ros(tmp_path, "map.pgm"))
+    assert plain.text is not None and "x axis" not in plain.text
+
+
 def test_the_written_world_file_is_the_same_world(tmp_path, run_cli):
     write_pgm(tmp_path / "map.pgm", two_rooms())
     y = ros(tmp_path, "map.pgm")

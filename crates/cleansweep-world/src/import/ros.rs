@@ -222,7 +222,7 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
         name,
         yaml_path,
     )?;
-    let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, [origin[0], origin[1]], metres_per_unit);
+    let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, origin, metres_per_unit);
     Ok(Imported { file, provenance })
 }
 
@@ -273,17 +273,30 @@ pub fn plain_image(
         ),
         &crop,
         resolution,
-        [0.0, 0.0],
+        [0.0, 0.0, 0.0],
         metres_per_unit,
     );
     Ok(Imported { file, provenance })
 }
 
-fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 2], mpu: f64) -> String {
+/// The header's account of where the world lies in the map: the kept pixels' lower-left corner in the
+/// map's frame (the crop's offset turned by the origin's yaw, as map_server places the image) and, for a
+/// turned map, that the world's axes are the image's, not the map's.
+fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 3], mpu: f64) -> String {
+    let (dx, dy) = (crop.x0 as f64 * resolution, crop.y0 as f64 * resolution);
+    let (sin, cos) = origin[2].sin_cos();
+    let turned = if origin[2] == 0.0 {
+        String::new()
+    } else {
+        format!(
+            "; the world's x axis (along the image's rows) is the map's turned by {} rad",
+            super::round6(origin[2])
+        )
+    };
     format!(
-        "Imported from {what}.\nThe world's (0, 0) is the map's ({}, {}) m (pixel column {}, row {} from the bottom); {} x {} pixels kept, 1 unit = {mpu} m.",
-        super::round6(origin[0] + crop.x0 as f64 * resolution),
-        super::round6(origin[1] + crop.y0 as f64 * resolution),
+        "Imported from {what}.\nThe world's (0, 0) is the map's ({}, {}) m (pixel column {}, row {} from the bottom){turned}; {} x {} pixels kept, 1 unit = {mpu} m.",
+        super::round6(origin[0] + cos * dx - sin * dy),
+        super::round6(origin[1] + sin * dx + cos * dy),
         crop.x0,
         crop.y0,
         crop.nx,
