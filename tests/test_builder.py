@@ -86,6 +86,25 @@ def test_builder_errors_are_clear():
         other.sum(n)
 
 
+def test_nesting_past_the_bound_is_refused_not_a_crash():
+    """A graph or condition built in a loop, far deeper than any hand-written behavior, is refused with
+    a clear error (its conversion and evaluation recurse along it: 100,000 levels overflowed the stack)."""
+    b = Builder()
+    top = b.schema("noise")
+    for _ in range(255):
+        top = b.trivial(top)
+    with pytest.raises(BehaviorError, match="nests 257 deep; at most 256 levels are allowed"):
+        b.trivial(top)
+    dd = b.schema("detect_dirt")
+    seen = b.schema("null_motor", dd)
+    wander = b.sum(b.schema("noise"))
+    when = b.when(seen)
+    for _ in range(100_000):
+        when = ~when
+    with pytest.raises(BehaviorError, match="the condition nests more than 256 deep"):
+        b.fsa([wander, seen], {"a": wander, "b": wander}, "a", [("a", "b", when)])
+
+
 def test_priority_and_max_behaviors_run():
     b = Builder()
     fo = b.schema("find_obstacle", range=1.0)

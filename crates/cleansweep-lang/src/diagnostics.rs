@@ -60,9 +60,17 @@ impl Diagnostic {
 pub const CODES: &[(&str, &str)] = &[
     ("E001", "a character or number the lexer cannot read"),
     ("E002", "a syntax error"),
+    (
+        "E003",
+        "calls, assemblages or conditions nested more than 256 deep in one statement",
+    ),
     ("E101", "a name that is not defined"),
     ("E102", "a name defined twice"),
     ("E103", "names that refer to each other in a cycle"),
+    (
+        "E104",
+        "names that nest assemblages and schemas more than 256 deep (through their uses)",
+    ),
     ("E201", "an unknown schema"),
     ("E202", "an unknown parameter of a schema"),
     ("E203", "a parameter given twice"),

@@ -39,6 +39,9 @@ struct Parser<'a> {
     /// Looks at a token so far, and how many the input's length allows.
     work: u64,
     budget: u64,
+    /// How deep the expression or condition being read nests (calls, assemblages, parentheses, `not`s,
+    /// and the `and`s and `or`s of a chain, which nest as a tree): at most [`MAX_NESTING`].
+    nest: usize,
 }
 
 type PResult<T> = Result<T, ()>;
@@ -48,6 +51,11 @@ type PResult<T> = Result<T, ()>;
 const WORK_PER_TOKEN: u64 = 1_000;
 /// The panic message of a parser that exceeded its work budget (a hang, caught).
 pub const WORK_BUDGET_EXCEEDED: &str = "the parser exceeded its work budget";
+/// How deep one statement's calls, assemblages and conditions may nest: the graph's own bound
+/// ([`cleansweep_behavior::assemblage::MAX_DEPTH`]), which the checker applies through names (E104).
+/// The parser, the checker and the formatter recurse along the nesting: a file nested thousands deep
+/// would overflow their stacks.
+pub const MAX_NESTING: usize = cleansweep_behavior::assemblage::MAX_DEPTH;
 
 /// Parse tokens (from [`crate::lexer::lex`]) into a file; returns the syntax errors too.
 pub fn parse(toks: &[Token]) -> (File, Vec<Diagnostic>) {
@@ -67,6 +75,7 @@ fn parse_within(toks: &[Token], budget: u64) -> (File, Vec<Diagnostic>, u64) {
         broken: Vec::new(),
         work: 0,
         budget,
+        nest: 0,
     };
     let mut stmts = Vec::new();
     loop {
@@ -199,6 +208,45 @@ impl<'a> Parser<'a> {
         );
     }
 
+    /// One level deeper at the token `at` (an opening bracket when `bracket`): an E003 error past
+    /// [`MAX_NESTING`], and the rest of the nesting skipped, so that what follows is read as the
+    /// statement's end and not as statements of its own.
+    fn enter(&mut self, at: &Span, bracket: bool) -> PResult<()> {
+        self.nest += 1;
+        if self.nest > MAX_NESTING {
+            self.diags.push(
+                Diagnostic::error(
+                    "E003",
+                    format!("this nests more than {MAX_NESTING} deep"),
+                    at.clone(),
+                )
+                .with_label(format!("level {} starts here", self.nest))
+                .with_hint(
+                    "name the inner parts (`inner = [...]`) and use their names; a behavior \
+                     this deep is likely generated: flatten it",
+                ),
+            );
+            self.skip_out(self.depth + bracket as usize);
+            return Err(());
+        }
+        Ok(())
+    }
+
+    /// Skip past the closers of `open` brackets opened before (or to the end of the line outside them,
+    /// or of the file).
+    fn skip_out(&mut self, open: usize) {
+        let mut open = open as i64;
+        while open > 0 {
+            match self.toks[self.pos].tok {
+                Tok::Eof => return,
+                Tok::LParen | Tok::LBracket | Tok::LBrace => open += 1,
+                Tok::RParen | Tok::RBracket | Tok::RBrace => open -= 1,
+                _ => {}
+            }
+            self.pos += 1;
+        }
+    }
+
     /// Inside brackets, a new line that starts `NAME =` is the next statement: the bracket opened at
     /// `open` was never closed. Report that, and let the statement loop resume right there.
     fn unclosed(&mut self, open: &Span, closer: &str) -> bool {
@@ -295,6 +343,7 @@ impl<'a> Parser<'a> {
     }
 
     fn stmt(&mut self) -> PResult<Stmt> {
+        self.nest = 0;
         let name = match self.peek_tok() {
             Tok::Ident(_) => self.ident("a name")?,
             _ => {
@@ -331,6 +380,7 @@ impl<'a> Parser<'a> {
 
     fn call(&mut self, schema: Ident) -> PResult<Call> {
         let open = self.bump().span; // (
+        self.enter(&open, true)?;
         self.depth += 1;
         let mut inputs = Vec::new();
         let mut params = Vec::new();
@@ -372,6 +422,7 @@ impl<'a> Parser<'a> {
             Ok(())
         })();
         self.depth -= 1;
+        self.nest -= 1;
         result?;
         let close = self.bump();
         Ok(Call {
@@ -418,6 +469,7 @@ impl<'a> Parser<'a> {
 
     fn assemblage(&mut self) -> PResult<Assemblage> {
         let open = self.bump(); // [
+        self.enter(&open.span, true)?;
         self.depth += 1;
         let result = (|| -> PResult<(Option<Ident>, Vec<Param>, Vec<Member>)> {
             let mut op = None;
@@ -453,6 +505,7 @@ impl<'a> Parser<'a> {
             Ok((op, options, members))
         })();
         self.depth -= 1;
+        self.nest -= 1;
         let (op, options, members) = result?;
         let close = self.bump(); // ]
         let mut span = open.span.start..close.span.end;
@@ -694,38 +747,55 @@ impl<'a> Parser<'a> {
         })
     }
 
+    /// A chain `a or b or ...` of `and` chains.
     fn cond(&mut self) -> PResult<Cond> {
-        let mut left = self.cond_and()?;
-        while matches!(self.peek_tok(), Tok::Ident(ref w) if w == "or") {
-            self.bump();
-            let right = self.cond_and()?;
-            left = Cond::Or(Box::new(left), Box::new(right));
-        }
-        Ok(left)
+        self.chain("or", Self::cond_and, Cond::Or)
     }
 
+    /// A chain `a and b and ...` of unary conditions.
     fn cond_and(&mut self) -> PResult<Cond> {
-        let mut left = self.cond_unary()?;
-        while matches!(self.peek_tok(), Tok::Ident(ref w) if w == "and") {
-            self.bump();
-            let right = self.cond_unary()?;
-            left = Cond::And(Box::new(left), Box::new(right));
-        }
-        Ok(left)
+        self.chain("and", Self::cond_unary, Cond::And)
+    }
+
+    /// A chain of `item`s joined by `word` (a left-leaning tree: each `word` nests it one deeper).
+    fn chain(
+        &mut self,
+        word: &str,
+        item: fn(&mut Self) -> PResult<Cond>,
+        join: fn(Box<Cond>, Box<Cond>) -> Cond,
+    ) -> PResult<Cond> {
+        let before = self.nest;
+        let chain = (|| {
+            let mut left = item(self)?;
+            while matches!(self.peek_tok(), Tok::Ident(ref w) if w == word) {
+                let t = self.bump();
+                self.enter(&t.span, false)?;
+                let right = item(self)?;
+                left = join(Box::new(left), Box::new(right));
+            }
+            Ok(left)
+        })();
+        self.nest = before;
+        chain
     }
 
     fn cond_unary(&mut self) -> PResult<Cond> {
         if matches!(self.peek_tok(), Tok::Ident(ref w) if w == "not") {
             let t = self.bump();
-            let inner = self.cond_unary()?;
+            self.enter(&t.span, false)?;
+            let inner = self.cond_unary();
+            self.nest -= 1;
+            let inner = inner?;
             let span = t.span.start..cond_span(&inner).end;
             return Ok(Cond::Not(Box::new(inner), span));
         }
         if self.at(&Tok::LParen) {
             let open = self.bump();
+            self.enter(&open.span, true)?;
             self.depth += 1;
             let inner = self.cond();
             self.depth -= 1;
+            self.nest -= 1;
             let inner = inner?;
             let close = self.expect(Tok::RParen, "`)`", None)?;
             return Ok(Cond::Paren(

@@ -72,3 +72,84 @@ fn the_issue_example_parses_and_checks() {
     let g = c.graph.unwrap();
     assert_eq!(g.top_states(), vec!["forage", "acquire", "vacuum"]);
 }
+
+/// Files nested far past the bound (as a generator or a fuzzer might write them) get one E003 or
+/// E104 each, not a stack overflow: every form of nesting the grammar has, 100,000 deep, read on a
+/// test thread's small stack.
+#[test]
+fn nesting_past_the_bound_is_refused_without_overflowing_the_stack() {
+    let head = "fo = find_obstacle(range: 1)\nb = avoid_static_obstacle(fo, gain: 0.5, sphere: 1, safety: 0)\nn = null_motor(detect_dirt())\n";
+    let fsa = |cond: &str| {
+        format!("{head}A = [@sum b]\nB = [@sum b]\nF = [@fsa A, B, n] {{\n  state a = A start\n  state b = B\n  a -> b when {cond}\n  b -> a when n\n}}\n")
+    };
+    let n = 100_000;
+    let cases = [
+        (
+            "unclosed brackets",
+            format!("{head}x = [@sum {}\n", "[".repeat(n)),
+            "E003",
+        ),
+        (
+            "closed brackets",
+            format!("{head}x = {}b{}\n", "[@sum ".repeat(n), "]".repeat(n)),
+            "E003",
+        ),
+        (
+            "calls",
+            format!("{head}x = [{}b{}]\n", "probe(".repeat(n), ")".repeat(n)),
+            "E003",
+        ),
+        ("nots", fsa(&format!("{}n", "not ".repeat(n))), "E003"),
+        ("ands", fsa(&format!("n{}", " and n".repeat(n))), "E003"),
+        ("ors", fsa(&format!("n{}", " or n".repeat(n))), "E003"),
+        (
+            "parentheses",
+            fsa(&format!("{}n{}", "(".repeat(n), ")".repeat(n))),
+            "E003",
+        ),
+        (
+            "names",
+            format!(
+                "{head}A0 = [@sum b]\n{}",
+                (1..n)
+                    .map(|k| format!("A{k} = [A{}]\n", k - 1))
+                    .collect::<String>()
+            ),
+            "E104",
+        ),
+        (
+            "names used before their statements",
+            format!(
+                "{head}{}A{} = [@sum b]\n",
+                (1..n)
+                    .map(|k| format!("A{} = [A{k}]\n", k - 1))
+                    .collect::<String>(),
+                n - 1
+            ),
+            "E104",
+        ),
+    ];
+    for (what, src, code) in cases {
+        let c = compile(&src);
+        assert!(c.graph.is_none(), "{what}: compiled");
+        let codes: Vec<&str> = c.diagnostics.iter().map(|d| d.code).collect();
+        assert_eq!(
+            codes.iter().filter(|&&k| k == code).count(),
+            1,
+            "{what}: {codes:?}"
+        );
+        assert!(
+            !codes.contains(&"E002"),
+            "{what}: the rest of the nesting was read as statements: {codes:?}"
+        );
+    }
+    // at the bound itself, a file still compiles: 250 named levels of trivial assemblages
+    let src = format!(
+        "{head}A0 = [@sum b]\n{}",
+        (1..250)
+            .map(|k| format!("A{k} = [A{}]\n", k - 1))
+            .collect::<String>()
+    );
+    let c = compile(&src);
+    assert!(c.graph.is_some(), "{:?}", c.diagnostics);
+}

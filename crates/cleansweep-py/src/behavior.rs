@@ -1,7 +1,7 @@
 //! Behaviors: compiled from the language, made with the builder, or the paper's task.
 
 use crate::errors::{build_err, BehaviorError, ConfigError};
-use cleansweep_behavior::assemblage::{Cmp, Condition};
+use cleansweep_behavior::assemblage::{Cmp, Condition, MAX_DEPTH};
 use cleansweep_behavior::{Assemblage, Builder, NodeId, TaskParams};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -129,15 +129,27 @@ impl PyBuilder {
 }
 
 fn condition(c: &Bound<'_, PyAny>) -> PyResult<Condition> {
+    condition_at(c, 1)
+}
+
+/// A condition tuple `depth` levels down (from 1): refused past the graph's [`MAX_DEPTH`] before
+/// the tree is built (its conversion, checking and evaluation recurse along it).
+fn condition_at(c: &Bound<'_, PyAny>, depth: usize) -> PyResult<Condition> {
+    if depth > MAX_DEPTH {
+        return Err(BehaviorError::new_err(format!(
+            "the condition nests more than {MAX_DEPTH} deep (its `not`s, `and`s and `or`s)"
+        )));
+    }
     let t = c
         .cast::<PyTuple>()
         .map_err(|_| BehaviorError::new_err("a condition must be a tuple"))?;
     let tag: String = t.get_item(0)?.extract()?;
+    let inner = |k: usize| condition_at(&t.get_item(k)?, depth + 1);
     Ok(match tag.as_str() {
         "percept" => Condition::Percept(t.get_item(1)?.extract()?),
-        "not" => Condition::not(condition(&t.get_item(1)?)?),
-        "and" => Condition::and(condition(&t.get_item(1)?)?, condition(&t.get_item(2)?)?),
-        "or" => Condition::or(condition(&t.get_item(1)?)?, condition(&t.get_item(2)?)?),
+        "not" => Condition::not(inner(1)?),
+        "and" => Condition::and(inner(1)?, inner(2)?),
+        "or" => Condition::or(inner(1)?, inner(2)?),
         "cmp" => {
             let op: String = t.get_item(2)?.extract()?;
             let cmp = match op.as_str() {

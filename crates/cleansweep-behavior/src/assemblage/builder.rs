@@ -56,6 +56,8 @@ pub enum BuildError {
     Activation(String),
     #[error("no node {0} in this graph")]
     UnknownNode(NodeId),
+    #[error("{what} nests {depth} deep; at most {} levels are allowed", MAX_DEPTH)]
+    TooDeep { what: String, depth: usize },
 }
 
 /// Add `k` to `list` unless it is there already.
@@ -89,6 +91,8 @@ pub struct Builder {
     nodes: Vec<Node>,
     names: Vec<Option<String>>,
     caps: Vec<Option<f64>>,
+    /// Per node, how deep it nests ([`MAX_DEPTH`]): a node's inputs and members are built before it.
+    depths: Vec<usize>,
 }
 
 impl Builder {
@@ -124,11 +128,55 @@ impl Builder {
         }
     }
 
-    fn push(&mut self, n: Node) -> NodeId {
+    /// How deep `n` would nest: one more than the deepest of its inputs and members, and of the nodes its
+    /// conditions name (at their depth in the condition).
+    fn depth_of(&self, n: &Node) -> usize {
+        let below = |id: NodeId| self.depths[id];
+        let conditions = |cs: &mut dyn Iterator<Item = &Condition>| {
+            cs.flat_map(|c| c.named_nodes())
+                .map(|(id, d)| below(id) + d)
+                .max()
+                .unwrap_or(0)
+        };
+        1 + match n {
+            Node::Schema { inputs, .. } => inputs.iter().map(|&i| below(i)).max().unwrap_or(0),
+            Node::Coordinator { op, members } => {
+                let m = members.iter().map(|m| below(m.node)).max().unwrap_or(0);
+                let c = match op {
+                    Operator::Fsa(f) => conditions(&mut f.transitions.iter().map(|t| &t.when)),
+                    Operator::Activation(a) => {
+                        conditions(&mut a.propositions.iter().filter_map(|p| match p {
+                            Proposition::Sensed(c) => Some(c),
+                            Proposition::Goal(_) => None,
+                        }))
+                    }
+                    _ => 0,
+                };
+                m.max(c)
+            }
+        }
+    }
+
+    /// Add a node, unless it would nest deeper than [`MAX_DEPTH`].
+    fn push(&mut self, n: Node) -> Result<NodeId, BuildError> {
+        let depth = self.depth_of(&n);
+        if depth > MAX_DEPTH {
+            let what = match &n {
+                Node::Schema { spec, .. } => format!("`{}(...)`", spec.name),
+                Node::Coordinator { op, .. } => format!("an `@{}` assemblage", op.name()),
+            };
+            return Err(BuildError::TooDeep { what, depth });
+        }
         self.nodes.push(n);
         self.names.push(None);
         self.caps.push(None);
-        self.nodes.len() - 1
+        self.depths.push(depth);
+        Ok(self.nodes.len() - 1)
+    }
+
+    /// How deep the node `id` nests (1 for a schema without inputs).
+    pub fn depth(&self, id: NodeId) -> Option<usize> {
+        self.depths.get(id).copied()
     }
 
     /// Cap the speed of what a coordinated assemblage commands: its output vector is clipped to
@@ -255,11 +303,11 @@ impl Builder {
                 }
             }
         }
-        Ok(self.push(Node::Schema {
+        self.push(Node::Schema {
             spec,
             params: values,
             inputs: inputs.to_vec(),
-        }))
+        })
     }
 
     fn check_members(
@@ -319,19 +367,19 @@ impl Builder {
             }
         };
         let members = self.check_members(op, members, 1)?;
-        Ok(self.push(Node::Coordinator {
+        self.push(Node::Coordinator {
             op: operator,
             members,
-        }))
+        })
     }
 
     /// The trivial assemblage `[b]`.
     pub fn trivial(&mut self, member: NodeId) -> Result<NodeId, BuildError> {
         let members = self.check_members("trivial", &[(member, 1.0)], 1)?;
-        Ok(self.push(Node::Coordinator {
+        self.push(Node::Coordinator {
             op: Operator::Trivial,
             members,
-        }))
+        })
     }
 
     /// The percept a node yields: a perceptual schema's own; a motor schema's single embedded one
@@ -476,7 +524,7 @@ impl Builder {
         for (k, t) in ts.iter().enumerate() {
             outgoing[t.from].push(k);
         }
-        Ok(self.push(Node::Coordinator {
+        self.push(Node::Coordinator {
             op: Operator::Fsa(Fsa {
                 states: fsa_states,
                 start,
@@ -484,7 +532,7 @@ impl Builder {
                 outgoing,
             }),
             members,
-        }))
+        })
     }
 
     /// An activation network over `members` (Maes 1989): each module runs one member, is executable when
@@ -614,7 +662,7 @@ impl Builder {
             .iter()
             .map(|&node| Member { node, gain: 1.0 })
             .collect();
-        Ok(self.push(Node::Coordinator {
+        self.push(Node::Coordinator {
             op: Operator::Activation(Activation {
                 modules: out,
                 propositions,
@@ -624,7 +672,7 @@ impl Builder {
                 achieved_by,
             }),
             members,
-        }))
+        })
     }
 
     /// Finish with `root` as the robot's top-level assemblage.
@@ -737,5 +785,45 @@ mod tests {
         let dot = g.to_dot();
         assert!(dot.starts_with("digraph assemblage {") && dot.trim_end().ends_with('}'));
         assert!(dot.contains("shape=doublecircle") && dot.contains("label=\"not "));
+    }
+
+    /// A graph may nest [`MAX_DEPTH`] levels and no more: through members, and through the nodes its
+    /// conditions name at their depth in the condition.
+    #[test]
+    fn nesting_past_the_bound_is_refused() {
+        let mut b = Builder::new();
+        let noise = b.schema("noise", &[], &[]).unwrap();
+        let mut top = noise;
+        for level in 2..=MAX_DEPTH {
+            top = b.trivial(top).unwrap();
+            assert_eq!(b.depth(top), Some(level));
+        }
+        let e = b.trivial(top).unwrap_err();
+        assert_eq!(
+            e,
+            BuildError::TooDeep {
+                what: "an `@trivial` assemblage".into(),
+                depth: MAX_DEPTH + 1
+            }
+        );
+        assert!(e.to_string().contains("at most 256 levels"), "{e}");
+        // a condition's `not`s count: a percept named under 250 of them, in an FSA over a shallow member
+        let mut b = Builder::new();
+        let dd = b.schema("detect_dirt", &[], &[]).unwrap();
+        let seen = b.schema("null_motor", &[dd], &[]).unwrap();
+        let wander = b.schema("noise", &[], &[]).unwrap();
+        let fsa = |b: &mut Builder, nots: usize| {
+            let mut when = Condition::on(seen);
+            for _ in 0..nots {
+                when = Condition::not(when);
+            }
+            let states = [("a", wander), ("b", wander)];
+            b.fsa(&[wander, seen], &states, "a", vec![("a", "b", when)])
+        };
+        assert!(fsa(&mut b, MAX_DEPTH - 4).is_ok());
+        assert!(matches!(
+            fsa(&mut b, MAX_DEPTH),
+            Err(BuildError::TooDeep { .. })
+        ));
     }
 }

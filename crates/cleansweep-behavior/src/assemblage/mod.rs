@@ -85,6 +85,24 @@ impl Condition {
     pub fn or(a: Condition, b: Condition) -> Condition {
         Condition::Or(Box::new(a), Box::new(b))
     }
+
+    /// Every node the condition names, each with how deep in the condition it is named (from 1), found
+    /// without recursing.
+    pub fn named_nodes(&self) -> Vec<(NodeId, usize)> {
+        let mut out = Vec::new();
+        let mut stack = vec![(self, 1)];
+        while let Some((c, d)) = stack.pop() {
+            match c {
+                Condition::Percept(id) | Condition::Compare(id, _, _) => out.push((*id, d)),
+                Condition::Not(a) => stack.push((a, d + 1)),
+                Condition::And(a, b) | Condition::Or(a, b) => {
+                    stack.push((b, d + 1));
+                    stack.push((a, d + 1));
+                }
+            }
+        }
+        out
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -112,6 +130,13 @@ pub struct Fsa {
 
 /// Most states one FSA may have (the per-cycle chain keeps its visited set in one machine word).
 pub const MAX_FSA_STATES: usize = 64;
+
+/// How deep a graph may nest: the most nodes along any path down from a node, a condition's `not`s,
+/// `and`s and `or`s counted as levels too. Building the graph, checking it, drawing it and evaluating it
+/// in every mind recurse along its paths, so a graph nested many thousands deep would overflow a
+/// thread's stack; no behavior written by hand comes near (the paper's task is four deep). The
+/// language's parser keeps one statement's nesting to the same bound.
+pub const MAX_DEPTH: usize = 256;
 
 /// A proposition of an activation network: a condition on percepts, sensed each cycle, or a goal
 /// that no percept reports (`clean`: it is never seen to hold, so its energy never stops).

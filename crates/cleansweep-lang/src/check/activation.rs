@@ -184,7 +184,7 @@ impl Checker<'_> {
                 what: "an `@activation` assemblage".into(),
             }),
             Err(e) => {
-                self.err(diag::e002_internal(e, a.span.clone()));
+                self.err(diag::build_refused(e, a.span.clone()));
                 None
             }
         }

@@ -4,6 +4,7 @@ use super::{diag, Checker, Class, Lowered};
 use crate::ast::*;
 use cleansweep_behavior::assemblage::Energies;
 use cleansweep_behavior::registry::{self, OperatorKind};
+use cleansweep_behavior::BuildError;
 
 /// The options every coordination operator takes: `@sum(max_speed: 0.3)`.
 const OPTIONS: &[&str] = &["max_speed"];
@@ -185,7 +186,14 @@ impl Checker<'_> {
                 if !self.motor_member(&m, &a.members[0].expr) {
                     return None;
                 }
-                let node = self.builder.trivial(m.node).ok()?;
+                let node = match self.builder.trivial(m.node) {
+                    Ok(node) => node,
+                    Err(e @ BuildError::TooDeep { .. }) => {
+                        self.err(diag::build_refused(e, a.span.clone()));
+                        return None;
+                    }
+                    Err(_) => return None,
+                };
                 Some(Lowered {
                     node,
                     class: Class::Motor,
@@ -261,7 +269,14 @@ impl Checker<'_> {
                     OperatorKind::Priority => "priority",
                     _ => "max",
                 };
-                let node = self.builder.coordinate(name, &list).ok()?;
+                let node = match self.builder.coordinate(name, &list) {
+                    Ok(node) => node,
+                    Err(e @ BuildError::TooDeep { .. }) => {
+                        self.err(diag::build_refused(e, a.span.clone()));
+                        return None;
+                    }
+                    Err(_) => return None,
+                };
                 Some(Lowered {
                     node,
                     class: Class::Motor,

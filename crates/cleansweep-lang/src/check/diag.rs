@@ -3,6 +3,7 @@
 
 use crate::ast::Ident;
 use crate::diagnostics::{Diagnostic, Span};
+use cleansweep_behavior::BuildError;
 
 /// E002: a mistake the checker catches only as it builds (a gain where none is taken, a builder error).
 pub(super) fn e002_not_allowed(
@@ -51,6 +52,32 @@ pub(super) fn e103_cycle(id: &Ident, names: &[String], start: Span) -> Diagnosti
     .with_label("refers back to a statement that is still being defined")
     .with_note(start, "the cycle starts here")
     .with_hint("an assemblage cannot contain itself; break the cycle")
+}
+
+/// E104: a graph nested deeper than the builder allows (through names, so not the parser's E003).
+pub(super) fn e104_too_deep(depth: usize, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "E104",
+        format!(
+            "this nests {depth} deep, through the names it uses; at most {} levels are allowed",
+            cleansweep_behavior::assemblage::MAX_DEPTH
+        ),
+        span,
+    )
+    .with_label(format!("level {depth}"))
+    .with_hint(
+        "every schema or assemblage used inside another is one level deeper, named or not; a \
+         behavior this deep is likely generated: flatten it",
+    )
+}
+
+/// What the builder refused: E104 for a graph nested too deep (at the start of `span`: the opening
+/// bracket or the schema's name), else E002 (a checker bug).
+pub(super) fn build_refused(e: BuildError, span: Span) -> Diagnostic {
+    match e {
+        BuildError::TooDeep { depth, .. } => e104_too_deep(depth, span.start..span.start + 1),
+        e => e002_internal(e, span),
+    }
 }
 
 /// E201: a schema the registry does not have.

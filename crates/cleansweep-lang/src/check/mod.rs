@@ -17,6 +17,7 @@ mod schema;
 
 use crate::ast::*;
 use crate::diagnostics::Diagnostic;
+use cleansweep_behavior::assemblage::MAX_DEPTH;
 use cleansweep_behavior::percept::PerceptType;
 use cleansweep_behavior::registry::{self};
 use cleansweep_behavior::{Builder, NodeId};
@@ -52,6 +53,8 @@ pub struct Checker<'a> {
     stack: Vec<usize>,
     builder: Builder,
     pub diags: Vec<Diagnostic>,
+    /// Whether names nested past [`MAX_DEPTH`] statements deep were reported (E104, once a file).
+    names_too_deep: bool,
 }
 
 fn suggest<'b>(wrong: &str, names: impl IntoIterator<Item = &'b str>) -> Option<String> {
@@ -67,6 +70,7 @@ impl<'a> Checker<'a> {
             stack: Vec::new(),
             builder: Builder::new(),
             diags: Vec::new(),
+            names_too_deep: false,
         }
     }
 
@@ -192,6 +196,16 @@ impl<'a> Checker<'a> {
                 &names,
                 self.file.stmts[k].name.span.clone(),
             ));
+            return None;
+        }
+        if self.stack.len() >= MAX_DEPTH && matches!(self.visit[k], Visit::No) {
+            // each statement lowered inside another is a level of the checker's own recursion; the
+            // statement is poisoned, and a file of such chains is told once
+            if !self.names_too_deep {
+                self.names_too_deep = true;
+                self.err(diag::e104_too_deep(self.stack.len() + 1, id.span.clone()));
+            }
+            self.visit[k] = Visit::Done(None);
             return None;
         }
         self.stmt(k)

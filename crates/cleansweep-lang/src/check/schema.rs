@@ -112,7 +112,7 @@ impl Checker<'_> {
                 })
             }
             Err(e) => {
-                self.err(diag::e002_internal(e, c.span.clone()));
+                self.err(diag::build_refused(e, c.span.clone()));
                 None
             }
         }
