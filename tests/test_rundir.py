@@ -138,6 +138,9 @@ def test_malformed_trace_is_reported_with_file_and_line(tmp_path, seed0_dir):
     (d / "world.json").write_text("{ nope")
     with pytest.raises(RunDirError, match=r"world.json:1:3: malformed JSON"):
         load_run_dir(d)
+    (d / "world.json").write_text('{"width": ' + "[" * 100_000 + "]" * 100_000 + "}")
+    with pytest.raises(RunDirError, match=r"world.json: malformed JSON: nested too deep to read"):
+        load_run_dir(d)
     with pytest.raises(RunDirError, match="missing"):
         load_run_dir(tmp_path)
 

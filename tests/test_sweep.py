@@ -169,6 +169,7 @@ def test_resume_after_kill_at_random_points(tmp_path):
     "body, needles",
     [
         ("[experiment\nseeds = 3\n", ["exp.toml:1:", "not valid TOML"]),
+        ("[experiment]\nseeds = " + "[" * 50_000 + "]" * 50_000 + "\n", ["exp.toml", "nested too deep to read"]),
         ("[experiment]\nseeds = 3\nseedz = 4\n", ["exp.toml:3:", "unknown key `seedz`"]),
         ("[experiment]\nseeds = -3\n", ["exp.toml:2:", "`seeds` must be"]),
         ('[grid]\nbehavior = ["VAC"]\n[grid.overrides]\n"b1.gian" = [1]\n', ["exp.toml:4:", "override path `b1.gian` matches nothing", "did you mean `b1.gain`?"]),

@@ -62,6 +62,8 @@ def read_json(path: Path) -> dict:
         return json.loads(text)
     except json.JSONDecodeError as e:
         raise RunDirError(f"{path}:{e.lineno}:{e.colno}: malformed JSON: {e.msg}") from None
+    except RecursionError:
+        raise RunDirError(f"{path}: malformed JSON: nested too deep to read") from None
 
 
 def trace_file(d: Path) -> Path:

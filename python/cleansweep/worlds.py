@@ -90,7 +90,7 @@ def _is_world_json(p: Path) -> bool:
     HouseExpo plan (whose importer reports whatever else is wrong with it)."""
     try:
         doc = json.loads(p.read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError, ValueError):
+    except (OSError, UnicodeDecodeError, ValueError, RecursionError):
         return False
     return isinstance(doc, dict) and "verts" not in doc and "width" in doc and "obstacles" in doc
 

@@ -153,6 +153,8 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     except tomllib.TOMLDecodeError as e:
         m = re.search(r"line (\d+)", str(e))
         raise ExperimentError(f"{path}:{int(m.group(1)) if m else 1}: not valid TOML: {e}") from None
+    except RecursionError:
+        raise ExperimentError(f"{path}: not valid TOML: arrays or tables nested too deep to read") from None
     known_top = {"experiment", "grid", "search"}
     for k in doc:
         if k not in known_top:
