@@ -1,5 +1,7 @@
 """The field's reactive baselines as bundled behaviors (issue 13): random_bounce, spiral, wall_follow, roomba."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -71,9 +73,17 @@ def test_compare_ranks_behaviors_against_the_lower_bound(tmp_path, run_cli):
     text = (out / "compare.md").read_text()
     for heading in ("## `paper`", "## `hallway`"):
         assert heading in text
-    assert "`boustrophedon` | 3/3" in text and "Koopman" in text and "Ranked by the median time to 99%: `boustrophedon`" in text
+    assert "`boustrophedon` | 3/3" in text and "Koopman" in text and "Ranked by the median time to 99% (those that never get there by the median coverage they reach): `boustrophedon`" in text
     assert (out / "img" / "compare-paper.png").stat().st_size > 5_000
     assert (out / "results.sqlite").exists()
+    # behaviors that never get to 99% are ranked by the coverage they reach, and it is shown
+    short = tmp_path / "short"
+    code, o, err = run_cli("compare", "wall_follow", "boustrophedon", "--world", "paper", "--seeds", "2", "--max-steps", "400",
+                           "--out", str(short), "--quiet")
+    assert code == 0, err
+    line = next(x for x in (short / "compare.md").read_text().splitlines() if x.startswith("Ranked by"))
+    got = re.findall(r"`(\w+)` never \((\d+)% covered\)", line)
+    assert [b for b, _ in got] == ["boustrophedon", "wall_follow"] and int(got[0][1]) > int(got[1][1]), line
     # the same comparison again resumes (nothing to run); another one in the same folder needs --force
     code, o, err = run_cli("compare", "random_bounce", "boustrophedon", "--world", "paper", "--world", "hallway", "--seeds", "3",
                            "--max-steps", "40000", "--out", str(out), "--quiet")

@@ -111,14 +111,20 @@ def _world_section(rows, behaviors: list[str], world: str, seeds: int) -> list[s
             with np.errstate(invalid="ignore"):
                 m, lo, hi = median_ci(v)
             cells.append(f"{_fmt_lb(m)} [{_fmt_lb(lo)}, {_fmt_lb(hi)}]")
-        ranking.append((float(np.median(times["p99"])), b))
+        covered = float(np.median([cv[-1][1] for cv in g.curve]))
+        ranking.append((float(np.median(times["p99"])), -covered, b))
         plan = [p for p in (plan_length(_resolve(world), _resolve(b), s) for s in range(min(seeds, 5))) if p is not None]
         plan_s = f"{np.median(plan):.2f}" if plan else "-"
         lines.append(f"| `{b}` | {int(g.completed.sum())}/{len(g)} | {cells[0]} | {cells[1]} | {cells[2]} | {plan_s} | "
                      f"{np.median(g.path_length):,.0f} | {np.median(g.collisions):,.0f} | {np.median(g.turns):,.0f} | "
                      f"{np.median(g.fragile_impacts):,.0f} |")
     ranking.sort()
-    lines += ["", "Ranked by the median time to 99%: " + ", ".join(f"`{b}` {_fmt_lb(r)}" for r, b in ranking) + "."]
+
+    def ranked(r: float, covered: float, b: str) -> str:
+        return f"`{b}` {_fmt_lb(r)}" + (f" ({-covered:.0%} covered)" if not np.isfinite(r) else "")
+
+    lines += ["", "Ranked by the median time to 99% (those that never get there by the median coverage they reach): "
+              + ", ".join(ranked(*k) for k in ranking) + "."]
     return lines
 
 

@@ -51,6 +51,26 @@ from cleansweep._core import ConfigError
 ENV_ID = "cleansweep/Vacuum-v0"
 ACTIONS = ("velocity", "gains", "select")
 _SEED_SPAN = 2**62
+_SEED_MAX = 2**64 - 1
+
+
+def _seed(s: Any, what: str = "seed") -> int:
+    """A run's seed as given: a whole number in 0..=2**64 - 1, else a ConfigError naming it."""
+    if isinstance(s, bool) or not isinstance(s, int | np.integer) or not 0 <= int(s) <= _SEED_MAX:
+        raise ConfigError(f"{what} must be a whole number in 0..={_SEED_MAX}, got {s!r}")
+    return int(s)
+
+
+def _numbers(action: Any, count: int, what: str) -> np.ndarray:
+    """An action as exactly ``count`` numbers (float32), else a ConfigError that says what came instead: not
+    numbers at all (None, text), or too many or too few (nothing is broadcast or cut)."""
+    a = np.asarray(action)
+    if a.dtype.kind not in "biuf":
+        raise ConfigError(f"{what} must be numbers, got {action!r:.80}")
+    if a.size != count:
+        raise ConfigError(f"{what} has {a.size} number{'' if a.size == 1 else 's'}; {count} {'was' if count == 1 else 'were'} expected")
+    with np.errstate(over="ignore"):
+        return a.astype(np.float32).reshape(-1)
 # the engine's step limit (exclusive): an episode without max_episode_steps runs until the room is clean
 _NO_LIMIT = 100_000_000
 # gymnasium.make's time limit for cleansweep/Vacuum-v0, and make_vec's
@@ -157,9 +177,7 @@ class VacuumEnv(gym.Env):
         self._action = self.spec_info["action"]
 
     def _row(self, action: Any) -> np.ndarray:
-        if self._action == "select":
-            return np.array([action], dtype=np.float32)
-        return np.asarray(action, dtype=np.float32).reshape(-1)
+        return _numbers(action, 1 if self._action == "select" else self.spec_info["action_width"], "the action")
 
     def _info(self) -> dict:
         t, clean, cleanable = self._core.progress()
@@ -207,20 +225,25 @@ class VacuumVectorEnv(VectorEnv):
         self._width = 1 if self.spec_info["action"] == "select" else self.spec_info["action_width"]
 
     def reset(self, *, seed: int | Sequence[int] | None = None, options: dict | None = None):
-        super().reset(seed=seed if seed is None or isinstance(seed, int | np.integer) else int(seed[0]))
-        if seed is None:
-            seeds = [int(s) for s in self.np_random.integers(0, _SEED_SPAN, size=self.num_envs)]
-        elif isinstance(seed, int | np.integer):
-            seeds = [int(seed) + i for i in range(self.num_envs)]
-        else:
-            seeds = [int(s) for s in seed]
+        if isinstance(seed, int | np.integer):
+            first = _seed(seed)
+            if first + self.num_envs - 1 > _SEED_MAX:
+                raise ConfigError(f"seed {first} gives the {self.num_envs} environments the seeds {first} to "
+                                  f"{first + self.num_envs - 1}, past the largest, {_SEED_MAX}")
+            seeds = [first + i for i in range(self.num_envs)]
+        elif seed is not None:
+            seeds = [_seed(s, f"the seed of environment {i}") for i, s in enumerate(seed)]
             if len(seeds) != self.num_envs:
                 raise ConfigError(f"{len(seeds)} seeds for {self.num_envs} environments")
+        super().reset(seed=None if seed is None else seeds[0])
+        if seed is None:
+            seeds = [int(s) for s in self.np_random.integers(0, _SEED_SPAN, size=self.num_envs)]
         rows = self._core.reset(seeds)
         return _split(rows, self.spec_info, self.flatten), {}
 
     def step(self, actions: Any):
-        a = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, self._width)
+        a = _numbers(actions, self.num_envs * self._width, f"the actions of {self.num_envs} environments").reshape(
+            self.num_envs, self._width)
         rows, rewards, terminated, truncated = self._core.step(a)
         return _split(rows, self.spec_info, self.flatten), rewards, terminated, truncated, {}
 

@@ -31,7 +31,7 @@ except ImportError:  # pragma: no cover (the message is tested from an installed
 
 from cleansweep import _core
 from cleansweep._core import ConfigError
-from cleansweep.gym import _SEED_SPAN, _action_space, _args, _check, _observation_space, _split
+from cleansweep.gym import _SEED_SPAN, _action_space, _args, _check, _numbers, _observation_space, _split
 
 
 class VacuumParallelEnv(ParallelEnv):
@@ -96,7 +96,7 @@ class VacuumParallelEnv(ParallelEnv):
         for i, name in enumerate(self.possible_agents):
             if name not in actions:
                 raise ConfigError(f"no action for {name}: every live agent acts each step")
-            a[i] = np.asarray(actions[name], dtype=np.float32).reshape(-1)[: self._width]
+            a[i] = _numbers(actions[name], self._width, f"the action of {name}")
         rows, rewards, terminated, truncated = self._core.step(a)
         obs = self._observations(rows)
         rew = {name: float(rewards[i]) for i, name in enumerate(self.possible_agents)}
