@@ -248,6 +248,9 @@ def test_foreign_corrupt_and_changed_databases_are_refused(tmp_path, run_cli):
 def test_report_on_a_folder_that_is_not_a_sweep(tmp_path, run_cli):
     code, out, err = run_cli("report", tmp_path)
     assert_clean_error(code, out, err, "no results.sqlite")
+    (tmp_path / "results.sqlite").write_bytes(b"")  # a path to the store itself names the folder to give
+    code, out, err = run_cli("report", tmp_path / "results.sqlite")
+    assert_clean_error(code, out, err, "is the store itself: give the sweep's folder")
 
 
 def test_the_tuned_preset_beats_the_targets_on_fresh_rooms():

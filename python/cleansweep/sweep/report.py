@@ -20,6 +20,8 @@ def load_frame(out: Path):
 
     path = Path(out) / DB_NAME
     if not path.exists():
+        if Path(out).name == DB_NAME and Path(out).is_file():
+            raise StoreError(f"{out} is the store itself: give the sweep's folder, `{Path(out).parent}`")
         raise StoreError(f"{out}: no {DB_NAME} here (is it a sweep's folder?)")
     con = check_ours(path)
     combos = {c: (i, json.loads(s)) for c, i, s in con.execute("SELECT combo, idx, settings FROM combos")}
