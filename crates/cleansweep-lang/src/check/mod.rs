@@ -106,8 +106,11 @@ impl<'a> Checker<'a> {
                 .rposition(|s| matches!(s.value, Expr::Assemblage(_)))
         });
         let Some(root) = root else {
-            let span = file.stmts.last().map_or(0..0, |s| s.span.clone());
-            self.err(diag::e501_nothing_to_run(span));
+            // a statement that did not parse may have been the assemblage: its syntax error says enough
+            if file.broken.is_empty() {
+                let span = file.stmts.last().map_or(0..0, |s| s.span.clone());
+                self.err(diag::e501_nothing_to_run(span));
+            }
             return (None, None, self.diags);
         };
         let root_name = file.stmts[root].name.name.clone();
