@@ -44,21 +44,31 @@ pub fn world_json(run: &Run) -> String {
 /// (row-major, `j * width + i`; -1 for a cell that is not cleanable, `null` for one never cleaned).
 /// What the viewer draws; `cleansweep verify` checks it against its own recomputation.
 pub fn cleaning_json(run: &Run) -> String {
+    // written straight into the text, as serde_json writes the document (no value a cell: a 4096-unit
+    // room has 16.7 M cells, half a gigabyte of values for 84 MB of text)
+    use std::fmt::Write as _;
     let c = &run.cleanable;
-    let times: Vec<serde_json::Value> = (0..c.ny)
-        .flat_map(|j| (0..c.nx).map(move |i| (i, j)))
-        .map(|(i, j)| {
+    let mut out = String::with_capacity(32 + 6 * run.clean_counts.len() + 5 * c.nx * c.ny);
+    out.push_str("{\"clean_counts\":");
+    out.push_str(&serde_json::to_string(&run.clean_counts).expect("counts always serialise"));
+    out.push_str(",\"clean_time\":[");
+    for j in 0..c.ny {
+        for i in 0..c.nx {
+            if i + j > 0 {
+                out.push(',');
+            }
             if !c.is_cleanable(i, j) {
-                serde_json::Value::from(-1)
+                out.push_str("-1");
             } else {
                 match run.cleaned_at[j * c.nx + i] {
-                    u32::MAX => serde_json::Value::Null,
-                    t => serde_json::Value::from(t),
+                    u32::MAX => out.push_str("null"),
+                    t => write!(out, "{t}").expect("writing to a String cannot fail"),
                 }
             }
-        })
-        .collect();
-    serde_json::json!({ "clean_counts": run.clean_counts, "clean_time": times }).to_string()
+        }
+    }
+    out.push_str("]}");
+    out
 }
 
 /// Write `actors.csv` (WORLDS.md): `t,actor,x,y`, one row per actor per time unit from `t = 0`.
@@ -167,7 +177,9 @@ pub fn write_dir(run: &Run, dir: &Path) -> io::Result<()> {
 pub fn write_dir_but_trace(run: &Run, dir: &Path) -> io::Result<()> {
     fs::write(dir.join("world.json"), world_json(run) + "\n")?;
     fs::write(dir.join("summary.json"), run.summary.to_json() + "\n")?;
-    fs::write(dir.join("cleaning.json"), cleaning_json(run) + "\n")?;
+    let mut cleaning = cleaning_json(run);
+    cleaning.push('\n');
+    fs::write(dir.join("cleaning.json"), cleaning)?;
     if !run.household.actors.is_empty() {
         write_actors(run, fs::File::create(dir.join("actors.csv"))?)?;
     }

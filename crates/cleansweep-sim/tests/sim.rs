@@ -154,3 +154,42 @@ fn in_a_walled_world_robots_stay_out_of_walls_polygons_and_rooms_they_do_not_fit
             && json.contains("\"thickness\": 0.3")
     );
 }
+
+/// cleaning.json, written straight into its text, is what serde_json writes for the same document: a run
+/// that cleans part of the paper's room (cells cleaned, never cleaned and not cleanable).
+#[test]
+fn cleaning_json_is_the_document_serde_json_writes() {
+    let mut cfg = RunConfig::paper(3);
+    cfg.max_steps = 1500;
+    let r = run(&cfg).unwrap();
+    let c = &r.cleanable;
+    let times: Vec<serde_json::Value> = (0..c.ny)
+        .flat_map(|j| (0..c.nx).map(move |i| (i, j)))
+        .map(|(i, j)| {
+            if !c.is_cleanable(i, j) {
+                serde_json::Value::from(-1)
+            } else {
+                match r.cleaned_at[j * c.nx + i] {
+                    u32::MAX => serde_json::Value::Null,
+                    t => serde_json::Value::from(t),
+                }
+            }
+        })
+        .collect();
+    let kinds = |v: &serde_json::Value| (v.is_null(), v.as_i64() == Some(-1));
+    assert!(
+        times.iter().any(|v| kinds(v) == (true, false)),
+        "a cell never cleaned"
+    );
+    assert!(
+        times.iter().any(|v| kinds(v) == (false, true)),
+        "a cell not cleanable"
+    );
+    assert!(
+        times.iter().any(|v| v.as_i64().is_some_and(|t| t > 0)),
+        "a cell cleaned"
+    );
+    let want =
+        serde_json::json!({ "clean_counts": r.clean_counts, "clean_time": times }).to_string();
+    assert_eq!(record::cleaning_json(&r), want);
+}

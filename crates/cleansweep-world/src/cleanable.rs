@@ -13,6 +13,7 @@
 
 use crate::geometry::{circle_axis_line, circle_circle, Vec2};
 use crate::world::World;
+use fixedbitset::FixedBitSet;
 use std::sync::Arc;
 
 /// Tolerance of the cleanable test (`SIMULATION.md`): `swath_width / 2 - CLEANABLE_TOLERANCE`.
@@ -23,14 +24,15 @@ const SLACK: f64 = 1e-9;
 ///
 /// Free samples come from rasterising the grown obstacles (cost: their area, not samples x obstacles);
 /// the fill links 4-neighbouring free samples. At `h = 0.125` a chord between neighbours strays at most
-/// 0.002 units into a grown circle of radius 1, far below the generator's gaps.
+/// 0.002 units into a grown circle of radius 1, far below the generator's gaps. A sample is a bit (the
+/// largest room, 4096 units square, has a billion), and the fill goes a row's run at a time.
 #[derive(Clone, Debug)]
 pub struct Reach {
     h: f64,
     nx: usize,
     ny: usize,
-    free: Vec<bool>,
-    mask: Vec<bool>,
+    free: FixedBitSet,
+    mask: FixedBitSet,
     /// Every free position is reachable (a world connected by construction: no fill needed).
     everywhere: bool,
 }
@@ -62,11 +64,15 @@ impl Reach {
         let ny = (world.height() / h).ceil() as usize;
         let (lo, hi) = world.centre_box();
         let at = |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
-        let mut free = vec![false; nx * ny];
-        for j in 0..ny {
-            for i in 0..nx {
-                let p = at(i, j);
-                free[j * nx + i] = p.x >= lo.x && p.y >= lo.y && p.x <= hi.x && p.y <= hi.y;
+        // the samples inside the box of centres: a run of columns in a run of rows
+        let inside = |v: f64, lo: f64, hi: f64| v >= lo && v <= hi;
+        let cols: Vec<usize> = (0..nx)
+            .filter(|&i| inside(at(i, 0).x, lo.x, hi.x))
+            .collect();
+        let mut free = FixedBitSet::with_capacity(nx * ny);
+        if let (Some(&c0), Some(&c1)) = (cols.first(), cols.last()) {
+            for j in (0..ny).filter(|&j| inside(at(0, j).y, lo.y, hi.y)) {
+                free.insert_range(j * nx + c0..j * nx + c1 + 1);
             }
         }
         let rr = world.robot_radius();
@@ -79,7 +85,7 @@ impl Reach {
             for j in j0..j1 {
                 for i in i0..i1 {
                     if (at(i, j) - o.centre()).norm2() < big_r * big_r {
-                        free[j * nx + i] = false;
+                        free.set(j * nx + i, false);
                     }
                 }
             }
@@ -94,7 +100,7 @@ impl Reach {
             for j in j0..j1 {
                 for i in i0..i1 {
                     if e.dist2(at(i, j)) < g * g {
-                        free[j * nx + i] = false;
+                        free.set(j * nx + i, false);
                     }
                 }
             }
@@ -114,7 +120,7 @@ impl Reach {
                 for i in ((x0 / h).floor().max(0.0) as usize)..(((x1 / h).ceil() as usize).min(nx))
                 {
                     if poly.contains(at(i, j)) {
-                        free[j * nx + i] = false;
+                        free.set(j * nx + i, false);
                     }
                 }
             }
@@ -124,43 +130,62 @@ impl Reach {
             nx,
             ny,
             free,
-            mask: vec![false; nx * ny],
+            mask: FixedBitSet::with_capacity(nx * ny),
             everywhere: false,
         };
-        let mut stack = Vec::new();
+        // the samples near each start that it sees directly, then every free sample joined to them
+        let mut seeds = Vec::new();
         for &s in starts {
             let local = local_obstacles(world, s, 1.0);
-            let seeds: Vec<(usize, usize)> = reach.near(s).collect();
-            for (i, j) in seeds {
-                let k = j * nx + i;
-                if reach.free[k] && !reach.mask[k] && path_clear(world, &local, s, at(i, j)) {
-                    reach.mask[k] = true;
-                    stack.push((i, j));
+            for (i, j) in reach.near(s) {
+                if reach.free.contains(j * nx + i) && path_clear(world, &local, s, at(i, j)) {
+                    seeds.push(j * nx + i);
                 }
             }
         }
-        while let Some((i, j)) = stack.pop() {
-            let mut visit = |a: usize, b: usize| {
-                let k = b * nx + a;
-                if reach.free[k] && !reach.mask[k] {
-                    reach.mask[k] = true;
-                    stack.push((a, b));
-                }
-            };
-            if i > 0 {
-                visit(i - 1, j);
-            }
-            if i + 1 < nx {
-                visit(i + 1, j);
-            }
-            if j > 0 {
-                visit(i, j - 1);
-            }
-            if j + 1 < ny {
-                visit(i, j + 1);
-            }
-        }
+        reach.fill(seeds);
         reach
+    }
+
+    /// Mark every free sample 4-joined to a seed: each seed's run along its row at once, then the runs
+    /// it touches in the rows above and below (the same samples as a fill one sample at a time, with a
+    /// stack of a run per row touched instead of a sample per sample).
+    fn fill(&mut self, mut stack: Vec<usize>) {
+        let nx = self.nx;
+        let open = |r: &Reach, k: usize| r.free.contains(k) && !r.mask.contains(k);
+        while let Some(k) = stack.pop() {
+            if !open(self, k) {
+                continue;
+            }
+            let row = k - k % nx;
+            let (mut l, mut r) = (k, k);
+            while l > row && open(self, l - 1) {
+                l -= 1;
+            }
+            while r + 1 < row + nx && open(self, r + 1) {
+                r += 1;
+            }
+            self.mask.insert_range(l..r + 1);
+            let rows = [
+                (row >= nx).then(|| row - nx),
+                (row + nx < self.free.len()).then_some(row + nx),
+            ];
+            for other in rows.into_iter().flatten() {
+                let mut i = l;
+                while i <= r {
+                    let at = other + (i - row);
+                    if open(self, at) {
+                        stack.push(at);
+                        // the rest of this run is filled from it
+                        while i <= r && open(self, other + (i - row)) {
+                            i += 1;
+                        }
+                    } else {
+                        i += 1;
+                    }
+                }
+            }
+        }
     }
 
     /// For a world whose free space is connected by construction (the paper-room generator's rooms):
@@ -170,8 +195,8 @@ impl Reach {
             h: 1.0,
             nx: 0,
             ny: 0,
-            free: Vec::new(),
-            mask: Vec::new(),
+            free: FixedBitSet::new(),
+            mask: FixedBitSet::new(),
             everywhere: true,
         }
     }
@@ -199,7 +224,7 @@ impl Reach {
         }
         self.near(p).any(|(i, j)| {
             let s = Vec2::new((i as f64 + 0.5) * self.h, (j as f64 + 0.5) * self.h);
-            self.mask[j * self.nx + i] && path_clear(world, local, p, s)
+            self.mask.contains(j * self.nx + i) && path_clear(world, local, p, s)
         })
     }
 
@@ -217,7 +242,7 @@ impl Reach {
         for j in j0..j1 {
             for i in i0..i1 {
                 let s = Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
-                if self.mask[j * self.nx + i] && (s - p).norm() <= within {
+                if self.mask.contains(j * self.nx + i) && (s - p).norm() <= within {
                     out.push(s);
                 }
             }
@@ -227,10 +252,7 @@ impl Reach {
 
     /// Number of reachable samples and of free samples (equal when the free space is connected).
     pub fn counts(&self) -> (usize, usize) {
-        (
-            self.mask.iter().filter(|m| **m).count(),
-            self.free.iter().filter(|m| **m).count(),
-        )
+        (self.mask.count_ones(..), self.free.count_ones(..))
     }
 }
 
@@ -443,6 +465,78 @@ mod tests {
         let c2 = Cleanable::compute(&w, &[Vec2::new(0.8, 1.5)]);
         assert!(c2.is_cleanable(0, 1));
         assert!(!c2.is_cleanable(8, 1));
+    }
+
+    /// The fill a run at a time marks exactly the samples a fill one sample at a time does: rooms of
+    /// random circles and walls (pockets cut off, several parts), from one start and from two.
+    #[test]
+    fn the_fill_by_runs_marks_what_a_fill_by_samples_does() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut cut_off = 0;
+        for round in 0..12 {
+            let circles = (0..40)
+                .map(|_| Circle {
+                    x: rng.random_range(0.0..24.0),
+                    y: rng.random_range(0.0..16.0),
+                    r: rng.random_range(0.2..2.0),
+                })
+                .collect();
+            let w = World::new(24.0, 16.0, circles).unwrap();
+            let starts: Vec<Vec2> = (0..1 + round % 2)
+                .map(|_| loop {
+                    let p = Vec2::new(rng.random_range(1.0..23.0), rng.random_range(1.0..15.0));
+                    if w.robot_fits(p, SLACK) {
+                        break p;
+                    }
+                })
+                .collect();
+            let reach = Reach::from_starts(&w, &starts, 0.125);
+            // the plain fill, from the same seeds (the runs' fill's marks near each start that it sees)
+            let (nx, ny) = (reach.nx, reach.ny);
+            let mut mask = vec![false; nx * ny];
+            let mut stack: Vec<usize> = Vec::new();
+            for &s in &starts {
+                let local = local_obstacles(&w, s, 1.0);
+                for (i, j) in reach.near(s) {
+                    let p = Vec2::new((i as f64 + 0.5) * 0.125, (j as f64 + 0.5) * 0.125);
+                    if reach.free.contains(j * nx + i) && path_clear(&w, &local, s, p) {
+                        stack.push(j * nx + i);
+                    }
+                }
+            }
+            while let Some(k) = stack.pop() {
+                if mask[k] || !reach.free.contains(k) {
+                    continue;
+                }
+                mask[k] = true;
+                let (i, j) = (k % nx, k / nx);
+                if i > 0 {
+                    stack.push(k - 1);
+                }
+                if i + 1 < nx {
+                    stack.push(k + 1);
+                }
+                if j > 0 {
+                    stack.push(k - nx);
+                }
+                if j + 1 < ny {
+                    stack.push(k + nx);
+                }
+            }
+            let by_runs: Vec<bool> = (0..nx * ny).map(|k| reach.mask.contains(k)).collect();
+            assert_eq!(by_runs, mask, "round {round}");
+            let (reached, free) = reach.counts();
+            assert!(
+                reached > 0 && reached <= free,
+                "round {round}: {reached} of {free}"
+            );
+            cut_off += usize::from(reached < free);
+        }
+        assert!(
+            cut_off >= 3,
+            "only {cut_off} rooms with free samples cut off from the starts"
+        );
     }
 
     #[test]
