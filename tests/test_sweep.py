@@ -136,6 +136,33 @@ def _count(db: Path) -> int:
         return 0
 
 
+def _resident_mb(pid: int) -> float:
+    with open(f"/proc/{pid}/status") as f:
+        return next(int(x.split()[1]) for x in f if x.startswith("VmRSS:")) / 1024
+
+
+def test_a_sweep_of_a_hundred_million_runs_starts_at_once_in_little_memory(tmp_path):
+    # ten behaviors x ten team sizes x a million seeds: the runs are made as the workers take them, never
+    # listed (listed, they held 7 GB before the first run began); the sweep is killed once it has run some
+    exp = write_exp(tmp_path, '[experiment]\nseeds = 1000000\nmax_steps = 5\n[grid]\n'
+                    'behavior = ["vacuum", "spiral", "random_bounce", "roomba", "boustrophedon", "wall_follow", "tuned", '
+                    '"household", "mop_floor", "careful_everywhere"]\nagents = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n')
+    out = tmp_path / "huge"
+    log = tmp_path / "huge.txt"
+    with log.open("w") as sink:
+        p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out)], stdout=sink,
+                             stderr=subprocess.DEVNULL, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+        try:
+            reached = wait_until(lambda: _count(out / "results.sqlite") >= 50 or p.poll() is not None, timeout=240)
+            assert reached and p.poll() is None, "the sweep ended (or stalled) before it held 50 runs"
+            assert _resident_mb(p.pid) < 1000, f"{_resident_mb(p.pid):.0f} MB resident"
+        finally:
+            p.send_signal(signal.SIGKILL)
+            p.wait()
+    out_text = log.read_text()
+    assert "100 combinations x 1000000 seeds = 100000000 runs" in out_text
+
+
 def test_resume_after_kill_at_random_points(tmp_path):
     exp = write_exp(tmp_path, KILLABLE)
     out = tmp_path / "killed"

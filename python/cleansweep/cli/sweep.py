@@ -39,7 +39,7 @@ def main(a: argparse.Namespace) -> int:
             for p in _core.override_paths(c.behavior_text):
                 print(f"  {p}")
         return 0
-    n = len(exp.jobs())
+    n = exp.count()
     if not a.quiet:
         print(f"{exp.name}: {len(exp.combos)} combinations x {len(exp.seeds)} seeds = {n} runs -> {a.out}")
     r = sweep(exp, Path(a.out), executor=a.executor, workers=a.workers, address=a.address, new=a.new, quiet=a.quiet)

@@ -38,6 +38,7 @@ import json
 import random
 import re
 import tomllib
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import NoReturn
@@ -102,8 +103,14 @@ class Experiment:
         payload = {"seeds": self.seeds, "combos": [c.settings() for c in self.combos]}
         return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
-    def jobs(self) -> list[tuple[Combination, int]]:
-        return [(c, s) for c in self.combos for s in self.seeds]
+    def jobs(self) -> Iterator[tuple[Combination, int]]:
+        """Every run, combination by combination, seed by seed: made as they are asked for (a grid of a
+        hundred combinations and a million seeds is a hundred million runs)."""
+        return ((c, s) for c in self.combos for s in self.seeds)
+
+    def count(self) -> int:
+        """How many runs the experiment has."""
+        return len(self.combos) * len(self.seeds)
 
 
 def _line_of(text: str, key: str, table: str | None = None) -> int:

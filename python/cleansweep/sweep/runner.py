@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 from cleansweep.sweep.executors import EmbeddedExecutor, Executor
@@ -49,13 +50,17 @@ def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int =
 
     store = Store.open(out, exp, new=new)
     done = store.done()
-    jobs = [(c, s) for c, s in exp.jobs() if (c.id, s) not in done]
-    total = len(exp.jobs())
+    total = exp.count()
+    # the runs left are made as the executor asks for them (never listed: there may be millions)
+    seeds = set(exp.seeds)
+    combos = {c.id for c in exp.combos}
+    left = total - sum(1 for c, s in done if c in combos and s in seeds)
+    jobs = ((c, s) for c, s in exp.jobs() if (c.id, s) not in done)
     workers = workers or os.cpu_count() or 1
     # compile each behavior once before anything runs, so a bad override fails early and clearly
-    for c in {c.id: c for c, _ in jobs}.values():
+    for c in {c.id: c for c in exp.combos}.values():
         behavior_for(c)
-    prog, task = _progress(total, total - len(jobs), quiet)
+    prog, task = _progress(total, total - left, quiet)
     t0 = time.perf_counter()
     run_seconds = 0.0
     finished = 0
@@ -63,9 +68,15 @@ def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int =
         if prog:
             prog.start()
         with make_executor(executor, workers=workers, address=address) as ex:
-            args = ((json.dumps(c.settings()), c.behavior_text, s, c.world_text) for c, s in jobs)
-            for k, (summary, cv, dt) in ex.map_unordered(run_job, args):
-                c, s = jobs[k]
+            in_flight: dict[int, tuple] = {}
+
+            def args() -> Iterator[tuple]:
+                for k, (c, s) in enumerate(jobs):
+                    in_flight[k] = (c, s)
+                    yield json.dumps(c.settings()), c.behavior_text, s, c.world_text
+
+            for k, (summary, cv, dt) in ex.map_unordered(run_job, args()):
+                c, s = in_flight.pop(k)
                 store.add(c.id, s, summary, cv, dt)
                 run_seconds += dt
                 finished += 1
@@ -77,4 +88,4 @@ def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int =
             prog.stop()
         store.close()
     wall = time.perf_counter() - t0
-    return {"total": total, "ran": finished, "skipped": total - len(jobs), "wall_seconds": wall, "run_seconds": run_seconds, "workers": workers}
+    return {"total": total, "ran": finished, "skipped": total - left, "wall_seconds": wall, "run_seconds": run_seconds, "workers": workers}
