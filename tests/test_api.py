@@ -100,3 +100,13 @@ def test_summary_is_json_serialisable_as_is():
     s = cleansweep.run(seed=1, max_steps=100).summary
     assert json.loads(json.dumps(s)) == s
     assert s["completed"] is False and s["time_to_clean"] is None and s["ratio_to_lower_bound"] is None
+
+
+def test_arguments_of_the_wrong_kind_are_refused_clearly():
+    # a behavior or a medium of the wrong type is a ConfigError that says what it must be, not a TypeError from inside
+    with pytest.raises(cleansweep.ConfigError, match="a behavior is a Behavior, a bundled behavior's name or a behavior file's path"):
+        cleansweep.run(behavior=3, max_steps=5)
+    with pytest.raises(cleansweep.ConfigError, match=r"comm is a mapping of the medium's parameters \(range, delay, loss\)"):
+        cleansweep.run(comm="range=3", max_steps=5)
+    with pytest.raises(cleansweep.ConfigError, match=r"battery must be a number of time units in 1..=1e9, got NaN"):
+        cleansweep.run(battery=float("nan"), max_steps=5)

@@ -117,6 +117,9 @@ def _team(behavior: BehaviorLike | Sequence[BehaviorLike] | None, agents: int) -
         return None, []
     if isinstance(behavior, (Behavior, str, Path)):
         return _compiled(behavior), []
+    if not isinstance(behavior, Sequence):
+        raise ConfigError(f"a behavior is a Behavior, a bundled behavior's name or a behavior file's path (or a list of them, "
+                          f"one per agent), got {behavior!r}")
     if len(behavior) == 1:
         return _compiled(behavior[0]), []
     if len(behavior) != agents:
@@ -125,6 +128,8 @@ def _team(behavior: BehaviorLike | Sequence[BehaviorLike] | None, agents: int) -
 
 
 def _comm(comm: Mapping[str, float] | None) -> dict[str, float]:
+    if comm is not None and not isinstance(comm, Mapping):
+        raise ConfigError(f"comm is a mapping of the medium's parameters (range, delay, loss) to numbers, got {comm!r}")
     out = {}
     for k, v in (comm or {}).items():
         try:

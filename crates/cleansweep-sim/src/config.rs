@@ -185,7 +185,7 @@ impl RunConfig {
         if let Some(b) = self.battery {
             if !(b.is_finite() && (1.0..=1e9).contains(&b)) {
                 return Err(ConfigError::Comm(format!(
-                    "--battery must be a number of time units in 1..=1e9, got {b}"
+                    "battery must be a number of time units in 1..=1e9, got {b}"
                 )));
             }
         }
