@@ -67,6 +67,11 @@ def test_cli_check(run_cli, tmp_path):
     assert rec["ok"] is False and [d["code"] for d in rec["diagnostics"]] == ["E202", "E303", "E206"]
     code, out, err = run_cli("check", tmp_path / "missing.sweep")
     assert_clean_error(code, out, err, "no such behavior file")
+    # an empty name (a shell variable that was never set) is said to be one, not read as the folder `.`
+    code, out, err = run_cli("run", "--behavior", "", "--max-steps", "5", "--out", tmp_path / "e")
+    assert_clean_error(code, out, err, "no behavior given (an empty name)")
+    code, out, err = run_cli("run", "--world", "", "--max-steps", "5", "--out", tmp_path / "e")
+    assert_clean_error(code, out, err, "no world given (an empty name")
 
 
 def test_cli_run_with_a_behavior_file(run_cli, tmp_path):

@@ -104,6 +104,8 @@ def _as_name(spec: str, suffix: str) -> str | None:
 
 
 def _resolve(spec: str | Path, kind: str, suffix: str, table: dict[str, Traversable], base: Path | None) -> Source:
+    if isinstance(spec, str) and not spec.strip():
+        raise NotFound(f"no {kind[:-1]} given (an empty name); bundled: {', '.join(table)}", spec, "", list(table))
     p = Path(spec)
     if not p.is_absolute() and base is not None:
         p = base / p

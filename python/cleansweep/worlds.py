@@ -117,6 +117,8 @@ def load_world(path: str | Path, *, resolution: float | None = None) -> World:
     from cleansweep.bundled import bundled_worlds
     from cleansweep.registry import suggest_name
 
+    if isinstance(path, str) and not path.strip():
+        raise ConfigError(f"no world given (an empty name; worlds: paper, {', '.join(bundled_worlds())}, or a world file's path)")
     p = Path(path)
     if not p.exists():
         names = bundled_worlds()
