@@ -232,8 +232,8 @@ impl<'a> Parser<'a> {
         Ok(())
     }
 
-    /// Skip past the closers of `open` brackets opened before (or to the end of the line outside them,
-    /// or of the file).
+    /// Skip past the closers of the `open` brackets opened before (to the end of the file when they are
+    /// never closed), counting the brackets opened and closed on the way.
     fn skip_out(&mut self, open: usize) {
         let mut open = open as i64;
         while open > 0 {

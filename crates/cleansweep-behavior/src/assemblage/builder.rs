@@ -807,7 +807,7 @@ mod tests {
             }
         );
         assert!(e.to_string().contains("at most 256 levels"), "{e}");
-        // a condition's `not`s count: a percept named under 250 of them, in an FSA over a shallow member
+        // a condition's `not`s count: a percept named under 252 of them passes, under 256 does not
         let mut b = Builder::new();
         let dd = b.schema("detect_dirt", &[], &[]).unwrap();
         let seen = b.schema("null_motor", &[dd], &[]).unwrap();
