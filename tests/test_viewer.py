@@ -178,6 +178,23 @@ def test_bad_run_directories(run_cli, tmp_path, team_run):
     assert_clean_error(code, out, err, "already exists")
 
 
+def test_a_port_that_is_no_port_or_is_taken_is_refused(run_cli, team_run, tmp_path):
+    import socket
+
+    code, out, err = run_cli("view", team_run, "--port", "99999", "--no-open")
+    assert_clean_error(code, out, err, "--port must be a port in 0..=65535 (0: a free one), got 99999")
+    code, out, err = run_cli("run", "--live", "--port", "70000", "--no-open", "--out", tmp_path / "live")
+    assert_clean_error(code, out, err, "--port must be a port in 0..=65535")
+    with socket.socket() as taken:
+        taken.bind(("127.0.0.1", 0))
+        taken.listen()
+        port = taken.getsockname()[1]
+        code, out, err = run_cli("view", team_run, "--port", str(port), "--no-open")
+        assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}", "choose another --port")
+        code, out, err = run_cli("run", "--live", "--port", str(port), "--no-open", "--max-steps", "50", "--out", tmp_path / "live")
+        assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}")
+
+
 def test_live_run_streams_to_the_page(browser, tmp_path):
     out = tmp_path / "live"
     with live_page(browser, ["--agents", "3", "--seed", "1", "--out", str(out)], timeout_ms=30_000) as page:

@@ -76,6 +76,19 @@ def nonneg_int(name: str) -> Callable[[str], int]:
     return conv
 
 
+def port_number(name: str) -> Callable[[str], int]:
+    """An argparse type: a TCP port, 0 (a free one) to 65535."""
+    whole = nonneg_int(name)
+
+    def conv(v: str) -> int:
+        n = whole(v)
+        if n > 65535:
+            raise argparse.ArgumentTypeError(f"{name} must be a port in 0..=65535 (0: a free one), got {n}")
+        return n
+
+    return conv
+
+
 def write_replacing(path, text: str) -> None:
     """Replace a file's text atomically, keeping its permissions (a crash leaves the old or the new)."""
     import os

@@ -8,7 +8,7 @@ import os
 import sys
 from pathlib import Path
 
-from cleansweep.cli.common import UsageError, fail, nonneg_int, parse_set, parse_starts
+from cleansweep.cli.common import UsageError, fail, nonneg_int, parse_set, parse_starts, port_number
 
 NAME = "run"
 
@@ -30,7 +30,7 @@ def add_parser(sub) -> None:
         "threads that share out each time unit of the run, for a team of 150 or more with 1,000 square units "
         "of room each, or of 1,000 or more (default 0: every core); the run is the same bytes on any number"))
     r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
-    r.add_argument("--port", type=nonneg_int("--port"), default=0, help="with --live: the port (default: a free one)")
+    r.add_argument("--port", type=port_number("--port"), default=0, help="with --live: the port (default: a free one)")
     r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
     r.add_argument("--battery", type=float, metavar="T", help=(
         "give the robots batteries of T time units of running (the vacuum on costs 1.5 per time unit, driving 1; "

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cleansweep.cli.common import nonneg_int
+from cleansweep.cli.common import port_number
 
 NAME = "view"
 
@@ -18,7 +18,7 @@ def add_parser(sub) -> None:
     vw.add_argument("run_dir", metavar="RUN_DIR")
     vw.add_argument("--export", metavar="FILE.html", help="write a self-contained page instead of serving")
     vw.add_argument("--force", action="store_true", help="replace the --export file if it exists")
-    vw.add_argument("--port", type=nonneg_int("--port"), default=0, help="the port (default: a free one)")
+    vw.add_argument("--port", type=port_number("--port"), default=0, help="the port (default: a free one)")
     vw.add_argument("--no-open", action="store_true", help="do not open a browser")
     vw.set_defaults(func=main)
 

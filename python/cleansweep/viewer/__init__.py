@@ -16,6 +16,7 @@ import webbrowser
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
+from cleansweep._core import CleansweepError
 from cleansweep.records import RunDirError, load_actors, load_battery, load_cleaning, load_run_dir
 
 
@@ -108,6 +109,18 @@ def export_html(run_dir: Path, out: Path, force: bool = False) -> Path:
     return out
 
 
+class ServeError(CleansweepError):
+    """The viewer cannot listen where it was asked to (the port is taken, or not ours to take)."""
+
+
+def listening(port: int, make):
+    """``make()``, a server on 127.0.0.1:``port``, with a ServeError that says what to do if it cannot listen."""
+    try:
+        return make()
+    except OSError as e:
+        raise ServeError(f"cannot serve on 127.0.0.1:{port}: {e.strerror or e}; choose another --port (0: a free one)") from None
+
+
 def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
     """A server for one run on 127.0.0.1 (port 0: a free one). The trace goes out in parts."""
     data = build_data(run_dir)
@@ -145,7 +158,7 @@ def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
                 pass
             self._send(b"not found", "text/plain", 404)
 
-    return ThreadingHTTPServer(("127.0.0.1", port), Handler)
+    return listening(port, lambda: ThreadingHTTPServer(("127.0.0.1", port), Handler))
 
 
 def serve(run_dir: Path, port: int = 0, open_browser: bool = True) -> None:

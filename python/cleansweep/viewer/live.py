@@ -11,7 +11,7 @@ import threading
 import time
 from typing import Any
 
-from cleansweep.viewer import page_template, view_world
+from cleansweep.viewer import listening, page_template, view_world
 
 
 def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
@@ -66,7 +66,7 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
             except Exception:
                 return
 
-    srv = serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1)
+    srv = listening(port, lambda: serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1))
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{srv.socket.getsockname()[1]}/"
     return srv, url, state
