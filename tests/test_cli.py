@@ -2,6 +2,8 @@ import json
 
 import pytest
 
+import cleansweep
+from cleansweep.records import RunDirError
 from conftest import assert_clean_error
 
 
@@ -132,3 +134,26 @@ def test_reference_docs_match_the_registry(run_cli):
     code, out, err = run_cli("schemas", "--markdown")
     assert code == 0, err
     assert (ROOT / "docs" / "schemas.md").read_text() == out, "regenerate: cleansweep schemas --markdown > docs/schemas.md"
+
+
+def test_force_replaces_a_run_directory_never_a_folder_of_the_users(run_cli, tmp_path):
+    # `--force` is for runs: a folder holding anything a run does not write is left whole, before the run starts
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("precious")
+    (mine / "figure.png").write_bytes(b"")
+    code, o, e = run_cli("run", "--max-steps", "20", "--out", mine, "--force")
+    assert_clean_error(code, o, e, "holds notes.txt, which no run writes: --force replaces only a run directory")
+    assert sorted(p.name for p in mine.iterdir()) == ["figure.png", "notes.txt"]
+    with pytest.raises(RunDirError, match="which no run writes"):
+        cleansweep.run(max_steps=20).save(mine, force=True)
+    # a run directory, with a snapshot's figure too, is replaced
+    run = tmp_path / "run"
+    assert run_cli("run", "--max-steps", "20", "--out", run, "--snapshot", "10", "--quiet")[0] == 0
+    assert run_cli("run", "--max-steps", "30", "--out", run, "--force", "--quiet")[0] == 0
+    # compare writes its report over a comparison's report, never over another file without --force
+    readme = tmp_path / "README.md"
+    readme.write_text("# my notes\n")
+    code, o, e = run_cli("compare", "spiral", "--seeds", "2", "--max-steps", "50", "--out", tmp_path / "cmp", "--report", readme, "--quiet")
+    assert_clean_error(code, o, e, "README.md already exists and is not a comparison's report")
+    assert readme.read_text() == "# my notes\n"

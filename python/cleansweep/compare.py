@@ -49,6 +49,9 @@ def plan_length(world: str, behavior: str, seed: int) -> float | None:
     return length / r.summary["lower_bound"] if r.summary["lower_bound"] else None
 
 
+REPORT_TITLE = "# cleansweep compare"
+
+
 def compare(behaviors: list[str], worlds: list[str], seeds: int, out: Path, max_steps: int = 100_000, force: bool = False,
             workers: int = 0, quiet: bool = True, report: Path | None = None, img_dir: Path | None = None) -> Path:
     """Run and report; returns the report's path (``report``, by default ``out/compare.md``, its plots in
@@ -66,14 +69,17 @@ def compare(behaviors: list[str], worlds: list[str], seeds: int, out: Path, max_
     old = path.read_text() if path.exists() else None
     if old is not None and old != text and not force:
         raise RunDirError(f"{out} holds another comparison ({path}); pass --force to replace it")
+    report = Path(report) if report else out / "compare.md"
+    if report.is_file() and not force and not report.read_text(errors="replace").startswith(REPORT_TITLE):
+        # the user's own file, not a report this command wrote: checked before anything runs
+        raise RunDirError(f"{report} already exists and is not a comparison's report; pass --force to replace it, or choose another --report")
     path.write_text(text)
     exp = ex.parse(text, path)
     sweep(exp, out, new=old is not None and old != text, workers=workers, quiet=quiet)
     df = load_frame(out)
-    report = Path(report) if report else out / "compare.md"
     img = Path(img_dir) if img_dir else report.parent / "img"
     img.mkdir(parents=True, exist_ok=True)
-    lines = ["# cleansweep compare", "", f"{len(behaviors)} behaviors x {len(worlds)} worlds x {seeds} seeds (0-{seeds - 1}), at most "
+    lines = [REPORT_TITLE, "", f"{len(behaviors)} behaviors x {len(worlds)} worlds x {seeds} seeds (0-{seeds - 1}), at most "
              f"{max_steps:,} time units. Times in lower bounds (the cleanable cells over swath x speed x agents): medians "
              "[95% bootstrap CI]; `never` where half or more did not get there. Plan: the coverage planner's own path "
              "over the speed, in lower bounds (what a perfect follower of the plan would take).", ""]

@@ -16,7 +16,26 @@ from pathlib import Path
 
 from cleansweep.records import RECORD_FILES, RunDirError
 
-__all__ = ["RECORD_FILES", "RunDirError", "atomic_dir", "write_run_dir"]
+__all__ = ["RECORD_FILES", "RunDirError", "atomic_dir", "check_replaceable", "write_run_dir"]
+
+# every file a run directory may hold (SIMULATION.md, WORLDS.md; figure-tT.png from --snapshot)
+RUN_FILES = frozenset({*RECORD_FILES, "trace.parquet", "figure.png", "actors.csv", "battery.csv", "vectors.csv"})
+
+
+def _run_file(p: Path) -> bool:
+    return p.is_file() and (p.name in RUN_FILES or (p.name.startswith("figure-t") and p.suffix == ".png"))
+
+
+def check_replaceable(out: Path) -> None:
+    """Refuse to replace ``out`` unless it is a run directory (or empty): ``--force`` replaces a run, never a
+    folder of the user's that happens to be named."""
+    if not out.is_dir():
+        return
+    foreign = sorted(p.name for p in out.iterdir() if not _run_file(p))
+    if foreign:
+        more = f" and {len(foreign) - 1} more" if len(foreign) > 1 else ""
+        raise RunDirError(f"{out} holds {foreign[0]}{more}, which no run writes: --force replaces only a run directory; "
+                          f"choose another --out")
 
 
 @contextlib.contextmanager
@@ -27,6 +46,7 @@ def atomic_dir(out: Path, force: bool) -> Iterator[Path]:
         raise RunDirError(f"{out} already exists; pass --force (force=True) to replace it")
     if out.exists() and not out.is_dir():
         raise RunDirError(f"{out} exists and is not a directory")
+    check_replaceable(out)
     parent = out.parent if str(out.parent) else Path(".")
     try:
         parent.mkdir(parents=True, exist_ok=True)

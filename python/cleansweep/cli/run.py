@@ -88,6 +88,10 @@ def main(a: argparse.Namespace) -> int:
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
     if out.exists() and not a.force and not a.no_save:
         return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    if a.force and not a.no_save:
+        from cleansweep.rundir import check_replaceable
+
+        check_replaceable(out)  # before the run, not after it
     behavior = _behavior_for_run(a, params)
     if behavior is not None:
         params = {}  # applied to the behavior's text already
