@@ -99,6 +99,9 @@ pub struct Assemblage {
 pub struct FsaBody {
     pub items: Vec<FsaItem>,
     pub span: Span,
+    /// Whether an item had a syntax error (and is missing from `items`): the checker then says nothing of
+    /// the states it might have reached.
+    pub broken: bool,
 }
 
 #[derive(Clone, Debug, PartialEq)]

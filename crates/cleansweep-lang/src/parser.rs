@@ -593,6 +593,7 @@ impl<'a> Parser<'a> {
         let saved = self.depth;
         self.depth = 0; // newlines separate the body's items
         let mut items = Vec::new();
+        let mut broken = false;
         loop {
             self.skip_newlines();
             match self.peek_tok() {
@@ -620,9 +621,13 @@ impl<'a> Parser<'a> {
                             None,
                         );
                         self.skip_line_in_body();
+                        broken = true;
                     }
                 }
-                Err(()) => self.skip_line_in_body(),
+                Err(()) => {
+                    self.skip_line_in_body();
+                    broken = true;
+                }
             }
         }
         let close = self.bump();
@@ -630,6 +635,7 @@ impl<'a> Parser<'a> {
         Ok(FsaBody {
             items,
             span: open.span.start..close.span.end,
+            broken,
         })
     }
 

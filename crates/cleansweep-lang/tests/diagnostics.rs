@@ -153,3 +153,31 @@ fn nesting_past_the_bound_is_refused_without_overflowing_the_stack() {
     let c = compile(&src);
     assert!(c.graph.is_some(), "{:?}", c.diagnostics);
 }
+
+/// A line of an FSA's body that does not parse may have been the state, start or transition that is
+/// missing: only its syntax error is reported, not E402 or E405 beside it, while the mistakes of the
+/// lines that did parse still are.
+#[test]
+fn a_broken_line_of_an_fsa_body_gives_its_syntax_error_alone() {
+    let head = "fo = find_obstacle(range: 1)\nb = avoid_static_obstacle(fo, gain: 0.5, sphere: 1, safety: 0)\nn = null_motor(detect_dirt())\nA = [@sum b]\nB = [@sum b]\n";
+    let codes = |body: &str| -> Vec<&'static str> {
+        let c = compile(&format!("{head}F = [@fsa A, B, n] {{\n{body}}}\n"));
+        assert!(c.graph.is_none());
+        c.diagnostics.iter().map(|d| d.code).collect()
+    };
+    // the start state's line is broken: no "no start state"
+    assert_eq!(
+        codes("  state a = A start (\n  state b = B\n  a -> b when n\n"),
+        ["E002"]
+    );
+    // the only transition into `b` is broken: no "unreachable", but the unknown name of the other is told
+    assert_eq!(
+        codes("  state a = A start\n  state b = B\n  a -> b when n and\n  b -> a when nn\n"),
+        ["E002", "E101"]
+    );
+    // whole, the same body's missing transition is E405
+    assert_eq!(
+        codes("  state a = A start\n  state b = B\n  b -> a when n\n"),
+        ["E405"]
+    );
+}

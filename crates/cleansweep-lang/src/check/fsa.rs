@@ -63,7 +63,13 @@ impl Checker<'_> {
                 starts.push((name.name.clone(), s.clone()));
             }
         }
+        // a line of the body that did not parse may have been the missing state, start or transition:
+        // what is missing is not reported beside its syntax error (E401, E402, E404, E405)
+        let broken = body.broken;
         if state_spans.is_empty() {
+            if broken {
+                return None;
+            }
             self.err(diag::e401_no_states(
                 "this `@fsa` declares no states",
                 "no `state NAME = MEMBER` lines",
@@ -82,7 +88,9 @@ impl Checker<'_> {
                     }
                 });
                 let (first, span) = first_state.unwrap_or_else(|| ("s".into(), body.span.clone()));
-                self.err(diag::e402_no_start(&first, span));
+                if !broken {
+                    self.err(diag::e402_no_start(&first, span));
+                }
                 ok = false;
                 None
             }
@@ -112,7 +120,9 @@ impl Checker<'_> {
                             n.sort();
                             format!("the states: {}", n.join(", "))
                         });
-                    self.err(diag::e404_unknown_state(s, hint));
+                    if !broken {
+                        self.err(diag::e404_unknown_state(s, hint));
+                    }
                     good = false;
                 }
             }
@@ -123,7 +133,7 @@ impl Checker<'_> {
             }
         }
         let start = start?;
-        if !ok {
+        if !ok || broken {
             return None;
         }
         // reachability, reported at the state's declaration
