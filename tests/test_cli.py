@@ -4,7 +4,7 @@ import pytest
 
 import cleansweep
 from cleansweep.records import RunDirError
-from conftest import assert_clean_error
+from conftest import ROOT, assert_clean_error
 
 
 def _subcommands(parser):
@@ -157,3 +157,20 @@ def test_force_replaces_a_run_directory_never_a_folder_of_the_users(run_cli, tmp
     code, o, e = run_cli("compare", "spiral", "--seeds", "2", "--max-steps", "50", "--out", tmp_path / "cmp", "--report", readme, "--quiet")
     assert_clean_error(code, o, e, "README.md already exists and is not a comparison's report")
     assert readme.read_text() == "# my notes\n"
+
+
+def test_an_output_file_that_is_a_folder_is_refused(run_cli, tmp_path):
+    # a folder given where a file goes is said to be one (world import raised IsADirectoryError; world show
+    # and figure wrote FOLDER.png and printed FOLDER), --force or not
+    folder = tmp_path / "pics"
+    folder.mkdir()
+    run = tmp_path / "run"
+    assert run_cli("run", "--max-steps", "20", "--out", run, "--quiet", "--no-figure")[0] == 0
+    for args in (("world", "show", "flat", "--out", folder, "--force"), ("figure", run, "--out", folder, "--force"),
+                 ("world", "import", ROOT / "tests" / "data" / "nope.yaml", "--out", folder, "--force")):
+        code, o, e = run_cli(*args)
+        assert_clean_error(code, o, e, f"{folder} is a folder; give a file's name")
+    assert list(folder.iterdir()) == []
+    # a name without a suffix is written, and printed, as the PNG it becomes
+    code, o, e = run_cli("world", "show", "flat", "--out", tmp_path / "flat")
+    assert code == 0 and o.strip() == str(tmp_path / "flat.png") and (tmp_path / "flat.png").stat().st_size > 1000

@@ -6,6 +6,7 @@ import argparse
 import importlib.util
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 PROG = "cleansweep"
 
@@ -87,6 +88,21 @@ def port_number(name: str) -> Callable[[str], int]:
         return n
 
     return conv
+
+
+def out_file(path, force: bool, suffix: str | None = None) -> Path:
+    """An output file's path as it will be written (``suffix`` added when it has none, as matplotlib adds
+    one), refused when it is a folder, or exists and ``force`` is not given."""
+    p = Path(path)
+    if p.is_dir():
+        raise UsageError(f"{p} is a folder; give a file's name (such as {p / ('NAME' + (suffix or ''))})")
+    if suffix and not p.suffix:
+        p = p.with_name(p.name + suffix)
+        if p.is_dir():
+            raise UsageError(f"{p} is a folder; give a file's name")
+    if p.exists() and not force:
+        raise UsageError(f"{p} already exists; pass --force to replace it, or choose another --out")
+    return p
 
 
 def write_replacing(path, text: str) -> None:

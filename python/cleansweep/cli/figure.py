@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from cleansweep.cli.common import fail, nonneg_int
+from cleansweep.cli.common import nonneg_int, out_file
 
 NAME = "figure"
 
@@ -22,9 +22,8 @@ def add_parser(sub) -> None:
 def main(a: argparse.Namespace) -> int:
     from cleansweep.figure import draw_run_dir
 
-    out = Path(a.out) if a.out else None
-    target = out or Path(a.run_dir) / "figure.png"
-    if target.exists() and not a.force:
-        return fail(f"{target} already exists; pass --force to replace it, or choose another --out")
+    out = out_file(a.out, a.force, ".png") if a.out else None
+    if out is None:
+        out_file(Path(a.run_dir) / "figure.png", a.force)
     print(draw_run_dir(Path(a.run_dir), out, until=a.until))
     return 0

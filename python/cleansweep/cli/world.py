@@ -48,15 +48,13 @@ def show(a: argparse.Namespace) -> int:
     from pathlib import Path
 
     from cleansweep.api import run_args
-    from cleansweep.cli.common import fail
+    from cleansweep.cli.common import out_file
     from cleansweep.figure import draw_world
     from cleansweep.world_info import world_of
     from cleansweep.worlds import load_world
 
     w = load_world(a.file)
-    out = Path(a.out) if a.out else Path(Path(a.file).stem + ".png")
-    if out.exists() and not a.force:
-        return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    out = out_file(a.out if a.out else Path(a.file).stem + ".png", a.force, ".png")
     d = w.describe()
     starts = d["starts"] or None
     full = world_of(run_args(world=w, agents=max(1, len(d["starts"])), starts=starts))
@@ -68,14 +66,11 @@ def show(a: argparse.Namespace) -> int:
 
 def import_(a: argparse.Namespace) -> int:
     import time
-    from pathlib import Path
 
-    from cleansweep.cli.common import fail
+    from cleansweep.cli.common import out_file
     from cleansweep.worlds import WorldFileError, import_map
 
-    out = Path(a.out)
-    if out.exists() and not a.force:
-        return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
+    out = out_file(a.out, a.force)
     t0 = time.perf_counter()
     try:
         w = import_map(a.src, resolution=a.resolution, metres_per_unit=a.metres_per_unit, threshold=a.threshold)
