@@ -52,6 +52,12 @@ def plan_length(world: str, behavior: str, seed: int) -> float | None:
 REPORT_TITLE = "# cleansweep compare"
 
 
+def _starts_with(path: Path, text: str) -> bool:
+    """Whether a file begins with ``text`` (reading only that much of it)."""
+    with path.open("rb") as f:
+        return f.read(len(text.encode())) == text.encode()
+
+
 def compare(behaviors: list[str], worlds: list[str], seeds: int, out: Path, max_steps: int = 100_000, force: bool = False,
             workers: int = 0, quiet: bool = True, report: Path | None = None, img_dir: Path | None = None) -> Path:
     """Run and report; returns the report's path (``report``, by default ``out/compare.md``, its plots in
@@ -70,7 +76,7 @@ def compare(behaviors: list[str], worlds: list[str], seeds: int, out: Path, max_
     if old is not None and old != text and not force:
         raise RunDirError(f"{out} holds another comparison ({path}); pass --force to replace it")
     report = Path(report) if report else out / "compare.md"
-    if report.is_file() and not force and not report.read_text(errors="replace").startswith(REPORT_TITLE):
+    if report.is_file() and not force and not _starts_with(report, REPORT_TITLE):
         # the user's own file, not a report this command wrote: checked before anything runs
         raise RunDirError(f"{report} already exists and is not a comparison's report; pass --force to replace it, or choose another --report")
     path.write_text(text)

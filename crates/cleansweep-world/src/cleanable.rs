@@ -66,11 +66,10 @@ impl Reach {
         let at = |i: usize, j: usize| Vec2::new((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
         // the samples inside the box of centres: a run of columns in a run of rows
         let inside = |v: f64, lo: f64, hi: f64| v >= lo && v <= hi;
-        let cols: Vec<usize> = (0..nx)
-            .filter(|&i| inside(at(i, 0).x, lo.x, hi.x))
-            .collect();
+        let col_inside = |i: usize| inside(at(i, 0).x, lo.x, hi.x);
         let mut free = FixedBitSet::with_capacity(nx * ny);
-        if let (Some(&c0), Some(&c1)) = (cols.first(), cols.last()) {
+        if let (Some(c0), Some(c1)) = ((0..nx).position(col_inside), (0..nx).rposition(col_inside))
+        {
             for j in (0..ny).filter(|&j| inside(at(0, j).y, lo.y, hi.y)) {
                 free.insert_range(j * nx + c0..j * nx + c1 + 1);
             }
@@ -468,7 +467,7 @@ mod tests {
     }
 
     /// The fill a run at a time marks exactly the samples a fill one sample at a time does: rooms of
-    /// random circles and walls (pockets cut off, several parts), from one start and from two.
+    /// random circles (pockets cut off, several parts), from one start and from two.
     #[test]
     fn the_fill_by_runs_marks_what_a_fill_by_samples_does() {
         use rand::{Rng, SeedableRng};
