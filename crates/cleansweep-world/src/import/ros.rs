@@ -284,7 +284,8 @@ pub fn plain_image(
 /// turned map, that the world's axes are the image's, not the map's.
 fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 3], mpu: f64) -> String {
     let (dx, dy) = (crop.x0 as f64 * resolution, crop.y0 as f64 * resolution);
-    let (sin, cos) = origin[2].sin_cos();
+    // libm, not the platform's: the header is the same text on every machine
+    let (sin, cos) = libm::sincos(origin[2]);
     let turned = if origin[2] == 0.0 {
         String::new()
     } else {
