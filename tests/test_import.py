@@ -11,7 +11,7 @@ import pytest
 from PIL import Image
 
 import cleansweep
-from conftest import assert_clean_error
+from conftest import ROOT, assert_clean_error
 
 FREE, WALL, UNKNOWN = 254, 0, 205
 
@@ -306,3 +306,36 @@ def test_pgm_variants_of_real_map_savers_read_alike(tmp_path):
                      "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
         worlds.append(cleansweep.import_map(y).describe() | {"name": None})
     assert worlds[0] == worlds[1] == worlds[2] and (worlds[0]["width"], worlds[0]["height"]) == (35, 11)
+
+
+def test_files_saved_with_a_byte_order_mark_read_as_without(tmp_path, run_cli):
+    """Windows editors start UTF-8 files with a byte-order mark; behaviors, experiments, world files and maps
+    saved that way read as the same text without it (before, a behavior was refused at 1:1 and a map's first
+    key was unknown)."""
+    bom = "\ufeff"
+    vac = (ROOT / "behaviors" / "vacuum.sweep").read_text()
+    sweep_file = tmp_path / "bom.sweep"
+    sweep_file.write_text(bom + vac, encoding="utf-8")
+    code, out, err = run_cli("check", sweep_file)
+    assert code == 0 and ": ok" in out, err
+    assert cleansweep.parse_behavior(bom + vac).tree() == cleansweep.parse_behavior(vac).tree()
+    # an error on the first line is still told at its own column
+    bad = tmp_path / "bad.sweep"
+    bad.write_text(bom + "b1 = noise(persistance: 10)\n", encoding="utf-8")
+    code, out, err = run_cli("check", bad)
+    assert code == 1 and f"{bad}:1:12" in err, err
+    exp = tmp_path / "exp.toml"
+    exp.write_text(bom + f'[experiment]\nname = "bom"\nseeds = 1\nmax_steps = 50\n\n[grid]\nbehavior = ["{sweep_file}"]\n', encoding="utf-8")
+    code, out, err = run_cli("sweep", exp, "--out", tmp_path / "runs")
+    assert code == 0, err
+    world = tmp_path / "two_rooms.toml"
+    world.write_text(bom + (ROOT / "docs" / "examples" / "two_rooms.toml").read_text(), encoding="utf-8")
+    assert cleansweep.load_world(world).describe() == cleansweep.load_world(ROOT / "docs" / "examples" / "two_rooms.toml").describe()
+    write_pgm(tmp_path / "map.pgm", two_rooms())
+    y = ros(tmp_path, "map.pgm")
+    plain = cleansweep.import_map(y).text
+    y.write_text(bom + y.read_text(), encoding="utf-8")
+    assert cleansweep.import_map(y).text == plain
+    plan = tmp_path / "plan.json"
+    plan.write_text(bom + (ROOT / "docs" / "examples" / "houseexpo" / "studio.json").read_text(), encoding="utf-8")
+    assert cleansweep.load_world(plan).describe() == cleansweep.load_world(ROOT / "docs" / "examples" / "houseexpo" / "studio.json").describe()

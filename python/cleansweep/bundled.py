@@ -87,7 +87,8 @@ def first_line(text: str) -> str:
 
 def read_text_file(path: Path, what: str) -> str:
     try:
-        return path.read_text(encoding="utf-8")
+        # utf-8-sig: a byte-order mark that an editor put at the start is no part of the text
+        return path.read_text(encoding="utf-8-sig")
     except IsADirectoryError:
         raise BehaviorError(f"{path}: is a directory, not a {what} file") from None
     except UnicodeDecodeError as e:

@@ -89,7 +89,7 @@ def _is_world_json(p: Path) -> bool:
     """Whether a .json file is a run directory's world.json (a room with its size and circles) rather than a
     HouseExpo plan (whose importer reports whatever else is wrong with it)."""
     try:
-        doc = json.loads(p.read_text(encoding="utf-8"))
+        doc = json.loads(p.read_text(encoding="utf-8-sig"))
     except (OSError, UnicodeDecodeError, ValueError, RecursionError):
         return False
     return isinstance(doc, dict) and "verts" not in doc and "width" in doc and "obstacles" in doc
@@ -101,7 +101,7 @@ def world_from_json(path: str | Path) -> World:
     that gave no starts."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")
     except (OSError, UnicodeDecodeError) as e:
         raise WorldError(f"{p}: cannot read: {e}") from None
     raw, recs, rendered = _core.world_from_json(text, str(p))
@@ -137,7 +137,7 @@ def load_world(path: str | Path, *, resolution: float | None = None) -> World:
     if p.suffix.lower() in MAP_KINDS:
         return import_map(p, resolution=resolution)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")  # a byte-order mark is no part of the text
     except UnicodeDecodeError as e:
         raise WorldError(f"{p}: not UTF-8 text (byte {e.start})") from None
     except OSError as e:

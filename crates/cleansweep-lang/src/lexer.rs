@@ -83,7 +83,8 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
     let mut out = Vec::new();
     let mut diags = Vec::new();
     let bytes = src.as_bytes();
-    let mut i = 0;
+    // a byte-order mark that an editor put at the start of the file is no part of the text
+    let mut i = if src.starts_with('\u{feff}') { 3 } else { 0 };
     let push =
         |out: &mut Vec<Token>, tok: Tok, a: usize, b: usize| out.push(Token { tok, span: a..b });
     while i < src.len() {

@@ -155,6 +155,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
         ln = line if line is not None else (_line_of(text, key, table) if key else 1)
         errors.append((ln, f"{path}:{ln}: {msg}"))
 
+    text = text.removeprefix("\ufeff")  # a byte-order mark is no part of the text
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
@@ -327,7 +328,7 @@ def _world_text(w: str, experiment: Path, fail) -> str:
             fail(f"world `{w}`: {e}")
         return loaded.text or loaded.raw.to_toml(f"The world of {p}.")
     if p.exists():
-        text, where = p.read_text(encoding="utf-8"), str(p)
+        text, where = p.read_text(encoding="utf-8-sig"), str(p)
     elif w.removesuffix(".toml") in bundled_worlds():
         entry = bundled_worlds()[w.removesuffix(".toml")]
         text, where = entry.read_text(encoding="utf-8"), str(entry)

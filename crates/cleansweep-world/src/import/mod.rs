@@ -105,13 +105,18 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
             format!("cannot read the map: {}", io_reason(&e)),
         )
     })?;
-    String::from_utf8(bytes).map_err(|e| {
+    let mut text = String::from_utf8(bytes).map_err(|e| {
         ImportError::new(
             "M001",
             path,
             format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
         )
-    })
+    })?;
+    // a byte-order mark that an editor put at the start of the file is no part of the text
+    if text.starts_with('\u{feff}') {
+        text.drain(..3);
+    }
+    Ok(text)
 }
 
 pub(crate) fn io_reason(e: &std::io::Error) -> String {
