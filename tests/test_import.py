@@ -339,3 +339,28 @@ def test_files_saved_with_a_byte_order_mark_read_as_without(tmp_path, run_cli):
     plan = tmp_path / "plan.json"
     plan.write_text(bom + (ROOT / "docs" / "examples" / "houseexpo" / "studio.json").read_text(), encoding="utf-8")
     assert cleansweep.load_world(plan).describe() == cleansweep.load_world(ROOT / "docs" / "examples" / "houseexpo" / "studio.json").describe()
+
+
+def test_a_file_that_is_not_utf8_is_told_where(tmp_path, run_cli):
+    """A comment saved as Latin-1 (`café`) is reported at its line and column, in behaviors, world files, an
+    experiment's world file (a traceback before) and maps, with exit 1 or 2 and no traceback."""
+    vac = (ROOT / "behaviors" / "vacuum.sweep").read_bytes()
+    b = tmp_path / "latin.sweep"
+    b.write_bytes(b"# caf\xe9\n" + vac)
+    w = tmp_path / "latin.toml"
+    w.write_bytes(b"# caf\xe9\n" + (ROOT / "docs" / "examples" / "two_rooms.toml").read_bytes())
+    exp = tmp_path / "exp.toml"
+    exp.write_text('[experiment]\nname = "latin"\nseeds = 1\nmax_steps = 50\n\n[grid]\nworld = ["latin.toml"]\n')
+    write_pgm(tmp_path / "map.pgm", two_rooms())
+    y = ros(tmp_path, "map.pgm")
+    y.write_bytes(b"# caf\xe9\n" + y.read_bytes())
+    for args, where in (
+        (("check", b), f"{b}:1:6"),
+        (("run", "--world", w, "--no-save"), f"{w}:1:6"),
+        (("sweep", exp, "--out", tmp_path / "runs"), "latin.toml:1:6"),
+        (("world", "import", y, "--out", tmp_path / "map.toml"), f"{y.name}:1:6"),
+    ):
+        code, out, err = run_cli(*args)
+        assert code in (1, 2) and "Traceback" not in err, (args, err)
+        assert where in err and "not UTF-8" in err and "0xe9" in err, (args, err)
+    assert not (tmp_path / "map.toml").exists()

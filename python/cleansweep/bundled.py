@@ -85,6 +85,15 @@ def first_line(text: str) -> str:
     return para[:140].rsplit(" ", 1)[0] + " ..."
 
 
+def not_utf8(path: Path | str, e: UnicodeDecodeError) -> str:
+    """Where a file stops being UTF-8, as `path:line:column`, and the byte found there."""
+    data = bytes(e.object)
+    before = data[: e.start]
+    line = before.count(b"\n") + 1
+    column = len(before[before.rfind(b"\n") + 1 :].decode("utf-8", "replace")) + 1
+    return f"{path}:{line}:{column}: not UTF-8 text (the byte 0x{data[e.start]:02x}); save the file as UTF-8"
+
+
 def read_text_file(path: Path, what: str) -> str:
     try:
         # utf-8-sig: a byte-order mark that an editor put at the start is no part of the text
@@ -92,7 +101,7 @@ def read_text_file(path: Path, what: str) -> str:
     except IsADirectoryError:
         raise BehaviorError(f"{path}: is a directory, not a {what} file") from None
     except UnicodeDecodeError as e:
-        raise BehaviorError(f"{path}: not UTF-8 text (byte {e.start})") from None
+        raise BehaviorError(not_utf8(path, e)) from None
     except OSError as e:
         raise BehaviorError(f"{path}: cannot read: {e.strerror}") from None
 

@@ -18,6 +18,7 @@ from typing import Any
 
 from cleansweep import _core
 from cleansweep._core import ConfigError, WorldError
+from cleansweep.bundled import not_utf8
 from cleansweep.language import Diagnostic, _records
 
 
@@ -139,7 +140,7 @@ def load_world(path: str | Path, *, resolution: float | None = None) -> World:
     try:
         text = p.read_text(encoding="utf-8-sig")  # a byte-order mark is no part of the text
     except UnicodeDecodeError as e:
-        raise WorldError(f"{p}: not UTF-8 text (byte {e.start})") from None
+        raise WorldError(not_utf8(p, e)) from None
     except OSError as e:
         raise WorldError(f"{p}: cannot read: {e.strerror}") from None
     return parse_world(text, str(p))

@@ -328,7 +328,14 @@ def _world_text(w: str, experiment: Path, fail) -> str:
             fail(f"world `{w}`: {e}")
         return loaded.text or loaded.raw.to_toml(f"The world of {p}.")
     if p.exists():
-        text, where = p.read_text(encoding="utf-8-sig"), str(p)
+        from cleansweep.bundled import not_utf8
+
+        try:
+            text, where = p.read_text(encoding="utf-8-sig"), str(p)
+        except UnicodeDecodeError as e:
+            fail(f"world `{w}`: {not_utf8(p, e)}")
+        except OSError as e:
+            fail(f"world `{w}`: cannot read {p}: {e.strerror}")
     elif w.removesuffix(".toml") in bundled_worlds():
         entry = bundled_worlds()[w.removesuffix(".toml")]
         text, where = entry.read_text(encoding="utf-8"), str(entry)

@@ -106,11 +106,17 @@ pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
         )
     })?;
     let mut text = String::from_utf8(bytes).map_err(|e| {
+        // told where, in the text as far as it reads (the bad byte shown as a replacement mark)
+        let at = e.utf8_error().valid_up_to();
+        let byte = e.as_bytes()[at];
+        let shown = String::from_utf8_lossy(e.as_bytes()).into_owned();
         ImportError::new(
             "M001",
             path,
-            format!("not UTF-8 text (byte {})", e.utf8_error().valid_up_to()),
+            format!("not UTF-8 text (the byte 0x{byte:02x})"),
         )
+        .hint("save the file as UTF-8")
+        .at(&shown, at..at + '\u{fffd}'.len_utf8())
     })?;
     // a byte-order mark that an editor put at the start of the file is no part of the text
     if text.starts_with('\u{feff}') {
