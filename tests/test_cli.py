@@ -1,4 +1,5 @@
 import json
+import os
 
 import pytest
 
@@ -174,3 +175,62 @@ def test_an_output_file_that_is_a_folder_is_refused(run_cli, tmp_path):
     # a name without a suffix is written, and printed, as the PNG it becomes
     code, o, e = run_cli("world", "show", "flat", "--out", tmp_path / "flat")
     assert code == 0 and o.strip() == str(tmp_path / "flat.png") and (tmp_path / "flat.png").stat().st_size > 1000
+
+
+# A robot that never vacuums: its run never ends before its steps do, however fast the machine.
+WANDERER = "A = [@sum 1*noise(persistence: 10)]\n"
+
+
+def _interrupt(p, started, what):
+    """Wait until `started()` says the engine is computing, send Ctrl-C, and wait for the exit (a deadline,
+    not a sleep); returns (exit code, stderr)."""
+    import signal
+    import subprocess
+
+    from conftest import wait_until
+
+    assert wait_until(lambda: started() or p.poll() is not None, 120), f"{what} did not start"
+    assert p.poll() is None, (what, p.communicate())
+    p.send_signal(signal.SIGINT)
+    try:
+        _, err = p.communicate(timeout=60)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        raise AssertionError(f"{what}: still running 60 s after Ctrl-C") from None
+    return p.returncode, err
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def _popen(args, cwd):
+    import signal
+    import subprocess
+    import sys
+
+    # Ctrl-C as a terminal sends it: a shell that starts us in the background may ignore SIGINT
+    return subprocess.Popen([sys.executable, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+
+
+def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
+    """Ctrl-C reached Python only when the engine's run returned (70 s here, hours for a big team); now the
+    run asks for it every few hundredths of a second: the command says `interrupted`, exits 130 and
+    removes the unfinished run directory; in Python, `run` and `run_batch` raise KeyboardInterrupt."""
+    (tmp_path / "wander.sweep").write_text(WANDERER)
+    p = _popen(["-m", "cleansweep", "run", "--behavior", "wander.sweep", "--max-steps", "100000000", "--out", "runs/long"], tmp_path)
+    streaming = lambda: any(f.stat().st_size > 0 for f in tmp_path.glob("runs/.long.partial-*/trace.csv"))
+    code, err = _interrupt(p, streaming, "cleansweep run")
+    assert code == 130 and "interrupted" in err and "Traceback" not in err, (code, err)
+    assert not (tmp_path / "runs" / "long").exists() and not list((tmp_path / "runs").glob(".long*"))
+    for call in ("cleansweep.run(behavior='wander.sweep', max_steps=100_000_000)",
+                 "cleansweep.run_batch([0, 1, 2, 3], behavior='wander.sweep', max_steps=100_000_000)"):
+        script = f"import cleansweep, sys\nprint('go', flush=True)\ntry:\n    {call}\nexcept KeyboardInterrupt:\n    sys.exit(7)\n"
+        p = _popen(["-c", script], tmp_path)
+        assert p.stdout.readline() == "go\n"
+        base = _cpu_seconds(p.pid)
+        # computing: a second of CPU time spent after the call began
+        code, err = _interrupt(p, lambda p=p, base=base: _cpu_seconds(p.pid) > base + 1.0, call)
+        assert code == 7, (call, code, err)

@@ -106,6 +106,8 @@ impl cleansweep_sim::Recorder for LiveObserver {
 pub struct PyLive {
     shared: std::sync::Arc<std::sync::Mutex<LiveShared>>,
     thread: Option<std::thread::JoinHandle<()>>,
+    /// Set when the waiting side was interrupted: the run stops at its next question.
+    stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
 
 #[pymethods]
@@ -129,11 +131,26 @@ impl PyLive {
         };
         (py.detach(|| raw.iter().map(RawFrame::json).collect()), done)
     }
-    /// Wait for the run to finish and return it.
+    /// Wait for the run to finish and return it. Ctrl-C while waiting stops the run and raises.
     fn result(&mut self, py: Python<'_>) -> PyResult<PyRun> {
         if let Some(t) = self.thread.take() {
-            py.detach(|| t.join())
-                .map_err(|_| ConfigError::new_err("the live run's thread failed"))?;
+            let interrupted = py.detach(|| {
+                // Python raises a signal's exception only on this thread: look every 50 ms
+                while !t.is_finished() {
+                    std::thread::park_timeout(std::time::Duration::from_millis(50));
+                    if let Err(e) = Python::attach(|py| py.check_signals()) {
+                        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                        let _ = t.join();
+                        return Some(e);
+                    }
+                }
+                t.join()
+                    .err()
+                    .map(|_| ConfigError::new_err("the live run's thread failed"))
+            });
+            if let Some(e) = interrupted {
+                return Err(e);
+            }
         }
         let mut s = self.shared.lock().expect("not poisoned");
         if let Some(e) = s.error.take() {
@@ -158,12 +175,17 @@ pub fn run_live(args: RunArgs) -> PyResult<PyLive> {
         error: None,
     }));
     let sh = shared.clone();
+    let stop = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let asked = stop.clone();
     let thread = std::thread::spawn(move || {
         let mut obs = LiveObserver(sh.clone());
-        let r = cleansweep_sim::engine::run_observed(&cfg, &mut obs);
+        let r = cleansweep_sim::engine::run_observed_until(&cfg, &mut obs, &mut || {
+            !asked.load(std::sync::atomic::Ordering::Relaxed)
+        });
         let mut s = sh.lock().expect("not poisoned");
         match r {
-            Ok(run) => s.run = Some(run),
+            Ok(Some(run)) => s.run = Some(run),
+            Ok(None) => s.error = Some("the live run was stopped".into()),
             Err(e) => s.error = Some(e.to_string()),
         }
         s.done = true;
@@ -171,5 +193,6 @@ pub fn run_live(args: RunArgs) -> PyResult<PyLive> {
     Ok(PyLive {
         shared,
         thread: Some(thread),
+        stop,
     })
 }

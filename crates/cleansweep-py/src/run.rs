@@ -4,13 +4,44 @@
 use crate::behavior::{task_params, PyBehavior};
 use crate::errors::{config_err, ConfigError};
 use crate::world::PyWorld;
-use cleansweep_sim::batch::run_many;
+use cleansweep_sim::batch::run_many_until;
+use cleansweep_sim::engine::run_until;
 use cleansweep_sim::{record, BehaviorSpec, RunConfig};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::HashMap;
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Duration;
+
+/// Ctrl-C while the engine runs. Python's handler only notes the signal; it is raised when the main
+/// thread asks. A run on the main thread asks every few hundredths of a second
+/// ([`cleansweep_sim::engine::ASK_EVERY`]) and stops when it has come, keeping the KeyboardInterrupt to
+/// raise (so the command line says "interrupted" and removes the unfinished run directory).
+#[derive(Default)]
+struct CtrlC {
+    raised: Option<PyErr>,
+}
+
+impl CtrlC {
+    /// Whether to go on: false once a signal's handler has raised.
+    fn go_on(&mut self) -> bool {
+        match Python::attach(|py| py.check_signals()) {
+            Ok(()) => true,
+            Err(e) => {
+                self.raised = Some(e);
+                false
+            }
+        }
+    }
+
+    /// The exception the handler raised.
+    fn exception(self) -> PyErr {
+        self.raised
+            .expect("a run stops early only when a signal's handler raised")
+    }
+}
 
 /// What a run is, as Python passes it: a dict with every one of these keys.
 #[derive(FromPyObject)]
@@ -178,10 +209,11 @@ impl PyRun {
 #[pyfunction]
 pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
     let cfg = args.config()?;
+    let mut ctrl_c = CtrlC::default();
     let r = py
-        .detach(|| cleansweep_sim::run(&cfg))
+        .detach(|| run_until(&cfg, &mut || ctrl_c.go_on()))
         .map_err(config_err)?;
-    Ok(PyRun { run: r })
+    r.map(|run| PyRun { run }).ok_or_else(|| ctrl_c.exception())
 }
 
 /// One run streamed into the existing folder `dir` (the trace written as it goes: `trace` is `csv`,
@@ -195,11 +227,13 @@ pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf, trace: &str) -> P
             "trace format `{trace}`: expected csv, parquet or none"
         ))
     })?;
+    let mut ctrl_c = CtrlC::default();
     let r = py
-        .detach(|| record::run_to_dir(&cfg, &dir, format))
+        .detach(|| record::run_to_dir_until(&cfg, &dir, format, &mut || ctrl_c.go_on()))
         .map_err(|e| match e {
             record::RunToDirError::Config(c) => config_err(c),
             record::RunToDirError::Io(io) => pyo3::exceptions::PyOSError::new_err(io.to_string()),
+            record::RunToDirError::Stopped => ctrl_c.exception(),
         })?;
     Ok(PyRun { run: r })
 }
@@ -243,7 +277,30 @@ pub fn run_batch(
             ..base.clone()
         })
         .collect();
-    let results = py.detach(|| run_many(&configs, threads));
+    // the runs go on threads of their own; this (the main) thread looks for Ctrl-C meanwhile, and
+    // is woken at once when they are done
+    let stop = AtomicBool::new(false);
+    let mut ctrl_c = CtrlC::default();
+    let results = py.detach(|| {
+        let main = std::thread::current();
+        std::thread::scope(|s| {
+            let runs = s.spawn(|| {
+                let r = run_many_until(&configs, threads, &stop);
+                main.unpark();
+                r
+            });
+            while !runs.is_finished() {
+                std::thread::park_timeout(Duration::from_millis(50));
+                if !stop.load(Ordering::Relaxed) && !ctrl_c.go_on() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+            runs.join().expect("the runs do not panic")
+        })
+    });
+    let Some(results) = results else {
+        return Err(ctrl_c.exception());
+    };
     results
         .into_iter()
         .map(|r| r.map(|s| s.to_json()).map_err(config_err))

@@ -125,15 +125,28 @@ pub fn run_to_dir(
     dir: &Path,
     trace: TraceFile,
 ) -> Result<Run, RunToDirError> {
+    run_to_dir_until(cfg, dir, trace, &mut || true)
+}
+
+/// [`run_to_dir`], asking `go_on` now and then whether to go on ([`crate::engine::run_until`]):
+/// [`RunToDirError::Stopped`] when it said no, with what was written so far left in `dir`.
+pub fn run_to_dir_until(
+    cfg: &crate::RunConfig,
+    dir: &Path,
+    trace: TraceFile,
+    go_on: &mut dyn FnMut() -> bool,
+) -> Result<Run, RunToDirError> {
     let mut cfg = cfg.clone();
     cfg.record_trace = false;
     // the run, with `sink` (if any) getting every frame
-    let run_with = |sink: Option<&mut dyn crate::Recorder>| -> Result<Run, RunToDirError> {
+    let mut run_with = |sink: Option<&mut dyn crate::Recorder>| -> Result<Run, RunToDirError> {
         let mut sim = crate::Sim::new(&cfg)?;
         if let Some(s) = sink {
             sim.add_recorder(Box::new(s));
         }
-        while sim.tick() {}
+        if !crate::engine::tick_to_end(&mut sim, cfg.agents, go_on) {
+            return Err(RunToDirError::Stopped);
+        }
         Ok(sim.finish())
     };
     let run = match trace {
@@ -163,6 +176,9 @@ pub enum RunToDirError {
     Config(#[from] crate::ConfigError),
     #[error(transparent)]
     Io(#[from] io::Error),
+    /// The run was asked to stop before its end.
+    #[error("the run was stopped before its end")]
+    Stopped,
 }
 
 /// Write the record files (`world.json`, `trace.csv`, `summary.json`, `cleaning.json`, `actors.csv`

@@ -223,20 +223,25 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     print(f"live: {url} (Ctrl-C to stop)", flush=True)
     if not a.no_open:
         threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+    finished = False
     try:
         r = Run(live.result())
         state["summary"] = r.summary
         if not a.no_save:
             r.save(out, force=a.force, figure=not a.no_figure)
             print(f"run directory: {out}", flush=True)
+        finished = True
         print(f"finished at t = {r.summary['steps']}; still serving {url} (Ctrl-C to stop)", flush=True)
         threading.Event().wait()
     except KeyboardInterrupt:
         pass
     finally:
         stop(srv, state)
-    # The run directory is written and the server stopped; do not wait on connection threads that a
-    # browser may still hold open: leave now.
+    # The server is stopped (and the run directory written, if the run got to its end); do not wait on
+    # connection threads that a browser may still hold open: leave now.
+    if not finished:
+        # stopped before the run's end: nothing was saved
+        print("cleansweep: interrupted", file=sys.stderr)
     sys.stdout.flush()
     sys.stderr.flush()
-    os._exit(0)
+    os._exit(0 if finished else 130)
