@@ -218,7 +218,8 @@ def _popen(args, cwd):
 def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
     """Ctrl-C reached Python only when the engine's run returned (70 s here, hours for a big team); now the
     run asks for it every few hundredths of a second: the command says `interrupted`, exits 130 and
-    removes the unfinished run directory; in Python, `run` and `run_batch` raise KeyboardInterrupt."""
+    removes the unfinished run directory; in Python, `run` and `run_batch` raise KeyboardInterrupt; a sweep
+    stops its pool's runs too."""
     (tmp_path / "wander.sweep").write_text(WANDERER)
     p = _popen(["-m", "cleansweep", "run", "--behavior", "wander.sweep", "--max-steps", "100000000", "--out", "runs/long"], tmp_path)
     streaming = lambda: any(f.stat().st_size > 0 for f in tmp_path.glob("runs/.long.partial-*/trace.csv"))
@@ -234,3 +235,10 @@ def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
         # computing: a second of CPU time spent after the call began
         code, err = _interrupt(p, lambda p=p, base=base: _cpu_seconds(p.pid) > base + 1.0, call)
         assert code == 7, (call, code, err)
+    # a sweep's runs are on a pool's threads, which the signal does not reach: they are stopped too
+    (tmp_path / "long.toml").write_text('[experiment]\nname = "long"\nseeds = 4\nmax_steps = 100000000\n\n[grid]\nbehavior = ["wander.sweep"]\n')
+    p = _popen(["-m", "cleansweep", "sweep", "long.toml", "--out", "sw"], tmp_path)
+    assert "4 runs" in p.stdout.readline()
+    base = _cpu_seconds(p.pid)
+    code, err = _interrupt(p, lambda: _cpu_seconds(p.pid) > base + 1.0, "cleansweep sweep")
+    assert code == 130 and "interrupted" in err and "Traceback" not in err, (code, err)

@@ -40,6 +40,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(world::world_from_json, m)?)?;
     m.add_function(wrap_pyfunction!(world::coverage_plan_length, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_batch, m)?)?;
+    m.add_function(wrap_pyfunction!(run::stop_runs, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_to_dir, m)?)?;
     m.add_function(wrap_pyfunction!(run::read_trace_parquet, m)?)?;
     m.add_function(wrap_pyfunction!(live::run_live, m)?)?;

@@ -18,15 +18,33 @@ use std::time::Duration;
 /// Ctrl-C while the engine runs. Python's handler only notes the signal; it is raised when the main
 /// thread asks. A run on the main thread asks every few hundredths of a second
 /// ([`cleansweep_sim::engine::ASK_EVERY`]) and stops when it has come, keeping the KeyboardInterrupt to
-/// raise (so the command line says "interrupted" and removes the unfinished run directory).
+/// raise (so the command line says "interrupted" and removes the unfinished run directory). Runs on
+/// other threads (a sweep's pool) cannot see the signal; they stop when [`stop_runs`] is on.
 #[derive(Default)]
 struct CtrlC {
     raised: Option<PyErr>,
 }
 
+/// Set by [`stop_runs`]: every run of this process stops at its next question.
+static STOP_RUNS: AtomicBool = AtomicBool::new(false);
+
+/// While `on`, every run of this process, on any thread, stops at its next question and raises
+/// KeyboardInterrupt; a sweep's pool turns it on when the sweep is interrupted and off once its
+/// threads are done.
+#[pyfunction]
+pub fn stop_runs(on: bool) {
+    STOP_RUNS.store(on, Ordering::Relaxed);
+}
+
 impl CtrlC {
-    /// Whether to go on: false once a signal's handler has raised.
+    /// Whether to go on: false once a signal's handler has raised, or [`stop_runs`] is on.
     fn go_on(&mut self) -> bool {
+        if STOP_RUNS.load(Ordering::Relaxed) {
+            self.raised = Some(pyo3::exceptions::PyKeyboardInterrupt::new_err(
+                "the runs were stopped",
+            ));
+            return false;
+        }
         match Python::attach(|py| py.check_signals()) {
             Ok(()) => true,
             Err(e) => {

@@ -10,6 +10,8 @@ from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, ThreadPoolExecutor, wait
 from typing import Any, Protocol
 
+from cleansweep import _core
+
 
 class Executor(Protocol):
     def map_unordered(self, fn: Callable[..., Any], args: Iterable[tuple]) -> Iterator[tuple[int, Any]]:
@@ -54,9 +56,19 @@ class EmbeddedExecutor:
         return self
 
     def __exit__(self, *exc: object) -> None:
-        if self.pool is not None:
+        if self.pool is None:
+            return
+        # interrupted (Ctrl-C reaches only this thread): the runs on the pool's threads stop at once
+        # instead of running to their ends
+        stopping = exc[0] is not None
+        if stopping:
+            _core.stop_runs(True)
+        try:
             self.pool.shutdown(wait=True, cancel_futures=True)
+        finally:
             self.pool = None
+            if stopping:
+                _core.stop_runs(False)
 
     def map_unordered(self, fn: Callable[..., Any], args: Iterable[tuple]) -> Iterator[tuple[int, Any]]:
         pool = self.pool
