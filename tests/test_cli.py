@@ -181,9 +181,9 @@ def test_an_output_file_that_is_a_folder_is_refused(run_cli, tmp_path):
 WANDERER = "A = [@sum 1*noise(persistence: 10)]\n"
 
 
-def _interrupt(p, started, what):
-    """Wait until `started()` says the engine is computing, send Ctrl-C, and wait for the exit (a deadline,
-    not a sleep); returns (exit code, stderr)."""
+def _interrupt(p, started, what, sig=None):
+    """Wait until `started()` says the engine is computing, send Ctrl-C (or `sig`), and wait for the exit (a
+    deadline, not a sleep); returns (exit code, stderr)."""
     import signal
     import subprocess
 
@@ -191,7 +191,7 @@ def _interrupt(p, started, what):
 
     assert wait_until(lambda: started() or p.poll() is not None, 120), f"{what} did not start"
     assert p.poll() is None, (what, p.communicate())
-    p.send_signal(signal.SIGINT)
+    p.send_signal(signal.SIGINT if sig is None else sig)
     try:
         _, err = p.communicate(timeout=60)
     except subprocess.TimeoutExpired:
@@ -225,6 +225,13 @@ def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
     streaming = lambda: any(f.stat().st_size > 0 for f in tmp_path.glob("runs/.long.partial-*/trace.csv"))
     code, err = _interrupt(p, streaming, "cleansweep run")
     assert code == 130 and "interrupted" in err and "Traceback" not in err, (code, err)
+    assert not (tmp_path / "runs" / "long").exists() and not list((tmp_path / "runs").glob(".long*"))
+    # a polite kill (a batch scheduler's time limit) stops it the same way
+    import signal
+
+    p = _popen(["-m", "cleansweep", "run", "--behavior", "wander.sweep", "--max-steps", "100000000", "--out", "runs/long"], tmp_path)
+    code, err = _interrupt(p, streaming, "cleansweep run", signal.SIGTERM)
+    assert code == 143 and "terminated" in err and "Traceback" not in err, (code, err)
     assert not (tmp_path / "runs" / "long").exists() and not list((tmp_path / "runs").glob(".long*"))
     for call in ("cleansweep.run(behavior='wander.sweep', max_steps=100_000_000)",
                  "cleansweep.run_batch([0, 1, 2, 3], behavior='wander.sweep', max_steps=100_000_000)"):

@@ -51,7 +51,31 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (a polite kill, a batch scheduler's time limit), which stops a command as Ctrl-C does: the
+    engine's runs stop at once and an unfinished run directory is removed."""
+
+
+def _terminated(signum: int, frame: object) -> None:
+    raise Terminated
+
+
 def main(argv: list[str] | None = None) -> int:
+    import signal
+    import threading
+
+    # a polite kill stops a command as Ctrl-C does, while the command runs (then the caller's handler again)
+    own = threading.current_thread() is threading.main_thread() and signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
+    if own:
+        signal.signal(signal.SIGTERM, _terminated)
+    try:
+        return _main(argv)
+    finally:
+        if own:
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     a = parser.parse_args(argv)
     try:
@@ -69,6 +93,9 @@ def main(argv: list[str] | None = None) -> int:
             n = len([d for d in e.diagnostics if d.severity == "error"])
             return fail(f"the behavior has {n} error{'s' if n != 1 else ''}")
         return fail(str(e))
+    except Terminated:
+        print(f"{PROG}: terminated", file=sys.stderr)
+        return 143
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)
         return 130
