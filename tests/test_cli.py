@@ -242,6 +242,14 @@ def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
         # computing: a second of CPU time spent after the call began
         code, err = _interrupt(p, lambda p=p, base=base: _cpu_seconds(p.pid) > base + 1.0, call)
         assert code == 7, (call, code, err)
+    # a live run computes on a thread of its own, while this one serves the page and waits
+    p = _popen(["-m", "cleansweep", "run", "--live", "--no-open", "--behavior", "wander.sweep", "--max-steps", "100000000", "--out", "live"],
+               tmp_path)
+    assert p.stdout.readline().startswith("live: http://127.0.0.1:")
+    base = _cpu_seconds(p.pid)
+    code, err = _interrupt(p, lambda: _cpu_seconds(p.pid) > base + 1.0, "cleansweep run --live")
+    assert code == 130 and "interrupted" in err and "Traceback" not in err, (code, err)
+    assert not (tmp_path / "live").exists()
     # a sweep's runs are on a pool's threads, which the signal does not reach: they are stopped too
     (tmp_path / "long.toml").write_text('[experiment]\nname = "long"\nseeds = 4\nmax_steps = 100000000\n\n[grid]\nbehavior = ["wander.sweep"]\n')
     p = _popen(["-m", "cleansweep", "sweep", "long.toml", "--out", "sw"], tmp_path)

@@ -134,23 +134,19 @@ impl PyLive {
     /// Wait for the run to finish and return it. Ctrl-C while waiting stops the run and raises.
     fn result(&mut self, py: Python<'_>) -> PyResult<PyRun> {
         if let Some(t) = self.thread.take() {
-            let interrupted = py.detach(|| {
-                // Python raises a signal's exception only on this thread: look every 50 ms
-                while !t.is_finished() {
-                    std::thread::park_timeout(std::time::Duration::from_millis(50));
-                    if let Err(e) = Python::attach(|py| py.check_signals()) {
-                        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
-                        let _ = t.join();
-                        return Some(e);
-                    }
-                }
-                t.join()
-                    .err()
-                    .map(|_| ConfigError::new_err("the live run's thread failed"))
+            let stop = &self.stop;
+            let (raised, joined) = py.detach(|| {
+                // Python raises a signal's exception only on this thread
+                let raised = crate::run::CtrlC::wait(
+                    || t.is_finished(),
+                    || stop.store(true, std::sync::atomic::Ordering::Relaxed),
+                );
+                (raised, t.join())
             });
-            if let Some(e) = interrupted {
+            if let Some(e) = raised {
                 return Err(e);
             }
+            joined.map_err(|_| ConfigError::new_err("the live run's thread failed"))?;
         }
         let mut s = self.shared.lock().expect("not poisoned");
         if let Some(e) = s.error.take() {

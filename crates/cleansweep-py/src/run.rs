@@ -21,7 +21,7 @@ use std::time::Duration;
 /// raise (so the command line says "interrupted" and removes the unfinished run directory). Runs on
 /// other threads (a sweep's pool) cannot see the signal; they stop when [`stop_runs`] is on.
 #[derive(Default)]
-struct CtrlC {
+pub(crate) struct CtrlC {
     raised: Option<PyErr>,
 }
 
@@ -58,6 +58,20 @@ impl CtrlC {
     fn exception(self) -> PyErr {
         self.raised
             .expect("a run stops early only when a signal's handler raised")
+    }
+
+    /// Wait, on the main thread with the GIL released, until `done()` (a thread doing the work), asking
+    /// for Ctrl-C every 50 ms or when woken; when one has come, `stop()` once and wait on. The
+    /// exception to raise, if one came.
+    pub(crate) fn wait(done: impl Fn() -> bool, stop: impl Fn()) -> Option<PyErr> {
+        let mut ctrl_c = CtrlC::default();
+        while !done() {
+            std::thread::park_timeout(Duration::from_millis(50));
+            if ctrl_c.raised.is_none() && !ctrl_c.go_on() {
+                stop();
+            }
+        }
+        ctrl_c.raised
     }
 }
 
@@ -298,8 +312,7 @@ pub fn run_batch(
     // the runs go on threads of their own; this (the main) thread looks for Ctrl-C meanwhile, and
     // is woken at once when they are done
     let stop = AtomicBool::new(false);
-    let mut ctrl_c = CtrlC::default();
-    let results = py.detach(|| {
+    let (results, raised) = py.detach(|| {
         let main = std::thread::current();
         std::thread::scope(|s| {
             let runs = s.spawn(|| {
@@ -307,17 +320,15 @@ pub fn run_batch(
                 main.unpark();
                 r
             });
-            while !runs.is_finished() {
-                std::thread::park_timeout(Duration::from_millis(50));
-                if !stop.load(Ordering::Relaxed) && !ctrl_c.go_on() {
-                    stop.store(true, Ordering::Relaxed);
-                }
-            }
-            runs.join().expect("the runs do not panic")
+            let raised = CtrlC::wait(
+                || runs.is_finished(),
+                || stop.store(true, Ordering::Relaxed),
+            );
+            (runs.join().expect("the runs do not panic"), raised)
         })
     });
     let Some(results) = results else {
-        return Err(ctrl_c.exception());
+        return Err(raised.expect("a batch stops early only on a signal"));
     };
     results
         .into_iter()
