@@ -315,3 +315,19 @@ def test_a_live_household_streams_its_people_clutter_and_battery(browser, tmp_pa
         text = page.text_content("#clutter-now")
         assert (text == "none") == (present == 0), (text, present)
         assert page.text_content('[data-agent-battery="0"]') == f"{round(100 * load_battery(out, 1)[t, 0])}%"
+
+
+def test_a_page_too_big_for_a_browser_is_warned_of(team_run, tmp_path, monkeypatch, capsys):
+    """A swarm's page (10,000 robots over 1,000 time units: 384 MB) is written, with a warning that says how
+    big it is and what draws the run instead; a page of the usual size gets none."""
+    import cleansweep.viewer as viewer
+    from cleansweep.cli import main
+
+    assert main(["view", str(team_run), "--export", str(tmp_path / "small.html")]) == 0
+    assert "warning" not in capsys.readouterr().err
+    rows = sum(1 for _ in open(team_run / "trace.csv")) - 1
+    monkeypatch.setattr(viewer, "LARGE_ROWS", rows - 1)
+    assert main(["view", str(team_run), "--export", str(tmp_path / "big.html")]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: {team_run} has {rows:,} trace rows (3 agents x {rows // 3:,} time units)" in err, err
+    assert f"cleansweep figure {team_run}" in err and (tmp_path / "big.html").exists()

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import json
+import sys
 import threading
 import webbrowser
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -61,12 +62,21 @@ def view_world(world: dict) -> dict:
         k: world[k] for k in ("metres_per_unit", "seconds_per_time_unit", "dock") if k in world}
 
 
+#: Trace rows above which a page is too big for a browser to open comfortably: a run of 10,000 robots over
+#: 1,000 time units (10 million rows) makes a page of 384 MB.
+LARGE_ROWS = 2_000_000
+
+
 def build_data(run_dir: Path) -> dict:
     """Everything the page needs, from the run directory's files (errors name the file and line)."""
     rd = load_run_dir(Path(run_dir))
     cleaning = load_cleaning(Path(run_dir))
     tr = rd.trace
     steps = int(tr.t.max()) if len(tr) else 0
+    if len(tr) > LARGE_ROWS:
+        print(f"warning: {run_dir} has {len(tr):,} trace rows ({len(rd.world['start']):,} agents x {steps + 1:,} time units), "
+              f"a page of about {len(tr) * 38 // 10**6:,} MB that a browser may take minutes to open or run out of memory on; "
+              f"`cleansweep figure {run_dir}` draws the run as a picture", file=sys.stderr, flush=True)
     total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
     vectors, labels = load_vectors(Path(run_dir))
     data = {
