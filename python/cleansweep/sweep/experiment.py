@@ -328,14 +328,12 @@ def _world_text(w: str, experiment: Path, fail) -> str:
             fail(f"world `{w}`: {e}")
         return loaded.text or loaded.raw.to_toml(f"The world of {p}.")
     if p.exists():
-        from cleansweep.bundled import not_utf8
+        from cleansweep.bundled import read_text_file
 
         try:
-            text, where = p.read_text(encoding="utf-8-sig"), str(p)
-        except UnicodeDecodeError as e:
-            fail(f"world `{w}`: {not_utf8(p, e)}")
-        except OSError as e:
-            fail(f"world `{w}`: cannot read {p}: {e.strerror}")
+            text, where = read_text_file(p, "world"), str(p)
+        except CleansweepError as e:
+            fail(f"world `{w}`: {e}")
     elif w.removesuffix(".toml") in bundled_worlds():
         entry = bundled_worlds()[w.removesuffix(".toml")]
         text, where = entry.read_text(encoding="utf-8"), str(entry)
