@@ -258,6 +258,37 @@ def test_a_self_crossing_houseexpo_polygon_is_repaired(tmp_path):
     assert cleansweep.parse_world(w.text or "").describe() == w.describe()
 
 
+def test_room_boxes_a_houseexpo_import_leaves_out_are_warned_of_where_they_stand(tmp_path, run_cli):
+    plan = houseexpo_plan()
+    plan["room_category"]["Bathroom"] = [[101.5, -6.5, 102.5, -5.5], [130.0, 10.0, 132.0, 12.0]]
+    plan["room_category"]["Study"] = [[102.0, -6.0, 102.0, -4.0]]
+    p = tmp_path / "rough.json"
+    text = json.dumps(plan, indent=1)
+    p.write_text(text)
+    lines = text.splitlines()
+    at = {label: next(k + 1 for k, ln in enumerate(lines) if f'"{label}"' in ln) for label in ("Bathroom", "Study")}
+    col = {label: lines[at[label] - 1].index(f'"{label}"') + 1 for label in at}
+    w = cleansweep.import_map(p)
+    assert w.notes == (
+        f"{p}:{at['Bathroom']}:{col['Bathroom']}: warning: room box 2 of `Bathroom` ([130.0, 10.0, 132.0, 12.0] m) "
+        "lies outside the floor: no region for it",
+        f"{p}:{at['Study']}:{col['Study']}: warning: room box 1 of `Study` ([102.0, -6.0, 102.0, -4.0] m) "
+        "encloses no area: no region for it",
+    ), w.notes
+    # the bathroom inside the floor is a region; the two left out are not, and the file's header says so
+    assert [r["kind"] for r in w.describe()["regions"]].count("bathroom") == 1
+    assert "study" not in [r["kind"] for r in w.describe()["regions"]]
+    assert f"# Left out (line {at['Study']}): room box 1 of `Study`" in (w.text or "")
+    code, out, err = run_cli("world", "import", p, "--out", tmp_path / "rough.toml")
+    assert code == 0 and err.splitlines() == list(w.notes), err
+    code, out, err = run_cli("world", "check", p)
+    assert code == 0 and "ok" in out and err.splitlines() == list(w.notes), (out, err)
+    # a plan whose boxes all give regions has nothing to say
+    q = tmp_path / "clean.json"
+    q.write_text(json.dumps(houseexpo_plan()))
+    assert cleansweep.import_map(q).notes == ()
+
+
 def test_bad_houseexpo_files_are_reported(tmp_path):
     p = tmp_path / "h.json"
     for text, code, needle in [

@@ -39,6 +39,9 @@ class World:
     path: str
     #: the world file's text, for a world imported from a map (what ``cleansweep world import`` writes)
     text: str | None = None
+    #: for a world imported from a map, what the map held that the world leaves out, and why (warnings, each
+    #: ``path:line:column: warning: message``; also in ``text``'s header)
+    notes: tuple[str, ...] = ()
 
     def describe(self) -> dict:
         """Its size, counts of walls, circles and polygons, its regions and starts, its units."""
@@ -79,11 +82,11 @@ def import_map(path: str | Path, *, resolution: float | None = None, metres_per_
                           f"`cleansweep world import {p} --resolution 0.05 --out {p.stem}.toml`")
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a map")
-    raw, text, recs, rendered = _core.import_map(kind, str(p), float(metres_per_unit),
-                                                 None if resolution is None else float(resolution), float(threshold))
+    raw, text, recs, rendered, notes = _core.import_map(kind, str(p), float(metres_per_unit),
+                                                        None if resolution is None else float(resolution), float(threshold))
     if raw is None:
         raise WorldFileError(rendered, _records(recs))
-    return World(raw, str(p), text)
+    return World(raw, str(p), text, tuple(notes))
 
 
 def _is_world_json(p: Path) -> bool:

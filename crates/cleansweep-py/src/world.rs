@@ -87,7 +87,8 @@ fn report(errs: &[file::FileError], path: &str, src: &str) -> (Option<PyWorld>, 
 }
 
 /// Read a map into a world (`kind`: `ros`, `image` or `houseexpo`): (world or None, the world file's
-/// text, diagnostics as JSON records, rendered diagnostics). The GIL is released while it reads.
+/// text, diagnostics as JSON records, rendered diagnostics, notes of what it left out). The GIL is
+/// released while it reads.
 #[pyfunction]
 #[pyo3(signature = (kind, path, metres_per_unit, resolution=None, threshold=0.5))]
 #[allow(clippy::result_large_err)] // one import, one report
@@ -98,7 +99,7 @@ pub fn import_map(
     metres_per_unit: f64,
     resolution: Option<f64>,
     threshold: f64,
-) -> PyResult<(Option<PyWorld>, String, String, String)> {
+) -> PyResult<Imported> {
     use cleansweep_world::import;
     let p = std::path::PathBuf::from(path);
     if !(metres_per_unit.is_finite() && metres_per_unit > 0.0) {
@@ -149,7 +150,7 @@ pub fn import_map(
                     format!("{e}\n"),
                 ),
             };
-            return Ok((None, String::new(), recs, rendered));
+            return Ok((None, String::new(), recs, rendered, Vec::new()));
         }
     };
     let text = file::write(&imported.file, &imported.provenance);
@@ -162,15 +163,25 @@ pub fn import_map(
             text,
             "[]".into(),
             String::new(),
+            imported
+                .notes
+                .iter()
+                .map(|n| format!("{path}:{n}"))
+                .collect(),
         )),
         Err(e) => Ok((
             None,
             String::new(),
             whole_file("M005", &e.to_string(), path, None),
             format!("{path}: {e} [M005]\n"),
+            Vec::new(),
         )),
     }
 }
+
+/// An import's answer: the world (or none), its world file's text, diagnostics as JSON records, rendered
+/// diagnostics, and the notes of what the map held that the world leaves out.
+type Imported = (Option<PyWorld>, String, String, String, Vec<String>);
 
 /// A diagnostic record about a whole file (line and column 0: no place in a text).
 fn whole_file(code: &str, message: &str, path: &str, hint: Option<&str>) -> String {

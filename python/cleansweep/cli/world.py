@@ -54,6 +54,8 @@ def show(a: argparse.Namespace) -> int:
     from cleansweep.worlds import load_world
 
     w = load_world(a.file)
+    for n in w.notes:
+        sys.stderr.write(n + "\n")
     out = out_file(a.out if a.out else Path(a.file).stem + ".png", a.force, ".png")
     d = w.describe()
     starts = d["starts"] or None
@@ -78,6 +80,8 @@ def import_(a: argparse.Namespace) -> int:
         sys.stderr.write(e.rendered)
         return 1
     took = time.perf_counter() - t0
+    for n in w.notes:
+        sys.stderr.write(n + "\n")
     assert w.text is not None
     tmp = out.with_name(out.name + ".part")
     tmp.write_text(w.text, encoding="utf-8")
@@ -106,8 +110,10 @@ def check(a: argparse.Namespace) -> int:
             continue
         d = w.describe()
         if a.json:
-            print(json.dumps({"path": f, "ok": True, "world": d, "diagnostics": []}))
+            print(json.dumps({"path": f, "ok": True, "world": d, "diagnostics": [], "warnings": list(w.notes)}))
         else:
+            for n in w.notes:
+                sys.stderr.write(n + "\n")
             print(
                 f"{f}: ok ({d['width']:g} x {d['height']:g} units, {d['walls']} walls, {d['circles']} circles, "
                 f"{d['polygons']} polygons, {len(d['regions'])} regions, {len(d['starts'])} starts)"

@@ -8,11 +8,13 @@
 //! region per distinct box, smaller boxes first (a point's region is the first that contains it, so
 //! the rough, overlapping boxes give each point its most specific room).
 
+use super::ros::Note;
 use super::{read_text, round6, ImportError};
 use crate::file::{Region, WorldFile};
 use crate::shape::{ring_area, Polygon};
 use serde::Deserialize;
 use std::collections::BTreeMap;
+use std::fmt::Write;
 use std::path::Path;
 
 #[derive(Deserialize)]
@@ -133,46 +135,119 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
     }
     let polygons = outside(&floor, width, height);
 
-    // rooms: one region per distinct box, clipped to the floor, kind by priority, smallest first
-    let mut boxes: Vec<([f64; 4], String)> = Vec::new();
-    for (label, list) in &plan.room_category {
+    let (regions, notes) = rooms(&plan.room_category, &src, &floor, [width, height], to_units);
+    let name = plan
+        .id
+        .clone()
+        .or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()));
+    let file = WorldFile::of_polygons(name, width, height, metres_per_unit, polygons, regions);
+    let mut provenance = format!(
+        "Imported from the HouseExpo plan {} ({} vertices).\nThe world's (0, 0) is the plan's ({min_x}, {min_y}) m; 1 unit = {metres_per_unit} m. Outside the floor is solid.",
+        path.display(),
+        ring.len()
+    );
+    for n in &notes {
+        let _ = write!(provenance, "\nLeft out (line {}): {}", n.line, n.message);
+    }
+    Ok(super::ros::Imported {
+        file,
+        provenance,
+        notes,
+    })
+}
+
+/// A distinct room box of a plan: its corners in units, its region's kind, and the first label and
+/// box (its index in the label's list, its corners in metres) that gave it, for a warning.
+struct RoomBox<'p> {
+    units: [f64; 4],
+    kind: String,
+    label: &'p str,
+    index: usize,
+    metres: [f64; 4],
+}
+
+/// The plan's rooms as regions: one per distinct box, clipped to the `floor` (within the world's `size`),
+/// kind by priority, smallest first; and a note, where its label stands in `src`, of each box that gives
+/// no region.
+fn rooms(
+    room_category: &BTreeMap<String, Vec<[f64; 4]>>,
+    src: &str,
+    floor: &[[f64; 2]],
+    size: [f64; 2],
+    to_units: impl Fn([f64; 2]) -> [f64; 2],
+) -> (Vec<Region>, Vec<Note>) {
+    let mut notes = Vec::new();
+    let rooms_at = src.find("\"room_category\"").unwrap_or(0);
+    let mut note = |label: &str, index: usize, b: &[f64; 4], why: &str| {
+        let at = src[rooms_at..]
+            .find(&format!("\"{label}\""))
+            .map_or(rooms_at, |i| rooms_at + i);
+        let (line, column) = super::line_col(src, at);
+        notes.push(Note {
+            line,
+            column,
+            message: format!(
+                "room box {} of `{label}` ({b:?} m) {why}: no region for it",
+                index + 1
+            ),
+        });
+    };
+    let mut boxes: Vec<RoomBox> = Vec::new();
+    for (label, list) in room_category {
         let kind = region_kind(label);
-        for b in list {
+        for (index, b) in list.iter().enumerate() {
             if !b.iter().all(|v| v.is_finite()) {
+                note(
+                    label,
+                    index,
+                    b,
+                    "has a coordinate that is not a finite number",
+                );
                 continue;
             }
             let (lo, hi) = (
                 to_units([b[0].min(b[2]), b[1].min(b[3])]),
                 to_units([b[0].max(b[2]), b[1].max(b[3])]),
             );
-            let key = [lo[0], lo[1], hi[0], hi[1]];
-            match boxes.iter_mut().find(|(k, _)| *k == key) {
-                Some((_, k)) if priority(&kind) < priority(k) => *k = kind.clone(),
+            let units = [lo[0], lo[1], hi[0], hi[1]];
+            match boxes.iter_mut().find(|r| r.units == units) {
+                Some(r) if priority(&kind) < priority(&r.kind) => r.kind = kind.clone(),
                 Some(_) => {}
-                None => boxes.push((key, kind.clone())),
+                None => boxes.push(RoomBox {
+                    units,
+                    kind: kind.clone(),
+                    label,
+                    index,
+                    metres: *b,
+                }),
             }
         }
     }
-    let mut clipped: Vec<(f64, Vec<[f64; 2]>, String)> = boxes
-        .into_iter()
-        .filter_map(|(b, kind)| {
-            let b = [
-                b[0].max(0.0),
-                b[1].max(0.0),
-                b[2].min(width),
-                b[3].min(height),
-            ];
-            if b[0] >= b[2] || b[1] >= b[3] {
-                return None;
-            }
-            let pts: Vec<[f64; 2]> = clip_to_box(&floor, b)
+    let mut clipped: Vec<(f64, Vec<[f64; 2]>, String)> = Vec::new();
+    for r in boxes {
+        let [x0, y0, x1, y1] = r.units;
+        let b = [x0.max(0.0), y0.max(0.0), x1.min(size[0]), y1.min(size[1])];
+        let pts: Vec<[f64; 2]> = if b[0] < b[2] && b[1] < b[3] {
+            clip_to_box(floor, b)
                 .into_iter()
                 .map(|p| [round6(p[0]), round6(p[1])])
-                .collect();
-            let area = ring_area(&pts);
-            (pts.len() >= 3 && area >= 0.5).then_some((area, pts, kind))
-        })
-        .collect();
+                .collect()
+        } else {
+            Vec::new()
+        };
+        let area = if pts.len() >= 3 { ring_area(&pts) } else { 0.0 };
+        let m = r.metres;
+        if m[0] == m[2] || m[1] == m[3] {
+            note(r.label, r.index, &m, "encloses no area");
+        } else if area == 0.0 {
+            note(r.label, r.index, &m, "lies outside the floor");
+        } else if area < 0.5 {
+            let why = format!("covers {area:.2} square units of the floor, less than half a unit");
+            note(r.label, r.index, &m, &why);
+        } else {
+            clipped.push((area, pts, r.kind));
+        }
+    }
     clipped.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut count: BTreeMap<String, usize> = BTreeMap::new();
     let regions = clipped
@@ -187,17 +262,7 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
             }
         })
         .collect();
-    let name = plan
-        .id
-        .clone()
-        .or_else(|| path.file_stem().map(|s| s.to_string_lossy().into_owned()));
-    let file = WorldFile::of_polygons(name, width, height, metres_per_unit, polygons, regions);
-    let provenance = format!(
-        "Imported from the HouseExpo plan {} ({} vertices).\nThe world's (0, 0) is the plan's ({min_x}, {min_y}) m; 1 unit = {metres_per_unit} m. Outside the floor is solid.",
-        path.display(),
-        ring.len()
-    );
-    Ok(super::ros::Imported { file, provenance })
+    (regions, notes)
 }
 
 fn line_col_offset(src: &str, line: usize, col: usize) -> usize {

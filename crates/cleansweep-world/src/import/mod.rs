@@ -70,13 +70,7 @@ impl std::fmt::Display for ImportError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let at = match (&self.source, &self.span) {
             (Some(src), Some(span)) => {
-                let mut start = span.start.min(src.len());
-                while !src.is_char_boundary(start) {
-                    start -= 1;
-                }
-                let before = &src[..start];
-                let line = before.matches('\n').count() + 1;
-                let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+                let (line, col) = line_col(src, span.start);
                 format!(":{line}:{col}")
             }
             _ => String::new(),
@@ -96,6 +90,18 @@ impl std::fmt::Display for ImportError {
 }
 
 impl std::error::Error for ImportError {}
+
+/// Line and column (from 1; the column in bytes) of the byte `offset` of `src`.
+pub(crate) fn line_col(src: &str, offset: usize) -> (usize, usize) {
+    let mut start = offset.min(src.len());
+    while !src.is_char_boundary(start) {
+        start -= 1;
+    }
+    let before = &src[..start];
+    let line = before.matches('\n').count() + 1;
+    let col = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+    (line, col)
+}
 
 pub(crate) fn read_text(path: &Path) -> Result<String, ImportError> {
     let bytes = std::fs::read(path).map_err(|e| {

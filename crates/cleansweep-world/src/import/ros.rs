@@ -49,6 +49,28 @@ pub struct Imported {
     pub file: WorldFile,
     /// A comment for the written world file: where this world came from.
     pub provenance: String,
+    /// What the map held that the world leaves out, and why (warnings: the import went on without it).
+    pub notes: Vec<Note>,
+}
+
+/// Something of the map that the world leaves out: where it stands in the map's text (1-based line and
+/// column), and what and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Note {
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl std::fmt::Display for Note {
+    /// In the compiler style, after the map's path: `line:column: warning: message`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}: warning: {}",
+            self.line, self.column, self.message
+        )
+    }
 }
 
 const KEYS: &[&str] = &[
@@ -223,7 +245,11 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
         yaml_path,
     )?;
     let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, origin, metres_per_unit);
-    Ok(Imported { file, provenance })
+    Ok(Imported {
+        file,
+        provenance,
+        notes: Vec::new(),
+    })
 }
 
 /// A plain floor-plan image (PNG, PGM, PPM), `resolution` metres per pixel: dark is solid, light is
@@ -276,7 +302,11 @@ pub fn plain_image(
         [0.0, 0.0, 0.0],
         metres_per_unit,
     );
-    Ok(Imported { file, provenance })
+    Ok(Imported {
+        file,
+        provenance,
+        notes: Vec::new(),
+    })
 }
 
 /// The header's account of where the world lies in the map: the kept pixels' lower-left corner in the
