@@ -192,6 +192,28 @@ def test_resume_after_kill_at_random_points(tmp_path):
     assert sorted(resumed) == sorted(whole), "a resumed sweep differs from an uninterrupted one"
 
 
+def test_a_second_sweep_into_a_folder_being_written_is_refused(tmp_path, run_cli):
+    exp = write_exp(tmp_path, KILLABLE)
+    out = tmp_path / "busy"
+    db = out / "results.sqlite"
+    p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    try:
+        assert wait_until(lambda: _count(db) >= 5 or p.poll() is not None, timeout=240) and p.poll() is None
+        # the same sweep again, and one that would move the results aside: both refused, nothing touched
+        for extra in ([], ["--new"]):
+            code, out_text, err = run_cli("sweep", exp, "--out", out, "--quiet", *extra)
+            assert_clean_error(code, out_text, err, f"another sweep is writing into this folder (pid {p.pid} on ")
+        assert p.poll() is None and not list(out.glob("results-*.sqlite"))
+    finally:
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+    # the lock went with the killed process: the next sweep takes the folder and finishes the runs
+    code, out_text, err = run_cli("sweep", exp, "--out", out, "--quiet")
+    assert code == 0, err
+    assert _count(db) == 1000
+
+
 @pytest.mark.parametrize(
     "body, needles",
     [

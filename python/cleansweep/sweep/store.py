@@ -18,6 +18,8 @@ from cleansweep._core import CleansweepError
 
 FORMAT = "cleansweep-sweep/1"
 DB_NAME = "results.sqlite"
+#: held (an advisory lock, released when the sweep ends or its process dies) by the one sweep writing into a folder
+LOCK_NAME = ".sweep.lock"
 
 
 class StoreError(CleansweepError):
@@ -67,10 +69,43 @@ def check_ours(path: Path) -> sqlite3.Connection:
         raise StoreError(f"{path} is corrupt or not a database ({e}); refusing to touch it") from None
 
 
+def _lock(out: Path):
+    """Hold ``out``'s sweep lock, or refuse: a second sweep into the same folder would run the same runs again (and
+    ``--new`` would move the database aside under the first). The lock is the operating system's (``flock``): it
+    goes with the process, so a killed sweep leaves none behind. Where there is no ``fcntl`` (Windows), nothing is
+    locked."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not on the platforms the wheels are built for
+        return None
+    path = out / LOCK_NAME
+    try:
+        f = open(path, "a+", encoding="utf-8")
+    except OSError as e:
+        raise StoreError(f"cannot create {path}: {e.strerror}") from None
+    try:
+        fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        f.seek(0)
+        who = f.read().strip() or "another process"
+        f.close()
+        raise StoreError(f"{out}: another sweep is writing into this folder ({who}); wait for it to finish, "
+                         "or stop it, or give another output folder") from None
+    import os
+    import socket
+
+    f.seek(0)
+    f.truncate()
+    f.write(f"pid {os.getpid()} on {socket.gethostname()}, since {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
+    f.flush()
+    return f
+
+
 class Store:
-    def __init__(self, con: sqlite3.Connection, path: Path):
+    def __init__(self, con: sqlite3.Connection, path: Path, lock=None):
         self.con = con
         self.path = path
+        self._lock = lock
 
     @staticmethod
     def open(out: Path, exp, new: bool = False) -> Store:
@@ -79,6 +114,16 @@ class Store:
             out.mkdir(parents=True, exist_ok=True)
         except OSError as e:
             raise StoreError(f"cannot create {out}: {e.strerror}") from None
+        lock = _lock(out)
+        try:
+            return Store._open(out, exp, new, lock)
+        except BaseException:
+            if lock is not None:
+                lock.close()
+            raise
+
+    @staticmethod
+    def _open(out: Path, exp, new: bool, lock) -> Store:
         path = out / DB_NAME
         if path.exists():
             con = check_ours(path)
@@ -108,7 +153,7 @@ class Store:
         for i, c in enumerate(exp.combos):
             con.execute("INSERT OR IGNORE INTO combos VALUES (?, ?, ?)", (c.id, i, json.dumps(c.settings(), sort_keys=True)))
         con.execute("COMMIT")
-        return Store(con, path)
+        return Store(con, path, lock)
 
     def done(self) -> set[tuple[str, int]]:
         return {(c, s) for c, s in self.con.execute("SELECT combo, seed FROM runs")}
@@ -119,3 +164,6 @@ class Store:
 
     def close(self):
         self.con.close()
+        if self._lock is not None:
+            self._lock.close()
+            self._lock = None
