@@ -34,6 +34,20 @@ def require(command: str, extra: str, *modules: str) -> None:
         )
 
 
+def world_arg(world: str):
+    """`--world`'s value for the API: the paper's room by name as it is; a world file or map read once here, so that
+    what a map's import left out (`World.notes`, warnings in the compiler style) is said on stderr before the run."""
+    from cleansweep.api import WORLDS
+    from cleansweep.worlds import load_world
+
+    if world in WORLDS:
+        return world
+    w = load_world(world)
+    for n in w.notes:
+        sys.stderr.write(n + "\n")
+    return w
+
+
 def parse_set(items: list[str] | None, flag: str = "--set") -> dict[str, float]:
     """NAME=VALUE pairs (repeatable flags) as a dict of numbers."""
     out: dict[str, float] = {}

@@ -8,7 +8,7 @@ import os
 import sys
 from pathlib import Path
 
-from cleansweep.cli.common import UsageError, fail, nonneg_int, parse_set, parse_starts, port_number
+from cleansweep.cli.common import UsageError, fail, nonneg_int, parse_set, parse_starts, port_number, world_arg
 
 NAME = "run"
 
@@ -99,7 +99,7 @@ def main(a: argparse.Namespace) -> int:
     starts = parse_starts(a.start)
     if a.live:
         return _run_live(a, out, behavior, params, comm, starts)
-    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors,
+    args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors,
                     battery=a.battery, threads=a.threads)
     if a.no_save:
         r = Run(_core.run({**args, "record_trace": False}))
@@ -217,7 +217,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     # SIGINT for us; the live server must still stop when asked)
     signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
-    args = run_args(a.world, a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, battery=a.battery, threads=a.threads)
+    args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, battery=a.battery, threads=a.threads)
     live = _core.run_live(args)
     srv, url, state = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
     print(f"live: {url} (Ctrl-C to stop)", flush=True)
