@@ -285,6 +285,9 @@ def test_room_boxes_a_houseexpo_import_leaves_out_are_warned_of_where_they_stand
     assert code == 0 and "ok" in out and err.splitlines() == list(w.notes), (out, err)
     code, out, err = run_cli("run", "--world", p, "--max-steps", "20", "--no-save")
     assert code == 0 and err.splitlines() == list(w.notes), err
+    (tmp_path / "exp.toml").write_text('[experiment]\nseeds = 1\nmax_steps = 20\n[grid]\nworld = ["rough.json"]\n')
+    code, out, err = run_cli("sweep", tmp_path / "exp.toml", "--out", tmp_path / "sw", "--quiet")
+    assert code == 0 and err.splitlines() == list(w.notes), err
     # a plan whose boxes all give regions has nothing to say
     q = tmp_path / "clean.json"
     q.write_text(json.dumps(houseexpo_plan()))

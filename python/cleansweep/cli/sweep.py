@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from cleansweep.cli.common import nonneg_int
@@ -31,6 +32,8 @@ def main(a: argparse.Namespace) -> int:
     from cleansweep.sweep.runner import sweep
 
     exp = load_experiment(a.file)
+    for note in exp.notes:
+        sys.stderr.write(note + "\n")
     if a.paths:
         from cleansweep import _core
 

@@ -97,6 +97,8 @@ class Experiment:
     name: str
     seeds: list[int]
     combos: list[Combination]
+    #: what the maps among its worlds held that their worlds leave out (warnings, ``path:line:column: warning: ...``)
+    notes: list[str] = field(default_factory=list)
 
     @property
     def sha(self) -> str:
@@ -203,6 +205,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
             fail(f"behavior `{b}`: {e}", "behavior", "grid")
     worlds = as_list("world", ["paper"])
     world_texts: dict[str, str] = {}
+    notes: list[str] = []
     for w in worlds:
         if not isinstance(w, str):
             fail(f"`world` entries must be `paper`, bundled world names or world files' paths, got {w!r}", "world", "grid")
@@ -211,7 +214,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
             world_texts[w] = ""
             continue
         try:
-            world_texts[w] = _world_text(w, path, _refuse)
+            world_texts[w] = _world_text(w, path, _refuse, notes)
         except _Refused as e:
             fail(str(e), "world", "grid")
     agents = as_list("agents", [1])
@@ -308,11 +311,12 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
     ids = [c.id for c in combos]
     if len(set(ids)) != len(ids):
         raise ExperimentError(f"{path}:1: two combinations are identical (a value is listed twice)")
-    return Experiment(path, text, name, list(range(start, start + seeds)), combos)
+    return Experiment(path, text, name, list(range(start, start + seeds)), combos, notes)
 
 
-def _world_text(w: str, experiment: Path, fail) -> str:
-    """A world file's text, by bundled name or by path relative to the experiment file; checked."""
+def _world_text(w: str, experiment: Path, fail, notes: list[str]) -> str:
+    """A world file's text, by bundled name or by path relative to the experiment file; checked. A map's import
+    notes are added to ``notes``."""
     from cleansweep.bundled import bundled_worlds
     from cleansweep.worlds import MAP_KINDS, WorldFileError, load_world, parse_world
 
@@ -326,6 +330,7 @@ def _world_text(w: str, experiment: Path, fail) -> str:
             fail(f"world `{w}` has {len(e.diagnostics)} error(s), the first {d.path}:{d.line}:{d.column}: {d.code} {d.message}")
         except CleansweepError as e:
             fail(f"world `{w}`: {e}")
+        notes.extend(loaded.notes)
         return loaded.text or loaded.raw.to_toml(f"The world of {p}.")
     if p.exists():
         from cleansweep.bundled import read_text_file
