@@ -34,17 +34,22 @@ def require(command: str, extra: str, *modules: str) -> None:
         )
 
 
+def warn(notes) -> None:
+    """Warnings (each a line in the compiler style, such as what a map's import left out) on stderr."""
+    for n in notes:
+        sys.stderr.write(n + "\n")
+
+
 def world_arg(world: str):
     """`--world`'s value for the API: the paper's room by name as it is; a world file or map read once here, so that
-    what a map's import left out (`World.notes`, warnings in the compiler style) is said on stderr before the run."""
+    what a map's import left out (`World.notes`) is said before the run."""
     from cleansweep.api import WORLDS
     from cleansweep.worlds import load_world
 
     if world in WORLDS:
         return world
     w = load_world(world)
-    for n in w.notes:
-        sys.stderr.write(n + "\n")
+    warn(w.notes)
     return w
 
 

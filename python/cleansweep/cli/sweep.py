@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
-from cleansweep.cli.common import nonneg_int
+from cleansweep.cli.common import nonneg_int, warn
 
 NAME = "sweep"
 
@@ -32,8 +31,7 @@ def main(a: argparse.Namespace) -> int:
     from cleansweep.sweep.runner import sweep
 
     exp = load_experiment(a.file)
-    for note in exp.notes:
-        sys.stderr.write(note + "\n")
+    warn(exp.notes)
     if a.paths:
         from cleansweep import _core
 

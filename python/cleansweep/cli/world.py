@@ -48,14 +48,13 @@ def show(a: argparse.Namespace) -> int:
     from pathlib import Path
 
     from cleansweep.api import run_args
-    from cleansweep.cli.common import out_file
+    from cleansweep.cli.common import out_file, warn
     from cleansweep.figure import draw_world
     from cleansweep.world_info import world_of
     from cleansweep.worlds import load_world
 
     w = load_world(a.file)
-    for n in w.notes:
-        sys.stderr.write(n + "\n")
+    warn(w.notes)
     out = out_file(a.out if a.out else Path(a.file).stem + ".png", a.force, ".png")
     d = w.describe()
     starts = d["starts"] or None
@@ -69,7 +68,7 @@ def show(a: argparse.Namespace) -> int:
 def import_(a: argparse.Namespace) -> int:
     import time
 
-    from cleansweep.cli.common import out_file
+    from cleansweep.cli.common import out_file, warn
     from cleansweep.worlds import WorldFileError, import_map
 
     out = out_file(a.out, a.force)
@@ -80,8 +79,7 @@ def import_(a: argparse.Namespace) -> int:
         sys.stderr.write(e.rendered)
         return 1
     took = time.perf_counter() - t0
-    for n in w.notes:
-        sys.stderr.write(n + "\n")
+    warn(w.notes)
     assert w.text is not None
     tmp = out.with_name(out.name + ".part")
     tmp.write_text(w.text, encoding="utf-8")
@@ -95,6 +93,7 @@ def import_(a: argparse.Namespace) -> int:
 def check(a: argparse.Namespace) -> int:
     from dataclasses import asdict
 
+    from cleansweep.cli.common import warn
     from cleansweep.worlds import WorldFileError, load_world
 
     bad = 0
@@ -112,8 +111,7 @@ def check(a: argparse.Namespace) -> int:
         if a.json:
             print(json.dumps({"path": f, "ok": True, "world": d, "diagnostics": [], "warnings": list(w.notes)}))
         else:
-            for n in w.notes:
-                sys.stderr.write(n + "\n")
+            warn(w.notes)
             print(
                 f"{f}: ok ({d['width']:g} x {d['height']:g} units, {d['walls']} walls, {d['circles']} circles, "
                 f"{d['polygons']} polygons, {len(d['regions'])} regions, {len(d['starts'])} starts)"

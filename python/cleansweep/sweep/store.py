@@ -10,6 +10,8 @@ costs more than the run.
 from __future__ import annotations
 
 import json
+import os
+import socket
 import sqlite3
 import time
 from pathlib import Path
@@ -91,9 +93,6 @@ def _lock(out: Path):
         f.close()
         raise StoreError(f"{out}: another sweep is writing into this folder ({who}); wait for it to finish, "
                          "or stop it, or give another output folder") from None
-    import os
-    import socket
-
     f.seek(0)
     f.truncate()
     f.write(f"pid {os.getpid()} on {socket.gethostname()}, since {time.strftime('%Y-%m-%d %H:%M:%S')}\n")

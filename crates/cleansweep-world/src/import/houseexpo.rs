@@ -8,8 +8,7 @@
 //! region per distinct box, smaller boxes first (a point's region is the first that contains it, so
 //! the rough, overlapping boxes give each point its most specific room).
 
-use super::ros::Note;
-use super::{read_text, round6, ImportError};
+use super::{read_text, round6, ImportError, Note};
 use crate::file::{Region, WorldFile};
 use crate::shape::{ring_area, Polygon};
 use serde::Deserialize;

@@ -91,6 +91,26 @@ impl std::fmt::Display for ImportError {
 
 impl std::error::Error for ImportError {}
 
+/// Something of the map that the world leaves out: where it stands in the map's text (1-based line and
+/// column), and what and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Note {
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl std::fmt::Display for Note {
+    /// In the compiler style, after the map's path: `line:column: warning: message`.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{}:{}: warning: {}",
+            self.line, self.column, self.message
+        )
+    }
+}
+
 /// Line and column (from 1; the column in bytes) of the byte `offset` of `src`.
 pub(crate) fn line_col(src: &str, offset: usize) -> (usize, usize) {
     let mut start = offset.min(src.len());

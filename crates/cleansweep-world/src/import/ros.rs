@@ -50,27 +50,7 @@ pub struct Imported {
     /// A comment for the written world file: where this world came from.
     pub provenance: String,
     /// What the map held that the world leaves out, and why (warnings: the import went on without it).
-    pub notes: Vec<Note>,
-}
-
-/// Something of the map that the world leaves out: where it stands in the map's text (1-based line and
-/// column), and what and why.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Note {
-    pub line: usize,
-    pub column: usize,
-    pub message: String,
-}
-
-impl std::fmt::Display for Note {
-    /// In the compiler style, after the map's path: `line:column: warning: message`.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}:{}: warning: {}",
-            self.line, self.column, self.message
-        )
-    }
+    pub notes: Vec<super::Note>,
 }
 
 const KEYS: &[&str] = &[
