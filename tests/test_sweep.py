@@ -214,6 +214,20 @@ def test_a_second_sweep_into_a_folder_being_written_is_refused(tmp_path, run_cli
     assert _count(db) == 1000
 
 
+def test_a_sweep_on_a_filesystem_without_locks_runs_unlocked(tmp_path, monkeypatch):
+    import errno
+    import fcntl
+
+    def no_locks(f, op):
+        raise OSError(errno.ENOLCK, "No locks available")
+
+    monkeypatch.setattr(fcntl, "flock", no_locks)
+    exp = write_exp(tmp_path, SMALL)
+    r = sweep.run(exp, tmp_path / "nfs")
+    assert r["ran"] == r["total"] > 0
+    assert len(_rows(tmp_path / "nfs" / "results.sqlite")) == r["total"]
+
+
 @pytest.mark.parametrize(
     "body, needles",
     [

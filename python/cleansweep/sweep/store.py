@@ -74,8 +74,8 @@ def check_ours(path: Path) -> sqlite3.Connection:
 def _lock(out: Path):
     """Hold ``out``'s sweep lock, or refuse: a second sweep into the same folder would run the same runs again (and
     ``--new`` would move the database aside under the first). The lock is the operating system's (``flock``): it
-    goes with the process, so a killed sweep leaves none behind. Where there is no ``fcntl`` (Windows), nothing is
-    locked."""
+    goes with the process, so a killed sweep leaves none behind. Where there is no ``fcntl`` (Windows) or the
+    filesystem has no locks, nothing is locked."""
     try:
         import fcntl
     except ImportError:  # pragma: no cover - not on the platforms the wheels are built for
@@ -87,12 +87,16 @@ def _lock(out: Path):
         raise StoreError(f"cannot create {path}: {e.strerror}") from None
     try:
         fcntl.flock(f, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except OSError:
+    except BlockingIOError:
         f.seek(0)
         who = f.read().strip() or "another process"
         f.close()
         raise StoreError(f"{out}: another sweep is writing into this folder ({who}); wait for it to finish, "
                          "or stop it, or give another output folder") from None
+    except OSError:
+        # a filesystem without locks (some network mounts): the sweep goes on unlocked, as before there was a lock
+        f.close()
+        return None
     f.seek(0)
     f.truncate()
     f.write(f"pid {os.getpid()} on {socket.gethostname()}, since {time.strftime('%Y-%m-%d %H:%M:%S')}\n")
