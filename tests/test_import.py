@@ -84,8 +84,28 @@ def test_a_ros_map_imports_cropped_to_its_floor_and_runs(tmp_path):
     r = cleansweep.run(world=w, seed=0, max_steps=20_000)
     s = r.summary
     assert s["completed"], s
-    # the pocket outside the walls is neither floor nor cleanable
+    # the pocket outside the walls is neither floor nor cleanable, and the import says so
     assert s["cleanable_cells"] < 35 * 11
+    pocket = ("a free area of 128 pixels (0.32 m²) that starts at pixel column 8, row 92 from the top is not connected to the "
+              "floor (the largest free area), so it is solid in the world")
+    assert len(w.notes) == 1 and w.notes[0].startswith(f"{tmp_path / 'map.yaml'}: warning: {pocket}"), w.notes
+    assert f"# Left out: {pocket}" in w.text
+
+
+def test_a_room_a_closed_door_cuts_off_is_warned_of(tmp_path, run_cli):
+    a = two_rooms()
+    a[10 * 4:15 * 4, 32 * 4:33 * 4] = WALL  # the door closed while mapping
+    write_pgm(tmp_path / "map.pgm", a)
+    yaml = ros(tmp_path, "map.pgm")
+    code, out, err = run_cli("world", "import", yaml, "--out", tmp_path / "closed.toml")
+    assert code == 0, err
+    lines = err.splitlines()
+    # the left room is the floor (72 x 116 pixels); the right room (72 x 112) and the pocket outside are told of
+    assert len(lines) == 2, err
+    assert lines[0].startswith(f"{yaml}: warning: a free area of 8064 pixels (20.16 m²) that starts at pixel column 132, row 12 "), err
+    assert lines[0].endswith("a door closed while mapping, or a gap narrower than a pixel, cuts a room off"), err
+    assert lines[1].startswith(f"{yaml}: warning: a free area of 128 pixels (0.32 m²)"), err
+    assert (tmp_path / "closed.toml").read_text().count("# Left out: a free area of") == 2
 
 
 def test_a_turned_ros_map_says_where_its_world_lies(tmp_path):

@@ -163,11 +163,7 @@ pub fn import_map(
             text,
             "[]".into(),
             String::new(),
-            imported
-                .notes
-                .iter()
-                .map(|n| format!("{path}:{n}"))
-                .collect(),
+            imported.notes.iter().map(|n| n.render(path)).collect(),
         )),
         Err(e) => Ok((
             None,

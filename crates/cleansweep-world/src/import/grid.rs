@@ -3,7 +3,7 @@
 //! grid is cropped to that floor plus one pixel, and every other pixel becomes solid, merged into
 //! boxes (runs along each row, stacked while the rows below repeat them).
 
-use super::{round6, ImportError};
+use super::{round6, ImportError, Note};
 use crate::file::WorldFile;
 use crate::shape::Polygon;
 use std::path::Path;
@@ -24,12 +24,18 @@ pub struct Crop {
     pub ny: usize,
 }
 
-/// The largest 4-connected set of free pixels (the others are set to not free), and its bounding box
-/// (`i0, j0, i1, j1`, exclusive ends, image rows). `None` when nothing is free.
-fn keep_largest_floor(g: &mut Occupancy) -> Option<(usize, usize, usize, usize)> {
+/// The largest 4-connected set of free pixels, kept (the others are set to not free): its bounding box
+/// (`i0, j0, i1, j1`, exclusive ends, image rows), and every other free area as its size in pixels and
+/// its first pixel (row by row from the top left). `None` when nothing is free.
+#[allow(clippy::type_complexity)] // one caller, which takes the tuple apart at once
+fn keep_largest_floor(
+    g: &mut Occupancy,
+) -> Option<((usize, usize, usize, usize), Vec<(usize, usize)>)> {
     let (nx, ny) = (g.nx, g.ny);
     let mut label = vec![0u32; nx * ny];
     let mut best = (0u32, 0usize);
+    // (label, size, first pixel) of every free area
+    let mut areas: Vec<(u32, usize, usize)> = Vec::new();
     let mut next = 0u32;
     let mut stack = Vec::new();
     for start in 0..nx * ny {
@@ -65,6 +71,7 @@ fn keep_largest_floor(g: &mut Occupancy) -> Option<(usize, usize, usize, usize)>
         if size > best.1 {
             best = (next, size);
         }
+        areas.push((next, size, start));
     }
     if best.1 == 0 {
         return None;
@@ -80,19 +87,72 @@ fn keep_largest_floor(g: &mut Occupancy) -> Option<(usize, usize, usize, usize)>
             j1 = j1.max(j + 1);
         }
     }
-    Some((i0, j0, i1, j1))
+    let others = areas
+        .into_iter()
+        .filter(|a| a.0 != best.0)
+        .map(|(_, size, first)| (size, first))
+        .collect();
+    Some(((i0, j0, i1, j1), others))
 }
 
-/// The world of an occupancy grid whose pixels are `pixel` units wide, and where it came from in the
-/// grid. `name` and `metres_per_unit` go into the world file.
+/// How many of the free areas apart from the floor are warned of one by one (the largest first); the
+/// rest are counted in one more warning.
+const AREAS_NAMED: usize = 5;
+
+/// A warning for each free area apart from the floor that a robot could stand in (at least one square
+/// unit: smaller ones are the specks of noise every scanned map has), the largest first: it became solid.
+/// `pixel` is the pixel's side in units, `mpu` metres per unit; areas are `(pixels, first pixel)` of a
+/// grid `nx` wide.
+fn areas_left_out(mut others: Vec<(usize, usize)>, nx: usize, pixel: f64, mpu: f64) -> Vec<Note> {
+    let units = |px: usize| px as f64 * pixel * pixel;
+    others.retain(|&(px, _)| units(px) >= 1.0);
+    // the largest first; of equals, the first met
+    others.sort_by(|a, b| b.0.cmp(&a.0).then(a.1.cmp(&b.1)));
+    let m2 = |px: usize| units(px) * mpu * mpu;
+    let mut notes: Vec<Note> = others
+        .iter()
+        .take(AREAS_NAMED)
+        .map(|&(px, first)| Note {
+            line: 0,
+            column: 0,
+            message: format!(
+                "a free area of {px} pixels ({:.2} m²) that starts at pixel column {}, row {} from the top is \
+                 not connected to the floor (the largest free area), so it is solid in the world; a door \
+                 closed while mapping, or a gap narrower than a pixel, cuts a room off",
+                m2(px),
+                first % nx,
+                first / nx
+            ),
+        })
+        .collect();
+    if others.len() > AREAS_NAMED {
+        let rest = &others[AREAS_NAMED..];
+        let px: usize = rest.iter().map(|a| a.0).sum();
+        notes.push(Note {
+            line: 0,
+            column: 0,
+            message: format!(
+                "{} more free areas of at least a square unit ({px} pixels, {:.2} m², in all) are not \
+                 connected to the floor, and are solid too",
+                rest.len(),
+                m2(px)
+            ),
+        });
+    }
+    notes
+}
+
+/// The world of an occupancy grid whose pixels are `pixel` units wide, where it came from in the grid,
+/// and a note of each free area apart from the floor that a robot could stand in (see
+/// [`areas_left_out`]). `name` and `metres_per_unit` go into the world file.
 pub fn to_world(
     mut g: Occupancy,
     pixel: f64,
     metres_per_unit: f64,
     name: Option<String>,
     path: &Path,
-) -> Result<(WorldFile, Crop), ImportError> {
-    let Some((i0, j0, i1, j1)) = keep_largest_floor(&mut g) else {
+) -> Result<(WorldFile, Crop, Vec<Note>), ImportError> {
+    let Some(((i0, j0, i1, j1), others)) = keep_largest_floor(&mut g) else {
         return Err(ImportError::new(
             "M005",
             path,
@@ -167,7 +227,8 @@ pub fn to_world(
         nx: cx,
         ny: cy,
     };
-    Ok((file, crop))
+    let notes = areas_left_out(others, g.nx, pixel, metres_per_unit);
+    Ok((file, crop, notes))
 }
 
 #[cfg(test)]
@@ -196,7 +257,18 @@ mod tests {
             "##########",
             "#.#.......", // a second, smaller free area below the wall: not floor
         ]);
-        let (f, crop) = to_world(g, 1.0, 0.34, None, Path::new("m")).unwrap();
+        let (f, crop, notes) = to_world(g, 1.0, 0.34, None, Path::new("m")).unwrap();
+        // the areas below the wall are told of, the larger first: 7 pixels at column 3, row 6; then 1
+        assert_eq!(notes.len(), 2, "{notes:?}");
+        assert!(notes[0].message.starts_with("a free area of 7 pixels (0.81 m²) that starts at pixel column 3, row 6 from the top"), "{}", notes[0].message);
+        assert!(
+            notes[1].message.starts_with(
+                "a free area of 1 pixels (0.12 m²) that starts at pixel column 1, row 6"
+            ),
+            "{}",
+            notes[1].message
+        );
+        assert_eq!((notes[0].line, notes[0].column), (0, 0));
         // cropped to the big floor plus one pixel: the bottom row is gone
         assert_eq!((crop.nx, crop.ny, crop.x0, crop.y0), (10, 6, 0, 1));
         assert_eq!((f.width, f.height), (10.0, 6.0));
@@ -210,6 +282,58 @@ mod tests {
         assert!(solid(0.5, 3.0) && solid(5.0, 0.5) && solid(5.0, 5.5));
         // the pillar is one box, the side walls one box each
         assert!(f.polygons.len() <= 6, "{}", f.polygons.len());
+    }
+
+    /// Specks smaller than a square unit are no warning; past five areas, the rest are counted in one.
+    #[test]
+    fn areas_cut_off_from_the_floor_are_told_of_the_largest_first() {
+        let g = grid(&[
+            "..........",
+            "##########",
+            ".#.#.#.#.#",
+            ".#.#.#.#.#",
+            "##########",
+            "....#.....",
+        ]);
+        // half-unit pixels: a 2-pixel area is half a square unit (a speck), a 4-pixel one a whole unit
+        let (_, _, notes) = to_world(g, 0.5, 0.34, None, Path::new("m")).unwrap();
+        let text: Vec<&str> = notes.iter().map(|n| n.message.as_str()).collect();
+        assert_eq!(notes.len(), 2, "{text:?}");
+        // the floor is the top row (10 pixels); below the second wall, 4 pixels left and 5 right
+        assert!(
+            text[0].starts_with("a free area of 5 pixels"),
+            "{}",
+            text[0]
+        );
+        assert!(
+            text[1].starts_with("a free area of 4 pixels"),
+            "{}",
+            text[1]
+        );
+        // under a floor and a wall, `columns` columns of seven pixels each (1.75 square units each)
+        let cut_off = |columns: usize| {
+            let (floor, wall, column) = (
+                ".".repeat(2 * columns),
+                "#".repeat(2 * columns),
+                ".#".repeat(columns),
+            );
+            let mut rows = vec![floor.as_str(), wall.as_str()];
+            rows.extend(std::iter::repeat_n(column.as_str(), 7));
+            to_world(grid(&rows), 0.5, 0.34, None, Path::new("m"))
+                .unwrap()
+                .2
+        };
+        let notes = cut_off(5);
+        assert_eq!(notes.len(), 5, "{notes:?}");
+        let notes = cut_off(7);
+        assert_eq!(notes.len(), AREAS_NAMED + 1, "{notes:?}");
+        assert!(
+            notes[AREAS_NAMED].message.starts_with(
+                "2 more free areas of at least a square unit (14 pixels, 0.40 m², in all)"
+            ),
+            "{}",
+            notes[AREAS_NAMED].message
+        );
     }
 
     #[test]

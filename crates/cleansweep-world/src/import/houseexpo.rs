@@ -13,7 +13,6 @@ use crate::file::{Region, WorldFile};
 use crate::shape::{ring_area, Polygon};
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::fmt::Write;
 use std::path::Path;
 
 #[derive(Deserialize)]
@@ -146,7 +145,8 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
         ring.len()
     );
     for n in &notes {
-        let _ = write!(provenance, "\nLeft out (line {}): {}", n.line, n.message);
+        provenance.push('\n');
+        provenance.push_str(&n.header_line());
     }
     Ok(super::ros::Imported {
         file,

@@ -92,7 +92,7 @@ impl std::fmt::Display for ImportError {
 impl std::error::Error for ImportError {}
 
 /// Something of the map that the world leaves out: where it stands in the map's text (1-based line and
-/// column), and what and why.
+/// column; 0 and 0 for a picture, which has no text), and what and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Note {
     pub line: usize,
@@ -100,14 +100,27 @@ pub struct Note {
     pub message: String,
 }
 
-impl std::fmt::Display for Note {
-    /// In the compiler style, after the map's path: `line:column: warning: message`.
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(
-            f,
-            "{}:{}: warning: {}",
-            self.line, self.column, self.message
-        )
+impl Note {
+    /// In the compiler style: `path:line:column: warning: message` (`path: warning: message` without a
+    /// place in a text).
+    pub fn render(&self, path: &str) -> String {
+        if self.line == 0 {
+            format!("{path}: warning: {}", self.message)
+        } else {
+            format!(
+                "{path}:{}:{}: warning: {}",
+                self.line, self.column, self.message
+            )
+        }
+    }
+
+    /// The line of a written world file's header that tells of it.
+    pub fn header_line(&self) -> String {
+        if self.line == 0 {
+            format!("Left out: {}", self.message)
+        } else {
+            format!("Left out (line {}): {}", self.line, self.message)
+        }
     }
 }
 

@@ -217,18 +217,18 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
     let name = yaml_path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned());
-    let (file, crop) = to_world(
+    let (file, crop, notes) = to_world(
         grid,
         resolution / metres_per_unit,
         metres_per_unit,
         name,
         yaml_path,
     )?;
-    let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, origin, metres_per_unit);
+    let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, origin, metres_per_unit, &notes);
     Ok(Imported {
         file,
         provenance,
-        notes: Vec::new(),
+        notes,
     })
 }
 
@@ -265,7 +265,7 @@ pub fn plain_image(
     let grid = classify(&bytes, path, &th)?;
     let (px_w, px_h) = (grid.nx, grid.ny);
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-    let (file, crop) = to_world(
+    let (file, crop, notes) = to_world(
         grid,
         resolution / metres_per_unit,
         metres_per_unit,
@@ -281,18 +281,26 @@ pub fn plain_image(
         resolution,
         [0.0, 0.0, 0.0],
         metres_per_unit,
+        &notes,
     );
     Ok(Imported {
         file,
         provenance,
-        notes: Vec::new(),
+        notes,
     })
 }
 
 /// The header's account of where the world lies in the map: the kept pixels' lower-left corner in the
 /// map's frame (the crop's offset turned by the origin's yaw, as map_server places the image) and, for a
 /// turned map, that the world's axes are the image's, not the map's.
-fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 3], mpu: f64) -> String {
+fn provenance(
+    what: &str,
+    crop: &Crop,
+    resolution: f64,
+    origin: [f64; 3],
+    mpu: f64,
+    notes: &[super::Note],
+) -> String {
     let (dx, dy) = (crop.x0 as f64 * resolution, crop.y0 as f64 * resolution);
     // libm, not the platform's: the header is the same text on every machine
     let (sin, cos) = libm::sincos(origin[2]);
@@ -304,7 +312,7 @@ fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 3], mpu: f
             super::round6(origin[2])
         )
     };
-    format!(
+    let mut text = format!(
         "Imported from {what}.\nThe world's (0, 0) is the map's ({}, {}) m (pixel column {}, row {} from the bottom){turned}; {} x {} pixels kept, 1 unit = {mpu} m.",
         super::round6(origin[0] + cos * dx - sin * dy),
         super::round6(origin[1] + sin * dx + cos * dy),
@@ -312,7 +320,12 @@ fn provenance(what: &str, crop: &Crop, resolution: f64, origin: [f64; 3], mpu: f
         crop.y0,
         crop.nx,
         crop.ny
-    )
+    );
+    for n in notes {
+        text.push('\n');
+        text.push_str(&n.header_line());
+    }
+    text
 }
 
 /// Decode an image and read each pixel as free or not, map_server's way (see the module).
