@@ -144,10 +144,7 @@ pub fn houseexpo(path: &Path, metres_per_unit: f64) -> Result<super::ros::Import
         path.display(),
         ring.len()
     );
-    for n in &notes {
-        provenance.push('\n');
-        provenance.push_str(&n.header_line());
-    }
+    provenance.push_str(&Note::header_lines(&notes));
     Ok(super::ros::Imported {
         file,
         provenance,

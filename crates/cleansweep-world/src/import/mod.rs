@@ -114,13 +114,18 @@ impl Note {
         }
     }
 
-    /// The line of a written world file's header that tells of it.
-    pub fn header_line(&self) -> String {
-        if self.line == 0 {
-            format!("Left out: {}", self.message)
-        } else {
-            format!("Left out (line {}): {}", self.line, self.message)
-        }
+    /// The lines of a written world file's header that tell of `notes`, each after a newline.
+    pub fn header_lines(notes: &[Note]) -> String {
+        notes
+            .iter()
+            .map(|n| {
+                if n.line == 0 {
+                    format!("\nLeft out: {}", n.message)
+                } else {
+                    format!("\nLeft out (line {}): {}", n.line, n.message)
+                }
+            })
+            .collect()
     }
 }
 

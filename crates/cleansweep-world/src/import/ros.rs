@@ -321,10 +321,7 @@ fn provenance(
         crop.nx,
         crop.ny
     );
-    for n in notes {
-        text.push('\n');
-        text.push_str(&n.header_line());
-    }
+    text.push_str(&super::Note::header_lines(notes));
     text
 }
 
