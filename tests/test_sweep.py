@@ -200,10 +200,12 @@ def test_a_second_sweep_into_a_folder_being_written_is_refused(tmp_path, run_cli
                          stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
         assert wait_until(lambda: _count(db) >= 5 or p.poll() is not None, timeout=240) and p.poll() is None
-        # the same sweep again, and one that would move the results aside: both refused, nothing touched
+        # the same sweep again, and one that would move the results aside: both refused, nothing touched, and
+        # nothing said but the error (no plan line of runs it will not run)
         for extra in ([], ["--new"]):
-            code, out_text, err = run_cli("sweep", exp, "--out", out, "--quiet", *extra)
+            code, out_text, err = run_cli("sweep", exp, "--out", out, *extra)
             assert_clean_error(code, out_text, err, f"another sweep is writing into this folder (pid {p.pid} on ")
+            assert out_text == "", out_text
         assert p.poll() is None and not list(out.glob("results-*.sqlite"))
     finally:
         p.send_signal(signal.SIGKILL)
@@ -296,13 +298,14 @@ def test_foreign_corrupt_and_changed_databases_are_refused(tmp_path, run_cli):
     raw[100:4000] = b"\x00\xff" * 1950
     (good / "results.sqlite").write_bytes(bytes(raw))
     code, out, err = run_cli("sweep", exp, "--out", good)
-    assert code == 2 and "refusing" in err and "Traceback" not in err
+    assert code == 2 and "refusing" in err and "Traceback" not in err and out == ""
     # a changed experiment
     ch = tmp_path / "changed"
     sweep.run(exp, ch)
     exp2 = write_exp(tmp_path, SMALL.replace("[0.5, 1.0]", "[0.5, 1.5]"), "exp2.toml")
     code, out, err = run_cli("sweep", exp2, "--out", ch)
     assert_clean_error(code, out, err, "different experiment", "--new")
+    assert out == "", "a refused sweep prints no plan of runs it will not run"
     code, out, err = run_cli("sweep", exp2, "--out", ch, "--new", "--quiet")
     assert code == 0, err
     assert len(list(ch.glob("results-*.sqlite"))) == 1, "the older results are kept aside"

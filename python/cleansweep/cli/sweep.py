@@ -41,9 +41,14 @@ def main(a: argparse.Namespace) -> int:
                 print(f"  {p}")
         return 0
     n = exp.count()
-    if not a.quiet:
-        print(f"{exp.name}: {len(exp.combos)} combinations x {len(exp.seeds)} seeds = {n} runs -> {a.out}")
-    r = sweep(exp, Path(a.out), executor=a.executor, workers=a.workers, address=a.address, new=a.new, quiet=a.quiet)
+
+    def plan() -> None:
+        # once the folder is this sweep's: a sweep refused (another writing into it, another experiment's results)
+        # prints only its error
+        if not a.quiet:
+            print(f"{exp.name}: {len(exp.combos)} combinations x {len(exp.seeds)} seeds = {n} runs -> {a.out}", flush=True)
+
+    r = sweep(exp, Path(a.out), executor=a.executor, workers=a.workers, address=a.address, new=a.new, quiet=a.quiet, opened=plan)
     if not a.quiet:
         over = r["wall_seconds"] * r["workers"] - r["run_seconds"]
         share = over / max(r["wall_seconds"] * r["workers"], 1e-9)

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 from cleansweep.sweep.executors import EmbeddedExecutor, Executor
@@ -44,11 +44,19 @@ def _progress(total: int, done: int, quiet: bool):
     return p, task
 
 
-def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int = 0, address: str | None = None, new: bool = False, quiet: bool = False) -> dict:
-    """Run what is missing; returns counts and timings."""
+def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int = 0, address: str | None = None, new: bool = False, quiet: bool = False,
+          opened: Callable[[], None] | None = None) -> dict:
+    """Run what is missing; returns counts and timings. `opened` is called once the folder is the sweep's (its lock
+    held, its database open), before anything runs: a refused sweep says nothing before its error."""
     import os
 
     store = Store.open(out, exp, new=new)
+    if opened is not None:
+        try:
+            opened()
+        except BaseException:
+            store.close()
+            raise
     done = store.done()
     total = exp.count()
     # the runs left are made as the executor asks for them (never listed: there may be millions)
