@@ -219,6 +219,49 @@ def test_a_plain_image_needs_its_resolution(tmp_path, run_cli):
     assert code == 0 and "18 x 6 units" in out, out
 
 
+def leaky_rooms() -> np.ndarray:
+    """The two rooms with a gap in the outer wall (a window the lidar saw through): unknown space joins the floor."""
+    a = two_rooms()
+    a[2 * 4:3 * 4, 10 * 4:11 * 4] = FREE
+    return a
+
+
+def test_a_ros_map_imported_as_a_plain_image_is_warned_of_its_unknown_grey(tmp_path, run_cli):
+    # map_saver's PGM without its YAML: the unknown grey all round the rooms reads as floor at the default threshold,
+    # and through the gap the rooms and the space round them are one floor
+    alone = tmp_path / "alone"
+    alone.mkdir()
+    write_pgm(alone / "map.pgm", leaky_rooms())
+    code, out, err = run_cli("world", "import", alone / "map.pgm", "--resolution", "0.05", "--out", alone / "map.toml")
+    assert code == 0, err
+    lines = err.splitlines()
+    assert len(lines) == 1, err
+    assert lines[0] == (f"{alone / 'map.pgm'}: warning: 7296 pixels (27% of the image) are the grey 205 that ROS's map_saver "
+                        "writes for unknown space, read as floor (their darkness, 0.196, is under --threshold 0.5): if the "
+                        "image came with a map.yaml, import that instead; to read them as solid, pass --threshold 0.19"), err
+    assert "# Note: 7296 pixels (27% of the image) are the grey 205" in (alone / "map.toml").read_text()
+    whole = cleansweep.load_world(alone / "map.toml").describe()
+    assert (whole["width"], whole["height"]) == (38, 16), "the whole picture is floor"
+    # with its YAML beside it, the warning names it
+    write_pgm(tmp_path / "map.pgm", leaky_rooms())
+    yaml = ros(tmp_path, "map.pgm")
+    code, out, err = run_cli("world", "import", tmp_path / "map.pgm", "--resolution", "0.05", "--out", tmp_path / "plain.toml")
+    assert code == 0 and f"import {yaml} instead (it says which pixels are unknown)" in err, err
+    # the threshold the warning gives reads the grey as solid: the world of the YAML's import, and not a word of grey
+    code, out, err = run_cli("world", "import", tmp_path / "map.pgm", "--resolution", "0.05", "--threshold", "0.19",
+                             "--out", tmp_path / "dark.toml")
+    assert code == 0 and "205" not in err, err
+    via_yaml = cleansweep.import_map(yaml).describe()
+    dark = cleansweep.load_world(tmp_path / "dark.toml").describe()
+    assert (dark["width"], dark["height"]) == (via_yaml["width"], via_yaml["height"]) != (whole["width"], whole["height"])
+    # a plan drawn in a grey that is not map_saver's is not warned of
+    a = leaky_rooms()
+    a[a == UNKNOWN] = 206
+    Image.fromarray(a, "L").save(tmp_path / "drawn.png")
+    code, out, err = run_cli("world", "import", tmp_path / "drawn.png", "--resolution", "0.05", "--out", tmp_path / "drawn.toml")
+    assert code == 0 and err == "", err
+
+
 def houseexpo_plan() -> dict:
     """A HouseExpo-style plan in metres: an L-shaped flat whose interior wall is a 0.1 m slit with a doorway, one
     self-crossing glitch, and rough, overlapping room boxes (one with two labels, one past the walls)."""

@@ -13,6 +13,9 @@ pub struct Occupancy {
     pub nx: usize,
     pub ny: usize,
     pub free: Vec<bool>,
+    /// How many of the free pixels are the grey (205, opaque) that ROS's map_saver writes for unknown
+    /// space: a plain image's reading of a ROS map without its YAML counts them as floor.
+    pub unknown_grey: usize,
 }
 
 /// Where the world's `(0, 0)` lies in the map, in pixels from the image's lower-left corner, and how
@@ -112,32 +115,34 @@ fn areas_left_out(mut others: Vec<(usize, usize)>, nx: usize, pixel: f64, mpu: f
     let mut notes: Vec<Note> = others
         .iter()
         .take(AREAS_NAMED)
-        .map(|&(px, first)| Note {
-            line: 0,
-            column: 0,
-            message: format!(
+        .map(|&(px, first)| {
+            Note::left_out(
+                0,
+                0,
+                format!(
                 "a free area of {px} pixels ({:.2} m²) that starts at pixel column {}, row {} from the top is \
                  not connected to the floor (the largest free area), so it is solid in the world; a door \
                  closed while mapping, or a gap narrower than a pixel, cuts a room off",
                 m2(px),
-                first % nx,
-                first / nx
-            ),
+                    first % nx,
+                    first / nx
+                ),
+            )
         })
         .collect();
     if others.len() > AREAS_NAMED {
         let rest = &others[AREAS_NAMED..];
         let px: usize = rest.iter().map(|a| a.0).sum();
-        notes.push(Note {
-            line: 0,
-            column: 0,
-            message: format!(
+        notes.push(Note::left_out(
+            0,
+            0,
+            format!(
                 "{} more free areas of at least a square unit ({px} pixels, {:.2} m², in all) are not \
                  connected to the floor, and are solid too",
                 rest.len(),
                 m2(px)
             ),
-        });
+        ));
     }
     notes
 }
@@ -243,6 +248,7 @@ mod tests {
                 .iter()
                 .flat_map(|r| r.bytes().map(|b| b == b'.'))
                 .collect(),
+            unknown_grey: 0,
         }
     }
 

@@ -179,14 +179,14 @@ fn rooms(
             .find(&format!("\"{label}\""))
             .map_or(rooms_at, |i| rooms_at + i);
         let (line, column) = super::line_col(src, at);
-        notes.push(Note {
+        notes.push(Note::left_out(
             line,
             column,
-            message: format!(
+            format!(
                 "room box {} of `{label}` ({b:?} m) {why}: no region for it",
                 index + 1
             ),
-        });
+        ));
     };
     let mut boxes: Vec<RoomBox> = Vec::new();
     for (label, list) in room_category {

@@ -91,16 +91,45 @@ impl std::fmt::Display for ImportError {
 
 impl std::error::Error for ImportError {}
 
-/// Something of the map that the world leaves out: where it stands in the map's text (1-based line and
-/// column; 0 and 0 for a picture, which has no text), and what and why.
+/// Something of the map that the world leaves out, or reads in a way the user may not mean: where it
+/// stands in the map's text (1-based line and column; 0 and 0 for a picture, which has no text), and what
+/// and why.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Note {
     pub line: usize,
     pub column: usize,
     pub message: String,
+    pub kind: NoteKind,
+}
+
+/// What a [`Note`] tells of: a part of the map the world leaves out, or a reading of it to check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum NoteKind {
+    LeftOut,
+    Reading,
 }
 
 impl Note {
+    /// A part of the map left out of the world, at `line` and `column` of its text (0, 0: a picture).
+    pub fn left_out(line: usize, column: usize, message: String) -> Note {
+        Note {
+            line,
+            column,
+            message,
+            kind: NoteKind::LeftOut,
+        }
+    }
+
+    /// A reading of a picture that may not be what its user means.
+    pub fn reading(message: String) -> Note {
+        Note {
+            line: 0,
+            column: 0,
+            message,
+            kind: NoteKind::Reading,
+        }
+    }
+
     /// In the compiler style: `path:line:column: warning: message` (`path: warning: message` without a
     /// place in a text).
     pub fn render(&self, path: &str) -> String {
@@ -119,10 +148,14 @@ impl Note {
         notes
             .iter()
             .map(|n| {
+                let what = match n.kind {
+                    NoteKind::LeftOut => "Left out",
+                    NoteKind::Reading => "Note",
+                };
                 if n.line == 0 {
-                    format!("\nLeft out: {}", n.message)
+                    format!("\n{what}: {}", n.message)
                 } else {
-                    format!("\nLeft out (line {}): {}", n.line, n.message)
+                    format!("\n{what} (line {}): {}", n.line, n.message)
                 }
             })
             .collect()

@@ -264,14 +264,16 @@ pub fn plain_image(
     };
     let grid = classify(&bytes, path, &th)?;
     let (px_w, px_h) = (grid.nx, grid.ny);
+    let grey = unknown_grey_read_as_floor(path, &grid, threshold);
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-    let (file, crop, notes) = to_world(
+    let (file, crop, mut notes) = to_world(
         grid,
         resolution / metres_per_unit,
         metres_per_unit,
         name,
         path,
     )?;
+    notes.splice(0..0, grey);
     let provenance = provenance(
         &format!(
             "the image {} ({px_w} x {px_h} pixels of {resolution} m)",
@@ -288,6 +290,42 @@ pub fn plain_image(
         provenance,
         notes,
     })
+}
+
+/// The grey that ROS's map_saver writes for unknown space (occupancy 0.196, under the plain image's
+/// threshold of 0.5).
+const UNKNOWN_GREY: u8 = 205;
+
+/// A warning when at least a hundredth of a plain image is map_saver's unknown grey read as floor: a ROS
+/// map imported without its YAML, whose unknown space (often most of the picture, all round the rooms)
+/// would be floor joined to the rooms. Which YAML to import instead, when one lies beside the image.
+fn unknown_grey_read_as_floor(
+    path: &Path,
+    grid: &Occupancy,
+    threshold: f64,
+) -> Option<super::Note> {
+    let all = grid.nx * grid.ny;
+    if grid.unknown_grey == 0 || grid.unknown_grey * 100 < all {
+        return None;
+    }
+    let yaml = ["yaml", "yml"]
+        .iter()
+        .map(|ext| path.with_extension(ext))
+        .find(|p| p.is_file());
+    let instead = match yaml {
+        Some(y) => format!(
+            "import {} instead (it says which pixels are unknown)",
+            y.display()
+        ),
+        None => "if the image came with a map.yaml, import that instead".to_string(),
+    };
+    Some(super::Note::reading(format!(
+        "{} pixels ({:.0}% of the image) are the grey {UNKNOWN_GREY} that ROS's map_saver writes for \
+         unknown space, read as floor (their darkness, 0.196, is under --threshold {threshold}): {instead}; \
+         to read them as solid, pass --threshold 0.19",
+        grid.unknown_grey,
+        100.0 * grid.unknown_grey as f64 / all as f64
+    )))
 }
 
 /// The header's account of where the world lies in the map: the kept pixels' lower-left corner in the
@@ -348,6 +386,7 @@ pub fn classify(bytes: &[u8], path: &Path, th: &Thresholds) -> Result<Occupancy,
     let colour_channels = if color.channel_count() >= 3 { 3.0 } else { 1.0 };
     let with_alpha = has_alpha && th.mode == Mode::Trinary;
     let rgba = img.to_rgba8();
+    let mut unknown_grey = 0;
     let free = rgba
         .pixels()
         .map(|p| {
@@ -366,11 +405,50 @@ pub fn classify(bytes: &[u8], path: &Path, th: &Thresholds) -> Result<Occupancy,
             if has_alpha && th.mode == Mode::Scale && a == 0 {
                 return false;
             }
-            match th.mode {
+            let free = match th.mode {
                 Mode::Raw => mean <= 100.0 && mean / 100.0 < th.free,
                 _ => (255.0 - mean) / 255.0 < th.free,
-            }
+            };
+            unknown_grey += usize::from(
+                free && [r, g, b, a] == [UNKNOWN_GREY, UNKNOWN_GREY, UNKNOWN_GREY, 255],
+            );
+            free
         })
         .collect();
-    Ok(Occupancy { nx, ny, free })
+    Ok(Occupancy {
+        nx,
+        ny,
+        free,
+        unknown_grey,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(unknown_grey: usize) -> Occupancy {
+        Occupancy {
+            nx: 100,
+            ny: 100,
+            free: vec![true; 10_000],
+            unknown_grey,
+        }
+    }
+
+    #[test]
+    fn unknown_grey_is_warned_of_from_a_hundredth_of_the_image() {
+        let path = Path::new("/nowhere/map.pgm");
+        assert!(unknown_grey_read_as_floor(path, &grid(0), 0.5).is_none());
+        assert!(unknown_grey_read_as_floor(path, &grid(99), 0.5).is_none());
+        let note =
+            unknown_grey_read_as_floor(path, &grid(100), 0.5).expect("a hundredth is told of");
+        assert_eq!(note.kind, crate::import::NoteKind::Reading);
+        assert!(note
+            .message
+            .starts_with("100 pixels (1% of the image) are the grey 205"));
+        assert!(note
+            .message
+            .contains("if the image came with a map.yaml, import that instead"));
+    }
 }
