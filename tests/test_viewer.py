@@ -317,6 +317,25 @@ def test_a_live_household_streams_its_people_clutter_and_battery(browser, tmp_pa
         assert page.text_content('[data-agent-battery="0"]') == f"{round(100 * load_battery(out, 1)[t, 0])}%"
 
 
+def test_a_swarms_page_lists_a_few_robots_and_draws_none_labelled(browser, tmp_path):
+    d = tmp_path / "swarm"
+    cleansweep.run(seed=0, agents=120, max_steps=30).save(d, figure=False)
+    page = open_page(browser, export_html(d, tmp_path / "swarm.html").as_uri())
+    listed = page.eval_on_selector_all("[data-agent-state]", "xs => xs.map(x => +x.dataset.agentState)")
+    assert listed == list(range(50)), listed
+    assert "and 70 more agents" in page.inner_text("#agents")
+    # the robot followed is listed too
+    page.select_option("#selagent", "99")
+    listed = page.eval_on_selector_all("[data-agent-state]", "xs => xs.map(x => +x.dataset.agentState)")
+    assert listed == [*range(50), 99], listed
+    # no state labels on the canvas: the text drawn is none
+    drawn = page.evaluate("""() => { let n = 0; const ctx = document.getElementById('room').getContext('2d');
+        const f = ctx.fillText; ctx.fillText = function (...a) { n++; return f.apply(this, a); }; viewer.setTime(10);
+        ctx.fillText = f; return n; }""")
+    assert drawn == 0, drawn
+    page.close()
+
+
 def test_a_page_too_big_for_a_browser_is_warned_of(team_run, tmp_path, monkeypatch, capsys):
     """A swarm's page (10,000 robots over 1,000 time units: 384 MB) is written, with a warning that says how
     big it is and what draws the run instead; a page of the usual size gets none."""
@@ -331,3 +350,46 @@ def test_a_page_too_big_for_a_browser_is_warned_of(team_run, tmp_path, monkeypat
     err = capsys.readouterr().err
     assert f"warning: {team_run} has {rows:,} trace rows (3 agents x {rows // 3:,} time units)" in err, err
     assert f"cleansweep figure {team_run}" in err and (tmp_path / "big.html").exists()
+    # the warning's --every makes a page under the limit, and says nothing
+    assert "--every 2 shows every 2th time unit" in err, err
+    assert main(["view", str(team_run), "--export", str(tmp_path / "half.html"), "--every", "2"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    assert (tmp_path / "half.html").stat().st_size < 0.6 * (tmp_path / "big.html").stat().st_size
+
+
+def test_a_page_of_every_nth_time_unit_shows_the_run_then(browser, tmp_path, run_cli):
+    d = tmp_path / "busy"
+    r = cleansweep.run(world="flat_busy", behavior="household", seed=2, battery=700, max_steps=1500)
+    r.save(d, figure=False)
+    steps = r.summary["steps"]
+    html = tmp_path / "every7.html"
+    code, out, err = run_cli("view", d, "--export", html, "--every", "7")
+    assert code == 0 and err == "", err
+    page = open_page(browser, html.as_uri())
+    frames = steps // 7 + 1 + (1 if steps % 7 else 0)  # 0, 7, ... and the last time unit
+    assert page.evaluate("viewer.limit") == frames - 1
+    assert page.evaluate("viewer.data.trace.t.length") == frames, "one robot, one row a frame"
+    page.evaluate(f"viewer.setTime({frames - 1})")
+    assert page.inner_text("#tlabel") == f"t = {steps} / {steps} (every 7th time unit)"
+    f, t = 43, 301
+    page.evaluate(f"viewer.setTime({f})")
+    assert page.inner_text("#tlabel").startswith(f"t = {t} / {steps}")
+    # the robot, the people, the clutter, the battery and the dirt left as they were at time 301
+    x, y = float(r.trace.x[t]), float(r.trace.y[t])
+    assert page.evaluate(f"[viewer.per[0].x[{f}], viewer.per[0].y[{f}]]") == [round(x, 4), round(y, 4)]
+    track = load_actors(d, r.world)
+    got = page.evaluate(f"[viewer.data.actors.x[{f} * 4 + 1], viewer.data.actors.y[{f} * 4 + 1]]")
+    assert got == [round(float(track[t, 1, 0]), 4), round(float(track[t, 1, 1]), 4)]
+    present = [c["kind"] for c in r.world["clutter"] if c["appear"] <= t and (c["remove"] is None or t < c["remove"])]
+    text = page.text_content("#clutter-now")
+    assert (text == "none") == (not present), (text, present)
+    for kind in set(present):
+        assert kind in text
+    assert page.text_content('[data-agent-battery="0"]') == f"{round(100 * load_battery(d, 1)[t, 0])}%"
+    cleaning = json.loads((d / "cleaning.json").read_text())
+    dirty = sum(1 for c in cleaning["clean_time"] if c != -1 and (c is None or c > t))
+    assert page.evaluate(f"viewer.data.clean_time.filter(c => c >= 0 && c > {f}).length") == dirty
+    page.close()
+    code, out, err = run_cli("view", d, "--export", tmp_path / "x.html", "--every", "0")
+    assert_clean_error(code, out, err, "--every must be at least 1, got 0")
+

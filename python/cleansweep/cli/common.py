@@ -96,6 +96,19 @@ def nonneg_int(name: str) -> Callable[[str], int]:
     return conv
 
 
+def positive_int(name: str) -> Callable[[str], int]:
+    """An argparse type: a whole number >= 1, with the flag's name in the message."""
+    whole = nonneg_int(name)
+
+    def conv(v: str) -> int:
+        n = whole(v)
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"{name} must be at least 1, got {n}")
+        return n
+
+    return conv
+
+
 def port_number(name: str) -> Callable[[str], int]:
     """An argparse type: a TCP port, 0 (a free one) to 65535."""
     whole = nonneg_int(name)

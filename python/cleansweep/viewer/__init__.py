@@ -17,6 +17,8 @@ import webbrowser
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 
+import numpy as np
+
 from cleansweep._core import CleansweepError
 from cleansweep.records import RunDirError, load_actors, load_battery, load_cleaning, load_run_dir
 
@@ -67,50 +69,90 @@ def view_world(world: dict) -> dict:
 LARGE_ROWS = 2_000_000
 
 
-def build_data(run_dir: Path) -> dict:
-    """Everything the page needs, from the run directory's files (errors name the file and line)."""
+def frame_times(steps: int, every: int) -> np.ndarray:
+    """The time units a page shows with ``every``: 0, every, 2 every, ... and the run's last time unit."""
+    times = np.arange(0, steps + 1, every, dtype=np.int64)
+    return times if times[-1] == steps else np.append(times, steps)
+
+
+def _frames_of(times: np.ndarray, t) -> np.ndarray:
+    """The first frame (index into ``times``) whose time unit is ``t`` or later: where something that happens at
+    ``t`` is first seen (``len(times)`` for times past the run)."""
+    return np.searchsorted(times, np.asarray(t, dtype=np.int64), side="left")
+
+
+def build_data(run_dir: Path, every: int = 1) -> dict:
+    """Everything the page needs, from the run directory's files (errors name the file and line). With ``every`` N,
+    the page's frames are every N-th time unit and the last (see `frame_times`): the robots, people and pets where
+    they were then, and each cell's and clutter piece's time as the first frame that shows it."""
+    if every < 1:
+        raise ValueError(f"every must be at least 1, got {every}")
     rd = load_run_dir(Path(run_dir))
     cleaning = load_cleaning(Path(run_dir))
     tr = rd.trace
     steps = int(tr.t.max()) if len(tr) else 0
-    if len(tr) > LARGE_ROWS:
-        print(f"warning: {run_dir} has {len(tr):,} trace rows ({len(rd.world['start']):,} agents x {steps + 1:,} time units), "
-              f"a page of about {len(tr) * 38 // 10**6:,} MB that a browser may take minutes to open or run out of memory on; "
+    times = frame_times(steps, every)
+    keep = np.isin(tr.t, times) if every > 1 else np.ones(len(tr), dtype=bool)
+    rows = int(np.count_nonzero(keep))
+    if rows > LARGE_ROWS:
+        agents = len(rd.world["start"])
+        hint = -(-rows // LARGE_ROWS) * every
+        shown = "" if every == 1 else f" at --every {every}"
+        print(f"warning: {run_dir} has {rows:,} trace rows{shown} ({agents:,} agents x {len(times):,} time units), "
+              f"a page of about {rows * 38 // 10**6:,} MB that a browser may take minutes to open or run out of memory on; "
+              f"--every {hint} shows every {hint}th time unit (about {rows * every // hint * 38 // 10**6:,} MB), and "
               f"`cleansweep figure {run_dir}` draws the run as a picture", file=sys.stderr, flush=True)
     total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
     vectors, labels = load_vectors(Path(run_dir))
+    frame = _frames_of(times, tr.t[keep])
+    nframes = len(times) - 1
+    # -1: not cleanable; nframes + 1: never cleaned
+    clean = np.array([-1 if c == -1 else steps + 1 if c is None else c for c in cleaning["clean_time"]], dtype=np.int64)
+    clean_frame = np.where(clean < 0, -1, np.where(clean > steps, nframes + 1, _frames_of(times, clean)))
+    counts = np.asarray(cleaning["clean_counts"], dtype=np.float64)
     data = {
         "world": view_world(rd.world),
         "agents": len(rd.world["start"]),
-        "steps": steps,
+        "steps": nframes,
+        "every": every,
+        "time_units": steps,
         "states": rd.state_names,
         "summary": rd.summary,
-        # -1: not cleanable; steps + 1: never cleaned
-        "clean_time": [steps + 1 if c is None else c for c in cleaning["clean_time"]],
-        "coverage": [round(c / total, 5) for c in cleaning["clean_counts"]],
+        "clean_time": clean_frame.tolist(),
+        "coverage": [round(c / total, 5) for c in counts[times].tolist()],
         "trace": {
-            "t": tr.t.tolist(), "agent": tr.agent.tolist(), "x": _round(tr.x), "y": _round(tr.y),
-            "heading": _round(tr.heading), "state": tr.state.tolist(), "vacuum": tr.vacuum.astype(int).tolist(),
+            "t": np.asarray(frame).tolist(), "agent": tr.agent[keep].tolist(), "x": _round(tr.x[keep]), "y": _round(tr.y[keep]),
+            "heading": _round(tr.heading[keep]), "state": tr.state[keep].tolist(), "vacuum": tr.vacuum[keep].astype(int).tolist(),
         },
     }
     if vectors is not None:
+        if every > 1:
+            vt = np.asarray(vectors["t"], dtype=np.int64)
+            vk = np.isin(vt, times)
+            vectors = {k: np.asarray(v)[vk].tolist() for k, v in vectors.items()}
+            vectors["t"] = _frames_of(times, vt[vk]).tolist()
         data["vectors"], data["vector_labels"] = vectors, labels
     # the household: people and pets (actors.csv), the clutter with its times, each robot's battery
     track = load_actors(Path(run_dir), rd.world)
     if track is not None:
+        track = track[times]
         data["actors"] = {"list": rd.world["actors"], "x": _round(track[..., 0].ravel()), "y": _round(track[..., 1].ravel())}
-    data["clutter"] = rd.world.get("clutter", [])
+    clutter = rd.world.get("clutter", [])
+    if every > 1:
+        clutter = [c | {"appear": int(_frames_of(times, c["appear"])),
+                        "remove": None if c.get("remove") is None else int(_frames_of(times, c["remove"]))} for c in clutter]
+    data["clutter"] = clutter
     battery = load_battery(Path(run_dir), len(rd.world["start"]))
     if battery is not None:
-        data["battery"] = _round(battery.ravel(), 3)
+        data["battery"] = _round(battery[times].ravel(), 3)
     return data
 
 
-def export_html(run_dir: Path, out: Path, force: bool = False) -> Path:
+def export_html(run_dir: Path, out: Path, force: bool = False, every: int = 1) -> Path:
     out = Path(out)
     if out.exists() and not force:
         raise RunDirError(f"{out} already exists; pass --force to replace it")
-    data = build_data(run_dir)
+    data = build_data(run_dir, every)
     page = page_template().replace("/*CLEANSWEEP_DATA*/", json.dumps(data, separators=(",", ":")).replace("</", "<\\/"))
     try:
         out.write_text(page)
@@ -131,9 +173,9 @@ def listening(port: int, make):
         raise ServeError(f"cannot serve on 127.0.0.1:{port}: {e.strerror or e}; choose another --port (0: a free one)") from None
 
 
-def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
+def make_server(run_dir: Path, port: int = 0, every: int = 1) -> ThreadingHTTPServer:
     """A server for one run on 127.0.0.1 (port 0: a free one). The trace goes out in parts."""
-    data = build_data(run_dir)
+    data = build_data(run_dir, every)
     trace, vectors = data.pop("trace"), data.pop("vectors", None)
     n = len(trace["t"])
     parts = [{k: v[i:i + PART_ROWS] for k, v in trace.items()} for i in range(0, max(n, 1), PART_ROWS)]
@@ -171,14 +213,14 @@ def make_server(run_dir: Path, port: int = 0) -> ThreadingHTTPServer:
     return listening(port, lambda: ThreadingHTTPServer(("127.0.0.1", port), Handler))
 
 
-def serve(run_dir: Path, port: int = 0, open_browser: bool = True) -> None:
+def serve(run_dir: Path, port: int = 0, open_browser: bool = True, every: int = 1) -> None:
     import signal
 
     def _stop(signum, frame):
         raise KeyboardInterrupt
 
     signal.signal(signal.SIGTERM, _stop)
-    srv = make_server(run_dir, port)
+    srv = make_server(run_dir, port, every)
     url = f"http://127.0.0.1:{srv.server_address[1]}/"
     print(f"viewing {run_dir} at {url} (Ctrl-C to stop)", flush=True)
     if open_browser:
