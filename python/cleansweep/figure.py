@@ -14,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.collections import EllipseCollection, LineCollection, PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 from matplotlib.patches import Polygon as MplPolygon  # noqa: E402
 
@@ -51,30 +51,7 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     if world.get("dock"):
         ax.plot([world["dock"]["x"]], [world["dock"]["y"]], marker="s", ms=7, color="#1e8449", label="dock" if regions else None)
     agents = int(trace.agent.max()) + 1 if len(trace) else 0
-    # each agent's rows, in time order, found once (a stable sort by agent), not by a pass over the trace per agent
-    order = np.argsort(trace.agent, kind="stable")
-    if until is not None:
-        order = order[trace.t[order] <= until]
-    bounds = np.searchsorted(trace.agent[order], np.arange(agents + 1))
-    for a in range(agents):
-        sel = order[bounds[a]:bounds[a + 1]]
-        x, y, vac = trace.x[sel], trace.y[sel], trace.vacuum[sel]
-        colour = AGENT_COLOURS[a % len(AGENT_COLOURS)]
-        # segment k goes from point k to point k + 1; its style is the vacuum flag of point k + 1
-        seg_vac = vac[1:]
-        for on, style, lw in ((True, "solid", 0.7), (False, (0, (2.5, 2.0)), 0.6)):
-            lines = [np.column_stack([x[a0 : b0 + 1], y[a0 : b0 + 1]]) for a0, b0 in _runs(seg_vac == on)]
-            if lines:
-                ax.add_collection(LineCollection(lines, colors=colour, linestyles=style, linewidths=lw))
-        if len(x):
-            ax.plot(x[0], y[0], "o", ms=5, mfc="white", mec=colour, mew=1.5)
-            ax.plot(x[-1], y[-1], "o", ms=5, color=colour)
-            if regions:
-                # in a house: each robot's mode (its state) and room where the drawing ends
-                st = state_names[int(trace.state[sel][-1])] if len(state_names) else ""
-                room = _region_of(regions, float(x[-1]), float(y[-1]))
-                ax.annotate(f"{st}" + (f", {room}" if room else ""), (x[-1], y[-1]), xytext=(4, 4), textcoords="offset points",
-                            fontsize=6, color=colour)
+    _draw_paths(ax, trace, state_names, agents, until, regions)
     end = until if until is not None else summary["steps"]
     _draw_household(ax, world, actors, end, bool(regions))
     ax.set_xlim(-1, w + 1)
@@ -103,6 +80,58 @@ def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: i
     return Path(out)
 
 
+#: Above this many robots, the house's figure does not label each robot's mode and room (a crowd of labels).
+LABELLED_AGENTS = 24
+
+
+def _draw_paths(ax, trace, state_names, agents: int, until: int | None, regions: list[dict]) -> None:
+    """Each agent's path, solid while vacuuming and dashed otherwise, in its colour, with where it started (a
+    ring) and ended (a dot). The artists are one per colour and style, not one per agent: matplotlib's cost of
+    adding an artist grows with those already added, so a swarm's figure drawn agent by agent took minutes."""
+    # each agent's rows, in time order, found once (a stable sort by agent), not by a pass over the trace per agent
+    order = np.argsort(trace.agent, kind="stable")
+    if until is not None:
+        order = order[trace.t[order] <= until]
+    bounds = np.searchsorted(trace.agent[order], np.arange(agents + 1))
+    n = len(AGENT_COLOURS)
+    # by colour: the paths' pieces of each style, and the agents' first and last places
+    lines: list[dict[bool, list[np.ndarray]]] = [{True: [], False: []} for _ in range(n)]
+    starts: list[list[tuple[float, float]]] = [[] for _ in range(n)]
+    ends: list[list[tuple[float, float]]] = [[] for _ in range(n)]
+    for a in range(agents):
+        sel = order[bounds[a]:bounds[a + 1]]
+        if not len(sel):
+            continue
+        x, y, vac = trace.x[sel], trace.y[sel], trace.vacuum[sel]
+        k = a % n
+        # segment i goes from point i to point i + 1; its style is the vacuum flag of point i + 1
+        seg_vac = vac[1:]
+        for on in (True, False):
+            lines[k][on].extend(np.column_stack([x[a0 : b0 + 1], y[a0 : b0 + 1]]) for a0, b0 in _runs(seg_vac == on))
+        starts[k].append((x[0], y[0]))
+        ends[k].append((x[-1], y[-1]))
+        if regions and agents <= LABELLED_AGENTS:
+            # in a house: each robot's mode (its state) and room where the drawing ends
+            st = state_names[int(trace.state[sel][-1])] if len(state_names) else ""
+            room = _region_of(regions, float(x[-1]), float(y[-1]))
+            ax.annotate(f"{st}" + (f", {room}" if room else ""), (x[-1], y[-1]), xytext=(4, 4), textcoords="offset points",
+                        fontsize=6, color=AGENT_COLOURS[k])
+    for k, colour in enumerate(AGENT_COLOURS):
+        for on, style, lw in ((True, "solid", 0.7), (False, (0, (2.5, 2.0)), 0.6)):
+            if lines[k][on]:
+                # the limits are the room's, set after: no autoscaling over the paths
+                ax.add_collection(LineCollection(lines[k][on], colors=colour, linestyles=style, linewidths=lw), autolim=False)
+    # a team's marks shrink as it grows, so that a swarm's paths still show between them
+    ms = 5.0 * min(1.0, (50 / max(agents, 1)) ** 0.5)
+    for k, colour in enumerate(AGENT_COLOURS):
+        if starts[k]:
+            sx, sy = zip(*starts[k])
+            ax.plot(sx, sy, "o", ms=ms, mfc="white", mec=colour, mew=1.5 * ms / 5, scalex=False, scaley=False)
+        if ends[k]:
+            ex, ey = zip(*ends[k])
+            ax.plot(ex, ey, "o", ms=ms, color=colour, scalex=False, scaley=False)
+
+
 ACTOR_COLOURS = {"person": "#7d3c98", "pet": "#d35400"}
 
 
@@ -122,8 +151,6 @@ def _region_of(regions: list[dict], x: float, y: float) -> str | None:
 def _draw_household(ax, world: dict, actors: np.ndarray | None, end: int, legend: bool) -> None:
     """People's and pets' paths (faint) and where they were at ``end``; the clutter present at ``end`` (filled)
     and what came and went before it (hollow)."""
-    from matplotlib.patches import Circle
-
     labelled = set()
     if actors is not None:
         for k, a in enumerate(world.get("actors", [])):
@@ -182,10 +209,16 @@ def _draw_regions(ax, regions: list[dict], label) -> None:
 def _draw_solids(ax, fig, world: dict) -> None:
     """The room's outline, its circles and polygons filled black, its walls as thick black lines."""
     ax.add_patch(Rectangle((0, 0), world["width"], world["height"], fill=False, lw=1.5, color="black"))
-    for o in world["obstacles"]:
-        ax.add_patch(Circle((o["x"], o["y"]), o["r"], color="black", lw=0))
-    for poly in world.get("polygons", []):
-        ax.add_patch(MplPolygon(poly["points"], closed=True, color="black", lw=0))
+    # one collection for all the circles and one for all the polygons: a patch apiece costs matplotlib more for
+    # every patch before it (the paper's density in a 1024 x 1024 room is 16,585 circles)
+    if world["obstacles"]:
+        xyr = np.array([(o["x"], o["y"], o["r"]) for o in world["obstacles"]], dtype=float)
+        ax.add_collection(EllipseCollection(2 * xyr[:, 2], 2 * xyr[:, 2], 0.0, units="xy", offsets=xyr[:, :2],
+                                            offset_transform=ax.transData, facecolors="black", edgecolors="none",
+                                            linewidths=0), autolim=False)
+    polygons = [MplPolygon(poly["points"], closed=True) for poly in world.get("polygons", [])]
+    if polygons:
+        ax.add_collection(PatchCollection(polygons, facecolor="black", edgecolor="none", linewidths=0), autolim=False)
     for wall in world.get("walls", []):
         xs, ys = zip(*wall["points"])
         # a wall's thickness in data units, as a line width in points
