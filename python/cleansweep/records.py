@@ -5,7 +5,6 @@ writer, the figure, the verifier and the viewer all import it, and it imports no
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,7 +39,6 @@ class Trace:
 
 
 MILESTONES = (("0.9", 90), ("0.95", 95), ("0.99", 99), ("1.0", 100))
-TRACE_HEADER = ["t", "agent", "x", "y", "heading", "state", "vacuum"]
 
 
 @dataclass
@@ -76,53 +74,15 @@ def trace_file(d: Path) -> Path:
 
 
 def load_trace(path: Path, states: list[str] | None = None) -> tuple[Trace, list[str]]:
-    """Read trace.csv or trace.parquet (by the file's suffix); errors name the file and line."""
-    if path.suffix == ".parquet":
-        return _load_parquet(path, states)
-    names: list[str] = list(states or [])
-    cols: dict[str, list] = {k: [] for k in TRACE_HEADER}
-    try:
-        f = path.open(newline="")
-    except FileNotFoundError:
-        raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)") from None
-    with f:
-        rows = csv.reader(f)
-        header = next(rows, None)
-        if header != TRACE_HEADER:
-            raise RunDirError(f"{path}:1: expected the header {','.join(TRACE_HEADER)}, got {','.join(header or [])!r}")
-        for lineno, row in enumerate(rows, start=2):
-            if len(row) != 7:
-                raise RunDirError(f"{path}:{lineno}: expected 7 fields, got {len(row)} (truncated file?)")
-            try:
-                t, agent = int(row[0]), int(row[1])
-                x, y, hd = float(row[2]), float(row[3]), float(row[4])
-                vac = {"0": False, "1": True}[row[6]]
-            except (ValueError, KeyError):
-                raise RunDirError(f"{path}:{lineno}: malformed row {','.join(row)!r}") from None
-            if row[5] not in names:
-                names.append(row[5])
-            for k, v in zip(TRACE_HEADER, (t, agent, x, y, hd, names.index(row[5]), vac)):
-                cols[k].append(v)
-    tr = Trace(
-        t=np.array(cols["t"], dtype=np.uint32),
-        agent=np.array(cols["agent"], dtype=np.uint32),
-        x=np.array(cols["x"], dtype=float),
-        y=np.array(cols["y"], dtype=float),
-        heading=np.array(cols["heading"], dtype=float),
-        state=np.array(cols["state"], dtype=np.uint16),
-        vacuum=np.array(cols["vacuum"], dtype=bool),
-    )
-    return tr, names
+    """Read trace.csv or trace.parquet (by the file's suffix), through the engine's readers (ten million rows in
+    seconds, as numpy columns); errors name the file and line."""
+    from cleansweep._core import read_trace_csv, read_trace_parquet
 
-
-def _load_parquet(path: Path, states: list[str] | None) -> tuple[Trace, list[str]]:
-    """Read trace.parquet through the engine's reader (no Python Parquet library needed)."""
-    from cleansweep._core import read_trace_parquet
-
+    read = read_trace_parquet if path.suffix == ".parquet" else read_trace_csv
     if not path.exists():
         raise RunDirError(f"{path}: missing (is {path.parent} a run directory?)")
     try:
-        c = read_trace_parquet(str(path), list(states or []))
+        c = read(str(path), list(states or []))
     except ValueError as e:
         raise RunDirError(str(e)) from None
     names = c.pop("state_names")

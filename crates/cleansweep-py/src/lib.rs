@@ -43,6 +43,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run::stop_runs, m)?)?;
     m.add_function(wrap_pyfunction!(run::run_to_dir, m)?)?;
     m.add_function(wrap_pyfunction!(run::read_trace_parquet, m)?)?;
+    m.add_function(wrap_pyfunction!(run::read_trace_csv, m)?)?;
     m.add_function(wrap_pyfunction!(live::run_live, m)?)?;
     m.add_function(wrap_pyfunction!(behavior::vacuum_task, m)?)?;
     m.add_function(wrap_pyfunction!(behavior::compile_behavior, m)?)?;

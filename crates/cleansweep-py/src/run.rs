@@ -278,9 +278,37 @@ pub fn read_trace_parquet<'py>(
     path: PathBuf,
     known: Vec<String>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    read_trace(py, || cleansweep_sim::parquet_trace::read(&path, &known))
+}
+
+/// `trace.csv` read back, as [`read_trace_parquet`] reads `trace.parquet`; a bad row raises ValueError
+/// naming the file and the line.
+#[pyfunction]
+pub fn read_trace_csv<'py>(
+    py: Python<'py>,
+    path: PathBuf,
+    known: Vec<String>,
+) -> PyResult<Bound<'py, PyDict>> {
+    read_trace(py, || cleansweep_sim::csv_trace::read(&path, &known))
+}
+
+/// A trace read by `read` without the GIL, as the dict the readers give Python: numpy arrays, and
+/// `state_names`.
+fn read_trace<'py>(
+    py: Python<'py>,
+    read: impl FnOnce() -> Result<cleansweep_sim::parquet_trace::TraceColumns, String> + Send,
+) -> PyResult<Bound<'py, PyDict>> {
     let c = py
-        .detach(|| cleansweep_sim::parquet_trace::read(&path, &known))
+        .detach(read)
         .map_err(pyo3::exceptions::PyValueError::new_err)?;
+    trace_columns(py, c)
+}
+
+/// A trace's columns as the dict the readers give Python: numpy arrays, and `state_names`.
+fn trace_columns(
+    py: Python<'_>,
+    c: cleansweep_sim::parquet_trace::TraceColumns,
+) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t", c.t.into_pyarray(py))?;
     d.set_item("agent", c.agent.into_pyarray(py))?;

@@ -25,6 +25,7 @@
 pub mod actors;
 pub mod batch;
 pub mod config;
+pub mod csv_trace;
 pub mod engine;
 pub mod medium;
 pub mod metrics;
