@@ -155,28 +155,69 @@ def _inside(X: np.ndarray, Y: np.ndarray, pts) -> np.ndarray:
     return inside
 
 
-def _dist2(ax: float, ay: float, bx: float, by: float, cx: float, cy: float) -> float:
-    # the same operations, in the same order, as cleansweep_world::geometry::segment_dist2
-    dx = bx - ax
-    dy = by - ay
-    l2 = dx * dx + dy * dy
-    s = 0.0
-    if l2 > 0.0:
-        s = ((cx - ax) * dx + (cy - ay) * dy) / l2
-        s = min(max(s, 0.0), 1.0)
-    px = ax + s * dx - cx
-    py = ay + s * dy - cy
-    return px * px + py * py
+#: At most this many (move, cell) candidates are tested at once while replaying the cleaning (a few tens of MB).
+CANDIDATES = 1 << 21
+
+
+def _cleaning(world: dict, X: np.ndarray, Y: np.ndarray, V: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The cleaning replayed from the trace: each cell's clean time (row-major; -1 for a cell that is not cleanable,
+    steps + 1 for one never cleaned) and the clean count at every time unit. Every vacuuming move from t - 1 to t
+    cleans each cleanable cell whose centre lies within half a swath of it, the distance computed with the engine's
+    operations in its order (``cleansweep_world::geometry::segment_dist2``); a cell's time is the first move's that
+    reaches it. The moves are tested a block at a time,
+    each against the cells of its box, as arrays."""
+    W, H = int(world["width"]), int(world["height"])
+    cleanable = np.array([[ch == "1" for ch in row] for row in world["cleanable"]], dtype=bool).reshape(H, W)
+    steps = X.shape[0] - 1
+    half = world["swath_width"] / 2.0
+    h2 = half * half
+    tt, aa = np.nonzero(V[1:])
+    tt = tt + 1
+    ax, ay, bx, by = X[tt - 1, aa], Y[tt - 1, aa], X[tt, aa], Y[tt, aa]
+    i0 = np.maximum(np.floor(np.minimum(ax, bx) - half - 0.5), 0).astype(np.int64)
+    i1 = np.minimum(np.ceil(np.maximum(ax, bx) + half - 0.5).astype(np.int64) + 1, W)
+    j0 = np.maximum(np.floor(np.minimum(ay, by) - half - 0.5), 0).astype(np.int64)
+    j1 = np.minimum(np.ceil(np.maximum(ay, by) + half - 0.5).astype(np.int64) + 1, H)
+    first = np.full(W * H, steps + 1, dtype=np.int64)
+
+    def block(m: slice) -> None:
+        wide, high = int(np.max(i1[m] - i0[m], initial=0)), int(np.max(j1[m] - j0[m], initial=0))
+        n = len(tt[m])
+        if wide <= 0 or high <= 0 or n == 0:
+            return
+        if n > 1 and n * wide * high > CANDIDATES:
+            mid = m.start + n // 2
+            block(slice(m.start, mid))
+            block(slice(mid, m.stop))
+            return
+        I = i0[m, None, None] + np.arange(wide)[None, :, None]
+        J = j0[m, None, None] + np.arange(high)[None, None, :]
+        inside = (I < i1[m, None, None]) & (J < j1[m, None, None])
+        I, J = np.minimum(I, W - 1), np.minimum(J, H - 1)
+        cx, cy = I + 0.5, J + 0.5
+        # segment_dist2, elementwise: the same operations in the same order
+        px0, py0, dx, dy = ax[m, None, None], ay[m, None, None], (bx - ax)[m, None, None], (by - ay)[m, None, None]
+        l2 = dx * dx + dy * dy
+        with np.errstate(divide="ignore", invalid="ignore"):
+            s = np.where(l2 > 0.0, np.minimum(np.maximum(((cx - px0) * dx + (cy - py0) * dy) / l2, 0.0), 1.0), 0.0)
+        px = px0 + s * dx - cx
+        py = py0 + s * dy - cy
+        hit = inside & (px * px + py * py <= h2) & cleanable[J, I]
+        cell = (J * W + I)[hit]
+        when = np.broadcast_to(tt[m, None, None], hit.shape)[hit]
+        np.minimum.at(first, cell, when)
+
+    block(slice(0, len(tt)))
+    first[~cleanable.ravel()] = -1
+    cleaned = first[(first >= 1) & (first <= steps)]
+    counts = np.cumsum(np.bincount(cleaned, minlength=steps + 1)[: steps + 1])
+    return first, counts
 
 
 def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     """The run's figures from the world and the trace alone."""
     W, H = int(world["width"]), int(world["height"])
-    cleanable = [[ch == "1" for ch in row] for row in world["cleanable"]]
-    total = sum(map(sum, cleanable))
-    dirty = [row[:] for row in cleanable]
-    half = world["swath_width"] / 2.0
-    h2 = half * half
+    total = sum(row.count("1") for row in world["cleanable"])
     agents = int(trace.agent.max()) + 1
     steps = int(trace.t.max())
     n = len(trace)
@@ -185,28 +226,8 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     X, Y = trace.x.reshape(steps + 1, agents), trace.y.reshape(steps + 1, agents)
     V = trace.vacuum.reshape(steps + 1, agents)
     S = trace.state.reshape(steps + 1, agents)
-    clean = 0
-    counts = [0]
-    # the time unit each cell was cleaned: -1 for cells that are not cleanable, steps + 1 for never
-    clean_time = [[-1 if not cleanable[j][i] else steps + 1 for i in range(W)] for j in range(H)]
-    for t in range(1, steps + 1):
-        for a in range(agents):
-            if not V[t, a]:
-                continue
-            ax, ay, bx, by = float(X[t - 1, a]), float(Y[t - 1, a]), float(X[t, a]), float(Y[t, a])
-            i0 = max(int(math.floor(min(ax, bx) - half - 0.5)), 0)
-            i1 = min(int(math.ceil(max(ax, bx) + half - 0.5)) + 1, W)
-            j0 = max(int(math.floor(min(ay, by) - half - 0.5)), 0)
-            j1 = min(int(math.ceil(max(ay, by) + half - 0.5)) + 1, H)
-            for j in range(j0, j1):
-                row = dirty[j]
-                for i in range(i0, i1):
-                    if row[i] and _dist2(ax, ay, bx, by, i + 0.5, j + 0.5) <= h2:
-                        row[i] = False
-                        clean += 1
-                        clean_time[j][i] = t
-        counts.append(clean)
-    counts_arr = np.array(counts)
+    clean_time, counts_arr = _cleaning(world, X, Y, V)
+    clean = int(counts_arr[-1])
     milestones = {}
     for key, pct in MILESTONES:
         hit = np.flatnonzero(counts_arr * 100 >= pct * total)
@@ -246,7 +267,7 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
         "overlaps": found.count,
         "first_overlap": found.describe() if found.count else None,
         "clean_counts": counts_arr,
-        "clean_time": [c for row in clean_time for c in row],
+        "clean_time": clean_time.tolist(),
     }
 
 
