@@ -351,7 +351,7 @@ def test_a_page_too_big_for_a_browser_is_warned_of(team_run, tmp_path, monkeypat
     assert f"warning: {team_run} has {rows:,} trace rows (3 agents x {rows // 3:,} time units)" in err, err
     assert f"cleansweep figure {team_run}" in err and (tmp_path / "big.html").exists()
     # the warning's --every makes a page under the limit, and says nothing
-    assert "--every 2 shows every 2th time unit" in err, err
+    assert "--every 2 (one time unit in 2) makes it about" in err, err
     assert main(["view", str(team_run), "--export", str(tmp_path / "half.html"), "--every", "2"]) == 0
     assert "warning" not in capsys.readouterr().err
     assert (tmp_path / "half.html").stat().st_size < 0.6 * (tmp_path / "big.html").stat().st_size
@@ -370,7 +370,7 @@ def test_a_page_of_every_nth_time_unit_shows_the_run_then(browser, tmp_path, run
     assert page.evaluate("viewer.limit") == frames - 1
     assert page.evaluate("viewer.data.trace.t.length") == frames, "one robot, one row a frame"
     page.evaluate(f"viewer.setTime({frames - 1})")
-    assert page.inner_text("#tlabel") == f"t = {steps} / {steps} (every 7th time unit)"
+    assert page.inner_text("#tlabel") == f"t = {steps} / {steps} (one time unit in 7)"
     f, t = 43, 301
     page.evaluate(f"viewer.setTime({f})")
     assert page.inner_text("#tlabel").startswith(f"t = {t} / {steps}")

@@ -100,7 +100,7 @@ def build_data(run_dir: Path, every: int = 1) -> dict:
         shown = "" if every == 1 else f" at --every {every}"
         print(f"warning: {run_dir} has {rows:,} trace rows{shown} ({agents:,} agents x {len(times):,} time units), "
               f"a page of about {rows * 38 // 10**6:,} MB that a browser may take minutes to open or run out of memory on; "
-              f"--every {hint} shows every {hint}th time unit (about {rows * every // hint * 38 // 10**6:,} MB), and "
+              f"--every {hint} (one time unit in {hint}) makes it about {rows * every // hint * 38 // 10**6:,} MB, and "
               f"`cleansweep figure {run_dir}` draws the run as a picture", file=sys.stderr, flush=True)
     total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
     vectors, labels = load_vectors(Path(run_dir))
