@@ -154,6 +154,26 @@ def test_served_run_streams_in_parts(browser, team_run):
         srv.server_close()
 
 
+def test_a_served_run_of_every_nth_time_unit_sends_those_rows(team_run):
+    import urllib.request
+
+    srv = make_server(team_run, every=10)
+    th = threading.Thread(target=srv.serve_forever, daemon=True)
+    th.start()
+    try:
+        base = f"http://127.0.0.1:{srv.server_address[1]}/"
+        meta = json.load(urllib.request.urlopen(base + "meta.json"))
+        steps = meta["time_units"]
+        frames = steps // 10 + 1 + (1 if steps % 10 else 0)
+        assert (meta["every"], meta["steps"]) == (10, frames - 1)
+        rows = [json.load(urllib.request.urlopen(f"{base}trace/{k}.json")) for k in range(meta["trace_parts"])]
+        assert sum(len(p["t"]) for p in rows) == 3 * frames
+        assert sorted({t for p in rows for t in p["t"]}) == list(range(frames))
+    finally:
+        srv.shutdown()
+        srv.server_close()
+
+
 def test_a_page_without_data_says_so(browser, tmp_path):
     page = browser.new_page()
     page.goto((ROOT / "python" / "cleansweep" / "viewer" / "page.html").as_uri())
