@@ -22,18 +22,20 @@ def swarm_trace(agents: int, steps: int, seed: int = 0) -> Trace:
 @pytest.mark.parametrize("agents", [3, 40, 3000])
 def test_a_teams_paths_are_drawn_with_a_few_artists_whatever_its_size(agents):
     import matplotlib.pyplot as plt
+    from matplotlib.colors import to_hex
 
     fig, ax = plt.subplots()
     try:
         _draw_paths(ax, swarm_trace(agents, 30), ["forage"], agents, None, [])
-        used = min(agents, len(AGENT_COLOURS))
-        # a solid and a dashed collection, a start and an end mark, per colour used
-        assert len(ax.collections) == 2 * used
-        assert len(ax.lines) == 2 * used
-        # every agent's every step is in them: 30 segments an agent, solid or dashed
-        segments = sum(len(piece) - 1 for c in ax.collections for piece in c.get_segments())
-        assert segments == 30 * agents
-        assert sum(len(line.get_xdata()) for line in ax.lines) == 2 * agents
+        # a solid and a dashed collection, and the rings and the dots where the agents started and ended
+        assert len(ax.collections) == 4 and not ax.lines
+        solid, dashed, rings, dots = ax.collections
+        # every agent's every step is in the paths: 30 segments an agent, solid or dashed
+        assert sum(len(piece) - 1 for c in (solid, dashed) for piece in c.get_segments()) == 30 * agents
+        assert len(rings.get_offsets()) == len(dots.get_offsets()) == agents
+        # each agent in its colour: the dots cycle through the colours in agent order
+        want = [AGENT_COLOURS[a % len(AGENT_COLOURS)] for a in range(agents)]
+        assert [to_hex(c) for c in dots.get_facecolors()] == want
     finally:
         plt.close(fig)
 

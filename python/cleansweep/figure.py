@@ -86,50 +86,50 @@ LABELLED_AGENTS = 24
 
 def _draw_paths(ax, trace, state_names, agents: int, until: int | None, regions: list[dict]) -> None:
     """Each agent's path, solid while vacuuming and dashed otherwise, in its colour, with where it started (a
-    ring) and ended (a dot). The artists are one per colour and style, not one per agent: matplotlib's cost of
-    adding an artist grows with those already added, so a swarm's figure drawn agent by agent took minutes."""
+    ring) and ended (a dot). The artists are one per style (the paths' pieces in agent order, each in its agent's
+    colour, so that no colour lies over all the others) and one each for the rings and the dots, not one per agent:
+    matplotlib's cost of adding an artist grows with those already added, so a swarm's figure drawn agent by agent
+    took minutes."""
     # each agent's rows, in time order, found once (a stable sort by agent), not by a pass over the trace per agent
     order = np.argsort(trace.agent, kind="stable")
     if until is not None:
         order = order[trace.t[order] <= until]
     bounds = np.searchsorted(trace.agent[order], np.arange(agents + 1))
-    n = len(AGENT_COLOURS)
-    # by colour: the paths' pieces of each style, and the agents' first and last places
-    lines: list[dict[bool, list[np.ndarray]]] = [{True: [], False: []} for _ in range(n)]
-    starts: list[list[tuple[float, float]]] = [[] for _ in range(n)]
-    ends: list[list[tuple[float, float]]] = [[] for _ in range(n)]
+    pieces: dict[bool, list[np.ndarray]] = {True: [], False: []}
+    colours: dict[bool, list[str]] = {True: [], False: []}
+    starts, ends, marked = [], [], []
     for a in range(agents):
         sel = order[bounds[a]:bounds[a + 1]]
         if not len(sel):
             continue
         x, y, vac = trace.x[sel], trace.y[sel], trace.vacuum[sel]
-        k = a % n
+        colour = AGENT_COLOURS[a % len(AGENT_COLOURS)]
         # segment i goes from point i to point i + 1; its style is the vacuum flag of point i + 1
         seg_vac = vac[1:]
         for on in (True, False):
-            lines[k][on].extend(np.column_stack([x[a0 : b0 + 1], y[a0 : b0 + 1]]) for a0, b0 in _runs(seg_vac == on))
-        starts[k].append((x[0], y[0]))
-        ends[k].append((x[-1], y[-1]))
+            runs = _runs(seg_vac == on)
+            pieces[on].extend(np.column_stack([x[a0 : b0 + 1], y[a0 : b0 + 1]]) for a0, b0 in runs)
+            colours[on].extend([colour] * len(runs))
+        starts.append((x[0], y[0]))
+        ends.append((x[-1], y[-1]))
+        marked.append(colour)
         if regions and agents <= LABELLED_AGENTS:
             # in a house: each robot's mode (its state) and room where the drawing ends
             st = state_names[int(trace.state[sel][-1])] if len(state_names) else ""
             room = _region_of(regions, float(x[-1]), float(y[-1]))
             ax.annotate(f"{st}" + (f", {room}" if room else ""), (x[-1], y[-1]), xytext=(4, 4), textcoords="offset points",
-                        fontsize=6, color=AGENT_COLOURS[k])
-    for k, colour in enumerate(AGENT_COLOURS):
-        for on, style, lw in ((True, "solid", 0.7), (False, (0, (2.5, 2.0)), 0.6)):
-            if lines[k][on]:
-                # the limits are the room's, set after: no autoscaling over the paths
-                ax.add_collection(LineCollection(lines[k][on], colors=colour, linestyles=style, linewidths=lw), autolim=False)
-    # a team's marks shrink as it grows, so that a swarm's paths still show between them
-    ms = 5.0 * min(1.0, (50 / max(agents, 1)) ** 0.5)
-    for k, colour in enumerate(AGENT_COLOURS):
-        if starts[k]:
-            sx, sy = zip(*starts[k])
-            ax.plot(sx, sy, "o", ms=ms, mfc="white", mec=colour, mew=1.5 * ms / 5, scalex=False, scaley=False)
-        if ends[k]:
-            ex, ey = zip(*ends[k])
-            ax.plot(ex, ey, "o", ms=ms, color=colour, scalex=False, scaley=False)
+                        fontsize=6, color=colour)
+    for on, style, lw in ((True, "solid", 0.7), (False, (0, (2.5, 2.0)), 0.6)):
+        if pieces[on]:
+            # the limits are the room's, set after: no autoscaling over the paths
+            ax.add_collection(LineCollection(pieces[on], colors=colours[on], linestyles=style, linewidths=lw), autolim=False)
+    if starts:
+        # a team's marks shrink as it grows, so that a swarm's paths still show between them
+        ms = 5.0 * min(1.0, (50 / max(agents, 1)) ** 0.5)
+        sx, sy = zip(*starts)
+        ax.scatter(sx, sy, s=ms * ms, facecolors="white", edgecolors=marked, linewidths=1.5 * ms / 5, zorder=2)
+        ex, ey = zip(*ends)
+        ax.scatter(ex, ey, s=ms * ms, c=marked, edgecolors="none", zorder=2)
 
 
 ACTOR_COLOURS = {"person": "#7d3c98", "pet": "#d35400"}
