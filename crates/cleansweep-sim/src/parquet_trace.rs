@@ -250,9 +250,9 @@ mod tests {
         cfg.agents = 3;
         cfg.max_steps = 700;
         let r = run(&cfg).unwrap();
-        let dir = std::env::temp_dir().join(format!("cleansweep-parquet-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let streamed = record::run_to_dir(&cfg, &dir, record::TraceFile::Parquet).unwrap();
+        let scratch = tempfile::tempdir().unwrap();
+        let dir = scratch.path();
+        let streamed = record::run_to_dir(&cfg, dir, record::TraceFile::Parquet).unwrap();
         assert_eq!(streamed.summary.to_json(), r.summary.to_json());
         assert!(!dir.join("trace.csv").exists());
         let back = read(&dir.join("trace.parquet"), &r.state_names).unwrap();
@@ -267,16 +267,15 @@ mod tests {
             assert_eq!(back.y[k].to_bits(), row.y.to_bits());
             assert_eq!(back.heading[k].to_bits(), row.heading.to_bits());
         }
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
     fn a_file_that_is_not_parquet_is_named_in_the_error() {
-        let p = std::env::temp_dir().join(format!("cleansweep-not-parquet-{}", std::process::id()));
+        let scratch = tempfile::tempdir().unwrap();
+        let p = scratch.path().join("trace.parquet");
         std::fs::write(&p, "t,agent\n1,2\n").unwrap();
         let e = read(&p, &[]).unwrap_err();
         assert!(e.contains("not a readable Parquet file"), "{e}");
         assert!(e.contains(&p.display().to_string()), "{e}");
-        std::fs::remove_file(&p).unwrap();
     }
 }

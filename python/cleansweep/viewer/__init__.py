@@ -121,7 +121,7 @@ def build_data(run_dir: Path, every: int = 1) -> dict:
         "clean_time": clean_frame.tolist(),
         "coverage": [round(c / total, 5) for c in counts[times].tolist()],
         "trace": {
-            "t": np.asarray(frame).tolist(), "agent": tr.agent[keep].tolist(), "x": _round(tr.x[keep]), "y": _round(tr.y[keep]),
+            "t": frame.tolist(), "agent": tr.agent[keep].tolist(), "x": _round(tr.x[keep]), "y": _round(tr.y[keep]),
             "heading": _round(tr.heading[keep]), "state": tr.state[keep].tolist(), "vacuum": tr.vacuum[keep].astype(int).tolist(),
         },
     }

@@ -116,18 +116,14 @@ fn areas_left_out(mut others: Vec<(usize, usize)>, nx: usize, pixel: f64, mpu: f
         .iter()
         .take(AREAS_NAMED)
         .map(|&(px, first)| {
-            Note::left_out(
-                0,
-                0,
-                format!(
-                "a free area of {px} pixels ({:.2} m²) that starts at pixel column {}, row {} from the top is \
-                 not connected to the floor (the largest free area), so it is solid in the world; a door \
-                 closed while mapping, or a gap narrower than a pixel, cuts a room off",
-                m2(px),
-                    first % nx,
-                    first / nx
-                ),
-            )
+            let (column, row) = (first % nx, first / nx);
+            let message = format!(
+                "a free area of {px} pixels ({:.2} m²) that starts at pixel column {column}, row {row} from \
+                 the top is not connected to the floor (the largest free area), so it is solid in the world; \
+                 a door closed while mapping, or a gap narrower than a pixel, cuts a room off",
+                m2(px)
+            );
+            Note::left_out(0, 0, message)
         })
         .collect();
     if others.len() > AREAS_NAMED {

@@ -49,7 +49,8 @@ pub struct Imported {
     pub file: WorldFile,
     /// A comment for the written world file: where this world came from.
     pub provenance: String,
-    /// What the map held that the world leaves out, and why (warnings: the import went on without it).
+    /// What the map held that the world leaves out, or reads in a way to check, and why (warnings: the
+    /// import went on).
     pub notes: Vec<super::Note>,
 }
 
