@@ -48,9 +48,11 @@ def open_page(browser, url):
 
 
 @contextlib.contextmanager
-def live_page(browser, args: list[str], timeout_ms: int = 60_000):
-    """`cleansweep run --live ARGS` in a subprocess and a page on its URL, once the run has finished streaming;
-    on the way out the run is asked to stop (SIGTERM) and must exit cleanly."""
+def live_page(browser, args: list[str], timeout_ms: int = 60_000, until: str = "document.body.dataset.liveDone === '1'",
+              exit_status: int = 0, stderr: list[str] | None = None):
+    """`cleansweep run --live ARGS` in a subprocess and a page on its URL, once `until` holds in it (by default: the
+    run has finished streaming); on the way out the run is asked to stop (SIGTERM) and must exit with
+    `exit_status`. Its stderr goes into `stderr`, when given."""
     p = subprocess.Popen([sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", *args, "--quiet"],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
@@ -61,7 +63,7 @@ def live_page(browser, args: list[str], timeout_ms: int = 60_000):
         errors: list[str] = []
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.goto(m.group(0))
-        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=timeout_ms)
+        page.wait_for_function(f"({until}) || document.body.dataset.error", timeout=timeout_ms)
         assert not errors and not page.evaluate("document.body.dataset.error")
         yield page
         page.close()
@@ -70,12 +72,14 @@ def live_page(browser, args: list[str], timeout_ms: int = 60_000):
         p.send_signal(signal.SIGTERM)
         # communicate() drains the pipes, so a chatty child cannot block on a full one
         try:
-            _, err = p.communicate(timeout=30)
+            _, err = p.communicate(timeout=60)
         except subprocess.TimeoutExpired:
             p.kill()
             out_, err = p.communicate()
             raise AssertionError(f"the live run did not stop when asked; stdout: {out_!r}; stderr: {err[-3000:]!r}") from None
-        assert p.returncode == 0, err
+        if stderr is not None:
+            stderr.append(err)
+        assert p.returncode == exit_status, err
 
 
 def pixel(page, x, y):
@@ -123,6 +127,16 @@ def test_exported_page_shows_the_run(browser, team_run, tmp_path):
     page.fill("#scrub", "2000")
     page.dispatch_event("#scrub", "input")
     assert page.inner_text("#tlabel").startswith("t = 2000 ")
+    # the dirt layer, kept by flipping the cells cleaned between two times, forward or back, shows exactly the
+    # cells still dirty at each (a grey pixel each, in the row of the cell from the far wall)
+    clean_time = json.loads((team_run / "cleaning.json").read_text())["clean_time"]
+    width, height = world["width"], world["height"]
+    for at in (2000, 35, 1700, 0, 2600, 2600, 900):
+        page.evaluate(f"viewer.setTime({at})")
+        dirty = sorted((height - 1 - k // width) * width + k % width for k, c in enumerate(clean_time) if c != -1 and (c is None or c > at))
+        grey = page.evaluate("Array.from(viewer.dirt.px.keys()).filter(k => viewer.dirt.px[k] === DIRT_GREY)")
+        assert grey == dirty, at
+    page.evaluate("viewer.setTime(2000)")
     # the vector arrows change the picture around the selected agent
     before = page.evaluate("Array.from(document.getElementById('room').getContext('2d').getImageData(0, 0, 640, 640).data).reduce((s, v) => s + v, 0)")
     page.keyboard.press("v")
@@ -213,6 +227,27 @@ def test_a_port_that_is_no_port_or_is_taken_is_refused(run_cli, team_run, tmp_pa
         assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}", "choose another --port")
         code, out, err = run_cli("run", "--live", "--port", str(port), "--no-open", "--max-steps", "50", "--out", tmp_path / "live")
         assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}")
+
+
+def test_a_page_that_joins_a_live_run_as_it_runs_follows_it(browser, tmp_path):
+    """A run long enough that the page opens while it is still being computed (the usual case): the page's
+    questions do not collide with the wait for the run's end, frames keep coming past the page's first room
+    (its columns grow; they are not sized for --max-steps up front), and stopping the run mid-way ends it
+    cleanly, with nothing saved."""
+    out = tmp_path / "joined"
+    err: list[str] = []
+    # 500 robots for 100,000 time units in a 1024 x 1024 building: minutes of computing on any machine, so
+    # the page joins long before the end
+    args = ["--agents", "500", "--world", "paper_room_1024", "--out", str(out)]
+    with live_page(browser, args, timeout_ms=120_000, until="viewer.limit > 1500 && viewer.data.steps >= viewer.limit",
+                   exit_status=130, stderr=err) as page:
+        assert page.evaluate("document.body.dataset.liveDone") != "1", "the run was meant to be still going"
+        # room for what came, doubled as it came: not for the 100,000 time units of --max-steps
+        limit, room = page.evaluate("[viewer.limit, viewer.data.steps]")
+        assert limit <= room < 2 * limit + 1024, (limit, room)
+        assert page.inner_text("#tlabel").startswith("t = ")
+    assert "interrupted" in err[0] and "Traceback" not in err[0] and "Error" not in err[0], err[0]
+    assert not out.exists(), "a run stopped mid-way saves nothing"
 
 
 def test_live_run_streams_to_the_page(browser, tmp_path):
@@ -413,3 +448,21 @@ def test_a_page_of_every_nth_time_unit_shows_the_run_then(browser, tmp_path, run
     code, out, err = run_cli("view", d, "--export", tmp_path / "x.html", "--every", "0")
     assert_clean_error(code, out, err, "--every must be at least 1, got 0")
 
+
+
+def test_the_live_servers_connection_log_drops_endings_and_tells_the_rest_in_a_line(capsys):
+    """What the WebSocket library logs of a connection: a page that went away mid-message is not worth a word
+    (nor a traceback); anything else is one line on stderr."""
+    from cleansweep.viewer.live import _connection_logger
+
+    log = _connection_logger()
+    try:
+        raise EOFError("stream ended")
+    except EOFError:
+        log.error("unexpected internal error", exc_info=True)
+    try:
+        raise ValueError("bad frame")
+    except ValueError:
+        log.error("connection handler failed", exc_info=True)
+    log.info("connection open")
+    assert capsys.readouterr().err == "cleansweep: live viewer connection: connection handler failed: ValueError: bad frame\n"

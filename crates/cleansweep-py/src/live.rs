@@ -105,7 +105,10 @@ impl cleansweep_sim::Recorder for LiveObserver {
 #[pyclass(name = "LiveRun", module = "cleansweep._core")]
 pub struct PyLive {
     shared: std::sync::Arc<std::sync::Mutex<LiveShared>>,
-    thread: Option<std::thread::JoinHandle<()>>,
+    /// The run's thread, until [`PyLive::result`] joins it. (Behind a lock, so that every method takes
+    /// `&self`: the server's thread asks for frames while the main thread waits in `result`, and a
+    /// `&mut self` method would hold the object's borrow for the whole run.)
+    thread: std::sync::Mutex<Option<std::thread::JoinHandle<()>>>,
     /// Set when the waiting side was interrupted: the run stops at its next question.
     stop: std::sync::Arc<std::sync::atomic::AtomicBool>,
 }
@@ -132,8 +135,9 @@ impl PyLive {
         (py.detach(|| raw.iter().map(RawFrame::json).collect()), done)
     }
     /// Wait for the run to finish and return it. Ctrl-C while waiting stops the run and raises.
-    fn result(&mut self, py: Python<'_>) -> PyResult<PyRun> {
-        if let Some(t) = self.thread.take() {
+    fn result(&self, py: Python<'_>) -> PyResult<PyRun> {
+        let thread = self.thread.lock().expect("not poisoned").take();
+        if let Some(t) = thread {
             let stop = &self.stop;
             let (raised, joined) = py.detach(|| {
                 // Python raises a signal's exception only on this thread
@@ -188,7 +192,7 @@ pub fn run_live(args: RunArgs) -> PyResult<PyLive> {
     });
     Ok(PyLive {
         shared,
-        thread: Some(thread),
+        thread: std::sync::Mutex::new(Some(thread)),
         stop,
     })
 }

@@ -7,6 +7,8 @@ run that no one watches goes at full speed.
 from __future__ import annotations
 
 import json
+import logging
+import sys
 import threading
 import time
 from typing import Any
@@ -14,9 +16,34 @@ from typing import Any
 from cleansweep.viewer import listening, page_template, view_world
 
 
+class _ConnectionLog(logging.Handler):
+    """What the WebSocket library says of a connection, told in one line, without its traceback; a connection
+    that simply ended (the page closed or reloaded, sometimes mid-message) is not worth a word."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        if record.levelno < logging.ERROR:
+            return
+        exc = record.exc_info[1] if record.exc_info else None
+        from websockets.exceptions import ConnectionClosed
+
+        if isinstance(exc, (EOFError, OSError, ConnectionClosed)):
+            return
+        why = f": {type(exc).__name__}: {exc}" if exc is not None else ""
+        print(f"cleansweep: live viewer connection: {record.getMessage()}{why}", file=sys.stderr, flush=True)
+
+
+def _connection_logger() -> logging.Logger:
+    log = logging.getLogger("cleansweep.viewer.live.connections")
+    if not log.handlers:
+        log.addHandler(_ConnectionLog())
+        log.propagate = False
+    return log
+
+
 def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
     """Start the page and WebSocket server in a thread; returns (server, url)."""
     from websockets.datastructures import Headers
+    from websockets.exceptions import ConnectionClosed
     from websockets.http11 import Response
     from websockets.sync.server import serve
 
@@ -35,6 +62,8 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
         state["connections"].add(ws)
         try:
             stream(ws)
+        except ConnectionClosed:
+            pass  # the page went away (closed, reloaded): nothing to tell anyone
         finally:
             state["connections"].discard(ws)
 
@@ -66,7 +95,8 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
             except Exception:
                 return
 
-    srv = listening(port, lambda: serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1))
+    srv = listening(port, lambda: serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1,
+                                         logger=_connection_logger()))
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{srv.socket.getsockname()[1]}/"
     return srv, url, state
