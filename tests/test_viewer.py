@@ -9,6 +9,7 @@ import subprocess
 import sys
 import threading
 
+import numpy as np
 import pytest
 
 import cleansweep
@@ -466,3 +467,34 @@ def test_the_live_servers_connection_log_drops_endings_and_tells_the_rest_in_a_l
         log.error("connection handler failed", exc_info=True)
     log.info("connection open")
     assert capsys.readouterr().err == "cleansweep: live viewer connection: connection handler failed: ValueError: bad frame\n"
+
+
+def test_a_live_run_keeps_frames_for_its_pages_up_to_a_most_and_goes_on(browser):
+    """A live run keeps its frames for the pages only up to a number of robot positions (a swarm's would fill the
+    memory long before its end): past it, the page is told up to when it holds the run, and the run goes on to
+    its end, whole. The frames go out in batches of bounded size."""
+    from cleansweep import _core
+    from cleansweep.api import Run, run_args
+    from cleansweep.viewer.live import serve_live, stop
+    from cleansweep.world_info import world_of
+
+    args = run_args("paper", 3, 1, 3000)
+    live = _core.run_live(args, held_rows=3 * 400)
+    srv, url, state = serve_live(live, world_of(args), 1, 3000)
+    try:
+        r = Run(live.result())
+        frames, done, full_at = live.frames(0)
+        assert done and full_at == 400 and len(frames) == 400
+        assert [json.loads(f)["t"] for f in frames] == list(range(400))
+        assert len(live.frames(0, 7)[0]) == 7 and len(live.frames(396, 7)[0]) == 4
+        # the run itself is whole
+        assert r.summary["steps"] == len(np.unique(r.trace.t)) - 1 and r.summary["steps"] > 400
+        state["summary"] = r.summary
+        page = open_page(browser, url)
+        page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=60_000)
+        assert page.evaluate("viewer.limit") == 399
+        text = page.inner_text("#loading")
+        assert f"finished at t = {r.summary['steps']:,}" in text and "time 0 to 399 only" in text, text
+        page.close()
+    finally:
+        stop(srv, state)

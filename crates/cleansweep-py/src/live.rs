@@ -62,9 +62,19 @@ impl RawFrame {
     }
 }
 
+/// The most robot positions (robots times time units) a live run keeps for its pages by default: about
+/// 1.7 GB here and 1.4 GB in the browser. Beyond it the run goes on (and is saved whole at its end), but its
+/// frames are no longer kept: a swarm's would fill the memory, and the page's, long before its end.
+pub const LIVE_HELD_ROWS: usize = 50_000_000;
+
 struct LiveShared {
     meta: Option<String>,
     frames: Vec<RawFrame>,
+    /// Robot positions held in `frames`, and the most it may hold.
+    held: usize,
+    most: usize,
+    /// The first time unit not kept, once the frames reached `most`.
+    full_at: Option<u64>,
     done: bool,
     run: Option<cleansweep_sim::Run>,
     error: Option<String>,
@@ -86,18 +96,32 @@ impl cleansweep_sim::Recorder for LiveObserver {
         let f = RawFrame::of(first);
         let mut s = self.0.lock().expect("the live buffer is never poisoned");
         s.meta = Some(meta);
-        s.frames.push(f);
+        s.keep(f);
     }
     fn wants_cleaned(&self) -> bool {
         true
     }
     fn tick(&mut self, frame: &cleansweep_sim::Frame) {
+        // once the frames are full, none is copied
+        if self.0.lock().expect("not poisoned").full_at.is_some() {
+            return;
+        }
+        // copied outside the lock, so that the server's reads wait only for the push
         let f = RawFrame::of(frame);
-        self.0
-            .lock()
-            .expect("the live buffer is never poisoned")
-            .frames
-            .push(f);
+        self.0.lock().expect("not poisoned").keep(f);
+    }
+}
+
+impl LiveShared {
+    /// Keep frame `f`, unless the frames held would pass the most: then none is kept from it on.
+    fn keep(&mut self, f: RawFrame) {
+        let rows = f.pos.len().max(1);
+        if self.full_at.is_some() || self.held + rows > self.most {
+            self.full_at.get_or_insert(f.t);
+            return;
+        }
+        self.held += rows;
+        self.frames.push(f);
     }
 }
 
@@ -119,20 +143,33 @@ impl PyLive {
     fn meta(&self) -> Option<String> {
         self.shared.lock().expect("not poisoned").meta.clone()
     }
-    /// The frames from index `start` on (JSON strings), and whether the run has finished.
-    fn frames(&self, py: Python<'_>, start: usize) -> (Vec<String>, bool) {
+    /// At most `most` frames from index `start` on (JSON strings); whether the run has finished; and, once
+    /// the frames kept reached their most, the first time unit not kept.
+    #[pyo3(signature = (start, most = usize::MAX))]
+    fn frames(
+        &self,
+        py: Python<'_>,
+        start: usize,
+        most: usize,
+    ) -> (Vec<String>, bool, Option<u64>) {
         // copy out under the lock, format outside it: the simulation thread waits only for the copy
-        let (raw, done) = {
+        let (raw, done, full_at) = {
             let s = self.shared.lock().expect("not poisoned");
+            let end = start.saturating_add(most).min(s.frames.len());
             (
                 s.frames
-                    .get(start..)
+                    .get(start..end)
                     .map(|v| v.to_vec())
                     .unwrap_or_default(),
                 s.done,
+                s.full_at,
             )
         };
-        (py.detach(|| raw.iter().map(RawFrame::json).collect()), done)
+        (
+            py.detach(|| raw.iter().map(RawFrame::json).collect()),
+            done,
+            full_at,
+        )
     }
     /// Wait for the run to finish and return it. Ctrl-C while waiting stops the run and raises.
     fn result(&self, py: Python<'_>) -> PyResult<PyRun> {
@@ -163,13 +200,18 @@ impl PyLive {
     }
 }
 
-/// Start a run in a background thread, observable as it is computed.
+/// Start a run in a background thread, observable as it is computed; its pages are kept at most
+/// `held_rows` robot positions (then the run goes on unwatched).
 #[pyfunction]
-pub fn run_live(args: RunArgs) -> PyResult<PyLive> {
+#[pyo3(signature = (args, held_rows = LIVE_HELD_ROWS))]
+pub fn run_live(args: RunArgs, held_rows: usize) -> PyResult<PyLive> {
     let cfg = args.config()?;
     let shared = std::sync::Arc::new(std::sync::Mutex::new(LiveShared {
         meta: None,
         frames: Vec::new(),
+        held: 0,
+        most: held_rows,
+        full_at: None,
         done: false,
         run: None,
         error: None,

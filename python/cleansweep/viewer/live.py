@@ -40,6 +40,10 @@ def _connection_logger() -> logging.Logger:
     return log
 
 
+# The most robot positions (robots times time units) in one message to the page.
+BATCH_ROWS = 200_000
+
+
 def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
     """Start the page and WebSocket server in a thread; returns (server, url)."""
     from websockets.datastructures import Headers
@@ -71,21 +75,33 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
         stopping = state["stopping"]
         while live.meta() is None and not stopping.is_set():
             time.sleep(0.01)
-        ws.send(json.dumps({"meta": json.loads(live.meta())}))
-        sent = 0
-        while True:
-            frames, done = live.frames(sent)
+        if stopping.is_set():
+            return
+        meta = json.loads(live.meta())
+        ws.send(json.dumps({"meta": meta}))
+        # a message holds at most about BATCH_ROWS robot positions (a few MB of JSON): a swarm's backlog goes
+        # out in many messages that the page takes one after another, not in one it chokes on
+        most = max(1, BATCH_ROWS // max(meta["agents"], 1))
+        sent, told_full = 0, False
+        while not stopping.is_set():
+            frames, done, full_at = live.frames(sent, most)
             if frames:
                 sent += len(frames)
                 ws.send('{"frames":[' + ",".join(frames) + "]}")
+                if len(frames) == most:
+                    continue  # more are waiting
+            if full_at is not None and not told_full and not frames:
+                # every frame kept has gone: the run goes on, unwatched
+                ws.send(json.dumps({"full": {"at": full_at, "agents": meta["agents"]}}))
+                told_full = True
             if done and not frames:
                 while state["summary"] is None and not stopping.is_set():
                     time.sleep(0.01)
                 ws.send(json.dumps({"done": True, "summary": state["summary"]}))
                 break
-            if stopping.is_set():
-                return
             time.sleep(1 / 30)
+        if stopping.is_set():
+            return
         # keep the connection until the page goes, or the server stops
         while not stopping.is_set():
             try:
