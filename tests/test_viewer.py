@@ -249,6 +249,7 @@ def test_a_page_that_joins_a_live_run_as_it_runs_follows_it(browser, tmp_path):
         assert page.inner_text("#tlabel").startswith("t = ")
     assert "interrupted" in err[0] and "Traceback" not in err[0] and "Error" not in err[0], err[0]
     assert not out.exists(), "a run stopped mid-way saves nothing"
+    assert list(tmp_path.iterdir()) == [], "nor leaves its unfinished folder behind"
 
 
 def test_live_run_streams_to_the_page(browser, tmp_path):
@@ -261,6 +262,28 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
         page.screenshot(path=str(ARTIFACTS / "viewer-live.png"))
         assert wait_until(lambda: (out / "summary.json").exists(), timeout=60), "the live run never saved its run directory"
         assert json.loads((out / "summary.json").read_text())["steps"] == steps
+
+def test_a_live_run_writes_its_run_directory_as_a_run_without_live_does(browser, run_cli, tmp_path):
+    """`run --live --trace parquet --snapshot T`: the trace is streamed to trace.parquet as the run goes (none is kept
+    in memory), the figure and the snapshot are drawn, and the directory is the one the same run without --live
+    writes: the same trace, and `verify` agrees with it."""
+    out, plain = tmp_path / "live-pq", tmp_path / "plain-pq"
+    args = ["--agents", "2", "--seed", "4", "--trace", "parquet", "--snapshot", "150"]
+    with live_page(browser, [*args, "--out", str(out)], timeout_ms=30_000):
+        assert wait_until(lambda: (out / "summary.json").exists(), timeout=60), "the live run never saved its run directory"
+    assert run_cli("run", *args, "--out", plain)[0] == 0
+    for name in ("trace.parquet", "figure.png", "figure-t150.png", "summary.json", "world.json", "cleaning.json"):
+        assert (out / name).is_file(), name
+    assert not (out / "trace.csv").exists()
+    from cleansweep.records import load_run_dir
+
+    live_run, plain_run = load_run_dir(out), load_run_dir(plain)
+    for column in ("t", "agent", "x", "y", "heading", "state", "vacuum"):
+        assert np.array_equal(getattr(live_run.trace, column), getattr(plain_run.trace, column)), column
+    assert json.loads((out / "summary.json").read_text()) == json.loads((plain / "summary.json").read_text())
+    code, said, err = run_cli("verify", out)
+    assert code == 0, said + err
+
 
 def test_the_page_draws_the_walls_and_furniture_of_a_world_file(browser, tmp_path):
     d = tmp_path / "flat"

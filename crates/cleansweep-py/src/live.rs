@@ -201,11 +201,23 @@ impl PyLive {
 }
 
 /// Start a run in a background thread, observable as it is computed; its pages are kept at most
-/// `held_rows` robot positions (then the run goes on unwatched).
+/// `held_rows` robot positions (then the run goes on unwatched). With `dir` (an existing folder), the run is
+/// written there as it goes, as `run_to_dir` writes it (its trace streamed to the file `trace` names, none
+/// kept in memory); without, the run keeps its trace in memory.
 #[pyfunction]
-#[pyo3(signature = (args, held_rows = LIVE_HELD_ROWS))]
-pub fn run_live(args: RunArgs, held_rows: usize) -> PyResult<PyLive> {
+#[pyo3(signature = (args, held_rows = LIVE_HELD_ROWS, dir = None, trace = "csv"))]
+pub fn run_live(
+    args: RunArgs,
+    held_rows: usize,
+    dir: Option<std::path::PathBuf>,
+    trace: &str,
+) -> PyResult<PyLive> {
     let cfg = args.config()?;
+    let format = cleansweep_sim::record::TraceFile::named(trace).ok_or_else(|| {
+        ConfigError::new_err(format!(
+            "trace format `{trace}`: expected csv, parquet or none"
+        ))
+    })?;
     let shared = std::sync::Arc::new(std::sync::Mutex::new(LiveShared {
         meta: None,
         frames: Vec::new(),
@@ -221,14 +233,33 @@ pub fn run_live(args: RunArgs, held_rows: usize) -> PyResult<PyLive> {
     let asked = stop.clone();
     let thread = std::thread::spawn(move || {
         let mut obs = LiveObserver(sh.clone());
-        let r = cleansweep_sim::engine::run_observed_until(&cfg, &mut obs, &mut || {
-            !asked.load(std::sync::atomic::Ordering::Relaxed)
-        });
+        let mut go_on = || !asked.load(std::sync::atomic::Ordering::Relaxed);
+        let r: Result<Option<cleansweep_sim::Run>, String> = match &dir {
+            None => cleansweep_sim::engine::run_observed_until(&cfg, &mut obs, &mut go_on)
+                .map_err(|e| e.to_string()),
+            Some(d) => {
+                use cleansweep_sim::record::RunToDirError;
+                match cleansweep_sim::record::run_to_dir_observed_until(
+                    &cfg,
+                    d,
+                    format,
+                    Some(&mut obs),
+                    &mut go_on,
+                ) {
+                    Ok(run) => Ok(Some(run)),
+                    Err(RunToDirError::Stopped) => Ok(None),
+                    Err(RunToDirError::Config(e)) => Err(e.to_string()),
+                    Err(RunToDirError::Io(e)) => {
+                        Err(format!("cannot write the run into {}: {e}", d.display()))
+                    }
+                }
+            }
+        };
         let mut s = sh.lock().expect("not poisoned");
         match r {
             Ok(Some(run)) => s.run = Some(run),
             Ok(None) => s.error = Some("the live run was stopped".into()),
-            Err(e) => s.error = Some(e.to_string()),
+            Err(e) => s.error = Some(e),
         }
         s.done = true;
     });

@@ -136,13 +136,28 @@ pub fn run_to_dir_until(
     trace: TraceFile,
     go_on: &mut dyn FnMut() -> bool,
 ) -> Result<Run, RunToDirError> {
+    run_to_dir_observed_until(cfg, dir, trace, None, go_on)
+}
+
+/// [`run_to_dir_until`], reporting every time unit to `observer` too, as it is computed (a live run
+/// written into its run directory as it goes).
+pub fn run_to_dir_observed_until(
+    cfg: &crate::RunConfig,
+    dir: &Path,
+    trace: TraceFile,
+    mut observer: Option<&mut dyn crate::Recorder>,
+    go_on: &mut dyn FnMut() -> bool,
+) -> Result<Run, RunToDirError> {
     let mut cfg = cfg.clone();
     cfg.record_trace = false;
-    // the run, with `sink` (if any) getting every frame
+    // the run, with `sink` (if any) and the observer getting every frame
     let mut run_with = |sink: Option<&mut dyn crate::Recorder>| -> Result<Run, RunToDirError> {
         let mut sim = crate::Sim::new(&cfg)?;
         if let Some(s) = sink {
             sim.add_recorder(Box::new(s));
+        }
+        if let Some(o) = observer.take() {
+            sim.add_recorder(Box::new(o));
         }
         if !crate::engine::tick_to_end(&mut sim, cfg.agents, go_on) {
             return Err(RunToDirError::Stopped);

@@ -83,8 +83,6 @@ def main(a: argparse.Namespace) -> int:
     params = parse_set(a.set)
     if a.trace == "none" and a.snapshot is not None:
         raise UsageError("--snapshot draws the trace up to a time: it needs --trace csv or parquet, not none")
-    if a.trace != "csv" and a.live:
-        raise UsageError("--live streams the run to the viewer and writes trace.csv; drop --trace")
     out = Path(a.out) if a.out else Path("runs") / f"seed-{a.seed}"
     if out.exists() and not a.force and not a.no_save:
         return fail(f"{out} already exists; pass --force to replace it, or choose another --out")
@@ -196,8 +194,27 @@ def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None
             console.print(f"figure:        {out_dir / 'figure.png'}")
 
 
+def _snapshot_and_figure(a, r, tmp: Path, out: Path) -> None:
+    """A live run's figures, drawn into its directory before it is put in place (`tmp`): figure.png, and
+    --snapshot's figure-tT.png (a snapshot after the run's end is told of, and the run kept)."""
+    from cleansweep.figure import draw_run_dir
+
+    if a.trace == "none":
+        return
+    if not a.no_figure:
+        draw_run_dir(tmp)
+    if a.snapshot is not None:
+        if a.snapshot > r.summary["steps"]:
+            print(f"cleansweep: --snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']}); "
+                  f"{out} is written, without figure-t{a.snapshot}.png", file=sys.stderr, flush=True)
+        else:
+            draw_run_dir(tmp, tmp / f"figure-t{a.snapshot}.png", until=a.snapshot)
+
+
 def _run_live(a, out, behavior, params, comm, starts) -> int:
-    """`run --live`: compute in a Rust thread, stream to the page, then save the run directory as usual."""
+    """`run --live`: compute in a Rust thread, stream to the page, and write the run directory as it goes (the trace
+    streamed to its file, as a run without --live writes it)."""
+    import contextlib
     import signal
     import threading
     import webbrowser
@@ -207,6 +224,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     require("run --live", "viewer", "websockets")
     from cleansweep import _core
     from cleansweep.api import Run, run_args
+    from cleansweep.rundir import atomic_dir
     from cleansweep.viewer.live import serve_live, stop
     from cleansweep.world_info import world_of
 
@@ -217,18 +235,24 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     # SIGINT for us; the live server must still stop when asked)
     signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
-    args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, battery=a.battery, threads=a.threads)
-    live = _core.run_live(args)
-    srv, url, state = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
-    print(f"live: {url} (Ctrl-C to stop)", flush=True)
-    if not a.no_open:
-        threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
-    finished = False
+    args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm,
+                    record_trace=False, battery=a.battery, threads=a.threads)
+    trace_name = {"csv": "trace.csv", "parquet": "trace.parquet", "none": None}[a.trace]
+    finished, server = False, None
     try:
-        r = Run(live.result())
-        state["summary"] = r.summary
+        # the run directory is written into a hidden folder as the run goes, and put in place at its end (a
+        # stopped run leaves nothing)
+        with contextlib.nullcontext(None) if a.no_save else atomic_dir(out, a.force) as tmp:
+            live = _core.run_live(args, dir=None if tmp is None else str(tmp), trace=a.trace)
+            srv, url, state = server = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
+            print(f"live: {url} (Ctrl-C to stop)", flush=True)
+            if not a.no_open:
+                threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
+            r = Run(live.result(), trace_file=None if tmp is None or trace_name is None else out / trace_name)
+            state["summary"] = r.summary
+            if tmp is not None:
+                _snapshot_and_figure(a, r, tmp, out)
         if not a.no_save:
-            r.save(out, force=a.force, figure=not a.no_figure)
             print(f"run directory: {out}", flush=True)
         finished = True
         print(f"finished at t = {r.summary['steps']}; still serving {url} (Ctrl-C to stop)", flush=True)
@@ -236,7 +260,8 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     except KeyboardInterrupt:
         pass
     finally:
-        stop(srv, state)
+        if server is not None:
+            stop(server[0], server[2])
     # The server is stopped (and the run directory written, if the run got to its end); do not wait on
     # connection threads that a browser may still hold open: leave now.
     if not finished:
