@@ -63,8 +63,9 @@ impl RawFrame {
 }
 
 /// The most robot positions (robots times time units) a live run keeps for its pages by default: about
-/// 1.7 GB here and 1.4 GB in the browser. Beyond it the run goes on (and is saved whole at its end), but its
-/// frames are no longer kept: a swarm's would fill the memory, and the page's, long before its end.
+/// 2 GB here (39 bytes a position, measured with 2,000 robots) and 1.4 GB in the browser. Beyond it the
+/// run goes on (and is saved whole at its end), but its frames are no longer kept: a swarm's would fill
+/// the memory, and the page's, long before its end.
 pub const LIVE_HELD_ROWS: usize = 50_000_000;
 
 struct LiveShared {
