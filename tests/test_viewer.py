@@ -521,3 +521,18 @@ def test_a_live_run_keeps_frames_for_its_pages_up_to_a_most_and_goes_on(browser)
         page.close()
     finally:
         stop(srv, state)
+
+
+def test_the_page_server_says_nothing_of_a_page_gone_mid_part_and_a_line_of_anything_else(team_run, capsys):
+    """A page closed or reloaded while a part of the trace is on its way breaks the connection: that is not the
+    user's problem and gets no traceback; any other failure of a request is one line on stderr."""
+    srv = make_server(team_run)
+    try:
+        for exc in (BrokenPipeError(32, "Broken pipe"), ConnectionResetError(104, "Connection reset by peer"), ValueError("bad part")):
+            try:
+                raise exc
+            except Exception:
+                srv.handle_error(None, ("127.0.0.1", 40000))
+    finally:
+        srv.server_close()
+    assert capsys.readouterr().err == "cleansweep: viewer: a request from 127.0.0.1 failed: ValueError: bad part\n"

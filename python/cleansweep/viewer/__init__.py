@@ -173,6 +173,19 @@ def listening(port: int, make):
         raise ServeError(f"cannot serve on 127.0.0.1:{port}: {e.strerror or e}; choose another --port (0: a free one)") from None
 
 
+class QuietServer(ThreadingHTTPServer):
+    """The page's server: a page closed or reloaded while a part of the trace is on its way is no error worth
+    telling; anything else that goes wrong with a request is one line on stderr, never a traceback."""
+
+    daemon_threads = True
+
+    def handle_error(self, request, client_address) -> None:
+        exc = sys.exc_info()[1]
+        if isinstance(exc, (ConnectionError, TimeoutError)):
+            return
+        print(f"cleansweep: viewer: a request from {client_address[0]} failed: {type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
+
+
 def make_server(run_dir: Path, port: int = 0, every: int = 1) -> ThreadingHTTPServer:
     """A server for one run on 127.0.0.1 (port 0: a free one). The trace goes out in parts."""
     data = build_data(run_dir, every)
@@ -210,7 +223,7 @@ def make_server(run_dir: Path, port: int = 0, every: int = 1) -> ThreadingHTTPSe
                 pass
             self._send(b"not found", "text/plain", 404)
 
-    return listening(port, lambda: ThreadingHTTPServer(("127.0.0.1", port), Handler))
+    return listening(port, lambda: QuietServer(("127.0.0.1", port), Handler))
 
 
 def serve(run_dir: Path, port: int = 0, open_browser: bool = True, every: int = 1) -> None:
