@@ -173,17 +173,23 @@ def listening(port: int, make):
         raise ServeError(f"cannot serve on 127.0.0.1:{port}: {e.strerror or e}; choose another --port (0: a free one)") from None
 
 
+def tell_failure(what: str, exc: BaseException | None, ended: tuple[type[BaseException], ...] = ()) -> None:
+    """A failed request or connection of a viewer's server: nothing when the page simply went away (closed or
+    reloaded while something was on its way: `ended`, and the broken connections), else one line on stderr,
+    never a traceback."""
+    if isinstance(exc, (ConnectionError, TimeoutError, EOFError, *ended)):
+        return
+    why = f": {type(exc).__name__}: {exc}" if exc is not None else ""
+    print(f"cleansweep: {what}{why}", file=sys.stderr, flush=True)
+
+
 class QuietServer(ThreadingHTTPServer):
-    """The page's server: a page closed or reloaded while a part of the trace is on its way is no error worth
-    telling; anything else that goes wrong with a request is one line on stderr, never a traceback."""
+    """The page's server, whose failed requests are told by :func:`tell_failure`."""
 
     daemon_threads = True
 
     def handle_error(self, request, client_address) -> None:
-        exc = sys.exc_info()[1]
-        if isinstance(exc, (ConnectionError, TimeoutError)):
-            return
-        print(f"cleansweep: viewer: a request from {client_address[0]} failed: {type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
+        tell_failure(f"viewer: a request from {client_address[0]} failed", sys.exc_info()[1])
 
 
 def make_server(run_dir: Path, port: int = 0, every: int = 1) -> ThreadingHTTPServer:

@@ -8,28 +8,24 @@ from __future__ import annotations
 
 import json
 import logging
-import sys
 import threading
 import time
 from typing import Any
 
-from cleansweep.viewer import listening, page_template, view_world
+from cleansweep.viewer import listening, page_template, tell_failure, view_world
 
 
 class _ConnectionLog(logging.Handler):
-    """What the WebSocket library says of a connection, told in one line, without its traceback; a connection
-    that simply ended (the page closed or reloaded, sometimes mid-message) is not worth a word."""
+    """What the WebSocket library says of a connection, told by :func:`tell_failure`: a connection that simply
+    ended (the page closed or reloaded, sometimes mid-message) is not worth a word."""
 
     def emit(self, record: logging.LogRecord) -> None:
         if record.levelno < logging.ERROR:
             return
-        exc = record.exc_info[1] if record.exc_info else None
         from websockets.exceptions import ConnectionClosed
 
-        if isinstance(exc, (EOFError, OSError, ConnectionClosed)):
-            return
-        why = f": {type(exc).__name__}: {exc}" if exc is not None else ""
-        print(f"cleansweep: live viewer connection: {record.getMessage()}{why}", file=sys.stderr, flush=True)
+        exc = record.exc_info[1] if record.exc_info else None
+        tell_failure(f"live viewer connection: {record.getMessage()}", exc, ended=(OSError, ConnectionClosed))
 
 
 def _connection_logger() -> logging.Logger:
