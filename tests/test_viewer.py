@@ -2,6 +2,7 @@
 
 import contextlib
 import json
+import math
 import re
 import shutil
 import signal
@@ -13,7 +14,7 @@ import numpy as np
 import pytest
 
 import cleansweep
-from cleansweep.records import load_actors, load_battery
+from cleansweep.records import load_actors, load_battery, load_run_dir
 from cleansweep.viewer import export_html, make_server
 from conftest import ROOT, assert_clean_error, wait_until
 
@@ -108,8 +109,6 @@ def test_exported_page_shows_the_run(browser, team_run, tmp_path):
         x, y = float(tr.x[row][0]), float(tr.y[row][0])
         h = float(tr.heading[row][0])
         # a point of the agent's disc behind its centre (the white heading line starts at the centre)
-        import math
-
         px = pixel(page, *to_canvas(page, x - 0.3 * math.cos(h), y - 0.3 * math.sin(h)))
         colour = page.evaluate(f"COLOURS[{a}]")
         want = [int(colour[i:i + 2], 16) for i in (1, 3, 5)]
@@ -412,6 +411,14 @@ def test_a_swarms_page_lists_a_few_robots_and_draws_none_labelled(browser, tmp_p
         const f = ctx.fillText; ctx.fillText = function (...a) { n++; return f.apply(this, a); }; viewer.setTime(10);
         ctx.fillText = f; return n; }""")
     assert drawn == 0, drawn
+    # each robot is drawn where it is, in its colour (a swarm's as pixels of a layer of their own)
+    tr = load_run_dir(d).trace
+    for a in (0, 37, 119):
+        row = (tr.t == 10) & (tr.agent == a)
+        x, y, h = float(tr.x[row][0]), float(tr.y[row][0]), float(tr.heading[row][0])
+        px = pixel(page, *to_canvas(page, x - 0.3 * math.cos(h), y - 0.3 * math.sin(h)))
+        colour = page.evaluate(f"COLOURS[{a} % COLOURS.length]")
+        assert px[:3] == [int(colour[i:i + 2], 16) for i in (1, 3, 5)], (a, px, colour)
     page.close()
 
 
