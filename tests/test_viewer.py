@@ -419,6 +419,16 @@ def test_a_swarms_page_lists_a_few_robots_and_draws_none_labelled(browser, tmp_p
         px = pixel(page, *to_canvas(page, x - 0.3 * math.cos(h), y - 0.3 * math.sin(h)))
         colour = page.evaluate(f"COLOURS[{a} % COLOURS.length]")
         assert px[:3] == [int(colour[i:i + 2], 16) for i in (1, 3, 5)], (a, px, colour)
+    # the paths, as pixels: each robot's place at t = 5 is on a path by t = 10; going back to 3 takes the later
+    # stretches away, and coming forward again draws the same pixels as drawing up to 10 at once
+    marked = "() => viewer.trailPixels.px.reduce((n, v) => n + (v !== 0), 0)"
+    on_path = "viewer.trailPixels.px[Math.round(viewer.Y(viewer.per[{a}].y[5])) * viewer.trailPixels.W + Math.round(viewer.X(viewer.per[{a}].x[5]))]"
+    assert all(page.evaluate(on_path.format(a=a)) != 0 for a in range(120))
+    at_ten = page.evaluate(marked)
+    page.evaluate("viewer.setTime(3)")
+    assert 0 < page.evaluate(marked) < at_ten
+    page.evaluate("viewer.setTime(10)")
+    assert page.evaluate(marked) == at_ten
     page.close()
 
 
