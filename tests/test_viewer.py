@@ -225,8 +225,12 @@ def test_a_port_that_is_no_port_or_is_taken_is_refused(run_cli, team_run, tmp_pa
         port = taken.getsockname()[1]
         code, out, err = run_cli("view", team_run, "--port", str(port), "--no-open")
         assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}", "choose another --port")
-        code, out, err = run_cli("run", "--live", "--port", str(port), "--no-open", "--max-steps", "50", "--out", tmp_path / "live")
+        # (a long run: it has started writing into its folder when the port is found taken; it is stopped, and its
+        # folder goes with it)
+        code, out, err = run_cli("run", "--live", "--port", str(port), "--no-open", "--agents", "300", "--world", "paper_room_1024",
+                                 "--out", tmp_path / "live")
         assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}")
+        assert list(tmp_path.iterdir()) == []
 
 
 def test_a_page_that_joins_a_live_run_as_it_runs_follows_it(browser, tmp_path):

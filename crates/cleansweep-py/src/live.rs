@@ -172,6 +172,16 @@ impl PyLive {
             full_at,
         )
     }
+    /// Stop the run at its next question and wait for its thread to end (when nothing will watch it: the
+    /// page's server could not start).
+    fn stop(&self, py: Python<'_>) {
+        self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        let thread = self.thread.lock().expect("not poisoned").take();
+        if let Some(t) = thread {
+            // (a thread that failed has said so in the shared state; nothing more to tell here)
+            let _ = py.detach(|| t.join());
+        }
+    }
     /// Wait for the run to finish and return it. Ctrl-C while waiting stops the run and raises.
     fn result(&self, py: Python<'_>) -> PyResult<PyRun> {
         let thread = self.thread.lock().expect("not poisoned").take();

@@ -244,7 +244,11 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
         # stopped run leaves nothing)
         with contextlib.nullcontext(None) if a.no_save else atomic_dir(out, a.force) as tmp:
             live = _core.run_live(args, dir=None if tmp is None else str(tmp), trace=a.trace)
-            srv, url, state = server = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
+            try:
+                srv, url, state = server = serve_live(live, world_of(args), args["seed"], args["max_steps"], port=a.port)
+            except BaseException:
+                live.stop()  # no one will watch it (the port is taken, say): end it before its folder goes
+                raise
             print(f"live: {url} (Ctrl-C to stop)", flush=True)
             if not a.no_open:
                 threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
