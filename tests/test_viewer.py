@@ -241,8 +241,8 @@ def test_a_page_that_joins_a_live_run_as_it_runs_follows_it(browser, tmp_path):
     out = tmp_path / "joined"
     err: list[str] = []
     # 500 robots for 100,000 time units in a 1024 x 1024 building: minutes of computing on any machine, so
-    # the page joins long before the end
-    args = ["--agents", "500", "--world", "paper_room_1024", "--out", str(out)]
+    # the page joins long before the end (no trace file: tens of MB a second that the test does not need)
+    args = ["--agents", "500", "--world", "paper_room_1024", "--trace", "none", "--out", str(out)]
     with live_page(browser, args, timeout_ms=120_000, until="viewer.limit > 1500 && viewer.data.steps >= viewer.limit",
                    exit_status=130, stderr=err) as page:
         assert page.evaluate("document.body.dataset.liveDone") != "1", "the run was meant to be still going"
