@@ -250,6 +250,10 @@ def run_batch(
     return out
 
 
+#: The file each trace format writes in a run directory (``"none"``: none).
+TRACE_FILE_OF: dict[str, str | None] = {"csv": "trace.csv", "parquet": "trace.parquet", "none": None}
+
+
 def run_into_dir(args: dict, out: str | Path, force: bool = False, figure: bool = True, trace: str = "csv") -> Run:
     """Run ``args`` (see :func:`run_args`) straight into a run directory: the engine streams the trace as it
     goes (``trace``: ``"csv"`` for trace.csv, ``"parquet"`` for trace.parquet, ``"none"`` for no trace and no
@@ -257,10 +261,9 @@ def run_into_dir(args: dict, out: str | Path, force: bool = False, figure: bool 
     ``world``; its ``trace`` is read back from the file when asked for)."""
     from cleansweep.rundir import atomic_dir
 
-    files = {"csv": "trace.csv", "parquet": "trace.parquet", "none": None}
-    if trace not in files:
+    if trace not in TRACE_FILE_OF:
         raise ConfigError(f"trace must be one of csv, parquet, none; got {trace!r}")
-    name = files[trace]
+    name = TRACE_FILE_OF[trace]
     with atomic_dir(Path(out), force) as tmp:
         r = Run(_core.run_to_dir(args, str(tmp), trace), trace_file=None if name is None else Path(out) / name)
         if figure and name is not None:

@@ -224,11 +224,7 @@ pub fn run_live(
     trace: &str,
 ) -> PyResult<PyLive> {
     let cfg = args.config()?;
-    let format = cleansweep_sim::record::TraceFile::named(trace).ok_or_else(|| {
-        ConfigError::new_err(format!(
-            "trace format `{trace}`: expected csv, parquet or none"
-        ))
-    })?;
+    let format = crate::run::trace_format(trace)?;
     let shared = std::sync::Arc::new(std::sync::Mutex::new(LiveShared {
         meta: None,
         frames: Vec::new(),

@@ -254,11 +254,7 @@ pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
 #[pyo3(signature = (args, dir, trace = "csv"))]
 pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf, trace: &str) -> PyResult<PyRun> {
     let cfg = args.config()?;
-    let format = record::TraceFile::named(trace).ok_or_else(|| {
-        ConfigError::new_err(format!(
-            "trace format `{trace}`: expected csv, parquet or none"
-        ))
-    })?;
+    let format = trace_format(trace)?;
     let mut ctrl_c = CtrlC::default();
     let r = py
         .detach(|| record::run_to_dir_until(&cfg, &dir, format, &mut || ctrl_c.go_on()))
@@ -268,6 +264,15 @@ pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf, trace: &str) -> P
             record::RunToDirError::Stopped => ctrl_c.exception(),
         })?;
     Ok(PyRun { run: r })
+}
+
+/// The trace file that `trace` names (`csv`, `parquet` or `none`).
+pub(crate) fn trace_format(trace: &str) -> PyResult<record::TraceFile> {
+    record::TraceFile::named(trace).ok_or_else(|| {
+        ConfigError::new_err(format!(
+            "trace format `{trace}`: expected csv, parquet or none"
+        ))
+    })
 }
 
 /// `trace.parquet` read back: a dict of numpy columns (t, agent, x, y, heading, state as indices, vacuum)

@@ -105,8 +105,7 @@ def main(a: argparse.Namespace) -> int:
         # straight into the run directory: the engine streams trace.csv as it goes
         r = run_into_dir(args, out, force=a.force, figure=not a.no_figure, trace=a.trace)
     if a.snapshot is not None and a.snapshot > r.summary["steps"]:
-        kept = "" if a.no_save else f"; {out} is written, without figure-t{a.snapshot}.png"
-        raise UsageError(f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']}){kept}")
+        raise UsageError(_snapshot_too_late(a, r, None if a.no_save else out))
     if not a.no_save and a.snapshot is not None:
         from cleansweep.figure import draw_run_dir
 
@@ -194,6 +193,12 @@ def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None
             console.print(f"figure:        {out_dir / 'figure.png'}")
 
 
+def _snapshot_too_late(a, r, written: Path | None) -> str:
+    """What to say of a --snapshot after the run's last time unit (`written`: the run directory, when one is)."""
+    kept = "" if written is None else f"; {written} is written, without figure-t{a.snapshot}.png"
+    return f"--snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']}){kept}"
+
+
 def _snapshot_and_figure(a, r, tmp: Path, out: Path) -> None:
     """A live run's figures, drawn into its directory before it is put in place (`tmp`): figure.png, and
     --snapshot's figure-tT.png (a snapshot after the run's end is told of, and the run kept)."""
@@ -205,8 +210,7 @@ def _snapshot_and_figure(a, r, tmp: Path, out: Path) -> None:
         draw_run_dir(tmp)
     if a.snapshot is not None:
         if a.snapshot > r.summary["steps"]:
-            print(f"cleansweep: --snapshot {a.snapshot} is after the run's last time unit ({r.summary['steps']}); "
-                  f"{out} is written, without figure-t{a.snapshot}.png", file=sys.stderr, flush=True)
+            print(f"cleansweep: {_snapshot_too_late(a, r, out)}", file=sys.stderr, flush=True)
         else:
             draw_run_dir(tmp, tmp / f"figure-t{a.snapshot}.png", until=a.snapshot)
 
@@ -223,7 +227,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
 
     require("run --live", "viewer", "websockets")
     from cleansweep import _core
-    from cleansweep.api import Run, run_args
+    from cleansweep.api import TRACE_FILE_OF, Run, run_args
     from cleansweep.rundir import atomic_dir
     from cleansweep.viewer.live import serve_live, stop
     from cleansweep.world_info import world_of
@@ -237,7 +241,7 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     signal.signal(signal.SIGTERM, _stop)
     args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm,
                     record_trace=False, battery=a.battery, threads=a.threads)
-    trace_name = {"csv": "trace.csv", "parquet": "trace.parquet", "none": None}[a.trace]
+    trace_name = TRACE_FILE_OF[a.trace]
     finished, server = False, None
     try:
         # the run directory is written into a hidden folder as the run goes, and put in place at its end (a
