@@ -40,6 +40,15 @@ pub fn read(path: &Path, known: &[String]) -> Result<TraceColumns, String> {
             }
         }
         let line = row.position().map_or(0, |p| p.line());
+        // the csv crate passes over blank lines, which a trace never has (its fields hold no line
+        // breaks): a record that took the reader two lines or more on had blank lines before it, the
+        // first at the line the record's reading began on. (Blank lines after the last row lose nothing
+        // and are let be.)
+        if rows.position().line() >= line + 2 {
+            return Err(format!(
+                "{shown}:{line}: expected 7 fields, got 0 (a blank line)"
+            ));
+        }
         if first {
             first = false;
             let got = joined(&row);
@@ -185,6 +194,18 @@ mod tests {
             ),
             (format!("{head}-1,0,1,2,0,forage,0\n"), ":2: malformed row"),
             (format!("{head}0,0,1,2,0,forage,2\n"), ":2: malformed row"),
+            (
+                format!("{head}0,0,1,2,0,forage,0\n\n1,0,1,2,0,forage,0\n"),
+                ":3: expected 7 fields, got 0 (a blank line)",
+            ),
+            (
+                format!("\n{head}0,0,1,2,0,forage,0\n"),
+                ":1: expected 7 fields, got 0 (a blank line)",
+            ),
+            (
+                format!("{head}0,0,1,2,0,forage,0\n\n\n1,0,1,2,0,forage,0\n"),
+                ":3: expected 7 fields, got 0 (a blank line)",
+            ),
         ];
         for (text, want) in cases {
             let (p, _d) = file(&text);
@@ -194,6 +215,9 @@ mod tests {
                 "{e:?} wants {want:?}"
             );
         }
+        // blank lines at the end lose nothing
+        let (p, _d) = file(&format!("{head}0,0,1,2,0,forage,0\n\n\n"));
+        assert_eq!(read(&p, &[]).unwrap().t, [0]);
         let e = read(Path::new("/nowhere/at/all/trace.csv"), &[]).unwrap_err();
         assert!(
             e.ends_with("trace.csv: missing (is /nowhere/at/all a run directory?)"),
