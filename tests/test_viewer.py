@@ -516,7 +516,8 @@ def test_the_live_servers_connection_log_drops_endings_and_tells_the_rest_in_a_l
 def test_a_live_run_keeps_frames_for_its_pages_up_to_a_most_and_goes_on(browser):
     """A live run keeps its frames for the pages only up to a number of robot positions (a swarm's would fill the
     memory long before its end): past it, the page is told up to when it holds the run, and the run goes on to
-    its end, whole. The frames go out in batches of bounded size."""
+    its end, whole, with its newest time unit kept and the cells cleaned since: the page goes on showing the
+    run as it is. The frames go out in batches of bounded size."""
     from cleansweep import _core
     from cleansweep.api import Run, run_args
     from cleansweep.viewer.live import serve_live, stop
@@ -532,13 +533,32 @@ def test_a_live_run_keeps_frames_for_its_pages_up_to_a_most_and_goes_on(browser)
         assert [json.loads(f)["t"] for f in frames] == list(range(400))
         assert len(live.frames(0, 7)[0]) == 7 and len(live.frames(396, 7)[0]) == 4
         # the run itself is whole
-        assert r.summary["steps"] == len(np.unique(r.trace.t)) - 1 and r.summary["steps"] > 400
+        steps = r.summary["steps"]
+        assert steps == len(np.unique(r.trace.t)) - 1 and steps > 400
+        # past the frames kept: the newest time unit (the last), with every cell cleaned from t = 400 on
+        counts = r._raw.clean_counts()
+        newest, t, cells = live.newest()
+        last = json.loads(newest)
+        assert t == last["t"] == steps and cells == len(last["c"]) == counts[-1] - counts[399] > 0
+        at_end = r.trace.t == steps
+        assert np.allclose(last["p"][0::2], r.trace.x[at_end], atol=1e-4) and np.allclose(last["p"][1::2], r.trace.y[at_end], atol=1e-4)
+        assert live.newest(steps) is None, "nothing newer than the last time unit"
+        assert json.loads(live.newest(None, cells)[0])["c"] == [] and live.newest(None, cells - 3)[2] == cells
+        assert len(json.loads(live.newest(None, cells - 3)[0])["c"]) == 3
         state["summary"] = r.summary
         page = open_page(browser, url)
         page.wait_for_function("document.body.dataset.liveDone === '1' || document.body.dataset.error", timeout=60_000)
-        assert page.evaluate("viewer.limit") == 399
+        # the frames kept, then one slot for the newest time unit: the page shows the run's end as it is
+        assert page.evaluate("[viewer.limit, viewer.nowT, viewer.t]") == [400, steps, 400]
+        assert page.inner_text("#tlabel").startswith(f"t = {steps} / {steps}")
+        assert page.evaluate("viewer.dirt.clean") == counts[-1], "the dirt layer shows every cell cleaned by the end"
+        assert page.evaluate("[viewer.per[0].x[400], viewer.per[0].y[400]]") == last["p"][:2]
         text = page.inner_text("#loading")
-        assert f"finished at t = {r.summary['steps']:,}" in text and "time 0 to 399 only" in text, text
+        assert f"finished at t = {steps:,}" in text and "from 0 to 399" in text and "then the newest only" in text, text
+        # scrubbing back shows the frames kept, with the dirt as it was then
+        page.evaluate("viewer.setTime(399)")
+        assert page.inner_text("#tlabel").startswith(f"t = 399 / {steps}")
+        assert page.evaluate("viewer.dirt.clean") == counts[399]
         page.close()
     finally:
         stop(srv, state)

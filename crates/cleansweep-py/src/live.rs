@@ -65,7 +65,8 @@ impl RawFrame {
 /// The most robot positions (robots times time units) a live run keeps for its pages by default: about
 /// 2 GB here (39 bytes a position, measured with 2,000 robots) and 1.4 GB in the browser. Beyond it the
 /// run goes on (and is saved whole at its end), but its frames are no longer kept: a swarm's would fill
-/// the memory, and the page's, long before its end.
+/// the memory, and the page's, long before its end. Only the newest is, with the cells cleaned since,
+/// so that a page goes on showing the run as it is now.
 pub const LIVE_HELD_ROWS: usize = 50_000_000;
 
 struct LiveShared {
@@ -76,6 +77,9 @@ struct LiveShared {
     most: usize,
     /// The first time unit not kept, once the frames reached `most`.
     full_at: Option<u64>,
+    /// Once full: the newest frame, and every cell cleaned from `full_at` on, in the order cleaned.
+    newest: Option<RawFrame>,
+    cleaned_since_full: Vec<u32>,
     done: bool,
     run: Option<cleansweep_sim::Run>,
     error: Option<String>,
@@ -103,22 +107,22 @@ impl cleansweep_sim::Recorder for LiveObserver {
         true
     }
     fn tick(&mut self, frame: &cleansweep_sim::Frame) {
-        // once the frames are full, none is copied
-        if self.0.lock().expect("not poisoned").full_at.is_some() {
-            return;
-        }
-        // copied outside the lock, so that the server's reads wait only for the push
+        // copied outside the lock, so that the server's reads wait only for the push (once the frames are
+        // full, the copy is the newest frame's: it replaces the one before)
         let f = RawFrame::of(frame);
         self.0.lock().expect("not poisoned").keep(f);
     }
 }
 
 impl LiveShared {
-    /// Keep frame `f`, unless the frames held would pass the most: then none is kept from it on.
+    /// Keep frame `f`, unless the frames held would pass the most: then none is kept from it on but the
+    /// newest, and the cells cleaned.
     fn keep(&mut self, f: RawFrame) {
         let rows = f.pos.len().max(1);
         if self.full_at.is_some() || self.held + rows > self.most {
             self.full_at.get_or_insert(f.t);
+            self.cleaned_since_full.extend_from_slice(&f.cleaned);
+            self.newest = Some(f);
             return;
         }
         self.held += rows;
@@ -171,6 +175,30 @@ impl PyLive {
             done,
             full_at,
         )
+    }
+    /// Once the frames kept are full: the newest frame if it is later than time unit `after`, as JSON
+    /// whose cells cleaned are those cleaned since the first `cells_seen` of the cells cleaned from the
+    /// first time unit not kept on; with its time and the count of those cells.
+    #[pyo3(signature = (after = None, cells_seen = 0))]
+    fn newest(
+        &self,
+        py: Python<'_>,
+        after: Option<u64>,
+        cells_seen: usize,
+    ) -> Option<(String, u64, usize)> {
+        let (raw, cells) = {
+            let s = self.shared.lock().expect("not poisoned");
+            let f = s
+                .newest
+                .as_ref()
+                .filter(|f| after.is_none_or(|a| f.t > a))?;
+            let all = &s.cleaned_since_full;
+            let mut raw = f.clone();
+            raw.cleaned = all[cells_seen.min(all.len())..].to_vec();
+            (raw, all.len())
+        };
+        let t = raw.t;
+        Some((py.detach(|| raw.json()), t, cells))
     }
     /// Stop the run at its next question and wait for its thread to end (when nothing will watch it: the
     /// page's server could not start).
@@ -231,6 +259,8 @@ pub fn run_live(
         held: 0,
         most: held_rows,
         full_at: None,
+        newest: None,
+        cleaned_since_full: Vec::new(),
         done: false,
         run: None,
         error: None,

@@ -79,6 +79,16 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
         # out in many messages that the page takes one after another, not in one it chokes on
         most = max(1, BATCH_ROWS // max(meta["agents"], 1))
         sent, told_full = 0, False
+        # past the frames kept: the newest time unit sent, and how many of the cells cleaned since then
+        now_t, cells_seen = None, 0
+
+        def send_newest():
+            nonlocal now_t, cells_seen
+            newest = live.newest(now_t, cells_seen)
+            if newest is not None:
+                frame, now_t, cells_seen = newest
+                ws.send('{"now":' + frame + "}")
+
         while not stopping.is_set():
             frames, done, full_at = live.frames(sent, most)
             if frames:
@@ -87,9 +97,11 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
                 if len(frames) == most:
                     continue  # more are waiting
             if full_at is not None and not told_full and not frames:
-                # every frame kept has gone: the run goes on, unwatched
+                # every frame kept has gone: from now on the page is sent the newest time unit only
                 ws.send(json.dumps({"full": {"at": full_at, "agents": meta["agents"]}}))
                 told_full = True
+            if told_full:
+                send_newest()  # (when `done` was read, the run's last time unit is the newest)
             if done and not frames:
                 while state["summary"] is None and not stopping.is_set():
                     time.sleep(0.01)
