@@ -6,9 +6,9 @@
 #   make bench-worlds   worlds: generation, import, stepping in big and walled worlds, houses (part of bench)
 #   make bench-scale    thousands of robots: agents x threads, room size, trace formats, memory (about 5 minutes)
 #   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
-#   make lint     clippy, rustfmt --check, ruff and mypy (CI runs it too)
+#   make lint     clippy, rustfmt --check, ruff (check and format --check) and mypy (CI runs it too)
 #   make wheel    build the wheel into dist/ (what `pip install .` builds)
-#   make fmt      format the Rust code
+#   make fmt      format the Rust and Python code
 #   make reproduce    re-run the paper's experiments over 30 seeds and rewrite docs/reproduction.md
 #   make bench-learn  the learning environments' env-steps/s (single and vector; part of bench)
 #   make activation   @activation beside the FSA, 30 seeds (docs/data/activation.md)
@@ -109,10 +109,12 @@ lint: $(BUILT)
 	cargo clippy --workspace --all-targets -- -D warnings
 	cargo fmt --all -- --check
 	$(VENV)/bin/ruff check python tests tools benches
+	$(VENV)/bin/ruff format --check python tests tools benches
 	$(VENV)/bin/mypy
 
-fmt:
+fmt: $(BUILT)
 	cargo fmt --all
+	$(VENV)/bin/ruff format python tests tools benches
 
 preset-search: $(BUILT)
 	$(PY) tools/search_paper_preset.py --trials 250 --out docs/data/paper-search.csv

@@ -7,8 +7,20 @@ import cleansweep
 from cleansweep import ConfigError
 
 CONTRACT_SUMMARY_KEYS = {
-    "seed", "agents", "steps", "completed", "time_to_clean", "coverage", "milestones", "time_by_state",
-    "vacuum_fraction", "cleanable_cells", "lower_bound", "ratio_to_lower_bound", "path_length", "collisions",
+    "seed",
+    "agents",
+    "steps",
+    "completed",
+    "time_to_clean",
+    "coverage",
+    "milestones",
+    "time_by_state",
+    "vacuum_fraction",
+    "cleanable_cells",
+    "lower_bound",
+    "ratio_to_lower_bound",
+    "path_length",
+    "collisions",
 }
 
 
@@ -83,10 +95,36 @@ def test_run_batch_matches_single_runs_and_any_thread_count():
 def test_registry_lists_every_schema_and_operator():
     names = {s["name"] for s in cleansweep.schemas()}
     assert names == {
-        "find_obstacle", "detect_dirt", "over_dirt", "detect_current_heading", "avoid_static_obstacle", "noise",
-        "move_to_goal", "probe", "vacuum_dirt", "null_motor", "over_unmopped", "mop_floor", "hear_team",
-        "broadcast_state", "broadcast_goal", "plan_path", "in_region", "region_ahead", "battery_low", "at_dock", "find_people", "avoid_people", "wait", "clock", "bounce", "spiral", "wall_follow", "coverage_path",
-        "dock_goal", "charge",
+        "find_obstacle",
+        "detect_dirt",
+        "over_dirt",
+        "detect_current_heading",
+        "avoid_static_obstacle",
+        "noise",
+        "move_to_goal",
+        "probe",
+        "vacuum_dirt",
+        "null_motor",
+        "over_unmopped",
+        "mop_floor",
+        "hear_team",
+        "broadcast_state",
+        "broadcast_goal",
+        "plan_path",
+        "in_region",
+        "region_ahead",
+        "battery_low",
+        "at_dock",
+        "find_people",
+        "avoid_people",
+        "wait",
+        "clock",
+        "bounce",
+        "spiral",
+        "wall_follow",
+        "coverage_path",
+        "dock_goal",
+        "charge",
     }
     assert {o["name"] for o in cleansweep.operators()} == {"sum", "priority", "max", "fsa", "activation"}
     for s in cleansweep.schemas():

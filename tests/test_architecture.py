@@ -120,7 +120,15 @@ def test_the_simulation_side_never_imports_the_viewer():
                     todo.append(n)
         return seen
 
-    for m in ("cleansweep.api", "cleansweep.records", "cleansweep.rundir", "cleansweep.verify", "cleansweep.figure", "cleansweep.sweep.runner", "cleansweep.reproduce"):
+    for m in (
+        "cleansweep.api",
+        "cleansweep.records",
+        "cleansweep.rundir",
+        "cleansweep.verify",
+        "cleansweep.figure",
+        "cleansweep.sweep.runner",
+        "cleansweep.reproduce",
+    ):
         assert not (reaches(m) & viewer), m
 
 

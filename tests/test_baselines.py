@@ -67,26 +67,57 @@ def test_boustrophedon_in_the_paper_room_is_near_the_lower_bound():
 
 def test_compare_ranks_behaviors_against_the_lower_bound(tmp_path, run_cli):
     out = tmp_path / "cmp"
-    code, o, err = run_cli("compare", "random_bounce", "boustrophedon", "--world", "paper", "--world", "hallway", "--seeds", "3",
-                           "--max-steps", "40000", "--out", str(out), "--quiet")
+    code, o, err = run_cli(
+        "compare",
+        "random_bounce",
+        "boustrophedon",
+        "--world",
+        "paper",
+        "--world",
+        "hallway",
+        "--seeds",
+        "3",
+        "--max-steps",
+        "40000",
+        "--out",
+        str(out),
+        "--quiet",
+    )
     assert code == 0, err
     text = (out / "compare.md").read_text()
     for heading in ("## `paper`", "## `hallway`"):
         assert heading in text
-    assert "`boustrophedon` | 3/3" in text and "Koopman" in text and "Ranked by the median time to 99% (those that never get there by the median coverage they reach): `boustrophedon`" in text
+    assert (
+        "`boustrophedon` | 3/3" in text
+        and "Koopman" in text
+        and "Ranked by the median time to 99% (those that never get there by the median coverage they reach): `boustrophedon`" in text
+    )
     assert (out / "img" / "compare-paper.png").stat().st_size > 5_000
     assert (out / "results.sqlite").exists()
     # behaviors that never get to 99% are ranked by the coverage they reach, and it is shown
     short = tmp_path / "short"
-    code, o, err = run_cli("compare", "wall_follow", "boustrophedon", "--world", "paper", "--seeds", "2", "--max-steps", "400",
-                           "--out", str(short), "--quiet")
+    code, o, err = run_cli("compare", "wall_follow", "boustrophedon", "--world", "paper", "--seeds", "2", "--max-steps", "400", "--out", str(short), "--quiet")
     assert code == 0, err
     line = next(x for x in (short / "compare.md").read_text().splitlines() if x.startswith("Ranked by"))
     got = re.findall(r"`(\w+)` never \((\d+)% covered\)", line)
     assert [b for b, _ in got] == ["boustrophedon", "wall_follow"] and int(got[0][1]) > int(got[1][1]), line
     # the same comparison again resumes (nothing to run); another one in the same folder needs --force
-    code, o, err = run_cli("compare", "random_bounce", "boustrophedon", "--world", "paper", "--world", "hallway", "--seeds", "3",
-                           "--max-steps", "40000", "--out", str(out), "--quiet")
+    code, o, err = run_cli(
+        "compare",
+        "random_bounce",
+        "boustrophedon",
+        "--world",
+        "paper",
+        "--world",
+        "hallway",
+        "--seeds",
+        "3",
+        "--max-steps",
+        "40000",
+        "--out",
+        str(out),
+        "--quiet",
+    )
     assert code == 0, err
     code, o, err = run_cli("compare", "roomba", "--seeds", "3", "--out", str(out), "--quiet")
     assert code != 0 and "--force" in err and "Traceback" not in err

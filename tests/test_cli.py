@@ -167,8 +167,11 @@ def test_an_output_file_that_is_a_folder_is_refused(run_cli, tmp_path):
     folder.mkdir()
     run = tmp_path / "run"
     assert run_cli("run", "--max-steps", "20", "--out", run, "--quiet", "--no-figure")[0] == 0
-    for args in (("world", "show", "flat", "--out", folder, "--force"), ("figure", run, "--out", folder, "--force"),
-                 ("world", "import", ROOT / "tests" / "data" / "nope.yaml", "--out", folder, "--force")):
+    for args in (
+        ("world", "show", "flat", "--out", folder, "--force"),
+        ("figure", run, "--out", folder, "--force"),
+        ("world", "import", ROOT / "tests" / "data" / "nope.yaml", "--out", folder, "--force"),
+    ):
         code, o, e = run_cli(*args)
         assert_clean_error(code, o, e, f"{folder} is a folder; give a file's name")
     assert list(folder.iterdir()) == []
@@ -211,8 +214,14 @@ def _popen(args, cwd):
     import sys
 
     # Ctrl-C as a terminal sends it: a shell that starts us in the background may ignore SIGINT
-    return subprocess.Popen([sys.executable, *map(str, args)], cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                            text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    return subprocess.Popen(
+        [sys.executable, *map(str, args)],
+        cwd=cwd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
 
 
 def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
@@ -233,8 +242,10 @@ def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
     code, err = _interrupt(p, streaming, "cleansweep run", signal.SIGTERM)
     assert code == 143 and "terminated" in err and "Traceback" not in err, (code, err)
     assert not (tmp_path / "runs" / "long").exists() and not list((tmp_path / "runs").glob(".long*"))
-    for call in ("cleansweep.run(behavior='wander.sweep', max_steps=100_000_000)",
-                 "cleansweep.run_batch([0, 1, 2, 3], behavior='wander.sweep', max_steps=100_000_000)"):
+    for call in (
+        "cleansweep.run(behavior='wander.sweep', max_steps=100_000_000)",
+        "cleansweep.run_batch([0, 1, 2, 3], behavior='wander.sweep', max_steps=100_000_000)",
+    ):
         script = f"import cleansweep, sys\nprint('go', flush=True)\ntry:\n    {call}\nexcept KeyboardInterrupt:\n    sys.exit(7)\n"
         p = _popen(["-c", script], tmp_path)
         assert p.stdout.readline() == "go\n"
@@ -243,8 +254,7 @@ def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
         code, err = _interrupt(p, lambda p=p, base=base: _cpu_seconds(p.pid) > base + 1.0, call)
         assert code == 7, (call, code, err)
     # a live run computes on a thread of its own, while this one serves the page and waits
-    p = _popen(["-m", "cleansweep", "run", "--live", "--no-open", "--behavior", "wander.sweep", "--max-steps", "100000000", "--out", "live"],
-               tmp_path)
+    p = _popen(["-m", "cleansweep", "run", "--live", "--no-open", "--behavior", "wander.sweep", "--max-steps", "100000000", "--out", "live"], tmp_path)
     assert p.stdout.readline().startswith("live: http://127.0.0.1:")
     base = _cpu_seconds(p.pid)
     code, err = _interrupt(p, lambda: _cpu_seconds(p.pid) > base + 1.0, "cleansweep run --live")

@@ -15,8 +15,7 @@ def swarm_trace(agents: int, steps: int, seed: int = 0) -> Trace:
     agent = np.tile(np.arange(agents, dtype=np.uint32), steps + 1)
     x = 5 + np.cumsum(rng.normal(0, 0.3, (steps + 1, agents)), axis=0).ravel()
     y = 5 + np.cumsum(rng.normal(0, 0.3, (steps + 1, agents)), axis=0).ravel()
-    return Trace(t=t, agent=agent, x=x, y=y, heading=np.zeros(len(t)), state=np.zeros(len(t), dtype=np.uint16),
-                 vacuum=rng.random(len(t)) < 0.5)
+    return Trace(t=t, agent=agent, x=x, y=y, heading=np.zeros(len(t)), state=np.zeros(len(t), dtype=np.uint16), vacuum=rng.random(len(t)) < 0.5)
 
 
 @pytest.mark.parametrize("agents", [3, 40, 3000])
@@ -43,8 +42,13 @@ def test_a_teams_paths_are_drawn_with_a_few_artists_whatever_its_size(agents):
 def test_a_rooms_circles_and_polygons_are_two_collections():
     import matplotlib.pyplot as plt
 
-    world = {"width": 100, "height": 100, "obstacles": [{"x": 1.0 + k % 90, "y": 1.0 + k // 90, "r": 0.3} for k in range(5000)],
-             "polygons": [{"points": [[10, 10], [12, 10], [11, 12]]}], "walls": []}
+    world = {
+        "width": 100,
+        "height": 100,
+        "obstacles": [{"x": 1.0 + k % 90, "y": 1.0 + k // 90, "r": 0.3} for k in range(5000)],
+        "polygons": [{"points": [[10, 10], [12, 10], [11, 12]]}],
+        "walls": [],
+    }
     fig, ax = plt.subplots()
     try:
         _draw_solids(ax, fig, world)

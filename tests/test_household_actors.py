@@ -163,10 +163,10 @@ def test_bad_casts_in_a_world_file_say_where(tmp_path, run_cli):
     assert "Traceback" not in err
     assert f"{p}:7:" in err and "W005" in err and "crosses or brushes the wall" in err, err
     q = tmp_path / "pet.toml"
-    q.write_text(head + "[[pet]]\nkind = \"parrot\"\n[[clutter]]\nregion = \"attic\"\n")
+    q.write_text(head + '[[pet]]\nkind = "parrot"\n[[clutter]]\nregion = "attic"\n')
     code, out, err = run_cli("world", "check", str(q))
     assert code == 1 and f"{q}:7:8" in err and '"dog" or "cat"' in err, err
-    q.write_text(head + "[[clutter]]\nregion = \"attic\"\n")
+    q.write_text(head + '[[clutter]]\nregion = "attic"\n')
     code, out, err = run_cli("world", "check", str(q))
     assert code == 1 and f"{q}:6:" in err and "no region is named `attic`" in err, err
 

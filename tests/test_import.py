@@ -20,11 +20,11 @@ def two_rooms(px: int = 4) -> np.ndarray:
     """Two rooms (6 m x 4 m each at 0.05 m/pixel when px = 4... scaled by px per 0.2 m) joined by a door,
     unknown outside, a free pocket outside the walls that is not floor. Row 0 is the top."""
     a = np.full((26 * px, 64 * px), UNKNOWN, np.uint8)
-    a[2 * px:22 * px, 2 * px:62 * px] = WALL
-    a[3 * px:21 * px, 3 * px:61 * px] = FREE
-    a[3 * px:21 * px, 32 * px:33 * px] = WALL
-    a[10 * px:15 * px, 32 * px:33 * px] = FREE  # the door, 1 m wide at 0.05 m per pixel
-    a[23 * px:25 * px, 2 * px:6 * px] = FREE  # a pocket outside: unreachable, not floor
+    a[2 * px : 22 * px, 2 * px : 62 * px] = WALL
+    a[3 * px : 21 * px, 3 * px : 61 * px] = FREE
+    a[3 * px : 21 * px, 32 * px : 33 * px] = WALL
+    a[10 * px : 15 * px, 32 * px : 33 * px] = FREE  # the door, 1 m wide at 0.05 m per pixel
+    a[23 * px : 25 * px, 2 * px : 6 * px] = FREE  # a pocket outside: unreachable, not floor
     return a
 
 
@@ -86,15 +86,17 @@ def test_a_ros_map_imports_cropped_to_its_floor_and_runs(tmp_path):
     assert s["completed"], s
     # the pocket outside the walls is neither floor nor cleanable, and the import says so
     assert s["cleanable_cells"] < 35 * 11
-    pocket = ("a free area of 128 pixels (0.32 m²) that starts at pixel column 8, row 92 from the top is not connected to the "
-              "floor (the largest free area), so it is solid in the world")
+    pocket = (
+        "a free area of 128 pixels (0.32 m²) that starts at pixel column 8, row 92 from the top is not connected to the "
+        "floor (the largest free area), so it is solid in the world"
+    )
     assert len(w.notes) == 1 and w.notes[0].startswith(f"{tmp_path / 'map.yaml'}: warning: {pocket}"), w.notes
     assert f"# Left out: {pocket}" in w.text
 
 
 def test_a_room_a_closed_door_cuts_off_is_warned_of(tmp_path, run_cli):
     a = two_rooms()
-    a[10 * 4:15 * 4, 32 * 4:33 * 4] = WALL  # the door closed while mapping
+    a[10 * 4 : 15 * 4, 32 * 4 : 33 * 4] = WALL  # the door closed while mapping
     write_pgm(tmp_path / "map.pgm", a)
     yaml = ros(tmp_path, "map.pgm")
     code, out, err = run_cli("world", "import", yaml, "--out", tmp_path / "closed.toml")
@@ -214,15 +216,14 @@ def test_a_plain_image_needs_its_resolution(tmp_path, run_cli):
     w = cleansweep.load_world(tmp_path / "plan.toml")
     assert (w.describe()["width"], w.describe()["height"]) == (35, 11)
     # twice the metres per unit, half the units
-    code, out, err = run_cli("world", "import", tmp_path / "plan.png", "--resolution", "0.05", "--metres-per-unit", "0.68",
-                             "--out", tmp_path / "big.toml")
+    code, out, err = run_cli("world", "import", tmp_path / "plan.png", "--resolution", "0.05", "--metres-per-unit", "0.68", "--out", tmp_path / "big.toml")
     assert code == 0 and "18 x 6 units" in out, out
 
 
 def leaky_rooms() -> np.ndarray:
     """The two rooms with a gap in the outer wall (a window the lidar saw through): unknown space joins the floor."""
     a = two_rooms()
-    a[2 * 4:3 * 4, 10 * 4:11 * 4] = FREE
+    a[2 * 4 : 3 * 4, 10 * 4 : 11 * 4] = FREE
     return a
 
 
@@ -236,9 +237,11 @@ def test_a_ros_map_imported_as_a_plain_image_is_warned_of_its_unknown_grey(tmp_p
     assert code == 0, err
     lines = err.splitlines()
     assert len(lines) == 1, err
-    assert lines[0] == (f"{alone / 'map.pgm'}: warning: 7296 pixels (27% of the image) are the grey 205 that ROS's map_saver "
-                        "writes for unknown space, read as floor (their darkness, 0.196, is under --threshold 0.5): if the "
-                        "image came with a map.yaml, import that instead; to read them as solid, pass --threshold 0.19"), err
+    assert lines[0] == (
+        f"{alone / 'map.pgm'}: warning: 7296 pixels (27% of the image) are the grey 205 that ROS's map_saver "
+        "writes for unknown space, read as floor (their darkness, 0.196, is under --threshold 0.5): if the "
+        "image came with a map.yaml, import that instead; to read them as solid, pass --threshold 0.19"
+    ), err
     assert "# Note: 7296 pixels (27% of the image) are the grey 205" in (alone / "map.toml").read_text()
     whole = cleansweep.load_world(alone / "map.toml").describe()
     assert (whole["width"], whole["height"]) == (38, 16), "the whole picture is floor"
@@ -248,8 +251,7 @@ def test_a_ros_map_imported_as_a_plain_image_is_warned_of_its_unknown_grey(tmp_p
     code, out, err = run_cli("world", "import", tmp_path / "map.pgm", "--resolution", "0.05", "--out", tmp_path / "plain.toml")
     assert code == 0 and f"import {yaml} instead (it says which pixels are unknown)" in err, err
     # the threshold the warning gives reads the grey as solid: the world of the YAML's import, and not a word of grey
-    code, out, err = run_cli("world", "import", tmp_path / "map.pgm", "--resolution", "0.05", "--threshold", "0.19",
-                             "--out", tmp_path / "dark.toml")
+    code, out, err = run_cli("world", "import", tmp_path / "map.pgm", "--resolution", "0.05", "--threshold", "0.19", "--out", tmp_path / "dark.toml")
     assert code == 0 and "205" not in err, err
     via_yaml = cleansweep.import_map(yaml).describe()
     dark = cleansweep.load_world(tmp_path / "dark.toml").describe()
@@ -266,9 +268,16 @@ def houseexpo_plan() -> dict:
     """A HouseExpo-style plan in metres: an L-shaped flat whose interior wall is a 0.1 m slit with a doorway, one
     self-crossing glitch, and rough, overlapping room boxes (one with two labels, one past the walls)."""
     verts = [
-        [0, 0], [8, 0], [8, 5],
-        [4.1, 5], [4.1, 2.0], [4.0, 2.0], [4.0, 5],  # a slit from the top wall down to y = 2 (a doorway below)
-        [3, 5], [3, 9], [0, 9],
+        [0, 0],
+        [8, 0],
+        [8, 5],
+        [4.1, 5],
+        [4.1, 2.0],
+        [4.0, 2.0],
+        [4.0, 5],  # a slit from the top wall down to y = 2 (a doorway below)
+        [3, 5],
+        [3, 9],
+        [0, 9],
     ]
     verts = [[x + 101.3, y - 7.0] for x, y in verts]
     return {
@@ -333,10 +342,8 @@ def test_room_boxes_a_houseexpo_import_leaves_out_are_warned_of_where_they_stand
     col = {label: lines[at[label] - 1].index(f'"{label}"') + 1 for label in at}
     w = cleansweep.import_map(p)
     assert w.notes == (
-        f"{p}:{at['Bathroom']}:{col['Bathroom']}: warning: room box 2 of `Bathroom` ([130.0, 10.0, 132.0, 12.0] m) "
-        "lies outside the floor: no region for it",
-        f"{p}:{at['Study']}:{col['Study']}: warning: room box 1 of `Study` ([102.0, -6.0, 102.0, -4.0] m) "
-        "encloses no area: no region for it",
+        f"{p}:{at['Bathroom']}:{col['Bathroom']}: warning: room box 2 of `Bathroom` ([130.0, 10.0, 132.0, 12.0] m) lies outside the floor: no region for it",
+        f"{p}:{at['Study']}:{col['Study']}: warning: room box 1 of `Study` ([102.0, -6.0, 102.0, -4.0] m) encloses no area: no region for it",
     ), w.notes
     # the bathroom inside the floor is a region; the two left out are not, and the file's header says so
     assert [r["kind"] for r in w.describe()["regions"]].count("bathroom") == 1
@@ -401,8 +408,7 @@ def test_pgm_variants_of_real_map_savers_read_alike(tmp_path):
     worlds = []
     for n in ("c", "a", "w"):
         y = tmp_path / f"{n}.yaml"
-        y.write_text(f"image: {n}.pgm\nresolution: 0.05\norigin: [-10.000000, -10.000000, 0.000000]\nnegate: 0\n"
-                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+        y.write_text(f"image: {n}.pgm\nresolution: 0.05\norigin: [-10.000000, -10.000000, 0.000000]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
         worlds.append(cleansweep.import_map(y).describe() | {"name": None})
     assert worlds[0] == worlds[1] == worlds[2] and (worlds[0]["width"], worlds[0]["height"]) == (35, 11)
 

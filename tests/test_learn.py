@@ -254,15 +254,22 @@ def test_actions_and_seeds_that_are_not_what_the_space_holds_are_refused():
     # numpy or overflow error, and never an action broadcast or cut to fit
     env = VacuumEnv(action="velocity")
     env.reset(seed=0)
-    for bad, message in ((None, "must be numbers, got None"), ("x", "must be numbers, got 'x'"),
-                         ([0.5], "has 1 number; 2 were expected"), (np.zeros(3), "has 3 numbers; 2 were expected")):
+    for bad, message in (
+        (None, "must be numbers, got None"),
+        ("x", "must be numbers, got 'x'"),
+        ([0.5], "has 1 number; 2 were expected"),
+        (np.zeros(3), "has 3 numbers; 2 were expected"),
+    ):
         with pytest.raises(cleansweep.ConfigError, match=message):
             env.step(bad)
     env.step(np.array([0.5, 0.0], dtype=np.float32))
     vec = VacuumVectorEnv(num_envs=2, action="select")
-    for bad, message in ((2**64 - 1, r"seeds 18446744073709551615 to 18446744073709551616, past the largest"),
-                         ([1, -1], r"the seed of environment 1 must be a whole number in 0..=18446744073709551615, got -1"),
-                         ([1.5, 2], r"the seed of environment 0 must be a whole number"), ([1, 2, 3], "3 seeds for 2 environments")):
+    for bad, message in (
+        (2**64 - 1, r"seeds 18446744073709551615 to 18446744073709551616, past the largest"),
+        ([1, -1], r"the seed of environment 1 must be a whole number in 0..=18446744073709551615, got -1"),
+        ([1.5, 2], r"the seed of environment 0 must be a whole number"),
+        ([1, 2, 3], "3 seeds for 2 environments"),
+    ):
         with pytest.raises(cleansweep.ConfigError, match=message):
             vec.reset(seed=bad)
     vec.reset(seed=2**64 - 2)  # the last two seeds there are

@@ -91,8 +91,9 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     assert code == 0 and "ok" in out, err
     # a team on two threads with trace.parquet: the engine writes it and reads it back, with no Python Parquet
     # library installed
-    code, out, err = run("cleansweep", "run", "--agents", "40", "--max-steps", "200", "--threads", "2", "--trace", "parquet",
-                         "--out", "pq", "--no-figure", "--quiet")
+    code, out, err = run(
+        "cleansweep", "run", "--agents", "40", "--max-steps", "200", "--threads", "2", "--trace", "parquet", "--out", "pq", "--no-figure", "--quiet"
+    )
     assert code == 0, err
     assert (empty / "pq" / "trace.parquet").exists() and not (empty / "pq" / "trace.csv").exists()
     code, out, err = run("cleansweep", "verify", "pq")
@@ -150,9 +151,14 @@ def test_installed_commands_work_from_an_empty_folder(installed):
     code, out, err = run("cleansweep", "report", "sw")
     assert code == 1 and "pip install 'cleansweep[report]'" in err and "Traceback" not in err
     # the Python API
-    code, out, err = run("python", "-c", (
-        "import cleansweep; r = cleansweep.run(seed=2, behavior='tuned', max_steps=5000); "
-        "print(r.summary['coverage'] > 0.5, cleansweep.load_behavior('mop_floor').states())"))
+    code, out, err = run(
+        "python",
+        "-c",
+        (
+            "import cleansweep; r = cleansweep.run(seed=2, behavior='tuned', max_steps=5000); "
+            "print(r.summary['coverage'] > 0.5, cleansweep.load_behavior('mop_floor').states())"
+        ),
+    )
     assert code == 0, err
     assert out.split()[0] == "True" and "mop" in out
     # the scalable paper room is package data and is the paper's room at 64 x 64
@@ -165,23 +171,20 @@ def test_installed_commands_work_from_an_empty_folder(installed):
         for i in range(3, 37):
             pgm[14 + j * 40 + i] = 0 if j in (3, 26) or i in (3, 36) or (i == 20 and j < 18) else 254
     (empty / "map.pgm").write_bytes(bytes(pgm))
-    (empty / "map.yaml").write_text("image: map.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-                                     "occupied_thresh: 0.65\nfree_thresh: 0.196\n")
+    (empty / "map.yaml").write_text("image: map.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n")
     code, out, err = run("cleansweep", "world", "import", "map.yaml", "--out", "map.toml")
     assert code == 0 and "map.toml:" in out, err
     a = run("cleansweep", "run", "--world", "map.yaml", "--seed", "4", "--max-steps", "2000", "--json", "--no-save")
     b = run("cleansweep", "run", "--world", "map.toml", "--seed", "4", "--max-steps", "2000", "--json", "--no-save")
     assert a[0] == b[0] == 0 and json.loads(a[1]) == json.loads(b[1]), a[2] + b[2]
     # a lived-in house: people, a dog, clutter, a battery; recorded and replayed
-    code, out, err = run("cleansweep", "run", "--world", "flat_busy", "--behavior", "household", "--battery", "643",
-                         "--max-steps", "800", "--out", "busy")
+    code, out, err = run("cleansweep", "run", "--world", "flat_busy", "--behavior", "household", "--battery", "643", "--max-steps", "800", "--out", "busy")
     assert code == 0 and "actor contacts" in out, err
     assert {"actors.csv", "battery.csv", "figure.png"} <= {p.name for p in (empty / "busy").iterdir()}
     code, out, err = run("cleansweep", "verify", "busy")
     assert code == 0 and "people, pets and clutter" in out, err
     # nothing was written outside the folder's own outputs
-    assert sorted(p.name for p in empty.iterdir()) == [
-        "busy", "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pq", "pr", "r0", "r0.html", "sw"]
+    assert sorted(p.name for p in empty.iterdir()) == ["busy", "exp.toml", "map.pgm", "map.toml", "map.yaml", "mine.sweep", "pq", "pr", "r0", "r0.html", "sw"]
 
 
 def test_installed_reproduce_and_report_with_the_report_extra(installed, wheel):
@@ -258,7 +261,13 @@ def test_the_stub_names_exactly_what_the_extension_has():
 
     tree = ast.parse((ROOT / "python/cleansweep/_core.pyi").read_text())
     stubbed = {n.name for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))}
-    stubbed |= {t.id for n in tree.body if isinstance(n, (ast.Assign, ast.AnnAssign)) for t in ([n.target] if isinstance(n, ast.AnnAssign) else n.targets) if isinstance(t, ast.Name)}
+    stubbed |= {
+        t.id
+        for n in tree.body
+        if isinstance(n, (ast.Assign, ast.AnnAssign))
+        for t in ([n.target] if isinstance(n, ast.AnnAssign) else n.targets)
+        if isinstance(t, ast.Name)
+    }
     helpers = {"Condition", "RunArgs"}  # typing aids in the stub, not objects of the extension
     actual = {n for n in dir(_core) if not n.startswith("_")} | {"__version__"}
     assert stubbed - helpers == actual, (sorted(stubbed - helpers - actual), sorted(actual - stubbed))

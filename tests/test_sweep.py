@@ -144,14 +144,21 @@ def _resident_mb(pid: int) -> float:
 def test_a_sweep_of_a_hundred_million_runs_starts_at_once_in_little_memory(tmp_path):
     # ten behaviors x ten team sizes x a million seeds: the runs are made as the workers take them, never
     # listed (listed, they held 7 GB before the first run began); the sweep is killed once it has run some
-    exp = write_exp(tmp_path, '[experiment]\nseeds = 1000000\nmax_steps = 5\n[grid]\n'
-                    'behavior = ["vacuum", "spiral", "random_bounce", "roomba", "boustrophedon", "wall_follow", "tuned", '
-                    '"household", "mop_floor", "careful_everywhere"]\nagents = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n')
+    exp = write_exp(
+        tmp_path,
+        "[experiment]\nseeds = 1000000\nmax_steps = 5\n[grid]\n"
+        'behavior = ["vacuum", "spiral", "random_bounce", "roomba", "boustrophedon", "wall_follow", "tuned", '
+        '"household", "mop_floor", "careful_everywhere"]\nagents = [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]\n',
+    )
     out = tmp_path / "huge"
     log = tmp_path / "huge.txt"
     with log.open("w") as sink:
-        p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out)], stdout=sink,
-                             stderr=subprocess.DEVNULL, env={**os.environ, "PYTHONUNBUFFERED": "1"})
+        p = subprocess.Popen(
+            [sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out)],
+            stdout=sink,
+            stderr=subprocess.DEVNULL,
+            env={**os.environ, "PYTHONUNBUFFERED": "1"},
+        )
         try:
             reached = wait_until(lambda: _count(out / "results.sqlite") >= 50 or p.poll() is not None, timeout=240)
             assert reached and p.poll() is None, "the sweep ended (or stalled) before it held 50 runs"
@@ -173,7 +180,9 @@ def test_resume_after_kill_at_random_points(tmp_path):
         # kill once the database holds a random number of new runs: the kill lands wherever the sweep is
         # then (mid-run, mid-transaction), on an idle machine and on a loaded one alike
         target = _count(db) + rng.randint(20, 150)
-        p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        p = subprocess.Popen(
+            [sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         try:
             reached = wait_until(lambda t=target, p=p: _count(db) >= t or p.poll() is not None, timeout=240)
             assert reached and p.poll() is None, f"the sweep ended (or stalled) before it held {target} runs"
@@ -196,8 +205,9 @@ def test_a_second_sweep_into_a_folder_being_written_is_refused(tmp_path, run_cli
     exp = write_exp(tmp_path, KILLABLE)
     out = tmp_path / "busy"
     db = out / "results.sqlite"
-    p = subprocess.Popen([sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "cleansweep", "sweep", str(exp), "--out", str(out), "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     try:
         assert wait_until(lambda: _count(db) >= 5 or p.poll() is not None, timeout=240) and p.poll() is None
         # the same sweep again, and one that would move the results aside: both refused, nothing touched, and
@@ -237,7 +247,10 @@ def test_a_sweep_on_a_filesystem_without_locks_runs_unlocked(tmp_path, monkeypat
         ("[experiment]\nseeds = " + "[" * 50_000 + "]" * 50_000 + "\n", ["exp.toml", "nested too deep to read"]),
         ("[experiment]\nseeds = 3\nseedz = 4\n", ["exp.toml:3:", "unknown key `seedz`"]),
         ("[experiment]\nseeds = -3\n", ["exp.toml:2:", "`seeds` must be"]),
-        ('[grid]\nbehavior = ["VAC"]\n[grid.overrides]\n"b1.gian" = [1]\n', ["exp.toml:4:", "override path `b1.gian` matches nothing", "did you mean `b1.gain`?"]),
+        (
+            '[grid]\nbehavior = ["VAC"]\n[grid.overrides]\n"b1.gian" = [1]\n',
+            ["exp.toml:4:", "override path `b1.gian` matches nothing", "did you mean `b1.gain`?"],
+        ),
         ('[grid]\nbehavior = ["nope.sweep"]\n', ["exp.toml:2:", "behavior file `nope.sweep` not found"]),
         ("[grid]\nagents = [0]\n", ["exp.toml:2:", "`agents` must be"]),
         ("[grid.comm]\nlag = [1]\n", ["exp.toml:2:", "unknown communication parameter `lag`"]),

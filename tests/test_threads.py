@@ -12,8 +12,23 @@ def test_the_same_trace_on_any_number_of_threads(run_cli, tmp_path):
     digests, summaries = set(), set()
     for threads in ("1", "2", "8"):
         out = tmp_path / f"t{threads}"
-        code, _, err = run_cli("run", "--agents", "160", "--world", "paper_room_1024", "--max-steps", "120",
-                               "--seed", "3", "--threads", threads, "--out", out, "--no-figure", "--quiet")
+        code, _, err = run_cli(
+            "run",
+            "--agents",
+            "160",
+            "--world",
+            "paper_room_1024",
+            "--max-steps",
+            "120",
+            "--seed",
+            "3",
+            "--threads",
+            threads,
+            "--out",
+            out,
+            "--no-figure",
+            "--quiet",
+        )
         assert code == 0, err
         digests.add(hashlib.sha256((out / "trace.csv").read_bytes()).hexdigest())
         s = json.loads((out / "summary.json").read_text())

@@ -1,5 +1,6 @@
 """cleansweep verify at scale: the overlap counts through a k-d tree equal the direct counts."""
 
+
 def test_the_overlap_counts_of_big_runs_are_the_direct_counts():
     """Many circles or many robots: the k-d tree proposes, the direct test decides; the counts are the same."""
     import numpy as np

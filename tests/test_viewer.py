@@ -50,13 +50,20 @@ def open_page(browser, url):
 
 
 @contextlib.contextmanager
-def live_page(browser, args: list[str], timeout_ms: int = 60_000, until: str = "document.body.dataset.liveDone === '1'",
-              exit_status: int = 0, stderr: list[str] | None = None):
+def live_page(
+    browser,
+    args: list[str],
+    timeout_ms: int = 60_000,
+    until: str = "document.body.dataset.liveDone === '1'",
+    exit_status: int = 0,
+    stderr: list[str] | None = None,
+):
     """`cleansweep run --live ARGS` in a subprocess and a page on its URL, once `until` holds in it (by default: the
     run has finished streaming); on the way out the run is asked to stop (SIGTERM) and must exit with
     `exit_status`. Its stderr goes into `stderr`, when given."""
-    p = subprocess.Popen([sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", *args, "--quiet"],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [sys.executable, "-m", "cleansweep", "run", "--live", "--no-open", *args, "--quiet"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     try:
         line = p.stdout.readline()
         m = re.search(r"http://127\.0\.0\.1:\d+/", line)
@@ -111,7 +118,7 @@ def test_exported_page_shows_the_run(browser, team_run, tmp_path):
         # a point of the agent's disc behind its centre (the white heading line starts at the centre)
         px = pixel(page, *to_canvas(page, x - 0.3 * math.cos(h), y - 0.3 * math.sin(h)))
         colour = page.evaluate(f"COLOURS[{a}]")
-        want = [int(colour[i:i + 2], 16) for i in (1, 3, 5)]
+        want = [int(colour[i : i + 2], 16) for i in (1, 3, 5)]
         assert max(abs(p - w) for p, w in zip(px[:3], want)) < 40, (a, px, want)
         state = r.state_names[int(tr.state[row][0])]
         assert page.inner_text(f"[data-agent-state='{a}']") == state
@@ -227,8 +234,7 @@ def test_a_port_that_is_no_port_or_is_taken_is_refused(run_cli, team_run, tmp_pa
         assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}", "choose another --port")
         # (a long run: it has started writing into its folder when the port is found taken; it is stopped, and its
         # folder goes with it)
-        code, out, err = run_cli("run", "--live", "--port", str(port), "--no-open", "--agents", "300", "--world", "paper_room_1024",
-                                 "--out", tmp_path / "live")
+        code, out, err = run_cli("run", "--live", "--port", str(port), "--no-open", "--agents", "300", "--world", "paper_room_1024", "--out", tmp_path / "live")
         assert_clean_error(code, out, err, f"cannot serve on 127.0.0.1:{port}")
         assert list(tmp_path.iterdir()) == []
 
@@ -243,8 +249,7 @@ def test_a_page_that_joins_a_live_run_as_it_runs_follows_it(browser, tmp_path):
     # 500 robots for 100,000 time units in a 1024 x 1024 building: minutes of computing on any machine, so
     # the page joins long before the end (no trace file: tens of MB a second that the test does not need)
     args = ["--agents", "500", "--world", "paper_room_1024", "--trace", "none", "--out", str(out)]
-    with live_page(browser, args, timeout_ms=120_000, until="viewer.limit > 1500 && viewer.data.steps >= viewer.limit",
-                   exit_status=130, stderr=err) as page:
+    with live_page(browser, args, timeout_ms=120_000, until="viewer.limit > 1500 && viewer.data.steps >= viewer.limit", exit_status=130, stderr=err) as page:
         assert page.evaluate("document.body.dataset.liveDone") != "1", "the run was meant to be still going"
         # room for what came, doubled as it came: not for the 100,000 time units of --max-steps
         limit, room = page.evaluate("[viewer.limit, viewer.data.steps]")
@@ -265,6 +270,7 @@ def test_live_run_streams_to_the_page(browser, tmp_path):
         page.screenshot(path=str(ARTIFACTS / "viewer-live.png"))
         assert wait_until(lambda: (out / "summary.json").exists(), timeout=60), "the live run never saved its run directory"
         assert json.loads((out / "summary.json").read_text())["steps"] == steps
+
 
 def test_a_live_run_writes_its_run_directory_as_a_run_without_live_does(browser, run_cli, tmp_path):
     """`run --live --trace parquet --snapshot T`: the trace is streamed to trace.parquet as the run goes (none is kept
@@ -422,7 +428,7 @@ def test_a_swarms_page_lists_a_few_robots_and_draws_none_labelled(browser, tmp_p
         x, y, h = float(tr.x[row][0]), float(tr.y[row][0]), float(tr.heading[row][0])
         px = pixel(page, *to_canvas(page, x - 0.3 * math.cos(h), y - 0.3 * math.sin(h)))
         colour = page.evaluate(f"COLOURS[{a} % COLOURS.length]")
-        assert px[:3] == [int(colour[i:i + 2], 16) for i in (1, 3, 5)], (a, px, colour)
+        assert px[:3] == [int(colour[i : i + 2], 16) for i in (1, 3, 5)], (a, px, colour)
     # the paths, as pixels: each robot's place at t = 5 is on a path by t = 10; going back to 3 takes the later
     # stretches away, and coming forward again draws the same pixels as drawing up to 10 at once
     marked = "() => viewer.trailPixels.px.reduce((n, v) => n + (v !== 0), 0)"
@@ -492,7 +498,6 @@ def test_a_page_of_every_nth_time_unit_shows_the_run_then(browser, tmp_path, run
     page.close()
     code, out, err = run_cli("view", d, "--export", tmp_path / "x.html", "--every", "0")
     assert_clean_error(code, out, err, "--every must be at least 1, got 0")
-
 
 
 def test_the_live_servers_connection_log_drops_endings_and_tells_the_rest_in_a_line(capsys):

@@ -68,36 +68,55 @@ HOMES = {
     "two_bed_flat": dict(
         outline=[(0, 0), (12, 0), (12, 8), (0, 8)],
         walls={2: [wall(4.0, 5.0), wall(8.0, 5.0)], 3: [wall(5.8, 3.1)], 1: [wall(2.2, 3.1)]},
-        rooms={"Hallway": [[0, 0, 12, 2.3]], "Bedroom": [[0, 2.1, 4.1, 8.0], [7.9, 2.1, 12.2, 8.1]],
-               "Living_Room": [[3.9, 2.0, 8.1, 8.0]], "Dining_Room": [[3.9, 2.0, 8.1, 8.0]]},
+        rooms={
+            "Hallway": [[0, 0, 12, 2.3]],
+            "Bedroom": [[0, 2.1, 4.1, 8.0], [7.9, 2.1, 12.2, 8.1]],
+            "Living_Room": [[3.9, 2.0, 8.1, 8.0]],
+            "Dining_Room": [[3.9, 2.0, 8.1, 8.0]],
+        },
         flaw="near_equal",
     ),
     # an L-shaped house: living, dining and kitchen in the long arm, two bedrooms in the short one
     "l_house": dict(
         outline=[(0, 0), (14, 0), (14, 6), (6, 6), (6, 12), (0, 12)],
         walls={0: [wall(6.0, 4.8), wall(10.0, 4.8)], 5: [wall(3.0, 5.1), wall(6.0, 4.8)]},
-        rooms={"Living_Room": [[0, 0, 6.1, 6.1]], "Dining_Room": [[5.9, 0, 10.1, 6.0]], "Kitchen": [[9.9, 0, 14, 6.2]],
-               "Bedroom": [[0, 6.0, 6.0, 9.1], [0, 8.9, 6.2, 12.1]]},
+        rooms={
+            "Living_Room": [[0, 0, 6.1, 6.1]],
+            "Dining_Room": [[5.9, 0, 10.1, 6.0]],
+            "Kitchen": [[9.9, 0, 14, 6.2]],
+            "Bedroom": [[0, 6.0, 6.0, 9.1], [0, 8.9, 6.2, 12.1]],
+        },
         flaw="closed",
     ),
     # a flat off a long corridor: four rooms with doors onto it
     "corridor_flat": dict(
         outline=[(0, 0), (18, 0), (18, 7), (0, 7)],
-        walls={0: [wall(x, 4.3, left=[wall(4.25, 1.4)], right=[wall(4.25, 1.4)]) for x in (4.5, 9.0, 13.5)],
-               3: [wall(7 - 4.3, 2.0)], 1: [wall(4.3, 2.0)]},
-        rooms={"Bedroom": [[0, 0, 4.6, 4.3], [4.4, 0, 9.1, 4.3]], "Bathroom": [[8.9, 0, 13.6, 4.4]],
-               "Kitchen": [[13.4, 0, 18.0, 4.3]], "Corridor": [[0, 4.0, 18, 7.0]]},
+        walls={0: [wall(x, 4.3, left=[wall(4.25, 1.4)], right=[wall(4.25, 1.4)]) for x in (4.5, 9.0, 13.5)], 3: [wall(7 - 4.3, 2.0)], 1: [wall(4.3, 2.0)]},
+        rooms={
+            "Bedroom": [[0, 0, 4.6, 4.3], [4.4, 0, 9.1, 4.3]],
+            "Bathroom": [[8.9, 0, 13.6, 4.4]],
+            "Kitchen": [[13.4, 0, 18.0, 4.3]],
+            "Corridor": [[0, 4.0, 18, 7.0]],
+        },
         flaw="kink",
     ),
     # a bigger house: three rooms on each side of a hall
     "big_house": dict(
         outline=[(0, 0), (16, 0), (16, 12), (0, 12)],
-        walls={0: [wall(x, 4.5, left=[wall(4.45, 1.5)], right=[wall(4.45, 1.5)]) for x in (5.5, 11.0)],
-               2: [wall(16 - x, 4.5, left=[wall(4.45, 1.5)], right=[wall(4.45, 1.5)]) for x in (5.0, 10.5)],
-               3: [wall(12 - 7.5, 2.5), wall(12 - 4.5, 2.5)], 1: [wall(4.5, 2.5), wall(7.5, 2.5)]},
-        rooms={"Living_Room": [[0, 0, 5.6, 4.5]], "Dining_Room": [[5.4, 0, 11.1, 4.6]], "Kitchen": [[10.9, 0, 16, 4.5]],
-               "Bedroom": [[0, 7.4, 5.1, 12], [4.9, 7.4, 10.6, 12.2]], "Bathroom": [[10.4, 7.4, 16, 12]],
-               "Hallway": [[0, 4.4, 16.1, 7.6]]},
+        walls={
+            0: [wall(x, 4.5, left=[wall(4.45, 1.5)], right=[wall(4.45, 1.5)]) for x in (5.5, 11.0)],
+            2: [wall(16 - x, 4.5, left=[wall(4.45, 1.5)], right=[wall(4.45, 1.5)]) for x in (5.0, 10.5)],
+            3: [wall(12 - 7.5, 2.5), wall(12 - 4.5, 2.5)],
+            1: [wall(4.5, 2.5), wall(7.5, 2.5)],
+        },
+        rooms={
+            "Living_Room": [[0, 0, 5.6, 4.5]],
+            "Dining_Room": [[5.4, 0, 11.1, 4.6]],
+            "Kitchen": [[10.9, 0, 16, 4.5]],
+            "Bedroom": [[0, 7.4, 5.1, 12], [4.9, 7.4, 10.6, 12.2]],
+            "Bathroom": [[10.4, 7.4, 16, 12]],
+            "Hallway": [[0, 4.4, 16.1, 7.6]],
+        },
         flaw="repeat",
     ),
 }
@@ -108,7 +127,7 @@ def with_flaw(verts: list[list[float]], flaw: str) -> list[list[float]]:
     if flaw == "repeat":  # a vertex repeated (in place, and later as a spike out and back: zero area)
         v.insert(3, list(v[3]))
         k = len(v) // 2
-        v[k + 1:k + 1] = [list(v[k - 1]), list(v[k])]
+        v[k + 1 : k + 1] = [list(v[k - 1]), list(v[k])]
     elif flaw == "near_equal":  # a corner off by a few micrometres
         v[1][0] += 4e-6
         v[2][0] -= 3e-6
@@ -124,8 +143,13 @@ def with_flaw(verts: list[list[float]], flaw: str) -> list[list[float]]:
 def plan(name: str, spec: dict) -> dict:
     verts = with_flaw(trace(spec["outline"], spec["walls"]), spec["flaw"])
     xs, ys = [p[0] for p in verts], [p[1] for p in verts]
-    return {"id": name, "room_num": sum(len(b) for b in spec["rooms"].values()), "bbox": {"min": [min(xs), min(ys)], "max": [max(xs), max(ys)]},
-            "verts": verts, "room_category": spec["rooms"]}
+    return {
+        "id": name,
+        "room_num": sum(len(b) for b in spec["rooms"].values()),
+        "bbox": {"min": [min(xs), min(ys)], "max": [max(xs), max(ys)]},
+        "verts": verts,
+        "room_category": spec["rooms"],
+    }
 
 
 def rasterise(p: dict, res: float = 0.05) -> np.ndarray:
@@ -160,8 +184,9 @@ def main() -> None:
     img = rasterise(plan("two_bed_flat", HOMES["two_bed_flat"]))
     ros = ROOT / "docs/examples/ros"
     (ros / "two_bed_flat.pgm").write_bytes(f"P5\n{img.shape[1]} {img.shape[0]}\n255\n".encode() + img.tobytes())
-    (ros / "two_bed_flat.yaml").write_text("image: two_bed_flat.pgm\nresolution: 0.05\norigin: [-3.25, -1.5, 0.0]\n"
-                                          "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
+    (ros / "two_bed_flat.yaml").write_text(
+        "image: two_bed_flat.pgm\nresolution: 0.05\norigin: [-3.25, -1.5, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n"
+    )
     print("wrote", ", ".join(HOMES), "and docs/examples/ros/two_bed_flat.yaml")
 
 

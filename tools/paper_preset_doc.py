@@ -49,7 +49,7 @@ def main():
     base = measure()
     lines = []
     w = lines.append
-    w("# The \"paper\" preset")
+    w('# The "paper" preset')
     w("")
     w("The paper names its schemas and its FSA but gives no gains, ranges or persistence. The `paper` preset is the")
     w("set of task parameters that reproduces the paper's single-agent figures (one agent in the 64 x 64 room with 15%")
@@ -63,7 +63,9 @@ def main():
     w("")
     w("| figure | paper | paper preset (median of 30) | target |")
     w("|---|---|---|---|")
-    w(f"| time to clean | 7692 | **{fmt_ttc(base['ttc'])}** ({(base['ttc'] / PAPER_TTC - 1):+.1%}; quartiles {fmt_ttc(base['q1'])} to {fmt_ttc(base['q3'])}) | within 15% |")
+    w(
+        f"| time to clean | 7692 | **{fmt_ttc(base['ttc'])}** ({(base['ttc'] / PAPER_TTC - 1):+.1%}; quartiles {fmt_ttc(base['q1'])} to {fmt_ttc(base['q3'])}) | within 15% |"
+    )
     w(f"| time in the vacuum state | 71% | **{base['vac']:.1%}** ({(base['vac'] - PAPER_VAC) * 100:+.1f} points) | within 5 points |")
     w(f"| time to clean / lower bound | about 2.2 | {base['ratio']:.2f} | |")
     w(f"| 99% coverage / lower bound | - | {base['p99']:.2f} | |")

@@ -19,8 +19,15 @@ import cleansweep
 TRAIN = ("hallway", "dining_room", "flat", "office")
 SEEDS = range(1000, 1020)
 BASE = {"dd.by_path": 1, "dd.range": 10000}
-SPACE = {"A_v.b4.gain": (0.5, 3.0), "A_v.b2.gain": (0.0, 0.4), "od.ahead": (1.0, 8.0), "A_a.b3.gain": (2.0, 8.0),
-         "b2.persistence": (5, 150), "A_a.b2.gain": (0.0, 0.5), "b1.gain": (0.3, 1.2)}
+SPACE = {
+    "A_v.b4.gain": (0.5, 3.0),
+    "A_v.b2.gain": (0.0, 0.4),
+    "od.ahead": (1.0, 8.0),
+    "A_a.b3.gain": (2.0, 8.0),
+    "b2.persistence": (5, 150),
+    "A_a.b2.gain": (0.0, 0.5),
+    "b1.gain": (0.3, 1.2),
+}
 
 
 def score(overrides: dict, worlds) -> tuple[float, list[float]]:

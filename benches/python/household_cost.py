@@ -19,9 +19,27 @@ WORLD = ROOT / "python/cleansweep/worlds/flat_busy.toml"
 def cost(behavior: str, seeds: int, rounds: int) -> tuple[float, float, float, str]:
     """Both sides' agent-steps/s and the cost, from runs interleaved seed by seed (the worlds bench's
     `--cast-cost`): the machine's drifting speed touches both sides alike."""
-    cmd = ["cargo", "run", "--release", "-q", "-p", "cleansweep-bench", "--bin", "worlds", "--", "--world", str(WORLD),
-           "--behavior", str(ROOT / f"python/cleansweep/behaviors/{behavior}.sweep"), "--steps", "200000",
-           "--seeds", str(seeds), "--cast-cost", str(rounds)]
+    cmd = [
+        "cargo",
+        "run",
+        "--release",
+        "-q",
+        "-p",
+        "cleansweep-bench",
+        "--bin",
+        "worlds",
+        "--",
+        "--world",
+        str(WORLD),
+        "--behavior",
+        str(ROOT / f"python/cleansweep/behaviors/{behavior}.sweep"),
+        "--steps",
+        "200000",
+        "--seeds",
+        str(seeds),
+        "--cast-cost",
+        str(rounds),
+    ]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True, cwd=ROOT).stdout
     get = lambda key: re.search(key + r"\s+([\d.]+)", out)  # noqa: E731
     with_, without, ratio = get("with cast"), get("without cast"), get("cost")

@@ -43,8 +43,10 @@ def main() -> None:
         minutes = duration(statistics.median([s["time_to_clean"] or s["steps"] for s in out]), r0.world)
         rows.append((label, w.describe(), len(done), m, lo, hi, statistics.median(p99), minutes, took))
         if not a.markdown:
-            print(f"{label:45s} {len(done):2d}/{len(out)} clean, median {m:.2f} LB [{lo:.2f}, {hi:.2f}], 99% at "
-                  f"{statistics.median(p99):.2f} LB, {minutes} ({took:.1f} s)")
+            print(
+                f"{label:45s} {len(done):2d}/{len(out)} clean, median {m:.2f} LB [{lo:.2f}, {hi:.2f}], 99% at "
+                f"{statistics.median(p99):.2f} LB, {minutes} ({took:.1f} s)"
+            )
     if a.markdown:
         print("| world | size (units) | clean | time to clean, median [95% CI] (lower bounds) | 99% at | median time |")
         print("|---|---|---|---|---|---|")

@@ -28,33 +28,32 @@ def office(dir: Path) -> Path:
     w, h = px(100), px(50)
     a = np.full((h + 40, w + 40), 205, np.uint8)  # unknown margin of 1 m
     o = 20
-    a[o:o + h, o:o + w] = 0
+    a[o : o + h, o : o + w] = 0
     t = px(0.2)
-    a[o + t:o + h - t, o + t:o + w - t] = 254
+    a[o + t : o + h - t, o + t : o + w - t] = 254
     # the corridor: rows 24-26 m from the bottom; offices above and below, walls 0.1 m thick
     wall = px(0.1)
     for y_m in (24.0, 26.0):
         r = o + h - px(y_m)
-        a[r - wall // 2:r + wall - wall // 2, o:o + w] = 0
+        a[r - wall // 2 : r + wall - wall // 2, o : o + w] = 0
     for k in range(1, 20):
         c = o + px(5 * k)
-        a[o:o + h - px(26), c:c + wall] = 0  # upper offices' side walls (image top is y = 50 m)
-        a[o + h - px(24):o + h, c:c + wall] = 0
+        a[o : o + h - px(26), c : c + wall] = 0  # upper offices' side walls (image top is y = 50 m)
+        a[o + h - px(24) : o + h, c : c + wall] = 0
     for k in range(20):
         x0 = o + px(5 * k + 2)  # doors 1 m wide
         for y_m in (24.0, 26.0):
             r = o + h - px(y_m)
-            a[r - wall:r + wall, x0:x0 + px(1.0)] = 254
+            a[r - wall : r + wall, x0 : x0 + px(1.0)] = 254
         # a desk in each office
         for y_m in (10.0, 40.0):
             r = o + h - px(y_m)
-            a[r:r + px(0.8), x0:x0 + px(1.6)] = 0
+            a[r : r + px(0.8), x0 : x0 + px(1.6)] = 0
     pgm = dir / "office.pgm"
     with open(pgm, "wb") as f:
         f.write(f"P5\n{a.shape[1]} {a.shape[0]}\n255\n".encode() + a.tobytes())
     yaml = dir / "office.yaml"
-    yaml.write_text(f"image: office.pgm\nresolution: {RES}\norigin: [-1.0, -1.0, 0.0]\nnegate: 0\n"
-                    "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
+    yaml.write_text(f"image: office.pgm\nresolution: {RES}\norigin: [-1.0, -1.0, 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
     return yaml
 
 
@@ -80,8 +79,10 @@ def main() -> None:
             Path(a.write).write_text(w.text)
         print(f"office map          2,040 x 1,040 pixels at {RES} m ({yaml.name})")
         print(f"import              best {min(times):.3f} s, median {statistics.median(times):.3f} s")
-        print(f"world               {desc['width']:g} x {desc['height']:g} units, {desc['polygons']} boxes; "
-              f"world file {len(w.text) / 1e3:.0f} kB, read back in {reread:.3f} s")
+        print(
+            f"world               {desc['width']:g} x {desc['height']:g} units, {desc['polygons']} boxes; "
+            f"world file {len(w.text) / 1e3:.0f} kB, read back in {reread:.3f} s"
+        )
         if a.run:
             ratios = []
             for seed in range(a.run):

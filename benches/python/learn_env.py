@@ -41,8 +41,7 @@ def main() -> None:
     args = ap.parse_args()
     rows = []
     for action in ("select", "gains", "velocity"):
-        single = max(benchmark_step(gymnasium.make("cleansweep/Vacuum-v0", action=action), target_duration=args.seconds, seed=0)
-                     for _ in range(args.repeat))
+        single = max(benchmark_step(gymnasium.make("cleansweep/Vacuum-v0", action=action), target_duration=args.seconds, seed=0) for _ in range(args.repeat))
         rows.append((f"single env, `{action}`, through Python (benchmark_step)", single, "20,000"))
     for threads, n in ((0, 64), (1, 64), (0, 256)):
         rate = max(vector_rate(n, args.seconds, threads, "select") for _ in range(args.repeat))

@@ -20,8 +20,27 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def measure(size: int, agents: int, steps: int, threads: int, trace: str = "none") -> dict:
-    cmd = ["cargo", "run", "--release", "-q", "-p", "cleansweep-bench", "--bin", "scale", "--", "--size", str(size),
-           "--agents", str(agents), "--steps", str(steps), "--threads", str(threads), "--trace", trace]
+    cmd = [
+        "cargo",
+        "run",
+        "--release",
+        "-q",
+        "-p",
+        "cleansweep-bench",
+        "--bin",
+        "scale",
+        "--",
+        "--size",
+        str(size),
+        "--agents",
+        str(agents),
+        "--steps",
+        str(steps),
+        "--threads",
+        str(threads),
+        "--trace",
+        trace,
+    ]
     out = subprocess.run(cmd, capture_output=True, text=True, check=True, cwd=ROOT).stdout
 
     def num(key: str) -> float:
@@ -30,10 +49,20 @@ def measure(size: int, agents: int, steps: int, threads: int, trace: str = "none
         return float(m.group(1))
 
     mb = re.search(r"trace \w+ \(([\d.]+) MB\)", out)
-    return {"size": size, "agents": agents, "steps": steps, "threads": threads, "trace": trace,
-            "rate": num("agent-steps/s"), "peak": num("peak memory"), "built": num("memory after build"),
-            "stepping": num("stepping"), "build": num("build"), "trace_mb": float(mb.group(1)) if mb else None,
-            "heap": num("heap peak stepping")}
+    return {
+        "size": size,
+        "agents": agents,
+        "steps": steps,
+        "threads": threads,
+        "trace": trace,
+        "rate": num("agent-steps/s"),
+        "peak": num("peak memory"),
+        "built": num("memory after build"),
+        "stepping": num("stepping"),
+        "build": num("build"),
+        "trace_mb": float(mb.group(1)) if mb else None,
+        "heap": num("heap peak stepping"),
+    }
 
 
 def steps_for(agents: int, quick: bool) -> int:
@@ -57,7 +86,7 @@ def main() -> None:
         for r in rows:
             lines.append("| " + " | ".join(f.format(**r) for _, f in cols) + " |")
         lines.append("")
-        print("\n".join(lines[-len(rows) - 3:]), flush=True)
+        print("\n".join(lines[-len(rows) - 3 :]), flush=True)
 
     teams = [1, 10, 100, 1000, 10000]
     # 1 and 2 threads back to back, best of `--repeat` rounds: the machine's speed drifts, and only the best
@@ -71,30 +100,46 @@ def main() -> None:
                 if (n, t) not in best or r["rate"] > best[n, t]["rate"]:
                     best[n, t] = r
     by_team = [best[n, t] for n in teams for t in (1, 2)]
-    table(f"Agents (1024 x 1024, paper density, trace off; best of {a.repeat})", by_team, [
-        ("agents", "{agents:,}"), ("threads", "{threads}"), ("time units", "{steps:,}"), ("agent-steps/s", "{rate:,.0f}"),
-        ("peak memory (MB)", "{peak:.0f}")])
+    table(
+        f"Agents (1024 x 1024, paper density, trace off; best of {a.repeat})",
+        by_team,
+        [("agents", "{agents:,}"), ("threads", "{threads}"), ("time units", "{steps:,}"), ("agent-steps/s", "{rate:,.0f}"), ("peak memory (MB)", "{peak:.0f}")],
+    )
     sizes = [64, 128, 256, 512, 1024]
     by_size = [measure(s, max(1, s * s // 1000), steps_for(max(1, s * s // 1000), a.quick), 2) for s in sizes]
-    table("Room size (about one robot per 1,000 square units, 2 threads)", by_size, [
-        ("room", "{size} x {size}"), ("agents", "{agents:,}"), ("build (s)", "{build:.2f}"), ("agent-steps/s", "{rate:,.0f}"),
-        ("peak memory (MB)", "{peak:.0f}")])
+    table(
+        "Room size (about one robot per 1,000 square units, 2 threads)",
+        by_size,
+        [
+            ("room", "{size} x {size}"),
+            ("agents", "{agents:,}"),
+            ("build (s)", "{build:.2f}"),
+            ("agent-steps/s", "{rate:,.0f}"),
+            ("peak memory (MB)", "{peak:.0f}"),
+        ],
+    )
     traces = [measure(1024, 1000, steps_for(1000, a.quick), 2, tr) for tr in ("none", "csv", "parquet")]
     for r in traces:
         r["file"] = "" if r["trace_mb"] is None else f"{r['trace_mb']:.1f} MB"
-    table("The trace (1,000 agents, 1024 x 1024, 2 threads)", traces, [
-        ("trace", "{trace}"), ("time units", "{steps:,}"), ("agent-steps/s", "{rate:,.0f}"), ("file", "{file}"),
-        ("peak memory (MB)", "{peak:.0f}")])
+    table(
+        "The trace (1,000 agents, 1024 x 1024, 2 threads)",
+        traces,
+        [("trace", "{trace}"), ("time units", "{steps:,}"), ("agent-steps/s", "{rate:,.0f}"), ("file", "{file}"), ("peak memory (MB)", "{peak:.0f}")],
+    )
     if not a.quick:
         big = measure(1024, 10000, 5000, 2)
         small = measure(1024, 1000, 5000, 2)
         per_agent = (big["peak"] - small["peak"]) * 1024 * 1024 / 9000
-        table("The figures of issue 14 (2 threads, 5,000 time units)", [small, big], [
-            ("agents", "{agents:,}"), ("stepping (s)", "{stepping:.1f}"), ("agent-steps/s", "{rate:,.0f}"),
-            ("peak memory (MB)", "{peak:.0f}")])
+        table(
+            "The figures of issue 14 (2 threads, 5,000 time units)",
+            [small, big],
+            [("agents", "{agents:,}"), ("stepping (s)", "{stepping:.1f}"), ("agent-steps/s", "{rate:,.0f}"), ("peak memory (MB)", "{peak:.0f}")],
+        )
         heap_per_agent = (big["heap"] - small["heap"]) / 9000
-        lines.append(f"Memory per agent beyond the world (peak at 10,000 agents less peak at 1,000, over 9,000): "
-                     f"{per_agent:,.0f} bytes resident, {heap_per_agent:,.0f} bytes of heap.\n")
+        lines.append(
+            f"Memory per agent beyond the world (peak at 10,000 agents less peak at 1,000, over 9,000): "
+            f"{per_agent:,.0f} bytes resident, {heap_per_agent:,.0f} bytes of heap.\n"
+        )
         print(lines[-1])
     if a.out:
         a.out.parent.mkdir(parents=True, exist_ok=True)

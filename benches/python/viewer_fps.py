@@ -52,8 +52,7 @@ def main() -> int:
         s.save(swarm_dir, figure=False)
         cases = [
             (f"64 x 64 room, 3 agents, {r.summary['steps']:,} time units", export_html(long_dir, Path(tmp) / "long.html"), 240),
-            (f"1024 x 1024 building, {args.agents:,} robots, {s.summary['steps']:,} time units",
-             export_html(swarm_dir, Path(tmp) / "swarm.html"), 60),
+            (f"1024 x 1024 building, {args.agents:,} robots, {s.summary['steps']:,} time units", export_html(swarm_dir, Path(tmp) / "swarm.html"), 60),
         ]
         with sync_playwright() as p:
             b = p.chromium.launch(executable_path=chromium, args=["--headless", "--no-sandbox", "--disable-gpu"])

@@ -118,8 +118,7 @@ def _team(behavior: BehaviorLike | Sequence[BehaviorLike] | None, agents: int) -
     if isinstance(behavior, (Behavior, str, Path)):
         return _compiled(behavior), []
     if not isinstance(behavior, Sequence):
-        raise ConfigError(f"a behavior is a Behavior, a bundled behavior's name or a behavior file's path (or a list of them, "
-                          f"one per agent), got {behavior!r}")
+        raise ConfigError(f"a behavior is a Behavior, a bundled behavior's name or a behavior file's path (or a list of them, one per agent), got {behavior!r}")
     if len(behavior) == 1:
         return _compiled(behavior[0]), []
     if len(behavior) != agents:
@@ -166,8 +165,7 @@ def run(
     ``threads`` is how many threads sense and decide for a large team (0: every core); the run is the same
     bytes on any number.
     """
-    args = run_args(world, agents, seed, max_steps, behavior, preset, params, starts, comm, record_trace, record_goals, record_vectors,
-                    battery, threads)
+    args = run_args(world, agents, seed, max_steps, behavior, preset, params, starts, comm, record_trace, record_goals, record_vectors, battery, threads)
     return Run(_core.run(args))
 
 
@@ -214,9 +212,18 @@ def run_args(
             raise ConfigError("starts must be a list of (x, y) pairs") from None
     return {
         "world": raw_world,
-        "seed": seed, "agents": agents, "max_steps": max_steps, "behavior": one, "preset": preset,
-        "params": _dotted(params), "team": team, "starts": start_points, "comm": _comm(comm),
-        "record_trace": record_trace, "record_goals": record_goals, "record_vectors": record_vectors,
+        "seed": seed,
+        "agents": agents,
+        "max_steps": max_steps,
+        "behavior": one,
+        "preset": preset,
+        "params": _dotted(params),
+        "team": team,
+        "starts": start_points,
+        "comm": _comm(comm),
+        "record_trace": record_trace,
+        "record_goals": record_goals,
+        "record_vectors": record_vectors,
         "battery": None if battery is None else float(battery),
         "threads": _int("threads", threads, 0, MAX_THREADS),
     }

@@ -24,8 +24,10 @@ PLANNERS = {"boustrophedon": 0, "spanning_tree": 1}
 
 def _experiment_text(behaviors: list[str], worlds: list[str], seeds: int, max_steps: int) -> str:
     q = lambda xs: "[" + ", ".join(json.dumps(x) for x in xs) + "]"  # noqa: E731
-    return (f'# written by cleansweep compare\n[experiment]\nname = "compare"\nseeds = {seeds}\nmax_steps = {max_steps}\n\n'
-            f"[grid]\nbehavior = {q(behaviors)}\nworld = {q(worlds)}\n")
+    return (
+        f'# written by cleansweep compare\n[experiment]\nname = "compare"\nseeds = {seeds}\nmax_steps = {max_steps}\n\n'
+        f"[grid]\nbehavior = {q(behaviors)}\nworld = {q(worlds)}\n"
+    )
 
 
 def _resolve(spec: str) -> str:
@@ -58,8 +60,18 @@ def _starts_with(path: Path, text: str) -> bool:
         return f.read(len(text.encode())) == text.encode()
 
 
-def compare(behaviors: list[str], worlds: list[str], seeds: int, out: Path, max_steps: int = 100_000, force: bool = False,
-            workers: int = 0, quiet: bool = True, report: Path | None = None, img_dir: Path | None = None) -> Path:
+def compare(
+    behaviors: list[str],
+    worlds: list[str],
+    seeds: int,
+    out: Path,
+    max_steps: int = 100_000,
+    force: bool = False,
+    workers: int = 0,
+    quiet: bool = True,
+    report: Path | None = None,
+    img_dir: Path | None = None,
+) -> Path:
     """Run and report; returns the report's path (``report``, by default ``out/compare.md``, its plots in
     ``img_dir``, by default ``img/`` beside it)."""
     from cleansweep.sweep import experiment as ex
@@ -85,10 +97,15 @@ def compare(behaviors: list[str], worlds: list[str], seeds: int, out: Path, max_
     df = load_frame(out)
     img = Path(img_dir) if img_dir else report.parent / "img"
     img.mkdir(parents=True, exist_ok=True)
-    lines = [REPORT_TITLE, "", f"{len(behaviors)} behaviors x {len(worlds)} worlds x {seeds} seeds (0-{seeds - 1}), at most "
-             f"{max_steps:,} time units. Times in lower bounds (the cleanable cells over swath x speed x agents): medians "
-             "[95% bootstrap CI]; `never` where half or more did not get there. Plan: the coverage planner's own path "
-             "over the speed, in lower bounds (what a perfect follower of the plan would take).", ""]
+    lines = [
+        REPORT_TITLE,
+        "",
+        f"{len(behaviors)} behaviors x {len(worlds)} worlds x {seeds} seeds (0-{seeds - 1}), at most "
+        f"{max_steps:,} time units. Times in lower bounds (the cleanable cells over swath x speed x agents): medians "
+        "[95% bootstrap CI]; `never` where half or more did not get there. Plan: the coverage planner's own path "
+        "over the speed, in lower bounds (what a perfect follower of the plan would take).",
+        "",
+    ]
     for w in worlds:
         rows = df[df.world == _resolve(w)] if (df.world == _resolve(w)).any() else df[df.world == w]
         lines += _world_section(rows, behaviors, w, seeds)
@@ -109,8 +126,12 @@ def _fmt_lb(x: float) -> str:
 
 def _world_section(rows, behaviors: list[str], world: str, seeds: int) -> list[str]:
     """One world's table (a row per behavior) and its ranking by the time to 99%."""
-    lines = [f"## `{world}`", "", "| behavior | clean | 90% | 99% | 100% | plan | path length | collisions | turns | fragile impacts |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [
+        f"## `{world}`",
+        "",
+        "| behavior | clean | 90% | 99% | 100% | plan | path length | collisions | turns | fragile impacts |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     ranking = []
     for b in behaviors:
         g = rows[rows.behavior == Path(_resolve(b)).name]
@@ -127,16 +148,20 @@ def _world_section(rows, behaviors: list[str], world: str, seeds: int) -> list[s
         ranking.append((float(np.median(times["p99"])), -covered, b))
         plan = [p for p in (plan_length(_resolve(world), _resolve(b), s) for s in range(min(seeds, 5))) if p is not None]
         plan_s = f"{np.median(plan):.2f}" if plan else "-"
-        lines.append(f"| `{b}` | {int(g.completed.sum())}/{len(g)} | {cells[0]} | {cells[1]} | {cells[2]} | {plan_s} | "
-                     f"{np.median(g.path_length):,.0f} | {np.median(g.collisions):,.0f} | {np.median(g.turns):,.0f} | "
-                     f"{np.median(g.fragile_impacts):,.0f} |")
+        lines.append(
+            f"| `{b}` | {int(g.completed.sum())}/{len(g)} | {cells[0]} | {cells[1]} | {cells[2]} | {plan_s} | "
+            f"{np.median(g.path_length):,.0f} | {np.median(g.collisions):,.0f} | {np.median(g.turns):,.0f} | "
+            f"{np.median(g.fragile_impacts):,.0f} |"
+        )
     ranking.sort()
 
     def ranked(r: float, covered: float, b: str) -> str:
         return f"`{b}` {_fmt_lb(r)}" + (f" ({-covered:.0%} covered)" if not np.isfinite(r) else "")
 
-    lines += ["", "Ranked by the median time to 99% (those that never get there by the median coverage they reach): "
-              + ", ".join(ranked(*k) for k in ranking) + "."]
+    lines += [
+        "",
+        "Ranked by the median time to 99% (those that never get there by the median coverage they reach): " + ", ".join(ranked(*k) for k in ranking) + ".",
+    ]
     return lines
 
 
@@ -154,8 +179,7 @@ def _koopman_note(rows) -> list[str]:
     ts = np.array([1.0, 2.0, 3.0, 5.0])
     got, want = _median_curve(g, ts), koopman(ts)
     cells = ", ".join(f"t = {t:g}: {a:.2f} against {b:.2f}" for t, a, b in zip(ts, got, want))
-    return [f"`random_bounce` against Koopman's random search (median coverage against 1 - exp(-t / T_LB), t in lower "
-            f"bounds): {cells}.", ""]
+    return [f"`random_bounce` against Koopman's random search (median coverage against 1 - exp(-t / T_LB), t in lower bounds): {cells}.", ""]
 
 
 def koopman(t_over_lb: np.ndarray) -> np.ndarray:

@@ -29,8 +29,17 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1)))
 
 
-def draw_run(world: dict, trace, state_names, summary: dict, out: Path, until: int | None = None, dpi: int = 120,
-             actors: np.ndarray | None = None, battery: np.ndarray | None = None) -> Path:
+def draw_run(
+    world: dict,
+    trace,
+    state_names,
+    summary: dict,
+    out: Path,
+    until: int | None = None,
+    dpi: int = 120,
+    actors: np.ndarray | None = None,
+    battery: np.ndarray | None = None,
+) -> Path:
     """Draw the run (up to time ``until`` if given) into ``out`` (PNG). In a household, ``actors`` (actors.csv as
     time x actor x 2) draws where people and pets went, and world.json's clutter is drawn as it was at the end;
     with a battery, ``battery`` (time x agent) is drawn as an inset."""
@@ -99,7 +108,7 @@ def _draw_paths(ax, trace, state_names, agents: int, until: int | None, regions:
     colours: dict[bool, list[str]] = {True: [], False: []}
     starts, ends, marked = [], [], []
     for a in range(agents):
-        sel = order[bounds[a]:bounds[a + 1]]
+        sel = order[bounds[a] : bounds[a + 1]]
         if not len(sel):
             continue
         x, y, vac = trace.x[sel], trace.y[sel], trace.vacuum[sel]
@@ -117,8 +126,7 @@ def _draw_paths(ax, trace, state_names, agents: int, until: int | None, regions:
             # in a house: each robot's mode (its state) and room where the drawing ends
             st = state_names[int(trace.state[sel][-1])] if len(state_names) else ""
             room = _region_of(regions, float(x[-1]), float(y[-1]))
-            ax.annotate(f"{st}" + (f", {room}" if room else ""), (x[-1], y[-1]), xytext=(4, 4), textcoords="offset points",
-                        fontsize=6, color=colour)
+            ax.annotate(f"{st}" + (f", {room}" if room else ""), (x[-1], y[-1]), xytext=(4, 4), textcoords="offset points", fontsize=6, color=colour)
     for on, style, lw in ((True, "solid", 0.7), (False, (0, (2.5, 2.0)), 0.6)):
         if pieces[on]:
             # the limits are the room's, set after: no autoscaling over the paths
@@ -158,17 +166,24 @@ def _draw_household(ax, world: dict, actors: np.ndarray | None, end: int, legend
             colour = ACTOR_COLOURS.get(a["kind"], "#555555")
             ax.plot(path[:, 0], path[:, 1], color=colour, lw=0.4, alpha=0.35)
             name = "people" if a["kind"] == "person" else "pets"
-            ax.add_patch(Circle(tuple(path[-1]), a["radius"], color=colour, alpha=0.85, lw=0,
-                                label=name if legend and name not in labelled else None))
+            ax.add_patch(Circle(tuple(path[-1]), a["radius"], color=colour, alpha=0.85, lw=0, label=name if legend and name not in labelled else None))
             labelled.add(name)
             ax.annotate(a["name"], tuple(path[-1]), fontsize=5, ha="center", va="center", color="white")
     for c in world.get("clutter", []):
         if c["appear"] > end:
             continue
         present = c["remove"] is None or end < c["remove"]
-        ax.add_patch(Circle((c["x"], c["y"]), c["r"], fill=present, color="#6e2c00", lw=0.8,
-                            alpha=0.9 if present else 0.4,
-                            label="clutter" if legend and present and "clutter" not in labelled else None))
+        ax.add_patch(
+            Circle(
+                (c["x"], c["y"]),
+                c["r"],
+                fill=present,
+                color="#6e2c00",
+                lw=0.8,
+                alpha=0.9 if present else 0.4,
+                label="clutter" if legend and present and "clutter" not in labelled else None,
+            )
+        )
         if present:
             labelled.add("clutter")
 
@@ -192,8 +207,9 @@ def draw_run_dir(run_dir: Path, out: Path | None = None, until: int | None = Non
     d = Path(run_dir)
     rd = load_run_dir(d)
     agents = len(rd.world["start"])
-    return draw_run(rd.world, rd.trace, rd.state_names, rd.summary, out or d / "figure.png", until=until,
-                    actors=load_actors(d, rd.world), battery=load_battery(d, agents))
+    return draw_run(
+        rd.world, rd.trace, rd.state_names, rd.summary, out or d / "figure.png", until=until, actors=load_actors(d, rd.world), battery=load_battery(d, agents)
+    )
 
 
 REGION_COLOURS = ("#8dd3c7", "#fdb462", "#bebada", "#fb8072", "#80b1d3", "#b3de69", "#fccde5", "#ffffb3")
@@ -202,8 +218,7 @@ REGION_COLOURS = ("#8dd3c7", "#fdb462", "#bebada", "#fb8072", "#80b1d3", "#b3de6
 def _draw_regions(ax, regions: list[dict], label) -> None:
     """The regions as translucent colours under everything, each with its legend label."""
     for k, reg in enumerate(regions):
-        ax.add_patch(MplPolygon(reg["points"], closed=True, color=REGION_COLOURS[k % len(REGION_COLOURS)], alpha=0.45, lw=0,
-                                label=label(reg)))
+        ax.add_patch(MplPolygon(reg["points"], closed=True, color=REGION_COLOURS[k % len(REGION_COLOURS)], alpha=0.45, lw=0, label=label(reg)))
 
 
 def _draw_solids(ax, fig, world: dict) -> None:
@@ -213,9 +228,20 @@ def _draw_solids(ax, fig, world: dict) -> None:
     # every patch before it (the paper's density in a 1024 x 1024 room is 16,585 circles)
     if world["obstacles"]:
         xyr = np.array([(o["x"], o["y"], o["r"]) for o in world["obstacles"]], dtype=float)
-        ax.add_collection(EllipseCollection(2 * xyr[:, 2], 2 * xyr[:, 2], 0.0, units="xy", offsets=xyr[:, :2],
-                                            offset_transform=ax.transData, facecolors="black", edgecolors="none",
-                                            linewidths=0), autolim=False)
+        ax.add_collection(
+            EllipseCollection(
+                2 * xyr[:, 2],
+                2 * xyr[:, 2],
+                0.0,
+                units="xy",
+                offsets=xyr[:, :2],
+                offset_transform=ax.transData,
+                facecolors="black",
+                edgecolors="none",
+                linewidths=0,
+            ),
+            autolim=False,
+        )
     polygons = [MplPolygon(poly["points"], closed=True) for poly in world.get("polygons", [])]
     if polygons:
         ax.add_collection(PatchCollection(polygons, facecolor="black", edgecolor="none", linewidths=0), autolim=False)
@@ -252,4 +278,3 @@ def draw_world(world: dict, regions: list[dict], out: Path, title: str = "", dpi
     fig.savefig(out)
     plt.close(fig)
     return Path(out)
-

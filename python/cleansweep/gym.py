@@ -71,6 +71,8 @@ def _numbers(action: Any, count: int, what: str) -> np.ndarray:
         raise ConfigError(f"{what} has {a.size} number{'' if a.size == 1 else 's'}; {count} {'was' if count == 1 else 'were'} expected")
     with np.errstate(over="ignore"):
         return a.astype(np.float32).reshape(-1)
+
+
 # the engine's step limit (exclusive): an episode without max_episode_steps runs until the room is clean
 _NO_LIMIT = 100_000_000
 # gymnasium.make's time limit for cleansweep/Vacuum-v0, and make_vec's
@@ -82,8 +84,7 @@ def _args(world: Any, behavior: Any, agents: int, battery: float | None, comm: d
 
     if behavior is None:
         behavior = "vacuum"
-    return run_args(world=world, agents=agents, seed=0, max_steps=1, behavior=behavior, record_trace=False, battery=battery, comm=comm,
-                    threads=1)
+    return run_args(world=world, agents=agents, seed=0, max_steps=1, behavior=behavior, record_trace=False, battery=battery, comm=comm, threads=1)
 
 
 def _check(action: str, patch: int, time_cost: float, max_episode_steps: int | None, render_mode: str | None = None) -> None:
@@ -96,8 +97,9 @@ def _check(action: str, patch: int, time_cost: float, max_episode_steps: int | N
         raise ConfigError(f"unknown action {action!r}{suggest_name(str(action), ACTIONS)}: choose one of {', '.join(ACTIONS)}")
     if not isinstance(patch, int) or isinstance(patch, bool) or patch < 1 or patch % 2 == 0 or patch > 63:
         raise ConfigError(f"patch must be an odd number of cells from 1 to 63, got {patch!r}")
-    if max_episode_steps is not None and (not isinstance(max_episode_steps, int) or isinstance(max_episode_steps, bool)
-                                          or not 1 <= max_episode_steps < _NO_LIMIT):
+    if max_episode_steps is not None and (
+        not isinstance(max_episode_steps, int) or isinstance(max_episode_steps, bool) or not 1 <= max_episode_steps < _NO_LIMIT
+    ):
         raise ConfigError(f"max_episode_steps must be a whole number from 1 to {_NO_LIMIT - 1}, got {max_episode_steps!r}")
     try:
         ok = float(time_cost) >= 0 and np.isfinite(float(time_cost))
@@ -142,13 +144,13 @@ def _split(rows: np.ndarray, info: dict, flatten: bool, messages: int = 0) -> An
     o = info["offsets"]
     lead = rows.shape[:-1]
     out = {
-        "dirt": rows[..., o[0]:o[1]].reshape(*lead, k, k),
-        "obstacles": rows[..., o[1]:o[2]].reshape(*lead, k, k),
-        "heading": rows[..., o[2]:o[3]],
-        "percepts": rows[..., o[3]:o[4]],
+        "dirt": rows[..., o[0] : o[1]].reshape(*lead, k, k),
+        "obstacles": rows[..., o[1] : o[2]].reshape(*lead, k, k),
+        "heading": rows[..., o[2] : o[3]],
+        "percepts": rows[..., o[3] : o[4]],
     }
     if messages:
-        out["heard"] = rows[..., o[4]:o[5]].reshape(*lead, messages, 4)
+        out["heard"] = rows[..., o[4] : o[5]].reshape(*lead, messages, 4)
     return out
 
 
@@ -157,9 +159,19 @@ class VacuumEnv(gym.Env):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30}
 
-    def __init__(self, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select", patch: int = 11,
-                 time_cost: float = 0.1, max_episode_steps: int | None = None, flatten: bool = False, render_mode: str | None = None,
-                 render_scale: int = 6, battery: float | None = None):
+    def __init__(
+        self,
+        world: str | Path | Any = "paper",
+        behavior: Any = "vacuum",
+        action: str = "select",
+        patch: int = 11,
+        time_cost: float = 0.1,
+        max_episode_steps: int | None = None,
+        flatten: bool = False,
+        render_mode: str | None = None,
+        render_scale: int = 6,
+        battery: float | None = None,
+    ):
         # gymnasium.make keeps max_episode_steps for its TimeLimit wrapper (2000 as registered): the environment itself
         # truncates only when constructed with one
         _check(action, patch, time_cost, max_episode_steps, render_mode)
@@ -203,14 +215,25 @@ class VacuumVectorEnv(VectorEnv):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 30, "autoreset_mode": AutoresetMode.NEXT_STEP}
 
-    def __init__(self, num_envs: int = 1, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select",
-                 patch: int = 11, time_cost: float = 0.1, max_episode_steps: int = DEFAULT_EPISODE_STEPS, flatten: bool = False,
-                 render_mode: str | None = None, render_scale: int = 6, threads: int = 0, battery: float | None = None):
+    def __init__(
+        self,
+        num_envs: int = 1,
+        world: str | Path | Any = "paper",
+        behavior: Any = "vacuum",
+        action: str = "select",
+        patch: int = 11,
+        time_cost: float = 0.1,
+        max_episode_steps: int = DEFAULT_EPISODE_STEPS,
+        flatten: bool = False,
+        render_mode: str | None = None,
+        render_scale: int = 6,
+        threads: int = 0,
+        battery: float | None = None,
+    ):
         _check(action, patch, time_cost, max_episode_steps, render_mode)
         if not isinstance(num_envs, int) or isinstance(num_envs, bool) or num_envs < 1:
             raise ConfigError(f"num_envs must be a whole number at least 1, got {num_envs!r}")
-        self._core = _core.VecEnv(_args(world, behavior, 1, battery, None), action, patch, float(time_cost), max_episode_steps,
-                                  num_envs, int(threads))
+        self._core = _core.VecEnv(_args(world, behavior, 1, battery, None), action, patch, float(time_cost), max_episode_steps, num_envs, int(threads))
         self.spec_info: dict = dict(self._core.info())
         self.percept_names = list(self.spec_info["percept_names"])
         self.action_names = list(self.spec_info["action_names"])
@@ -228,8 +251,9 @@ class VacuumVectorEnv(VectorEnv):
         if isinstance(seed, int | np.integer):
             first = _seed(seed)
             if first + self.num_envs - 1 > _SEED_MAX:
-                raise ConfigError(f"seed {first} gives the {self.num_envs} environments the seeds {first} to "
-                                  f"{first + self.num_envs - 1}, past the largest, {_SEED_MAX}")
+                raise ConfigError(
+                    f"seed {first} gives the {self.num_envs} environments the seeds {first} to {first + self.num_envs - 1}, past the largest, {_SEED_MAX}"
+                )
             seeds = [first + i for i in range(self.num_envs)]
         elif seed is not None:
             seeds = [_seed(s, f"the seed of environment {i}") for i, s in enumerate(seed)]
@@ -242,8 +266,7 @@ class VacuumVectorEnv(VectorEnv):
         return _split(rows, self.spec_info, self.flatten), {}
 
     def step(self, actions: Any):
-        a = _numbers(actions, self.num_envs * self._width, f"the actions of {self.num_envs} environments").reshape(
-            self.num_envs, self._width)
+        a = _numbers(actions, self.num_envs * self._width, f"the actions of {self.num_envs} environments").reshape(self.num_envs, self._width)
         rows, rewards, terminated, truncated = self._core.step(a)
         return _split(rows, self.spec_info, self.flatten), rewards, terminated, truncated, {}
 
@@ -256,8 +279,13 @@ class VacuumVectorEnv(VectorEnv):
 def register_envs() -> None:
     """Register ``cleansweep/Vacuum-v0`` (and its vector entry point) with Gymnasium; done on import."""
     if ENV_ID not in gym.registry:
-        gym.register(id=ENV_ID, entry_point="cleansweep.gym:VacuumEnv", vector_entry_point="cleansweep.gym:VacuumVectorEnv",
-                     max_episode_steps=DEFAULT_EPISODE_STEPS, disable_env_checker=False)
+        gym.register(
+            id=ENV_ID,
+            entry_point="cleansweep.gym:VacuumEnv",
+            vector_entry_point="cleansweep.gym:VacuumVectorEnv",
+            max_episode_steps=DEFAULT_EPISODE_STEPS,
+            disable_env_checker=False,
+        )
 
 
 register_envs()

@@ -26,8 +26,7 @@ METRES_PER_UNIT = 0.34
 def _batch(seeds: int, threads: int, world: str, behavior: str, battery: float | None = None) -> list[dict]:
     import cleansweep
 
-    return cleansweep.run_batch(range(seeds), world=world, behavior=cleansweep.load_behavior(behavior), max_steps=MAX_STEPS,
-                                threads=threads, battery=battery)
+    return cleansweep.run_batch(range(seeds), world=world, behavior=cleansweep.load_behavior(behavior), max_steps=MAX_STEPS, threads=threads, battery=battery)
 
 
 def _ttc(out: list[dict]) -> np.ndarray:
@@ -36,42 +35,50 @@ def _ttc(out: list[dict]) -> np.ndarray:
 
 def _fmt_ci(x, digits: int = 0) -> str:
     m, lo, hi = median_ci(x)
-    f = (lambda v: "never" if not np.isfinite(v) else f"{v:,.{digits}f}")
+    f = lambda v: "never" if not np.isfinite(v) else f"{v:,.{digits}f}"
     return f"{f(m)} [{f(lo)}, {f(hi)}]"
 
 
 def modes(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
     """Operating modes on (household) and off (one configuration everywhere), on flat and dining_room."""
-    rows = ["| world | behavior | clean | time to clean, median [95% CI] | fragile impact energy, median [95% CI] | "
-            "fragile impacts (median) | time in careful states |", "|---|---|---|---|---|---|---|"]
+    rows = [
+        "| world | behavior | clean | time to clean, median [95% CI] | fragile impact energy, median [95% CI] | "
+        "fragile impacts (median) | time in careful states |",
+        "|---|---|---|---|---|---|---|",
+    ]
     res: dict = {}
     for w in ("flat", "dining_room"):
         for b in MODES:
             progress(f"modes: {b} in {w}")
             out = _batch(seeds, threads, w, b)
             res[(w, b)] = out
-            careful = np.median([sum(v for k, v in s["time_by_state"].items() if k.startswith("careful")) / max(1, s["steps"])
-                                 for s in out])
-            rows.append(f"| `{w}` | `{b}` | {sum(s['completed'] for s in out)}/{seeds} | {_fmt_ci(_ttc(out))} | "
-                        f"{_fmt_ci([s['impacts']['fragile_energy'] for s in out], 2)} | "
-                        f"{np.median([s['impacts']['fragile_count'] for s in out]):.0f} | "
-                        f"{careful if b == 'household' else (1.0 if b.startswith('careful') else 0.0):.0%} |")
+            careful = np.median([sum(v for k, v in s["time_by_state"].items() if k.startswith("careful")) / max(1, s["steps"]) for s in out])
+            rows.append(
+                f"| `{w}` | `{b}` | {sum(s['completed'] for s in out)}/{seeds} | {_fmt_ci(_ttc(out))} | "
+                f"{_fmt_ci([s['impacts']['fragile_energy'] for s in out], 2)} | "
+                f"{np.median([s['impacts']['fragile_count'] for s in out]):.0f} | "
+                f"{careful if b == 'household' else (1.0 if b.startswith('careful') else 0.0):.0%} |"
+            )
     notes = []
     for w in ("flat", "dining_room"):
         tf, ef = np.median(_ttc(res[(w, "fast_everywhere")])), np.median([s["impacts"]["fragile_energy"] for s in res[(w, "fast_everywhere")]])
         tc = np.median(_ttc(res[(w, "careful_everywhere")]))
         th, eh = np.median(_ttc(res[(w, "household")])), np.median([s["impacts"]["fragile_energy"] for s in res[(w, "household")]])
-        notes.append(f"- `{w}`: household's fragile energy is {eh / ef:.0%} of fast_everywhere's (target: at most 50%); it finishes "
-                     f"{1 - th / tc:+.0%} sooner than careful_everywhere (target: at least 10%) and takes {th / tf - 1:+.0%} "
-                     "longer than fast_everywhere.")
+        notes.append(
+            f"- `{w}`: household's fragile energy is {eh / ef:.0%} of fast_everywhere's (target: at most 50%); it finishes "
+            f"{1 - th / tc:+.0%} sooner than careful_everywhere (target: at least 10%) and takes {th / tf - 1:+.0%} "
+            "longer than fast_everywhere."
+        )
     return rows + [""] + notes, res
 
 
 def people(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
     """People and pets on (flat_busy: three people, a dog, eight pieces of clutter) and off (flat)."""
-    rows = ["| world | behavior | clean | time to clean, median [95% CI] | contacts (median, max) | least clearance, median (m) | "
-            "time in personal space, median [95% CI] | giving way (median) | under clutter at the end (median) |",
-            "|---|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| world | behavior | clean | time to clean, median [95% CI] | contacts (median, max) | least clearance, median (m) | "
+        "time in personal space, median [95% CI] | giving way (median) | under clutter at the end (median) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
     res: dict = {}
     for w in ("flat", "flat_busy"):
         for b in MODES:
@@ -85,9 +92,11 @@ def people(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
                 contacts = [a["contacts"] for a in act]
                 least = np.median([a["min_clearance"] for a in act]) * METRES_PER_UNIT
                 way = np.median([s["time_by_state"].get("give_way", 0) for s in out])
-                people_cols = (f"{np.median(contacts):.0f}, {max(contacts)} | {least:.2f} | {_fmt_ci([a['time_personal'] for a in act])} | "
-                               f"{way:.0f}" if b == "household" else
-                               f"{np.median(contacts):.0f}, {max(contacts)} | {least:.2f} | {_fmt_ci([a['time_personal'] for a in act])} | -")
+                people_cols = (
+                    f"{np.median(contacts):.0f}, {max(contacts)} | {least:.2f} | {_fmt_ci([a['time_personal'] for a in act])} | {way:.0f}"
+                    if b == "household"
+                    else f"{np.median(contacts):.0f}, {max(contacts)} | {least:.2f} | {_fmt_ci([a['time_personal'] for a in act])} | -"
+                )
             occ = "-" if out[0].get("occluded_at_end") is None else f"{np.median([s['occluded_at_end'] for s in out]):.0f}"
             rows.append(f"| `{w}` | `{b}` | {sum(s['completed'] for s in out)}/{seeds} | {_fmt_ci(_ttc(out))} | {people_cols} | {occ} |")
     return rows, res
@@ -96,8 +105,10 @@ def people(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
 def batteries(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
     """household with batteries of several sizes, on flat and flat_busy; fast_everywhere (which never goes home)
     beside it."""
-    rows = ["| world | behavior | battery | clean | time to clean, median [95% CI] | charges (median) | time charging (median) | ran out |",
-            "|---|---|---|---|---|---|---|---|"]
+    rows = [
+        "| world | behavior | battery | clean | time to clean, median [95% CI] | charges (median) | time charging (median) | ran out |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     res: dict = {}
     for w in ("flat", "flat_busy"):
         lb = _batch(1, threads, w, "household")[0]["lower_bound"]
@@ -109,8 +120,14 @@ def batteries(seeds: int, threads: int, progress) -> tuple[list[str], dict]:
                 res[(w, b, size)] = out
                 bat = [s.get("battery") or {} for s in out]
                 label = "none" if size is None else (f"{size:,} (one lower bound)" if size == round(lb) else f"{size:,}")
-                cols = "- | - | -" if size is None else (f"{np.median([x['charges'] for x in bat]):.0f} | {np.median([x['time_charging'] for x in bat]):.0f} | "
-                                                         f"{sum(x['ran_out'] for x in bat)}/{seeds}")
+                cols = (
+                    "- | - | -"
+                    if size is None
+                    else (
+                        f"{np.median([x['charges'] for x in bat]):.0f} | {np.median([x['time_charging'] for x in bat]):.0f} | "
+                        f"{sum(x['ran_out'] for x in bat)}/{seeds}"
+                    )
+                )
                 rows.append(f"| `{w}` | `{b}` | {label} | {sum(s['completed'] for s in out)}/{seeds} | {_fmt_ci(_ttc(out))} | {cols} |")
     return rows, res
 
@@ -166,8 +183,9 @@ def _plots(img_dir: Path, mres: dict, pres: dict, bres: dict) -> dict[str, Path]
     return figs
 
 
-def household_report(seeds: int = 30, out: Path = Path("household-results.md"), img_dir: Path | None = None, force: bool = False,
-                     threads: int = 0, progress=print) -> Path:
+def household_report(
+    seeds: int = 30, out: Path = Path("household-results.md"), img_dir: Path | None = None, force: bool = False, threads: int = 0, progress=print
+) -> Path:
     """Run the household's experiments over ``seeds`` seeds and write the report to ``out``."""
     out = Path(out)
     img_dir = Path(img_dir) if img_dir else out.parent / "img"
@@ -185,43 +203,45 @@ def household_report(seeds: int = 30, out: Path = Path("household-results.md"), 
     brows, bres = batteries(seeds, threads, progress)
     figs = _plots(img_dir, mres, pres, bres)
     rel = lambda p: os.path.relpath(p, out.parent)  # noqa: E731
-    text = "\n".join([
-        "# The household, measured",
-        "",
-        f"Generated by `cleansweep household-report --seeds {seeds}` in {time.time() - t0:.0f} s (seeds 0-{seeds - 1}, at most "
-        f"{MAX_STEPS:,} time units; medians with 95% bootstrap confidence intervals; a run that never finishes counts as "
-        "never, so a median of never means half or more did not finish). docs/household.md explains what is measured.",
-        "",
-        "## Operating modes on and off",
-        "",
-        "`household` switches to the careful configuration in and before the dining room; `fast_everywhere` and "
-        "`careful_everywhere` keep one configuration everywhere.",
-        "",
-        *mrows,
-        "",
-        f"![fragile impact energy against time to clean]({rel(figs['modes'])})",
-        "",
-        "## People and pets on and off",
-        "",
-        "`flat_busy` is `flat` with three people walking their rounds, a dog and eight pieces of clutter (shoes that come "
-        "and go in the hallway, toys that stay in the living room). Contacts count (time unit, robot, actor) triples "
-        "within 0.01 units; personal space is 1.2 m of clearance; `household` gives way (the `give_way` state) when "
-        "someone comes within half a unit.",
-        "",
-        *prows,
-        "",
-        f"![time to clean with and without the household]({rel(figs['people'])})",
-        "",
-        "## Battery sizes",
-        "",
-        "Running costs 1 unit of charge per time unit, 1.5 with the vacuum on; charging at the dock adds 2% of a full "
-        "charge per time unit. One lower bound is the world's lower bound on the time to clean, in time units.",
-        "",
-        *brows,
-        "",
-        f"![time to clean against the battery's size]({rel(figs['battery'])})",
-        "",
-    ])
+    text = "\n".join(
+        [
+            "# The household, measured",
+            "",
+            f"Generated by `cleansweep household-report --seeds {seeds}` in {time.time() - t0:.0f} s (seeds 0-{seeds - 1}, at most "
+            f"{MAX_STEPS:,} time units; medians with 95% bootstrap confidence intervals; a run that never finishes counts as "
+            "never, so a median of never means half or more did not finish). docs/household.md explains what is measured.",
+            "",
+            "## Operating modes on and off",
+            "",
+            "`household` switches to the careful configuration in and before the dining room; `fast_everywhere` and "
+            "`careful_everywhere` keep one configuration everywhere.",
+            "",
+            *mrows,
+            "",
+            f"![fragile impact energy against time to clean]({rel(figs['modes'])})",
+            "",
+            "## People and pets on and off",
+            "",
+            "`flat_busy` is `flat` with three people walking their rounds, a dog and eight pieces of clutter (shoes that come "
+            "and go in the hallway, toys that stay in the living room). Contacts count (time unit, robot, actor) triples "
+            "within 0.01 units; personal space is 1.2 m of clearance; `household` gives way (the `give_way` state) when "
+            "someone comes within half a unit.",
+            "",
+            *prows,
+            "",
+            f"![time to clean with and without the household]({rel(figs['people'])})",
+            "",
+            "## Battery sizes",
+            "",
+            "Running costs 1 unit of charge per time unit, 1.5 with the vacuum on; charging at the dock adds 2% of a full "
+            "charge per time unit. One lower bound is the world's lower bound on the time to clean, in time units.",
+            "",
+            *brows,
+            "",
+            f"![time to clean against the battery's size]({rel(figs['battery'])})",
+            "",
+        ]
+    )
     fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", dir=out.parent)
     with os.fdopen(fd, "w") as f:
         f.write(text)

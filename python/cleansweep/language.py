@@ -115,7 +115,9 @@ def override_list(overrides: Mapping[str, float]) -> list[tuple[str, float]]:
     for k, v in overrides.items():
         path = aliases.get(k, k)
         if path is None:
-            raise BehaviorError(f"`{k}` switches a transition of the built-in vacuuming task; it has no path in a behavior file (leave out the behavior to use it)")
+            raise BehaviorError(
+                f"`{k}` switches a transition of the built-in vacuuming task; it has no path in a behavior file (leave out the behavior to use it)"
+            )
         try:
             out.append((path, float(v)))
         except (TypeError, ValueError):

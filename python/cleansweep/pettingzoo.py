@@ -39,9 +39,22 @@ class VacuumParallelEnv(ParallelEnv):
 
     metadata: dict[str, Any] = {"render_modes": ["rgb_array"], "name": "cleansweep_vacuum_v0", "is_parallelizable": True, "render_fps": 30}
 
-    def __init__(self, agents: int = 3, world: str | Path | Any = "paper", behavior: Any = "vacuum", action: str = "select",
-                 patch: int = 11, time_cost: float = 0.1, max_cycles: int = 2000, messages: bool = False, comm: dict | None = None,
-                 flatten: bool = False, render_mode: str | None = None, render_scale: int = 6, battery: float | None = None):
+    def __init__(
+        self,
+        agents: int = 3,
+        world: str | Path | Any = "paper",
+        behavior: Any = "vacuum",
+        action: str = "select",
+        patch: int = 11,
+        time_cost: float = 0.1,
+        max_cycles: int = 2000,
+        messages: bool = False,
+        comm: dict | None = None,
+        flatten: bool = False,
+        render_mode: str | None = None,
+        render_scale: int = 6,
+        battery: float | None = None,
+    ):
         _check(action, patch, time_cost, max_cycles, render_mode)
         if not isinstance(agents, int) or isinstance(agents, bool) or agents < 1:
             raise ConfigError(f"agents must be a whole number at least 1, got {agents!r}")

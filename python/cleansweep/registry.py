@@ -26,10 +26,7 @@ def operators() -> list[dict]:
 def task_parameters() -> list[dict]:
     """The vacuuming task's named parameters, with their ranges, the paper preset's values and the override
     path each is an alias of in ``behaviors/vacuum.sweep`` (``path``; None for ``fsa.lost_goal``)."""
-    return [
-        {"name": n, "doc": d, "min": lo, "max": hi, "whole": w, "paper": v, "path": path}
-        for n, d, lo, hi, w, v, path in _core.task_parameters()
-    ]
+    return [{"name": n, "doc": d, "min": lo, "max": hi, "whole": w, "paper": v, "path": path} for n, d, lo, hi, w, v, path in _core.task_parameters()]
 
 
 def suggest_name(wrong: str, names) -> str:

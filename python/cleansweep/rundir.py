@@ -34,8 +34,7 @@ def check_replaceable(out: Path) -> None:
     foreign = sorted(p.name for p in out.iterdir() if not _run_file(p))
     if foreign:
         more = f" and {len(foreign) - 1} more" if len(foreign) > 1 else ""
-        raise RunDirError(f"{out} holds {foreign[0]}{more}, which no run writes: --force replaces only a run directory; "
-                          f"choose another --out")
+        raise RunDirError(f"{out} holds {foreign[0]}{more}, which no run writes: --force replaces only a run directory; choose another --out")
 
 
 @contextlib.contextmanager
@@ -78,6 +77,13 @@ def write_run_dir(run, out: Path, force: bool = False, figure: bool = True) -> P
             from cleansweep.figure import draw_run
             from cleansweep.records import load_actors, load_battery
 
-            draw_run(run.world, run.trace, run.state_names, run.summary, tmp / "figure.png",
-                     actors=load_actors(tmp, run.world), battery=load_battery(tmp, len(run.world["start"])))
+            draw_run(
+                run.world,
+                run.trace,
+                run.state_names,
+                run.summary,
+                tmp / "figure.png",
+                actors=load_actors(tmp, run.world),
+                battery=load_battery(tmp, len(run.world["start"])),
+            )
     return Path(out)

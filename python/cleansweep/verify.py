@@ -17,6 +17,7 @@ from cleansweep.records import MILESTONES, RunDir, RunDirError, Trace, load_acto
 
 __all__ = ["MILESTONES", "RunDir", "RunDirError", "load_run_dir", "load_trace", "recompute", "verify_run_dir"]
 
+
 def _edges(world: dict) -> list[tuple[tuple[float, float], tuple[float, float], float]]:
     """Every wall segment (with half its thickness) and polygon side (with none) of a world.json."""
     out = []

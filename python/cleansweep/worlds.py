@@ -66,8 +66,7 @@ def check_world(text: str, path: str = "<string>") -> list[Diagnostic]:
 MAP_KINDS = {".yaml": "ros", ".yml": "ros", ".json": "houseexpo", ".png": "image", ".pgm": "image", ".ppm": "image", ".pnm": "image"}
 
 
-def import_map(path: str | Path, *, resolution: float | None = None, metres_per_unit: float = 0.34,
-               threshold: float = 0.5) -> World:
+def import_map(path: str | Path, *, resolution: float | None = None, metres_per_unit: float = 0.34, threshold: float = 0.5) -> World:
     """Read a map people already have into a world (WORLDS.md): a ROS ``map.yaml`` (with its PGM or PNG),
     a HouseExpo ``.json`` plan, or a plain image (``.png``, ``.pgm``) whose ``resolution`` (metres per pixel)
     is given (dark is solid: occupancy ``1 - brightness`` at or above ``threshold``). ``metres_per_unit``
@@ -78,12 +77,14 @@ def import_map(path: str | Path, *, resolution: float | None = None, metres_per_
     if kind is None:
         raise WorldError(f"{p}: not a map format cleansweep reads (a ROS map.yaml, a HouseExpo .json, or a .png/.pgm image)")
     if kind == "image" and resolution is None:
-        raise ConfigError(f"{p}: a plain image needs its scale: give resolution (metres per pixel), e.g. "
-                          f"`cleansweep world import {p} --resolution 0.05 --out {p.stem}.toml`")
+        raise ConfigError(
+            f"{p}: a plain image needs its scale: give resolution (metres per pixel), e.g. `cleansweep world import {p} --resolution 0.05 --out {p.stem}.toml`"
+        )
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a map")
-    raw, text, recs, rendered, notes = _core.import_map(kind, str(p), float(metres_per_unit),
-                                                        None if resolution is None else float(resolution), float(threshold))
+    raw, text, recs, rendered, notes = _core.import_map(
+        kind, str(p), float(metres_per_unit), None if resolution is None else float(resolution), float(threshold)
+    )
     if raw is None:
         raise WorldFileError(rendered, _records(recs))
     return World(raw, str(p), text, tuple(notes))

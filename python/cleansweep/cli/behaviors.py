@@ -9,9 +9,14 @@ NAME = "behaviors"
 
 
 def add_parser(sub) -> None:
-    b = sub.add_parser("behaviors", help="list the bundled behaviors (usable by name wherever a behavior file is)", description=(
-        "List the behavior files that ship with cleansweep. Each name works wherever a behavior file does: "
-        "`cleansweep run --behavior mop_floor`, `cleansweep show vacuum`, `behavior = [\"tuned\"]` in an experiment."))
+    b = sub.add_parser(
+        "behaviors",
+        help="list the bundled behaviors (usable by name wherever a behavior file is)",
+        description=(
+            "List the behavior files that ship with cleansweep. Each name works wherever a behavior file does: "
+            '`cleansweep run --behavior mop_floor`, `cleansweep show vacuum`, `behavior = ["tuned"]` in an experiment.'
+        ),
+    )
     b.add_argument("--json", action="store_true", help="as JSON: name, path and the file's first line")
     b.add_argument("--paths", action="store_true", help="also print where each file is installed")
     b.set_defaults(func=main)

@@ -10,9 +10,14 @@ NAME = "check"
 
 
 def add_parser(sub) -> None:
-    c = sub.add_parser("check", help="check behavior files and report every problem", description=(
-        "Parse and check behavior files (or bundled behaviors by name). Exit 0 when every file is sound; otherwise "
-        "print every problem, in the compiler style (code, message, file:line:column, the source line, a hint), and exit 1."))
+    c = sub.add_parser(
+        "check",
+        help="check behavior files and report every problem",
+        description=(
+            "Parse and check behavior files (or bundled behaviors by name). Exit 0 when every file is sound; otherwise "
+            "print every problem, in the compiler style (code, message, file:line:column, the source line, a hint), and exit 1."
+        ),
+    )
     c.add_argument("files", nargs="+", metavar="FILE|NAME")
     c.add_argument("--json", action="store_true", help="one JSON record per file, with structured diagnostics")
     c.set_defaults(func=main)

@@ -29,8 +29,7 @@ def require(command: str, extra: str, *modules: str) -> None:
     missing = [m for m in modules if importlib.util.find_spec(m) is None]
     if missing:
         raise MissingExtra(
-            f"`cleansweep {command}` needs {', '.join(missing)}, which {'is' if len(missing) == 1 else 'are'} not installed: "
-            f"pip install 'cleansweep[{extra}]'"
+            f"`cleansweep {command}` needs {', '.join(missing)}, which {'is' if len(missing) == 1 else 'are'} not installed: pip install 'cleansweep[{extra}]'"
         )
 
 

@@ -12,13 +12,18 @@ NAME = "compare"
 
 
 def add_parser(sub) -> None:
-    p = sub.add_parser("compare", help="rank behaviors on worlds against the lower bound (baselines, planners, the paper's robot)", description=(
-        "Run every behavior (bundled names or files) in every world (paper, bundled worlds, world files, maps) over "
-        "--seeds seeds, through the sweep machinery (DIR/results.sqlite, resumable), and write DIR/compare.md: per "
-        "world the time to 90, 99 and 100% coverage in lower bounds with 95% confidence intervals, the coverage "
-        "planners' own path in lower bounds (the limit of a perfect follower), path length, collisions, turns and "
-        "fragile impacts; and a plot per world of coverage against time with Koopman's random-search curve. "
-        "Needs the `report` extra (pandas, SciPy)."))
+    p = sub.add_parser(
+        "compare",
+        help="rank behaviors on worlds against the lower bound (baselines, planners, the paper's robot)",
+        description=(
+            "Run every behavior (bundled names or files) in every world (paper, bundled worlds, world files, maps) over "
+            "--seeds seeds, through the sweep machinery (DIR/results.sqlite, resumable), and write DIR/compare.md: per "
+            "world the time to 90, 99 and 100% coverage in lower bounds with 95% confidence intervals, the coverage "
+            "planners' own path in lower bounds (the limit of a perfect follower), path length, collisions, turns and "
+            "fragile impacts; and a plot per world of coverage against time with Koopman's random-search curve. "
+            "Needs the `report` extra (pandas, SciPy)."
+        ),
+    )
     p.add_argument("behaviors", nargs="+", metavar="BEHAVIOR", help="bundled behavior names or behavior files")
     p.add_argument("--world", action="append", metavar="NAME|FILE", help="a world (repeat for more; default: paper)")
     p.add_argument("--seeds", type=nonneg_int("--seeds"), default=30, help="seeds per behavior and world (default 30)")
@@ -55,8 +60,17 @@ def main(a: argparse.Namespace) -> int:
 
     _check(a.behaviors, a.world or ["paper"])
     t0 = time.time()
-    out = compare(a.behaviors, a.world or ["paper"], a.seeds, Path(a.out), max_steps=a.max_steps, force=a.force,
-                  workers=a.workers, quiet=a.quiet, report=Path(a.report) if a.report else None,
-                  img_dir=Path(a.img_dir) if a.img_dir else None)
+    out = compare(
+        a.behaviors,
+        a.world or ["paper"],
+        a.seeds,
+        Path(a.out),
+        max_steps=a.max_steps,
+        force=a.force,
+        workers=a.workers,
+        quiet=a.quiet,
+        report=Path(a.report) if a.report else None,
+        img_dir=Path(a.img_dir) if a.img_dir else None,
+    )
     print(f"wrote {out} in {time.time() - t0:.0f} s")
     return 0

@@ -11,7 +11,9 @@ NAME = "figure"
 
 
 def add_parser(sub) -> None:
-    f = sub.add_parser("figure", help="redraw a run directory's figure", description="Draw a run directory like the paper's Figure 4 (or its state at time --until).")
+    f = sub.add_parser(
+        "figure", help="redraw a run directory's figure", description="Draw a run directory like the paper's Figure 4 (or its state at time --until)."
+    )
     f.add_argument("run_dir")
     f.add_argument("--out", help="PNG file to write (default RUN_DIR/figure.png)")
     f.add_argument("--until", type=nonneg_int("--until"), help="draw the path up to this time unit")

@@ -11,9 +11,13 @@ NAME = "fmt"
 
 
 def add_parser(sub) -> None:
-    fm = sub.add_parser("fmt", help="rewrite behavior files in the canonical layout", description=(
-        "Rewrite behavior files in the canonical layout (comments kept; formatting twice changes nothing). "
-        "Files with syntax errors are left untouched."))
+    fm = sub.add_parser(
+        "fmt",
+        help="rewrite behavior files in the canonical layout",
+        description=(
+            "Rewrite behavior files in the canonical layout (comments kept; formatting twice changes nothing). Files with syntax errors are left untouched."
+        ),
+    )
     fm.add_argument("files", nargs="+", metavar="FILE")
     fm.add_argument("--check", action="store_true", help="change nothing; exit 1 if a file is not in the canonical layout")
     fm.add_argument("--stdout", action="store_true", help="print the formatted text instead of rewriting")

@@ -9,7 +9,11 @@ NAME = "params"
 
 
 def add_parser(sub) -> None:
-    pa = sub.add_parser("params", help="list the vacuuming task's parameters and the paper preset", description="List the named parameters of the vacuuming task, their ranges and the paper preset's values.")
+    pa = sub.add_parser(
+        "params",
+        help="list the vacuuming task's parameters and the paper preset",
+        description="List the named parameters of the vacuuming task, their ranges and the paper preset's values.",
+    )
     pa.add_argument("--json", action="store_true", help="as JSON")
     pa.set_defaults(func=main)
 

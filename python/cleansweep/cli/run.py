@@ -14,38 +14,86 @@ NAME = "run"
 
 
 def add_parser(sub) -> None:
-    r = sub.add_parser("run", help="run the paper's vacuuming task and write a run directory", description=(
-        "Run the paper's vacuuming task A_vt in the paper's room (64 x 64, 15% obstacles, generated from the seed) "
-        "and write world.json, trace.csv (or trace.parquet: --trace), summary.json and figure.png into the run directory."))
+    r = sub.add_parser(
+        "run",
+        help="run the paper's vacuuming task and write a run directory",
+        description=(
+            "Run the paper's vacuuming task A_vt in the paper's room (64 x 64, 15% obstacles, generated from the seed) "
+            "and write world.json, trace.csv (or trace.parquet: --trace), summary.json and figure.png into the run directory."
+        ),
+    )
     r.add_argument("--seed", type=nonneg_int("--seed"), default=0, help="the run's seed: the room and every random draw (default 0)")
     r.add_argument("--agents", type=nonneg_int("--agents"), default=1, help="number of identical agents (default 1)")
     r.add_argument("--max-steps", type=nonneg_int("--max-steps"), default=100_000, help="stop after this many time units (default 100000)")
-    r.add_argument("--world", default="paper", metavar="paper|FILE", help="the world: `paper` (the paper's room, from the seed; default) or a world file (TOML, docs/worlds.md)")
-    r.add_argument("--behavior", metavar="NAME|FILE", action="append", help=(
-        "a bundled behavior by name (see `cleansweep behaviors`) or a behavior file (default: vacuum, the paper's task); "
-        "give it once for all agents or once per agent"))
-    r.add_argument("--comm", action="append", metavar="NAME=VALUE", help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable")
+    r.add_argument(
+        "--world",
+        default="paper",
+        metavar="paper|FILE",
+        help="the world: `paper` (the paper's room, from the seed; default) or a world file (TOML, docs/worlds.md)",
+    )
+    r.add_argument(
+        "--behavior",
+        metavar="NAME|FILE",
+        action="append",
+        help=(
+            "a bundled behavior by name (see `cleansweep behaviors`) or a behavior file (default: vacuum, the paper's task); "
+            "give it once for all agents or once per agent"
+        ),
+    )
+    r.add_argument(
+        "--comm",
+        action="append",
+        metavar="NAME=VALUE",
+        help="the message medium: range=UNITS (default infinite), delay=TIME_UNITS (default 1), loss=PROBABILITY (default 0); repeatable",
+    )
     r.add_argument("--start", action="append", metavar="X,Y", help="an agent's start position (once per agent; default: drawn from the seed)")
-    r.add_argument("--threads", type=nonneg_int("--threads"), default=0, metavar="N", help=(
-        "threads that share out each time unit of the run, for a team of 150 or more with 1,000 square units "
-        "of room each, or of 1,000 or more (default 0: every core); the run is the same bytes on any number"))
+    r.add_argument(
+        "--threads",
+        type=nonneg_int("--threads"),
+        default=0,
+        metavar="N",
+        help=(
+            "threads that share out each time unit of the run, for a team of 150 or more with 1,000 square units "
+            "of room each, or of 1,000 or more (default 0: every core); the run is the same bytes on any number"
+        ),
+    )
     r.add_argument("--live", action="store_true", help="stream the run to the browser viewer while it is computed (a WebSocket on 127.0.0.1)")
     r.add_argument("--port", type=port_number("--port"), default=0, help="with --live: the port (default: a free one)")
     r.add_argument("--no-open", action="store_true", help="with --live: do not open a browser")
-    r.add_argument("--battery", type=float, metavar="T", help=(
-        "give the robots batteries of T time units of running (the vacuum on costs 1.5 per time unit, driving 1; "
-        "charging at the world's [dock] adds 2%% of a full charge per time unit); a robot that runs out stops"))
-    r.add_argument("--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)")
+    r.add_argument(
+        "--battery",
+        type=float,
+        metavar="T",
+        help=(
+            "give the robots batteries of T time units of running (the vacuum on costs 1.5 per time unit, driving 1; "
+            "charging at the world's [dock] adds 2%% of a full charge per time unit); a robot that runs out stops"
+        ),
+    )
+    r.add_argument(
+        "--record-vectors", action="store_true", help="also write vectors.csv: every motor schema's output at every time unit (for `cleansweep view`)"
+    )
     r.add_argument("--snapshot", type=nonneg_int("--snapshot"), metavar="T", help="also draw figure-tT.png: the run up to time T (like the paper's Figure 5)")
     r.add_argument("--preset", default="paper", help="parameter preset of the task (default: paper)")
-    r.add_argument("--set", action="append", metavar="PATH=VALUE", help=(
-        "override a parameter of the behavior by its path (b1.gain, A_f.b2.gain: `cleansweep show BEHAVIOR --paths`) or, "
-        "for the paper's task, by its name (avoid.gain: `cleansweep params`); repeatable"))
+    r.add_argument(
+        "--set",
+        action="append",
+        metavar="PATH=VALUE",
+        help=(
+            "override a parameter of the behavior by its path (b1.gain, A_f.b2.gain: `cleansweep show BEHAVIOR --paths`) or, "
+            "for the paper's task, by its name (avoid.gain: `cleansweep params`); repeatable"
+        ),
+    )
     r.add_argument("--out", help="run directory to write (default runs/seed-SEED)")
     r.add_argument("--force", action="store_true", help="replace the run directory if it exists")
-    r.add_argument("--trace", choices=("csv", "parquet", "none"), default="csv", help=(
-        "the trace file: trace.csv (default), trace.parquet (the same columns, compressed and streamed in row "
-        "groups: for large teams and long runs) or none (no trace and no figure)"))
+    r.add_argument(
+        "--trace",
+        choices=("csv", "parquet", "none"),
+        default="csv",
+        help=(
+            "the trace file: trace.csv (default), trace.parquet (the same columns, compressed and streamed in row "
+            "groups: for large teams and long runs) or none (no trace and no figure)"
+        ),
+    )
     r.add_argument("--no-figure", action="store_true", help="do not draw figure.png")
     r.add_argument("--no-save", action="store_true", help="write nothing; only print the summary")
     r.add_argument("--json", action="store_true", help="print summary.json instead of the table")
@@ -97,8 +145,21 @@ def main(a: argparse.Namespace) -> int:
     starts = parse_starts(a.start)
     if a.live:
         return _run_live(a, out, behavior, params, comm, starts)
-    args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=not a.no_save, record_vectors=a.record_vectors,
-                    battery=a.battery, threads=a.threads)
+    args = run_args(
+        world_arg(a.world),
+        a.agents,
+        a.seed,
+        a.max_steps,
+        behavior,
+        a.preset,
+        params,
+        starts,
+        comm,
+        record_trace=not a.no_save,
+        record_vectors=a.record_vectors,
+        battery=a.battery,
+        threads=a.threads,
+    )
     if a.no_save:
         r = Run(_core.run({**args, "record_trace": False}))
     else:
@@ -172,15 +233,18 @@ def summary_table(summary: dict, out_dir: Path | None, world: dict | None = None
         row("impacts", f"{imp['count']:,}{fragile}", f"top {imp['max_speed'] * scale(world)[0] / scale(world)[1]:.2f} m/s" if imp["count"] else "", "")
     bat = summary.get("battery")
     if bat:
-        row("battery", f"{bat['charges']:,} charges, {bat['time_charging']:,} charging" + (", ran out" if bat["ran_out"] else ""),
-            real(bat["time_charging"]) if bat["time_charging"] else "", "")
+        row(
+            "battery",
+            f"{bat['charges']:,} charges, {bat['time_charging']:,} charging" + (", ran out" if bat["ran_out"] else ""),
+            real(bat["time_charging"]) if bat["time_charging"] else "",
+            "",
+        )
     act = summary.get("actors")
     if act:
         mpu = scale(world)[0]
         least = act["min_clearance"]
         row("actor contacts", f"{act['contacts']:,}", "" if least is None else f"closest {least * mpu:.2f} m", "")
-        row("  time in their personal space", f"{act['time_personal']:,} ({act['time_intimate']:,} intimate)",
-            real(act["time_personal"]), "")
+        row("  time in their personal space", f"{act['time_personal']:,} ({act['time_intimate']:,} intimate)", real(act["time_personal"]), "")
     for name, reg in (summary.get("regions") or {}).items():
         share = reg["clean_cells"] / reg["cleanable_cells"] if reg["cleanable_cells"] else 1.0
         done = f", clean at {reg['time_to_clean']:,}" if reg["time_to_clean"] is not None else ""
@@ -239,8 +303,9 @@ def _run_live(a, out, behavior, params, comm, starts) -> int:
     # SIGINT for us; the live server must still stop when asked)
     signal.signal(signal.SIGINT, _stop)
     signal.signal(signal.SIGTERM, _stop)
-    args = run_args(world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm,
-                    record_trace=False, battery=a.battery, threads=a.threads)
+    args = run_args(
+        world_arg(a.world), a.agents, a.seed, a.max_steps, behavior, a.preset, params, starts, comm, record_trace=False, battery=a.battery, threads=a.threads
+    )
     trace_name = TRACE_FILE_OF[a.trace]
     finished, server = False, None
     try:

@@ -10,7 +10,11 @@ NAME = "schemas"
 
 
 def add_parser(sub) -> None:
-    s = sub.add_parser("schemas", help="list every schema and coordination operator", description="List the registry: every perceptual and motor schema with its parameters, and every coordination operator.")
+    s = sub.add_parser(
+        "schemas",
+        help="list every schema and coordination operator",
+        description="List the registry: every perceptual and motor schema with its parameters, and every coordination operator.",
+    )
     s.add_argument("--json", action="store_true", help="as JSON")
     s.add_argument("--markdown", action="store_true", help="as the reference page docs/schemas.md")
     s.set_defaults(func=main)
@@ -54,9 +58,7 @@ def schemas_text() -> str:
             if s["output"]:
                 io = f"percept: {s['output']}"
             elif s["inputs"]:
-                io = "embeds: " + ", ".join(
-                    (i["percept"] or "any perceptual schema") + ("" if i["required"] else " (optional)") for i in s["inputs"]
-                )
+                io = "embeds: " + ", ".join((i["percept"] or "any perceptual schema") + ("" if i["required"] else " (optional)") for i in s["inputs"])
             else:
                 io = "embeds no perceptual schema"
             out.append(f"  {s['name']}  (paper: {s['paper_name']}; {io})")

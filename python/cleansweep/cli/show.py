@@ -9,9 +9,14 @@ NAME = "show"
 
 
 def add_parser(sub) -> None:
-    sh = sub.add_parser("show", help="print a behavior's assemblage as a tree or as Graphviz dot", description=(
-        "Print the assemblage a behavior file (or bundled behavior) compiles to, as an indented tree, or with --dot in "
-        "Graphviz's dot language (`cleansweep show vacuum --dot | dot -Tpng > fig3.png` draws the paper's Figure 3)."))
+    sh = sub.add_parser(
+        "show",
+        help="print a behavior's assemblage as a tree or as Graphviz dot",
+        description=(
+            "Print the assemblage a behavior file (or bundled behavior) compiles to, as an indented tree, or with --dot in "
+            "Graphviz's dot language (`cleansweep show vacuum --dot | dot -Tpng > fig3.png` draws the paper's Figure 3)."
+        ),
+    )
     sh.add_argument("file", metavar="FILE|NAME")
     sh.add_argument("--dot", action="store_true", help="Graphviz dot instead of a tree")
     sh.add_argument("--paths", action="store_true", help="list the behavior's override paths (for `run --set` and experiment files) instead")

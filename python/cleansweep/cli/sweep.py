@@ -11,10 +11,15 @@ NAME = "sweep"
 
 
 def add_parser(sub) -> None:
-    sw = sub.add_parser("sweep", help="run every combination and seed of an experiment file into a results database", description=(
-        "Run every combination and seed of an experiment (a TOML file, or a bundled example by name: paper_gains, "
-        "tune_paper, tune_paper_refine) in parallel, writing each finished run into DIR/results.sqlite at once. Run it "
-        "again to resume: only what is missing runs. A changed experiment is refused for that DIR unless --new."))
+    sw = sub.add_parser(
+        "sweep",
+        help="run every combination and seed of an experiment file into a results database",
+        description=(
+            "Run every combination and seed of an experiment (a TOML file, or a bundled example by name: paper_gains, "
+            "tune_paper, tune_paper_refine) in parallel, writing each finished run into DIR/results.sqlite at once. Run it "
+            "again to resume: only what is missing runs. A changed experiment is refused for that DIR unless --new."
+        ),
+    )
     sw.add_argument("file", metavar="FILE|NAME", help="the experiment file (TOML) or a bundled experiment's name")
     sw.add_argument("--out", required=True, metavar="DIR", help="the sweep's folder")
     sw.add_argument("--executor", choices=("embedded", "ray"), default="embedded", help="embedded (threads here; default) or ray")

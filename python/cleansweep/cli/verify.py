@@ -10,13 +10,18 @@ NAME = "verify"
 
 
 def add_parser(sub) -> None:
-    v = sub.add_parser("verify", help="recompute a run directory's figures from world.json and trace.csv", description=(
-        "Recompute coverage, time to clean, milestones, time by state and path length from world.json and trace.csv, "
-        "check that no position overlaps anything and no step exceeds the maximum speed, and compare with summary.json. "
-        "In a household it also replays actors.csv (no robot overlaps a person or pet, actors keep their speeds, contacts, "
-        "clearance and time in intimate and personal space as summarized) and the clutter (never overlapped; the run "
-        "complete when every cell is clean or under clutter). "
-        "Exit 0 when all agree, 1 otherwise."))
+    v = sub.add_parser(
+        "verify",
+        help="recompute a run directory's figures from world.json and trace.csv",
+        description=(
+            "Recompute coverage, time to clean, milestones, time by state and path length from world.json and trace.csv, "
+            "check that no position overlaps anything and no step exceeds the maximum speed, and compare with summary.json. "
+            "In a household it also replays actors.csv (no robot overlaps a person or pet, actors keep their speeds, contacts, "
+            "clearance and time in intimate and personal space as summarized) and the clutter (never overlapped; the run "
+            "complete when every cell is clean or under clutter). "
+            "Exit 0 when all agree, 1 otherwise."
+        ),
+    )
     v.add_argument("run_dir", help="a run directory written by `cleansweep run`")
     v.set_defaults(func=main)
 

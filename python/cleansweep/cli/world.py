@@ -10,36 +10,54 @@ NAME = "world"
 
 
 def add_parser(sub) -> None:
-    w = sub.add_parser("world", help="check and draw world files (rooms with walls, furniture, regions and starts)", description=(
-        "Work with world files (TOML, format = 1; docs/worlds.md): `cleansweep world show FILE|NAME` draws one; `cleansweep world check FILE...` reads each and reports "
-        "every problem at once in the compiler style (code, message, file:line:column, the line, a hint); exit 0 when all "
-        "are sound, 1 otherwise. Run in one with `cleansweep run --world FILE`."))
+    w = sub.add_parser(
+        "world",
+        help="check and draw world files (rooms with walls, furniture, regions and starts)",
+        description=(
+            "Work with world files (TOML, format = 1; docs/worlds.md): `cleansweep world show FILE|NAME` draws one; `cleansweep world check FILE...` reads each and reports "
+            "every problem at once in the compiler style (code, message, file:line:column, the line, a hint); exit 0 when all "
+            "are sound, 1 otherwise. Run in one with `cleansweep run --world FILE`."
+        ),
+    )
     ws = w.add_subparsers(dest="world_command", metavar="SUBCOMMAND")
     ws.required = True
-    c = ws.add_parser("check", help="read world files and report every problem", description=(
-        "Read world files and report every problem at once, compiler style. Exit 0 when every file is sound, 1 otherwise."))
+    c = ws.add_parser(
+        "check",
+        help="read world files and report every problem",
+        description=("Read world files and report every problem at once, compiler style. Exit 0 when every file is sound, 1 otherwise."),
+    )
     c.add_argument("files", nargs="+", metavar="FILE")
     c.add_argument("--json", action="store_true", help="one JSON record per file, with structured diagnostics")
     c.set_defaults(func=check)
-    s = ws.add_parser("show", help="draw a world: regions, solids, starts and the cleanable cells", description=(
-        "Draw a world file (or a bundled world by name) as a PNG: regions coloured with a legend, walls and solids in "
-        "black, the cells no robot from the starts can clean in grey, the starts marked."))
+    s = ws.add_parser(
+        "show",
+        help="draw a world: regions, solids, starts and the cleanable cells",
+        description=(
+            "Draw a world file (or a bundled world by name) as a PNG: regions coloured with a legend, walls and solids in "
+            "black, the cells no robot from the starts can clean in grey, the starts marked."
+        ),
+    )
     s.add_argument("file", metavar="FILE|NAME")
     s.add_argument("--out", metavar="PNG", help="the picture to write (default: NAME.png here)")
     s.add_argument("--force", action="store_true", help="replace the picture if it exists")
     s.set_defaults(func=show)
-    i = ws.add_parser("import", help="turn a map (ROS map.yaml, HouseExpo .json, a floor-plan image) into a world file", description=(
-        "Read a map people already have and write it as a world file: a ROS occupancy grid (map.yaml with its PGM or PNG), "
-        "a HouseExpo plan (.json; its rooms become regions), or a plain image (.png, .pgm) with --resolution. The floor is "
-        "the largest connected free area; everything else becomes solid. The file's header says where the world's (0, 0) "
-        "lies in the map. Runs take the map directly too: `cleansweep run --world map.yaml`."))
+    i = ws.add_parser(
+        "import",
+        help="turn a map (ROS map.yaml, HouseExpo .json, a floor-plan image) into a world file",
+        description=(
+            "Read a map people already have and write it as a world file: a ROS occupancy grid (map.yaml with its PGM or PNG), "
+            "a HouseExpo plan (.json; its rooms become regions), or a plain image (.png, .pgm) with --resolution. The floor is "
+            "the largest connected free area; everything else becomes solid. The file's header says where the world's (0, 0) "
+            "lies in the map. Runs take the map directly too: `cleansweep run --world map.yaml`."
+        ),
+    )
     i.add_argument("src", metavar="SRC", help="map.yaml, plan.json, or an image with --resolution")
     i.add_argument("--out", metavar="FILE.toml", required=True, help="the world file to write")
     i.add_argument("--resolution", type=float, metavar="M", help="metres per pixel of a plain image (a map.yaml says its own)")
-    i.add_argument("--metres-per-unit", type=float, default=0.34, metavar="M",
-                   help="how many metres one unit (the robot's diameter) is (default 0.34)")
-    i.add_argument("--threshold", type=float, default=0.5, metavar="P",
-                   help="a plain image's pixel is solid when 1 - brightness is at least this (default 0.5)")
+    i.add_argument("--metres-per-unit", type=float, default=0.34, metavar="M", help="how many metres one unit (the robot's diameter) is (default 0.34)")
+    i.add_argument(
+        "--threshold", type=float, default=0.5, metavar="P", help="a plain image's pixel is solid when 1 - brightness is at least this (default 0.5)"
+    )
     i.add_argument("--force", action="store_true", help="replace FILE.toml if it exists")
     i.set_defaults(func=import_)
 
@@ -64,7 +82,6 @@ def show(a: argparse.Namespace) -> int:
     return 0
 
 
-
 def import_(a: argparse.Namespace) -> int:
     import time
 
@@ -85,8 +102,7 @@ def import_(a: argparse.Namespace) -> int:
     tmp.write_text(w.text, encoding="utf-8")
     tmp.replace(out)
     d = w.describe()
-    print(f"{out}: {d['width']:g} x {d['height']:g} units, {d['polygons']} solids, {len(d['regions'])} regions "
-          f"(imported in {took:.2f} s)")
+    print(f"{out}: {d['width']:g} x {d['height']:g} units, {d['polygons']} solids, {len(d['regions'])} regions (imported in {took:.2f} s)")
     return 0
 
 

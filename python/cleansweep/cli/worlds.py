@@ -9,9 +9,14 @@ NAME = "worlds"
 
 
 def add_parser(sub) -> None:
-    w = sub.add_parser("worlds", help="list the worlds a run can name (`--world NAME`)", description=(
-        "List the worlds: `paper` (the paper's room, generated from the seed) and the world files that ship with "
-        "cleansweep. Each name works wherever a world file does: `cleansweep run --world flat`."))
+    w = sub.add_parser(
+        "worlds",
+        help="list the worlds a run can name (`--world NAME`)",
+        description=(
+            "List the worlds: `paper` (the paper's room, generated from the seed) and the world files that ship with "
+            "cleansweep. Each name works wherever a world file does: `cleansweep run --world flat`."
+        ),
+    )
     w.add_argument("--json", action="store_true", help="as JSON: name, size, counts and the file's path")
     w.set_defaults(func=main)
 
@@ -24,10 +29,18 @@ def main(a: argparse.Namespace) -> int:
     for name, entry in bundled_worlds().items():
         text = entry.read_text(encoding="utf-8")
         d = parse_world(text, str(entry)).describe()
-        rows.append({
-            "name": name, "path": str(entry), "width": d["width"], "height": d["height"], "walls": d["walls"],
-            "solids": d["circles"] + d["polygons"], "regions": [r["kind"] for r in d["regions"]], "summary": first_line(text),
-        })
+        rows.append(
+            {
+                "name": name,
+                "path": str(entry),
+                "width": d["width"],
+                "height": d["height"],
+                "walls": d["walls"],
+                "solids": d["circles"] + d["polygons"],
+                "regions": [r["kind"] for r in d["regions"]],
+                "summary": first_line(text),
+            }
+        )
     if a.json:
         print(json.dumps(rows, indent=2))
         return 0

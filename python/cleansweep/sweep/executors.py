@@ -23,7 +23,9 @@ class Executor(Protocol):
     def __exit__(self, *exc: object) -> None: ...
 
 
-def windowed(submit: Callable[[tuple], Any], wait_any: Callable[[list], list], result: Callable[[Any], Any], args: Iterable[tuple], window: int) -> Iterator[tuple[int, Any]]:
+def windowed(
+    submit: Callable[[tuple], Any], wait_any: Callable[[list], list], result: Callable[[Any], Any], args: Iterable[tuple], window: int
+) -> Iterator[tuple[int, Any]]:
     """The shared loop of every executor: keep `window` calls in flight, yield each as it finishes."""
     it = enumerate(args)
     pending: dict[Any, int] = {}

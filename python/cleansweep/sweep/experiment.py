@@ -119,7 +119,7 @@ def _line_of(text: str, key: str, table: str | None = None) -> int:
     """The 1-based line where `key` is assigned (inside `[table]` if given); 1 if not found."""
     lines = text.splitlines()
     current = None
-    pat = re.compile(r'^\s*("?)' + re.escape(key) + r'\1\s*=')
+    pat = re.compile(r'^\s*("?)' + re.escape(key) + r"\1\s*=")
     for i, line in enumerate(lines, start=1):
         m = re.match(r"^\s*\[([^\]]+)\]", line)
         if m:
@@ -200,7 +200,11 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
         try:
             texts[b] = resolve_behavior(b, base=path.parent).text
         except NotFound as e:
-            fail(f"behavior file `{b}` not found (looked for {e.looked_for}), nor a bundled behavior{e.hint} (bundled: {', '.join(e.bundled)})", "behavior", "grid")
+            fail(
+                f"behavior file `{b}` not found (looked for {e.looked_for}), nor a bundled behavior{e.hint} (bundled: {', '.join(e.bundled)})",
+                "behavior",
+                "grid",
+            )
         except CleansweepError as e:
             fail(f"behavior `{b}`: {e}", "behavior", "grid")
     worlds = as_list("world", ["paper"])
@@ -228,7 +232,7 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
         elif isinstance(b, (int, float)) and not isinstance(b, bool) and 1 <= b <= 1e9:
             batteries.append(float(b))
         else:
-            fail(f"`battery` entries must be \"none\" or time units of running on a full charge (1 or more), got {b!r}", "battery", "grid")
+            fail(f'`battery` entries must be "none" or time units of running on a full charge (1 or more), got {b!r}', "battery", "grid")
     comm = grid.get("comm", {})
     if not isinstance(comm, dict):
         fail("[grid.comm] must be a table of medium parameters", "comm", "grid")
@@ -302,12 +306,12 @@ def parse(text: str, path: Path = Path("<experiment>")) -> Experiment:
                 d[k] = rng.randint(lo, hi) if isinstance(lo, int) and isinstance(hi, int) else round(rng.uniform(lo, hi), 4)
             samples.append(d)
     combos = []
-    for b, w, a, bat, cm, ov, sm in itertools.product(behaviors, worlds, agents, batteries, itertools.product(*cm_lists),
-                                                       itertools.product(*ov_lists), samples):
+    for b, w, a, bat, cm, ov, sm in itertools.product(
+        behaviors, worlds, agents, batteries, itertools.product(*cm_lists), itertools.product(*ov_lists), samples
+    ):
         overrides_all = dict(zip(ov_keys, ov))
         overrides_all.update(sm)
-        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps, world_text=world_texts[w],
-                                  battery=bat))
+        combos.append(Combination(b, texts[b], w, a, dict(zip(cm_keys, cm)), overrides_all, max_steps, world_text=world_texts[w], battery=bat))
     ids = [c.id for c in combos]
     if len(set(ids)) != len(ids):
         raise ExperimentError(f"{path}:1: two combinations are identical (a value is listed twice)")
@@ -345,12 +349,16 @@ def _world_text(w: str, experiment: Path, fail, notes: list[str]) -> str:
     else:
         from cleansweep.registry import suggest_name
 
-        fail(f"unknown world `{w}`: no such world file (looked for {p}), nor a bundled world{suggest_name(w, ['paper', *bundled_worlds()])} (worlds: paper, {', '.join(bundled_worlds())})")
+        fail(
+            f"unknown world `{w}`: no such world file (looked for {p}), nor a bundled world{suggest_name(w, ['paper', *bundled_worlds()])} (worlds: paper, {', '.join(bundled_worlds())})"
+        )
     try:
         parse_world(text, where)
     except WorldFileError as e:
         d = e.diagnostics[0]
-        fail(f"world `{w}` has {len(e.diagnostics)} error(s), the first {d.path}:{d.line}:{d.column}: {d.code} {d.message} (`cleansweep world check {where}` lists them)")
+        fail(
+            f"world `{w}` has {len(e.diagnostics)} error(s), the first {d.path}:{d.line}:{d.column}: {d.code} {d.message} (`cleansweep world check {where}` lists them)"
+        )
     return text
 
 

@@ -56,10 +56,10 @@ def run_job(settings_json: str, behavior_text: str, seed: int, world_text: str =
     from cleansweep.api import run
 
     s = json.loads(settings_json)
-    c = Combination(s["behavior"], behavior_text, s["world"], s["agents"], s["comm"], s["overrides"], s["max_steps"], world_text=world_text,
-                    battery=s.get("battery"))
+    c = Combination(
+        s["behavior"], behavior_text, s["world"], s["agents"], s["comm"], s["overrides"], s["max_steps"], world_text=world_text, battery=s.get("battery")
+    )
     t0 = time.perf_counter()
-    r = run(world=world_for(c), agents=c.agents, seed=seed, max_steps=c.max_steps, behavior=behavior_for(c), comm=c.comm, record_trace=False,
-            battery=c.battery)
+    r = run(world=world_for(c), agents=c.agents, seed=seed, max_steps=c.max_steps, behavior=behavior_for(c), comm=c.comm, record_trace=False, battery=c.battery)
     dt = time.perf_counter() - t0
     return r.summary, curve(r._raw.clean_counts(), r.summary["cleanable_cells"]), dt

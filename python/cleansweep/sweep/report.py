@@ -83,7 +83,22 @@ def _ci(x, stat, seed=0):
 
 def varying_columns(df) -> list[str]:
     """The settings that differ between combinations."""
-    fixed = {"combo", "combo_index", "seed", "completed", "time_to_clean", "vacuum_fraction", "lower_bound", "ratio_to_lower_bound", "p90", "p99", "coverage", "steps", "seconds", "curve"}
+    fixed = {
+        "combo",
+        "combo_index",
+        "seed",
+        "completed",
+        "time_to_clean",
+        "vacuum_fraction",
+        "lower_bound",
+        "ratio_to_lower_bound",
+        "p90",
+        "p99",
+        "coverage",
+        "steps",
+        "seconds",
+        "curve",
+    }
     return [c for c in df.columns if c not in fixed and df[c].astype(str).nunique() > 1]
 
 
@@ -97,18 +112,24 @@ def summarize(df):
     for combo, g in df.groupby("combo_index", sort=True):
         med, mlo, mhi = _ci(g["time_to_clean"], np.median)
         mean, nlo, nhi = _ci(g["time_to_clean"], np.mean)
-        out.append({
-            "combo": combo,
-            **{c: g[c].iloc[0] for c in var},
-            "runs": len(g),
-            "completed": int(g["completed"].sum()),
-            "median_time": med, "median_lo": mlo, "median_hi": mhi,
-            "mean_time": mean, "mean_lo": nlo, "mean_hi": nhi,
-            "vacuum_share": float(np.median(g["vacuum_fraction"])),
-            "p90": float(np.nanmedian(g["p90"])) if g["p90"].notna().any() else np.nan,
-            "p99": float(np.nanmedian(g["p99"])) if g["p99"].notna().any() else np.nan,
-            "ratio_lb": float(np.nanmedian(g["ratio_to_lower_bound"])) if g["ratio_to_lower_bound"].notna().any() else np.nan,
-        })
+        out.append(
+            {
+                "combo": combo,
+                **{c: g[c].iloc[0] for c in var},
+                "runs": len(g),
+                "completed": int(g["completed"].sum()),
+                "median_time": med,
+                "median_lo": mlo,
+                "median_hi": mhi,
+                "mean_time": mean,
+                "mean_lo": nlo,
+                "mean_hi": nhi,
+                "vacuum_share": float(np.median(g["vacuum_fraction"])),
+                "p90": float(np.nanmedian(g["p90"])) if g["p90"].notna().any() else np.nan,
+                "p99": float(np.nanmedian(g["p99"])) if g["p99"].notna().any() else np.nan,
+                "ratio_lb": float(np.nanmedian(g["ratio_to_lower_bound"])) if g["ratio_to_lower_bound"].notna().any() else np.nan,
+            }
+        )
     return pd.DataFrame(out)
 
 

@@ -16,6 +16,7 @@ from cleansweep.sweep.store import Store
 
 __all__ = ["behavior_for", "curve", "run_job", "sweep"]
 
+
 def make_executor(name: str, workers: int, address: str | None = None) -> Executor:
     """The executor called `name` (embedded or ray)."""
     if name == "embedded":
@@ -44,8 +45,16 @@ def _progress(total: int, done: int, quiet: bool):
     return p, task
 
 
-def sweep(exp: Experiment, out: Path, executor: str = "embedded", workers: int = 0, address: str | None = None, new: bool = False, quiet: bool = False,
-          opened: Callable[[], None] | None = None) -> dict:
+def sweep(
+    exp: Experiment,
+    out: Path,
+    executor: str = "embedded",
+    workers: int = 0,
+    address: str | None = None,
+    new: bool = False,
+    quiet: bool = False,
+    opened: Callable[[], None] | None = None,
+) -> dict:
     """Run what is missing; returns counts and timings. `opened` is called once the folder is the sweep's (its lock
     held, its database open), before anything runs: a refused sweep says nothing before its error."""
     import os

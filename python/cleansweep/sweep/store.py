@@ -91,8 +91,9 @@ def _lock(out: Path):
         f.seek(0)
         who = f.read().strip() or "another process"
         f.close()
-        raise StoreError(f"{out}: another sweep is writing into this folder ({who}); wait for it to finish, "
-                         "or stop it, or give another output folder") from None
+        raise StoreError(
+            f"{out}: another sweep is writing into this folder ({who}); wait for it to finish, or stop it, or give another output folder"
+        ) from None
     except OSError:
         # a filesystem without locks (some network mounts): the sweep goes on unlocked, as before there was a lock
         f.close()

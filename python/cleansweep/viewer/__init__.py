@@ -28,6 +28,8 @@ def page_template() -> str:
     from importlib.resources import files
 
     return (files("cleansweep.viewer") / "page.html").read_text(encoding="utf-8")
+
+
 PART_ROWS = 100_000
 
 
@@ -61,7 +63,8 @@ def load_vectors(d: Path):
 def view_world(world: dict) -> dict:
     """What the page draws of a world.json: size, solids, regions and scale."""
     return {k: world.get(k, []) for k in ("width", "height", "obstacles", "walls", "polygons", "regions")} | {
-        k: world[k] for k in ("metres_per_unit", "seconds_per_time_unit", "dock") if k in world}
+        k: world[k] for k in ("metres_per_unit", "seconds_per_time_unit", "dock") if k in world
+    }
 
 
 #: Trace rows above which a page is too big for a browser to open comfortably: a run of 10,000 robots over
@@ -98,10 +101,14 @@ def build_data(run_dir: Path, every: int = 1) -> dict:
         agents = len(rd.world["start"])
         hint = -(-rows // LARGE_ROWS) * every
         shown = "" if every == 1 else f" at --every {every}"
-        print(f"warning: {run_dir} has {rows:,} trace rows{shown} ({agents:,} agents x {len(times):,} time units), "
-              f"a page of about {rows * 38 // 10**6:,} MB that a browser may take minutes to open or run out of memory on; "
-              f"--every {hint} (one time unit in {hint}) makes it about {rows * every // hint * 38 // 10**6:,} MB, and "
-              f"`cleansweep figure {run_dir}` draws the run as a picture", file=sys.stderr, flush=True)
+        print(
+            f"warning: {run_dir} has {rows:,} trace rows{shown} ({agents:,} agents x {len(times):,} time units), "
+            f"a page of about {rows * 38 // 10**6:,} MB that a browser may take minutes to open or run out of memory on; "
+            f"--every {hint} (one time unit in {hint}) makes it about {rows * every // hint * 38 // 10**6:,} MB, and "
+            f"`cleansweep figure {run_dir}` draws the run as a picture",
+            file=sys.stderr,
+            flush=True,
+        )
     total = max(sum(1 for c in cleaning["clean_time"] if c != -1), 1)
     vectors, labels = load_vectors(Path(run_dir))
     frame = _frames_of(times, tr.t[keep])
@@ -121,8 +128,13 @@ def build_data(run_dir: Path, every: int = 1) -> dict:
         "clean_time": clean_frame.tolist(),
         "coverage": [round(c / total, 5) for c in counts[times].tolist()],
         "trace": {
-            "t": frame.tolist(), "agent": tr.agent[keep].tolist(), "x": _round(tr.x[keep]), "y": _round(tr.y[keep]),
-            "heading": _round(tr.heading[keep]), "state": tr.state[keep].tolist(), "vacuum": tr.vacuum[keep].astype(int).tolist(),
+            "t": frame.tolist(),
+            "agent": tr.agent[keep].tolist(),
+            "x": _round(tr.x[keep]),
+            "y": _round(tr.y[keep]),
+            "heading": _round(tr.heading[keep]),
+            "state": tr.state[keep].tolist(),
+            "vacuum": tr.vacuum[keep].astype(int).tolist(),
         },
     }
     if vectors is not None:
@@ -139,8 +151,10 @@ def build_data(run_dir: Path, every: int = 1) -> dict:
         data["actors"] = {"list": rd.world["actors"], "x": _round(track[..., 0].ravel()), "y": _round(track[..., 1].ravel())}
     clutter = rd.world.get("clutter", [])
     if every > 1:
-        clutter = [c | {"appear": int(_frames_of(times, c["appear"])),
-                        "remove": None if c.get("remove") is None else int(_frames_of(times, c["remove"]))} for c in clutter]
+        clutter = [
+            c | {"appear": int(_frames_of(times, c["appear"])), "remove": None if c.get("remove") is None else int(_frames_of(times, c["remove"]))}
+            for c in clutter
+        ]
     data["clutter"] = clutter
     battery = load_battery(Path(run_dir), len(rd.world["start"]))
     if battery is not None:
@@ -197,8 +211,8 @@ def make_server(run_dir: Path, port: int = 0, every: int = 1) -> ThreadingHTTPSe
     data = build_data(run_dir, every)
     trace, vectors = data.pop("trace"), data.pop("vectors", None)
     n = len(trace["t"])
-    parts = [{k: v[i:i + PART_ROWS] for k, v in trace.items()} for i in range(0, max(n, 1), PART_ROWS)]
-    vparts = [] if vectors is None else [{k: v[i:i + PART_ROWS] for k, v in vectors.items()} for i in range(0, max(len(vectors["t"]), 1), PART_ROWS)]
+    parts = [{k: v[i : i + PART_ROWS] for k, v in trace.items()} for i in range(0, max(n, 1), PART_ROWS)]
+    vparts = [] if vectors is None else [{k: v[i : i + PART_ROWS] for k, v in vectors.items()} for i in range(0, max(len(vectors["t"]), 1), PART_ROWS)]
     data["trace_parts"], data["vector_parts"] = len(parts), len(vparts)
     page = page_template().encode()
     meta = json.dumps(data).encode()
@@ -223,7 +237,7 @@ def make_server(run_dir: Path, port: int = 0, every: int = 1) -> ThreadingHTTPSe
                     return self._send(meta, "application/json")
                 for prefix, src in (("/trace/", parts), ("/vectors/", vparts)):
                     if path.startswith(prefix) and path.endswith(".json"):
-                        k = int(path[len(prefix):-5])
+                        k = int(path[len(prefix) : -5])
                         return self._send(json.dumps(src[k]).encode(), "application/json")
             except (ValueError, IndexError):
                 pass

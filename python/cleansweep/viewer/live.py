@@ -119,8 +119,7 @@ def serve_live(live, world: dict, seed: int, max_steps: int, port: int = 0):
             except Exception:
                 return
 
-    srv = listening(port, lambda: serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1,
-                                         logger=_connection_logger()))
+    srv = listening(port, lambda: serve(handler, "127.0.0.1", port, process_request=process_request, close_timeout=1, logger=_connection_logger()))
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     url = f"http://127.0.0.1:{srv.socket.getsockname()[1]}/"
     return srv, url, state
