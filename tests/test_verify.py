@@ -109,3 +109,23 @@ def test_the_cleaning_replayed_in_blocks_is_the_cleaning_move_by_move(monkeypatc
     assert first.tolist() == want
     edge = [want[j * 10 + i] for i, j in cells]
     assert 1 in edge and 3 in edge, "some cells cleaned, some not"
+
+
+def test_the_tree_gives_the_same_overlaps_a_block_of_positions_at_a_time(monkeypatch):
+    """The positions go to the k-d tree in blocks (one call for ten million took gigabytes): any block size gives
+    the same count and the same first overlap, whose time unit and agent count from the run's start."""
+    import numpy as np
+
+    import cleansweep.verify as v
+
+    rng = np.random.default_rng(11)
+    X, Y = rng.uniform(0, 40, (30, 60)), rng.uniform(0, 40, (30, 60))
+    obstacles = [{"x": float(x), "y": float(y), "r": float(r)} for x, y, r in rng.uniform([0, 0, 0.2], [40, 40, 1.5], (200, 3))]
+    whole = v.Overlaps()
+    v._obstacle_overlaps(X, Y, obstacles, 0.5, 1e-9, whole)
+    assert X.size <= v.KD_BLOCK and whole.count > 100
+    for block in (1, 7, 61, 1000):
+        monkeypatch.setattr(v, "KD_BLOCK", block)
+        parts = v.Overlaps()
+        v._obstacle_overlaps(X, Y, obstacles, 0.5, 1e-9, parts)
+        assert (parts.count, parts.first) == (whole.count, whole.first), block

@@ -70,6 +70,10 @@ class Overlaps:
         return msg
 
 
+# The most positions put to the k-d tree at once.
+KD_BLOCK = 1 << 20
+
+
 def _obstacle_overlaps(X: np.ndarray, Y: np.ndarray, obstacles: list[dict], r: float, tol: float, found: Overlaps | None = None) -> int:
     """Positions (of every agent at every time unit) that overlap a circle, added to `found` with the first.
     Many circles (a big room): a k-d tree (SciPy's) proposes the circles near each position and the same test
@@ -87,18 +91,24 @@ def _obstacle_overlaps(X: np.ndarray, Y: np.ndarray, obstacles: list[dict], r: f
     cy = np.array([o["y"] for o in obstacles], dtype=float)
     cr = np.array([o["r"] for o in obstacles], dtype=float)
     px, py = X.ravel(), Y.ravel()
-    near = cKDTree(np.column_stack([cx, cy])).query_ball_point(np.column_stack([px, py]), float(cr.max()) + r)
-    counts = np.fromiter((len(c) for c in near), dtype=np.int64, count=len(near))
-    pos = np.repeat(np.arange(len(near)), counts)
-    circ = np.fromiter((k for c in near for k in c), dtype=np.int64, count=int(counts.sum()))
-    gap = np.hypot(px[pos] - cx[circ], py[pos] - cy[circ]) - cr[circ] - r
-    hit = np.flatnonzero(gap < -tol)
-    if len(hit):
-        found.count += len(hit)
-        j = hit[np.argmin(pos[hit])]  # positions run time-major: the lowest is the first
-        t, a = divmod(int(pos[j]), X.shape[1])
-        k = int(circ[j])
-        found.note(t, a, f"obstacle {k} at ({cx[k]:g}, {cy[k]:g})", float(-gap[j]))
+    tree, reach = cKDTree(np.column_stack([cx, cy])), float(cr.max()) + r
+    # a block of positions at a time: the tree answers each position with a Python list (about 100 bytes), so
+    # ten million at once took gigabytes
+    for lo in range(0, len(px), KD_BLOCK):
+        bx, by = px[lo : lo + KD_BLOCK], py[lo : lo + KD_BLOCK]
+        near = tree.query_ball_point(np.column_stack([bx, by]), reach)
+        counts = np.fromiter((len(c) for c in near), dtype=np.int64, count=len(near))
+        pos = np.repeat(np.arange(len(near)), counts)
+        circ = np.fromiter((k for c in near for k in c), dtype=np.int64, count=int(counts.sum()))
+        del near
+        gap = np.hypot(bx[pos] - cx[circ], by[pos] - cy[circ]) - cr[circ] - r
+        hit = np.flatnonzero(gap < -tol)
+        if len(hit):
+            found.count += len(hit)
+            j = hit[np.argmin(pos[hit])]  # positions run time-major: the lowest is the first
+            t, a = divmod(lo + int(pos[j]), X.shape[1])
+            k = int(circ[j])
+            found.note(t, a, f"obstacle {k} at ({cx[k]:g}, {cy[k]:g})", float(-gap[j]))
     return found.count - before
 
 
@@ -237,14 +247,25 @@ def recompute(world: dict, trace: Trace, state_names: list[str]) -> dict:
     steps_total = steps * agents
     # the share of agent time units with the vacuum on (the paper's task: its vacuum state's share)
     vac_frac = int(V[1:].sum()) / steps_total if steps_total else 0.0
-    dx, dy = np.diff(X, axis=0), np.diff(Y, axis=0)
-    step_len = np.sqrt(dx * dx + dy * dy)
+    # sqrt(dx * dx + dy * dy), the operations in place (a few arrays the trace's size fewer at once)
+    step_len = np.diff(X, axis=0)
+    step_len *= step_len
+    dy = np.diff(Y, axis=0)
+    dy *= dy
+    step_len += dy
+    del dy
+    np.sqrt(step_len, out=step_len)
     # no overlap with walls, obstacles or other robots at any time unit
     r = world["robot_radius"]
     found = Overlaps()
     tol = 1e-9
-    out = np.maximum.reduce([r - X, r - Y, X - (W - r), Y - (H - r)])
+    # how far past the room's walls, the farthest of the four (in place, as above)
+    out = r - X
+    np.maximum(out, r - Y, out=out)
+    np.maximum(out, X - (W - r), out=out)
+    np.maximum(out, Y - (H - r), out=out)
     found.add(out > tol, out, "the room's wall")
+    del out
     _obstacle_overlaps(X, Y, world["obstacles"], r, tol, found)
     # walls (polylines with a thickness) and solid polygons (WORLDS.md), as edges grown by the robot radius
     for ea, eb, half in _edges(world):
