@@ -29,7 +29,7 @@ struct WorldJson<'a> {
 /// `world.json` as a string.
 pub fn world_json(run: &Run) -> String {
     let doc = WorldJson {
-        world: WorldData::from(run.world.clone()),
+        world: WorldData::from(&run.world),
         start: run.starts.iter().map(|p| [p.x, p.y]).collect(),
         cleanable: run.cleanable.rows(),
         states: &run.state_names,

@@ -100,8 +100,8 @@ impl ExactSizeIterator for Near<'_> {}
 /// The fields are private and there is one way in, [`World::new`] (serde's `Deserialize` goes through it
 /// too, via [`WorldData`]): the collision index is built from the obstacles once, and nothing can change
 /// the obstacles afterwards, so a world can never disagree with its own index.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "WorldData", into = "WorldData")]
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(try_from = "WorldData")]
 pub struct World {
     width: f64,
     height: f64,
@@ -262,8 +262,22 @@ impl TryFrom<WorldData> for World {
     }
 }
 
+/// Serialised as its [`WorldData`], made from a borrow: serde's `into` would clone the whole world first,
+/// its collision index with it (hundreds of MB in a 4096-unit building).
+impl Serialize for World {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        WorldData::from(self).serialize(serializer)
+    }
+}
+
 impl From<World> for WorldData {
     fn from(w: World) -> WorldData {
+        WorldData::from(&w)
+    }
+}
+
+impl From<&World> for WorldData {
+    fn from(w: &World) -> WorldData {
         WorldData {
             width: w.width,
             height: w.height,
@@ -286,13 +300,13 @@ impl From<World> for WorldData {
                     }
                 })
                 .collect(),
-            walls: w.walls,
-            polygons: w.polygons,
-            regions: w.regions,
+            walls: w.walls.clone(),
+            polygons: w.polygons.clone(),
+            regions: w.regions.clone(),
             metres_per_unit: w.metres_per_unit,
             seconds_per_time_unit: w.seconds_per_time_unit,
             dock: w.dock.map(|p| Dock { x: p.x, y: p.y }),
-            cast: w.cast,
+            cast: w.cast.clone(),
         }
     }
 }
