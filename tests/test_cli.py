@@ -267,3 +267,22 @@ def test_ctrl_c_stops_a_long_run_at_once_and_leaves_nothing_behind(tmp_path):
     base = _cpu_seconds(p.pid)
     code, err = _interrupt(p, lambda: _cpu_seconds(p.pid) > base + 1.0, "cleansweep sweep")
     assert code == 130 and "interrupted" in err and "Traceback" not in err, (code, err)
+
+
+def test_ctrl_c_stops_a_run_still_preparing_a_big_world(tmp_path):
+    """Preparing a 4096 x 4096 room (its cleanable cells) takes seconds and asks no question: Ctrl-C then
+    used to wait for the preparation's end. Now the command returns within about a second of it, says
+    `interrupted`, exits 130 and leaves nothing behind, while the preparation is let go."""
+    import time
+
+    (tmp_path / "big.toml").write_text("format = 1\nwidth = 4096\nheight = 4096\n")
+    p = _popen(["-m", "cleansweep", "run", "--world", "big.toml", "--max-steps", "10", "--trace", "none", "--out", "runs/big"], tmp_path)
+    # two seconds of CPU time: Python's start takes well under one, so the engine is preparing (about 9 s of
+    # CPU time here)
+    signalled: list[float] = []
+    code, err = _interrupt(p, lambda: _cpu_seconds(p.pid) > 2.0 and not signalled.append(time.monotonic()), "cleansweep run (preparing)")
+    waited = time.monotonic() - signalled[-1]
+    assert code == 130 and "interrupted" in err and "Traceback" not in err, (code, err)
+    # (a generous bound: the call waits at most a second for its run to stop)
+    assert waited < 5, f"{waited:.1f} s from Ctrl-C to the exit"
+    assert not (tmp_path / "runs" / "big").exists() and not list((tmp_path / "runs").glob(".big*"))

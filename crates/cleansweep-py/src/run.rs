@@ -16,10 +16,11 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 
 /// Ctrl-C while the engine runs. Python's handler only notes the signal; it is raised when the main
-/// thread asks. A run on the main thread asks every few hundredths of a second
-/// ([`cleansweep_sim::engine::ASK_EVERY`]) and stops when it has come, keeping the KeyboardInterrupt to
-/// raise (so the command line says "interrupted" and removes the unfinished run directory). Runs on
-/// other threads (a sweep's pool) cannot see the signal; they stop when [`stop_runs`] is on.
+/// thread asks. The runs are on other threads, and the main thread, waiting for them, asks every 50 ms;
+/// when it has come, the runs are told to stop (they ask every few hundredths of a second,
+/// [`cleansweep_sim::engine::ASK_EVERY`]) and the KeyboardInterrupt is raised (so the command line says
+/// "interrupted" and removes the unfinished run directory). A sweep's pool, whose threads the main
+/// thread does not wait on, stops its runs when [`stop_runs`] is on.
 #[derive(Default)]
 pub(crate) struct CtrlC {
     raised: Option<PyErr>,
@@ -54,21 +55,26 @@ impl CtrlC {
         }
     }
 
-    /// The exception the handler raised.
-    fn exception(self) -> PyErr {
-        self.raised
-            .expect("a run stops early only when a signal's handler raised")
-    }
-
     /// Wait, on the main thread with the GIL released, until `done()` (a thread doing the work), asking
     /// for Ctrl-C every 50 ms or when woken; when one has come, `stop()` once and wait on. The
     /// exception to raise, if one came.
     pub(crate) fn wait(done: impl Fn() -> bool, stop: impl Fn()) -> Option<PyErr> {
+        Self::wait_at_most(done, stop, None)
+    }
+
+    /// [`CtrlC::wait`], but once Ctrl-C has come, waiting at most `after` (`None`: until `done()`).
+    fn wait_at_most(
+        done: impl Fn() -> bool,
+        stop: impl Fn(),
+        after: Option<Duration>,
+    ) -> Option<PyErr> {
         let mut ctrl_c = CtrlC::default();
-        while !done() {
+        let mut since: Option<std::time::Instant> = None;
+        while !done() && since.is_none_or(|t| after.is_none_or(|a| t.elapsed() < a)) {
             std::thread::park_timeout(Duration::from_millis(50));
-            if ctrl_c.raised.is_none() && !ctrl_c.go_on() {
+            if since.is_none() && !ctrl_c.go_on() {
                 stop();
+                since = Some(std::time::Instant::now());
             }
         }
         ctrl_c.raised
@@ -237,15 +243,49 @@ impl PyRun {
     }
 }
 
-/// One run, with the GIL released.
+/// How long a call waits, after Ctrl-C, for its run to stop before it returns without it.
+const STOP_WAIT: Duration = Duration::from_secs(1);
+
+/// `work` on a thread of its own (asking `go_on` now and then), while this thread, with the GIL
+/// released, looks for Ctrl-C. Once it has come (or [`stop_runs`]), the work is told to stop and the
+/// call returns the exception within [`STOP_WAIT`]: a run stops at its next question, but one still
+/// preparing a big world (the cleanable cells of a 4096-unit building take seconds) asks none until it
+/// is done, so it is left to stop on its own and drop what it made.
+fn on_own_thread<T: Send + 'static>(
+    py: Python<'_>,
+    work: impl FnOnce(&mut dyn FnMut() -> bool) -> T + Send + 'static,
+) -> PyResult<T> {
+    let stop = std::sync::Arc::new(AtomicBool::new(false));
+    let asked = stop.clone();
+    let main = std::thread::current();
+    let thread = std::thread::spawn(move || {
+        let r = work(&mut || !asked.load(Ordering::Relaxed) && !STOP_RUNS.load(Ordering::Relaxed));
+        main.unpark();
+        r
+    });
+    let raised = py.detach(|| {
+        CtrlC::wait_at_most(
+            || thread.is_finished(),
+            || stop.store(true, Ordering::Relaxed),
+            Some(STOP_WAIT),
+        )
+    });
+    if let Some(e) = raised {
+        // (a thread still preparing is let go: it stops at its first question)
+        return Err(e);
+    }
+    thread
+        .join()
+        .map_err(|_| ConfigError::new_err("the run's thread failed"))
+}
+
+/// One run, on a thread of its own with the GIL released (Ctrl-C stops it at once).
 #[pyfunction]
 pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
     let cfg = args.config()?;
-    let mut ctrl_c = CtrlC::default();
-    let r = py
-        .detach(|| run_until(&cfg, &mut || ctrl_c.go_on()))
-        .map_err(config_err)?;
-    r.map(|run| PyRun { run }).ok_or_else(|| ctrl_c.exception())
+    let r = on_own_thread(py, move |go_on| run_until(&cfg, go_on))?.map_err(config_err)?;
+    r.map(|run| PyRun { run })
+        .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("the runs were stopped"))
 }
 
 /// One run streamed into the existing folder `dir` (the trace written as it goes: `trace` is `csv`,
@@ -255,14 +295,16 @@ pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
 pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf, trace: &str) -> PyResult<PyRun> {
     let cfg = args.config()?;
     let format = trace_format(trace)?;
-    let mut ctrl_c = CtrlC::default();
-    let r = py
-        .detach(|| record::run_to_dir_until(&cfg, &dir, format, &mut || ctrl_c.go_on()))
-        .map_err(|e| match e {
-            record::RunToDirError::Config(c) => config_err(c),
-            record::RunToDirError::Io(io) => pyo3::exceptions::PyOSError::new_err(io.to_string()),
-            record::RunToDirError::Stopped => ctrl_c.exception(),
-        })?;
+    let r = on_own_thread(py, move |go_on| {
+        record::run_to_dir_until(&cfg, &dir, format, go_on)
+    })?
+    .map_err(|e| match e {
+        record::RunToDirError::Config(c) => config_err(c),
+        record::RunToDirError::Io(io) => pyo3::exceptions::PyOSError::new_err(io.to_string()),
+        record::RunToDirError::Stopped => {
+            pyo3::exceptions::PyKeyboardInterrupt::new_err("the runs were stopped")
+        }
+    })?;
     Ok(PyRun { run: r })
 }
 
