@@ -180,6 +180,11 @@ pub fn run_to_dir_observed_until(
         }
         TraceFile::None => run_with(None)?,
     };
+    // asked once more before the records are written: a run too short to have asked (or one that was
+    // told to stop while it finished) writes nothing more into a folder its caller may be removing
+    if !go_on() {
+        return Err(RunToDirError::Stopped);
+    }
     write_dir_but_trace(&run, dir)?;
     Ok(run)
 }
