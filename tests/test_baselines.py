@@ -67,22 +67,8 @@ def test_boustrophedon_in_the_paper_room_is_near_the_lower_bound():
 
 def test_compare_ranks_behaviors_against_the_lower_bound(tmp_path, run_cli):
     out = tmp_path / "cmp"
-    code, o, err = run_cli(
-        "compare",
-        "random_bounce",
-        "boustrophedon",
-        "--world",
-        "paper",
-        "--world",
-        "hallway",
-        "--seeds",
-        "3",
-        "--max-steps",
-        "40000",
-        "--out",
-        str(out),
-        "--quiet",
-    )
+    args = ["random_bounce", "boustrophedon", "--world", "paper", "--world", "hallway", "--seeds", "3", "--max-steps", "40000"]
+    code, o, err = run_cli("compare", *args, "--out", str(out), "--quiet")
     assert code == 0, err
     text = (out / "compare.md").read_text()
     for heading in ("## `paper`", "## `hallway`"):
@@ -102,22 +88,7 @@ def test_compare_ranks_behaviors_against_the_lower_bound(tmp_path, run_cli):
     got = re.findall(r"`(\w+)` never \((\d+)% covered\)", line)
     assert [b for b, _ in got] == ["boustrophedon", "wall_follow"] and int(got[0][1]) > int(got[1][1]), line
     # the same comparison again resumes (nothing to run); another one in the same folder needs --force
-    code, o, err = run_cli(
-        "compare",
-        "random_bounce",
-        "boustrophedon",
-        "--world",
-        "paper",
-        "--world",
-        "hallway",
-        "--seeds",
-        "3",
-        "--max-steps",
-        "40000",
-        "--out",
-        str(out),
-        "--quiet",
-    )
+    code, o, err = run_cli("compare", *args, "--out", str(out), "--quiet")
     assert code == 0, err
     code, o, err = run_cli("compare", "roomba", "--seeds", "3", "--out", str(out), "--quiet")
     assert code != 0 and "--force" in err and "Traceback" not in err

@@ -37,13 +37,16 @@ pub fn stop_runs(on: bool) {
     STOP_RUNS.store(on, Ordering::Relaxed);
 }
 
+/// What a run stopped by [`stop_runs`] raises.
+fn stopped() -> PyErr {
+    pyo3::exceptions::PyKeyboardInterrupt::new_err("the runs were stopped")
+}
+
 impl CtrlC {
     /// Whether to go on: false once a signal's handler has raised, or [`stop_runs`] is on.
     fn go_on(&mut self) -> bool {
         if STOP_RUNS.load(Ordering::Relaxed) {
-            self.raised = Some(pyo3::exceptions::PyKeyboardInterrupt::new_err(
-                "the runs were stopped",
-            ));
+            self.raised = Some(stopped());
             return false;
         }
         match Python::attach(|py| py.check_signals()) {
@@ -284,8 +287,7 @@ fn on_own_thread<T: Send + 'static>(
 pub fn run(py: Python<'_>, args: RunArgs) -> PyResult<PyRun> {
     let cfg = args.config()?;
     let r = on_own_thread(py, move |go_on| run_until(&cfg, go_on))?.map_err(config_err)?;
-    r.map(|run| PyRun { run })
-        .ok_or_else(|| pyo3::exceptions::PyKeyboardInterrupt::new_err("the runs were stopped"))
+    r.map(|run| PyRun { run }).ok_or_else(stopped)
 }
 
 /// One run streamed into the existing folder `dir` (the trace written as it goes: `trace` is `csv`,
@@ -301,9 +303,7 @@ pub fn run_to_dir(py: Python<'_>, args: RunArgs, dir: PathBuf, trace: &str) -> P
     .map_err(|e| match e {
         record::RunToDirError::Config(c) => config_err(c),
         record::RunToDirError::Io(io) => pyo3::exceptions::PyOSError::new_err(io.to_string()),
-        record::RunToDirError::Stopped => {
-            pyo3::exceptions::PyKeyboardInterrupt::new_err("the runs were stopped")
-        }
+        record::RunToDirError::Stopped => stopped(),
     })?;
     Ok(PyRun { run: r })
 }
