@@ -39,3 +39,24 @@ pub fn write_line(line: std::fmt::Arguments) {
         }
     }
 }
+
+/// The phases' wall time (`--phases`): each phase's seconds, microseconds a time unit and share, in the
+/// order a time unit runs them. A phase with nothing to do shows what reading the clock costs.
+pub fn say_phases(times: &cleansweep_sim::PhaseTimes) {
+    let total = times.total();
+    let ticks = times.ticks().max(1) as f64;
+    say!(
+        "phase ({} time units)    seconds  us/unit   share",
+        times.ticks()
+    );
+    for phase in cleansweep_sim::Phase::ALL {
+        let secs = times.secs(phase);
+        say!(
+            "  {:<22} {:>8.3} {:>8.3}  {:>5.1}%",
+            phase.name(),
+            secs,
+            secs / ticks * 1e6,
+            100.0 * secs / total.max(f64::MIN_POSITIVE)
+        );
+    }
+}

@@ -1,4 +1,4 @@
-//! `cargo run --release -p cleansweep-bench -- [--seeds N] [--agents A] [--set name=value ...]`
+//! `cargo run --release -p cleansweep-bench -- [--seeds N] [--agents A] [--set name=value ...] [--phases]`
 //!
 //! Runs the paper's task on seeds 0..N (one thread), then prints the engine's throughput in
 //! agent-steps per second, the median wall time of one whole run (world generation included),
@@ -10,7 +10,7 @@ mod cli;
 use cli::say;
 
 use cleansweep_behavior::TaskParams;
-use cleansweep_sim::{BehaviorSpec, Run, RunConfig, Sim};
+use cleansweep_sim::{BehaviorSpec, PhaseTimes, Run, RunConfig, Sim};
 use std::time::Instant;
 
 fn peak_rss_kib() -> Option<u64> {
@@ -53,14 +53,22 @@ struct Args {
     /// Set a task parameter, `name=value` (repeatable).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     set: Vec<String>,
+    /// Also time each phase of the time units in the first pass (`Sim::tick_timed`) and print their shares
+    /// (a clock reading after each phase is in that pass's time).
+    #[arg(long)]
+    phases: bool,
 }
 
 /// One run as `cleansweep_sim::run` makes it, timed: the whole run and its stepping apart (the time units
 /// after the world is generated, the team placed and the cleanable mask found).
-fn timed(cfg: &RunConfig) -> (Run, f64) {
+/// (`times`: each phase's time added to it.)
+fn timed(cfg: &RunConfig, times: Option<&mut PhaseTimes>) -> (Run, f64) {
     let mut sim = Sim::new(cfg).expect("the paper config is valid");
     let t0 = Instant::now();
-    while sim.tick() {}
+    match times {
+        Some(times) => while sim.tick_timed(times) {},
+        None => while sim.tick() {},
+    }
     let stepping = t0.elapsed().as_secs_f64();
     (sim.finish(), stepping)
 }
@@ -92,6 +100,7 @@ fn main() {
     let mut agent_steps = 0u64;
     let mut incomplete = 0;
     let mut stepping = 0.0;
+    let mut phases = args.phases.then(PhaseTimes::default);
     let start = Instant::now();
     for seed in 0..seeds {
         let mut cfg = RunConfig::paper(seed);
@@ -102,7 +111,7 @@ fn main() {
         cfg.record_trace = trace;
         cfg.behavior = BehaviorSpec::Task(params.clone());
         let t0 = Instant::now();
-        let (r, steps_secs) = timed(&cfg);
+        let (r, steps_secs) = timed(&cfg, phases.as_mut());
         times.push(t0.elapsed().as_secs_f64());
         stepping += steps_secs;
         let s = &r.summary;
@@ -139,7 +148,7 @@ fn main() {
             cfg.agents = agents;
             cfg.record_trace = trace;
             cfg.behavior = BehaviorSpec::Task(params.clone());
-            let (r, steps_secs) = timed(&cfg);
+            let (r, steps_secs) = timed(&cfg, None);
             std::hint::black_box(r);
             pass_stepping += steps_secs;
         }
@@ -174,4 +183,8 @@ fn main() {
     say!("median vacuum share  {:.3}", median(&mut vac));
     say!("median ratio to LB   {:.3}", median(&mut ratio));
     say!("median 99% / LB      {:.3}", median(&mut p99));
+    if let Some(phases) = &phases {
+        say!("the first pass, phase by phase:");
+        cli::say_phases(phases);
+    }
 }

@@ -1,5 +1,5 @@
 //! `cargo run --release -p cleansweep-bench --bin scale -- [--size S] [--agents N] [--steps T]
-//! [--threads K] [--seed X] [--trace none|csv|parquet]`
+//! [--threads K] [--seed X] [--trace none|csv|parquet] [--phases]`
 //!
 //! The engine at scale: N robots running the paper's task in an S x S room generated at the paper's
 //! density (15% of the area in circles of radius 1 to 2.5, gaps of at least 1.2), for T time units on K
@@ -119,6 +119,9 @@ struct Args {
     /// The trace: streamed to a temporary file and timed, or not kept.
     #[arg(long, default_value = "none", value_parser = ["none", "csv", "parquet"])]
     trace: String,
+    /// Also time each phase of the time units (`Sim::tick_timed`) and print their shares.
+    #[arg(long)]
+    phases: bool,
 }
 
 fn main() {
@@ -129,6 +132,7 @@ fn main() {
         threads,
         seed,
         trace,
+        phases,
     } = <Args as clap::Parser>::parse();
     let spec = RoomSpec {
         width: size,
@@ -170,7 +174,12 @@ fn main() {
     let heap_built = Counted::mark();
     let t1 = Instant::now();
     let mut n = 0u64;
-    while sim.tick() {
+    let mut times = cleansweep_sim::PhaseTimes::default();
+    while if phases {
+        sim.tick_timed(&mut times)
+    } else {
+        sim.tick()
+    } {
         n += 1;
     }
     let stepping = t1.elapsed().as_secs_f64();
@@ -215,4 +224,7 @@ fn main() {
     );
     say!("heap after build     {heap_built} bytes");
     say!("heap peak stepping   {heap_most} bytes");
+    if phases {
+        cli::say_phases(&times);
+    }
 }

@@ -1,5 +1,5 @@
 //! `cargo run --release -p cleansweep-bench --bin worlds -- (--world FILE.toml | --boxes N)
-//! [--behavior FILE.sweep] [--steps N] [--seeds S] [--without-cast]`
+//! [--behavior FILE.sweep] [--steps N] [--seeds S] [--without-cast] [--phases]`
 //!
 //! `--without-cast`: the world file without its people, pets and clutter (the same run without them).
 //!
@@ -69,6 +69,9 @@ struct Args {
     /// What the cast costs: every seed with the cast and then without, ROUNDS times over.
     #[arg(long, value_name = "ROUNDS", requires = "world", value_parser = cli::at_least_one::<u64>)]
     cast_cost: Option<u64>,
+    /// Also time each phase of the time units (`Sim::tick_timed`) over every seed and print their shares.
+    #[arg(long, conflicts_with = "cast_cost")]
+    phases: bool,
 }
 
 /// A bad file or argument: said on stderr, exit status 2.
@@ -118,8 +121,9 @@ fn main() {
     };
     say!("world                {path}{cast} (read in {:.3} s)", read);
     let (mut prepare, mut stepping, mut done) = (Vec::new(), 0.0, 0u64);
+    let mut times = args.phases.then(cleansweep_sim::PhaseTimes::default);
     for seed in 0..seeds {
-        let timed = timed_run(&config(&room, &graph, seed, steps));
+        let timed = timed_run(&config(&room, &graph, seed, steps), times.as_mut());
         prepare.push(timed.prepare);
         stepping += timed.stepping;
         let run = timed.run;
@@ -140,6 +144,9 @@ fn main() {
         prepare[prepare.len() / 2]
     );
     say!("agent-steps/s        {:.0}", done as f64 / stepping);
+    if let Some(times) = &times {
+        cli::say_phases(times);
+    }
 }
 
 fn compile(path: &str) -> Assemblage {
@@ -216,12 +223,16 @@ struct Timed {
     run: cleansweep_sim::Run,
 }
 
-fn timed_run(cfg: &RunConfig) -> Timed {
+/// (`times`: each phase's time added to it.)
+fn timed_run(cfg: &RunConfig, times: Option<&mut cleansweep_sim::PhaseTimes>) -> Timed {
     let t1 = Instant::now();
     let mut sim = Sim::new(cfg).unwrap_or_else(|e| fail(e));
     let prepare = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
-    while sim.tick() {}
+    match times {
+        Some(times) => while sim.tick_timed(times) {},
+        None => while sim.tick() {},
+    }
     let stepping = t2.elapsed().as_secs_f64();
     Timed {
         prepare,
@@ -238,7 +249,7 @@ fn cast_cost_of(path: &str, graph: Option<Assemblage>, steps: u64, seeds: u64, r
         let mut round = [(0.0, 0u64); 2];
         for seed in 0..seeds {
             for (side, spec) in [&with, &without].into_iter().enumerate() {
-                let t = timed_run(&config(spec, &graph, seed, steps));
+                let t = timed_run(&config(spec, &graph, seed, steps), None);
                 let (secs, n) = (t.stepping, t.run.summary.steps);
                 round[side].0 += secs;
                 round[side].1 += n;

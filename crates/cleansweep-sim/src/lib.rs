@@ -44,4 +44,4 @@ pub use metrics::Summary;
 pub use parquet_trace::ParquetTrace;
 pub use recorder::{CsvTrace, Frame, Recorder, RunInfo};
 pub use run::{Run, TraceRow};
-pub use sim::{Observation, Sim};
+pub use sim::{Observation, Phase, PhaseTimes, Sim};

@@ -407,24 +407,46 @@ impl<'r> Sim<'r> {
 
     /// Advance one time unit; returns whether the run goes on.
     pub fn tick(&mut self) -> bool {
+        self.tick_with(None)
+    }
+
+    /// [`Sim::tick`], adding the time each phase took to `times`: the same time unit, to the byte.
+    pub fn tick_timed(&mut self, times: &mut PhaseTimes) -> bool {
+        self.tick_with(Some(times))
+    }
+
+    /// One time unit, phase after phase, each marked on `clock` (if any) as it ends.
+    // (one copy for both: the phases, each called from here alone, stay inlined)
+    #[inline(never)]
+    fn tick_with(&mut self, mut clock: Option<&mut PhaseTimes>) -> bool {
         self.start_recorders();
         if self.done() {
             return false;
         }
+        clock.start();
         self.t += 1;
         self.dirt.now = self.t as u32;
         self.index_team();
+        clock.ended(Phase::IndexTeam);
         self.deliver_messages();
+        clock.ended(Phase::DeliverMessages);
         self.clutter_comes_and_goes();
+        clock.ended(Phase::ClutterComesAndGoes);
         self.sense_and_decide();
+        clock.ended(Phase::SenseAndDecide);
         self.actuate_and_move();
         if let Some(p) = &mut self.power {
             p.record();
         }
+        clock.ended(Phase::ActuateAndMove);
         self.people_and_pets_move();
+        clock.ended(Phase::PeopleAndPetsMove);
         self.clean();
+        clock.ended(Phase::Clean);
         self.send();
+        clock.ended(Phase::Send);
         self.record();
+        clock.ended(Phase::Record);
         !self.done()
     }
 
@@ -1046,6 +1068,110 @@ impl Power {
             }
         }
         self.charging[a] = docked;
+    }
+}
+
+/// The phases of a time unit, in the order [`Sim::tick`] runs them (ARCHITECTURE.md, "One tick", 0 to 8).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Phase {
+    IndexTeam,
+    DeliverMessages,
+    ClutterComesAndGoes,
+    SenseAndDecide,
+    ActuateAndMove,
+    PeopleAndPetsMove,
+    Clean,
+    Send,
+    Record,
+}
+
+impl Phase {
+    /// Every phase, in order.
+    pub const ALL: [Phase; 9] = [
+        Phase::IndexTeam,
+        Phase::DeliverMessages,
+        Phase::ClutterComesAndGoes,
+        Phase::SenseAndDecide,
+        Phase::ActuateAndMove,
+        Phase::PeopleAndPetsMove,
+        Phase::Clean,
+        Phase::Send,
+        Phase::Record,
+    ];
+
+    /// The phase's name, in the paper's words where it has them.
+    pub fn name(self) -> &'static str {
+        match self {
+            Phase::IndexTeam => "index the team",
+            Phase::DeliverMessages => "deliver messages",
+            Phase::ClutterComesAndGoes => "clutter comes and goes",
+            Phase::SenseAndDecide => "sense and decide",
+            Phase::ActuateAndMove => "actuate and move",
+            Phase::PeopleAndPetsMove => "people and pets move",
+            Phase::Clean => "clean",
+            Phase::Send => "send",
+            Phase::Record => "record",
+        }
+    }
+}
+
+/// What a time unit tells of its phases as they end: nothing without a clock ([`Sim::tick`]).
+trait PhaseClock {
+    fn start(&mut self);
+    fn ended(&mut self, phase: Phase);
+}
+
+impl PhaseClock for Option<&mut PhaseTimes> {
+    #[inline(always)]
+    fn start(&mut self) {
+        if let Some(times) = self {
+            times.ticks += 1;
+            times.last = std::time::Instant::now();
+        }
+    }
+
+    #[inline(always)]
+    fn ended(&mut self, phase: Phase) {
+        if let Some(times) = self {
+            let now = std::time::Instant::now();
+            times.secs[phase as usize] += (now - times.last).as_secs_f64();
+            times.last = now;
+        }
+    }
+}
+
+/// The wall time spent in each phase over the time units given to [`Sim::tick_timed`].
+#[derive(Clone, Debug)]
+pub struct PhaseTimes {
+    last: std::time::Instant,
+    secs: [f64; Phase::ALL.len()],
+    ticks: u64,
+}
+
+impl Default for PhaseTimes {
+    fn default() -> Self {
+        PhaseTimes {
+            last: std::time::Instant::now(),
+            secs: [0.0; Phase::ALL.len()],
+            ticks: 0,
+        }
+    }
+}
+
+impl PhaseTimes {
+    /// The time units timed.
+    pub fn ticks(&self) -> u64 {
+        self.ticks
+    }
+
+    /// The seconds spent in `phase` so far.
+    pub fn secs(&self, phase: Phase) -> f64 {
+        self.secs[phase as usize]
+    }
+
+    /// The seconds spent in every phase so far.
+    pub fn total(&self) -> f64 {
+        self.secs.iter().sum()
     }
 }
 

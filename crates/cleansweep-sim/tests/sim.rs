@@ -2,7 +2,7 @@
 //! keeps in memory, and any `Controller` drives agents like an assemblage does.
 
 use cleansweep_behavior::{Action, Controller, Sensors};
-use cleansweep_sim::{record, run, CsvTrace, RunConfig, Sim};
+use cleansweep_sim::{record, run, CsvTrace, Phase, PhaseTimes, RunConfig, Sim};
 use cleansweep_world::Vec2;
 use sha2::{Digest, Sha256};
 
@@ -33,6 +33,34 @@ fn stepping_by_hand_is_the_whole_run() {
     assert_eq!(stepped.summary, whole.summary);
     assert_eq!(stepped.trace, whole.trace);
     assert_eq!(stepped.clean_counts, whole.clean_counts);
+}
+
+/// Timing the phases changes nothing in the run (the golden trace of seed 0, the same summary), counts
+/// every time unit, and shares the time units' time out over the nine phases.
+#[test]
+fn timing_the_phases_is_the_same_run_phase_by_phase() {
+    let cfg = RunConfig::paper(0);
+    let whole = run(&cfg).unwrap();
+    let mut sim = Sim::new(&cfg).unwrap();
+    let mut times = PhaseTimes::default();
+    while sim.tick_timed(&mut times) {}
+    assert!(
+        !sim.tick_timed(&mut times),
+        "a finished run does not advance"
+    );
+    let timed = sim.finish();
+    let mut bytes = Vec::new();
+    record::write_trace(&timed, &mut bytes).unwrap();
+    assert_eq!(hex(&bytes), GOLDEN_SEED0);
+    assert_eq!(timed.summary, whole.summary);
+    assert_eq!(times.ticks(), whole.summary.steps);
+    let total: f64 = Phase::ALL.iter().map(|&p| times.secs(p)).sum();
+    assert_eq!(total, times.total());
+    assert!(Phase::ALL.iter().all(|&p| times.secs(p) >= 0.0));
+    assert!(times.total() > 0.0);
+    let names: Vec<&str> = Phase::ALL.iter().map(|p| p.name()).collect();
+    assert_eq!(names[3], "sense and decide");
+    assert_eq!(names.len(), 9, "phases 0 to 8 of ARCHITECTURE.md");
 }
 
 #[test]
