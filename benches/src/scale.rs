@@ -174,12 +174,8 @@ fn main() {
     let heap_built = Counted::mark();
     let t1 = Instant::now();
     let mut n = 0u64;
-    let mut times = cleansweep_sim::PhaseTimes::default();
-    while if phases {
-        sim.tick_timed(&mut times)
-    } else {
-        sim.tick()
-    } {
+    let mut times = phases.then(cleansweep_sim::PhaseTimes::default);
+    while sim.tick_timed(times.as_mut()) {
         n += 1;
     }
     let stepping = t1.elapsed().as_secs_f64();
@@ -224,7 +220,7 @@ fn main() {
     );
     say!("heap after build     {heap_built} bytes");
     say!("heap peak stepping   {heap_most} bytes");
-    if phases {
-        cli::say_phases(&times);
+    if let Some(times) = &times {
+        cli::say_phases(times);
     }
 }

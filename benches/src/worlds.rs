@@ -224,15 +224,12 @@ struct Timed {
 }
 
 /// (`times`: each phase's time added to it.)
-fn timed_run(cfg: &RunConfig, times: Option<&mut cleansweep_sim::PhaseTimes>) -> Timed {
+fn timed_run(cfg: &RunConfig, mut times: Option<&mut cleansweep_sim::PhaseTimes>) -> Timed {
     let t1 = Instant::now();
     let mut sim = Sim::new(cfg).unwrap_or_else(|e| fail(e));
     let prepare = t1.elapsed().as_secs_f64();
     let t2 = Instant::now();
-    match times {
-        Some(times) => while sim.tick_timed(times) {},
-        None => while sim.tick() {},
-    }
+    while sim.tick_timed(times.as_deref_mut()) {}
     let stepping = t2.elapsed().as_secs_f64();
     Timed {
         prepare,

@@ -407,18 +407,14 @@ impl<'r> Sim<'r> {
 
     /// Advance one time unit; returns whether the run goes on.
     pub fn tick(&mut self) -> bool {
-        self.tick_with(None)
+        self.tick_timed(None)
     }
 
-    /// [`Sim::tick`], adding the time each phase took to `times`: the same time unit, to the byte.
-    pub fn tick_timed(&mut self, times: &mut PhaseTimes) -> bool {
-        self.tick_with(Some(times))
-    }
-
-    /// One time unit, phase after phase, each marked on `clock` (if any) as it ends.
+    /// [`Sim::tick`], adding the time each phase took to `clock` when given: the same time unit, to the
+    /// byte. Phase after phase, each marked on the clock as it ends.
     // (one copy for both: the phases, each called from here alone, stay inlined)
     #[inline(never)]
-    fn tick_with(&mut self, mut clock: Option<&mut PhaseTimes>) -> bool {
+    pub fn tick_timed(&mut self, mut clock: Option<&mut PhaseTimes>) -> bool {
         self.start_recorders();
         if self.done() {
             return false;

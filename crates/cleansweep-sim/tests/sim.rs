@@ -43,9 +43,9 @@ fn timing_the_phases_is_the_same_run_phase_by_phase() {
     let whole = run(&cfg).unwrap();
     let mut sim = Sim::new(&cfg).unwrap();
     let mut times = PhaseTimes::default();
-    while sim.tick_timed(&mut times) {}
+    while sim.tick_timed(Some(&mut times)) {}
     assert!(
-        !sim.tick_timed(&mut times),
+        !sim.tick_timed(Some(&mut times)),
         "a finished run does not advance"
     );
     let timed = sim.finish();
