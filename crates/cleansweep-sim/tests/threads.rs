@@ -105,3 +105,19 @@ fn a_big_room_gives_the_same_trace_as_before_on_any_number_of_threads() {
         assert_eq!(digest_of(cfg, threads).0, ROOM_256, "{threads} threads");
     }
 }
+
+/// A crowd shared out over the threads: 1,000 robots in a 64 x 64 room, for 150 time units, jostle all the
+/// time, so the moves run in many waves, each robot meeting teammates that earlier waves have moved. The
+/// trace and summary are those of moving one robot after another on one thread.
+#[test]
+fn a_crowd_on_two_threads_moves_as_on_one() {
+    assert!(cleansweep_sim::sim::shared_out(1000, 64.0 * 64.0));
+    let mut cfg = RunConfig::paper(3);
+    cfg.world = room(64.0);
+    cfg.agents = 1000;
+    cfg.max_steps = 150;
+    let (one, summary) = digest_of(cfg.clone(), 1);
+    let (two, s) = digest_of(cfg, 2);
+    assert_eq!(two, one, "the trace on 2 threads");
+    assert_eq!(s, summary, "the summary on 2 threads");
+}
