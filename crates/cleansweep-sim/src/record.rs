@@ -3,7 +3,7 @@
 
 use crate::recorder::{write_trace_row, TRACE_HEADER};
 use crate::run::Run;
-use cleansweep_world::WorldData;
+use cleansweep_world::World;
 use serde::Serialize;
 use std::fs;
 use std::io::{self, BufWriter, Write};
@@ -13,7 +13,7 @@ use std::path::Path;
 struct WorldJson<'a> {
     /// The world's defining data (size, body constants, obstacles), as the world serializes it.
     #[serde(flatten)]
-    world: WorldData,
+    world: &'a World,
     start: Vec<[f64; 2]>,
     cleanable: Vec<String>,
     /// Extra: the top-level coordinator's states, in the order of their indices.
@@ -29,7 +29,7 @@ struct WorldJson<'a> {
 /// `world.json` as a string.
 pub fn world_json(run: &Run) -> String {
     let doc = WorldJson {
-        world: WorldData::from(&run.world),
+        world: &run.world,
         start: run.starts.iter().map(|p| [p.x, p.y]).collect(),
         cleanable: run.cleanable.rows(),
         states: &run.state_names,

@@ -270,12 +270,6 @@ impl Serialize for World {
     }
 }
 
-impl From<World> for WorldData {
-    fn from(w: World) -> WorldData {
-        WorldData::from(&w)
-    }
-}
-
 impl From<&World> for WorldData {
     fn from(w: &World) -> WorldData {
         WorldData {
