@@ -47,3 +47,47 @@ fn batch_results_do_not_depend_on_threads() {
         assert_eq!(a.as_ref().unwrap(), c.as_ref().unwrap());
     }
 }
+
+/// `trace.csv`, `actors.csv` and `summary.json` of a run of the bundled `flat_busy` (three people, a
+/// dog, eight pieces of clutter) with a bundled behavior, hashed together: the people's and pets' motion
+/// is plain arithmetic in a fixed order, so these bytes are the same on every machine.
+pub fn household_digest(behavior: &str, seed: u64, steps: u64) -> String {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../python/cleansweep");
+    let src = std::fs::read_to_string(format!("{root}/worlds/flat_busy.toml")).unwrap();
+    let f = cleansweep_world::file::parse(&src).expect("flat_busy reads");
+    let mut cfg = RunConfig::paper(seed);
+    cfg.world = cleansweep_sim::WorldSpec::Given {
+        world: Box::new(f.world().expect("flat_busy builds")),
+    };
+    cfg.starts = Some(f.starts.iter().map(|s| s.at).collect());
+    let sweep = std::fs::read_to_string(format!("{root}/behaviors/{behavior}.sweep")).unwrap();
+    let graph = cleansweep_lang::compile(&sweep).graph.expect("it compiles");
+    cfg.behavior = cleansweep_sim::BehaviorSpec::Graph(graph);
+    cfg.max_steps = steps;
+    let r = run(&cfg).unwrap();
+    let mut buf = Vec::new();
+    record::write_trace(&r, &mut buf).unwrap();
+    record::write_actors(&r, &mut buf).unwrap();
+    buf.extend(serde_json::to_vec(&r.summary).unwrap());
+    let d = Sha256::digest(&buf);
+    d.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The household's golden digests: `household` (modes, the dock) and the paper's `vacuum` among the
+/// people and pets of `flat_busy`, seed 0, 1,500 time units. A change to the actors' motion that is
+/// meant to change it updates them here and says so in the commit.
+#[test]
+fn golden_digests_of_a_lived_in_flat() {
+    let got = [
+        household_digest("household", 0, 1500),
+        household_digest("vacuum", 0, 1500),
+    ];
+    assert_eq!(
+        got,
+        [
+            "996648c1e21c4870d7d9c650ac0654a2ba1d38f93a42f54fa3a043eae3e8f10f",
+            "8793850570b36be66339a150dc4997b184ba2d1f6369194b9272975f2df8083c"
+        ],
+        "the household's runs changed"
+    );
+}

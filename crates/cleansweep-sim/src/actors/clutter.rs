@@ -58,6 +58,9 @@ pub struct Clutter {
     /// region, with room to the solids, off the dock), and whether they may anywhere. What is left to
     /// ask at a time (room to the robots, the actors and the pieces present) is asked then.
     roomy: Vec<(Vec<bool>, bool)>,
+    /// The first time at which a piece is due to appear (or look for a place again) or to be taken
+    /// away: before it, [`Clutter::anything_due`] is one comparison, not a look at every piece.
+    next: u64,
 }
 
 impl Clutter {
@@ -115,22 +118,33 @@ impl Clutter {
                 (places, any)
             })
             .collect();
-        Clutter {
+        let mut clutter = Clutter {
             pieces,
             floor,
             roomy,
-        }
+            next: 0,
+        };
+        clutter.next = clutter.next_due();
+        clutter
+    }
+
+    /// The first time at which a piece is due to appear or to be taken away (`u64::MAX`: never).
+    fn next_due(&self) -> u64 {
+        self.pieces
+            .iter()
+            .filter_map(|p| match (p.appeared, p.stay, p.removed) {
+                (None, _, _) => Some(p.look_at),
+                (Some(a), Some(stay), None) => Some(a + stay),
+                _ => None,
+            })
+            .min()
+            .unwrap_or(u64::MAX)
     }
 
     /// Whether a piece is due to appear or to be taken away at `t`.
+    #[inline]
     pub fn anything_due(&self, t: u64) -> bool {
-        self.pieces
-            .iter()
-            .any(|p| match (p.appeared, p.stay, p.removed) {
-                (None, _, _) => p.look_at <= t,
-                (Some(a), Some(stay), None) => t >= a + stay,
-                _ => false,
-            })
+        t >= self.next
     }
 
     /// At time `t`: take away the pieces whose stay is over, and put down the pieces that are due where
@@ -176,6 +190,7 @@ impl Clutter {
             }
             changed = true;
         }
+        self.next = self.next_due();
         changed
     }
 
@@ -261,6 +276,65 @@ mod tests {
     use super::*;
     use cleansweep_world::cleanable::Cleanable;
     use rand::SeedableRng;
+
+    /// The household asks `anything_due` before it lets clutter come and go: asking only then gives the
+    /// same comings and goings, at the same places, as letting it come and go at every time unit, and
+    /// is asked to do something only at the time units when a piece is due.
+    #[test]
+    fn clutter_comes_and_goes_only_when_a_piece_is_due() {
+        let src = r#"
+format = 1
+width = 16
+height = 10
+[[region]]
+name = "nook"
+kind = "bedroom"
+box = [6, 3, 16, 10]
+[[clutter]]
+kind = "shoe"
+count = 6
+radius = 0.4
+appear = [0, 300]
+stay = [20, 90]
+[[clutter]]
+kind = "toy"
+count = 4
+radius = 0.35
+appear = [10, 200]
+region = "nook"
+"#;
+        let file = cleansweep_world::file::parse(src).expect("the world file parses");
+        let world = file.world().expect("the world builds");
+        let cleanable = Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]);
+        let record = |gated: bool| {
+            let mut dirt = DirtGrid::new(&cleanable);
+            let mut rng = ChaCha8Rng::seed_from_u64(11);
+            let mut clutter = Clutter::new(&file.cast.clutter, &world, &dirt, &mut rng);
+            let mut asked = 0;
+            for t in 0..400 {
+                if !gated || clutter.anything_due(t) {
+                    asked += 1;
+                    clutter.come_and_go(t, &world, &[], &mut dirt, &mut rng);
+                }
+            }
+            let pieces: Vec<_> = clutter
+                .pieces
+                .iter()
+                .map(|p| (p.at, p.appeared, p.removed))
+                .collect();
+            (pieces, asked)
+        };
+        let (every, _) = record(false);
+        let (when_due, asked) = record(true);
+        assert_eq!(when_due, every);
+        assert!(every.iter().all(|p| p.1.is_some()), "every piece appeared");
+        assert!(
+            every.iter().filter(|p| p.2.is_some()).count() >= 4,
+            "shoes were taken away"
+        );
+        // ten pieces appearing and six going: at most sixteen time units with something to do
+        assert!(asked <= 16, "asked at {asked} time units");
+    }
 
     /// Three pieces due at once in a nook with room for one, each staying five time units: the first
     /// appears at once; the others, finding no room, look again only when a piece is taken away (and
