@@ -1160,11 +1160,21 @@ impl World {
                 }
             }
         }
-        for j in 0..ny {
-            for i in 0..nx {
-                let k = j * nx + i;
-                if free[k] && self.inside_polygon(at(i, j)) {
-                    free[k] = false;
+        // a point inside a polygon lies within its box: each polygon looks only at the cells there
+        for poly in &self.polygons {
+            let (mut lo, mut hi) = (
+                Vec2::new(f64::INFINITY, f64::INFINITY),
+                -Vec2::new(f64::INFINITY, f64::INFINITY),
+            );
+            for &[x, y] in &poly.points {
+                (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(x), lo.y.min(y), hi.x.max(x), hi.y.max(y));
+            }
+            for j in span(lo.y, hi.y, 0.0, ny) {
+                for i in span(lo.x, hi.x, 0.0, nx) {
+                    let k = j * nx + i;
+                    if free[k] && poly.contains(at(i, j)) {
+                        free[k] = false;
+                    }
                 }
             }
         }

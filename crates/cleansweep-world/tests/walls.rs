@@ -163,10 +163,37 @@ mod short_lists_agree_with_the_reference {
 }
 
 /// The grid of where a disc fits, marked solid by solid, says at every cell what asking `fits` says:
-/// for the robot's radius and a person's, with and without slack, in the three rooms and in a room of
-/// many small circles (some at the room's edges).
+/// for the robot's radius and a person's, with and without slack, in the three rooms, in a room of
+/// many small circles (some at the room's edges) and in one of polygons of every shape (a triangle, a
+/// tilted square, an L, one crossing itself, one against two walls of the room).
 #[test]
 fn the_fit_grid_answers_as_fits_at_every_cell() {
+    let shape = |points: &[[f64; 2]]| Polygon {
+        points: points.to_vec(),
+        kind: None,
+        fragile: false,
+    };
+    let shapes = World::with_solids(
+        24.0,
+        14.0,
+        Vec::new(),
+        Vec::new(),
+        vec![
+            shape(&[[1.2, 1.1], [6.3, 1.7], [3.1, 5.9]]),
+            shape(&[[10.0, 1.0], [13.1, 4.0], [10.0, 7.05], [6.95, 4.0]]),
+            shape(&[
+                [15.0, 2.0],
+                [21.0, 2.0],
+                [21.0, 3.5],
+                [16.5, 3.5],
+                [16.5, 8.0],
+                [15.0, 8.0],
+            ]),
+            shape(&[[2.0, 8.0], [7.0, 12.5], [7.0, 8.0], [2.0, 12.5]]),
+            shape(&[[18.0, 10.0], [24.0, 10.5], [24.0, 14.0], [17.5, 13.0]]),
+        ],
+    )
+    .unwrap();
     let mut circles = Vec::new();
     for k in 0..40 {
         let t = k as f64;
@@ -177,7 +204,7 @@ fn the_fit_grid_answers_as_fits_at_every_cell() {
         });
     }
     let dotted = World::new(20.0, 14.0, circles).unwrap();
-    for world in [flat(), dotted] {
+    for world in [flat(), dotted, shapes] {
         for (h, r, slack) in [
             (0.5, 0.5, -0.05),
             (0.5, 0.6, -0.05),
