@@ -191,6 +191,7 @@ impl Walker {
 
     /// This time unit's goal from `at` (none while standing); pauses are drawn on arrival. A person who
     /// makes no progress for [`GIVE_UP`] time units gives the waypoint up and walks to the next.
+    #[inline]
     pub fn goal(
         &mut self,
         world: &World,

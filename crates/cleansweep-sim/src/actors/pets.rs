@@ -59,6 +59,7 @@ impl Pet {
     /// This time unit's goal, from where the pet is (`at`), the people's places and radii, and the
     /// robots' places; `way` finds a way round walls.
     #[allow(clippy::too_many_arguments)]
+    #[inline]
     pub fn goal(
         &mut self,
         world: &World,
