@@ -105,16 +105,8 @@ impl Reach {
             }
         }
         for poly in world.polygons() {
-            let xs = poly.points.iter().map(|p| p[0]);
-            let ys = poly.points.iter().map(|p| p[1]);
-            let (x0, x1) = (
-                xs.clone().fold(f64::INFINITY, f64::min),
-                xs.fold(f64::NEG_INFINITY, f64::max),
-            );
-            let (y0, y1) = (
-                ys.clone().fold(f64::INFINITY, f64::min),
-                ys.fold(f64::NEG_INFINITY, f64::max),
-            );
+            let (lo, hi) = poly.bounds();
+            let (x0, y0, x1, y1) = (lo.x, lo.y, hi.x, hi.y);
             for j in ((y0 / h).floor().max(0.0) as usize)..(((y1 / h).ceil() as usize).min(ny)) {
                 for i in ((x0 / h).floor().max(0.0) as usize)..(((x1 / h).ceil() as usize).min(nx))
                 {

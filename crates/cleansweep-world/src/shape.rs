@@ -44,6 +44,16 @@ impl Polygon {
         ring_contains(&self.points, p)
     }
 
+    /// Its bounding box: the least and the greatest of its points' coordinates.
+    pub fn bounds(&self) -> (Vec2, Vec2) {
+        let mut lo = Vec2::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for &[x, y] in &self.points {
+            (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(x), lo.y.min(y), hi.x.max(x), hi.y.max(y));
+        }
+        (lo, hi)
+    }
+
     /// Whether it is the axis-aligned box that [`Polygon::from_box`] makes, and which.
     pub fn as_box(&self) -> Option<[f64; 4]> {
         match self.points.as_slice() {

@@ -866,18 +866,8 @@ impl World {
             .polygons
             .iter()
             .map(|poly| {
-                let (mut x0, mut y0, mut x1, mut y1) = (
-                    f64::INFINITY,
-                    f64::INFINITY,
-                    f64::NEG_INFINITY,
-                    f64::NEG_INFINITY,
-                );
-                for q in &poly.points {
-                    x0 = x0.min(q[0]);
-                    x1 = x1.max(q[0]);
-                    y0 = y0.min(q[1]);
-                    y1 = y1.max(q[1]);
-                }
+                let (lo, hi) = poly.bounds();
+                let (x0, y0, x1, y1) = (lo.x, lo.y, hi.x, hi.y);
                 let i0 = (x0.floor().max(0.0) as usize).min(nx);
                 let i1 = ((x1.floor() as usize) + 1).min(nx);
                 let j0 = (y0.floor().max(0.0) as usize).min(ny);
@@ -1162,13 +1152,7 @@ impl World {
         }
         // a point inside a polygon lies within its box: each polygon looks only at the cells there
         for poly in &self.polygons {
-            let (mut lo, mut hi) = (
-                Vec2::new(f64::INFINITY, f64::INFINITY),
-                -Vec2::new(f64::INFINITY, f64::INFINITY),
-            );
-            for &[x, y] in &poly.points {
-                (lo.x, lo.y, hi.x, hi.y) = (lo.x.min(x), lo.y.min(y), hi.x.max(x), hi.y.max(y));
-            }
+            let (lo, hi) = poly.bounds();
             for j in span(lo.y, hi.y, 0.0, ny) {
                 for i in span(lo.x, hi.x, 0.0, nx) {
                     let k = j * nx + i;
