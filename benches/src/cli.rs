@@ -60,3 +60,14 @@ pub fn say_phases(times: &cleansweep_sim::PhaseTimes) {
         );
     }
 }
+
+/// Step `sim` to the end of its run, each phase's time added to `times` when given; the seconds the time
+/// units took (the run built before, and finished after, are not in them).
+pub fn step_to_the_end(
+    sim: &mut cleansweep_sim::Sim,
+    mut times: Option<&mut cleansweep_sim::PhaseTimes>,
+) -> f64 {
+    let t0 = std::time::Instant::now();
+    while sim.tick_timed(times.as_deref_mut()) {}
+    t0.elapsed().as_secs_f64()
+}

@@ -62,11 +62,9 @@ struct Args {
 /// One run as `cleansweep_sim::run` makes it, timed: the whole run and its stepping apart (the time units
 /// after the world is generated, the team placed and the cleanable mask found).
 /// (`times`: each phase's time added to it.)
-fn timed(cfg: &RunConfig, mut times: Option<&mut PhaseTimes>) -> (Run, f64) {
+fn timed(cfg: &RunConfig, times: Option<&mut PhaseTimes>) -> (Run, f64) {
     let mut sim = Sim::new(cfg).expect("the paper config is valid");
-    let t0 = Instant::now();
-    while sim.tick_timed(times.as_deref_mut()) {}
-    let stepping = t0.elapsed().as_secs_f64();
+    let stepping = cli::step_to_the_end(&mut sim, times);
     (sim.finish(), stepping)
 }
 

@@ -172,13 +172,8 @@ fn main() {
     let build = t0.elapsed().as_secs_f64();
     let built = status_kib("VmRSS:");
     let heap_built = Counted::mark();
-    let t1 = Instant::now();
-    let mut n = 0u64;
     let mut times = phases.then(cleansweep_sim::PhaseTimes::default);
-    while sim.tick_timed(times.as_mut()) {
-        n += 1;
-    }
-    let stepping = t1.elapsed().as_secs_f64();
+    let stepping = cli::step_to_the_end(&mut sim, times.as_mut());
     let peak = status_kib("VmHWM:");
     let heap_most = Counted::most();
     let run = sim.finish();
@@ -202,7 +197,7 @@ fn main() {
     say!("stepping             {stepping:.2} s");
     say!(
         "agent-steps/s        {:.0}",
-        (n * agents as u64) as f64 / stepping
+        (run.summary.steps * agents as u64) as f64 / stepping
     );
     say!("coverage             {:.4}", run.summary.coverage);
     say!(

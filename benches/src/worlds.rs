@@ -224,13 +224,11 @@ struct Timed {
 }
 
 /// (`times`: each phase's time added to it.)
-fn timed_run(cfg: &RunConfig, mut times: Option<&mut cleansweep_sim::PhaseTimes>) -> Timed {
+fn timed_run(cfg: &RunConfig, times: Option<&mut cleansweep_sim::PhaseTimes>) -> Timed {
     let t1 = Instant::now();
     let mut sim = Sim::new(cfg).unwrap_or_else(|e| fail(e));
     let prepare = t1.elapsed().as_secs_f64();
-    let t2 = Instant::now();
-    while sim.tick_timed(times.as_deref_mut()) {}
-    let stepping = t2.elapsed().as_secs_f64();
+    let stepping = cli::step_to_the_end(&mut sim, times);
     Timed {
         prepare,
         stepping,

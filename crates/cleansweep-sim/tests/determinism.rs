@@ -51,7 +51,7 @@ fn batch_results_do_not_depend_on_threads() {
 /// `trace.csv`, `actors.csv` and `summary.json` of a run of the bundled `flat_busy` (three people, a
 /// dog, eight pieces of clutter) with a bundled behavior, hashed together: the people's and pets' motion
 /// is plain arithmetic in a fixed order, so these bytes are the same on every machine.
-pub fn household_digest(behavior: &str, seed: u64, steps: u64) -> String {
+fn household_digest(behavior: &str, seed: u64, steps: u64) -> String {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../python/cleansweep");
     let src = std::fs::read_to_string(format!("{root}/worlds/flat_busy.toml")).unwrap();
     let f = cleansweep_world::file::parse(&src).expect("flat_busy reads");
