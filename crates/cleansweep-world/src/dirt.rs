@@ -49,16 +49,6 @@ pub struct DirtGrid {
     occluded: usize,
 }
 
-/// The set bits of `word` within `[lo, hi)` (bit positions in 0..64).
-#[inline]
-fn bits_in(word: u64, lo: usize, hi: usize) -> u64 {
-    if lo >= hi {
-        return 0;
-    }
-    let upper = if hi >= 64 { u64::MAX } else { (1u64 << hi) - 1 };
-    word & upper & !((1u64 << lo) - 1)
-}
-
 impl DirtGrid {
     /// All cleanable cells dirty.
     pub fn new(cleanable: &Cleanable) -> DirtGrid {
@@ -210,14 +200,6 @@ impl DirtGrid {
         self.cleaned + self.occluded == self.cleanable
     }
 
-    /// The dirty bits of word `w` of row `j`, restricted to cells `i0 <= i < i1`.
-    #[inline]
-    fn row_word(&self, j: usize, w: usize, i0: usize, i1: usize) -> u64 {
-        let lo = i0.saturating_sub(w * 64).min(64);
-        let hi = (i1 - w * 64).min(64);
-        bits_in(self.row_bits[j * self.words + w], lo, hi)
-    }
-
     /// Clean every dirty cell whose centre lies within `half` of the segment `a`-`b`; returns how many.
     pub fn clean_segment(&mut self, a: Vec2, b: Vec2, half: f64) -> usize {
         // the walk of `visit_dirty_near_segment`, cleaning as it goes (it could not borrow the grid
@@ -228,10 +210,11 @@ impl DirtGrid {
         }
         let h2 = half * half;
         let mut n = 0;
+        let span = Span::new(i0, i1);
         for j in j0..j1 {
-            for w in i0 / 64..i1.div_ceil(64) {
+            for w in span.w0..span.w1 {
                 // a copy of the word's bits: cleaning cells below does not disturb the walk
-                let mut bits = self.row_word(j, w, i0, i1);
+                let mut bits = self.row_bits[j * self.words + w] & span.mask(w);
                 while bits != 0 {
                     let i = w * 64 + bits.trailing_zeros() as usize;
                     bits &= bits - 1;
@@ -288,9 +271,10 @@ impl DirtGrid {
             return;
         }
         let h2 = half * half;
+        let span = Span::new(i0, i1);
         for j in j0..j1 {
-            for w in i0 / 64..i1.div_ceil(64) {
-                let mut bits = self.row_word(j, w, i0, i1);
+            for w in span.w0..span.w1 {
+                let mut bits = self.row_bits[j * self.words + w] & span.mask(w);
                 while bits != 0 {
                     let i = w * 64 + bits.trailing_zeros() as usize;
                     bits &= bits - 1;
@@ -338,39 +322,44 @@ impl DirtGrid {
         if i0 >= i1 {
             return None;
         }
-        let h2 = half * half;
-        let (w0, w1) = (i0 / 64, i1.div_ceil(64));
-        for row in 0..j1 - j0 {
-            let j = if u.y >= 0.0 { j0 + row } else { j1 - 1 - row };
-            for step in 0..w1 - w0 {
-                let w = if u.x >= 0.0 { w0 + step } else { w1 - 1 - step };
-                let mut bits = self.row_word(j, w, i0, i1);
-                while bits != 0 {
-                    let b = if u.x >= 0.0 {
-                        bits.trailing_zeros()
-                    } else {
-                        63 - bits.leading_zeros()
-                    };
-                    bits &= !(1u64 << b);
-                    let off = Self::centre_of(w * 64 + b as usize, j) - p;
-                    let d2 = off.norm2();
-                    if d2 <= h2 {
-                        return Some(0.0);
-                    }
-                    // how far along the look comes within `half` of the centre (never, if it passes
-                    // wider or the centre is behind)
-                    let along = off.dot(u);
-                    let perp2 = d2 - along * along;
-                    if along > 0.0 && perp2 <= h2 {
-                        let t = along - (h2 - perp2).sqrt();
-                        if t <= len {
-                            return Some(t);
-                        }
-                    }
+        let span = Span::new(i0, i1);
+        let (up, right) = (u.y >= 0.0, u.x >= 0.0);
+        // the dirty cells of word `w` of row `j`, in the look's direction, until one is near the look
+        let walk = |mut bits: u64, w: usize, j: usize| {
+            while bits != 0 {
+                let b = if right {
+                    bits.trailing_zeros()
+                } else {
+                    63 - bits.leading_zeros()
+                };
+                bits &= !(1u64 << b);
+                if let Some(t) = look_meets(p, u, len, half, w * 64 + b as usize, j) {
+                    return Some(t);
                 }
             }
+            None
+        };
+        let row = |k: usize| if up { j0 + k } else { j1 - 1 - k };
+        if span.w1 == span.w0 + 1 {
+            // within one word of each row (every look in a room up to 64 cells wide, most in a bigger
+            // one): one mask for every row
+            let (w, mask) = (span.w0, span.first & span.last);
+            return (0..j1 - j0).find_map(|k| {
+                let j = row(k);
+                walk(self.row_bits[j * self.words + w] & mask, w, j)
+            });
         }
-        None
+        (0..j1 - j0).find_map(|k| {
+            let j = row(k);
+            (0..span.w1 - span.w0).find_map(|step| {
+                let w = if right {
+                    span.w0 + step
+                } else {
+                    span.w1 - 1 - step
+                };
+                walk(self.row_bits[j * self.words + w] & span.mask(w), w, j)
+            })
+        })
     }
 
     /// Mop every clean, cleanable, not yet mopped cell whose centre lies within `half` of `a`-`b`.
@@ -490,6 +479,64 @@ impl DirtGrid {
             })
             .collect()
     }
+}
+
+/// Columns `i0..i1` of a row as its words `w0..w1` of 64 cells, the first and last masked to the columns.
+#[derive(Clone, Copy)]
+struct Span {
+    w0: usize,
+    w1: usize,
+    first: u64,
+    last: u64,
+}
+
+impl Span {
+    #[inline(always)]
+    fn new(i0: usize, i1: usize) -> Span {
+        let (w0, w1) = (i0 / 64, i1.div_ceil(64));
+        Span {
+            w0,
+            w1,
+            first: u64::MAX << (i0 % 64),
+            last: u64::MAX >> ((64 - i1 % 64) % 64),
+        }
+    }
+
+    /// The bits of word `w` (one of `w0..w1`) that are columns of the span.
+    #[inline(always)]
+    fn mask(&self, w: usize) -> u64 {
+        let first = if w == self.w0 { self.first } else { u64::MAX };
+        let last = if w + 1 == self.w1 {
+            self.last
+        } else {
+            u64::MAX
+        };
+        first & last
+    }
+}
+
+/// Whether the look from `p` along the unit vector `u`, `len` long, comes within `half` of cell `(i,
+/// j)`'s centre: `Some(0.0)` when the centre is within `half` of `p`, else `Some(t)` with `t` how far
+/// along the look it first does; `None` when it never does.
+#[inline(always)]
+fn look_meets(p: Vec2, u: Vec2, len: f64, half: f64, i: usize, j: usize) -> Option<f64> {
+    let h2 = half * half;
+    let off = DirtGrid::centre_of(i, j) - p;
+    let d2 = off.norm2();
+    if d2 <= h2 {
+        return Some(0.0);
+    }
+    // how far along the look comes within `half` of the centre (never, if it passes wider or the
+    // centre is behind)
+    let along = off.dot(u);
+    let perp2 = d2 - along * along;
+    if along > 0.0 && perp2 <= h2 {
+        let t = along - (h2 - perp2).sqrt();
+        if t <= len {
+            return Some(t);
+        }
+    }
+    None
 }
 
 /// Index range of cells whose centres may lie within `half` of the segment `a`-`b`.
@@ -689,6 +736,34 @@ mod tests {
                 prop_assert!((0.0..=len).contains(&t));
                 prop_assert!(g.any_dirty_near_segment(p, p + u * (t + 1e-9), half));
             }
+        }
+
+        /// The first dirt along a look is the first cell of the look's box, rows and then cells taken in
+        /// the look's direction, that is dirty and near the look: on a floor three words wide, with looks
+        /// within one word of each row and across two.
+        #[test]
+        fn the_first_dirt_along_a_look_is_the_first_in_the_box(
+            cleaned in proptest::collection::vec((40.0f64..90.0, 0.0f64..12.0, 0.0f64..6.3, 0.0f64..9.0), 0..30),
+            x in 40.0f64..90.0, y in 0.0f64..12.0, angle in 0.0f64..6.3, len in 0.0f64..8.0,
+            half in proptest::sample::select(vec![0.5, 0.75, 1.0]),
+        ) {
+            use proptest::prelude::*;
+            let w = World::empty(150.0, 12.0).unwrap();
+            let mut g = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
+            for (cx, cy, ca, cl) in cleaned {
+                let a = Vec2::new(cx, cy);
+                g.clean_segment(a, a + Vec2::from_angle(ca) * cl, 1.0);
+            }
+            let (p, u) = (Vec2::new(x, y), Vec2::from_angle(angle));
+            let (i0, i1, j0, j1) = cell_range(g.nx, g.ny, p, p + u * len, half);
+            let rows: Vec<usize> = if u.y >= 0.0 { (j0..j1).collect() } else { (j0..j1).rev().collect() };
+            let cols: Vec<usize> = if u.x >= 0.0 { (i0..i1).collect() } else { (i0..i1).rev().collect() };
+            let expected = rows.iter().find_map(|&j| {
+                cols.iter().find_map(|&i| {
+                    if g.is_dirty(j * g.nx + i) { look_meets(p, u, len, half, i, j) } else { None }
+                })
+            });
+            prop_assert_eq!(g.first_dirty_along(p, u, len, half), expected);
         }
 
         /// Robots that list their cells first, from the dirt before any of them cleans, and then
