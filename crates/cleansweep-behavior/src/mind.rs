@@ -338,12 +338,20 @@ impl Mind {
         (stamp == Some(&self.tick) && self.tick > 0).then(|| &self.percepts[id])
     }
 
+    /// Run perceptual node `id` (and first its inputs) unless it already ran this cycle: a percept used by
+    /// several schemas and conditions is sensed once.
+    #[inline(always)]
     fn sense(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) {
         let stamp = &mut self.stamps[self.percepts.slot(id)];
-        if *stamp == self.tick {
-            return;
+        if *stamp != self.tick {
+            *stamp = self.tick;
+            self.sense_now(g, id, s);
         }
-        *stamp = self.tick;
+    }
+
+    /// [`Mind::sense`]'s work, out of line: the check above is inlined where percepts are asked for.
+    #[inline(never)]
+    fn sense_now(&mut self, g: &Assemblage, id: NodeId, s: &Sensors) {
         let Node::Schema {
             spec,
             params,
@@ -677,7 +685,10 @@ impl Mind {
             }
             break;
         }
-        self.states[id] = NodeState::Fsa { current: cur };
+        // (in place: assigning a whole state would drop the old one first)
+        if let NodeState::Fsa { current } = &mut self.states[id] {
+            *current = cur;
+        }
         let m = &members[f.states[cur].member];
         let a = self.action(g, m.node, s);
         Action {
