@@ -105,14 +105,16 @@ pub fn advance_body(
                 .filter(move |&(k, _)| k != me)
         });
     }
-    // a large team: the robots the whole move could meet, gathered once (each contact's look, from
-    // where the move has come, for what is left of it, lies inside this box)
+    // a large team: the robots the whole move could meet, gathered once. The move never strays further
+    // than its length and the margin from `p`, so a robot whose centre is further than that and the two
+    // radii cannot be met, nor overlapped where the move ends: every contact's look, from where the move
+    // has come, for what is left of it, lies inside this circle.
     let reach0 = body.radius + disp.norm() + world.robot_radius() + GATHER_MARGIN;
     MET.with(|met| {
         let mut met = met.borrow_mut();
         met.clear();
         robots.near_in_any_order(me, p, reach0, |k, q| {
-            if (q.x - p.x).abs() <= reach0 && (q.y - p.y).abs() <= reach0 {
+            if (q - p).norm2() <= reach0 * reach0 {
                 met.push((k, q));
             }
         });
@@ -537,6 +539,72 @@ mod tests {
         );
         assert!(m.cut);
         assert!((m.end.x - 2.0).abs() < 1e-6);
+    }
+
+    /// A large team's move among the robots it gathers once (within its length, the two radii and the
+    /// margin) is the move among every robot of the team, looked at at every contact: a crowd of 70 in a
+    /// room of 12 x 12 with two circles, each robot moving in turn against the others' new places, for 60
+    /// time units.
+    #[test]
+    fn a_move_among_the_robots_it_gathers_is_the_move_among_all() {
+        use crate::team::TeamIndex;
+        use rand::{Rng, SeedableRng};
+        let w = World::new(
+            12.0,
+            12.0,
+            vec![
+                Circle {
+                    x: 4.0,
+                    y: 6.0,
+                    r: 1.0,
+                },
+                Circle {
+                    x: 8.0,
+                    y: 5.0,
+                    r: 0.7,
+                },
+            ],
+        )
+        .unwrap();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut team: Vec<Vec2> = Vec::new();
+        while team.len() < 70 {
+            let p = Vec2::new(rng.random_range(0.5..11.5), rng.random_range(0.5..11.5));
+            if w.robot_fits(p, 0.0) && team.iter().all(|q| (*q - p).norm() >= 1.0) {
+                team.push(p);
+            }
+        }
+        let (mut met, mut cut) = (0, 0);
+        for _ in 0..60 {
+            let mut index = TeamIndex::new(12.0, 12.0);
+            // every robot may have moved by a top speed since the index was made
+            index.rebuild(&team, w.max_speed() + 1e-9);
+            for me in 0..team.len() {
+                let to = Vec2::new(6.0, 6.0) - team[me];
+                let disp = (to.unit() + Vec2::from_angle(rng.random_range(0.0..6.3))).clip(1.0);
+                let all = advance_among(&w, Teammates::all(&team), me, &[], team[me], disp);
+                let gathered = advance_among(
+                    &w,
+                    Teammates::indexed(&team, &index),
+                    me,
+                    &[],
+                    team[me],
+                    disp,
+                );
+                assert_eq!(gathered, all, "robot {me}");
+                cut += usize::from(all.cut);
+                met += usize::from(
+                    team.iter()
+                        .enumerate()
+                        .any(|(k, q)| k != me && (*q - all.end).norm() < 1.0 + 1e-6),
+                );
+                team[me] = all.end;
+            }
+        }
+        assert!(
+            met > 1000 && cut > 1000,
+            "a crowd: {met} moves ended against a robot, {cut} cut"
+        );
     }
 
     /// Two rooms joined by a door in a thick wall, and a solid polygon in one of them.
