@@ -343,7 +343,7 @@ impl DirtGrid {
         if span.w1 == span.w0 + 1 {
             // within one word of each row (every look in a room up to 64 cells wide, most in a bigger
             // one): one mask for every row
-            let (w, mask) = (span.w0, span.first & span.last);
+            let (w, mask) = (span.w0, span.mask(span.w0));
             return (0..j1 - j0).find_map(|k| {
                 let j = row(k);
                 walk(self.row_bits[j * self.words + w] & mask, w, j)

@@ -277,6 +277,14 @@ mod tests {
     use cleansweep_world::cleanable::Cleanable;
     use rand::SeedableRng;
 
+    /// A test's world file, read and built, and its cleanable mask from a start at (2, 2).
+    fn room_of(src: &str) -> (cleansweep_world::file::WorldFile, World, Cleanable) {
+        let file = cleansweep_world::file::parse(src).expect("the world file parses");
+        let world = file.world().expect("the world builds");
+        let cleanable = Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]);
+        (file, world, cleanable)
+    }
+
     /// The household asks `anything_due` before it lets clutter come and go: asking only then gives the
     /// same comings and goings, at the same places, as letting it come and go at every time unit, and
     /// is asked to do something only at the time units when a piece is due.
@@ -303,9 +311,7 @@ radius = 0.35
 appear = [10, 200]
 region = "nook"
 "#;
-        let file = cleansweep_world::file::parse(src).expect("the world file parses");
-        let world = file.world().expect("the world builds");
-        let cleanable = Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]);
+        let (file, world, cleanable) = room_of(src);
         let record = |gated: bool| {
             let mut dirt = DirtGrid::new(&cleanable);
             let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -357,9 +363,8 @@ appear = [0, 0]
 stay = [5, 5]
 region = "nook"
 "#;
-        let file = cleansweep_world::file::parse(src).expect("the world file parses");
-        let world = file.world().expect("the world builds");
-        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]));
+        let (file, world, cleanable) = room_of(src);
+        let mut dirt = DirtGrid::new(&cleanable);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut clutter = Clutter::new(&file.cast.clutter, &world, &dirt, &mut rng);
         let present = |c: &Clutter| c.pieces.iter().filter(|p| p.present()).count();
@@ -390,7 +395,7 @@ region = "nook"
         assert_eq!(appeared_at, vec![0, 5, 10]);
 
         // a robot (a disc, as the household hands robots over) standing in the nook until t = 3: the piece due at 0 looks again at 10, and appears then
-        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &[Vec2::new(2.0, 2.0)]));
+        let mut dirt = DirtGrid::new(&cleanable);
         let mut clutter = Clutter::new(&file.cast.clutter[..1], &world, &dirt, &mut rng);
         clutter.pieces.truncate(1);
         let robot = [Disc {
