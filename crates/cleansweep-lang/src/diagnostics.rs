@@ -58,7 +58,10 @@ impl Diagnostic {
 
 /// Every diagnostic code with a one-line meaning (the language reference lists them).
 pub const CODES: &[(&str, &str)] = &[
-    ("E001", "a character or number the lexer cannot read"),
+    (
+        "E001",
+        "a character or number the lexer cannot read, or quoted text (the language has no strings)",
+    ),
     ("E002", "a syntax error"),
     (
         "E003",

@@ -205,6 +205,9 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
                 push(&mut out, Tok::Ident(src[start..j].to_string()), start, j);
                 i = j;
             }
+            '"' | '\'' => {
+                i = quoted(src, i, c, &mut out, &mut diags);
+            }
             other => {
                 diags.push(
                     Diagnostic::error(
@@ -225,9 +228,83 @@ pub fn lex(src: &str) -> (Vec<Token>, Vec<Diagnostic>) {
     (out, diags)
 }
 
+/// Quoted text from the quote `q` at `i` (the language has no strings): one error, and the word or number
+/// it quotes as its token, so that the rest of the file is read as the writer meant it. Returns where
+/// lexing goes on.
+fn quoted(
+    src: &str,
+    i: usize,
+    q: char,
+    out: &mut Vec<Token>,
+    diags: &mut Vec<Diagnostic>,
+) -> usize {
+    let line_end = src[i + 1..].find('\n').map_or(src.len(), |k| i + 1 + k);
+    let Some(close) = src[i + 1..line_end].find(q).map(|k| i + 1 + k) else {
+        diags.push(
+            Diagnostic::error("E001", format!("unexpected character `{q}`"), i..i + 1)
+                .with_label("not part of the language")
+                .with_hint("words and numbers are written without quotes"),
+        );
+        return i + 1;
+    };
+    let text = &src[i + 1..close];
+    let span = i..close + 1;
+    let word = text.starts_with(is_ident_start) && text.chars().all(is_ident_char);
+    let number = text.parse::<f64>().ok().filter(|v| v.is_finite());
+    let quoted_text = format!("{q}{text}{q}");
+    let error = Diagnostic::error(
+        "E001",
+        format!("quoted text {quoted_text} is not part of the language"),
+        span.clone(),
+    )
+    .with_label("the language has no strings");
+    diags.push(if word || number.is_some() {
+        error.with_hint(format!("write it without the quotes: `{text}`"))
+    } else {
+        error.with_hint("a parameter takes a number or a word, written without quotes")
+    });
+    if word {
+        out.push(Token {
+            tok: Tok::Ident(text.to_string()),
+            span,
+        });
+    } else if let Some(v) = number {
+        out.push(Token {
+            tok: Tok::Number(v, text.to_string()),
+            span,
+        });
+    }
+    close + 1
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quoted_text_is_one_error_and_the_word_or_number_it_quotes() {
+        let (toks, diags) = lex("f(kind: \"dining_room\", range: '4')");
+        assert_eq!(diags.len(), 2, "{diags:?}");
+        assert!(diags.iter().all(|d| d.code == "E001"));
+        assert_eq!(diags[0].span, 8..21);
+        assert!(toks.contains(&Token {
+            tok: Tok::Ident("dining_room".into()),
+            span: 8..21
+        }));
+        assert!(toks
+            .iter()
+            .any(|t| matches!(&t.tok, Tok::Number(v, s) if *v == 4.0 && s == "4")));
+        // neither a word nor a number: one error, no token; an unclosed quote: one error at the quote
+        let (toks, diags) = lex("f(a: \"two words\")");
+        assert_eq!(diags.len(), 1);
+        assert_eq!(diags[0].span, 5..16);
+        assert!(!toks
+            .iter()
+            .any(|t| matches!(t.tok, Tok::Ident(ref s) if s.contains(' '))));
+        let (_, diags) = lex("f(a: \"x)\ng = 1\n");
+        assert_eq!(diags.len(), 1);
+        assert_eq!(diags[0].span, 5..6);
+    }
 
     fn toks(s: &str) -> Vec<Tok> {
         lex(s).0.into_iter().map(|t| t.tok).collect()
