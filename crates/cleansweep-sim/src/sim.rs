@@ -24,6 +24,7 @@ use crate::progress::Progress;
 use crate::recorder::{Frame, GoalLog, Recorder, RunInfo, TraceMemory, VectorLog};
 use crate::run::{HouseholdRecord, Run};
 use crate::waves::{Scene, Waves};
+use cleansweep_behavior::assemblage::Assemblage;
 use cleansweep_behavior::percept::Heard;
 use cleansweep_behavior::perceptual::known_map::KnownMap;
 use cleansweep_behavior::{Action, AssemblageController, Controller, Sensors, Telemetry};
@@ -261,37 +262,75 @@ impl Recorders<'_> {
     }
 }
 
+/// What makes each agent's assemblage controller for a run's behaviors: agent `i`'s schemas draw from stream
+/// `i + 1` of the seed.
+struct Minds {
+    graphs: Vec<Arc<Assemblage>>,
+    which: Vec<usize>,
+    seed: u64,
+}
+
+impl Minds {
+    fn of(cfg: &RunConfig) -> Result<Minds, ConfigError> {
+        cfg.check()?;
+        let (graphs, which) = cfg.build_team()?;
+        Ok(Minds {
+            graphs: graphs.into_iter().map(Arc::new).collect(),
+            which,
+            seed: cfg.seed,
+        })
+    }
+
+    /// Agent `i`'s controller.
+    fn make(&self, i: usize) -> AssemblageController {
+        let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
+        rng.set_stream(i as u64 + 1);
+        AssemblageController::new(self.graphs[self.which[i]].clone(), rng)
+    }
+
+    /// Every agent's controller, in index order, for agents starting at `starts`. A large team's are made
+    /// in bucket order of the starts: a mind is a few blocks of memory, made one after another, so that
+    /// the minds of neighbours, which sense one after another (phase 3), lie together in memory and are
+    /// read as a stream. (Only the minds' places in memory differ: each is the same mind.)
+    fn in_place_order(&self, world: &World, starts: &[Vec2]) -> Vec<Box<dyn Controller>> {
+        let boxed = |i: usize| Box::new(self.make(i)) as Box<dyn Controller>;
+        let n = starts.len();
+        if n < GRID_FROM {
+            return (0..n).map(boxed).collect();
+        }
+        let mut grid = TeamIndex::new(world.width(), world.height());
+        grid.rebuild(starts, 0.0);
+        let mut made: Vec<Option<Box<dyn Controller>>> =
+            std::iter::repeat_with(|| None).take(n).collect();
+        for k in grid.in_bucket_order() {
+            made[k as usize] = Some(boxed(k as usize));
+        }
+        made.into_iter()
+            .map(|c| c.expect("every robot is in a bucket"))
+            .collect()
+    }
+}
+
 impl<'r> Sim<'r> {
     /// A run of `cfg` at `t = 0`: the world built, the agents placed, each running its configured
     /// behavior as an assemblage controller.
     pub fn new(cfg: &RunConfig) -> Result<Sim<'r>, ConfigError> {
-        let controllers = Sim::behavior_controllers(cfg)?
-            .into_iter()
-            .map(|c| Box::new(c) as Box<dyn Controller>)
-            .collect();
-        Sim::with_controllers(cfg, controllers)
+        let minds = Minds::of(cfg)?;
+        Sim::build(cfg, |world, starts| minds.in_place_order(world, starts))
     }
 
     /// Each agent's assemblage controller for `cfg`'s behaviors, agent `i`'s schemas drawing from
     /// stream `i + 1` of the seed (what [`Sim::new`] runs; a policy wraps them).
     pub fn behavior_controllers(cfg: &RunConfig) -> Result<Vec<AssemblageController>, ConfigError> {
-        cfg.check()?;
-        let (graphs, which) = cfg.build_team()?;
-        let graphs: Vec<Arc<_>> = graphs.into_iter().map(Arc::new).collect();
-        Ok((0..cfg.agents)
-            .map(|i| {
-                let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
-                rng.set_stream(i as u64 + 1);
-                AssemblageController::new(graphs[which[i]].clone(), rng)
-            })
-            .collect())
+        let minds = Minds::of(cfg)?;
+        Ok((0..cfg.agents).map(|i| minds.make(i)).collect())
     }
 
     /// A run of `cfg` whose agents are driven by the given controllers, one per agent (a baseline, a
     /// planner's follower, a policy); `cfg`'s behaviors are not used.
     pub fn with_controllers(
         cfg: &RunConfig,
-        mut controllers: Vec<Box<dyn Controller>>,
+        controllers: Vec<Box<dyn Controller>>,
     ) -> Result<Sim<'r>, ConfigError> {
         cfg.check()?;
         if controllers.len() != cfg.agents {
@@ -301,6 +340,19 @@ impl<'r> Sim<'r> {
                 cfg.agents
             )));
         }
+        Sim::build(cfg, |_, _| controllers)
+    }
+
+    /// A run of `cfg` at `t = 0`, its agents driven by the controllers `make(world, starts)` gives, one
+    /// per agent in index order.
+    fn build(
+        cfg: &RunConfig,
+        make: impl FnOnce(&World, &[Vec2]) -> Vec<Box<dyn Controller>>,
+    ) -> Result<Sim<'r>, ConfigError> {
+        cfg.check()?;
+        let world = cfg.build_world()?;
+        let (starts, headings) = place_agents(cfg, &world)?;
+        let mut controllers = make(&world, &starts);
         if cfg.agents == 1 {
             if let Some(name) = controllers[0].talks() {
                 return Err(ConfigError::Comm(format!(
@@ -311,8 +363,6 @@ impl<'r> Sim<'r> {
         // (a list collected in place from larger items, such as boxed controllers from controllers, keeps
         // the larger items' room: 240 bytes a robot)
         controllers.shrink_to_fit();
-        let world = cfg.build_world()?;
-        let (starts, headings) = place_agents(cfg, &world)?;
         // The generator's rooms are connected by construction (see cleansweep_world::generate).
         let cleanable = if cfg.world.connected_by_construction() {
             Cleanable::compute_with(&world, &Reach::everywhere())

@@ -35,6 +35,27 @@ fn stepping_by_hand_is_the_whole_run() {
     assert_eq!(stepped.clean_counts, whole.clean_counts);
 }
 
+/// A large team's minds are made in the order of the robots' places (for the caches); the same minds made
+/// in index order and handed over run the same trajectories, robot for robot.
+#[test]
+fn a_team_made_in_place_order_is_the_team_made_in_index_order() {
+    let mut cfg = RunConfig::paper(4);
+    cfg.agents = 60;
+    cfg.max_steps = 300;
+    let in_place_order = run(&cfg).unwrap();
+    let minds = Sim::behavior_controllers(&cfg).unwrap();
+    let boxed = minds
+        .into_iter()
+        .map(|c| Box::new(c) as Box<dyn Controller>)
+        .collect();
+    let mut sim = Sim::with_controllers(&cfg, boxed).unwrap();
+    while sim.tick() {}
+    let in_index_order = sim.finish();
+    assert_eq!(in_place_order.trace.len(), 60 * 301);
+    assert_eq!(in_index_order.trace, in_place_order.trace);
+    assert_eq!(in_index_order.summary, in_place_order.summary);
+}
+
 /// Timing the phases changes nothing in the run (the golden trace of seed 0, the same summary), counts
 /// every time unit, and shares the time units' time out over the nine phases.
 #[test]

@@ -239,6 +239,11 @@ impl TeamIndex {
     pub fn rank(&self, k: usize) -> u32 {
         self.rank[k]
     }
+
+    /// The robots in bucket order: robot `k` comes at place [`TeamIndex::rank`]`(k)`.
+    pub fn in_bucket_order(&self) -> impl Iterator<Item = u32> + '_ {
+        self.keyed.iter().map(|&(_, k)| k)
+    }
 }
 
 /// Sort `keyed`, all of whose pairs differ, which is in order but for a few: by insertion, or from
