@@ -638,7 +638,12 @@ impl<'r> Sim<'r> {
             &self.power,
         );
         let (pos, heading, t) = (&self.agents.pos, &self.agents.heading, self.t);
-        let decide = |(a, (c, act)): (usize, (&mut Box<dyn Controller>, &mut Action))| {
+        let maps = &self.team.maps;
+        let kind = &self.team.kind;
+        // (the state it decided in is read while the mind is at hand: a large team's minds lie in bucket
+        // order, and a pass in index order would find each one afresh)
+        type Item<'a> = (&'a mut Box<dyn Controller>, (&'a mut Action, &'a mut u16));
+        let decide = |(a, (c, (act, state))): (usize, Item<'_>)| {
             let s = Sensors {
                 world,
                 dirt,
@@ -653,14 +658,19 @@ impl<'r> Sim<'r> {
                 discs,
             };
             *act = c.decide(&s);
+            *state = maps[kind[a] as usize].0[c.state()];
         };
         let controllers = &mut self.team.controllers;
-        let actions = &mut self.agents.actions;
+        let acts = self
+            .agents
+            .actions
+            .iter_mut()
+            .zip(self.agents.state.iter_mut());
         match (&self.team_index, &self.pool) {
             // (a team shared out over the threads is always in buckets: see `shared_out`)
             (None, _) => controllers
                 .iter_mut()
-                .zip(actions.iter_mut())
+                .zip(acts)
                 .enumerate()
                 .for_each(decide),
             (Some(g), pool) => {
@@ -669,7 +679,7 @@ impl<'r> Sim<'r> {
                 // order changes nothing else)
                 // (each robot put at its rank, which the buckets' sort gave it: no sort of our own)
                 let mut work: Vec<Option<_>> = std::iter::repeat_with(|| None).take(n).collect();
-                for item in controllers.iter_mut().zip(actions.iter_mut()).enumerate() {
+                for item in controllers.iter_mut().zip(acts).enumerate() {
                     let place = g.rank(item.0) as usize;
                     work[place] = Some(item);
                 }
@@ -681,9 +691,6 @@ impl<'r> Sim<'r> {
                     None => work.into_iter().for_each(decide),
                 }
             }
-        }
-        for a in 0..n {
-            self.agents.state[a] = self.team.state(a);
         }
         self.gather_telemetry();
     }
