@@ -343,13 +343,12 @@ impl<'r> Sim<'r> {
         Sim::build(cfg, |_, _| controllers)
     }
 
-    /// A run of `cfg` at `t = 0`, its agents driven by the controllers `make(world, starts)` gives, one
-    /// per agent in index order.
+    /// A run of `cfg` (checked by the caller) at `t = 0`, its agents driven by the controllers
+    /// `make(world, starts)` gives, one per agent in index order.
     fn build(
         cfg: &RunConfig,
         make: impl FnOnce(&World, &[Vec2]) -> Vec<Box<dyn Controller>>,
     ) -> Result<Sim<'r>, ConfigError> {
-        cfg.check()?;
         let world = cfg.build_world()?;
         let (starts, headings) = place_agents(cfg, &world)?;
         let mut controllers = make(&world, &starts);
