@@ -71,8 +71,17 @@ fn report(errs: &[file::FileError], path: &str, src: &str) -> (Option<PyWorld>, 
     let ds: Vec<cleansweep_lang::Diagnostic> = errs
         .iter()
         .map(|e| {
-            cleansweep_lang::Diagnostic::error(e.code, e.message.clone(), e.span.clone())
-                .with_hint_opt(e.hint.clone())
+            // (the code's meaning under the span: a span without a label is not underlined)
+            let meaning = file::CODES
+                .iter()
+                .find(|(c, _)| *c == e.code)
+                .map(|(_, m)| *m);
+            let d = cleansweep_lang::Diagnostic::error(e.code, e.message.clone(), e.span.clone())
+                .with_hint_opt(e.hint.clone());
+            match meaning {
+                Some(m) => d.with_label(m),
+                None => d,
+            }
         })
         .collect();
     let recs: Vec<cleansweep_lang::Record> = ds
