@@ -249,30 +249,25 @@ fn quoted(
     };
     let text = &src[i + 1..close];
     let span = i..close + 1;
-    let word = text.starts_with(is_ident_start) && text.chars().all(is_ident_char);
-    let number = text.parse::<f64>().ok().filter(|v| v.is_finite());
-    let quoted_text = format!("{q}{text}{q}");
+    // the quoted text read by the lexer's own rules: one word or one number is what the writer meant
+    let (mut inner, inner_diags) = lex(text);
+    inner.retain(|t| t.tok != Tok::Eof);
+    let meant = match (inner.as_slice(), inner_diags.is_empty()) {
+        ([t], true) if matches!(t.tok, Tok::Ident(_) | Tok::Number(..)) => Some(t.tok.clone()),
+        _ => None,
+    };
     let error = Diagnostic::error(
         "E001",
-        format!("quoted text {quoted_text} is not part of the language"),
+        format!("quoted text {q}{text}{q} is not part of the language"),
         span.clone(),
     )
     .with_label("the language has no strings");
-    diags.push(if word || number.is_some() {
-        error.with_hint(format!("write it without the quotes: `{text}`"))
-    } else {
-        error.with_hint("a parameter takes a number or a word, written without quotes")
+    diags.push(match meant {
+        Some(_) => error.with_hint(format!("write it without the quotes: `{text}`")),
+        None => error.with_hint("a parameter takes a number or a word, written without quotes"),
     });
-    if word {
-        out.push(Token {
-            tok: Tok::Ident(text.to_string()),
-            span,
-        });
-    } else if let Some(v) = number {
-        out.push(Token {
-            tok: Tok::Number(v, text.to_string()),
-            span,
-        });
+    if let Some(tok) = meant {
+        out.push(Token { tok, span });
     }
     close + 1
 }
