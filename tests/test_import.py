@@ -4,6 +4,7 @@ here by the test, imported, run in, and written as a world file that reads back 
 from __future__ import annotations
 
 import json
+import re
 from pathlib import Path
 
 import numpy as np
@@ -177,6 +178,10 @@ def test_negate_thresholds_and_modes(tmp_path):
     assert half.describe()["width"] < 20
 
 
+#: the map importer's codes' meanings (`cleansweep_world::import::CODES`): the label under each span
+MEANING = {"M002": "not valid YAML or JSON", "M003": "a key is missing, unknown or has a bad value"}
+
+
 def test_bad_map_yaml_is_reported_with_file_line_and_column(tmp_path, run_cli):
     write_pgm(tmp_path / "map.pgm", two_rooms())
     y = tmp_path / "map.yaml"
@@ -197,6 +202,8 @@ def test_bad_map_yaml_is_reported_with_file_line_and_column(tmp_path, run_cli):
         assert (d.code, d.line) == (code_, line) and needle in d.message, (text, d)
         code, out, err = run_cli("world", "import", y, "--out", tmp_path / "x.toml")
         assert code == 1 and f"map.yaml:{line}:" in err and "Traceback" not in err, err
+        # the span underlined, labelled with its code's meaning
+        assert re.search(rf"\n +{line} │ .*\n +│ +[─┬│]+ *\n +│ +╰─+ {MEANING[code_]}\n", err), err
     assert not (tmp_path / "x.toml").exists()
     (tmp_path / "bad.pgm").write_bytes(b"P5\n10 10\n255\nshort")
     y.write_text("image: bad.pgm\nresolution: 0.05\n")

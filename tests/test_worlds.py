@@ -2,6 +2,7 @@
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -87,6 +88,8 @@ def test_every_mistake_in_a_world_file_is_reported_with_file_line_and_column(run
     assert code == 1 and "Traceback" not in err
     for needle in ("W004", "needs `height`", "W002", f"{bad}:3:1", "did you mean `height`?", "W005", f"{bad}:5:10", "W003", f"{bad}:7:10", "4 errors"):
         assert needle in err, needle
+    # each span underlined under its line, labelled with its code's meaning
+    assert re.search(r"3 │ heigth = 16\n +│ ─+┬─+ *\n +│ +╰─+ unknown key or table\n", err), err
     diags = cleansweep.check_world(bad.read_text(), str(bad))
     assert [d.code for d in diags] == ["W004", "W002", "W005", "W003"]
     assert (diags[1].line, diags[1].column) == (3, 1)

@@ -68,14 +68,21 @@ pub fn compile_world(src: &str, path: &str) -> (Option<PyWorld>, String, String)
 }
 
 fn report(errs: &[file::FileError], path: &str, src: &str) -> (Option<PyWorld>, String, String) {
+    report_with(errs, file::CODES, path, src)
+}
+
+/// [`report`] for errors whose codes' meanings are in `codes` (a world file's, or a map importer's).
+fn report_with(
+    errs: &[file::FileError],
+    codes: &[(&str, &str)],
+    path: &str,
+    src: &str,
+) -> (Option<PyWorld>, String, String) {
     let ds: Vec<cleansweep_lang::Diagnostic> = errs
         .iter()
         .map(|e| {
             // (the code's meaning under the span: a span without a label is not underlined)
-            let meaning = file::CODES
-                .iter()
-                .find(|(c, _)| *c == e.code)
-                .map(|(_, m)| *m);
+            let meaning = codes.iter().find(|(c, _)| *c == e.code).map(|(_, m)| *m);
             let d = cleansweep_lang::Diagnostic::error(e.code, e.message.clone(), e.span.clone())
                 .with_hint_opt(e.hint.clone());
             match meaning {
@@ -143,13 +150,14 @@ pub fn import_map(
         Ok(i) => i,
         Err(e) => {
             let (_, recs, rendered) = match (&e.source, &e.span) {
-                (Some(src), Some(span)) => report(
+                (Some(src), Some(span)) => report_with(
                     &[file::FileError {
                         code: e.code,
                         span: span.clone(),
                         message: e.message.clone(),
                         hint: e.hint.clone(),
                     }],
+                    import::CODES,
                     path,
                     src,
                 ),
