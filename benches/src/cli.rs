@@ -68,6 +68,6 @@ pub fn step_to_the_end(
     mut times: Option<&mut cleansweep_sim::PhaseTimes>,
 ) -> f64 {
     let t0 = std::time::Instant::now();
-    while sim.tick_timed(times.as_deref_mut()) {}
+    sim.on_threads(|sim| while sim.tick_timed(times.as_deref_mut()) {});
     t0.elapsed().as_secs_f64()
 }

@@ -29,16 +29,24 @@ pub fn run_until(
 }
 
 /// Step `sim` to its end, asking `go_on` every [`ASK_EVERY`] agent-steps or so (the team being
-/// `agents` robots); false when it said no.
+/// `agents` robots); false when it said no. The time units between two questions are stepped in one
+/// call to [`Sim::on_threads`]; the questions are asked here, on the caller's thread.
 pub fn tick_to_end(sim: &mut Sim, agents: usize, go_on: &mut dyn FnMut() -> bool) -> bool {
-    let mut since = 0u64;
-    while sim.tick() {
-        since += agents.max(1) as u64;
-        if since >= ASK_EVERY {
-            since = 0;
-            if !go_on() {
+    let per = agents.max(1) as u64;
+    // whether the run went on to the next question
+    let stretch = |sim: &mut Sim| {
+        let mut since = 0u64;
+        while since < ASK_EVERY {
+            if !sim.tick() {
                 return false;
             }
+            since += per;
+        }
+        true
+    };
+    while sim.on_threads(stretch) {
+        if !go_on() {
+            return false;
         }
     }
     true

@@ -194,7 +194,7 @@ pub struct Sim<'r> {
     /// A large team's buckets (see [`cleansweep_world::team`]).
     team_index: Option<TeamIndex>,
     /// The threads that sense and decide, and move in waves, for a large team and `threads` other than 1.
-    pool: Option<rayon::ThreadPool>,
+    pool: Option<Arc<rayon::ThreadPool>>,
     /// Phase 4's working lists: each robot's clipped command and its move, and the waves.
     disp: Vec<Vec2>,
     moved: Vec<motion::Moved>,
@@ -452,6 +452,19 @@ impl<'r> Sim<'r> {
                 .power
                 .as_ref()
                 .is_some_and(|p| p.ran_out.iter().all(|&r| r))
+    }
+
+    /// `f` with this run, on the run's threads when its ticks are shared out over them, else here: the
+    /// same bytes either way. Called from a thread of the pool, each parallel phase of a tick starts at
+    /// once on that thread while the others join it; called from outside, every phase waits for the
+    /// pool's sleeping threads to wake, tens of microseconds each on this machine, against phases of a
+    /// few hundred at a thousand robots (docs/scale.md, "The session of 2026-12-24's evening"). So step
+    /// many ticks in one call.
+    pub fn on_threads<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
+        match self.pool.clone() {
+            Some(pool) => pool.install(|| f(self)),
+            None => f(self),
+        }
     }
 
     /// Advance one time unit; returns whether the run goes on.
@@ -1229,7 +1242,10 @@ impl PhaseTimes {
 
 /// The pool that shares out the ticks on `threads` threads (0: every core); none when one thread is asked for
 /// or the team is not to be shared out ([`shared_out`]).
-fn thread_pool(threads: usize, shared: bool) -> Result<Option<rayon::ThreadPool>, ConfigError> {
+fn thread_pool(
+    threads: usize,
+    shared: bool,
+) -> Result<Option<Arc<rayon::ThreadPool>>, ConfigError> {
     let threads = if threads == 0 {
         std::thread::available_parallelism().map_or(1, |n| n.get())
     } else {
@@ -1241,6 +1257,6 @@ fn thread_pool(threads: usize, shared: bool) -> Result<Option<rayon::ThreadPool>
     rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
-        .map(Some)
+        .map(|pool| Some(Arc::new(pool)))
         .map_err(|e| ConfigError::Threads(format!("could not start {threads} threads: {e}")))
 }
