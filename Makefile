@@ -83,8 +83,10 @@ learn-example: $(BUILT)
 
 # worlds: the 1024 x 1024 paper room, 10,000 boxes, the imported 100 m office, houses (docs/worlds.md, Speed)
 # issue 14's figures: agent-steps/s against agents (1 to 10,000) and threads (1, 2), room size (64 to 1024), the
-# trace off / CSV / Parquet, peak memory; the 10,000-agent, 5,000-step run (about 5 minutes in all)
+# trace off / CSV / Parquet, peak memory; the 10,000-agent, 5,000-step run (about 5 minutes in all); first, what two
+# threads give on this machine apart from the simulation (`cores`, 5 seconds)
 bench-scale: $(BUILT)
+	cargo run --release -q -p cleansweep-bench --bin cores
 	$(PY) benches/python/scale.py --out docs/data/scale.md --plot docs/img/scale.png
 
 bench-worlds: $(BUILT)
