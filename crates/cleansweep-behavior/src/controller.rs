@@ -40,6 +40,12 @@ pub trait Controller: Send {
     fn record_vectors(&mut self) {}
     /// Report the last cycle's telemetry to `v`.
     fn visit(&self, _v: &mut dyn Telemetry) {}
+    /// Read a word of the memory that [`Controller::decide`] reads, so that the caches hold it by the
+    /// time it is called: a hint for a large team, whose minds lie far apart, changing nothing. With
+    /// `blocks` false, only the controller's own lines (where the pointers to its blocks are); with
+    /// `blocks` true, a word of each of those blocks (the engine touches a robot's controller two
+    /// robots ahead and its blocks one robot ahead, so that neither waits on the other).
+    fn touch(&self, _blocks: bool) {}
 }
 
 /// What a controller reports about its last cycle, besides its action.
@@ -90,6 +96,10 @@ impl Controller for AssemblageController {
     }
 
     #[inline]
+    fn touch(&self, blocks: bool) {
+        self.mind.touch(blocks);
+    }
+
     fn decide(&mut self, s: &Sensors) -> Action {
         self.mind.step(&self.graph, s)
     }

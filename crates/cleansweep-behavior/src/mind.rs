@@ -33,6 +33,12 @@ struct ByNode<T> {
 }
 
 impl<T> ByNode<T> {
+    /// The first and last values' discriminant-bearing words, read (see [`Mind::touch`]).
+    #[inline]
+    fn touch(&self, word: impl Fn(&T) -> u64) -> u64 {
+        self.values.first().map_or(0, &word) ^ self.values.last().map_or(0, &word)
+    }
+
     /// A value for each node that `of` gives one, in node order; the table of slots is `shared`'s, or
     /// made now (the first mind of a graph) and kept there.
     fn new(
@@ -209,6 +215,29 @@ impl Steering {
 }
 
 impl Mind {
+    /// Read a word of the mind's own lines (`blocks` false), or of each of its blocks (its memories,
+    /// percepts and stamps, and detect-dirt's state), so that they are in the caches when it next
+    /// decides ([`crate::Controller::touch`]). Changes nothing.
+    pub fn touch(&self, blocks: bool) {
+        if !blocks {
+            // the mind's own lines: its first and last words
+            std::hint::black_box(self.states.values.len() ^ self.steering.is_some() as usize);
+            return;
+        }
+        let states = self.states.touch(|s| match s {
+            NodeState::DetectDirt(d) => d.touch(),
+            NodeState::Fsa { current } => *current as u64,
+            _ => 1,
+        });
+        let percepts = self.percepts.touch(|p| match p {
+            PerceptValue::Unsensed => 0,
+            _ => 1,
+        });
+        let stamps =
+            self.stamps.first().copied().unwrap_or(0) ^ self.stamps.last().copied().unwrap_or(0);
+        std::hint::black_box(states ^ percepts ^ stamps ^ self.tick);
+    }
+
     /// A fresh mind for `graph`; every random draw comes from `rng`.
     pub fn new(graph: &Assemblage, rng: ChaCha8Rng) -> Mind {
         let states = ByNode::new(graph, &graph.mind_slots.states, |n| match n {

@@ -224,8 +224,9 @@ pub fn shared_out(agents: usize, area: f64) -> bool {
 // a team shared out is large enough for the buckets, which the threads' phases look it up through
 const _: () = assert!(PARALLEL_FROM >= GRID_FROM && PARALLEL_ALWAYS_FROM >= GRID_FROM);
 
-/// The fewest agents one thread takes at a time.
-const CHUNK: usize = 8;
+/// The robots one thread senses for at a time in a large team, each while the next two are read into
+/// the caches (the first two of each run are not).
+const TOUCHED_RUN: usize = 32;
 /// The robots whose cells to vacuum one thread finds at a time (phase 6).
 const CLEAN_STRETCH: usize = 256;
 
@@ -695,12 +696,27 @@ impl<'r> Sim<'r> {
                     let place = g.rank(item.0) as usize;
                     work[place] = Some(item);
                 }
-                let decide = |item: Option<_>| decide(item.expect("every rank is a robot's"));
-                match pool {
-                    Some(pool) => {
-                        pool.install(|| work.into_par_iter().with_min_len(CHUNK).for_each(decide))
+                // each robot decides while a word of each block the next one will read (its mind's, its
+                // square's lists, the dirt round it) is read into the caches, and the lines that point
+                // to those blocks for the one after: a large team's data lies far apart in memory, and
+                // a robot's misses one after another cost more than its work (docs/scale.md)
+                let run = |chunk: &mut [Option<(usize, Item<'_>)>]| {
+                    for k in 0..chunk.len() {
+                        if let Some(Some((b, (c, _)))) = chunk.get(k + 2) {
+                            c.touch(false);
+                            world.touch(pos[*b], false);
+                        }
+                        if let Some(Some((b, (c, _)))) = chunk.get(k + 1) {
+                            c.touch(true);
+                            world.touch(pos[*b], true);
+                            dirt.touch(pos[*b]);
+                        }
+                        decide(chunk[k].take().expect("every rank is a robot's"));
                     }
-                    None => work.into_iter().for_each(decide),
+                };
+                match pool {
+                    Some(pool) => pool.install(|| work.par_chunks_mut(TOUCHED_RUN).for_each(run)),
+                    None => run(&mut work),
                 }
             }
         }

@@ -159,6 +159,29 @@ impl DirtGrid {
             *r &= !(1 << (i % 64));
         }
     }
+    /// Read the words of dirt round `p` that a robot there reads first (its block and the blocks above
+    /// and below, its row and the rows beside it), so that they are in the caches when it senses: a
+    /// hint, changing nothing.
+    #[inline]
+    pub fn touch(&self, p: Vec2) {
+        if !(p.x >= 0.0 && p.y >= 0.0) || self.nx == 0 || self.ny == 0 {
+            return;
+        }
+        let (i, j) = (
+            (p.x as usize).min(self.nx - 1),
+            (p.y as usize).min(self.ny - 1),
+        );
+        let (bi, bj) = (i / BLOCK, j / BLOCK);
+        let mut word = 0;
+        for b in bj.saturating_sub(1)..(bj + 2).min(self.by) {
+            word ^= self.block_bits[b * self.bx + bi];
+        }
+        for r in j.saturating_sub(1)..(j + 2).min(self.ny) {
+            word ^= self.row_bits[r * self.words + i / 64];
+        }
+        std::hint::black_box(word);
+    }
+
     /// Cells along x and y.
     #[inline]
     pub fn size(&self) -> (usize, usize) {
@@ -589,6 +612,28 @@ mod tests {
             g.clean_segment(Vec2::new(6.0, 6.5), Vec2::new(6.0, 6.5), 0.5),
             2
         );
+    }
+
+    /// The engine's cache hints read round any place a robot may be, even at or beyond the room's edge
+    /// (or a position gone wrong), and change nothing.
+    #[test]
+    fn touching_round_any_place_reads_in_bounds_and_changes_nothing() {
+        let w = World::empty(100.0, 20.0).unwrap();
+        let g = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(5.0, 5.0)]));
+        let before = (g.clean_cells(), g.coverage().to_bits());
+        for p in [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(99.999, 19.999),
+            Vec2::new(100.0, 20.0),
+            Vec2::new(150.0, -3.0),
+            Vec2::new(f64::NAN, 4.0),
+            Vec2::new(63.9, 7.9),
+        ] {
+            g.touch(p);
+            w.touch(p, false);
+            w.touch(p, true);
+        }
+        assert_eq!((g.clean_cells(), g.coverage().to_bits()), before);
     }
 
     #[test]

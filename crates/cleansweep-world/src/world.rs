@@ -1023,6 +1023,34 @@ impl World {
         })
     }
 
+    /// Read where `p`'s unit square's short lists start (`lists` false), or the first entries of those
+    /// lists and the first circle's record (`lists` true: the starts are read by then), so that they are
+    /// in the caches when a robot there senses: a hint, changing nothing.
+    #[inline]
+    pub fn touch(&self, p: Vec2, lists: bool) {
+        let Some(k) = self.square(p) else {
+            return;
+        };
+        let word = if lists {
+            let circle = row(&self.local_start, &self.local, k)
+                .first()
+                .map_or(0, |&c| self.by_x[c as usize].r.to_bits() as u32);
+            let edge = if self.edge_start.is_empty() {
+                0
+            } else {
+                row(&self.edge_start, &self.edge_local, k)
+                    .first()
+                    .copied()
+                    .unwrap_or(0)
+            };
+            circle ^ edge
+        } else {
+            self.local_start.get(k).copied().unwrap_or(0)
+                ^ self.edge_start.get(k).copied().unwrap_or(0)
+        };
+        std::hint::black_box(word);
+    }
+
     /// Every obstacle that could lie within `reach` of the point `p` (its surface nearer than `reach`),
     /// in `x` order. For `reach <= LOCAL_REACH` this is the short list of `p`'s unit square; in a world
     /// with people or pets, for `reach <= WIDE_REACH` the wider list of that square; otherwise the strip

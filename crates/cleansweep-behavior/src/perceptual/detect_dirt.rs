@@ -58,6 +58,14 @@ pub struct State {
     ignored: Vec<(u32, u32)>,
 }
 
+impl State {
+    /// A word of the state, read ([`crate::mind::Mind::touch`]).
+    #[inline]
+    pub fn touch(&self) -> u64 {
+        u64::from(self.pursued)
+    }
+}
+
 thread_local! {
     /// Each thread's candidates of a search (one search at a time on a thread; each starts with none).
     static CANDIDATES: RefCell<Vec<(f64, usize)>> = const { RefCell::new(Vec::new()) };
