@@ -100,6 +100,7 @@ impl Controller for AssemblageController {
         self.mind.touch(blocks);
     }
 
+    #[inline]
     fn decide(&mut self, s: &Sensors) -> Action {
         self.mind.step(&self.graph, s)
     }
