@@ -780,6 +780,15 @@ impl<'r> Sim<'r> {
             }
             _ => {
                 for a in 0..n {
+                    // (a large team's next robots' squares read ahead, as in sense and decide)
+                    if self.team_index.is_some() {
+                        if let Some(&q) = ag.pos.get(a + 2) {
+                            self.world.touch(q, false);
+                        }
+                        if let Some(&q) = ag.pos.get(a + 1) {
+                            self.world.touch(q, true);
+                        }
+                    }
                     let team = Sim::teammates(&self.team_index, &ag.pos, false);
                     let m =
                         motion::advance_among(&self.world, team, a, discs, ag.pos[a], self.disp[a]);
