@@ -702,13 +702,16 @@ impl<'r> Sim<'r> {
                 // a robot's misses one after another cost more than its work (docs/scale.md)
                 let run = |chunk: &mut [Option<(usize, Item<'_>)>]| {
                     for k in 0..chunk.len() {
-                        if let Some(Some((b, (c, _)))) = chunk.get(k + 2) {
+                        let (two, one) = (chunk.get(k + 2), chunk.get(k + 1));
+                        let at = |r: Option<&Option<(usize, Item<'_>)>>| {
+                            r.and_then(|r| r.as_ref()).map(|(b, _)| pos[*b])
+                        };
+                        read_squares_ahead(world, at(two), at(one));
+                        if let Some(Some((_, (c, _)))) = two {
                             c.touch(false);
-                            world.touch(pos[*b], false);
                         }
-                        if let Some(Some((b, (c, _)))) = chunk.get(k + 1) {
+                        if let Some(Some((b, (c, _)))) = one {
                             c.touch(true);
-                            world.touch(pos[*b], true);
                             dirt.touch(pos[*b]);
                         }
                         decide(chunk[k].take().expect("every rank is a robot's"));
@@ -779,15 +782,15 @@ impl<'r> Sim<'r> {
                     .move_all(&scene, pool, &mut ag.pos, &mut ag.prev, &mut self.moved)
             }
             _ => {
+                let large = self.team_index.is_some();
                 for a in 0..n {
                     // (a large team's next robots' squares read ahead, as in sense and decide)
-                    if self.team_index.is_some() {
-                        if let Some(&q) = ag.pos.get(a + 2) {
-                            self.world.touch(q, false);
-                        }
-                        if let Some(&q) = ag.pos.get(a + 1) {
-                            self.world.touch(q, true);
-                        }
+                    if large {
+                        read_squares_ahead(
+                            &self.world,
+                            ag.pos.get(a + 2).copied(),
+                            ag.pos.get(a + 1).copied(),
+                        );
                     }
                     let team = Sim::teammates(&self.team_index, &ag.pos, false);
                     let m =
@@ -1262,6 +1265,19 @@ impl PhaseTimes {
     /// The seconds spent in every phase so far.
     pub fn total(&self) -> f64 {
         self.secs.iter().sum()
+    }
+}
+
+/// A large team's reads ahead of a robot's turn (docs/scale.md): where the short lists start for the
+/// square of the robot two turns ahead (`two`), and the lists' first entries for the one a turn ahead
+/// (`one`), whose starts were read a turn before.
+#[inline]
+fn read_squares_ahead(world: &World, two: Option<Vec2>, one: Option<Vec2>) {
+    if let Some(q) = two {
+        world.touch(q, false);
+    }
+    if let Some(q) = one {
+        world.touch(q, true);
     }
 }
 
