@@ -102,10 +102,19 @@ impl KnownMap {
 /// size ([`with_scratch`]) rather than each keeping a grid's worth.
 #[derive(Clone, Debug, Default)]
 pub struct Scratch {
-    g: Vec<u64>,
-    came: Vec<u32>,
-    stamp: Vec<u32>,
+    /// By cell, together so that a step's look at a cell reads one line of memory.
+    cells: Vec<Seen>,
     now: u32,
+    /// The open list of [`NavGrid::nearest_by_path`], kept for its memory.
+    open: BinaryHeap<Reverse<Packed>>,
+}
+
+/// A cell as a search has seen it: its cost and parent, valid when `stamp` is the search's.
+#[derive(Clone, Copy, Debug)]
+struct Seen {
+    g: u64,
+    came: u32,
+    stamp: u32,
 }
 
 thread_local! {
@@ -142,27 +151,33 @@ pub fn with_scratch<R>(grid: &NavGrid, f: impl FnOnce(&mut Scratch) -> R) -> R {
 impl Scratch {
     /// Start a search over `n` cells.
     fn begin(&mut self, n: usize) {
-        if self.stamp.len() != n || self.now == u32::MAX {
-            self.g = vec![u64::MAX; n];
-            self.came = vec![u32::MAX; n];
-            self.stamp = vec![0; n];
+        if self.cells.len() != n || self.now == u32::MAX {
+            let unseen = Seen {
+                g: u64::MAX,
+                came: u32::MAX,
+                stamp: 0,
+            };
+            self.cells = vec![unseen; n];
             self.now = 0;
         }
         self.now += 1;
     }
     #[inline]
     fn g(&self, k: usize) -> u64 {
-        if self.stamp[k] == self.now {
-            self.g[k]
+        let c = self.cells[k];
+        if c.stamp == self.now {
+            c.g
         } else {
             u64::MAX
         }
     }
     #[inline]
     fn set(&mut self, k: usize, g: u64, came: usize) {
-        self.stamp[k] = self.now;
-        self.g[k] = g;
-        self.came[k] = came as u32;
+        self.cells[k] = Seen {
+            g,
+            came: came as u32,
+            stamp: self.now,
+        };
     }
 }
 
@@ -214,6 +229,10 @@ pub struct NavGrid {
     nx: usize,
     ny: usize,
     free: Vec<bool>,
+    /// Each cell's steps to its neighbours, worked out once: bit `b` is set when the step [`STEPS`]`[b]`
+    /// leads to a free cell (a diagonal only where both cells beside it are free too). The searches
+    /// step through these bits instead of testing the grid's edges and cells at every step.
+    ways: Vec<u8>,
     /// Each free cell's connected part (8-connected as the searches step), `u32::MAX` for the others,
     /// and the largest part: the floor, apart from slivers the grid's sampling cuts off.
     part: Vec<u32>,
@@ -234,6 +253,7 @@ impl NavGrid {
             h,
             nx,
             ny,
+            ways: ways(nx, ny, &free),
             free,
             part: vec![u32::MAX; nx * ny],
             main: 0,
@@ -389,7 +409,7 @@ impl NavGrid {
             if k == to {
                 let mut path = vec![k];
                 while path[path.len() - 1] != from {
-                    path.push(scratch.came[path[path.len() - 1]] as usize);
+                    path.push(scratch.cells[path[path.len() - 1]].came as usize);
                 }
                 path.reverse();
                 return Some(
@@ -422,15 +442,41 @@ impl NavGrid {
         scratch: &mut Scratch,
         from: usize,
         limit: f64,
+        found: impl FnMut(usize) -> bool,
+    ) -> (Option<usize>, bool) {
+        if self.nx * self.ny <= 1 << Packed::CELL_BITS {
+            let mut open = std::mem::take(&mut scratch.open);
+            open.clear();
+            let answer = self.nearest_by_path_with(scratch, &mut open, from, limit, found);
+            scratch.open = open;
+            answer
+        } else {
+            self.nearest_by_path_with::<(u64, usize)>(
+                scratch,
+                &mut BinaryHeap::new(),
+                from,
+                limit,
+                found,
+            )
+        }
+    }
+
+    /// [`NavGrid::nearest_by_path`] with the open list's entries of type `E`.
+    fn nearest_by_path_with<E: Open>(
+        &self,
+        scratch: &mut Scratch,
+        open: &mut BinaryHeap<Reverse<E>>,
+        from: usize,
+        limit: f64,
         mut found: impl FnMut(usize) -> bool,
     ) -> (Option<usize>, bool) {
         let most = (limit / self.h * 1000.0).min(u64::MAX as f64 / 2.0) as u64;
         scratch.begin(self.nx * self.ny);
-        let mut open = BinaryHeap::new();
         let mut cut = false;
         scratch.set(from, 0, usize::MAX);
-        open.push(Reverse((0u64, from)));
-        while let Some(Reverse((gk, k))) = open.pop() {
+        open.push(Reverse(E::of(0, from)));
+        while let Some(Reverse(e)) = open.pop() {
+            let (gk, k) = e.parts();
             if gk > scratch.g(k) {
                 continue;
             }
@@ -445,7 +491,7 @@ impl NavGrid {
                         continue;
                     }
                     scratch.set(m, gm, k);
-                    open.push(Reverse((gm, m)));
+                    open.push(Reverse(E::of(gm, m)));
                 }
             }
         }
@@ -453,38 +499,230 @@ impl NavGrid {
     }
 
     /// The free neighbours of cell `k` and the cost of the step to each (diagonal steps only where both
-    /// orthogonal neighbours are free).
-    fn steps(&self, k: usize) -> impl Iterator<Item = (usize, u64)> + '_ {
-        let (i, j) = ((k % self.nx) as i64, (k / self.nx) as i64);
-        [
-            (1, 0, 1000),
-            (-1, 0, 1000),
-            (0, 1, 1000),
-            (0, -1, 1000),
-            (1, 1, 1414),
-            (1, -1, 1414),
-            (-1, 1, 1414),
-            (-1, -1, 1414),
-        ]
-        .into_iter()
-        .filter_map(move |(di, dj, cost)| {
-            let (a, b) = (i + di, j + dj);
-            if a < 0 || b < 0 || a as usize >= self.nx || b as usize >= self.ny {
+    /// orthogonal neighbours are free), in the order of [`STEPS`].
+    #[inline]
+    fn steps(&self, k: usize) -> impl Iterator<Item = (usize, u64)> {
+        let mut w = self.ways[k];
+        let nx = self.nx as isize;
+        std::iter::from_fn(move || {
+            if w == 0 {
                 return None;
             }
-            let m = b as usize * self.nx + a as usize;
-            let diagonal_blocked = di != 0
-                && dj != 0
-                && !(self.free[j as usize * self.nx + a as usize]
-                    && self.free[b as usize * self.nx + i as usize]);
-            (self.free[m] && !diagonal_blocked).then_some((m, cost))
+            let b = w.trailing_zeros() as usize;
+            w &= w - 1;
+            let (di, dj, cost) = STEPS[b];
+            Some(((k as isize + di as isize + dj as isize * nx) as usize, cost))
         })
     }
+}
+
+/// The eight steps from a cell, `(di, dj, cost)`, in the order the searches take them (the costs in
+/// thousandths of the spacing, integers so that every machine finds the same paths).
+const STEPS: [(i8, i8, u64); 8] = [
+    (1, 0, 1000),
+    (-1, 0, 1000),
+    (0, 1, 1000),
+    (0, -1, 1000),
+    (1, 1, 1414),
+    (1, -1, 1414),
+    (-1, 1, 1414),
+    (-1, -1, 1414),
+];
+
+/// An entry of a search's open list: a path cost and a cell, ordered by the cost, then by the cell (the
+/// lower index first among equals, which is what makes the searches' answers the same everywhere).
+trait Open: Ord + Copy {
+    fn of(g: u64, k: usize) -> Self;
+    fn parts(self) -> (u64, usize);
+}
+
+impl Open for (u64, usize) {
+    #[inline]
+    fn of(g: u64, k: usize) -> Self {
+        (g, k)
+    }
+    #[inline]
+    fn parts(self) -> (u64, usize) {
+        self
+    }
+}
+
+/// The cost and the cell in one word, the cost above the cell's [`Packed::CELL_BITS`] bits: ordered as
+/// the pair `(cost, cell)`, and compared in one instruction. For grids of at most `2^CELL_BITS` cells,
+/// where every cost a search holds stays below `2^(64 - CELL_BITS)`: a shortest path visits each cell
+/// at most once at 1,414 a step, so it costs less than `1414 * 2^26 < 2^37`, and a cost held is at most
+/// one step more than one found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct Packed(u64);
+
+impl Packed {
+    const CELL_BITS: u32 = 26;
+}
+
+impl Open for Packed {
+    #[inline]
+    fn of(g: u64, k: usize) -> Self {
+        Packed(g << Self::CELL_BITS | k as u64)
+    }
+    #[inline]
+    fn parts(self) -> (u64, usize) {
+        (
+            self.0 >> Self::CELL_BITS,
+            (self.0 & ((1 << Self::CELL_BITS) - 1)) as usize,
+        )
+    }
+}
+
+/// Every cell's steps (see `NavGrid::ways`): within the grid, to a free cell, and diagonally only
+/// where both orthogonal neighbours are free (so a diagonal's bounds follow from theirs).
+fn ways(nx: usize, ny: usize, free: &[bool]) -> Vec<u8> {
+    let mut ways = vec![0u8; nx * ny];
+    for j in 0..ny {
+        for i in 0..nx {
+            let k = j * nx + i;
+            let e = i + 1 < nx && free[k + 1];
+            let w = i > 0 && free[k - 1];
+            let n = j + 1 < ny && free[k + nx];
+            let s = j > 0 && free[k - nx];
+            let bits = [
+                e,
+                w,
+                n,
+                s,
+                e && n && free[k + nx + 1],
+                e && s && free[k - nx + 1],
+                w && n && free[k + nx - 1],
+                w && s && free[k - nx - 1],
+            ];
+            ways[k] = bits
+                .iter()
+                .enumerate()
+                .fold(0u8, |acc, (b, &on)| acc | (u8::from(on) << b));
+        }
+    }
+    ways
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The open list's one-word entries sort as the pairs they hold (costs up to the bound the packing
+    /// is for, cells up to the largest it takes, ties in cost included), and a search through them
+    /// finds what a search through the pairs finds, from every start of a grid with walls.
+    #[test]
+    fn packed_entries_order_and_search_as_the_pairs() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let top_cell = (1usize << Packed::CELL_BITS) - 1;
+        let top_cost = 1414u64 << Packed::CELL_BITS;
+        let mut pairs: Vec<(u64, usize)> = (0..4000)
+            .map(|i| {
+                let g = if i % 4 == 0 {
+                    rng.random_range(0..8) * 1000
+                } else {
+                    rng.random_range(0..=top_cost)
+                };
+                let k = if i % 5 == 0 {
+                    top_cell - rng.random_range(0..3)
+                } else {
+                    rng.random_range(0..=top_cell)
+                };
+                (g, k)
+            })
+            .collect();
+        pairs.extend([(0, 0), (top_cost, top_cell), (top_cost, 0), (0, top_cell)]);
+        for &(g, k) in &pairs {
+            assert_eq!(Packed::of(g, k).parts(), (g, k));
+        }
+        for w in pairs.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            assert_eq!(
+                Packed::of(a.0, a.1).cmp(&Packed::of(b.0, b.1)),
+                a.cmp(&b),
+                "{a:?} {b:?}"
+            );
+        }
+        let world = World::with_solids(
+            12.0,
+            9.0,
+            vec![cleansweep_world::Circle {
+                x: 4.0,
+                y: 4.0,
+                r: 1.5,
+            }],
+            vec![cleansweep_world::shape::Wall {
+                points: vec![[8.0, 0.0], [8.0, 6.5]],
+                thickness: 0.2,
+            }],
+            Vec::new(),
+        )
+        .unwrap();
+        let g = NavGrid::build(&world, 0.5);
+        let n = g.nx * g.ny;
+        for from in (0..n).filter(|&k| g.free[k]).step_by(7) {
+            for (limit, every) in [(3.0, 11), (100.0, 13), (100.0, n + 1)] {
+                let target = |k: usize| k % every == every - 1;
+                let packed = g.nearest_by_path(&mut Scratch::default(), from, limit, target);
+                let pairs = g.nearest_by_path_with::<(u64, usize)>(
+                    &mut Scratch::default(),
+                    &mut BinaryHeap::new(),
+                    from,
+                    limit,
+                    target,
+                );
+                assert_eq!(packed, pairs, "from {from}, limit {limit}, every {every}");
+            }
+        }
+    }
+
+    /// The steps read from each cell's bits are the steps the grid allows, in the order of [`STEPS`]:
+    /// every cell of a grid with walls, corners, diagonal gaps and the grid's edges, each neighbour
+    /// tested afresh.
+    #[test]
+    fn the_steps_read_from_the_bits_are_the_steps_the_grid_allows() {
+        let world = World::with_solids(
+            9.0,
+            7.0,
+            vec![cleansweep_world::Circle {
+                x: 3.0,
+                y: 3.5,
+                r: 1.1,
+            }],
+            vec![cleansweep_world::shape::Wall {
+                points: vec![[6.0, 0.0], [6.0, 4.0], [8.0, 6.0]],
+                thickness: 0.2,
+            }],
+            Vec::new(),
+        )
+        .unwrap();
+        let g = NavGrid::build(&world, 0.5);
+        let (nx, ny) = (g.nx as i64, g.ny as i64);
+        assert!(g.free.iter().any(|&f| f) && g.free.iter().any(|&f| !f));
+        let free =
+            |i: i64, j: i64| i >= 0 && j >= 0 && i < nx && j < ny && g.free[(j * nx + i) as usize];
+        let mut diagonals_cut = 0;
+        for k in 0..g.nx * g.ny {
+            let (i, j) = ((k % g.nx) as i64, (k / g.nx) as i64);
+            let mut want = Vec::new();
+            for &(di, dj, cost) in &STEPS {
+                let (a, b) = (i + i64::from(di), j + i64::from(dj));
+                if !free(a, b) {
+                    continue;
+                }
+                if di != 0 && dj != 0 && !(free(a, j) && free(i, b)) {
+                    diagonals_cut += 1;
+                    continue;
+                }
+                want.push(((b * nx + a) as usize, cost));
+            }
+            assert_eq!(g.steps(k).collect::<Vec<_>>(), want, "cell ({i}, {j})");
+        }
+        assert!(
+            diagonals_cut > 0,
+            "the grid has diagonal steps past a corner to refuse"
+        );
+    }
 
     /// A thread keeps the scratches of its latest few grid sizes, not one for every world it ever ran, and a
     /// search through a kept scratch finds what a fresh one finds.
