@@ -276,28 +276,19 @@ impl NavGrid {
             part[start] = label;
             stack.push(start);
             // a diagonal step needs both cells beside it free, so the parts are those of the four
-            // straight steps
-            let (nx, ny, free) = (self.nx, self.ny, &self.free);
+            // straight steps (the low four bits of a cell's ways)
+            let (nx, ways) = (self.nx as isize, &self.ways);
             while let Some(k) = stack.pop() {
                 size += 1;
-                let (i, j) = (k % nx, k / nx);
-                let mut visit = |m: usize| {
-                    if free[m] && part[m] == u32::MAX {
+                let mut straight = ways[k] & 0b1111;
+                while straight != 0 {
+                    let (di, dj, _) = STEPS[straight.trailing_zeros() as usize];
+                    straight &= straight - 1;
+                    let m = (k as isize + di as isize + dj as isize * nx) as usize;
+                    if part[m] == u32::MAX {
                         part[m] = label;
                         stack.push(m);
                     }
-                };
-                if i + 1 < nx {
-                    visit(k + 1);
-                }
-                if i > 0 {
-                    visit(k - 1);
-                }
-                if j + 1 < ny {
-                    visit(k + nx);
-                }
-                if j > 0 {
-                    visit(k - nx);
                 }
             }
             sizes.push(size);
@@ -574,30 +565,36 @@ impl Open for Packed {
 }
 
 /// Every cell's steps (see `NavGrid::ways`): within the grid, to a free cell, and diagonally only
-/// where both orthogonal neighbours are free (so a diagonal's bounds follow from theirs).
+/// where both orthogonal neighbours are free (so a diagonal's bounds follow from theirs). Read from a
+/// copy of the grid with a border of blocked cells, so that every cell's neighbours are there to read.
 fn ways(nx: usize, ny: usize, free: &[bool]) -> Vec<u8> {
+    let w = nx + 2;
+    let mut padded = vec![0u8; w * (ny + 2)];
+    for (row, cells) in padded
+        .chunks_exact_mut(w)
+        .skip(1)
+        .zip(free.chunks_exact(nx))
+    {
+        for (p, &f) in row[1..=nx].iter_mut().zip(cells) {
+            *p = u8::from(f);
+        }
+    }
     let mut ways = vec![0u8; nx * ny];
-    for j in 0..ny {
-        for i in 0..nx {
-            let k = j * nx + i;
-            let e = i + 1 < nx && free[k + 1];
-            let w = i > 0 && free[k - 1];
-            let n = j + 1 < ny && free[k + nx];
-            let s = j > 0 && free[k - nx];
-            let bits = [
-                e,
-                w,
-                n,
-                s,
-                e && n && free[k + nx + 1],
-                e && s && free[k - nx + 1],
-                w && n && free[k + nx - 1],
-                w && s && free[k - nx - 1],
-            ];
-            ways[k] = bits
-                .iter()
-                .enumerate()
-                .fold(0u8, |acc, (b, &on)| acc | (u8::from(on) << b));
+    for (j, out) in ways.chunks_exact_mut(nx).enumerate() {
+        let s = &padded[j * w..(j + 1) * w];
+        let c = &padded[(j + 1) * w..(j + 2) * w];
+        let n = &padded[(j + 2) * w..(j + 3) * w];
+        for (i, o) in out.iter_mut().enumerate() {
+            let (east, west, north, south) = (c[i + 2], c[i], n[i + 1], s[i + 1]);
+            // bit b for the step STEPS[b]
+            *o = east
+                | west << 1
+                | north << 2
+                | south << 3
+                | (east & north & n[i + 2]) << 4
+                | (east & south & s[i + 2]) << 5
+                | (west & north & n[i]) << 6
+                | (west & south & s[i]) << 7;
         }
     }
     ways
