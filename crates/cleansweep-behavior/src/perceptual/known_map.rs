@@ -568,6 +568,9 @@ impl Open for Packed {
 /// where both orthogonal neighbours are free (so a diagonal's bounds follow from theirs). Read from a
 /// copy of the grid with a border of blocked cells, so that every cell's neighbours are there to read.
 fn ways(nx: usize, ny: usize, free: &[bool]) -> Vec<u8> {
+    if nx == 0 || ny == 0 {
+        return Vec::new();
+    }
     let w = nx + 2;
     let mut padded = vec![0u8; w * (ny + 2)];
     for (row, cells) in padded
