@@ -607,6 +607,24 @@ fn ways(nx: usize, ny: usize, free: &[bool]) -> Vec<u8> {
 mod tests {
     use super::*;
 
+    /// The robot's grid (spacing 0.5) of a `width` x `height` room with one circle (`[x, y, r]`) and one
+    /// wall along `wall`.
+    fn grid_with(width: f64, height: f64, circle: [f64; 3], wall: Vec<[f64; 2]>) -> NavGrid {
+        let [x, y, r] = circle;
+        let world = World::with_solids(
+            width,
+            height,
+            vec![cleansweep_world::Circle { x, y, r }],
+            vec![cleansweep_world::shape::Wall {
+                points: wall,
+                thickness: 0.2,
+            }],
+            Vec::new(),
+        )
+        .unwrap();
+        NavGrid::build(&world, 0.5)
+    }
+
     /// The open list's one-word entries sort as the pairs they hold (costs up to the bound the packing
     /// is for, cells up to the largest it takes, ties in cost included), and a search through them
     /// finds what a search through the pairs finds, from every start of a grid with walls.
@@ -643,22 +661,7 @@ mod tests {
                 "{a:?} {b:?}"
             );
         }
-        let world = World::with_solids(
-            12.0,
-            9.0,
-            vec![cleansweep_world::Circle {
-                x: 4.0,
-                y: 4.0,
-                r: 1.5,
-            }],
-            vec![cleansweep_world::shape::Wall {
-                points: vec![[8.0, 0.0], [8.0, 6.5]],
-                thickness: 0.2,
-            }],
-            Vec::new(),
-        )
-        .unwrap();
-        let g = NavGrid::build(&world, 0.5);
+        let g = grid_with(12.0, 9.0, [4.0, 4.0, 1.5], vec![[8.0, 0.0], [8.0, 6.5]]);
         let n = g.nx * g.ny;
         for from in (0..n).filter(|&k| g.free[k]).step_by(7) {
             for (limit, every) in [(3.0, 11), (100.0, 13), (100.0, n + 1)] {
@@ -681,22 +684,12 @@ mod tests {
     /// tested afresh.
     #[test]
     fn the_steps_read_from_the_bits_are_the_steps_the_grid_allows() {
-        let world = World::with_solids(
+        let g = grid_with(
             9.0,
             7.0,
-            vec![cleansweep_world::Circle {
-                x: 3.0,
-                y: 3.5,
-                r: 1.1,
-            }],
-            vec![cleansweep_world::shape::Wall {
-                points: vec![[6.0, 0.0], [6.0, 4.0], [8.0, 6.0]],
-                thickness: 0.2,
-            }],
-            Vec::new(),
-        )
-        .unwrap();
-        let g = NavGrid::build(&world, 0.5);
+            [3.0, 3.5, 1.1],
+            vec![[6.0, 0.0], [6.0, 4.0], [8.0, 6.0]],
+        );
         let (nx, ny) = (g.nx as i64, g.ny as i64);
         assert!(g.free.iter().any(|&f| f) && g.free.iter().any(|&f| !f));
         let free =
