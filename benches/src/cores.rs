@@ -1,7 +1,7 @@
 //! `cargo run --release -p cleansweep-bench --bin cores -- [--threads N]`
 //!
 //! What N threads (default 2) give on this machine, apart from the simulation: the ceiling on what a run
-//! shared out over them can gain (docs/scale.md, "The session of 2026-12-24's evening").
+//! shared out over them can gain (docs/log/scale.md, "The session of 2026-12-24's evening").
 //!
 //! - Three kinds of work, each timed on one thread and on N, 2N jobs of the same size either way: eight
 //!   independent integer chains (bound by how many instructions a core issues), one dependent chain of

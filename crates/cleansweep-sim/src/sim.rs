@@ -209,7 +209,7 @@ pub struct Sim<'r> {
 pub const PARALLEL_FROM: usize = 150;
 /// ... square units of room (a crowded room splits the moves into many small waves, and a tick of few robots
 /// holds too little work for its four parallel regions: on two cores either ran up to twice as slowly as on
-/// one, docs/scale.md, "Where two threads go");
+/// one, docs/log/scale.md, "Where two threads go");
 pub const ROOM_PER_AGENT: f64 = 1000.0;
 /// ... and from this many agents in any room.
 pub const PARALLEL_ALWAYS_FROM: usize = 1000;
@@ -459,7 +459,7 @@ impl<'r> Sim<'r> {
     /// same bytes either way. Called from a thread of the pool, each parallel phase of a tick starts at
     /// once on that thread while the others join it; called from outside, every phase waits for the
     /// pool's sleeping threads to wake, tens of microseconds each on this machine, against phases of a
-    /// few hundred at a thousand robots (docs/scale.md, "The session of 2026-12-24's evening"). So step
+    /// few hundred at a thousand robots (docs/log/scale.md, "The session of 2026-12-24's evening"). So step
     /// many ticks in one call.
     pub fn on_threads<R: Send>(&mut self, f: impl FnOnce(&mut Self) -> R + Send) -> R {
         match self.pool.clone() {
