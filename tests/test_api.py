@@ -83,6 +83,20 @@ def test_bad_arguments_raise_config_error(kwargs, message):
         cleansweep.run(**kwargs)
 
 
+def test_the_engine_errors_pickle_so_they_cross_a_process_pool():
+    import pickle
+    from concurrent.futures import ProcessPoolExecutor
+
+    with pytest.raises(ConfigError) as caught:
+        cleansweep.run(params={"goal.gian": 1.0})
+    again = pickle.loads(pickle.dumps(caught.value))
+    assert type(again) is ConfigError and str(again) == str(caught.value)
+    assert ConfigError.__module__ == "cleansweep" and issubclass(ConfigError, cleansweep.CleansweepError)
+    with ProcessPoolExecutor(1) as pool:
+        with pytest.raises(ConfigError, match="did you mean `goal.gain`"):
+            pool.submit(cleansweep.run, params={"goal.gian": 1.0}).result()
+
+
 def test_run_batch_matches_single_runs_and_any_thread_count():
     seeds = [11, 12, 13, 14]
     one = cleansweep.run_batch(seeds, max_steps=2500, threads=1)
@@ -113,6 +127,7 @@ def test_registry_lists_every_schema_and_operator():
         "plan_path",
         "in_region",
         "region_ahead",
+        "fragile_near",
         "battery_low",
         "at_dock",
         "find_people",

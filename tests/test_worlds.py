@@ -265,8 +265,9 @@ def test_a_run_directorys_world_json_is_the_same_world_again(tmp_path, run_cli):
 
 
 def test_household_slows_in_the_dining_room_and_speed_caps_hold():
-    """household runs the careful states (at most 0.3 units per time unit) in and before the dining room, the fast
-    ones elsewhere; the cap is a language feature and a builder option."""
+    """household runs the careful states (at most 0.3 units per time unit) in and before the dining room and near
+    anything fragile (the living room's side table), the fast ones elsewhere; the cap is a language feature and a
+    builder option."""
     r = cleansweep.run(world="flat", seed=0, behavior="household", max_steps=30_000)
     assert r.summary["completed"]
     t = r.trace
@@ -282,7 +283,15 @@ def test_household_slows_in_the_dining_room_and_speed_caps_hold():
     ys = [p[1] for p in dining["points"]]
     x, y = t.x[1:], t.y[1:]
     inside = (x >= min(xs) - 2.5) & (x <= max(xs) + 2.5) & (y >= min(ys) - 2.5) & (y <= max(ys) + 2.5)
-    assert inside[careful].all()
+    # ... or within a unit of a fragile solid's surface (the robot's radius 0.5, and the move it came by)
+    fragile = [o for o in r.world["obstacles"] if o.get("fragile")]
+    assert fragile, "the flat has fragile circles"
+    near = np.zeros_like(inside)
+    for o in fragile:
+        near |= np.hypot(x - o["x"], y - o["y"]) - o["r"] <= 0.5 + 1.0 + 1.0
+    assert (inside | near)[careful].all()
+    # and it does slow by the side table, outside the dining room
+    assert (careful & ~inside & near).any()
     # the same cap from the Python builder
     b = cleansweep.Builder()
     root = b.sum(b.schema("noise", persistence=5), b.schema("vacuum_dirt"), max_speed=0.25)

@@ -425,6 +425,9 @@ impl Mind {
             SchemaKind::RegionAhead => {
                 perceptual::in_region::sense_ahead(params, s, &mut self.percepts[id])
             }
+            SchemaKind::FragileNear => {
+                perceptual::fragile_near::sense(params, s, &mut self.percepts[id])
+            }
             SchemaKind::DetectDirt => {
                 // the team percept is borrowed out of its slot for the call (it is another node's)
                 let team = inputs

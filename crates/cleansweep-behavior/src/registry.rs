@@ -23,6 +23,7 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::coverage_path::SPEC,
     perceptual::in_region::SPEC,
     perceptual::in_region::AHEAD_SPEC,
+    perceptual::fragile_near::SPEC,
     perceptual::battery::LOW_SPEC,
     perceptual::battery::AT_DOCK_SPEC,
     perceptual::battery::DOCK_GOAL_SPEC,

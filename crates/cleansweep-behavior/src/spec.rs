@@ -22,6 +22,7 @@ pub enum SchemaKind {
     HearTeam,
     InRegion,
     RegionAhead,
+    FragileNear,
     BatteryLow,
     AtDock,
     DockGoal,

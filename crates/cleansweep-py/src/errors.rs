@@ -1,5 +1,6 @@
 //! One exception tree for every engine error: `CleansweepError` > `BehaviorError`, `ConfigError`,
-//! `WorldError`, mapped once from the Rust error enums.
+//! `WorldError`, mapped once from the Rust error enums. Their module is `cleansweep`, where the package
+//! exports them, so that they pickle (a failed run's error crosses a process pool or a Ray worker).
 
 use cleansweep_sim::ConfigError as SimConfigError;
 use pyo3::create_exception;
@@ -7,24 +8,29 @@ use pyo3::exceptions::PyException;
 use pyo3::PyErr;
 
 create_exception!(
-    _core,
+    cleansweep,
     CleansweepError,
     PyException,
     "Base of every cleansweep error."
 );
 create_exception!(
-    _core,
+    cleansweep,
     BehaviorError,
     CleansweepError,
     "A behavior (assemblage) is malformed."
 );
 create_exception!(
-    _core,
+    cleansweep,
     ConfigError,
     CleansweepError,
     "A run's configuration is invalid."
 );
-create_exception!(_core, WorldError, CleansweepError, "A world is invalid.");
+create_exception!(
+    cleansweep,
+    WorldError,
+    CleansweepError,
+    "A world is invalid."
+);
 
 pub fn config_err(e: SimConfigError) -> PyErr {
     match e {

@@ -251,3 +251,166 @@ fn bad_casts_are_reported_where_they_are() {
     let e = codes(&format!("{base}[[person]]\nroute = [[10, 5]]\n"));
     assert!(e.iter().any(|m| m.contains("does not fit")), "{e:?}");
 }
+
+/// Two rooms joined by a door 1.64 units wide in a wall half a unit thick: the robot passes with 0.07 to
+/// spare on each side, so the far room is cleanable, but the planner's plain grid (cells half a unit apart,
+/// 0.05 from every solid) has no cell in the door. A vase stands in the hallway, far from any dining room.
+const NARROW_DOOR: &str = r#"
+format = 1
+width = 24
+height = 14
+[[wall]]
+points = [[12, 0], [12, 6]]
+thickness = 0.5
+[[wall]]
+points = [[12, 7.64], [12, 14]]
+thickness = 0.5
+[[obstacle]]
+circle = [6, 10, 0.3]
+kind = "vase"
+fragile = true
+[[region]]
+name = "hall"
+kind = "hallway"
+box = [0, 0, 12, 14]
+[[region]]
+name = "dining"
+kind = "dining_room"
+box = [12, 0, 24, 14]
+[[start]]
+x = 2
+y = 2
+"#;
+
+fn narrow_door(seed: u64, behavior: &str) -> cleansweep_sim::run::Run {
+    let f = file::parse(NARROW_DOOR).expect("the narrow door reads");
+    let mut cfg = config(seed, behavior);
+    cfg.world = WorldSpec::Given {
+        world: Box::new(f.world().expect("the narrow door builds")),
+    };
+    cfg.starts = Some(f.starts.iter().map(|s| s.at).collect());
+    cfg.max_steps = 20_000;
+    cleansweep_sim::run(&cfg).unwrap()
+}
+
+#[test]
+fn the_planning_behaviors_go_through_a_door_narrower_than_the_plain_grid_admits() {
+    for behavior in [
+        "vacuum_planned",
+        "fast_everywhere",
+        "careful_everywhere",
+        "household",
+    ] {
+        let run = narrow_door(1, behavior);
+        let s = &run.summary;
+        assert!(s.completed, "{behavior}: coverage {}", s.coverage);
+        let dining = &s.regions.as_ref().expect("a world with regions")["dining"];
+        assert!(dining["cleanable_cells"].as_u64() > Some(100), "{dining}");
+        assert_eq!(
+            dining["clean_cells"], dining["cleanable_cells"],
+            "{behavior}"
+        );
+    }
+}
+
+#[test]
+fn household_passes_a_fragile_vase_outside_the_dining_room_gently() {
+    let energy = |behavior: &str| -> f64 {
+        (0..4)
+            .map(|seed| narrow_door(seed, behavior).summary.impacts.fragile_energy)
+            .sum()
+    };
+    let (fast, household) = (energy("fast_everywhere"), energy("household"));
+    assert!(fast > 0.5, "the fast robot knocks the vase: {fast}");
+    assert!(
+        household < 0.25 * fast,
+        "household {household} against fast {fast}"
+    );
+}
+
+/// A generated house (two rooms, two people, two cats, clutter) in which, on seed 3, a cat settles in
+/// the corner by the last dirt. `household` gave way to it and stood 1.28 units off for the rest of the
+/// run: its wait backed off only from anyone nearer than 1 unit, and it went on only when no one was
+/// within 1.5. It now backs off beyond 1.5, goes on, and finishes.
+const CAT_IN_A_CORNER: &str = r#"
+format = 1
+name = "stress 13"
+width = 30
+height = 19
+[[wall]]
+points = [[16.667, 0], [16.667, 13.266]]
+thickness = 0.3
+[[wall]]
+points = [[16.667, 15.824], [16.667, 19]]
+thickness = 0.3
+[[region]]
+name = "room0"
+kind = "bathroom"
+box = [0.000, 0.000, 16.667, 19.000]
+[[region]]
+name = "room1"
+kind = "dining_room"
+box = [16.667, 0.000, 30.000, 19.000]
+[[obstacle]]
+circle = [26.077, 12.178, 0.391]
+kind = "table"
+[dock]
+x = 5.001
+y = 3.423
+[[person]]
+name = "p0"
+radius = 0.689
+speed = 2.580
+route = [[11.929, 17.148], [8.140, 13.841]]
+pause = [0, 54]
+[[person]]
+name = "p1"
+radius = 0.635
+speed = 1.821
+route = [[10.631, 6.862], [11.722, 10.116]]
+pause = [0, 22]
+[[pet]]
+name = "pet0"
+kind = "cat"
+radius = 0.411
+speed = 1.524
+[[pet]]
+name = "pet1"
+kind = "cat"
+radius = 0.419
+speed = 1.262
+[[clutter]]
+kind = "shoe"
+count = 5
+radius = 0.271
+appear = [0, 399]
+region = "room1"
+[[clutter]]
+kind = "toy"
+count = 4
+radius = 0.201
+appear = [0, 869]
+region = "room0"
+[[clutter]]
+kind = "toy"
+count = 6
+radius = 0.451
+appear = [0, 1309]
+stay = [425, 848]
+"#;
+
+#[test]
+fn someone_who_stays_put_cannot_hold_household_giving_way() {
+    let f = file::parse(CAT_IN_A_CORNER).expect("the house reads");
+    let mut cfg = config(3, "household");
+    cfg.world = WorldSpec::Given {
+        world: Box::new(f.world().expect("the house builds")),
+    };
+    cfg.starts = None;
+    cfg.max_steps = 20_000;
+    let run = cleansweep_sim::run(&cfg).unwrap();
+    let s = &run.summary;
+    assert!(s.completed, "coverage {}", s.coverage);
+    let actors = s.actors.as_ref().expect("a household's safety figures");
+    assert!(actors.time_intimate < 1_000, "{actors:?}");
+}

@@ -114,6 +114,8 @@ pub struct World {
     circle_info: Vec<SolidInfo>,
     /// The fragile circles' `(x, y, r)` bits, sorted: an impact asks whether the circle it met is fragile.
     fragile_circles: Vec<[u64; 3]>,
+    /// Whether any polygon is fragile (so that a world without fragile solids is told at once).
+    fragile_polygons: bool,
     walls: Vec<Wall>,
     polygons: Vec<Polygon>,
     /// Named areas (not solids); a point's region is the first listed that contains it.
@@ -455,6 +457,7 @@ impl World {
             obstacles,
             circle_info: Vec::new(),
             fragile_circles: Vec::new(),
+            fragile_polygons: polygons.iter().any(|p| p.fragile),
             edges: crate::shape::edges_of(&walls, &polygons),
             walls,
             polygons,
@@ -564,6 +567,33 @@ impl World {
     pub fn is_fragile(&self, c: &Circle) -> bool {
         !self.fragile_circles.is_empty()
             && self.fragile_circles.binary_search(&circle_key(c)).is_ok()
+    }
+
+    /// The gap from `p` to the surface of the nearest fragile solid (a circle or polygon marked `fragile`)
+    /// whose surface lies within `reach` of `p`, if any; `None` at once in a world without fragile solids.
+    pub fn fragile_within(&self, p: Vec2, reach: f64) -> Option<f64> {
+        if self.fragile_circles.is_empty() && !self.fragile_polygons {
+            return None;
+        }
+        let mut best: Option<f64> = None;
+        let mut keep = |gap: f64| {
+            if gap <= reach && best.is_none_or(|b| gap < b) {
+                best = Some(gap);
+            }
+        };
+        if !self.fragile_circles.is_empty() {
+            for o in self.near(p, reach) {
+                if self.is_fragile(o) {
+                    keep((p - o.centre()).norm() - o.r);
+                }
+            }
+        }
+        if self.fragile_polygons {
+            for e in self.near_edges(p, reach).filter(|e| e.fragile) {
+                keep((p - e.nearest(p)).norm() - e.half);
+            }
+        }
+        best
     }
 
     /// The same world with a dock at `at` (a robot must fit there), or none.

@@ -295,7 +295,7 @@ fn search_by_path(
     if all_dirt_ignored(s, st) {
         return None;
     }
-    let grid = s.map.grid(s.world, PATH_SPACING);
+    let grid = s.map.floor_grid(s.world, s.dirt, PATH_SPACING);
     let index = s.map.dirt_index(s.world, s.dirt, PATH_SPACING);
     let Some(from) = grid.nearest_on_floor(s.position) else {
         return search(params, s, st, team);

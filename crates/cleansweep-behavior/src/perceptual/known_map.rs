@@ -14,11 +14,27 @@ use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::sync::{Arc, Mutex};
 
+/// How far a grid's free cell keeps from every solid, beyond the robot's radius (units).
+pub const MARGIN: f64 = 0.05;
+/// The finest grid [`KnownMap::floor_grid`] tries: the cleanable mask's spacing.
+pub const FINEST: f64 = 0.125;
+/// The most cells of a grid [`KnownMap::floor_grid`] builds finer than asked (a 512 x 512 room at 0.25).
+pub const MAX_FLOOR_CELLS: f64 = (1u64 << 22) as f64;
+
+/// Whether `cut` cleanable cells out of `cleanable` cut off by a grid are a room's worth, not slivers:
+/// more than 8 cells (a closet of 2 m² at the default scale is 17), and more than a thousandth of the
+/// floor (a 1024 x 1024 paper room has a few hundred slivers).
+pub fn cuts_off_a_room(cut: usize, cleanable: usize) -> bool {
+    cut > 8 && cut * 1000 > cleanable
+}
+
 /// The run's known map: nav grids per spacing and their dirt indexes, and the coverage planners' paths,
 /// made on first use.
 #[derive(Debug, Default)]
 pub struct KnownMap {
     grids: Mutex<Vec<(u64, Arc<NavGrid>)>>,
+    /// The grids the planner and detect-dirt search, by the spacing asked for ([`KnownMap::floor_grid`]).
+    floors: Mutex<Vec<(u64, Arc<NavGrid>)>>,
     dirt: Mutex<Vec<(u64, Arc<DirtIndex>)>>,
     coverage: Mutex<Vec<(u64, Arc<Vec<Vec2>>)>>,
     /// Where the coverage paths start: the first robot's start, so that the path does not depend on which
@@ -47,6 +63,41 @@ impl KnownMap {
         }
         let grid = Arc::new(NavGrid::build(world, spacing));
         g.push((key, grid.clone()));
+        grid
+    }
+
+    /// The nav grid the planner and detect-dirt search, at `spacing`: [`KnownMap::grid`], unless that grid
+    /// cuts a room off the floor the robots reach. Its cells keep a margin from every solid and lie
+    /// `spacing` apart, so a door or gap that a robot passes with less room than that (a narrow door in a
+    /// thick wall) may have no free cell in it, and a room beyond it is cleanable (the cleanable mask
+    /// samples exact fits eight to a unit) but out of every plan's reach. So the cleanable cells whose
+    /// approach point (`dirt`) lies by no free cell of the grid's largest part are counted; when they are
+    /// a room's worth ([`cuts_off_a_room`]), grids of half the spacing with no margin are tried, down to the
+    /// mask's own spacing ([`FINEST`]) and at most [`MAX_FLOOR_CELLS`] cells, until one is not. A few
+    /// slivers between obstacles do not count (the paper's room has one or two; detect-dirt's straight
+    /// search still finds their dirt). Most worlds keep the grid at `spacing`, so their runs are those
+    /// of [`KnownMap::grid`].
+    pub fn floor_grid(&self, world: &World, dirt: &DirtGrid, spacing: f64) -> Arc<NavGrid> {
+        let key = spacing.to_bits();
+        let mut floors = self
+            .floors
+            .lock()
+            .expect("the known map's lock is never poisoned");
+        if let Some((_, grid)) = floors.iter().find(|(k, _)| *k == key) {
+            return grid.clone();
+        }
+        let mut grid = self.grid(world, spacing);
+        let mut h = spacing;
+        while h > FINEST && cuts_off_a_room(grid.cut_off(dirt), dirt.cleanable_cells()) {
+            let finer = (h / 2.0).max(FINEST);
+            let cells = (world.width() / finer) * (world.height() / finer);
+            if cells > MAX_FLOOR_CELLS {
+                break;
+            }
+            h = finer;
+            grid = Arc::new(NavGrid::build_with(world, h, world.robot_radius(), 0.0));
+        }
+        floors.push((key, grid.clone()));
         grid
     }
 
@@ -86,7 +137,7 @@ impl KnownMap {
                 return idx.clone();
             }
         }
-        let grid = self.grid(world, spacing);
+        let grid = self.floor_grid(world, dirt, spacing);
         let idx = Arc::new(DirtIndex::build(&grid, dirt));
         self.dirt
             .lock()
@@ -244,11 +295,17 @@ impl NavGrid {
         Self::build_for(world, h, world.robot_radius())
     }
 
-    /// The grid of the positions where a disc of radius `r` fits (people and pets plan on one).
+    /// The grid of the positions where a disc of radius `r` fits with [`MARGIN`] to spare (people and pets
+    /// plan on one).
     pub fn build_for(world: &World, h: f64, r: f64) -> NavGrid {
+        Self::build_with(world, h, r, MARGIN)
+    }
+
+    /// The grid of the positions where a disc of radius `r` fits with `margin` to spare.
+    pub fn build_with(world: &World, h: f64, r: f64, margin: f64) -> NavGrid {
         let nx = (world.width() / h).floor() as usize;
         let ny = (world.height() / h).floor() as usize;
-        let free = world.fits_grid(h, r, -0.05);
+        let free = world.fits_grid(h, r, -margin);
         let mut g = NavGrid {
             h,
             nx,
@@ -321,6 +378,18 @@ impl NavGrid {
                     && (Self::at(self.h, i as usize, j as usize) - p).norm2() <= self.h * self.h
             })
         })
+    }
+
+    /// How many cleanable cells have an approach point (a place a robot reaches, `dirt`) that is not on
+    /// the floor and whose nearest free cell is not there either: the floor the grid cuts off.
+    pub fn cut_off(&self, dirt: &DirtGrid) -> usize {
+        let (nx, ny) = dirt.size();
+        (0..nx * ny)
+            .filter(|&cell| {
+                dirt.approach(cell)
+                    .is_some_and(|a| !(self.on_floor(a) || self.nearest_is_floor(a)))
+            })
+            .count()
     }
 
     /// Whether the free cell nearest to `p` (the one a search from or to `p` starts at) is on the floor:
@@ -623,6 +692,73 @@ mod tests {
         )
         .unwrap();
         NavGrid::build(&world, 0.5)
+    }
+
+    /// Two rooms split by a wall of `thickness` from x = 10, with a door from y = 4 to 4 + `door`.
+    fn two_rooms(door: f64, thickness: f64) -> World {
+        let wall = |y0: f64, y1: f64| cleansweep_world::shape::Wall {
+            points: vec![[10.0, y0], [10.0, y1]],
+            thickness,
+        };
+        World::with_solids(
+            20.0,
+            10.0,
+            Vec::new(),
+            vec![wall(0.0, 4.0), wall(4.0 + door, 10.0)],
+            Vec::new(),
+        )
+        .unwrap()
+    }
+
+    fn floor_of(world: &World) -> (Arc<NavGrid>, Arc<NavGrid>, DirtGrid) {
+        let cleanable =
+            cleansweep_world::cleanable::Cleanable::compute(world, &[Vec2::new(2.0, 2.0)]);
+        let dirt = DirtGrid::new(&cleanable);
+        let map = KnownMap::default();
+        let floor = map.floor_grid(world, &dirt, 0.5);
+        (map.grid(world, 0.5), floor, dirt)
+    }
+
+    /// A door the robot passes with less room than the grid's margin and spacing allow (1.64 units in a
+    /// wall 0.5 thick: 0.07 to spare on each side) leaves the far room cleanable but out of the plain
+    /// grid's reach; the floor grid is finer, and a path goes through the door. A wide door keeps the
+    /// plain grid itself.
+    #[test]
+    fn the_floor_grid_reaches_every_room_the_robot_reaches() {
+        let narrow = two_rooms(1.64, 0.5);
+        let (plain, floor, dirt) = floor_of(&narrow);
+        let (here, there) = (Vec2::new(5.0, 2.0), Vec2::new(15.0, 2.0));
+        assert!(dirt.cleanable_cells() > 150, "both rooms are cleanable");
+        assert!(
+            cuts_off_a_room(plain.cut_off(&dirt), dirt.cleanable_cells()),
+            "the plain grid has no cell in the door: {} cut off",
+            plain.cut_off(&dirt)
+        );
+        let (a, b) = (
+            plain.nearest_free(here).unwrap(),
+            plain.nearest_free(there).unwrap(),
+        );
+        assert!(plain.astar(&mut Scratch::default(), a, b).is_none());
+        assert_eq!(floor.cut_off(&dirt), 0);
+        assert!(floor.h < 0.5);
+        let (a, b) = (
+            floor.nearest_free(here).unwrap(),
+            floor.nearest_free(there).unwrap(),
+        );
+        let path = floor
+            .astar(&mut Scratch::default(), a, b)
+            .expect("a path through the door");
+        assert!(path
+            .iter()
+            .any(|p| (p.x - 10.0).abs() < 0.2 && p.y > 4.0 && p.y < 5.64));
+
+        let wide = two_rooms(2.5, 0.3);
+        let (plain, floor, dirt) = floor_of(&wide);
+        assert_eq!(plain.cut_off(&dirt), 0);
+        assert!(Arc::ptr_eq(&plain, &floor), "the plain grid, not a copy");
+        assert!(
+            !cuts_off_a_room(8, 100) && !cuts_off_a_room(400, 900_000) && cuts_off_a_room(26, 643)
+        );
     }
 
     /// The open list's one-word entries sort as the pairs they hold (costs up to the bound the packing

@@ -9,6 +9,7 @@ pub mod detect_current_heading;
 pub mod detect_dirt;
 pub mod find_obstacle;
 pub mod find_people;
+pub mod fragile_near;
 pub mod hear_team;
 pub mod in_region;
 pub mod known_map;

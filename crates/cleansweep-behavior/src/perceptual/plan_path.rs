@@ -68,7 +68,7 @@ pub fn sense(
         out.goal_mut().goal = Some(rel);
         return;
     }
-    let grid = s.map.grid(s.world, spacing);
+    let grid = s.map.floor_grid(s.world, s.dirt, spacing);
     let stale = st.planned_for.is_none_or(|g| (g - target).norm() > 0.25)
         || s.t >= st.planned_at + replan
         || st.next >= st.path.len();
