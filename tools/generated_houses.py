@@ -148,8 +148,17 @@ def main() -> int:
         ap.error("--houses and --seeds must be at least 1")
     if a.before is not None and not a.before.is_file():
         ap.error(f"--before: no file {a.before}")
-    folder = a.keep or Path(tempfile.mkdtemp(prefix="houses-"))
-    folder.mkdir(parents=True, exist_ok=True)
+    if a.keep is not None:
+        a.keep.mkdir(parents=True, exist_ok=True)
+        report(a, a.keep)
+    else:
+        with tempfile.TemporaryDirectory(prefix="houses-") as folder:
+            report(a, Path(folder))
+    return 0
+
+
+def report(a: argparse.Namespace, folder: Path) -> None:
+    """Write the houses into `folder`, run them, and print the comparison."""
     houses = []
     for n in range(a.houses):
         path = folder / f"house{n}.toml"
@@ -196,7 +205,6 @@ def main() -> int:
         ratios = [time(h, "household") / time(h, "before") for h in houses if time(h, "household") and time(h, "before")]
         if ratios:
             print(f"time to clean, household over before: median {statistics.median(ratios):.2f} ({min(ratios):.2f} to {max(ratios):.2f})")
-    return 0
 
 
 if __name__ == "__main__":
