@@ -77,7 +77,8 @@ pub struct Household {
 impl Household {
     /// The household of `world` at `t = 0`, around the robots at `robots`; `None` when the world has no
     /// cast. People start at the first waypoint of their route where they fit apart from the robots and
-    /// those placed before; pets and clutter on cleanable floor.
+    /// those placed before, else at the first such place along its legs, else at the free place on the
+    /// floor nearest its first waypoint; pets and clutter on cleanable floor.
     pub fn new(
         world: &World,
         dirt: &mut DirtGrid,
@@ -104,6 +105,10 @@ impl Household {
         let apart = |taken: &[Disc], p: Vec2, r: f64| {
             taken.iter().all(|d| (d.c - p).norm() >= d.r + r + 0.1)
         };
+        let (nx, ny) = dirt.size();
+        let floor: Vec<usize> = (0..nx * ny)
+            .filter(|&c| dirt.approach(c).is_some())
+            .collect();
         let mut movers = Vec::new();
         let mut discs = Vec::new();
         let mut people = Vec::new();
@@ -126,10 +131,22 @@ impl Household {
                             })
                             .map(|p| (k, p))
                     })
+                })
+                .or_else(|| {
+                    // the whole route taken (a robot drawn onto a short one, say): the free place on the
+                    // floor nearest its first waypoint, from which the person walks to it
+                    floor
+                        .iter()
+                        .filter_map(|&c| dirt.approach(c))
+                        .filter(|&p| {
+                            world.fits(p, spec.radius, 0.0) && apart(&taken, p, spec.radius)
+                        })
+                        .min_by(|a, b| (*a - point(0)).norm2().total_cmp(&(*b - point(0)).norm2()))
+                        .map(|p| (n - 1, p))
                 });
             let Some((k, at)) = start else {
                 return Err(ConfigError::Actors(format!(
-                    "person `{}`: every waypoint and every place along the route is taken by a robot or another actor at the start",
+                    "person `{}`: no room for them on the floor at the start (the route and every free place are taken by robots and other actors)",
                     spec.name
                 )));
             };
@@ -148,10 +165,6 @@ impl Household {
             });
             people.push(Walker::new(spec.clone(), k));
         }
-        let (nx, ny) = dirt.size();
-        let floor: Vec<usize> = (0..nx * ny)
-            .filter(|&c| dirt.approach(c).is_some())
-            .collect();
         let mut pets = Vec::new();
         for spec in &cast.pets {
             let at = (0..10_000).find_map(|_| {
@@ -457,6 +470,56 @@ kind = "dog"
 
     /// Robots on both of a person's waypoints: the person starts at the first free place along the first
     /// leg (it used to refuse the run), clear of the robots, and walks on toward the leg's end.
+    #[test]
+    fn a_person_whose_whole_route_is_taken_starts_nearby_heading_for_it() {
+        // a short route, both waypoints and the leg between them under two robots
+        let src = r#"
+format = 1
+width = 20
+height = 6
+[[person]]
+name = "ann"
+radius = 0.5
+route = [[9, 3], [10, 3]]
+pause = [0, 0]
+"#;
+        let world = file::parse(src).unwrap().world().unwrap();
+        let robots = [Vec2::new(9.0, 3.0), Vec2::new(10.0, 3.0)];
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
+        let h = Household::new(&world, &mut dirt, &robots, 0)
+            .expect("the person finds a place")
+            .unwrap();
+        let at = h.movers[0].pos;
+        for r in robots {
+            assert!(
+                (at - r).norm() >= world.robot_radius() + 0.5 + 0.1,
+                "{at:?}"
+            );
+        }
+        assert!(
+            (at - Vec2::new(9.0, 3.0)).norm() < 2.5,
+            "near the route: {at:?}"
+        );
+        assert_eq!(h.people[0].leg, 0, "walking to its first waypoint");
+        // and a room with no free place at all is refused
+        let full = r#"
+format = 1
+width = 2
+height = 2
+[[person]]
+name = "ann"
+radius = 0.5
+route = [[1, 1], [1.1, 1]]
+"#;
+        let world = file::parse(full).unwrap().world().unwrap();
+        let robots = [Vec2::new(1.0, 1.0)];
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
+        let err = Household::new(&world, &mut dirt, &robots, 0)
+            .err()
+            .expect("no room");
+        assert!(err.to_string().contains("no room for them"), "{err}");
+    }
+
     #[test]
     fn a_person_whose_waypoints_are_taken_starts_along_the_route() {
         let src = r#"
