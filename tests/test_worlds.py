@@ -330,3 +330,28 @@ def test_the_dock_and_the_battery(tmp_path, run_cli):
     with pytest.raises(cleansweep.WorldFileError) as ex:
         cleansweep.load_world(bad)
     assert "the dock at (3, 3) is inside a solid" in str(ex.value) and ex.value.diagnostics[0].line == 7
+
+
+def test_generated_circles_leave_the_starts_the_dock_and_the_peoples_waypoints_free(tmp_path):
+    """A world file's [generate] draws each seed's circles around the places the file names: a robot fits at
+    its start and at its dock, a person at each waypoint. Before, some seeds put a circle on a waypoint (the
+    person overlapped it at t = 0; verify caught it) or on the dock (the run was refused)."""
+    from cleansweep.verify import verify_run_dir
+
+    f = tmp_path / "crowded.toml"
+    f.write_text(
+        "format = 1\nwidth = 20\nheight = 12\n[[start]]\nx = 3\ny = 3\n[dock]\nx = 10\ny = 6\n"
+        '[[person]]\nname = "ann"\nradius = 0.7\nroute = [[5, 9], [15, 3], [15, 9]]\npause = [0, 5]\n'
+        "[generate]\ncoverage = 0.12\n"
+    )
+    for seed in range(6):
+        d = tmp_path / f"seed{seed}"
+        r = cleansweep.run(world=f, seed=seed, behavior="household", max_steps=400)
+        r.save(d, figure=False)
+        w = r.world
+        for o in w["obstacles"]:
+            assert math.hypot(o["x"] - 10, o["y"] - 6) >= o["r"] + w["robot_radius"] + 1.2 - 1e-9
+            for q in ([5, 9], [15, 3], [15, 9]):
+                assert math.hypot(o["x"] - q[0], o["y"] - q[1]) >= o["r"] + 0.7 - 1e-9
+        _, bad = verify_run_dir(d)
+        assert bad == [], (seed, bad)

@@ -111,19 +111,35 @@ def house(number: int) -> str:
             f"speed = {r.uniform(1.0, 3.0):.3f}",
         ]
     for _ in range(r.randint(0, 3)):
-        out += [
-            "[[clutter]]",
-            f'kind = "{r.choice(["shoe", "toy"])}"',
-            f"count = {r.randint(1, 6)}",
-            f"radius = {r.uniform(0.2, 0.5):.3f}",
-            f"appear = [0, {r.randint(1, 2000)}]",
-        ]
-        if r.random() < 0.6:
-            a = r.randint(50, 500)
-            out.append(f"stay = [{a}, {a + r.randint(0, 1000)}]")
-        if r.random() < 0.5:
-            out.append(f'region = "room{r.randint(0, 1)}"')
+        out += clutter(r, ["shoe", "toy"], 6, (0.2, 0.5), (1, 2000), (50, 500, 1000), ["room0", "room1"])
     return "\n".join(out) + "\n"
+
+
+def clutter(
+    r: random.Random,
+    kinds: list[str],
+    most: int,
+    radius: tuple[float, float],
+    appear: tuple[int, int],
+    stay: tuple[int, int, int],
+    regions: list[str],
+) -> list[str]:
+    """A `[[clutter]]` table drawn from `r`: one of `kinds`, 1 to `most` pieces, a radius in `radius`, appearing by
+    a time drawn from `appear`; six times in ten taken away after `[a, a + b]` (a in `stay[0:2]`, b up to
+    `stay[2]`), and half the time kept to one of `regions`."""
+    out = [
+        "[[clutter]]",
+        f'kind = "{r.choice(kinds)}"',
+        f"count = {r.randint(1, most)}",
+        f"radius = {r.uniform(*radius):.3f}",
+        f"appear = [0, {r.randint(*appear)}]",
+    ]
+    if r.random() < 0.6:
+        a = r.randint(stay[0], stay[1])
+        out.append(f"stay = [{a}, {a + r.randint(0, stay[2])}]")
+    if r.random() < 0.5:
+        out.append(f'region = "{r.choice(regions)}"')
+    return out
 
 
 def one(job: tuple[str, str, str, int]) -> tuple[str, str, float | None, float]:

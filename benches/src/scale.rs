@@ -146,6 +146,7 @@ fn main() {
             std::process::exit(2)
         })),
         spec,
+        starts: Vec::new(),
     };
     cfg.agents = agents;
     cfg.max_steps = steps;

@@ -190,6 +190,7 @@ fn room_of(path: &str, without_cast: bool) -> Room {
         Some(g) => WorldSpec::Generated {
             base: Box::new(base),
             spec: g.clone(),
+            starts: file.start_points(),
         },
     };
     Room {

@@ -148,6 +148,7 @@ impl RunArgs {
                 Some(spec) => cleansweep_sim::WorldSpec::Generated {
                     base: Box::new(w.world.clone()),
                     spec: spec.clone(),
+                    starts: w.file.start_points(),
                 },
             };
             // the file's starts place the first agents; any others are drawn from the seed (WORLDS.md)

@@ -14,6 +14,9 @@ pub enum WorldSpec {
     Generated {
         base: Box<World>,
         spec: generate::RoomSpec,
+        /// The world file's starts, which the circles keep clear of (as they do of its dock and its
+        /// people's waypoints: `generate::fill`).
+        starts: Vec<Vec2>,
     },
 }
 
@@ -228,7 +231,9 @@ impl RunConfig {
             WorldSpec::Paper => Ok(generate::paper_room(self.seed)),
             // a World is valid and indexed by construction (World::new is its only way in)
             WorldSpec::Given { world } => Ok((**world).clone()),
-            WorldSpec::Generated { base, spec } => Ok(generate::fill(base, spec, self.seed)?),
+            WorldSpec::Generated { base, spec, starts } => {
+                Ok(generate::fill(base, spec, self.seed, starts)?)
+            }
         }
     }
 

@@ -28,6 +28,7 @@ fn room(side: f64) -> WorldSpec {
             height: side,
             ..RoomSpec::paper()
         },
+        starts: Vec::new(),
     }
 }
 

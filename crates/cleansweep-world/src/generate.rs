@@ -55,7 +55,7 @@ pub fn paper_room(seed: u64) -> World {
 /// A room of circles for `seed`, following `spec`.
 pub fn generate(spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
     let base = World::empty(spec.width, spec.height)?;
-    fill(&base, spec, seed)
+    fill(&base, spec, seed, &[])
 }
 
 impl RoomSpec {
@@ -146,12 +146,43 @@ fn clear_of_base(base: &World, p: Vec2, r: f64, gap: f64) -> bool {
         }) && !base.inside_polygon(p)))
 }
 
+/// The discs of `base` that generated circles keep clear of, as (centre, how far a circle's edge keeps from
+/// the centre): a robot at each of `starts` and at the dock, with `min_gap` to spare as from any solid, and
+/// a person at each waypoint of their route (the person fits there, as the world file's check asks).
+fn kept_clear(base: &World, spec: &RoomSpec, starts: &[Vec2]) -> Vec<(Vec2, f64)> {
+    let robot = base.robot_radius() + spec.min_gap;
+    let robots = starts
+        .iter()
+        .copied()
+        .chain(base.dock())
+        .map(|p| (p, robot));
+    let waypoints = base
+        .cast()
+        .people
+        .iter()
+        .flat_map(|p| p.route.iter().map(|q| (Vec2::new(q[0], q[1]), p.radius)));
+    robots.chain(waypoints).collect()
+}
+
 /// `base` with circles added from `seed`, following `spec` (the world file's `[generate]`): the paper's
-/// procedure, each circle also keeping `min_gap` from the base's solids. With an empty base this is the
-/// paper's room exactly. The base's circles come first in the result; its walls, polygons, regions and
-/// scale are kept.
-pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldError> {
+/// procedure, each circle also keeping `min_gap` from the base's solids, and clear of the robots at
+/// `starts` and at the dock and of the people at their waypoints (see [`kept_clear`]). With an empty base
+/// this is the paper's room exactly. The base's circles come first in the result; its walls, polygons,
+/// regions, scale, dock and cast are kept.
+pub fn fill(
+    base: &World,
+    spec: &RoomSpec,
+    seed: u64,
+    starts: &[Vec2],
+) -> Result<World, WorldError> {
     spec.check()?;
+    let keep = kept_clear(base, spec, starts);
+    let clear_of_kept = |p: Vec2, r: f64| {
+        keep.iter().all(|&(at, reach)| {
+            let need = r + reach;
+            (at - p).norm2() >= need * need
+        })
+    };
     let (width, height) = (base.width(), base.height());
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(WORLD_STREAM);
@@ -182,7 +213,8 @@ pub fn fill(base: &World, spec: &RoomSpec, seed: u64) -> Result<World, WorldErro
             let x = lo + (width - 2.0 * lo) * rng.random::<f64>();
             let y = lo + (height - 2.0 * lo) * rng.random::<f64>();
             let ok = placed.clear(x, y, r, spec.min_gap)
-                && (plain || clear_of_base(base, Vec2::new(x, y), r, spec.min_gap));
+                && (plain || clear_of_base(base, Vec2::new(x, y), r, spec.min_gap))
+                && clear_of_kept(Vec2::new(x, y), r);
             if ok {
                 placed.push(Circle { x, y, r });
                 area += PI * r * r;
@@ -283,5 +315,56 @@ mod tests {
     fn same_seed_same_room_different_seed_different_room() {
         assert_eq!(paper_room(7), paper_room(7));
         assert_ne!(paper_room(7), paper_room(8));
+    }
+
+    /// A world file's `[generate]` draws its circles clear of the file's starts and dock (by `min_gap`, as
+    /// from any solid) and of every waypoint of its people's routes (the person fits there), on every
+    /// seed; in a room this crowded, circles would land on them otherwise.
+    #[test]
+    fn generated_circles_keep_clear_of_starts_dock_and_waypoints() {
+        let src = "format = 1\nwidth = 20\nheight = 12\n\
+                   [[start]]\nx = 3\ny = 3\n[[start]]\nx = 17\ny = 9\n[dock]\nx = 10\ny = 6\n\
+                   [[person]]\nname = \"ann\"\nradius = 0.7\nroute = [[5, 9], [15, 3], [15, 9]]\n\
+                   [generate]\ncoverage = 0.12\n";
+        let file = crate::file::parse(src).expect("the file is sound");
+        let gap = RoomSpec::paper().min_gap;
+        let robot = file.world().unwrap().robot_radius();
+        let mut kept: Vec<(Vec2, f64)> = file
+            .start_points()
+            .into_iter()
+            .map(|p| (p, robot + gap))
+            .collect();
+        kept.push((Vec2::new(10.0, 6.0), robot + gap));
+        kept.extend([[5.0, 9.0], [15.0, 3.0], [15.0, 9.0]].map(|q| (Vec2::new(q[0], q[1]), 0.7)));
+        let mut without = 0;
+        for seed in 0..40 {
+            let w = file.world_for_seed(seed).expect("the room fills");
+            let circles = w.obstacles();
+            assert!(!circles.is_empty());
+            for &(at, reach) in &kept {
+                for c in circles {
+                    assert!(
+                        (c.centre() - at).norm() >= c.r + reach - 1e-9,
+                        "seed {seed}: {c:?} on {at:?}"
+                    );
+                }
+            }
+            // the same draws without anything to keep clear do land on them
+            let bare = fill(
+                &World::empty(20.0, 12.0).unwrap(),
+                file.generate.as_ref().unwrap(),
+                seed,
+                &[],
+            )
+            .unwrap();
+            without += bare.obstacles().iter().any(|c| {
+                kept.iter()
+                    .any(|&(at, reach)| (c.centre() - at).norm() < c.r + reach)
+            }) as usize;
+        }
+        assert!(
+            without > 30,
+            "only {without} of 40 bare rooms cover a kept place"
+        );
     }
 }

@@ -106,8 +106,13 @@ impl WorldFile {
         let base = self.world()?;
         match &self.generate {
             None => Ok(base),
-            Some(spec) => crate::generate::fill(&base, spec, seed),
+            Some(spec) => crate::generate::fill(&base, spec, seed, &self.start_points()),
         }
+    }
+
+    /// Where the file's `[[start]]`s put robots.
+    pub fn start_points(&self) -> Vec<Vec2> {
+        self.starts.iter().map(|s| s.at).collect()
     }
 
     /// Whether every robot position is reachable from every other by construction (only generated
@@ -760,12 +765,15 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
             Err(e) => r.err("W005", Some(0..0), e.to_string(), None),
             Ok(w) => {
                 if let Some(spec) = &file.generate {
-                    if let Err(e) = crate::generate::fill(&w, spec, 0) {
+                    // around the dock and the people's waypoints too, where those are sound (their own
+                    // errors are reported below)
+                    let full = file.world().unwrap_or_else(|_| w.clone());
+                    if let Err(e) = crate::generate::fill(&full, spec, 0, &file.start_points()) {
                         let span = top.get("generate").and_then(|i| i.span());
                         r.err(
                             "W005",
                             span,
-                            format!("[generate]: {e} around the fixed solids"),
+                            format!("[generate]: {e} around the fixed solids, clear of the starts, the dock and the people's waypoints"),
                             Some("lower `coverage`, or make room".into()),
                         );
                     }
