@@ -408,19 +408,7 @@ mod tests {
         // dirt 3 units away behind the wall, and 6 units away on this side of it
         clean_all_but(&mut d, &[(11, 5), (2, 10)]);
         let map = crate::perceptual::known_map::KnownMap::default();
-        let s = Sensors {
-            world: &w,
-            dirt: &d,
-            position: Vec2::new(8.5, 5.5),
-            heading_dir: Vec2::from_angle(0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &map,
-            battery: None,
-            discs: &[],
-        };
+        let s = Sensors::alone(&w, &d, &map, Vec2::new(8.5, 5.5), Vec2::from_angle(0.0));
         let pick = |by_path: f64| {
             let mut st = State::default();
             let mut out = PerceptValue::default();

@@ -78,19 +78,7 @@ mod tests {
     fn flag_at(w: &World, x: f64, range: f64) -> bool {
         let d = DirtGrid::new(&Cleanable::compute(w, &[Vec2::new(2.0, 2.0)]));
         let map = KnownMap::default();
-        let s = Sensors {
-            world: w,
-            dirt: &d,
-            position: Vec2::new(x, 5.0),
-            heading_dir: Vec2::new(1.0, 0.0),
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &map,
-            battery: None,
-            discs: &[],
-        };
+        let s = Sensors::alone(w, &d, &map, Vec2::new(x, 5.0), Vec2::new(1.0, 0.0));
         let mut out = PerceptValue::default();
         sense(&[range], &s, &mut out);
         out.flag()

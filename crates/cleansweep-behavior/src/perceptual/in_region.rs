@@ -120,19 +120,7 @@ mod tests {
         ]);
         let d = DirtGrid::new(&Cleanable::compute(&w, &[Vec2::new(2.0, 2.0)]));
         let map = crate::perceptual::known_map::KnownMap::default();
-        let at = |x: f64, heading: Vec2| Sensors {
-            world: &w,
-            dirt: &d,
-            position: Vec2::new(x, 5.0),
-            heading_dir: heading,
-            others: cleansweep_world::team::Teammates::none(),
-            me: 0,
-            inbox: &[],
-            t: 0,
-            map: &map,
-            battery: None,
-            discs: &[],
-        };
+        let at = |x: f64, heading: Vec2| Sensors::alone(&w, &d, &map, Vec2::new(x, 5.0), heading);
         let dining = KINDS.iter().position(|k| *k == "dining_room").unwrap() as f64;
         let mut out = PerceptValue::default();
         sense(&[dining], &at(8.5, Vec2::new(1.0, 0.0)), &mut out);

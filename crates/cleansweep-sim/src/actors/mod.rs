@@ -468,8 +468,17 @@ kind = "dog"
         );
     }
 
-    /// Robots on both of a person's waypoints: the person starts at the first free place along the first
-    /// leg (it used to refuse the run), clear of the robots, and walks on toward the leg's end.
+    /// The world of `src` and its household around `robots` at `t = 0`.
+    fn household_of(src: &str, robots: &[Vec2]) -> (World, Result<Option<Household>, ConfigError>) {
+        let world = file::parse(src).unwrap().world().unwrap();
+        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, robots));
+        let h = Household::new(&world, &mut dirt, robots, 0);
+        (world, h)
+    }
+
+    /// Robots on a short route's two waypoints and the leg between them: the person starts at the free
+    /// place on the floor nearest its first waypoint (it used to refuse the run), clear of the robots, and
+    /// walks to it; a room with no free place at all is refused.
     #[test]
     fn a_person_whose_whole_route_is_taken_starts_nearby_heading_for_it() {
         // a short route, both waypoints and the leg between them under two robots
@@ -483,12 +492,9 @@ radius = 0.5
 route = [[9, 3], [10, 3]]
 pause = [0, 0]
 "#;
-        let world = file::parse(src).unwrap().world().unwrap();
         let robots = [Vec2::new(9.0, 3.0), Vec2::new(10.0, 3.0)];
-        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
-        let h = Household::new(&world, &mut dirt, &robots, 0)
-            .expect("the person finds a place")
-            .unwrap();
+        let (world, h) = household_of(src, &robots);
+        let h = h.expect("the person finds a place").unwrap();
         let at = h.movers[0].pos;
         for r in robots {
             assert!(
@@ -511,15 +517,13 @@ name = "ann"
 radius = 0.5
 route = [[1, 1], [1.1, 1]]
 "#;
-        let world = file::parse(full).unwrap().world().unwrap();
-        let robots = [Vec2::new(1.0, 1.0)];
-        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
-        let err = Household::new(&world, &mut dirt, &robots, 0)
-            .err()
-            .expect("no room");
+        let (_, h) = household_of(full, &[Vec2::new(1.0, 1.0)]);
+        let err = h.err().expect("no room");
         assert!(err.to_string().contains("no room for them"), "{err}");
     }
 
+    /// Robots on both of a person's waypoints: the person starts at the first free place along the first
+    /// leg (it used to refuse the run), clear of the robots, and walks on toward the leg's end.
     #[test]
     fn a_person_whose_waypoints_are_taken_starts_along_the_route() {
         let src = r#"
@@ -532,12 +536,9 @@ radius = 0.5
 route = [[3, 3], [15, 3]]
 pause = [0, 0]
 "#;
-        let world = file::parse(src).unwrap().world().unwrap();
         let robots = [Vec2::new(3.0, 3.0), Vec2::new(15.0, 3.0)];
-        let mut dirt = DirtGrid::new(&Cleanable::compute(&world, &robots));
-        let mut h = Household::new(&world, &mut dirt, &robots, 0)
-            .expect("the person finds a place")
-            .unwrap();
+        let (world, h) = household_of(src, &robots);
+        let mut h = h.expect("the person finds a place").unwrap();
         let at = h.movers[0].pos;
         assert!(
             at.y == 3.0 && at.x > 3.0 && at.x < 15.0,
