@@ -139,6 +139,8 @@ def test_registry_lists_every_schema_and_operator():
         "wall_follow",
         "coverage_path",
         "dock_goal",
+        "dock_taken",
+        "dock_awaited",
         "charge",
     }
     assert {o["name"] for o in cleansweep.operators()} == {"sum", "priority", "max", "fsa", "activation"}

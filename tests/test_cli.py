@@ -120,7 +120,7 @@ def test_schemas_and_params_list_the_registry(run_cli):
     code, out, err = run_cli("schemas", "--json")
     assert code == 0, err
     reg = json.loads(out)
-    assert len(reg["schemas"]) == 31 and len(reg["operators"]) == 5
+    assert len(reg["schemas"]) == 33 and len(reg["operators"]) == 5
     code, out, err = run_cli("schemas")
     assert code == 0
     for name in ("avoid_static_obstacle", "detect_dirt", "null_motor", "@fsa", "persistence"):

@@ -332,6 +332,35 @@ def test_the_dock_and_the_battery(tmp_path, run_cli):
     assert "the dock at (3, 3) is inside a solid" in str(ex.value) and ex.value.diagnostics[0].line == 7
 
 
+def test_a_team_takes_turns_at_the_one_dock():
+    """household's turn at the dock (dock_taken, dock_awaited): a robot that comes home while another holds the
+    dock waits near it, one charging while another waits makes way, and three robots with batteries of 800 in
+    flat clean without running out (before the turns, 7 of seeds 0-9 ran out: they crowded the dock)."""
+    waited = 0
+    for seed in range(5):
+        r = cleansweep.run(world="flat", seed=seed, behavior="household", agents=3, max_steps=8000, battery=800)
+        s = r.summary
+        assert s["completed"] and not s["battery"]["ran_out"], (seed, s["battery"])
+        t = r.trace
+        names = np.array(r.state_names)[t.state]
+        dock = r.world["dock"]
+        waiting = names == "wait_for_dock"
+        waited += int(waiting.sum())
+        # robots wait near the dock (within 3 when they stop, and a time unit's move), and never charge two at a time
+        assert (np.hypot(t.x[waiting] - dock["x"], t.y[waiting] - dock["y"]) <= 3.0 + 1.0).all()
+        charging_at = t.t[names == "charge"]
+        assert len(np.unique(charging_at)) == len(charging_at), seed
+        # while one waits, another holds the dock: within 1.5 of it (and a time unit's move)
+        for tick in np.unique(t.t[waiting]):
+            now = t.t == tick
+            near = np.hypot(t.x[now] - dock["x"], t.y[now] - dock["y"]) <= 1.5 + 1.0
+            assert (near & ~waiting[now]).any(), (seed, tick)
+    assert waited > 0
+    # a lone robot never waits: its runs are as they were
+    alone = cleansweep.run(world="flat", seed=0, behavior="household", max_steps=8000, battery=800)
+    assert alone.summary["time_by_state"]["wait_for_dock"] == 0
+
+
 def test_generated_circles_leave_the_starts_the_dock_and_the_peoples_waypoints_free(tmp_path):
     """A world file's [generate] draws each seed's circles around the places the file names: a robot fits at
     its start and at its dock, a person at each waypoint. Before, some seeds put a circle on a waypoint (the

@@ -422,6 +422,12 @@ impl Mind {
                 perceptual::battery::sense_at_dock(params, s, &mut self.percepts[id])
             }
             SchemaKind::DockGoal => perceptual::battery::sense_dock_goal(s, &mut self.percepts[id]),
+            SchemaKind::DockTaken => {
+                perceptual::battery::sense_dock_taken(params, s, &mut self.percepts[id])
+            }
+            SchemaKind::DockAwaited => {
+                perceptual::battery::sense_dock_awaited(params, s, &mut self.percepts[id])
+            }
             SchemaKind::RegionAhead => {
                 perceptual::in_region::sense_ahead(params, s, &mut self.percepts[id])
             }

@@ -27,6 +27,8 @@ pub static SCHEMAS: &[SchemaSpec] = &[
     perceptual::battery::LOW_SPEC,
     perceptual::battery::AT_DOCK_SPEC,
     perceptual::battery::DOCK_GOAL_SPEC,
+    perceptual::battery::DOCK_TAKEN_SPEC,
+    perceptual::battery::DOCK_AWAITED_SPEC,
     motor::avoid_static_obstacle::SPEC,
     motor::avoid_people::SPEC,
     motor::wait::SPEC,

@@ -26,6 +26,8 @@ pub enum SchemaKind {
     BatteryLow,
     AtDock,
     DockGoal,
+    DockTaken,
+    DockAwaited,
     Charge,
     AvoidStaticObstacle,
     AvoidPeople,

@@ -76,8 +76,8 @@ fn household_digest(behavior: &str, seed: u64, steps: u64) -> String {
 /// The household's golden digests: `household` (modes, the dock) and the paper's `vacuum` among the
 /// people and pets of `flat_busy`, seed 0, 1,500 time units. A change to the actors' motion that is
 /// meant to change it updates them here and says so in the commit (and so does a change to `household`
-/// itself: it last changed when it began to slow near anything fragile, `fragile_near`, and to back off
-/// from someone who stays put).
+/// itself: it last changed when it learnt to take turns at a shared dock, `wait_for_dock`: a lone robot's
+/// trace and actors are as before, and its summary counts the new state's time, 0).
 #[test]
 fn golden_digests_of_a_lived_in_flat() {
     let got = [
@@ -87,7 +87,7 @@ fn golden_digests_of_a_lived_in_flat() {
     assert_eq!(
         got,
         [
-            "6917132f85977cb53db151d1e800beacd69d2182a28172c8ea459e24bca123f7",
+            "49a506718317a7a0e61423991b54d6d67fc087ba541088e1d7b394e526ac0897",
             "8793850570b36be66339a150dc4997b184ba2d1f6369194b9272975f2df8083c"
         ],
         "the household's runs changed"
