@@ -2,6 +2,7 @@
 (docs/household.md, "Robust runs").
 
     .venv/bin/python tools/robust_houses.py [--houses 80] [--steps 4000] [--battery T] [--keep DIR]
+        [--behaviors NAME ...] [--agents N]
 
 Each house is drawn from its number (Python's random): two to five rooms side by side above a hallway, each
 with a door into the hallway and, half the time, one into the next room (walls 0.1 to 0.5 thick); a region of a
@@ -11,8 +12,10 @@ hallway through a door into a room and back or within a room, up to three dogs a
 clutter, and one time in five `[generate]`'s circles on top. Houses the world checker refuses are reported (its
 message) and left out. Every house is run through the command line (`cleansweep run --world F --behavior NAME`)
 with every bundled behavior, a different seed each, at most `--steps` time units; a behavior that talks to
-teammates runs with `--agents 2`. Every run is then checked by `cleansweep verify`. Any run that fails, hangs
-(ten minutes), crashes or does not verify is printed, and the exit status is 1.
+teammates runs with `--agents 2`; `--agents N` runs every one with a team of N (`--behaviors household --agents 3
+--battery 600`: teams taking turns at the dock). Every run is then checked by `cleansweep verify`. Any run that
+fails, hangs (ten minutes), crashes or does not verify is printed, and the exit status is 1; with `--battery` the
+last line also counts the runs in which some robot ran out.
 """
 
 from __future__ import annotations
@@ -130,8 +133,14 @@ def house(n: int) -> str:
         return None
 
     nstart = r.choice([0, 0, 1, 1, 2, 3])
+    starts: list[tuple[float, float]] = []
     for _ in range(nstart):
         x, y = r.uniform(1, W - 1), r.uniform(0.8, hh - 0.8)
+        # two robots (radius 0.5) may not start overlapping: drawn again (the houses whose starts were apart
+        # are the same as before this rule)
+        while any((x - a) ** 2 + (y - b) ** 2 < 1.05**2 for a, b in starts):
+            x, y = r.uniform(1, W - 1), r.uniform(0.8, hh - 0.8)
+        starts.append((x, y))
         out += ["[[start]]", f"x = {x:.3f}", f"y = {y:.3f}"]
         if r.random() < 0.5:
             out.append(f"heading = {r.uniform(-3.14, 3.14):.3f}")
@@ -176,14 +185,16 @@ def house(n: int) -> str:
     return "\n".join(out) + "\n"
 
 
-def one(job: tuple[str, str, int, int, float | None, Path]) -> tuple[str, str, int, str, str]:
+def one(job: tuple[str, str, int, int, float | None, int, Path]) -> tuple[str, str, int, str, str]:
     """(house, behavior, seed, "ok" or what went wrong, detail) of one run and its replay."""
-    world, behavior, seed, steps, battery, folder = job
+    world, behavior, seed, steps, battery, agents, folder = job
     out = folder / f"{Path(world).stem}-{behavior}-{seed}"
     cmd = [*CLI, "run", "--world", world, "--behavior", behavior, "--seed", str(seed), "--out", str(out)]
     cmd += ["--max-steps", str(steps), "--quiet", "--no-figure"]
     if battery is not None:
         cmd += ["--battery", str(battery)]
+    if agents > 1:
+        cmd += ["--agents", str(agents)]
 
     def go(extra: list[str]) -> subprocess.CompletedProcess[str] | None:
         try:
@@ -207,7 +218,8 @@ def one(job: tuple[str, str, int, int, float | None, Path]) -> tuple[str, str, i
         return (world, behavior, seed, "verify", (v.stdout + v.stderr).strip()[-800:])
     summary = json.loads((out / "summary.json").read_text())
     shutil.rmtree(out)
-    return (world, behavior, seed, "ok", f"coverage {summary['coverage']:.4f}")
+    ran_out = " ran out" if summary.get("battery", {}).get("ran_out") else ""
+    return (world, behavior, seed, "ok", f"coverage {summary['coverage']:.4f}{ran_out}")
 
 
 def main() -> int:
@@ -217,9 +229,14 @@ def main() -> int:
     ap.add_argument("--battery", type=float, help="give the robots batteries of T time units (cleansweep run --battery)")
     ap.add_argument("--keep", type=Path, help="write the world files into this folder and keep them")
     ap.add_argument("--jobs", type=int, default=None, help="runs at once (default: every core)")
+    ap.add_argument("--behaviors", nargs="+", metavar="NAME", help="these bundled behaviors (default: every one)")
+    ap.add_argument("--agents", type=int, default=1, help="robots in every run (default: 1)")
     a = ap.parse_args()
-    if a.houses < 1 or a.steps < 1:
-        ap.error("--houses and --steps must be at least 1")
+    if a.houses < 1 or a.steps < 1 or a.agents < 1:
+        ap.error("--houses, --steps and --agents must be at least 1")
+    unknown = sorted(set(a.behaviors or []) - set(bundled_behaviors()))
+    if unknown:
+        ap.error(f"no bundled behavior named {', '.join(unknown)}; bundled: {', '.join(sorted(bundled_behaviors()))}")
     if a.battery is not None and not a.battery > 0:
         ap.error("--battery must be positive")
     if a.keep is not None:
@@ -240,16 +257,19 @@ def sweep(a: argparse.Namespace, folder: Path) -> int:
             print(f"house {n} refused (exit {c.returncode}): {(c.stdout + c.stderr).strip().splitlines()[0]}")
             continue
         houses.append(str(path))
-    behaviors = sorted(bundled_behaviors())
+    every = sorted(bundled_behaviors())
+    behaviors = sorted(a.behaviors) if a.behaviors else every
     runs = folder / "runs"
-    jobs = [(h, b, (i * 7 + j) % 50, a.steps, a.battery, runs) for i, h in enumerate(houses) for j, b in enumerate(behaviors)]
-    bad = 0
+    jobs = [(h, b, (i * 7 + every.index(b)) % 50, a.steps, a.battery, a.agents, runs) for i, h in enumerate(houses) for b in behaviors]
+    bad = ran_out = 0
     with multiprocessing.Pool(a.jobs) as pool:
         for house_, behavior, seed, what, detail in pool.imap_unordered(one, jobs):
             if what != "ok":
                 bad += 1
                 print(f"{Path(house_).name} {behavior} seed {seed}: {what}\n  {detail}", flush=True)
-    print(f"{len(houses)} houses, {len(behaviors)} behaviors, {len(jobs)} runs: {len(jobs) - bad} ran and verified, {bad} did not")
+            ran_out += detail.endswith(" ran out")
+    out = f"; in {ran_out} some robot ran out" if a.battery is not None else ""
+    print(f"{len(houses)} houses, {len(behaviors)} behaviors, {len(jobs)} runs: {len(jobs) - bad} ran and verified, {bad} did not{out}")
     return 1 if bad else 0
 
 

@@ -34,7 +34,7 @@ pub const CODES: &[(&str, &str)] = &[
     ("W004", "a required key is missing"),
     (
         "W005",
-        "the geometry is invalid (outside the room, too few points, a start inside a solid)",
+        "the geometry is invalid (outside the room, too few points, a start inside a solid or on another)",
     ),
     (
         "W006",
@@ -783,9 +783,17 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
                         r.err("W005", span.clone(), format!("the dock at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", at.x, at.y, w.robot_radius()), None);
                     }
                 }
-                for (s, span, what) in &starts {
+                for (k, (s, span, what)) in starts.iter().enumerate() {
                     if !w.robot_fits(s.at, 0.0) {
                         r.err("W005", span.clone(), format!("{what} at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", s.at.x, s.at.y, w.robot_radius()), None);
+                    }
+                    // two robots may not start overlapping (what a run with as many robots refuses)
+                    let apart = 2.0 * w.robot_radius();
+                    if let Some((q, _, other)) = starts[..k]
+                        .iter()
+                        .find(|(q, _, _)| (q.at - s.at).norm() < apart)
+                    {
+                        r.err("W005", span.clone(), format!("{what} at ({}, {}) overlaps {other} at ({}, {}): two robots of radius {} start at least {apart} apart, centre to centre", s.at.x, s.at.y, q.at.x, q.at.y, w.robot_radius()), Some("move one of them".into()));
                     }
                 }
                 let w = w.with_regions(file.regions.clone());
@@ -1073,6 +1081,25 @@ heading = 0.0
         assert!(codes("width = 10\nheight = 10\n")[0]
             .1
             .contains("needs `format = 1`"));
+    }
+
+    #[test]
+    fn starts_that_overlap_are_refused_at_the_second() {
+        let src = "format = 1\nwidth = 10\nheight = 10\n[[start]]\nx = 3\ny = 3\n[[start]]\nx = 7\ny = 3\n[[start]]\nx = 3.6\ny = 3.5\n";
+        let errs = parse(src).unwrap_err();
+        assert_eq!(errs.len(), 1, "{errs:?}");
+        assert_eq!(errs[0].code, "W005");
+        assert!(
+            errs[0]
+                .message
+                .contains("start 3 at (3.6, 3.5) overlaps start 1 at (3, 3)"),
+            "{errs:?}"
+        );
+        // the error points at the third start
+        assert_eq!(&src[errs[0].span.clone()], "3.6", "{errs:?}");
+        // a robot's width apart is fine
+        let ok = "format = 1\nwidth = 10\nheight = 10\n[[start]]\nx = 3\ny = 3\n[[start]]\nx = 4\ny = 3\n";
+        assert!(parse(ok).is_ok());
     }
 
     #[test]
