@@ -117,6 +117,19 @@ def test_a_start_inside_a_solid_is_refused(tmp_path):
     assert "inside a solid" in str(e.value) and e.value.diagnostics[0].line == 7
 
 
+def test_starts_that_overlap_are_refused_at_the_later_one(tmp_path, run_cli):
+    src = "format = 1\nwidth = 10\nheight = 10\n[[start]]\nx = 3\ny = 3\n[[start]]\nx = 3.5\ny = 3.5\n"
+    with pytest.raises(cleansweep.WorldFileError) as e:
+        cleansweep.parse_world(src, "w.toml")
+    d = e.value.diagnostics
+    assert [x.code for x in d] == ["W005"] and d[0].line == 8, d
+    assert "start 2 at (3.5, 3.5) overlaps start 1 at (3, 3)" in d[0].message
+    p = tmp_path / "w.toml"
+    p.write_text(src)
+    code, out, err = run_cli("world", "check", str(p))
+    assert code == 1 and f"{p}:8:5" in out + err and "Traceback" not in err, (out, err)
+
+
 def test_the_bundled_worlds_are_listed_check_and_run(run_cli, tmp_path):
     from cleansweep.bundled import bundled_worlds
 
