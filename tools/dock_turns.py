@@ -56,7 +56,7 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--seeds, --steps, --robots and --batteries must be at least 1")
     try:
         print(table(a.world, a.behavior, a.seeds, a.robots, a.batteries, a.steps))
-    except (cleansweep.ConfigError, cleansweep.BehaviorError, cleansweep.WorldFileError) as e:
+    except cleansweep.CleansweepError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     return 0

@@ -112,7 +112,8 @@ fn another_near_the_dock(s: &Sensors, within: f64, nearer: bool) -> bool {
     s.world.dock().is_some_and(|d| {
         let mine = (s.position - d).norm2();
         let mut found = false;
-        s.others.near(me, d, within, |k, q| {
+        // (whether any does: the order they come in does not matter)
+        s.others.near_in_any_order(me, d, within, |k, q| {
             let theirs = (q - d).norm2();
             let ahead = theirs < mine || theirs == mine && k < me;
             found |= theirs <= within * within && ahead == nearer;

@@ -783,12 +783,12 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
                         r.err("W005", span.clone(), format!("the dock at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", at.x, at.y, w.robot_radius()), None);
                     }
                 }
+                // two robots may not start overlapping (what a run with as many robots refuses)
+                let apart = 2.0 * w.robot_radius();
                 for (k, (s, span, what)) in starts.iter().enumerate() {
                     if !w.robot_fits(s.at, 0.0) {
                         r.err("W005", span.clone(), format!("{what} at ({}, {}) is inside a solid, a wall or the room's edge: a robot of radius {} does not fit there", s.at.x, s.at.y, w.robot_radius()), None);
                     }
-                    // two robots may not start overlapping (what a run with as many robots refuses)
-                    let apart = 2.0 * w.robot_radius();
                     if let Some((q, _, other)) = starts[..k]
                         .iter()
                         .find(|(q, _, _)| (q.at - s.at).norm() < apart)
