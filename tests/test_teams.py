@@ -50,6 +50,8 @@ def test_given_starts_and_heterogeneous_teams():
         (["run", "--behavior", str(GOAL), "--no-save"], ["runs alone", "--agents 2 or more"]),
         (["run", "--agents", "3", "--behavior", str(GOAL), "--behavior", str(GOAL), "--no-save"], ["2 --behavior files for 3 agents"]),
         (["run", "--start", "1;2", "--no-save"], ["--start expects X,Y"]),
+        (["run", "--start", "999,999", "--no-save"], ["agent 0 at (999, 999) lies outside the room", "0.5..63.5 x 0.5..63.5"]),
+        (["run", "--start", "0.2,5", "--no-save"], ["agent 0 at (0.2, 5) lies outside the room"]),
         (["run", "--max-steps", "50", "--snapshot", "80", "--no-save"], ["after the run's last time unit"]),
     ],
 )
