@@ -162,6 +162,13 @@ def test_bad_casts_in_a_world_file_say_where(tmp_path, run_cli):
     assert code == 1, (out, err)
     assert "Traceback" not in err
     assert f"{p}:7:" in err and "W005" in err and "crosses or brushes the wall" in err, err
+    # a dock outside the room is reported with the rest, not in place of it
+    d = tmp_path / "dock.toml"
+    d.write_text(head + "[[person]]\nroute = [[2, 2], [18, 2]]\n[dock]\nx = 30\ny = 1\n")
+    code, out, err = run_cli("world", "check", str(d))
+    assert code == 1 and "3 errors" in err, err
+    assert f"{d}:9:" in err and "the dock at (30, 1) is outside the room" in err, err
+    assert f"{d}:7:" in err and "crosses or brushes the wall" in err, err
     q = tmp_path / "pet.toml"
     q.write_text(head + '[[pet]]\nkind = "parrot"\n[[clutter]]\nregion = "attic"\n')
     code, out, err = run_cli("world", "check", str(q))

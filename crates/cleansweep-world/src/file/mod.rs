@@ -703,6 +703,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         ok.then_some(spec)
     });
 
+    let before_dock = r.errors.len();
     let dock = top.get("dock").and_then(|item| {
         let what = "[dock]";
         let Some(t) = item.as_table() else {
@@ -735,6 +736,8 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         }
     });
 
+    // (the dock's own mistakes leave the rest to be checked whole: the world is built without it)
+    let dock_errors = r.errors.len() - before_dock;
     let (cast, person_spans) = cast::read(&mut r, top, &room);
 
     let file = WorldFile {
@@ -754,7 +757,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         starts: starts.iter().map(|(s, _, _)| *s).collect(),
     };
     // the geometry as a whole: a world that builds, starts where a robot fits
-    if r.errors.is_empty() {
+    if before_dock == 0 && r.errors.len() == dock_errors {
         // the dock is checked apart below, where its span is known
         let without_dock = WorldFile {
             dock: None,
@@ -1100,6 +1103,29 @@ heading = 0.0
         // a robot's width apart is fine
         let ok = "format = 1\nwidth = 10\nheight = 10\n[[start]]\nx = 3\ny = 3\n[[start]]\nx = 4\ny = 3\n";
         assert!(parse(ok).is_ok());
+    }
+
+    /// A dock outside the room does not hide the whole file's other mistakes: the world is checked
+    /// whole without it, so a start inside a solid and a person's leg through a wall are reported too.
+    #[test]
+    fn a_dock_outside_the_room_and_the_rest_are_reported_at_once() {
+        let src = "format = 1\nwidth = 10\nheight = 10\n[[wall]]\npoints = [[0, 5], [10, 5]]\n[[obstacle]]\nbox = [6, 6, 8, 8]\n[[start]]\nx = 7\ny = 7\n[[person]]\nname = \"a\"\nroute = [[1, 1], [9, 9]]\n[dock]\nx = 20\ny = 1\n";
+        let e = codes(src);
+        let has =
+            |code: &str, needle: &str| e.iter().any(|(c, m)| *c == code && m.contains(needle));
+        assert!(
+            has("W005", "the dock at (20, 1) is outside the room"),
+            "{e:?}"
+        );
+        assert!(has("W005", "start 1 at (7, 7) is inside a solid"), "{e:?}");
+        assert!(has("W005", "crosses or brushes the wall"), "{e:?}");
+        // a mistake elsewhere still stops the whole-world checks (they would build a broken world)
+        let broken = src.replace("box = [6, 6, 8, 8]", "box = [6, 6, 8]");
+        let e = codes(&broken);
+        assert!(
+            e.iter().any(|(c, _)| *c == "W003") && !e.iter().any(|(_, m)| m.contains("crosses")),
+            "{e:?}"
+        );
     }
 
     #[test]
