@@ -737,7 +737,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
     });
 
     // (the dock's own mistakes leave the rest to be checked whole: the world is built without it)
-    let dock_errors = r.errors.len() - before_dock;
+    let after_dock = r.errors.len();
     let (cast, person_spans) = cast::read(&mut r, top, &room);
 
     let file = WorldFile {
@@ -757,7 +757,7 @@ pub fn parse(src: &str) -> Result<WorldFile, Vec<FileError>> {
         starts: starts.iter().map(|(s, _, _)| *s).collect(),
     };
     // the geometry as a whole: a world that builds, starts where a robot fits
-    if before_dock == 0 && r.errors.len() == dock_errors {
+    if before_dock == 0 && r.errors.len() == after_dock {
         // the dock is checked apart below, where its span is known
         let without_dock = WorldFile {
             dock: None,
