@@ -79,9 +79,9 @@ def test_json_output(run_cli):
     [
         (["run", "--seed", "-1"], ["--seed must not be negative"]),
         (["run", "--seed", "abc"], ["--seed must be a whole number"]),
-        (["run", "--seed", str(2**64)], ["seed must be in"]),
-        (["run", "--max-steps", "0", "--no-save"], ["max_steps must be in"]),
-        (["run", "--agents", "0", "--no-save"], ["agents must be in"]),
+        (["run", "--seed", str(2**64)], ["--seed must be in"]),
+        (["run", "--max-steps", "0", "--no-save"], ["--max-steps must be in 1..="]),
+        (["run", "--agents", "0", "--no-save"], ["--agents must be in 1..="]),
         (["run", "--set", "avoid.gian=2", "--no-save"], ["the override `avoid.gian` matches nothing", "did you mean `avoid.gain`?"]),
         (["run", "--set", "b1.gian=2", "--no-save"], ["the override `b1.gian` matches nothing", "did you mean `b1.gain`?"]),
         (["run", "--set", "avoid.gain=lots", "--no-save"], ["not a number"]),

@@ -43,7 +43,7 @@ def test_given_starts_and_heterogeneous_teams():
 @pytest.mark.parametrize(
     "args, needles",
     [
-        (["run", "--agents", "0", "--no-save"], ["agents must be in"]),
+        (["run", "--agents", "0", "--no-save"], ["--agents must be in 1..="]),
         (["run", "--agents", "5000", "--no-save"], ["do not fit"]),
         (["run", "--agents", "3", "--comm", "lag=1", "--no-save"], ["unknown communication parameter `lag`"]),
         (["run", "--agents", "3", "--comm", "loss=2", "--no-save"], ["loss", "probability"]),

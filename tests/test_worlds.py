@@ -337,7 +337,7 @@ def test_the_dock_and_the_battery(tmp_path, run_cli):
     code, o, e = run_cli("run", "--world", "flat", "--behavior", "household", "--battery", "600", "--no-save", "--json")
     assert code == 0 and json.loads(o)["battery"]["charges"] >= 1, e
     code, o, e = run_cli("run", "--battery", "0", "--no-save")
-    assert code == 2 and "battery must be a number of time units" in e and "Traceback" not in e
+    assert code == 2 and "--battery must be a number of time units" in e and "Traceback" not in e
     bad = tmp_path / "w.toml"
     bad.write_text("format = 1\nwidth = 10\nheight = 10\n[[obstacle]]\nbox = [2, 2, 5, 5]\n[dock]\nx = 3\ny = 3\n")
     with pytest.raises(cleansweep.WorldFileError) as ex:

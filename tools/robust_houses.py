@@ -1,10 +1,10 @@
 """Varied multi-room houses run with every bundled behavior by name, each run replayed by `cleansweep verify`
 (docs/household.md, "Robust runs").
 
-    .venv/bin/python tools/robust_houses.py [--houses 80] [--steps 4000] [--battery T] [--keep DIR]
+    .venv/bin/python tools/robust_houses.py [--houses 80] [--first 0] [--steps 4000] [--battery T] [--keep DIR]
         [--behaviors NAME ...] [--agents N]
 
-Each house is drawn from its number (Python's random): two to five rooms side by side above a hallway, each
+Each house is drawn from its number (Python's random; `--first K` draws numbers K to K + N - 1, new houses): two to five rooms side by side above a hallway, each
 with a door into the hallway and, half the time, one into the next room (walls 0.1 to 0.5 thick); a region of a
 random kind per room (a box or a polygon); up to fourteen circles, boxes, triangles and five-sided polygons,
 half of them fragile; up to three starts, a dock three times in four, up to five people walking from the
@@ -145,7 +145,12 @@ def house(n: int) -> str:
         if r.random() < 0.5:
             out.append(f"heading = {r.uniform(-3.14, 3.14):.3f}")
     if r.random() < 0.75:
-        out += ["[dock]", f"x = {r.uniform(0.7, W - 0.7):.3f}", f"y = {r.uniform(0.7, hh - 0.7):.3f}"]
+        dock = (r.uniform(0.7, W - 0.7), r.uniform(0.7, hh - 0.7))
+        # a robot (radius 0.5) must fit on the dock, clear of the hallway's wall: drawn again (the houses
+        # whose dock fitted are the same as before this rule)
+        while dock[1] > hh - th / 2 - 0.5 - 0.01:
+            dock = (r.uniform(0.7, W - 0.7), r.uniform(0.7, hh - 0.7))
+        out += ["[dock]", f"x = {dock[0]:.3f}", f"y = {dock[1]:.3f}"]
     for p in range(r.randint(0, 5)):
         given = r.random() < 0.7
         rad = r.uniform(0.3, 0.75) if given else 0.75
@@ -224,7 +229,8 @@ def one(job: tuple[str, str, int, int, float | None, int, Path]) -> tuple[str, s
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--houses", type=int, default=80, help="how many houses (numbers 0 to N-1)")
+    ap.add_argument("--houses", type=int, default=80, help="how many houses (numbers FIRST to FIRST + N - 1)")
+    ap.add_argument("--first", type=int, default=0, help="the first house's number (default: 0)")
     ap.add_argument("--steps", type=int, default=4000, help="most time units of a run")
     ap.add_argument("--battery", type=float, help="give the robots batteries of T time units (cleansweep run --battery)")
     ap.add_argument("--keep", type=Path, help="write the world files into this folder and keep them")
@@ -234,6 +240,8 @@ def main() -> int:
     a = ap.parse_args()
     if a.houses < 1 or a.steps < 1 or a.agents < 1:
         ap.error("--houses, --steps and --agents must be at least 1")
+    if a.first < 0:
+        ap.error("--first must be 0 or more")
     unknown = sorted(set(a.behaviors or []) - set(bundled_behaviors()))
     if unknown:
         ap.error(f"no bundled behavior named {', '.join(unknown)}; bundled: {', '.join(sorted(bundled_behaviors()))}")
@@ -249,7 +257,7 @@ def main() -> int:
 def sweep(a: argparse.Namespace, folder: Path) -> int:
     """Write the houses into `folder`, run and replay them all, and print what went wrong."""
     houses = []
-    for n in range(a.houses):
+    for n in range(a.first, a.first + a.houses):
         path = folder / f"house{n}.toml"
         path.write_text(house(n))
         c = subprocess.run([*CLI, "world", "check", str(path)], capture_output=True, text=True)

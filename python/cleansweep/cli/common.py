@@ -19,6 +19,19 @@ class MissingExtra(Exception):
     """A command needs an optional dependency that is not installed: one line and exit status 1."""
 
 
+# the run API's keywords that are flags of `cleansweep run` under another spelling
+FLAG_OF = {"agents": "--agents", "seed": "--seed", "max_steps": "--max-steps", "battery": "--battery"}
+
+
+def as_flags(e: Exception) -> Exception:
+    """The API's message about a keyword (`max_steps must be in ...`) as the command line's, naming the flag
+    the user typed (`--max-steps must be in ...`); any other error as it is."""
+    name, sep, rest = str(e).partition(" must ")
+    if sep and name in FLAG_OF:
+        return UsageError(f"{FLAG_OF[name]} must {rest}")
+    return e
+
+
 def fail(msg: str, code: int = 2) -> int:
     print(f"{PROG}: error: {msg}", file=sys.stderr)
     return code

@@ -8,7 +8,8 @@ import os
 import sys
 from pathlib import Path
 
-from cleansweep.cli.common import UsageError, fail, nonneg_int, parse_set, parse_starts, port_number, world_arg
+from cleansweep import ConfigError
+from cleansweep.cli.common import UsageError, as_flags, fail, nonneg_int, parse_set, parse_starts, port_number, world_arg
 
 NAME = "run"
 
@@ -125,9 +126,6 @@ def _behavior_for_run(a: argparse.Namespace, params: dict[str, float]):
 
 
 def main(a: argparse.Namespace) -> int:
-    from cleansweep import _core
-    from cleansweep.api import Run, run_args, run_into_dir
-
     params = parse_set(a.set)
     if a.trace == "none" and a.snapshot is not None:
         raise UsageError("--snapshot draws the trace up to a time: it needs --trace csv or parquet, not none")
@@ -143,8 +141,19 @@ def main(a: argparse.Namespace) -> int:
         params = {}  # applied to the behavior's text already
     comm = parse_set(a.comm, flag="--comm")
     starts = parse_starts(a.start)
-    if a.live:
-        return _run_live(a, out, behavior, params, comm, starts)
+    try:
+        if a.live:
+            return _run_live(a, out, behavior, params, comm, starts)
+        return _run(a, out, behavior, params, comm, starts)
+    except ConfigError as e:
+        raise as_flags(e) from None
+
+
+def _run(a: argparse.Namespace, out: Path, behavior, params: dict, comm: dict, starts) -> int:
+    """The run of `main`, written to `out` (or not saved), and its report."""
+    from cleansweep import _core
+    from cleansweep.api import Run, run_args, run_into_dir
+
     args = run_args(
         world_arg(a.world),
         a.agents,
