@@ -345,6 +345,25 @@ def test_the_dock_and_the_battery(tmp_path, run_cli):
     assert "the dock at (3, 3) is inside a solid" in str(ex.value) and ex.value.diagnostics[0].line == 7
 
 
+def test_without_a_dock_household_cleans_while_its_charge_lasts(run_cli):
+    """A world without a [dock] has no home to go to: household does not turn to return_to_dock at a quarter
+    of its charge (it used to, and wandered there until it ran out), it cleans on; the command line says that
+    the robots could not recharge."""
+    r = cleansweep.run(seed=0, behavior="household", battery=600, max_steps=20_000)
+    s = r.summary
+    assert r.world["dock"] is None and s["battery"]["ran_out"] and s["battery"]["charges"] == 0
+    assert s["time_by_state"]["return_to_dock"] == 0, s["time_by_state"]
+    # its whole charge went to the task: running costs 1 a time unit, 1.5 with the vacuum on
+    vacuuming = s["time_by_state"]["vacuum"] + s["time_by_state"]["careful_vacuum"]
+    assert s["steps"] + 0.5 * vacuuming == pytest.approx(600, abs=2)
+    code, o, e = run_cli("run", "--battery", "600", "--behavior", "household", "--no-save", "--json")
+    assert code == 0 and json.loads(o)["battery"]["ran_out"]
+    assert "this world has no [dock], so the robots could not recharge" in e
+    # with a dock, no such note
+    code, o, e = run_cli("run", "--world", "flat", "--battery", "600", "--behavior", "household", "--no-save", "--json")
+    assert code == 0 and "[dock]" not in e
+
+
 def test_a_team_takes_turns_at_the_one_dock():
     """household's turn at the dock (dock_taken, dock_awaited): a robot that comes home while another holds the
     dock waits near it, one charging while another waits makes way, and three robots with batteries of 800 in

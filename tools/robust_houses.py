@@ -15,7 +15,7 @@ with every bundled behavior, a different seed each, at most `--steps` time units
 teammates runs with `--agents 2`; `--agents N` runs every one with a team of N (`--behaviors household --agents 3
 --battery 600`: teams taking turns at the dock). Every run is then checked by `cleansweep verify`. Any run that
 fails, hangs (ten minutes), crashes or does not verify is printed, and the exit status is 1; with `--battery` the
-last line also counts the runs in which some robot ran out.
+last line also counts the runs in which some robot ran out, in houses with a dock and without.
 """
 
 from __future__ import annotations
@@ -269,14 +269,23 @@ def sweep(a: argparse.Namespace, folder: Path) -> int:
     behaviors = sorted(a.behaviors) if a.behaviors else every
     runs = folder / "runs"
     jobs = [(h, b, (i * 7 + every.index(b)) % 50, a.steps, a.battery, a.agents, runs) for i, h in enumerate(houses) for b in behaviors]
-    bad = ran_out = 0
+    bad = 0
+    # runs, and runs in which some robot ran out, in houses without a dock [0] and with one [1]
+    runs_by_dock, ran_out = [0, 0], [0, 0]
     with multiprocessing.Pool(a.jobs) as pool:
         for house_, behavior, seed, what, detail in pool.imap_unordered(one, jobs):
             if what != "ok":
                 bad += 1
                 print(f"{Path(house_).name} {behavior} seed {seed}: {what}\n  {detail}", flush=True)
-            ran_out += detail.endswith(" ran out")
-    out = f"; in {ran_out} some robot ran out" if a.battery is not None else ""
+            docked = int("[dock]" in Path(house_).read_text())
+            runs_by_dock[docked] += 1
+            ran_out[docked] += detail.endswith(" ran out")
+    out = ""
+    if a.battery is not None:
+        out = (
+            f"; in {sum(ran_out)} some robot ran out ({ran_out[0]} of the {runs_by_dock[0]} runs in houses without"
+            f" a dock, {ran_out[1]} of the {runs_by_dock[1]} with one)"
+        )
     print(f"{len(houses)} houses, {len(behaviors)} behaviors, {len(jobs)} runs: {len(jobs) - bad} ran and verified, {bad} did not{out}")
     return 1 if bad else 0
 

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 
 from cleansweep import ConfigError
-from cleansweep.cli.common import UsageError, as_flags, fail, nonneg_int, parse_set, parse_starts, port_number, world_arg
+from cleansweep.cli.common import PROG, UsageError, as_flags, fail, nonneg_int, parse_set, parse_starts, port_number, world_arg
 
 NAME = "run"
 
@@ -184,6 +184,8 @@ def _run(a: argparse.Namespace, out: Path, behavior, params: dict, comm: dict, s
         print(json.dumps(r.summary, indent=2))
     elif not a.quiet:
         summary_table(r.summary, None if a.no_save else out, r.world)
+    if a.battery is not None and r.world.get("dock") is None and not a.quiet:
+        print(f"{PROG}: note: this world has no [dock], so the robots could not recharge", file=sys.stderr)
     return 0
 
 
