@@ -39,6 +39,7 @@ pub const SPEC: SchemaSpec = SchemaSpec {
         ParamSpec { name: "claim_radius", kind: ParamKind::Real, default: 2.0, min: 0.0, max: 1000.0, unit: "units", doc: "with a team input: skip dirt this close to a teammate's claimed cell" },
         ParamSpec { name: "teammate_radius", kind: ParamKind::Real, default: 0.0, min: 0.0, max: 1000.0, unit: "units", doc: "with a team input: skip dirt this close to a teammate that is vacuuming" },
         ParamSpec { name: "by_path", kind: ParamKind::Bool, default: 0.0, min: 0.0, max: 1.0, unit: "", doc: "nearest by the length of the path to it through free space (the known map), not by straight distance; range bounds the path" },
+        ParamSpec { name: "people_radius", kind: ParamKind::Real, default: 0.0, min: 0.0, max: 1000.0, unit: "units", doc: "skip dirt whose centre lies this close to a person's or pet's surface (a cat napping on it, someone at the sink: it is cleaned once they have gone), and let go of a target one comes this close to; 0: off" },
     ],
     inputs: &[InputSpec { name: "team", percept: Some(PerceptType::Team), required: false }],
     output: Some(PerceptType::Goal),
@@ -104,6 +105,17 @@ fn all_dirt_ignored(s: &Sensors, st: &State) -> bool {
 
 fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     s.world.sweep_clear(from, to, 1e-6)
+}
+
+/// Whether the cell centred at `c` lies within `people_radius` of a person's or pet's surface (never when
+/// the radius is 0).
+#[inline]
+fn by_someone(params: &[f64], s: &Sensors, c: Vec2) -> bool {
+    let r = params[7];
+    r > 0.0
+        && s.discs
+            .iter()
+            .any(|d| d.is_actor() && (d.c - c).norm2() <= (d.r + r) * (d.r + r))
 }
 
 /// Whether the cell centred at `c` is left to a teammate: near a claim of one, or near one that is
@@ -192,7 +204,11 @@ fn search_among(
             }
             for (cell, centre) in s.dirt.dirty_in_block(bx, by) {
                 let d2 = (centre - p).norm2();
-                if d2 > range2 || st.ignores(cell) || left_to_team(params, s, team, centre) {
+                if d2 > range2
+                    || st.ignores(cell)
+                    || left_to_team(params, s, team, centre)
+                    || by_someone(params, s, centre)
+                {
                     continue;
                 }
                 if visible_only {
@@ -304,6 +320,7 @@ fn search_by_path(
         s.dirt.is_dirty(cell)
             && !st.ignores(cell)
             && !left_to_team(params, s, team, s.dirt.centre(cell))
+            && !by_someone(params, s, s.dirt.centre(cell))
     };
     let mut chosen = None;
     let (_, cut) = with_scratch(&grid, |scratch| {
@@ -344,7 +361,7 @@ pub fn sense(
                     })
             })
         });
-        if !s.dirt.is_dirty(cell) || yield_to_team {
+        if !s.dirt.is_dirty(cell) || yield_to_team || by_someone(params, s, s.dirt.centre(cell)) {
             st.target = None;
         } else if u64::from(st.pursued) >= give_up {
             st.target = None;
@@ -413,7 +430,7 @@ mod tests {
             let mut st = State::default();
             let mut out = PerceptValue::default();
             sense(
-                &[1000.0, 0.0, 200.0, 300.0, 2.0, 0.0, by_path],
+                &[1000.0, 0.0, 200.0, 300.0, 2.0, 0.0, by_path, 0.0],
                 &s,
                 &mut st,
                 None,
@@ -431,7 +448,7 @@ mod tests {
         let mut st = State::default();
         let mut out = PerceptValue::default();
         sense(
-            &[3.0, 0.0, 200.0, 300.0, 2.0, 0.0, 1.0],
+            &[3.0, 0.0, 200.0, 300.0, 2.0, 0.0, 1.0, 0.0],
             &s,
             &mut st,
             None,
@@ -473,7 +490,7 @@ mod tests {
         clean_all_but(&mut d, &[(20, 20), (10, 3)]);
         let mut st = State::default();
         let mut out = PerceptValue::default();
-        let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0];
+        let params = [5.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0, 0.0];
         let map = KnownMap::default();
         let s = Sensors::alone(&w, &d, &map, Vec2::new(8.0, 3.5), Vec2::from_angle(0.0));
         sense(&params, &s, &mut st, None, &mut out);
@@ -481,13 +498,73 @@ mod tests {
         assert_eq!(out.goal(), Some(Vec2::new(2.5, 0.0)));
         let mut st = State::default();
         sense(
-            &[2.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
+            &[2.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0, 0.0],
             &s,
             &mut st,
             None,
             &mut out,
         );
         assert_eq!(out.goal(), None, "2.5 away is out of a range of 2");
+    }
+
+    #[test]
+    fn dirt_by_a_person_or_pet_waits_until_they_have_gone() {
+        use cleansweep_world::actors::{Disc, DiscKind};
+        let (w, mut d) = setup(vec![]);
+        clean_all_but(&mut d, &[(10, 3), (20, 3)]);
+        let map = KnownMap::default();
+        let mut s = Sensors::alone(&w, &d, &map, Vec2::new(8.0, 3.5), Vec2::from_angle(0.0));
+        // a cat napping by the nearer cell (its surface 1.2 from the cell's centre), a shoe as near the other
+        // (clutter is not someone)
+        let discs = [
+            Disc {
+                c: Vec2::new(10.5, 5.2),
+                r: 0.5,
+                kind: DiscKind::Pet,
+            },
+            Disc {
+                c: Vec2::new(20.5, 5.1),
+                r: 0.4,
+                kind: DiscKind::Clutter,
+            },
+        ];
+        s.discs = &discs;
+        let with = |radius: f64| [30.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0, radius];
+        for (by_path, radius, cell) in [
+            (0.0, 0.0, 3 * 32 + 10),
+            (0.0, 1.1, 3 * 32 + 10),
+            (0.0, 1.3, 3 * 32 + 20),
+            (1.0, 1.1, 3 * 32 + 10),
+            (1.0, 1.3, 3 * 32 + 20),
+        ] {
+            let mut params = with(radius);
+            params[6] = by_path;
+            let mut out = PerceptValue::default();
+            sense(&params, &s, &mut State::default(), None, &mut out);
+            assert_eq!(out.goal_cell(), Some(cell), "people_radius {radius}");
+        }
+        // a target held while the cat walks up to it is let go, and the other is taken
+        let mut st = State::default();
+        let mut out = PerceptValue::default();
+        let none: [Disc; 0] = [];
+        s.discs = &none;
+        sense(&with(1.3), &s, &mut st, None, &mut out);
+        assert_eq!(out.goal_cell(), Some(3 * 32 + 10));
+        s.discs = &discs;
+        s.t = 1;
+        sense(&with(1.3), &s, &mut st, None, &mut out);
+        assert_eq!(out.goal_cell(), Some(3 * 32 + 20));
+        // it is not given up on: once the cat has gone, the next search takes it again
+        assert!(
+            st.ignored.is_empty(),
+            "a cell by someone is not given up on"
+        );
+        let mut d2 = d.clone();
+        clean_all_but(&mut d2, &[(10, 3)]);
+        let mut s2 = Sensors::alone(&w, &d2, &map, Vec2::new(8.0, 3.5), Vec2::from_angle(0.0));
+        s2.t = 2;
+        sense(&with(1.3), &s2, &mut st, None, &mut out);
+        assert_eq!(out.goal_cell(), Some(3 * 32 + 10));
     }
 
     #[test]
@@ -502,7 +579,7 @@ mod tests {
         let s = Sensors::alone(&w, &d, &map, Vec2::new(6.0, 10.5), Vec2::from_angle(0.0));
         let mut out = PerceptValue::default();
         sense(
-            &[30.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
+            &[30.0, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0, 0.0],
             &s,
             &mut State::default(),
             None,
@@ -514,7 +591,7 @@ mod tests {
             "the nearer cell at (13, 10) is hidden"
         );
         sense(
-            &[30.0, 0.0, 200.0, 300.0, 2.0, 0.0, 0.0],
+            &[30.0, 0.0, 200.0, 300.0, 2.0, 0.0, 0.0, 0.0],
             &s,
             &mut State::default(),
             None,
@@ -531,7 +608,7 @@ mod tests {
     fn holds_its_target_then_gives_up() {
         let (w, mut d) = setup(vec![]);
         clean_all_but(&mut d, &[(5, 5), (9, 5)]);
-        let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0, 0.0];
+        let params = [30.0, 1.0, 3.0, 10.0, 2.0, 0.0, 0.0, 0.0];
         let mut st = State::default();
         let mut out = PerceptValue::default();
         let map = KnownMap::default();
@@ -586,7 +663,7 @@ mod tests {
                 let s = Sensors::alone(&w, &d, &map, p, Vec2::from_angle(0.0));
                 let mut out = PerceptValue::default();
                 sense(
-                    &[range, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0],
+                    &[range, 1.0, 200.0, 300.0, 2.0, 0.0, 0.0, 0.0],
                     &s,
                     &mut State::default(),
                     None,
@@ -598,7 +675,7 @@ mod tests {
                     "case {k}, range {range}"
                 );
                 sense(
-                    &[range, 0.0, 200.0, 300.0, 2.0, 0.0, 0.0],
+                    &[range, 0.0, 200.0, 300.0, 2.0, 0.0, 0.0, 0.0],
                     &s,
                     &mut State::default(),
                     None,
