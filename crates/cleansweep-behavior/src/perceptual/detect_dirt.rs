@@ -107,15 +107,18 @@ fn visible(s: &Sensors, from: Vec2, to: Vec2) -> bool {
     s.world.sweep_clear(from, to, 1e-6)
 }
 
-/// Whether the cell centred at `c` lies within `people_radius` of a person's or pet's surface (never when
-/// the radius is 0).
-#[inline]
-fn by_someone(params: &[f64], s: &Sensors, c: Vec2) -> bool {
+/// `people_radius`, when it is on and there is someone about (asked once a search, not once a cell: a
+/// world without people pays nothing for it).
+fn people_radius(params: &[f64], s: &Sensors) -> Option<f64> {
     let r = params[7];
-    r > 0.0
-        && s.discs
-            .iter()
-            .any(|d| d.is_actor() && (d.c - c).norm2() <= (d.r + r) * (d.r + r))
+    (r > 0.0 && s.discs.iter().any(|d| d.is_actor())).then_some(r)
+}
+
+/// Whether the cell centred at `c` lies within `r` of a person's or pet's surface.
+fn by_someone(s: &Sensors, r: f64, c: Vec2) -> bool {
+    s.discs
+        .iter()
+        .any(|d| d.is_actor() && (d.c - c).norm2() <= (d.r + r) * (d.r + r))
 }
 
 /// Whether the cell centred at `c` is left to a teammate: near a claim of one, or near one that is
@@ -167,6 +170,7 @@ fn search_among(
     if all_dirt_ignored(s, st) {
         return None;
     }
+    let people = people_radius(params, s);
     let (nbx, nby) = s.dirt.blocks();
     let bsz = BLOCK as f64;
     let cx = ((p.x / bsz) as usize).min(nbx - 1);
@@ -207,7 +211,7 @@ fn search_among(
                 if d2 > range2
                     || st.ignores(cell)
                     || left_to_team(params, s, team, centre)
-                    || by_someone(params, s, centre)
+                    || people.is_some_and(|r| by_someone(s, r, centre))
                 {
                     continue;
                 }
@@ -316,11 +320,12 @@ fn search_by_path(
     let Some(from) = grid.nearest_on_floor(s.position) else {
         return search(params, s, st, team);
     };
+    let people = people_radius(params, s);
     let wanted = |cell: usize| {
         s.dirt.is_dirty(cell)
             && !st.ignores(cell)
             && !left_to_team(params, s, team, s.dirt.centre(cell))
-            && !by_someone(params, s, s.dirt.centre(cell))
+            && !people.is_some_and(|r| by_someone(s, r, s.dirt.centre(cell)))
     };
     let mut chosen = None;
     let (_, cut) = with_scratch(&grid, |scratch| {
@@ -361,7 +366,9 @@ pub fn sense(
                     })
             })
         });
-        if !s.dirt.is_dirty(cell) || yield_to_team || by_someone(params, s, s.dirt.centre(cell)) {
+        let someone_near =
+            people_radius(params, s).is_some_and(|r| by_someone(s, r, s.dirt.centre(cell)));
+        if !s.dirt.is_dirty(cell) || yield_to_team || someone_near {
             st.target = None;
         } else if u64::from(st.pursued) >= give_up {
             st.target = None;
