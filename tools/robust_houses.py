@@ -145,11 +145,12 @@ def house(n: int) -> str:
         if r.random() < 0.5:
             out.append(f"heading = {r.uniform(-3.14, 3.14):.3f}")
     if r.random() < 0.75:
-        dock = (r.uniform(0.7, W - 0.7), r.uniform(0.7, hh - 0.7))
         # a robot (radius 0.5) must fit on the dock, clear of the hallway's wall: drawn again (the houses
         # whose dock fitted are the same as before this rule)
-        while dock[1] > hh - th / 2 - 0.5 - 0.01:
+        while True:
             dock = (r.uniform(0.7, W - 0.7), r.uniform(0.7, hh - 0.7))
+            if dock[1] <= hh - th / 2 - 0.5 - 0.01:
+                break
         out += ["[dock]", f"x = {dock[0]:.3f}", f"y = {dock[1]:.3f}"]
     for p in range(r.randint(0, 5)):
         given = r.random() < 0.7
@@ -257,9 +258,12 @@ def main() -> int:
 def sweep(a: argparse.Namespace, folder: Path) -> int:
     """Write the houses into `folder`, run and replay them all, and print what went wrong."""
     houses = []
+    docked: dict[str, int] = {}  # a house's path: 1 if it has a dock
     for n in range(a.first, a.first + a.houses):
         path = folder / f"house{n}.toml"
-        path.write_text(house(n))
+        text = house(n)
+        path.write_text(text)
+        docked[str(path)] = int("[dock]" in text)
         c = subprocess.run([*CLI, "world", "check", str(path)], capture_output=True, text=True)
         if c.returncode != 0:
             print(f"house {n} refused (exit {c.returncode}): {(c.stdout + c.stderr).strip().splitlines()[0]}")
@@ -277,9 +281,8 @@ def sweep(a: argparse.Namespace, folder: Path) -> int:
             if what != "ok":
                 bad += 1
                 print(f"{Path(house_).name} {behavior} seed {seed}: {what}\n  {detail}", flush=True)
-            docked = int("[dock]" in Path(house_).read_text())
-            runs_by_dock[docked] += 1
-            ran_out[docked] += detail.endswith(" ran out")
+            runs_by_dock[docked[house_]] += 1
+            ran_out[docked[house_]] += detail.endswith(" ran out")
     out = ""
     if a.battery is not None:
         out = (
