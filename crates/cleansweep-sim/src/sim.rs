@@ -363,11 +363,12 @@ impl<'r> Sim<'r> {
         // (a list collected in place from larger items, such as boxed controllers from controllers, keeps
         // the larger items' room: 240 bytes a robot)
         controllers.shrink_to_fit();
-        // The generator's rooms are connected by construction (see cleansweep_world::generate).
+        // The generator's rooms are connected by construction (see cleansweep_world::generate); a world
+        // file's cells are computed once for the runs of a process in it from the same starts.
         let cleanable = if cfg.world.connected_by_construction() {
             Cleanable::compute_with(&world, &Reach::everywhere())
         } else {
-            Cleanable::compute(&world, &starts)
+            Cleanable::compute_recalled(&world, &starts)
         };
         let mut dirt = DirtGrid::new(&cleanable);
         let household = Household::new(&world, &mut dirt, &starts, cfg.seed)?;

@@ -394,11 +394,170 @@ impl Cleanable {
     }
 }
 
+/// The cleanable cells of the last few (world, starts) a process ran in, so that the runs of a sweep, an
+/// environment's episodes or a loop of `cleansweep.run` in one world file compute them once. The flood
+/// fill and the approach points are most of a run's set-up: in the `flat`, about 5.4 M instructions of the
+/// 6.2 M that building a run takes, against about 27 M for the whole of a `household` run.
+///
+/// A pure memo: an entry is served only for a world equal to its own (every field, its index included)
+/// and the same starts to the bit, so a run gets the cells it would compute. Worlds of more than
+/// [`Recent::MAX_CELLS`] cells are not kept (a 1024 x 1024 room's cells take 25 MB).
+#[derive(Debug)]
+pub struct Recent {
+    /// Most recently used first.
+    entries: Vec<(World, Vec<[u64; 2]>, Cleanable)>,
+    capacity: usize,
+}
+
+impl Recent {
+    /// The largest world (in cells) whose cells are kept: 256 x 256 units, 1.5 MB of approach points.
+    pub const MAX_CELLS: usize = 1 << 16;
+
+    pub const fn new(capacity: usize) -> Recent {
+        Recent {
+            entries: Vec::new(),
+            capacity,
+        }
+    }
+
+    /// The kept cells of `world` and `starts`, if any (moved to the front).
+    pub fn recall(&mut self, world: &World, starts: &[Vec2]) -> Option<Cleanable> {
+        let key = bits(starts);
+        let k = self
+            .entries
+            .iter()
+            .position(|(w, s, _)| *s == key && w == world)?;
+        let entry = self.entries.remove(k);
+        let c = entry.2.clone();
+        self.entries.insert(0, entry);
+        Some(c)
+    }
+
+    /// Keep `c` as the cells of `world` and `starts` (the least recently used entry makes room).
+    pub fn keep(&mut self, world: &World, starts: &[Vec2], c: &Cleanable) {
+        let (nx, ny) = world.cells();
+        if self.capacity == 0 || nx * ny > Self::MAX_CELLS {
+            return;
+        }
+        self.entries.truncate(self.capacity - 1);
+        self.entries
+            .insert(0, (world.clone(), bits(starts), c.clone()));
+    }
+
+    /// How many entries are kept.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+}
+
+/// Starts as bits, so that two lists are the same only when every coordinate is the same double.
+fn bits(starts: &[Vec2]) -> Vec<[u64; 2]> {
+    starts
+        .iter()
+        .map(|s| [s.x.to_bits(), s.y.to_bits()])
+        .collect()
+}
+
+/// The process's [`Recent`] (four entries), behind a lock: runs on several threads share it. The lock is
+/// held to look up and to keep, never while computing.
+static RECENT: std::sync::Mutex<Recent> = std::sync::Mutex::new(Recent::new(4));
+
+impl Cleanable {
+    /// [`Cleanable::compute`] through the process's memo of recent worlds (the same cells).
+    pub fn compute_recalled(world: &World, starts: &[Vec2]) -> Cleanable {
+        // (a lock poisoned by a panic elsewhere still holds a consistent list: entries are whole)
+        let recalled = RECENT
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .recall(world, starts);
+        if let Some(c) = recalled {
+            return c;
+        }
+        let c = Cleanable::compute(world, starts);
+        RECENT
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .keep(world, starts, &c);
+        c
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::generate::paper_room;
     use crate::world::Circle;
+
+    /// A room with one circle at `x`.
+    fn room_with_circle_at(x: f64) -> World {
+        World::new(12.0, 8.0, vec![Circle { x, y: 4.0, r: 1.5 }]).unwrap()
+    }
+
+    #[test]
+    fn recent_serves_the_cells_of_the_same_world_and_starts_only() {
+        let mut recent = Recent::new(2);
+        let (w, s) = (room_with_circle_at(6.0), [Vec2::new(2.0, 2.0)]);
+        assert!(recent.recall(&w, &s).is_none());
+        let c = Cleanable::compute(&w, &s);
+        recent.keep(&w, &s, &c);
+        let again = recent
+            .recall(&w.clone(), &s)
+            .expect("the same world and starts");
+        assert!(Arc::ptr_eq(&again.approach, &c.approach));
+        // another start (even in the same free space), or a world one circle apart, is not served
+        assert!(recent.recall(&w, &[Vec2::new(2.0, 2.5)]).is_none());
+        assert!(recent.recall(&w, &[Vec2::new(2.0, 2.0); 2]).is_none());
+        let moved = room_with_circle_at(7.0);
+        assert!(recent.recall(&moved, &s).is_none());
+        // -0.0 and 0.0 are different starts to the memo (another double, possibly other cells)
+        let zero = [Vec2::new(0.0, 2.0)];
+        let minus_zero = [Vec2::new(-0.0, 2.0)];
+        recent.keep(&w, &zero, &Cleanable::compute(&w, &zero));
+        assert!(recent.recall(&w, &minus_zero).is_none());
+    }
+
+    #[test]
+    fn recent_forgets_the_least_recently_used_and_keeps_no_big_world() {
+        let mut recent = Recent::new(2);
+        let s = [Vec2::new(2.0, 2.0)];
+        let worlds: Vec<World> = [4.0, 6.0, 8.0].map(room_with_circle_at).into();
+        for w in &worlds[..2] {
+            recent.keep(w, &s, &Cleanable::compute(w, &s));
+        }
+        // the first is used again, so the second is the one the third replaces
+        assert!(recent.recall(&worlds[0], &s).is_some());
+        recent.keep(&worlds[2], &s, &Cleanable::compute(&worlds[2], &s));
+        assert_eq!(recent.len(), 2);
+        assert!(recent.recall(&worlds[0], &s).is_some());
+        assert!(recent.recall(&worlds[1], &s).is_none());
+        assert!(recent.recall(&worlds[2], &s).is_some());
+        // a room of more than MAX_CELLS cells is computed but not kept
+        let big = World::empty(300.0, 300.0).unwrap();
+        let at = [Vec2::new(5.0, 5.0)];
+        let c = Cleanable::compute_with(&big, &Reach::everywhere());
+        let mut fresh = Recent::new(2);
+        fresh.keep(&big, &at, &c);
+        assert!(fresh.is_empty());
+        let mut none = Recent::new(0);
+        none.keep(&worlds[0], &s, &Cleanable::compute(&worlds[0], &s));
+        assert!(none.is_empty());
+    }
+
+    #[test]
+    fn the_recalled_cells_are_the_computed_ones() {
+        let w = room_with_circle_at(5.0);
+        let s = [Vec2::new(1.0, 1.0)];
+        let want = Cleanable::compute(&w, &s);
+        for _ in 0..3 {
+            let got = Cleanable::compute_recalled(&w, &s);
+            assert_eq!((got.nx, got.ny), (want.nx, want.ny));
+            assert_eq!(got.approach[..], want.approach[..]);
+        }
+    }
 
     #[test]
     fn empty_room_is_all_cleanable() {
