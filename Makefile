@@ -5,7 +5,8 @@
 #   make bench    the engine benchmark (agent-steps/s, time per run, peak memory) and criterion
 #   make bench-worlds   worlds: generation, import, stepping in big and walled worlds, houses (part of bench)
 #   make bench-scale    thousands of robots: agents x threads, room size, trace formats, memory (about 5 minutes)
-#   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs)
+#   make fuzz     a million generated and mutated inputs through the behavior language (no panics, no hangs),
+#                 and 100,000 mutated world files read, built, run and recorded (no panics)
 #   make lint     clippy, rustfmt --check, ruff (check and format --check) and mypy (CI runs it too)
 #   make wheel    build the wheel into dist/ (what `pip install .` builds)
 #   make fmt      format the Rust and Python code
@@ -106,6 +107,7 @@ bench-worlds: $(BUILT)
 
 fuzz:
 	cargo run --release -q -p cleansweep-lang --bin sweep-fuzz -- --iterations 1000000
+	cargo run --release -q -p cleansweep-sim --bin world-fuzz -- --iterations 100000
 
 lint: $(BUILT)
 	cargo clippy --workspace --all-targets -- -D warnings

@@ -19,7 +19,7 @@ use cli::say;
 
 use cleansweep_behavior::{Assemblage, TaskParams};
 use cleansweep_sim::{BehaviorSpec, RunConfig, Sim, WorldSpec};
-use cleansweep_world::file::Start;
+use cleansweep_world::file::WorldFile;
 use cleansweep_world::shape::Polygon;
 use cleansweep_world::World;
 use rand::{Rng, SeedableRng};
@@ -104,10 +104,8 @@ fn main() {
         (None, Some(n)) => (
             format!("{n} boxes"),
             Room {
-                spec: WorldSpec::Given {
-                    world: Box::new(box_world(n)),
-                },
-                starts: Vec::new(),
+                file: None,
+                world: box_world(n),
             },
         ),
         _ => fail("give one of --world FILE.toml and --boxes N"),
@@ -158,10 +156,10 @@ fn compile(path: &str) -> Assemblage {
     })
 }
 
-/// A world to run in, and the robot's place in it when the world file gives one.
+/// A world to run in, and the world file it was read from (its `[generate]` and `[[start]]`s), if any.
 struct Room {
-    spec: WorldSpec,
-    starts: Vec<Start>,
+    file: Option<WorldFile>,
+    world: World,
 }
 
 /// The world file at `path`, with or without its people, pets and clutter, and its `[[start]]`s.
@@ -180,22 +178,12 @@ fn room_of(path: &str, without_cast: bool) -> Room {
     if without_cast {
         file.cast = Default::default();
     }
-    let base = file
+    let world = file
         .world()
         .unwrap_or_else(|e| fail(format!("{path}: {e}")));
-    let spec = match &file.generate {
-        None => WorldSpec::Given {
-            world: Box::new(base),
-        },
-        Some(g) => WorldSpec::Generated {
-            base: Box::new(base),
-            spec: g.clone(),
-            starts: file.start_points(),
-        },
-    };
     Room {
-        spec,
-        starts: file.starts,
+        file: Some(file),
+        world,
     }
 }
 
@@ -203,10 +191,13 @@ fn room_of(path: &str, without_cast: bool) -> Room {
 /// file's first start when it gives one (as `cleansweep run` places it), else drawn from the seed.
 fn config(room: &Room, graph: &Option<Assemblage>, seed: u64, steps: u64) -> RunConfig {
     let mut cfg = RunConfig::paper(seed);
-    cfg.world = room.spec.clone();
-    if let Some(first) = room.starts.first() {
-        cfg.starts = Some(vec![first.at]);
-        cfg.start_headings = vec![first.heading];
+    match &room.file {
+        Some(file) => cfg.in_world_file(file, room.world.clone()),
+        None => {
+            cfg.world = WorldSpec::Given {
+                world: Box::new(room.world.clone()),
+            }
+        }
     }
     cfg.max_steps = steps;
     cfg.record_trace = false;

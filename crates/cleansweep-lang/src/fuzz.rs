@@ -368,6 +368,14 @@ pub fn exercise(src: &str) -> Result<bool, String> {
 }
 
 /// Run `iterations` inputs from `seed`, starting from `corpus`.
+/// The message a caught panic carries (`panic!`'s text), or "panic".
+pub fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<String>()
+        .cloned()
+        .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
+        .unwrap_or_else(|| "panic".into())
+}
+
 pub fn run(iterations: u64, seed: u64, corpus: &[String], mut progress: impl FnMut(u64)) -> Report {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut report = Report::default();
@@ -401,11 +409,7 @@ pub fn run(iterations: u64, seed: u64, corpus: &[String], mut progress: impl FnM
             }
             Ok(Err(why)) => report.crashes.push((why, input)),
             Err(p) => {
-                let msg = p
-                    .downcast_ref::<String>()
-                    .cloned()
-                    .or_else(|| p.downcast_ref::<&str>().map(|s| s.to_string()))
-                    .unwrap_or_else(|| "panic".into());
+                let msg = panic_message(p.as_ref());
                 if msg.starts_with(crate::parser::WORK_BUDGET_EXCEEDED) {
                     report.hangs.push(input);
                 } else {

@@ -141,22 +141,8 @@ impl RunArgs {
             cfg.comm.set(k, *v).map_err(config_err)?;
         }
         if let Some(w) = &self.world {
-            cfg.world = match &w.file.generate {
-                None => cleansweep_sim::WorldSpec::Given {
-                    world: Box::new(w.world.clone()),
-                },
-                Some(spec) => cleansweep_sim::WorldSpec::Generated {
-                    base: Box::new(w.world.clone()),
-                    spec: spec.clone(),
-                    starts: w.file.start_points(),
-                },
-            };
             // the file's starts place the first agents; any others are drawn from the seed (WORLDS.md)
-            let given = &w.file.starts;
-            if cfg.starts.is_none() && !given.is_empty() {
-                cfg.starts = Some(given.iter().take(self.agents).map(|s| s.at).collect());
-                cfg.start_headings = given.iter().take(self.agents).map(|s| s.heading).collect();
-            }
+            cfg.in_world_file(&w.file, w.world.clone());
         }
         cfg.battery = self.battery;
         cfg.threads = self.threads;

@@ -1,6 +1,7 @@
 //! The configuration of one run, checked as a whole before anything runs.
 
 use cleansweep_behavior::{Assemblage, TaskParams};
+use cleansweep_world::file::WorldFile;
 use cleansweep_world::{generate, Vec2, World};
 
 /// The world to run in.
@@ -181,6 +182,27 @@ impl RunConfig {
             max_steps: 100_000,
             record_trace: true,
             threads: 0,
+        }
+    }
+
+    /// Run in a world file's world (`world`, built from `file`): its `[generate]` circles drawn from the
+    /// run's seed, and its `[[start]]`s placing the first agents unless starts are given already
+    /// (WORLDS.md). Set `agents` first.
+    pub fn in_world_file(&mut self, file: &WorldFile, world: World) {
+        self.world = match &file.generate {
+            None => WorldSpec::Given {
+                world: Box::new(world),
+            },
+            Some(spec) => WorldSpec::Generated {
+                base: Box::new(world),
+                spec: spec.clone(),
+                starts: file.start_points(),
+            },
+        };
+        let given = &file.starts;
+        if self.starts.is_none() && !given.is_empty() {
+            self.starts = Some(given.iter().take(self.agents).map(|s| s.at).collect());
+            self.start_headings = given.iter().take(self.agents).map(|s| s.heading).collect();
         }
     }
 

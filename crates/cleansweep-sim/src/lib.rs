@@ -27,6 +27,7 @@ pub mod batch;
 pub mod config;
 pub mod csv_trace;
 pub mod engine;
+pub mod fuzz;
 pub mod medium;
 pub mod metrics;
 pub mod parquet_trace;
