@@ -396,8 +396,8 @@ impl Cleanable {
 
 /// The cleanable cells of the last few (world, starts) a process ran in, so that the runs of a sweep, an
 /// environment's episodes or a loop of `cleansweep.run` in one world file compute them once. The flood
-/// fill and the approach points are most of a run's set-up: in the `flat`, about 5.4 M instructions of the
-/// 6.2 M that building a run takes, against about 27 M for the whole of a `household` run.
+/// fill and the approach points are most of a run's set-up: in the `flat_busy`, about 5.4 M instructions of
+/// the 6.2 M that building a run takes, against about 27 M for the time units of a `household` run.
 ///
 /// A pure memo: an entry is served only for a world equal to its own (every field, its index included)
 /// and the same starts to the bit, so a run gets the cells it would compute. Worlds of more than
@@ -422,26 +422,33 @@ impl Recent {
 
     /// The kept cells of `world` and `starts`, if any (moved to the front).
     pub fn recall(&mut self, world: &World, starts: &[Vec2]) -> Option<Cleanable> {
-        let key = bits(starts);
-        let k = self
-            .entries
-            .iter()
-            .position(|(w, s, _)| *s == key && w == world)?;
+        let k = self.find(world, &bits(starts))?;
         let entry = self.entries.remove(k);
         let c = entry.2.clone();
         self.entries.insert(0, entry);
         Some(c)
     }
 
-    /// Keep `c` as the cells of `world` and `starts` (the least recently used entry makes room).
+    /// Keep `c` as the cells of `world` and `starts` (the least recently used entry makes room; an entry of
+    /// the same world and starts, kept by a run on another thread meanwhile, is replaced).
     pub fn keep(&mut self, world: &World, starts: &[Vec2], c: &Cleanable) {
         let (nx, ny) = world.cells();
         if self.capacity == 0 || nx * ny > Self::MAX_CELLS {
             return;
         }
+        let key = bits(starts);
+        if let Some(k) = self.find(world, &key) {
+            self.entries.remove(k);
+        }
         self.entries.truncate(self.capacity - 1);
+        self.entries.insert(0, (world.clone(), key, c.clone()));
+    }
+
+    /// The entry of `world` and the starts `key`, if kept.
+    fn find(&self, world: &World, key: &[[u64; 2]]) -> Option<usize> {
         self.entries
-            .insert(0, (world.clone(), bits(starts), c.clone()));
+            .iter()
+            .position(|(w, s, _)| s == key && w == world)
     }
 
     /// How many entries are kept.
@@ -528,6 +535,9 @@ mod tests {
         for w in &worlds[..2] {
             recent.keep(w, &s, &Cleanable::compute(w, &s));
         }
+        // keeping the same world and starts again replaces the entry
+        recent.keep(&worlds[1], &s, &Cleanable::compute(&worlds[1], &s));
+        assert_eq!(recent.len(), 2);
         // the first is used again, so the second is the one the third replaces
         assert!(recent.recall(&worlds[0], &s).is_some());
         recent.keep(&worlds[2], &s, &Cleanable::compute(&worlds[2], &s));
