@@ -171,11 +171,9 @@ fn mutate(rng: &mut ChaCha8Rng, src: &str, other: &str) -> String {
         }
         6 => {
             let k = rng.random_range(0..=lines.len());
-            let mut l: Vec<String> = lines.iter().map(|s| s.to_string()).collect();
-            let table = pick(rng, TABLES).to_string();
+            let table = *pick(rng, TABLES);
             // a table inserted mid-file takes the keys below it as its own, as TOML reads it
-            l.insert(k, format!("\n{table}"));
-            l.concat()
+            format!("{}\n{table}{}", lines[..k].concat(), lines[k..].concat())
         }
         7 => {
             let k = floor_boundary(src, rng.random_range(0..=src.len()));

@@ -366,9 +366,10 @@ pub fn sense(
                     })
             })
         });
+        // (someone near is asked last: a cleaned target or one left to the team needs no look at them)
         let someone_near =
-            people_radius(params, s).is_some_and(|r| by_someone(s, r, s.dirt.centre(cell)));
-        if !s.dirt.is_dirty(cell) || yield_to_team || someone_near {
+            || people_radius(params, s).is_some_and(|r| by_someone(s, r, s.dirt.centre(cell)));
+        if !s.dirt.is_dirty(cell) || yield_to_team || someone_near() {
             st.target = None;
         } else if u64::from(st.pursued) >= give_up {
             st.target = None;
