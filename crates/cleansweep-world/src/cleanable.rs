@@ -348,9 +348,104 @@ fn approach_point(world: &World, reach: &Reach, c: Vec2, cands: &mut Vec<Vec2>) 
 pub struct Cleanable {
     pub nx: usize,
     pub ny: usize,
-    /// `approach[j * nx + i]`: where the robot's centre should go to clean cell `(i, j)`; `None` if not cleanable.
-    /// (Shared with the run's dirt grid, which reads it too: 24 bytes a cell, 25 MB in a 1024 x 1024 room.)
-    pub approach: Arc<[Option<Vec2>]>,
+    /// Where the robot's centre should go to clean each cell (`None`: not cleanable). Shared with the
+    /// run's dirt grid, which reads it too.
+    pub approach: Approaches,
+}
+
+/// Each cell's approach point (`j * nx + i` for cell `(i, j)`), in 4 bytes a cell: most cells are cleaned
+/// from their own centre, and only the points of the cells that hug a solid are kept as points. (As a
+/// point per cell it took 24 bytes a cell, 25 MB in a 1024 x 1024 room.)
+#[derive(Clone, Debug, PartialEq)]
+pub struct Approaches {
+    nx: usize,
+    /// Per cell: [`Approaches::NONE`], [`Approaches::CENTRE`] or an index into `displaced`.
+    code: Arc<[u32]>,
+    displaced: Arc<[Vec2]>,
+}
+
+impl Approaches {
+    /// Not cleanable.
+    const NONE: u32 = u32::MAX;
+    /// Cleaned from the cell's centre.
+    const CENTRE: u32 = u32::MAX - 1;
+
+    /// The approach points of the cells of a grid `nx` cells wide, in cell order.
+    pub fn from_points(nx: usize, points: impl IntoIterator<Item = Option<Vec2>>) -> Approaches {
+        let mut displaced = Vec::new();
+        let code = points
+            .into_iter()
+            .enumerate()
+            .map(|(k, a)| match a {
+                None => Approaches::NONE,
+                // (to the bit: a point that equals the centre is the centre)
+                Some(p) if p.x.to_bits() == centre(nx, k).x.to_bits()
+                    && p.y.to_bits() == centre(nx, k).y.to_bits() =>
+                {
+                    Approaches::CENTRE
+                }
+                Some(p) => {
+                    displaced.push(p);
+                    u32::try_from(displaced.len() - 1)
+                        .ok()
+                        .filter(|&d| d < Approaches::CENTRE)
+                        .expect("fewer displaced points than a grid has cells")
+                }
+            })
+            .collect();
+        Approaches {
+            nx,
+            code,
+            displaced: displaced.into(),
+        }
+    }
+
+    /// Where the robot's centre should go to clean `cell`, or `None` if it is not cleanable.
+    #[inline]
+    pub fn get(&self, cell: usize) -> Option<Vec2> {
+        match self.code[cell] {
+            Approaches::NONE => None,
+            Approaches::CENTRE => Some(centre(self.nx, cell)),
+            d => Some(self.displaced[d as usize]),
+        }
+    }
+
+    #[inline]
+    pub fn is_cleanable(&self, cell: usize) -> bool {
+        self.code[cell] != Approaches::NONE
+    }
+
+    /// Cells, cleanable or not.
+    pub fn len(&self) -> usize {
+        self.code.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.code.is_empty()
+    }
+
+    /// Every cell's approach point, in cell order.
+    pub fn iter(&self) -> impl Iterator<Item = Option<Vec2>> + '_ {
+        (0..self.len()).map(|k| self.get(k))
+    }
+
+    /// Whether `other` is this very list, shared (not merely equal).
+    pub fn is_shared_with(&self, other: &Approaches) -> bool {
+        Arc::ptr_eq(&self.code, &other.code)
+    }
+
+    /// The heap bytes the list takes.
+    pub fn bytes(&self) -> usize {
+        self.code.len() * std::mem::size_of::<u32>() + self.displaced.len() * std::mem::size_of::<Vec2>()
+    }
+}
+
+/// The centre of cell `k` of a grid `nx` cells wide (through `u32`: a grid has fewer than 2^32 cells, and
+/// a 32-bit division is the quicker).
+#[inline]
+fn centre(nx: usize, k: usize) -> Vec2 {
+    let (k, nx) = (k as u32, nx as u32);
+    Vec2::new(f64::from(k % nx) + 0.5, f64::from(k / nx) + 0.5)
 }
 
 impl Cleanable {
@@ -363,23 +458,22 @@ impl Cleanable {
     pub fn compute_with(world: &World, reach: &Reach) -> Cleanable {
         let (nx, ny) = world.cells();
         let mut cands: Vec<Vec2> = Vec::new();
-        // collected straight into the shared list (one allocation, no copy of 24 bytes a cell)
-        let approach = (0..nx * ny)
-            .map(|k| {
-                let c = Vec2::new((k % nx) as f64 + 0.5, (k / nx) as f64 + 0.5);
-                approach_point(world, reach, c, &mut cands)
-            })
-            .collect();
+        let approach = Approaches::from_points(
+            nx,
+            (0..nx * ny).map(|k| approach_point(world, reach, centre(nx, k), &mut cands)),
+        );
         Cleanable { nx, ny, approach }
     }
 
     #[inline]
     pub fn is_cleanable(&self, i: usize, j: usize) -> bool {
-        self.approach[j * self.nx + i].is_some()
+        self.approach.is_cleanable(j * self.nx + i)
     }
 
     pub fn count(&self) -> usize {
-        self.approach.iter().filter(|a| a.is_some()).count()
+        (0..self.approach.len())
+            .filter(|&k| self.approach.is_cleanable(k))
+            .count()
     }
 
     /// Rows of `'1'`/`'0'` as in `world.json`: row `j` is the cells with `y` in `[j, j+1)`.
@@ -401,7 +495,8 @@ impl Cleanable {
 ///
 /// A pure memo: an entry is served only for a world equal to its own (every field, its index included)
 /// and the same starts to the bit, so a run gets the cells it would compute. Worlds of more than
-/// [`Recent::MAX_CELLS`] cells are not kept (a 1024 x 1024 room's cells take 25 MB).
+/// [`Recent::MAX_CELLS`] cells are not kept (an entry holds its whole world, and a 1024 x 1024 room's
+/// lists take tens of megabytes).
 #[derive(Debug)]
 pub struct Recent {
     /// Most recently used first.
@@ -410,7 +505,7 @@ pub struct Recent {
 }
 
 impl Recent {
-    /// The largest world (in cells) whose cells are kept: 256 x 256 units, 1.5 MB of approach points.
+    /// The largest world (in cells) whose cells are kept: 256 x 256 units.
     pub const MAX_CELLS: usize = 1 << 16;
 
     pub const fn new(capacity: usize) -> Recent {
@@ -514,7 +609,7 @@ mod tests {
         let again = recent
             .recall(&w.clone(), &s)
             .expect("the same world and starts");
-        assert!(Arc::ptr_eq(&again.approach, &c.approach));
+        assert!(again.approach.is_shared_with(&c.approach));
         // another start (even in the same free space), or a world one circle apart, is not served
         assert!(recent.recall(&w, &[Vec2::new(2.0, 2.5)]).is_none());
         assert!(recent.recall(&w, &[Vec2::new(2.0, 2.0); 2]).is_none());
@@ -565,7 +660,7 @@ mod tests {
         for _ in 0..3 {
             let got = Cleanable::compute_recalled(&w, &s);
             assert_eq!((got.nx, got.ny), (want.nx, want.ny));
-            assert_eq!(got.approach[..], want.approach[..]);
+            assert_eq!(got.approach, want.approach);
         }
     }
 
@@ -575,7 +670,56 @@ mod tests {
         let c = Cleanable::compute(&w, &[Vec2::new(4.0, 3.0)]);
         assert_eq!(c.count(), 48);
         // a corner cell is cleaned from the corner of the centre box
-        assert_eq!(c.approach[0], Some(Vec2::new(0.5, 0.5)));
+        assert_eq!(c.approach.get(0), Some(Vec2::new(0.5, 0.5)));
+    }
+
+    #[test]
+    fn approaches_give_back_every_point_to_the_bit_in_four_bytes_a_cell() {
+        // a room with circles and walls: cells under solids, cells cleaned from their centre, and cells
+        // that hug a solid, cleaned from a displaced point
+        let w = World::with_solids(
+            20.0,
+            12.0,
+            vec![
+                Circle {
+                    x: 5.0,
+                    y: 5.0,
+                    r: 1.2,
+                },
+                Circle {
+                    x: 14.3,
+                    y: 7.7,
+                    r: 2.1,
+                },
+            ],
+            vec![crate::shape::Wall {
+                points: vec![[9.0, 0.0], [9.0, 8.0]],
+                thickness: 0.3,
+            }],
+            Vec::new(),
+        )
+        .unwrap();
+        let c = Cleanable::compute(&w, &[Vec2::new(1.0, 1.0)]);
+        let (nx, ny) = w.cells();
+        let reach = Reach::from_starts(&w, &[Vec2::new(1.0, 1.0)], 0.125);
+        let mut cands = Vec::new();
+        let points: Vec<Option<Vec2>> = (0..nx * ny)
+            .map(|k| approach_point(&w, &reach, centre(nx, k), &mut cands))
+            .collect();
+        let back: Vec<Option<Vec2>> = c.approach.iter().collect();
+        let bits = |v: &[Option<Vec2>]| -> Vec<Option<[u64; 2]>> {
+            v.iter().map(|a| a.map(|p| [p.x.to_bits(), p.y.to_bits()])).collect()
+        };
+        assert_eq!(bits(&back), bits(&points));
+        let none = points.iter().filter(|a| a.is_none()).count();
+        let displaced = points
+            .iter()
+            .enumerate()
+            .filter(|(k, a)| a.is_some_and(|p| p != centre(nx, *k)))
+            .count();
+        assert!(none > 0 && displaced > 0 && displaced < nx * ny / 4, "{none} {displaced}");
+        assert_eq!(c.approach.bytes(), 4 * nx * ny + 16 * displaced);
+        assert_eq!(c.count(), nx * ny - none);
     }
 
     #[test]
@@ -595,7 +739,7 @@ mod tests {
         assert!(!c.is_cleanable(5, 5));
         // centre (6.5, 5.5): 1.58 from the obstacle's centre, the robot can get to 1.7: 0.12 away
         assert!(c.is_cleanable(6, 5));
-        let p = c.approach[5 * 10 + 6].unwrap();
+        let p = c.approach.get(5 * 10 + 6).unwrap();
         assert!(((p - Vec2::new(5.0, 5.0)).norm() - 1.7).abs() < 1e-9);
     }
 

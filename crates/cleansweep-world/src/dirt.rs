@@ -3,9 +3,8 @@
 //! Only cleanable cells start dirty. A block index (8 x 8 cells per block, with a count of dirty cells)
 //! lets detect-dirt skip clean parts of the room when it looks for the nearest dirt.
 
-use crate::cleanable::Cleanable;
+use crate::cleanable::{Approaches, Cleanable};
 use crate::geometry::{segment_dist2, Vec2};
-use std::sync::Arc;
 
 /// Side of an index block, in cells.
 pub const BLOCK: usize = 8;
@@ -19,7 +18,7 @@ pub struct DirtGrid {
     pub ny: usize,
     dirty: Vec<bool>,
     /// The cleanable mask's approach points, shared with it.
-    approach: Arc<[Option<Vec2>]>,
+    approach: Approaches,
     cleanable: usize,
     cleaned: usize,
     bx: usize,
@@ -58,8 +57,10 @@ impl DirtGrid {
         let mut g = DirtGrid {
             nx,
             ny,
-            dirty: cleanable.approach.iter().map(|a| a.is_some()).collect(),
-            approach: Arc::clone(&cleanable.approach),
+            dirty: (0..nx * ny)
+                .map(|k| cleanable.approach.is_cleanable(k))
+                .collect(),
+            approach: cleanable.approach.clone(),
             cleanable: cleanable.count(),
             cleaned: 0,
             bx,
@@ -189,7 +190,7 @@ impl DirtGrid {
     }
     #[inline]
     pub fn approach(&self, cell: usize) -> Option<Vec2> {
-        self.approach[cell]
+        self.approach.get(cell)
     }
     #[inline]
     pub fn centre(&self, cell: usize) -> Vec2 {
@@ -392,7 +393,7 @@ impl DirtGrid {
         for j in j0..j1 {
             for i in i0..i1 {
                 let k = j * self.nx + i;
-                if self.approach[k].is_some()
+                if self.approach.is_cleanable(k)
                     && !self.dirty[k]
                     && !self.mopped[k]
                     && segment_dist2(a, b, Self::centre_of(i, j)) <= half * half
@@ -412,7 +413,7 @@ impl DirtGrid {
         (j0..j1).any(|j| {
             (i0..i1).any(|i| {
                 let k = j * self.nx + i;
-                self.approach[k].is_some()
+                self.approach.is_cleanable(k)
                     && !self.dirty[k]
                     && !self.mopped[k]
                     && segment_dist2(a, b, Self::centre_of(i, j)) <= half * half

@@ -62,7 +62,7 @@ fn cleanable_cells_are_outside_solids_and_reachable_through_doors_that_fit() {
     let mut n = 0;
     for j in 0..10 {
         for i in 0..30 {
-            if let Some(p) = c.approach[j * 30 + i] {
+            if let Some(p) = c.approach.get(j * 30 + i) {
                 n += 1;
                 assert!(w.robot_fits(p, 1e-9), "approach {p:?} of cell ({i}, {j})");
                 assert!((p - Vec2::new(i as f64 + 0.5, j as f64 + 0.5)).norm() <= limit + 1e-12);
