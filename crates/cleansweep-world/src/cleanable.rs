@@ -376,20 +376,21 @@ impl Approaches {
         let code = points
             .into_iter()
             .enumerate()
-            .map(|(k, a)| match a {
-                None => Approaches::NONE,
-                // (to the bit: a point that equals the centre is the centre)
-                Some(p) if p.x.to_bits() == centre(nx, k).x.to_bits()
-                    && p.y.to_bits() == centre(nx, k).y.to_bits() =>
-                {
-                    Approaches::CENTRE
-                }
-                Some(p) => {
-                    displaced.push(p);
-                    u32::try_from(displaced.len() - 1)
-                        .ok()
-                        .filter(|&d| d < Approaches::CENTRE)
-                        .expect("fewer displaced points than a grid has cells")
+            .map(|(k, a)| {
+                let c = centre(nx, k);
+                match a {
+                    None => Approaches::NONE,
+                    // (to the bit: a point that equals the centre is the centre)
+                    Some(p) if [p.x.to_bits(), p.y.to_bits()] == [c.x.to_bits(), c.y.to_bits()] => {
+                        Approaches::CENTRE
+                    }
+                    Some(p) => {
+                        displaced.push(p);
+                        u32::try_from(displaced.len() - 1)
+                            .ok()
+                            .filter(|&d| d < Approaches::CENTRE)
+                            .expect("fewer displaced points than a grid has cells")
+                    }
                 }
             })
             .collect();
@@ -436,7 +437,8 @@ impl Approaches {
 
     /// The heap bytes the list takes.
     pub fn bytes(&self) -> usize {
-        self.code.len() * std::mem::size_of::<u32>() + self.displaced.len() * std::mem::size_of::<Vec2>()
+        self.code.len() * std::mem::size_of::<u32>()
+            + self.displaced.len() * std::mem::size_of::<Vec2>()
     }
 }
 
@@ -708,7 +710,9 @@ mod tests {
             .collect();
         let back: Vec<Option<Vec2>> = c.approach.iter().collect();
         let bits = |v: &[Option<Vec2>]| -> Vec<Option<[u64; 2]>> {
-            v.iter().map(|a| a.map(|p| [p.x.to_bits(), p.y.to_bits()])).collect()
+            v.iter()
+                .map(|a| a.map(|p| [p.x.to_bits(), p.y.to_bits()]))
+                .collect()
         };
         assert_eq!(bits(&back), bits(&points));
         let none = points.iter().filter(|a| a.is_none()).count();
@@ -717,7 +721,10 @@ mod tests {
             .enumerate()
             .filter(|(k, a)| a.is_some_and(|p| p != centre(nx, *k)))
             .count();
-        assert!(none > 0 && displaced > 0 && displaced < nx * ny / 4, "{none} {displaced}");
+        assert!(
+            none > 0 && displaced > 0 && displaced < nx * ny / 4,
+            "{none} {displaced}"
+        );
         assert_eq!(c.approach.bytes(), 4 * nx * ny + 16 * displaced);
         assert_eq!(c.count(), nx * ny - none);
     }
