@@ -1,3 +1,8 @@
+import contextlib
+import io
+import math
+import re
+import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -50,3 +55,24 @@ def wait_until(condition, timeout: float, interval: float = 0.005) -> bool:
         if time.monotonic() >= deadline:
             return False
         pause.wait(interval)
+
+
+def doc_blocks(path: Path) -> list[tuple[str, str]]:
+    """A Markdown file's fenced blocks, in order: (info string, text)."""
+    return re.findall(r"^```([^\n]*)\n(.*?)^```$", path.read_text(encoding="utf-8"), flags=re.S | re.M)
+
+
+def median_in_lower_bounds(runs: list[dict], milestone: str) -> str:
+    """A milestone's median in lower bounds as compare.md gives it: a run that never got there counts as the
+    longest, and `never` when half or more did not."""
+    times = [r["milestones"].get(milestone) for r in runs]
+    m = statistics.median(math.inf if t is None else t / r["lower_bound"] for t, r in zip(times, runs))
+    return "never" if math.isinf(m) else f"{m:.2f}"
+
+
+def printed_by(script: str) -> list[str]:
+    """What a documentation's Python block prints, line by line (run here, in the working folder)."""
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(script, "<documentation block>", "exec"), {"__name__": "documentation"})
+    return [line.rstrip() for line in out.getvalue().strip().splitlines()]

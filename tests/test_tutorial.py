@@ -2,20 +2,14 @@
 its runs and scripts give its numbers (runs are the same bytes on every machine, so a changed number is a
 changed engine, and the tutorial must be measured again)."""
 
-import contextlib
-import io
-import math
-import re
-import statistics
-
 import pytest
 
 import cleansweep
 from cleansweep.language import check_behavior
-from conftest import ROOT, cli
+from conftest import ROOT, cli, doc_blocks, median_in_lower_bounds, printed_by
 
 DOC = (ROOT / "docs" / "tutorial.md").read_text(encoding="utf-8")
-BLOCKS = re.findall(r"^```([^\n]*)\n(.*?)^```$", DOC, flags=re.S | re.M)
+BLOCKS = doc_blocks(ROOT / "docs" / "tutorial.md")
 
 
 def behaviors() -> dict[str, str]:
@@ -78,14 +72,6 @@ def test_the_seed_3_runs_give_the_tutorials_figures(folder):
         assert figure in DOC, figure
 
 
-def median_in_lower_bounds(runs: list[dict], milestone: str) -> str:
-    """A milestone's median in lower bounds as compare.md gives it: a run that never got there counts as the
-    longest, and `never` when half or more did not."""
-    times = [r["milestones"].get(milestone) for r in runs]
-    m = statistics.median(math.inf if t is None else t / r["lower_bound"] for t, r in zip(times, runs))
-    return "never" if math.isinf(m) else f"{m:.2f}"
-
-
 def test_the_comparison_over_thirty_seeds_has_the_tutorials_medians(folder):
     rows = {}
     for name in ["vacuum", "seek.sweep", "wander.sweep"]:
@@ -103,7 +89,4 @@ def test_the_comparison_over_thirty_seeds_has_the_tutorials_medians(folder):
 @pytest.mark.parametrize("nth", [0, 1], ids=["study.py", "modes.py"])
 def test_the_tutorials_scripts_print_what_it_shows(folder, nth):
     script, shown = output_after("python", nth)
-    printed = io.StringIO()
-    with contextlib.redirect_stdout(printed):
-        exec(compile(script, f"tutorial block {nth}", "exec"), {"__name__": "tutorial"})
-    assert lines(printed.getvalue()) == lines(shown)
+    assert printed_by(script) == lines(shown)

@@ -1,0 +1,67 @@
+"""docs/your-map.md says what its commands print: the example ROS map imports as it shows, the file with its
+additions checks, and the comparison, the modes and the battery sizes give its numbers (runs are the same bytes on
+every machine, so a changed number is a changed engine, and the walk-through must be measured again)."""
+
+import re
+import shutil
+
+import pytest
+
+import cleansweep
+from conftest import ROOT, cli, doc_blocks, median_in_lower_bounds, printed_by
+
+DOC = ROOT / "docs" / "your-map.md"
+BLOCKS = doc_blocks(DOC)
+
+
+def shown_after(kind: str, nth: int = 0) -> tuple[str, str]:
+    """The `nth` block of `kind`, and the plain block that follows it (what it prints)."""
+    at = [k for k, (i, _) in enumerate(BLOCKS) if i == kind][nth]
+    assert BLOCKS[at + 1][0] == "", "a block of output follows"
+    return BLOCKS[at][1], BLOCKS[at + 1][1]
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    """An empty folder with the example map, imported and with the walk-through's additions."""
+    d = tmp_path_factory.mktemp("your-map")
+    for name in ["two_bed_flat.yaml", "two_bed_flat.pgm"]:
+        shutil.copy(ROOT / "docs" / "examples" / "ros" / name, d / name)
+    command, shown = shown_after("sh", 0)
+    assert command.strip() == "cleansweep world import two_bed_flat.yaml --out flat.toml"
+    code, out, err = cli("world", "import", "two_bed_flat.yaml", "--out", "flat.toml", cwd=d)
+    assert code == 0, err
+    # (the time the import took is the machine's)
+    took = re.compile(r"imported in [0-9.]+ s")
+    assert took.sub("imported in T", out.strip()) == took.sub("imported in T", shown.strip())
+    additions = next(text for kind, text in BLOCKS if kind == "toml")
+    with open(d / "flat.toml", "a", encoding="utf-8") as f:
+        f.write("\n" + additions)
+    return d
+
+
+def test_the_file_with_its_additions_checks_and_draws(folder):
+    _, shown = shown_after("sh", 1)
+    code, out, err = cli("world", "check", "flat.toml", cwd=folder)
+    assert code == 0, err
+    assert out.strip() == shown.strip()
+    code, out, err = cli("world", "show", "flat.toml", "--out", "flat.png", cwd=folder)
+    assert code == 0 and (folder / "flat.png").stat().st_size > 1000, err
+
+
+def test_the_ranking_has_the_walk_throughs_medians(folder, monkeypatch):
+    monkeypatch.chdir(folder)
+    for name in ["household", "vacuum_planned", "boustrophedon", "random_bounce"]:
+        runs = cleansweep.run_batch(range(30), world="flat.toml", behavior=name)
+        clean = sum(r["time_to_clean"] is not None for r in runs)
+        want = [f"{clean}/30", *(median_in_lower_bounds(runs, key) for key in ["0.9", "0.99", "1.0"])]
+        row = next(line for line in DOC.read_text(encoding="utf-8").splitlines() if line.startswith(f"| `{name}` |"))
+        cells = [c.strip() for c in row.strip("|").split("|")]
+        assert [cells[1], *(c.split()[0] for c in cells[2:5])] == want, (name, cells)
+
+
+@pytest.mark.parametrize("nth", [0, 1], ids=["modes.py", "battery.py"])
+def test_the_walk_throughs_scripts_print_what_it_shows(folder, monkeypatch, nth):
+    monkeypatch.chdir(folder)
+    script, shown = shown_after("python", nth)
+    assert printed_by(script) == [line.rstrip() for line in shown.strip().splitlines()]
