@@ -476,3 +476,28 @@ def test_a_file_that_is_not_utf8_is_told_where(tmp_path, run_cli):
         assert code in (1, 2) and "Traceback" not in err, (args, err)
         assert where in err and "not UTF-8" in err and "0xe9" in err, (args, err)
     assert not (tmp_path / "map.toml").exists()
+
+
+def test_despeckle_makes_floor_of_the_specks_inside_it_and_of_nothing_else(tmp_path, run_cli):
+    a = two_rooms()
+    a[40, 40] = WALL  # a one-pixel speck of scan noise in the left room
+    a[60:62, 100:102] = WALL  # a speck of four pixels (0.01 m²)
+    a[30:34, 150:154] = WALL  # sixteen pixels: a post, 0.04 m²
+    write_pgm(tmp_path / "map.pgm", a)
+    yaml = ros(tmp_path, "map.pgm")
+    kept = cleansweep.import_map(yaml)
+    w = cleansweep.import_map(yaml, despeckle=0.01)
+    # each speck was a box of its own; the post stays
+    obstacles = [x.text.count("[[obstacle]]") for x in (kept, w)]
+    assert obstacles[1] == obstacles[0] - 2, obstacles
+    assert any("2 specks of solid inside the floor, of at most 0.01 m² (4 pixels) each, became floor (5 pixels in all)" in n for n in w.notes), w.notes
+    code, out, err = run_cli("world", "import", yaml, "--out", tmp_path / "d.toml", "--despeckle", "0.04")
+    assert code == 0, err
+    assert (tmp_path / "d.toml").read_text().count("[[obstacle]]") == obstacles[0] - 3
+    assert "3 specks of solid inside the floor, of at most 0.04 m² (16 pixels) each, became floor (21 pixels in all)" in err
+    for bad in ["-1", "nan"]:
+        code, out, err = run_cli("world", "import", yaml, "--out", tmp_path / "e.toml", "--despeckle", bad)
+        assert_clean_error(code, out, err, "despeckle must be an area in square metres")
+    plan = ROOT / "docs" / "examples" / "houseexpo" / "studio.json"
+    code, out, err = run_cli("world", "import", plan, "--out", tmp_path / "h.toml", "--despeckle", "0.01")
+    assert_clean_error(code, out, err, "a HouseExpo plan has no specks")

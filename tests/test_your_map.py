@@ -4,6 +4,7 @@ every machine, so a changed number is a changed engine, and the walk-through mus
 
 import re
 import shutil
+import statistics
 
 import pytest
 
@@ -40,8 +41,27 @@ def folder(tmp_path_factory):
     return d
 
 
+def test_despeckling_the_map_gives_what_the_walk_through_shows(folder, monkeypatch):
+    command, shown = shown_after("sh", 1)
+    assert command.strip() == "cleansweep world import two_bed_flat.yaml --out clean.toml --despeckle 0.01"
+    code, out, err = cli("world", "import", "two_bed_flat.yaml", "--out", "clean.toml", "--despeckle", "0.01", cwd=folder)
+    assert code == 0, err
+    took = re.compile(r"imported in [0-9.]+ s")
+    assert [took.sub("T", line) for line in (err + out).strip().splitlines()] == [took.sub("T", line) for line in shown.strip().splitlines()]
+    additions = next(text for kind, text in BLOCKS if kind == "toml")
+    with open(folder / "clean.toml", "a", encoding="utf-8") as f:
+        f.write("\n" + additions)
+    monkeypatch.chdir(folder)
+    text = DOC.read_text(encoding="utf-8")
+    for world in ["clean.toml", "flat.toml"]:
+        runs = cleansweep.run_batch(range(30), world=world, behavior="household")
+        time = statistics.median(r["time_to_clean"] for r in runs)
+        collisions = statistics.median(r["collisions"] for r in runs)
+        assert f"{time:,}" in text and f"{collisions:g} collisions" in text, (world, time, collisions)
+
+
 def test_the_file_with_its_additions_checks_and_draws(folder):
-    _, shown = shown_after("sh", 1)
+    _, shown = shown_after("sh", 2)
     code, out, err = cli("world", "check", "flat.toml", cwd=folder)
     assert code == 0, err
     assert out.strip() == shown.strip()

@@ -66,12 +66,14 @@ def check_world(text: str, path: str = "<string>") -> list[Diagnostic]:
 MAP_KINDS = {".yaml": "ros", ".yml": "ros", ".json": "houseexpo", ".png": "image", ".pgm": "image", ".ppm": "image", ".pnm": "image"}
 
 
-def import_map(path: str | Path, *, resolution: float | None = None, metres_per_unit: float = 0.34, threshold: float = 0.5) -> World:
+def import_map(path: str | Path, *, resolution: float | None = None, metres_per_unit: float = 0.34, threshold: float = 0.5, despeckle: float = 0.0) -> World:
     """Read a map people already have into a world (WORLDS.md): a ROS ``map.yaml`` (with its PGM or PNG),
     a HouseExpo ``.json`` plan, or a plain image (``.png``, ``.pgm``) whose ``resolution`` (metres per pixel)
     is given (dark is solid: occupancy ``1 - brightness`` at or above ``threshold``). ``metres_per_unit``
-    converts metres to the engine's units (0.34: a robot vacuum's diameter). The result's ``text`` is the
-    same world as a world file."""
+    converts metres to the engine's units (0.34: a robot vacuum's diameter). ``despeckle`` (square metres,
+    for a grid or an image): the specks of solid inside the floor of at most this area become floor (the noise
+    a scan leaves; a table's or chair's legs can look the same). The result's ``text`` is the same world as a
+    world file."""
     p = Path(path)
     kind = MAP_KINDS.get(p.suffix.lower())
     if kind is None:
@@ -83,7 +85,7 @@ def import_map(path: str | Path, *, resolution: float | None = None, metres_per_
     if p.is_dir():
         raise WorldError(f"{p}: is a directory, not a map")
     raw, text, recs, rendered, notes = _core.import_map(
-        kind, str(p), float(metres_per_unit), None if resolution is None else float(resolution), float(threshold)
+        kind, str(p), float(metres_per_unit), None if resolution is None else float(resolution), float(threshold), float(despeckle)
     )
     if raw is None:
         raise WorldFileError(rendered, _records(recs))

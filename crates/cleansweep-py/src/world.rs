@@ -106,7 +106,7 @@ fn report_with(
 /// text, diagnostics as JSON records, rendered diagnostics, notes of what it left out). The GIL is
 /// released while it reads.
 #[pyfunction]
-#[pyo3(signature = (kind, path, metres_per_unit, resolution=None, threshold=0.5))]
+#[pyo3(signature = (kind, path, metres_per_unit, resolution=None, threshold=0.5, despeckle=0.0))]
 #[allow(clippy::result_large_err)] // one import, one report
 pub fn import_map(
     py: Python<'_>,
@@ -115,6 +115,7 @@ pub fn import_map(
     metres_per_unit: f64,
     resolution: Option<f64>,
     threshold: f64,
+    despeckle: f64,
 ) -> PyResult<Imported> {
     use cleansweep_world::import;
     let p = std::path::PathBuf::from(path);
@@ -128,14 +129,25 @@ pub fn import_map(
             "the threshold must be in [0, 1], got {threshold}"
         )));
     }
+    if !(despeckle.is_finite() && despeckle >= 0.0) {
+        return Err(crate::errors::ConfigError::new_err(format!(
+            "despeckle must be an area in square metres, 0 or more, got {despeckle}"
+        )));
+    }
+    if kind == "houseexpo" && despeckle > 0.0 {
+        return Err(crate::errors::ConfigError::new_err(
+            "despeckle is for occupancy grids and images; a HouseExpo plan has no specks",
+        ));
+    }
     let got = py.detach(|| match kind {
-        "ros" => import::ros::ros_map(&p, metres_per_unit),
+        "ros" => import::ros::ros_map(&p, metres_per_unit, despeckle),
         "houseexpo" => import::houseexpo::houseexpo(&p, metres_per_unit),
         "image" => import::ros::plain_image(
             &p,
             resolution.unwrap_or(f64::NAN),
             threshold,
             metres_per_unit,
+            despeckle,
         ),
         other => Err(import::ImportError {
             code: "M003",

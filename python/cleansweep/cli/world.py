@@ -58,6 +58,14 @@ def add_parser(sub) -> None:
     i.add_argument(
         "--threshold", type=float, default=0.5, metavar="P", help="a plain image's pixel is solid when 1 - brightness is at least this (default 0.5)"
     )
+    i.add_argument(
+        "--despeckle",
+        type=float,
+        default=0.0,
+        metavar="M2",
+        help="make floor of the specks of solid inside the floor of at most this many square metres: the noise a scan leaves "
+        "(a table's or chair's legs can look the same; default 0: keep every speck)",
+    )
     i.add_argument("--force", action="store_true", help="replace FILE.toml if it exists")
     i.set_defaults(func=import_)
 
@@ -91,7 +99,7 @@ def import_(a: argparse.Namespace) -> int:
     out = out_file(a.out, a.force)
     t0 = time.perf_counter()
     try:
-        w = import_map(a.src, resolution=a.resolution, metres_per_unit=a.metres_per_unit, threshold=a.threshold)
+        w = import_map(a.src, resolution=a.resolution, metres_per_unit=a.metres_per_unit, threshold=a.threshold, despeckle=a.despeckle)
     except WorldFileError as e:
         sys.stderr.write(e.rendered)
         return 1

@@ -98,6 +98,63 @@ fn keep_largest_floor(
     Some(((i0, j0, i1, j1), others))
 }
 
+/// Every 8-connected group of solid pixels of at most `max_px` pixels that does not touch the grid's
+/// edge, made free: the specks of noise inside the floor that a scan leaves (the floor is then still one
+/// 4-connected area, since a speck's every neighbour is floor). How many groups, and their pixels.
+fn drop_specks(g: &mut Occupancy, max_px: usize) -> (usize, usize) {
+    if max_px == 0 {
+        return (0, 0);
+    }
+    let (nx, ny) = (g.nx, g.ny);
+    let mut seen = vec![false; nx * ny];
+    let (mut specks, mut pixels) = (0, 0);
+    let mut group = Vec::new();
+    for start in 0..nx * ny {
+        if g.free[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        group.clear();
+        group.push(start);
+        let mut edge = false;
+        let mut next = 0;
+        while next < group.len() {
+            let k = group[next];
+            next += 1;
+            let (i, j) = (k % nx, k / nx);
+            edge |= i == 0 || j == 0 || i + 1 == nx || j + 1 == ny;
+            for (di, dj) in [
+                (-1, -1),
+                (0, -1),
+                (1, -1),
+                (-1, 0),
+                (1, 0),
+                (-1, 1),
+                (0, 1),
+                (1, 1),
+            ] {
+                let (Some(a), Some(b)) = (i.checked_add_signed(di), j.checked_add_signed(dj))
+                else {
+                    continue;
+                };
+                let n = b * nx + a;
+                if a < nx && b < ny && !g.free[n] && !seen[n] {
+                    seen[n] = true;
+                    group.push(n);
+                }
+            }
+        }
+        if !edge && group.len() <= max_px {
+            specks += 1;
+            pixels += group.len();
+            for &k in &group {
+                g.free[k] = true;
+            }
+        }
+    }
+    (specks, pixels)
+}
+
 /// How many of the free areas apart from the floor are warned of one by one (the largest first); the
 /// rest are counted in one more warning.
 const AREAS_NAMED: usize = 5;
@@ -145,14 +202,26 @@ fn areas_left_out(mut others: Vec<(usize, usize)>, nx: usize, pixel: f64, mpu: f
 
 /// The world of an occupancy grid whose pixels are `pixel` units wide, where it came from in the grid,
 /// and a note of each free area apart from the floor that a robot could stand in (see
-/// [`areas_left_out`]). `name` and `metres_per_unit` go into the world file.
+/// [`areas_left_out`]). `name` and `metres_per_unit` go into the world file. With `despeckle` (square
+/// metres, 0: none) the solid specks inside the floor of at most that area become floor, and a note says
+/// how many.
 pub fn to_world(
     mut g: Occupancy,
     pixel: f64,
     metres_per_unit: f64,
     name: Option<String>,
     path: &Path,
+    despeckle: f64,
 ) -> Result<(WorldFile, Crop, Vec<Note>), ImportError> {
+    if !(despeckle.is_finite() && despeckle >= 0.0) {
+        return Err(ImportError::new(
+            "M003",
+            path,
+            format!(
+                "the despeckle area must be a number of square metres, 0 or more, got {despeckle}"
+            ),
+        ));
+    }
     let Some(((i0, j0, i1, j1), others)) = keep_largest_floor(&mut g) else {
         return Err(ImportError::new(
             "M005",
@@ -161,6 +230,12 @@ pub fn to_world(
         )
         .hint("check `negate` and the thresholds: free is light (occupancy below free_thresh)"));
     };
+    let pixel_m2 = (pixel * metres_per_unit).powi(2);
+    // (a hair over, so that an area of exactly so many pixels counts them all)
+    let max_px = (despeckle / pixel_m2 * (1.0 + 1e-9))
+        .floor()
+        .min(g.free.len() as f64) as usize;
+    let (specks, speck_px) = drop_specks(&mut g, max_px);
     // one pixel of solid around the floor, where the grid has it
     let (i0, j0) = (i0.saturating_sub(1), j0.saturating_sub(1));
     let (i1, j1) = ((i1 + 1).min(g.nx), (j1 + 1).min(g.ny));
@@ -228,7 +303,17 @@ pub fn to_world(
         nx: cx,
         ny: cy,
     };
-    let notes = areas_left_out(others, g.nx, pixel, metres_per_unit);
+    let mut notes = areas_left_out(others, g.nx, pixel, metres_per_unit);
+    if despeckle > 0.0 {
+        let plural = |n: usize, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+        notes.push(Note::reading(format!(
+            "{} of solid inside the floor, of at most {despeckle} m² ({}) each, became floor ({} in all): \
+             the legs of a table or a chair can look like specks too",
+            plural(specks, "speck"),
+            plural(max_px, "pixel"),
+            plural(speck_px, "pixel"),
+        )));
+    }
     Ok((file, crop, notes))
 }
 
@@ -249,6 +334,40 @@ mod tests {
     }
 
     #[test]
+    fn specks_inside_the_floor_become_floor_and_nothing_else_does() {
+        let rows = [
+            "##########",
+            "#........#",
+            "#.#......#", // a one-pixel speck
+            "#.....##.#", // a two-pixel speck
+            "#........#",
+            "#.......##", // a speck that touches the wall at a corner: part of the wall
+            "#......#.#",
+            "##########",
+        ];
+        let solid = |g: &Occupancy| g.free.iter().filter(|f| !**f).count();
+        let mut g = grid(&rows);
+        let before = solid(&g);
+        assert_eq!(drop_specks(&mut g, 0), (0, 0));
+        assert_eq!(drop_specks(&mut g, 1), (1, 1));
+        assert!(g.free[2 * 10 + 2] && !g.free[3 * 10 + 6]);
+        assert_eq!(drop_specks(&mut g, 5), (1, 2));
+        assert_eq!(solid(&g), before - 3, "the wall and its corner speck stay");
+        assert!(!g.free[6 * 10 + 7] && !g.free[5 * 10 + 8]);
+        // through the import: 0.34 m pixels, so 0.2 m² is one pixel
+        let (f, _, notes) = to_world(grid(&rows), 1.0, 0.34, None, Path::new("m"), 0.2).unwrap();
+        let (g0, _, _) = to_world(grid(&rows), 1.0, 0.34, None, Path::new("m"), 0.0).unwrap();
+        assert_eq!(g0.polygons.len() - f.polygons.len(), 1);
+        assert_eq!(
+            notes.last().unwrap().message,
+            "1 speck of solid inside the floor, of at most 0.2 m² (1 pixel) each, became floor (1 pixel in \
+             all): the legs of a table or a chair can look like specks too"
+        );
+        let bad = to_world(grid(&rows), 1.0, 0.34, None, Path::new("m"), -1.0);
+        assert!(bad.is_err_and(|e| e.message.contains("despeckle")));
+    }
+
+    #[test]
     fn solids_become_few_boxes_and_the_floor_is_the_largest_free_area() {
         let g = grid(&[
             "##########",
@@ -259,7 +378,7 @@ mod tests {
             "##########",
             "#.#.......", // a second, smaller free area below the wall: not floor
         ]);
-        let (f, crop, notes) = to_world(g, 1.0, 0.34, None, Path::new("m")).unwrap();
+        let (f, crop, notes) = to_world(g, 1.0, 0.34, None, Path::new("m"), 0.0).unwrap();
         // the areas below the wall are told of, the larger first: 7 pixels at column 3, row 6; then 1
         assert_eq!(notes.len(), 2, "{notes:?}");
         assert!(notes[0].message.starts_with("a free area of 7 pixels (0.81 m²) that starts at pixel column 3, row 6 from the top"), "{}", notes[0].message);
@@ -298,7 +417,7 @@ mod tests {
             "....#.....",
         ]);
         // half-unit pixels: a 2-pixel area is half a square unit (a speck), a 4-pixel one a whole unit
-        let (_, _, notes) = to_world(g, 0.5, 0.34, None, Path::new("m")).unwrap();
+        let (_, _, notes) = to_world(g, 0.5, 0.34, None, Path::new("m"), 0.0).unwrap();
         let text: Vec<&str> = notes.iter().map(|n| n.message.as_str()).collect();
         assert_eq!(notes.len(), 2, "{text:?}");
         // the floor is the top row (10 pixels); below the second wall, 4 pixels left and 5 right
@@ -321,7 +440,7 @@ mod tests {
             );
             let mut rows = vec![floor.as_str(), wall.as_str()];
             rows.extend(std::iter::repeat_n(column.as_str(), 7));
-            to_world(grid(&rows), 0.5, 0.34, None, Path::new("m"))
+            to_world(grid(&rows), 0.5, 0.34, None, Path::new("m"), 0.0)
                 .unwrap()
                 .2
         };
@@ -340,9 +459,16 @@ mod tests {
 
     #[test]
     fn nothing_free_is_refused() {
-        let e = to_world(grid(&["##", "##"]), 1.0, 0.34, None, Path::new("m.pgm"))
-            .err()
-            .unwrap();
+        let e = to_world(
+            grid(&["##", "##"]),
+            1.0,
+            0.34,
+            None,
+            Path::new("m.pgm"),
+            0.0,
+        )
+        .err()
+        .unwrap();
         assert_eq!(e.code, "M005");
     }
 }

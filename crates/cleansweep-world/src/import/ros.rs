@@ -86,8 +86,13 @@ fn number(v: &Yaml) -> Option<f64> {
     }
 }
 
-/// Read a ROS `map.yaml` and its image into a world; `metres_per_unit` sets the scale.
-pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, ImportError> {
+/// Read a ROS `map.yaml` and its image into a world; `metres_per_unit` sets the scale, and the solid
+/// specks inside the floor of at most `despeckle` square metres become floor (0: none).
+pub fn ros_map(
+    yaml_path: &Path,
+    metres_per_unit: f64,
+    despeckle: f64,
+) -> Result<Imported, ImportError> {
     let src = read_text(yaml_path)?;
     let docs = YamlLoader::load_from_str(&src).map_err(|e| {
         let m = e.marker();
@@ -224,6 +229,7 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
         metres_per_unit,
         name,
         yaml_path,
+        despeckle,
     )?;
     let provenance = provenance(&format!("the ROS map {} ({image}, {px_w} x {px_h} pixels of {resolution} m, origin [{}, {}, {}])", yaml_path.display(), origin[0], origin[1], origin[2]), &crop, resolution, origin, metres_per_unit, &notes);
     Ok(Imported {
@@ -234,12 +240,14 @@ pub fn ros_map(yaml_path: &Path, metres_per_unit: f64) -> Result<Imported, Impor
 }
 
 /// A plain floor-plan image (PNG, PGM, PPM), `resolution` metres per pixel: dark is solid, light is
-/// floor (`threshold`: the occupancy `1 - brightness` above which a pixel is solid; transparent is solid).
+/// floor (`threshold`: the occupancy `1 - brightness` above which a pixel is solid; transparent is solid);
+/// `despeckle` as for [`ros_map`].
 pub fn plain_image(
     path: &Path,
     resolution: f64,
     threshold: f64,
     metres_per_unit: f64,
+    despeckle: f64,
 ) -> Result<Imported, ImportError> {
     if !(resolution.is_finite() && resolution > 0.0) {
         return Err(ImportError::new(
@@ -273,6 +281,7 @@ pub fn plain_image(
         metres_per_unit,
         name,
         path,
+        despeckle,
     )?;
     notes.splice(0..0, grey);
     let provenance = provenance(
