@@ -62,6 +62,18 @@ def doc_blocks(path: Path) -> list[tuple[str, str]]:
     return re.findall(r"^```([^\n]*)\n(.*?)^```$", path.read_text(encoding="utf-8"), flags=re.S | re.M)
 
 
+def block_and_output(blocks: list[tuple[str, str]], kind: str, nth: int = 0) -> tuple[str, str]:
+    """The `nth` block of `kind` among a document's `blocks`, and the plain block that follows it (what it prints)."""
+    at = [k for k, (info, _) in enumerate(blocks) if info == kind][nth]
+    assert blocks[at + 1][0] == "", "a block of output follows"
+    return blocks[at][1], blocks[at + 1][1]
+
+
+def lines(text: str) -> list[str]:
+    """A text's lines without the blanks around it or at their ends (as a documentation block shows them)."""
+    return [line.rstrip() for line in text.strip().splitlines()]
+
+
 def median_in_lower_bounds(runs: list[dict], milestone: str) -> str:
     """A milestone's median in lower bounds as compare.md gives it: a run that never got there counts as the
     longest, and `never` when half or more did not."""
@@ -75,4 +87,4 @@ def printed_by(script: str) -> list[str]:
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         exec(compile(script, "<documentation block>", "exec"), {"__name__": "documentation"})
-    return [line.rstrip() for line in out.getvalue().strip().splitlines()]
+    return lines(out.getvalue())

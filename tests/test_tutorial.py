@@ -6,7 +6,7 @@ import pytest
 
 import cleansweep
 from cleansweep.language import check_behavior
-from conftest import ROOT, cli, doc_blocks, median_in_lower_bounds, printed_by
+from conftest import ROOT, block_and_output, cli, doc_blocks, lines, median_in_lower_bounds, printed_by
 
 DOC = (ROOT / "docs" / "tutorial.md").read_text(encoding="utf-8")
 BLOCKS = doc_blocks(ROOT / "docs" / "tutorial.md")
@@ -16,13 +16,6 @@ def behaviors() -> dict[str, str]:
     return {info.split()[1]: text for info, text in BLOCKS if info.startswith("sweep ")}
 
 
-def output_after(info: str, nth: int = 0) -> tuple[str, str]:
-    """The `nth` block of kind `info`, and the plain block that follows it (what it prints)."""
-    at = [k for k, (i, _) in enumerate(BLOCKS) if i == info][nth]
-    assert BLOCKS[at + 1][0] == "", "a block of output follows"
-    return BLOCKS[at][1], BLOCKS[at + 1][1]
-
-
 @pytest.fixture
 def folder(tmp_path, monkeypatch):
     """An empty folder holding the tutorial's behavior files, as its reader's would, made the working folder."""
@@ -30,10 +23,6 @@ def folder(tmp_path, monkeypatch):
         (tmp_path / name).write_text(text, encoding="utf-8")
     monkeypatch.chdir(tmp_path)
     return tmp_path
-
-
-def lines(text: str) -> list[str]:
-    return [l.rstrip() for l in text.strip().splitlines()]
 
 
 def test_the_tutorial_has_its_three_behaviors_and_they_compile():
@@ -88,5 +77,5 @@ def test_the_comparison_over_thirty_seeds_has_the_tutorials_medians(folder):
 
 @pytest.mark.parametrize("nth", [0, 1], ids=["study.py", "modes.py"])
 def test_the_tutorials_scripts_print_what_it_shows(folder, nth):
-    script, shown = output_after("python", nth)
+    script, shown = block_and_output(BLOCKS, "python", nth)
     assert printed_by(script) == lines(shown)

@@ -5,21 +5,31 @@ every machine, so a changed number is a changed engine, and the walk-through mus
 import re
 import shutil
 import statistics
+from pathlib import Path
 
 import pytest
 
 import cleansweep
-from conftest import ROOT, cli, doc_blocks, median_in_lower_bounds, printed_by
+from conftest import ROOT, block_and_output, cli, doc_blocks, lines, median_in_lower_bounds, printed_by
 
 DOC = ROOT / "docs" / "your-map.md"
 BLOCKS = doc_blocks(DOC)
 
 
 def shown_after(kind: str, nth: int = 0) -> tuple[str, str]:
-    """The `nth` block of `kind`, and the plain block that follows it (what it prints)."""
-    at = [k for k, (i, _) in enumerate(BLOCKS) if i == kind][nth]
-    assert BLOCKS[at + 1][0] == "", "a block of output follows"
-    return BLOCKS[at][1], BLOCKS[at + 1][1]
+    return block_and_output(BLOCKS, kind, nth)
+
+
+def without_times(text: str) -> list[str]:
+    """A text's lines with the time an import took taken out (it is the machine's)."""
+    return [re.sub(r"imported in [0-9.]+ s", "imported in T", line) for line in lines(text)]
+
+
+def with_additions(world: Path) -> None:
+    """Append the walk-through's additions (its TOML block) to an imported world file."""
+    additions = next(text for kind, text in BLOCKS if kind == "toml")
+    with open(world, "a", encoding="utf-8") as f:
+        f.write("\n" + additions)
 
 
 @pytest.fixture(scope="module")
@@ -32,12 +42,8 @@ def folder(tmp_path_factory):
     assert command.strip() == "cleansweep world import two_bed_flat.yaml --out flat.toml"
     code, out, err = cli("world", "import", "two_bed_flat.yaml", "--out", "flat.toml", cwd=d)
     assert code == 0, err
-    # (the time the import took is the machine's)
-    took = re.compile(r"imported in [0-9.]+ s")
-    assert took.sub("imported in T", out.strip()) == took.sub("imported in T", shown.strip())
-    additions = next(text for kind, text in BLOCKS if kind == "toml")
-    with open(d / "flat.toml", "a", encoding="utf-8") as f:
-        f.write("\n" + additions)
+    assert without_times(out) == without_times(shown)
+    with_additions(d / "flat.toml")
     return d
 
 
@@ -46,11 +52,8 @@ def test_despeckling_the_map_gives_what_the_walk_through_shows(folder, monkeypat
     assert command.strip() == "cleansweep world import two_bed_flat.yaml --out clean.toml --despeckle 0.01"
     code, out, err = cli("world", "import", "two_bed_flat.yaml", "--out", "clean.toml", "--despeckle", "0.01", cwd=folder)
     assert code == 0, err
-    took = re.compile(r"imported in [0-9.]+ s")
-    assert [took.sub("T", line) for line in (err + out).strip().splitlines()] == [took.sub("T", line) for line in shown.strip().splitlines()]
-    additions = next(text for kind, text in BLOCKS if kind == "toml")
-    with open(folder / "clean.toml", "a", encoding="utf-8") as f:
-        f.write("\n" + additions)
+    assert without_times(err + out) == without_times(shown)
+    with_additions(folder / "clean.toml")
     monkeypatch.chdir(folder)
     text = DOC.read_text(encoding="utf-8")
     for world in ["clean.toml", "flat.toml"]:
@@ -84,4 +87,4 @@ def test_the_ranking_has_the_walk_throughs_medians(folder, monkeypatch):
 def test_the_walk_throughs_scripts_print_what_it_shows(folder, monkeypatch, nth):
     monkeypatch.chdir(folder)
     script, shown = shown_after("python", nth)
-    assert printed_by(script) == [line.rstrip() for line in shown.strip().splitlines()]
+    assert printed_by(script) == lines(shown)
